@@ -1,0 +1,138 @@
+//! The propeller metamodel: Gaussian RBF networks over (omega, U_p, W_p)
+//! trained on the direct BEMT (Section III.B.2).
+//!
+//! Inputs are scaled to the unit cube: `omega / omega_max`,
+//! `(U_p - U_min)/(U_max - U_min)` and `(W_p / W_max)^2` (thrust, torque and `v0` are
+//! even in `W_p`, so the square keeps them smooth through `W_p = 0`). The
+//! outputs are thrust, torque, induced velocity and `H / W_p` (the in-plane force
+//! is odd in `W_p`); `H` is rebuilt as `W_p (H/W_p)`. Outside the training box the
+//! network is evaluated at the nearest box point and [`PropellerMetamodel::in_range`]
+//! says so, so that callers can flag the point as out of the model's range.
+use crate::propeller::{Propeller, PropellerOutput};
+use crate::rbf::{latin_hypercube, RbfNetwork, RbfSettings};
+use crate::AeroError;
+use serde::{Deserialize, Serialize};
+
+/// Training box and network settings.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct MetamodelSettings {
+    /// Shaft speed range, rad/s (default 250..1000).
+    pub omega_rad_s: [f64; 2],
+    /// Axial inflow range, m/s (default -5..24).
+    pub u_p_m_s: [f64; 2],
+    /// Largest in-plane inflow magnitude, m/s (default 22).
+    pub w_p_max_m_s: f64,
+    /// Latin-hypercube training points (default 900).
+    pub samples: usize,
+    /// Seed of the Latin hypercube (default 20140601).
+    pub seed: u64,
+    /// Gaussian spread in unit-cube units (default 0.5).
+    pub spread: f64,
+    /// Largest number of centres (default 120).
+    pub max_centres: usize,
+    /// Air density used for training, kg/m^3 (default 1.225).
+    pub rho_kg_m3: f64,
+}
+
+impl Default for MetamodelSettings {
+    fn default() -> Self {
+        MetamodelSettings {
+            omega_rad_s: [250.0, 1000.0],
+            u_p_m_s: [-5.0, 24.0],
+            w_p_max_m_s: 22.0,
+            samples: 900,
+            seed: 20140601,
+            spread: 0.5,
+            max_centres: 120,
+            rho_kg_m3: 1.225,
+        }
+    }
+}
+
+/// A trained propeller metamodel.
+#[derive(Debug, Clone)]
+pub struct PropellerMetamodel {
+    net: RbfNetwork<3, 4>,
+    settings: MetamodelSettings,
+    scale: [f64; 4],
+}
+
+impl PropellerMetamodel {
+    /// Trains the metamodel on the direct BEMT of `prop` (deterministic for a seed).
+    pub fn train(prop: &Propeller, s: &MetamodelSettings) -> Result<Self, AeroError> {
+        if !(s.omega_rad_s[1] > s.omega_rad_s[0] && s.omega_rad_s[0] >= 0.0) {
+            return Err(AeroError::param("omega_rad_s", s.omega_rad_s[0], "need 0 <= min < max"));
+        }
+        if !(s.u_p_m_s[1] > s.u_p_m_s[0]) {
+            return Err(AeroError::param("u_p_m_s", s.u_p_m_s[0], "need min < max"));
+        }
+        if !(s.w_p_max_m_s > 0.0) {
+            return Err(AeroError::param("w_p_max_m_s", s.w_p_max_m_s, "must be positive"));
+        }
+        if s.samples < 20 {
+            return Err(AeroError::param("samples", s.samples as f64, "need at least 20"));
+        }
+        let x = latin_hypercube::<3>(s.samples, s.seed);
+        let mut m = PropellerMetamodel { net: RbfNetwork::train(&[[0.0; 3]], &[[0.0; 4]], &RbfSettings::default())?, settings: *s, scale: [1.0; 4] };
+        let raw: Vec<[f64; 4]> = x
+            .iter()
+            .map(|p| {
+                let (om, u, w) = m.from_unit(p);
+                let o = prop.solve(s.rho_kg_m3, om, u, w.max(0.05));
+                [o.thrust_n, o.torque_nm, o.induced_velocity_m_s, o.inplane_force_n / w.max(0.05)]
+            })
+            .collect();
+        let scale: [f64; 4] = std::array::from_fn(|k| raw.iter().map(|v| v[k].abs()).fold(1e-12, f64::max));
+        let y: Vec<[f64; 4]> = raw.iter().map(|v| std::array::from_fn(|k| v[k] / scale[k])).collect();
+        let rs = RbfSettings { spread: s.spread, max_centres: s.max_centres, goal: 1e-9 };
+        m.net = RbfNetwork::train(&x, &y, &rs)?;
+        m.scale = scale;
+        Ok(m)
+    }
+
+    fn from_unit(&self, p: &[f64; 3]) -> (f64, f64, f64) {
+        let s = &self.settings;
+        (
+            s.omega_rad_s[0] + p[0] * (s.omega_rad_s[1] - s.omega_rad_s[0]),
+            s.u_p_m_s[0] + p[1] * (s.u_p_m_s[1] - s.u_p_m_s[0]),
+            s.w_p_max_m_s * p[2].sqrt(),
+        )
+    }
+
+    /// Whether an operating point lies inside the training box.
+    pub fn in_range(&self, omega_rad_s: f64, u_p_m_s: f64, w_p_m_s: f64) -> bool {
+        let s = &self.settings;
+        (s.omega_rad_s[0]..=s.omega_rad_s[1]).contains(&omega_rad_s)
+            && (s.u_p_m_s[0]..=s.u_p_m_s[1]).contains(&u_p_m_s)
+            && w_p_m_s.abs() <= s.w_p_max_m_s
+    }
+
+    /// The training box and settings.
+    pub fn settings(&self) -> &MetamodelSettings {
+        &self.settings
+    }
+
+    /// Number of RBF centres.
+    pub fn n_centres(&self) -> usize {
+        self.net.n_centres()
+    }
+
+    /// Evaluates thrust, torque, induced velocity and H force.
+    #[inline]
+    pub fn eval(&self, omega_rad_s: f64, u_p_m_s: f64, w_p_m_s: f64) -> PropellerOutput {
+        let s = &self.settings;
+        let x = [
+            ((omega_rad_s - s.omega_rad_s[0]) / (s.omega_rad_s[1] - s.omega_rad_s[0])).clamp(0.0, 1.0),
+            ((u_p_m_s - s.u_p_m_s[0]) / (s.u_p_m_s[1] - s.u_p_m_s[0])).clamp(0.0, 1.0),
+            (w_p_m_s / s.w_p_max_m_s).powi(2).min(1.0),
+        ];
+        let y = self.net.eval(&x);
+        PropellerOutput {
+            thrust_n: y[0] * self.scale[0],
+            torque_nm: y[1] * self.scale[1],
+            induced_velocity_m_s: y[2] * self.scale[2],
+            inplane_force_n: y[3] * self.scale[3] * w_p_m_s,
+        }
+    }
+}

@@ -1,0 +1,126 @@
+//! Physical invariants of the aero models: NACA 0012 symmetry, momentum balance
+//! of the BEMT, thrust falling with advance ratio, metamodel accuracy.
+use proptest::prelude::*;
+use std::path::PathBuf;
+use std::sync::OnceLock;
+use tailsit_aero::rbf::latin_hypercube;
+use tailsit_aero::*;
+
+fn data(p: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../data").join(p)
+}
+
+fn naca0012() -> &'static SectionData {
+    static S: OnceLock<SectionData> = OnceLock::new();
+    S.get_or_init(|| SectionData::from_file(data("airfoils/naca0012_re150k.csv")).unwrap())
+}
+
+fn prop() -> &'static Propeller {
+    static P: OnceLock<Propeller> = OnceLock::new();
+    P.get_or_init(|| Propeller::from_file(data("propellers/ts11x7.csv")).unwrap())
+}
+
+proptest! {
+    #[test]
+    fn naca0012_is_symmetric(a in -400.0f64..400.0) {
+        let s = naca0012();
+        let (p, m) = (s.coeffs(a.to_radians()), s.coeffs((-a).to_radians()));
+        prop_assert!((p.cl + m.cl).abs() < 1e-9, "cl odd: {} {}", p.cl, m.cl);
+        prop_assert!((p.cd - m.cd).abs() < 1e-9, "cd even");
+        prop_assert!((p.cm + m.cm).abs() < 1e-9, "cm odd");
+        prop_assert!(p.cd > 0.0);
+    }
+
+    #[test]
+    fn bemt_satisfies_momentum_balance(om in 100.0f64..1000.0, u in -4.0f64..25.0, w in -20.0f64..20.0) {
+        let p = prop();
+        let o = p.solve(1.225, om, u, w);
+        let mom = p.momentum_thrust(1.225, u, w, o.induced_velocity_m_s);
+        prop_assert!(o.thrust_n.is_finite() && o.torque_nm.is_finite() && o.inplane_force_n.is_finite());
+        // balance holds except where the windmill branch is clamped at v0 = -U_p/2
+        if o.induced_velocity_m_s > -0.5 * u.max(0.0) + 1e-6 {
+            prop_assert!((o.thrust_n - mom).abs() < 1e-6 * (1.0 + o.thrust_n.abs()), "T_BE {} T_mom {}", o.thrust_n, mom);
+        }
+        // a driven propeller (absorbing torque) has H along the in-plane wind
+        if o.torque_nm > 0.0 && o.thrust_n > 0.0 {
+            prop_assert!(o.inplane_force_n * w >= 0.0, "H {} for W_p {}", o.inplane_force_n, w);
+        }
+    }
+}
+
+#[test]
+fn bemt_is_finite_everywhere_including_zero_speed() {
+    let p = prop();
+    for om in [0.0, 1.0, 300.0, 1200.0] {
+        for u in [-15.0, -5.0, 0.0, 5.0, 40.0] {
+            for w in [0.0, 10.0, 40.0] {
+                let o = p.solve(1.225, om, u, w);
+                assert!(o.thrust_n.is_finite() && o.induced_velocity_m_s.is_finite(), "{om} {u} {w}: {o:?}");
+            }
+        }
+    }
+    let still = p.solve(1.225, 0.0, 0.0, 0.0);
+    assert_eq!(still.thrust_n, 0.0);
+}
+
+#[test]
+fn thrust_falls_with_advance_ratio() {
+    let p = prop();
+    let mut last = f64::INFINITY;
+    for i in 0..25 {
+        let u = i as f64;
+        let t = p.solve(1.225, 700.0, u, 0.0).thrust_n;
+        assert!(t < last, "thrust {t} at U_p {u} not below {last}");
+        last = t;
+    }
+    // and it goes negative (windmill brake) at a high enough advance ratio
+    assert!(p.solve(1.225, 300.0, 24.0, 0.0).thrust_n < 0.0);
+}
+
+#[test]
+fn metamodel_error_against_direct_bemt_on_held_out_sample() {
+    let p = prop();
+    let t0 = std::time::Instant::now();
+    let s = MetamodelSettings::default();
+    let m = PropellerMetamodel::train(p, &s).unwrap();
+    println!("trained {} centres in {:.3} s", m.n_centres(), t0.elapsed().as_secs_f64());
+    let held = latin_hypercube::<3>(600, 424242);
+    let (mut e_max, mut e2, mut t_max, mut q_max, mut eq_max, mut ev_max) = (0.0f64, 0.0, 0.0f64, 0.0f64, 0.0f64, 0.0f64);
+    for x in &held {
+        let om = s.omega_rad_s[0] + x[0] * (s.omega_rad_s[1] - s.omega_rad_s[0]);
+        let u = s.u_p_m_s[0] + x[1] * (s.u_p_m_s[1] - s.u_p_m_s[0]);
+        let w = (2.0 * x[2] - 1.0) * s.w_p_max_m_s;
+        let a = p.solve(s.rho_kg_m3, om, u, w);
+        let b = m.eval(om, u, w);
+        let e = (a.thrust_n - b.thrust_n).abs();
+        e_max = e_max.max(e);
+        e2 += e * e;
+        t_max = t_max.max(a.thrust_n.abs());
+        q_max = q_max.max(a.torque_nm.abs());
+        eq_max = eq_max.max((a.torque_nm - b.torque_nm).abs());
+        ev_max = ev_max.max((a.induced_velocity_m_s - b.induced_velocity_m_s).abs());
+    }
+    let rms = (e2 / held.len() as f64).sqrt();
+    println!(
+        "metamodel thrust error: max {:.3} N ({:.2} % of T_max {:.1} N), rms {:.3} N ({:.2} %); torque max err {:.4} N m of {:.3}; v0 max err {:.3} m/s",
+        e_max, 100.0 * e_max / t_max, t_max, rms, 100.0 * rms / t_max, eq_max, q_max, ev_max
+    );
+    assert!(rms <= 0.01 * t_max, "rms thrust error {rms} N above 1 % of {t_max} N");
+    assert!(e_max <= 0.02 * t_max, "max thrust error {e_max} N above 2 % of {t_max} N");
+    // deterministic: the same seed gives the same network
+    let m2 = PropellerMetamodel::train(p, &s).unwrap();
+    assert_eq!(m.eval(600.0, 3.0, 2.0), m2.eval(600.0, 3.0, 2.0));
+}
+
+#[test]
+fn blade_file_errors_name_file_and_field() {
+    let dir = std::env::temp_dir().join("tailsit_blade_test");
+    std::fs::create_dir_all(&dir).unwrap();
+    let f = dir.join("bad.csv");
+    std::fs::write(&f, "# diameter_m: 11\n# blades: 2\n# airfoil: x.csv\nr_over_R,c_over_R,beta_deg\n0.2,0.1,30\n0.9,0.1,10\n").unwrap();
+    let e = Propeller::from_file(&f).unwrap_err().to_string();
+    assert!(e.contains("bad.csv") && e.contains("diameter_m") && e.contains("metres"), "{e}");
+    std::fs::write(&f, "# diameter_m: 0.28\n# blades: 2\n# airfoil: x.csv\nr_over_R,c_over_R,beta_deg\n0.2,0.1,30\n0.1,0.1,10\n").unwrap();
+    let e = Propeller::from_file(&f).unwrap_err().to_string();
+    assert!(e.contains("bad.csv:6") && e.contains("r_over_R"), "{e}");
+}

@@ -1,0 +1,1 @@
+//! tailsit-cli: not yet written.

@@ -1,0 +1,1 @@
+//! tailsit-dynamics: not yet written.

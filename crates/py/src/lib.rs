@@ -1,0 +1,1 @@
+//! tailsit-py: not yet written.

@@ -1,0 +1,1 @@
+//! tailsit-transition: not yet written (see the issue tracker).

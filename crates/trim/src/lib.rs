@@ -1,0 +1,1 @@
+//! tailsit-trim: not yet written (see the issue tracker).

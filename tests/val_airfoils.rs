@@ -1,0 +1,101 @@
+//! Validation of the project's airfoil tables (made by `tools/airfoils/make_table.py`)
+//! against published data in `../shared/reference/` (see its SOURCES.md):
+//! NACA 0012 against Sheldahl & Klimas over 360 deg, NACA 4412 lift against Abbott &
+//! von Doenhoff, and NACA 4412 against XFOIL (XFLR5) polars at Re 1e5, 2e5, 3e5.
+//! Each test prints its RMS and max errors and asserts the tolerance written in it.
+mod common;
+use common::*;
+use tailsit::aero::SectionData;
+
+fn table(name: &str) -> SectionData {
+    SectionData::from_file(data(&format!("airfoils/{name}"))).unwrap()
+}
+
+#[test]
+fn val_naca0012_against_sheldahl_klimas_360deg() {
+    let Some(dir) = reference("naca0012") else { return };
+    let rows = numeric_rows(&dir.join("byuflowlab_NACA_0012_SheldahlKlimas.dat"));
+    // the table rows have three columns (alpha cl cd); header lines have one
+    let rows: Vec<_> = rows.into_iter().filter(|r| r.len() == 3).collect();
+    assert!(rows.len() > 100, "expected the 360-deg table, got {} rows", rows.len());
+    let ours = table("naca0012_re150k.csv");
+    let (mut ecl, mut ecd, mut ecl_post) = (vec![], vec![], vec![]);
+    for r in &rows {
+        let c = ours.coeffs(r[0].to_radians());
+        ecl.push(c.cl - r[1]);
+        ecd.push(c.cd - r[2]);
+        if r[0].abs() >= 30.0 {
+            ecl_post.push(c.cl - r[1]);
+        }
+    }
+    let (cl_rms, cl_max) = rms_max(&ecl);
+    let (cd_rms, cd_max) = rms_max(&ecd);
+    let (post_rms, _) = rms_max(&ecl_post);
+    println!(
+        "NACA 0012 vs Sheldahl & Klimas ({} points, -180..180 deg): cl rms {cl_rms:.3} max {cl_max:.3}; \
+         cd rms {cd_rms:.3} max {cd_max:.3}; cl rms beyond +-30 deg {post_rms:.3}",
+        rows.len()
+    );
+    // Tolerances: our table is at Re 1.5e5, Sheldahl's (probably) 3.6e5, so the
+    // stall region differs by design; the post-stall flat plate should be close.
+    assert!(cl_rms < 0.20, "cl rms {cl_rms}");
+    assert!(cd_rms < 0.10, "cd rms {cd_rms}");
+    assert!(post_rms < 0.15, "post-stall cl rms {post_rms}");
+}
+
+#[test]
+fn val_naca4412_lift_against_abbott_von_doenhoff() {
+    let Some(dir) = reference("naca4412") else { return };
+    let rows = numeric_rows(&dir.join("ubem2d_avd_naca_4412_CL.txt"));
+    let ours = table("naca4412_re300k.csv");
+    let (mut all, mut linear) = (vec![], vec![]);
+    for r in &rows {
+        let e = ours.coeffs(r[0].to_radians()).cl - r[1];
+        all.push(e);
+        if (-8.0..=10.0).contains(&r[0]) {
+            linear.push(e);
+        }
+    }
+    let (rms, max) = rms_max(&all);
+    let (lin_rms, lin_max) = rms_max(&linear);
+    println!(
+        "NACA 4412 cl vs Abbott & von Doenhoff (Re ~ 1e6+, ours 3e5, {} points): rms {rms:.3} max {max:.3}; \
+         -8..10 deg rms {lin_rms:.3} max {lin_max:.3}",
+        rows.len()
+    );
+    // attached range: within 0.12 rms; the low-Re table stalls earlier and lower
+    // than the high-Re measurement, so the full range is allowed 0.30 rms.
+    assert!(lin_rms < 0.12, "attached cl rms {lin_rms}");
+    assert!(rms < 0.30, "cl rms {rms}");
+}
+
+#[test]
+fn val_naca4412_against_xfoil_polars() {
+    let Some(dir) = reference("naca4412") else { return };
+    for (re, file, ours) in [
+        (1e5, "xflr5_NACA4412_T1_Re0.100_M0.00_N6.0.txt", "naca4412_re100k.csv"),
+        (2e5, "xflr5_NACA4412_T1_Re0.200_M0.00_N6.0.txt", "naca4412_re200k.csv"),
+        (3e5, "xflr5_NACA4412_T1_Re0.300_M0.00_N6.0.txt", "naca4412_re300k.csv"),
+    ] {
+        let rows: Vec<_> = numeric_rows(&dir.join(file)).into_iter().filter(|r| r.len() >= 5).collect();
+        let t = table(ours);
+        let (mut ecl, mut ecd, mut ecm) = (vec![], vec![], vec![]);
+        for r in rows.iter().filter(|r| (-5.0..=12.0).contains(&r[0])) {
+            let c = t.coeffs(r[0].to_radians());
+            ecl.push(c.cl - r[1]);
+            ecd.push(c.cd - r[2]);
+            ecm.push(c.cm - r[4]);
+        }
+        let ((cl_rms, cl_max), (cd_rms, cd_max), (cm_rms, cm_max)) = (rms_max(&ecl), rms_max(&ecd), rms_max(&ecm));
+        println!(
+            "NACA 4412 vs XFOIL Re {re:.0e} ({} points, -5..12 deg): cl rms {cl_rms:.3} max {cl_max:.3}; \
+             cd rms {cd_rms:.4} max {cd_max:.4}; cm rms {cm_rms:.3} max {cm_max:.3}",
+            ecl.len()
+        );
+        // NeuralFoil is trained on XFOIL: same Re, same Ncrit-class, so close.
+        assert!(ecl.len() > 20);
+        assert!(cl_rms < 0.08, "Re {re}: cl rms {cl_rms}");
+        assert!(cd_rms < 0.006, "Re {re}: cd rms {cd_rms}");
+        assert!(cm_rms < 0.02, "Re {re}: cm rms {cm_rms}");
+    }
+}
