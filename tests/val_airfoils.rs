@@ -13,11 +13,17 @@ fn table(name: &str) -> SectionData {
 
 #[test]
 fn val_naca0012_against_sheldahl_klimas_360deg() {
-    let Some(dir) = reference("naca0012") else { return };
+    let Some(dir) = reference("naca0012") else {
+        return;
+    };
     let rows = numeric_rows(&dir.join("byuflowlab_NACA_0012_SheldahlKlimas.dat"));
     // the table rows have three columns (alpha cl cd); header lines have one
     let rows: Vec<_> = rows.into_iter().filter(|r| r.len() == 3).collect();
-    assert!(rows.len() > 100, "expected the 360-deg table, got {} rows", rows.len());
+    assert!(
+        rows.len() > 100,
+        "expected the 360-deg table, got {} rows",
+        rows.len()
+    );
     let ours = table("naca0012_re150k.csv");
     let (mut ecl, mut ecd, mut ecl_post) = (vec![], vec![], vec![]);
     for r in &rows {
@@ -45,7 +51,9 @@ fn val_naca0012_against_sheldahl_klimas_360deg() {
 
 #[test]
 fn val_naca4412_lift_against_abbott_von_doenhoff() {
-    let Some(dir) = reference("naca4412") else { return };
+    let Some(dir) = reference("naca4412") else {
+        return;
+    };
     let rows = numeric_rows(&dir.join("ubem2d_avd_naca_4412_CL.txt"));
     let ours = table("naca4412_re300k.csv");
     let (mut all, mut linear) = (vec![], vec![]);
@@ -71,13 +79,30 @@ fn val_naca4412_lift_against_abbott_von_doenhoff() {
 
 #[test]
 fn val_naca4412_against_xfoil_polars() {
-    let Some(dir) = reference("naca4412") else { return };
+    let Some(dir) = reference("naca4412") else {
+        return;
+    };
     for (re, file, ours) in [
-        (1e5, "xflr5_NACA4412_T1_Re0.100_M0.00_N6.0.txt", "naca4412_re100k.csv"),
-        (2e5, "xflr5_NACA4412_T1_Re0.200_M0.00_N6.0.txt", "naca4412_re200k.csv"),
-        (3e5, "xflr5_NACA4412_T1_Re0.300_M0.00_N6.0.txt", "naca4412_re300k.csv"),
+        (
+            1e5,
+            "xflr5_NACA4412_T1_Re0.100_M0.00_N6.0.txt",
+            "naca4412_re100k.csv",
+        ),
+        (
+            2e5,
+            "xflr5_NACA4412_T1_Re0.200_M0.00_N6.0.txt",
+            "naca4412_re200k.csv",
+        ),
+        (
+            3e5,
+            "xflr5_NACA4412_T1_Re0.300_M0.00_N6.0.txt",
+            "naca4412_re300k.csv",
+        ),
     ] {
-        let rows: Vec<_> = numeric_rows(&dir.join(file)).into_iter().filter(|r| r.len() >= 5).collect();
+        let rows: Vec<_> = numeric_rows(&dir.join(file))
+            .into_iter()
+            .filter(|r| r.len() >= 5)
+            .collect();
         let t = table(ours);
         let (mut ecl, mut ecd, mut ecm) = (vec![], vec![], vec![]);
         for r in rows.iter().filter(|r| (-5.0..=12.0).contains(&r[0])) {
@@ -86,7 +111,8 @@ fn val_naca4412_against_xfoil_polars() {
             ecd.push(c.cd - r[2]);
             ecm.push(c.cm - r[4]);
         }
-        let ((cl_rms, cl_max), (cd_rms, cd_max), (cm_rms, cm_max)) = (rms_max(&ecl), rms_max(&ecd), rms_max(&ecm));
+        let ((cl_rms, cl_max), (cd_rms, cd_max), (cm_rms, cm_max)) =
+            (rms_max(&ecl), rms_max(&ecd), rms_max(&ecm));
         println!(
             "NACA 4412 vs XFOIL Re {re:.0e} ({} points, -5..12 deg): cl rms {cl_rms:.3} max {cl_max:.3}; \
              cd rms {cd_rms:.4} max {cd_max:.4}; cm rms {cm_rms:.3} max {cm_max:.3}",

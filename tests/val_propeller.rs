@@ -31,7 +31,9 @@ fn coeffs(p: &Propeller, rpm: f64, j: f64) -> (f64, f64) {
 
 #[test]
 fn val_apc_10x7_static_and_advance_ratio_sweeps() {
-    let Some(dir) = reference("uiuc_apcsf_10x7") else { return };
+    let Some(dir) = reference("uiuc_apcsf_10x7") else {
+        return;
+    };
     let p = apc(&dir);
     // static
     let st = numeric_rows(&dir.join("apcsf_10x7_static_kt0827.txt"));
@@ -49,13 +51,27 @@ fn val_apc_10x7_static_and_advance_ratio_sweeps() {
         st.len(), 100.0 * ct_rms, 100.0 * ct_max, 100.0 * cp_rms, 100.0 * cp_max
     );
     // sweeps
-    let mut files: Vec<_> = std::fs::read_dir(&dir).unwrap().filter_map(|e| e.ok()).map(|e| e.path())
-        .filter(|p| p.file_name().unwrap().to_string_lossy().contains("_kt08") && !p.to_string_lossy().contains("static"))
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .map(|e| e.path())
+        .filter(|p| {
+            p.file_name().unwrap().to_string_lossy().contains("_kt08")
+                && !p.to_string_lossy().contains("static")
+        })
         .collect();
     files.sort();
     let (mut act, mut acp) = (vec![], vec![]);
     for f in &files {
-        let rpm: f64 = f.file_stem().unwrap().to_string_lossy().rsplit('_').next().unwrap().parse().unwrap();
+        let rpm: f64 = f
+            .file_stem()
+            .unwrap()
+            .to_string_lossy()
+            .rsplit('_')
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap();
         let rows = numeric_rows(f);
         let (mut e1, mut e2) = (vec![], vec![]);
         for r in &rows {
@@ -69,7 +85,10 @@ fn val_apc_10x7_static_and_advance_ratio_sweeps() {
         acp.extend(e2);
     }
     let ((a, b), (c, d)) = (rms_max(&act), rms_max(&acp));
-    println!("APC 10x7 all sweeps ({} points): CT rms {a:.4} max {b:.4}; CP rms {c:.4} max {d:.4}", act.len());
+    println!(
+        "APC 10x7 all sweeps ({} points): CT rms {a:.4} max {b:.4}; CP rms {c:.4} max {d:.4}",
+        act.len()
+    );
     // Tolerances for the paper's model (uniform induced velocity, no tip loss, one
     // Re-2e5-class polar for every station): it over-predicts static thrust (no tip
     // loss) and under-predicts thrust near zero thrust (J > 0.75, where the outer

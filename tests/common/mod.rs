@@ -21,10 +21,19 @@ pub fn reference(sub: &str) -> Option<PathBuf> {
     if dir.is_dir() {
         return Some(dir);
     }
-    if std::env::var("CI").map(|v| v == "true" || v == "1").unwrap_or(false) {
-        panic!("reference data {} is missing, and CI=true requires it", dir.display());
+    if std::env::var("CI")
+        .map(|v| v == "true" || v == "1")
+        .unwrap_or(false)
+    {
+        panic!(
+            "reference data {} is missing, and CI=true requires it",
+            dir.display()
+        );
     }
-    eprintln!("SKIPPED: reference data {} not found (validation test skipped outside CI)", dir.display());
+    eprintln!(
+        "SKIPPED: reference data {} not found (validation test skipped outside CI)",
+        dir.display()
+    );
     None
 }
 

@@ -52,17 +52,28 @@ impl SectionData {
         let first = &t.rows[0];
         let last = &t.rows[t.rows.len() - 1];
         if (first.1[0] + 180.0).abs() > 1e-9 {
-            return Err(t.error(first.0, "alpha_deg", format!("table must start at -180, starts at {}", first.1[0])));
+            return Err(t.error(
+                first.0,
+                "alpha_deg",
+                format!("table must start at -180, starts at {}", first.1[0]),
+            ));
         }
         if (last.1[0] - 180.0).abs() > 1e-9 {
-            return Err(t.error(last.0, "alpha_deg", format!("table must end at +180, ends at {}", last.1[0])));
+            return Err(t.error(
+                last.0,
+                "alpha_deg",
+                format!("table must end at +180, ends at {}", last.1[0]),
+            ));
         }
         for (k, name) in [(1, "cl"), (2, "cd"), (3, "cm")] {
             if (first.1[k] - last.1[k]).abs() > 1e-6 {
                 return Err(t.error(
                     last.0,
                     name,
-                    format!("not periodic: {} at -180 but {} at +180", first.1[k], last.1[k]),
+                    format!(
+                        "not periodic: {} at -180 but {} at +180",
+                        first.1[k], last.1[k]
+                    ),
                 ));
             }
         }
@@ -73,13 +84,22 @@ impl SectionData {
         }
         let x: Vec<f64> = t.rows.iter().map(|r| r.1[0].to_radians()).collect();
         let cols: [Vec<f64>; 3] = [1, 2, 3].map(|k| t.rows.iter().map(|r| r.1[k]).collect());
-        let name = t.meta.get("airfoil").cloned().unwrap_or_else(|| "unnamed".into());
+        let name = t
+            .meta
+            .get("airfoil")
+            .cloned()
+            .unwrap_or_else(|| "unnamed".into());
         let reynolds = t.meta_f64("reynolds").unwrap_or(f64::NAN);
         Ok(Self::from_knots(name, reynolds, &x, &cols))
     }
 
     /// Builds section data from knots `alpha_rad` (-pi..pi, increasing, periodic values).
-    pub fn from_knots(name: String, reynolds: f64, alpha_rad: &[f64], cols: &[Vec<f64>; 3]) -> Self {
+    pub fn from_knots(
+        name: String,
+        reynolds: f64,
+        alpha_rad: &[f64],
+        cols: &[Vec<f64>; 3],
+    ) -> Self {
         let slopes: [Vec<f64>; 3] = [0, 1, 2].map(|k| pchip_periodic_slopes(alpha_rad, &cols[k]));
         let h = RESAMPLE_DEG.to_radians();
         let n = (2.0 * PI / h).round() as usize;
@@ -113,14 +133,25 @@ impl SectionData {
         // exact periodic closure
         val[n] = val[0];
         der[n] = der[0];
-        SectionData { name, reynolds, h, inv_h: 1.0 / h, val, der }
+        SectionData {
+            name,
+            reynolds,
+            h,
+            inv_h: 1.0 / h,
+            val,
+            der,
+        }
     }
 
     /// Coefficients at `alpha_rad` (any real angle; wrapped to -pi..pi).
     #[inline]
     pub fn coeffs(&self, alpha_rad: f64) -> SectionCoeffs {
         let (v, _) = self.eval(alpha_rad);
-        SectionCoeffs { cl: v[0], cd: v[1], cm: v[2] }
+        SectionCoeffs {
+            cl: v[0],
+            cd: v[1],
+            cm: v[2],
+        }
     }
 
     /// Coefficients and their derivatives with respect to alpha (per rad).
@@ -128,8 +159,16 @@ impl SectionData {
     pub fn coeffs_with_slope(&self, alpha_rad: f64) -> (SectionCoeffs, SectionCoeffs) {
         let (v, d) = self.eval(alpha_rad);
         (
-            SectionCoeffs { cl: v[0], cd: v[1], cm: v[2] },
-            SectionCoeffs { cl: d[0], cd: d[1], cm: d[2] },
+            SectionCoeffs {
+                cl: v[0],
+                cd: v[1],
+                cm: v[2],
+            },
+            SectionCoeffs {
+                cl: d[0],
+                cd: d[1],
+                cm: d[2],
+            },
         )
     }
 
@@ -154,7 +193,12 @@ impl SectionData {
         let d10 = 3.0 * t2 - 4.0 * t + 1.0;
         let d01 = (-6.0 * t2 + 6.0 * t) * self.inv_h;
         let d11 = 3.0 * t2 - 2.0 * t;
-        let (v0, v1, m0, m1) = (&self.val[i], &self.val[i + 1], &self.der[i], &self.der[i + 1]);
+        let (v0, v1, m0, m1) = (
+            &self.val[i],
+            &self.val[i + 1],
+            &self.der[i],
+            &self.der[i + 1],
+        );
         let mut v = [0.0; 3];
         let mut d = [0.0; 3];
         for k in 0..3 {
@@ -212,7 +256,9 @@ fn pchip_periodic_slopes(x: &[f64], y: &[f64]) -> Vec<f64> {
     let n = x.len();
     let period = x[n - 1] - x[0];
     // secants of the n-1 intervals
-    let del: Vec<f64> = (0..n - 1).map(|i| (y[i + 1] - y[i]) / (x[i + 1] - x[i])).collect();
+    let del: Vec<f64> = (0..n - 1)
+        .map(|i| (y[i + 1] - y[i]) / (x[i + 1] - x[i]))
+        .collect();
     let hs: Vec<f64> = (0..n - 1).map(|i| x[i + 1] - x[i]).collect();
     let m = n - 1; // number of distinct points
     let mut d = vec![0.0; n];
@@ -239,7 +285,9 @@ mod tests {
     use approx::assert_abs_diff_eq;
 
     fn sine_table() -> SectionData {
-        let x: Vec<f64> = (0..=72).map(|i| -PI + i as f64 * 5f64.to_radians()).collect();
+        let x: Vec<f64> = (0..=72)
+            .map(|i| -PI + i as f64 * 5f64.to_radians())
+            .collect();
         let cl: Vec<f64> = x.iter().map(|a| (2.0 * a).sin()).collect();
         let cd: Vec<f64> = x.iter().map(|a| 1.0 - a.cos()).collect();
         let cm: Vec<f64> = x.iter().map(|a| -0.1 * a.sin()).collect();
@@ -255,7 +303,11 @@ mod tests {
         }
         let a = 0.3;
         assert_abs_diff_eq!(s.coeffs(a).cl, s.coeffs(a + 2.0 * PI).cl, epsilon = 1e-12);
-        assert_abs_diff_eq!(s.coeffs(PI - 1e-12).cd, s.coeffs(-PI + 1e-12).cd, epsilon = 1e-9);
+        assert_abs_diff_eq!(
+            s.coeffs(PI - 1e-12).cd,
+            s.coeffs(-PI + 1e-12).cd,
+            epsilon = 1e-9
+        );
     }
 
     #[test]
@@ -267,7 +319,10 @@ mod tests {
         let mut a = -PI - 0.01 + step;
         while a < PI + 0.01 {
             let cur = s.coeffs_with_slope(a);
-            assert!((cur.0.cl - prev.0.cl).abs() < 3.0 * step, "value jump at {a}");
+            assert!(
+                (cur.0.cl - prev.0.cl).abs() < 3.0 * step,
+                "value jump at {a}"
+            );
             assert!((cur.1.cl - prev.1.cl).abs() < 0.05, "slope jump at {a}");
             prev = cur;
             a += step;
@@ -283,10 +338,29 @@ mod tests {
         let p = Path::new("bad.csv");
         let cols = ["alpha_deg", "cl", "cd", "cm"];
         let t = Table::parse("alpha_deg,cl,cd,cm\n-170,0,0.1,0\n180,0,0.1,0\n", p, &cols).unwrap();
-        assert!(SectionData::from_table(&t).unwrap_err().to_string().contains("start at -180"));
-        let t = Table::parse("alpha_deg,cl,cd,cm\n-180,0,0.1,0\n180,0.2,0.1,0\n", p, &cols).unwrap();
-        assert!(SectionData::from_table(&t).unwrap_err().to_string().contains("periodic"));
-        let t = Table::parse("alpha_deg,cl,cd,cm\n-180,0,0.1,0\n0,0,-0.1,0\n180,0,0.1,0\n", p, &cols).unwrap();
-        assert!(SectionData::from_table(&t).unwrap_err().to_string().contains("bad.csv:3"));
+        assert!(SectionData::from_table(&t)
+            .unwrap_err()
+            .to_string()
+            .contains("start at -180"));
+        let t = Table::parse(
+            "alpha_deg,cl,cd,cm\n-180,0,0.1,0\n180,0.2,0.1,0\n",
+            p,
+            &cols,
+        )
+        .unwrap();
+        assert!(SectionData::from_table(&t)
+            .unwrap_err()
+            .to_string()
+            .contains("periodic"));
+        let t = Table::parse(
+            "alpha_deg,cl,cd,cm\n-180,0,0.1,0\n0,0,-0.1,0\n180,0,0.1,0\n",
+            p,
+            &cols,
+        )
+        .unwrap();
+        assert!(SectionData::from_table(&t)
+            .unwrap_err()
+            .to_string()
+            .contains("bad.csv:3"));
     }
 }

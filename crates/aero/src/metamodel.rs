@@ -62,36 +62,65 @@ impl PropellerMetamodel {
     /// Trains the metamodel on the direct BEMT of `prop` (deterministic for a seed).
     pub fn train(prop: &Propeller, s: &MetamodelSettings) -> Result<Self, AeroError> {
         if !(s.omega_rad_s[1] > s.omega_rad_s[0] && s.omega_rad_s[0] >= 0.0) {
-            return Err(AeroError::param("omega_rad_s", s.omega_rad_s[0], "need 0 <= min < max"));
+            return Err(AeroError::param(
+                "omega_rad_s",
+                s.omega_rad_s[0],
+                "need 0 <= min < max",
+            ));
         }
         if !(s.u_p_m_s[1] > s.u_p_m_s[0]) {
             return Err(AeroError::param("u_p_m_s", s.u_p_m_s[0], "need min < max"));
         }
         if !(s.w_p_max_m_s > 0.0) {
-            return Err(AeroError::param("w_p_max_m_s", s.w_p_max_m_s, "must be positive"));
+            return Err(AeroError::param(
+                "w_p_max_m_s",
+                s.w_p_max_m_s,
+                "must be positive",
+            ));
         }
         if s.samples < 20 {
-            return Err(AeroError::param("samples", s.samples as f64, "need at least 20"));
+            return Err(AeroError::param(
+                "samples",
+                s.samples as f64,
+                "need at least 20",
+            ));
         }
         let x = latin_hypercube::<3>(s.samples, s.seed);
-        let mut m = PropellerMetamodel { net: RbfNetwork::train(&[[0.0; 3]], &[[0.0; 4]], &RbfSettings::default())?, settings: *s, scale: [1.0; 4] };
+        let mut m = PropellerMetamodel {
+            net: RbfNetwork::train(&[[0.0; 3]], &[[0.0; 4]], &RbfSettings::default())?,
+            settings: *s,
+            scale: [1.0; 4],
+        };
         let raw: Vec<[f64; 4]> = x
             .iter()
             .map(|p| {
-                let (om, u, w) = m.from_unit(p);
+                let (om, u, w) = m.unit_to_inputs(p);
                 let o = prop.solve(s.rho_kg_m3, om, u, w.max(0.05));
-                [o.thrust_n, o.torque_nm, o.induced_velocity_m_s, o.inplane_force_n / w.max(0.05)]
+                [
+                    o.thrust_n,
+                    o.torque_nm,
+                    o.induced_velocity_m_s,
+                    o.inplane_force_n / w.max(0.05),
+                ]
             })
             .collect();
-        let scale: [f64; 4] = std::array::from_fn(|k| raw.iter().map(|v| v[k].abs()).fold(1e-12, f64::max));
-        let y: Vec<[f64; 4]> = raw.iter().map(|v| std::array::from_fn(|k| v[k] / scale[k])).collect();
-        let rs = RbfSettings { spread: s.spread, max_centres: s.max_centres, goal: 1e-9 };
+        let scale: [f64; 4] =
+            std::array::from_fn(|k| raw.iter().map(|v| v[k].abs()).fold(1e-12, f64::max));
+        let y: Vec<[f64; 4]> = raw
+            .iter()
+            .map(|v| std::array::from_fn(|k| v[k] / scale[k]))
+            .collect();
+        let rs = RbfSettings {
+            spread: s.spread,
+            max_centres: s.max_centres,
+            goal: 1e-9,
+        };
         m.net = RbfNetwork::train(&x, &y, &rs)?;
         m.scale = scale;
         Ok(m)
     }
 
-    fn from_unit(&self, p: &[f64; 3]) -> (f64, f64, f64) {
+    fn unit_to_inputs(&self, p: &[f64; 3]) -> (f64, f64, f64) {
         let s = &self.settings;
         (
             s.omega_rad_s[0] + p[0] * (s.omega_rad_s[1] - s.omega_rad_s[0]),
@@ -123,7 +152,8 @@ impl PropellerMetamodel {
     pub fn eval(&self, omega_rad_s: f64, u_p_m_s: f64, w_p_m_s: f64) -> PropellerOutput {
         let s = &self.settings;
         let x = [
-            ((omega_rad_s - s.omega_rad_s[0]) / (s.omega_rad_s[1] - s.omega_rad_s[0])).clamp(0.0, 1.0),
+            ((omega_rad_s - s.omega_rad_s[0]) / (s.omega_rad_s[1] - s.omega_rad_s[0]))
+                .clamp(0.0, 1.0),
             ((u_p_m_s - s.u_p_m_s[0]) / (s.u_p_m_s[1] - s.u_p_m_s[0])).clamp(0.0, 1.0),
             (w_p_m_s / s.w_p_max_m_s).powi(2).min(1.0),
         ];

@@ -24,7 +24,12 @@ pub struct Motor {
 
 impl Default for Motor {
     fn default() -> Self {
-        Motor { kv_rpm_per_v: 985.0, resistance_ohm: 0.04, no_load_current_a: 2.0, inertia_kg_m2: 5.7e-4 }
+        Motor {
+            kv_rpm_per_v: 985.0,
+            resistance_ohm: 0.04,
+            no_load_current_a: 2.0,
+            inertia_kg_m2: 5.7e-4,
+        }
     }
 }
 
@@ -55,9 +60,14 @@ impl Motor {
     pub fn eval(&self, voltage_v: f64, omega_rad_s: f64) -> MotorOutput {
         let kt = self.kt_nm_per_a();
         let v = voltage_v.max(1e-3);
-        let torque = kt * (v / self.resistance_ohm - self.no_load_current_a) * (1.0 - kt / v * omega_rad_s);
+        let torque =
+            kt * (v / self.resistance_ohm - self.no_load_current_a) * (1.0 - kt / v * omega_rad_s);
         let current = torque / kt + self.no_load_current_a;
-        MotorOutput { torque_nm: torque, current_a: current, power_w: v * current }
+        MotorOutput {
+            torque_nm: torque,
+            current_a: current,
+            power_w: v * current,
+        }
     }
 
     /// Checks the constants.
@@ -72,7 +82,11 @@ impl Motor {
             }
         }
         if !(self.no_load_current_a.is_finite() && self.no_load_current_a >= 0.0) {
-            return Err(AeroError::param("no_load_current_a", self.no_load_current_a, "must be >= 0"));
+            return Err(AeroError::param(
+                "no_load_current_a",
+                self.no_load_current_a,
+                "must be >= 0",
+            ));
         }
         Ok(())
     }
@@ -99,9 +113,18 @@ mod tests {
         let m = Motor::default();
         assert_abs_diff_eq!(m.kt_nm_per_a(), 9.5493 / 985.0, epsilon = 1e-6);
         // stall torque at 9.5 V: K_t (V/R - I0)
-        assert_abs_diff_eq!(m.eval(9.5, 0.0).torque_nm, m.kt_nm_per_a() * (9.5 / 0.04 - 2.0), epsilon = 1e-12);
+        assert_abs_diff_eq!(
+            m.eval(9.5, 0.0).torque_nm,
+            m.kt_nm_per_a() * (9.5 / 0.04 - 2.0),
+            epsilon = 1e-12
+        );
         let o = m.eval(9.5, 500.0);
         assert_abs_diff_eq!(o.power_w, 9.5 * o.current_a, epsilon = 1e-12);
-        assert!(Motor { resistance_ohm: 0.0, ..m }.validate().is_err());
+        assert!(Motor {
+            resistance_ohm: 0.0,
+            ..m
+        }
+        .validate()
+        .is_err());
     }
 }

@@ -75,14 +75,22 @@ impl Propeller {
         section: Arc<SectionData>,
     ) -> Result<Self, AeroError> {
         if !(diameter_m.is_finite() && diameter_m > 0.0) {
-            return Err(AeroError::param("diameter_m", diameter_m, "must be positive"));
+            return Err(AeroError::param(
+                "diameter_m",
+                diameter_m,
+                "must be positive",
+            ));
         }
         if blades == 0 {
             return Err(AeroError::param("blades", 0.0, "need at least one blade"));
         }
         let n = r_over_r.len();
         if n < 2 || c_over_r.len() != n || beta_deg.len() != n {
-            return Err(AeroError::param("stations", n as f64, "need >= 2 stations of equal length"));
+            return Err(AeroError::param(
+                "stations",
+                n as f64,
+                "need >= 2 stations of equal length",
+            ));
         }
         let radius = 0.5 * diameter_m;
         let (x0, x1) = (r_over_r[0], r_over_r[n - 1]);
@@ -96,7 +104,15 @@ impl Propeller {
             c_dr[i] = lerp(r_over_r, c_over_r, x) * radius * dx * radius;
             beta[i] = (lerp(r_over_r, beta_deg, x) + beta_offset_deg).to_radians();
         }
-        Ok(Propeller { name: name.into(), diameter_m, blades, r, c_dr, beta, section })
+        Ok(Propeller {
+            name: name.into(),
+            diameter_m,
+            blades,
+            r,
+            c_dr,
+            beta,
+            section,
+        })
     }
 
     /// Loads a blade file (`r_over_R,c_over_R,beta_deg` with `# diameter_m:`,
@@ -110,24 +126,53 @@ impl Propeller {
                 return Err(t.error(*line, "r_over_R", format!("{} is outside (0, 1]", row[0])));
             }
             if row[1] <= 0.0 {
-                return Err(t.error(*line, "c_over_R", format!("chord {} must be positive", row[1])));
+                return Err(t.error(
+                    *line,
+                    "c_over_R",
+                    format!("chord {} must be positive", row[1]),
+                ));
             }
         }
         let d = t.meta_f64("diameter_m")?;
         let b = t.meta_f64("blades")?;
         if !(d > 0.0 && d < 5.0) {
-            return Err(t.error(0, "diameter_m", format!("{d} m is not a propeller diameter (expected metres, 0..5)")));
+            return Err(t.error(
+                0,
+                "diameter_m",
+                format!("{d} m is not a propeller diameter (expected metres, 0..5)"),
+            ));
         }
-        if !(b >= 1.0 && b <= 8.0 && b.fract() == 0.0) {
+        if !((1.0..=8.0).contains(&b) && b.fract() == 0.0) {
             return Err(t.error(0, "blades", format!("{b} is not a blade count 1..8")));
         }
-        let off = t.meta.get("beta_offset_deg").map(|_| t.meta_f64("beta_offset_deg")).transpose()?.unwrap_or(0.0);
-        let foil = t.meta.get("airfoil").ok_or_else(|| t.error(0, "airfoil", "missing '# airfoil: FILE'".into()))?;
+        let off = t
+            .meta
+            .get("beta_offset_deg")
+            .map(|_| t.meta_f64("beta_offset_deg"))
+            .transpose()?
+            .unwrap_or(0.0);
+        let foil = t
+            .meta
+            .get("airfoil")
+            .ok_or_else(|| t.error(0, "airfoil", "missing '# airfoil: FILE'".into()))?;
         let foil_path = path.parent().unwrap_or(Path::new(".")).join(foil);
         let section = Arc::new(SectionData::from_file(&foil_path)?);
         let col = |k: usize| t.rows.iter().map(|r| r.1[k]).collect::<Vec<_>>();
-        let name = t.meta.get("name").cloned().unwrap_or_else(|| path.display().to_string());
-        Self::from_stations(&name, d, b as usize, &col(0), &col(1), &col(2), off, section)
+        let name = t
+            .meta
+            .get("name")
+            .cloned()
+            .unwrap_or_else(|| path.display().to_string());
+        Self::from_stations(
+            &name,
+            d,
+            b as usize,
+            &col(0),
+            &col(1),
+            &col(2),
+            off,
+            section,
+        )
     }
 
     /// Radius, m.
@@ -142,7 +187,14 @@ impl Propeller {
 
     /// Blade-element thrust, torque and H force for a given induced velocity.
     #[inline]
-    pub fn blade_element(&self, rho: f64, omega: f64, u_p: f64, w_p: f64, v0: f64) -> (f64, f64, f64) {
+    pub fn blade_element(
+        &self,
+        rho: f64,
+        omega: f64,
+        u_p: f64,
+        w_p: f64,
+        v0: f64,
+    ) -> (f64, f64, f64) {
         const SIN_PSI: [f64; N_AZIMUTH] = [0.0, 1.0, 0.0, -1.0];
         let n_psi = if w_p == 0.0 { 1 } else { N_AZIMUTH };
         let u_a = u_p + v0;
@@ -179,9 +231,16 @@ impl Propeller {
 
     /// Solves the BEMT at shaft speed `omega_rad_s` (>= 0), axial inflow `u_p_m_s`
     /// and in-plane inflow `w_p_m_s`, with air density `rho_kg_m3`.
-    pub fn solve(&self, rho_kg_m3: f64, omega_rad_s: f64, u_p_m_s: f64, w_p_m_s: f64) -> PropellerOutput {
+    pub fn solve(
+        &self,
+        rho_kg_m3: f64,
+        omega_rad_s: f64,
+        u_p_m_s: f64,
+        w_p_m_s: f64,
+    ) -> PropellerOutput {
         let (rho, om, u, w) = (rho_kg_m3, omega_rad_s.max(0.0), u_p_m_s, w_p_m_s);
-        let f = |v: f64| self.blade_element(rho, om, u, w, v).0 - self.momentum_thrust(rho, u, w, v);
+        let f =
+            |v: f64| self.blade_element(rho, om, u, w, v).0 - self.momentum_thrust(rho, u, w, v);
         let v_b = (-u).max(0.0);
         let f_b = f(v_b);
         let scale = (om * self.radius_m()).max(u.abs()).max(w.abs()).max(1.0);
@@ -209,7 +268,12 @@ impl Propeller {
             }
         };
         let (thrust, torque, h) = self.blade_element(rho, om, u, w, v0);
-        PropellerOutput { thrust_n: thrust, torque_nm: torque, inplane_force_n: h, induced_velocity_m_s: v0 }
+        PropellerOutput {
+            thrust_n: thrust,
+            torque_nm: torque,
+            inplane_force_n: h,
+            induced_velocity_m_s: v0,
+        }
     }
 }
 

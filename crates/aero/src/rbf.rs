@@ -75,7 +75,11 @@ pub struct RbfSettings {
 
 impl Default for RbfSettings {
     fn default() -> Self {
-        RbfSettings { spread: 0.5, max_centres: 120, goal: 1e-7 }
+        RbfSettings {
+            spread: 0.5,
+            max_centres: 120,
+            goal: 1e-7,
+        }
     }
 }
 
@@ -84,7 +88,10 @@ impl<const D: usize, const K: usize> RbfNetwork<D, K> {
     pub fn train(x: &[[f64; D]], y: &[[f64; K]], s: &RbfSettings) -> Result<Self, AeroError> {
         let n = x.len();
         if n == 0 || y.len() != n {
-            return Err(AeroError::Numerical { what: "RBF training".into(), message: "empty or mismatched training set".into() });
+            return Err(AeroError::Numerical {
+                what: "RBF training".into(),
+                message: "empty or mismatched training set".into(),
+            });
         }
         if !(s.spread > 0.0) {
             return Err(AeroError::param("spread", s.spread, "must be positive"));
@@ -95,11 +102,18 @@ impl<const D: usize, const K: usize> RbfNetwork<D, K> {
             (-d2 * b2).exp()
         };
         // centred targets (the bias carries the mean), normalised per output
-        let mean: [f64; K] = std::array::from_fn(|k| y.iter().map(|v| v[k]).sum::<f64>() / n as f64);
-        let yc: Vec<[f64; K]> = y.iter().map(|v| std::array::from_fn(|k| v[k] - mean[k])).collect();
-        let energy: [f64; K] = std::array::from_fn(|k| yc.iter().map(|v| v[k] * v[k]).sum::<f64>().max(1e-300));
+        let mean: [f64; K] =
+            std::array::from_fn(|k| y.iter().map(|v| v[k]).sum::<f64>() / n as f64);
+        let yc: Vec<[f64; K]> = y
+            .iter()
+            .map(|v| std::array::from_fn(|k| v[k] - mean[k]))
+            .collect();
+        let energy: [f64; K] =
+            std::array::from_fn(|k| yc.iter().map(|v| v[k] * v[k]).sum::<f64>().max(1e-300));
         // candidate columns, orthogonalised in place (modified Gram-Schmidt)
-        let mut cols: Vec<Vec<f64>> = (0..n).map(|j| (0..n).map(|i| basis(&x[i], &x[j])).collect()).collect();
+        let mut cols: Vec<Vec<f64>> = (0..n)
+            .map(|j| (0..n).map(|i| basis(&x[i], &x[j])).collect())
+            .collect();
         // remove the bias direction (constant column) from every candidate
         for c in cols.iter_mut() {
             let m = c.iter().sum::<f64>() / n as f64;
@@ -159,13 +173,21 @@ impl<const D: usize, const K: usize> RbfNetwork<D, K> {
         let mut bias = [0.0; K];
         for k in 0..K {
             let rhs = DVector::from_iterator(n, y.iter().map(|v| v[k]));
-            let sol = svd.solve(&rhs, 1e-12).map_err(|e| AeroError::Numerical { what: "RBF weights".into(), message: e.to_string() })?;
+            let sol = svd.solve(&rhs, 1e-12).map_err(|e| AeroError::Numerical {
+                what: "RBF weights".into(),
+                message: e.to_string(),
+            })?;
             for jj in 0..m {
                 weights[jj][k] = sol[jj];
             }
             bias[k] = sol[m];
         }
-        Ok(RbfNetwork { centres: chosen.iter().map(|&j| x[j]).collect(), weights, bias, b2 })
+        Ok(RbfNetwork {
+            centres: chosen.iter().map(|&j| x[j]).collect(),
+            weights,
+            bias,
+            b2,
+        })
     }
 
     /// Evaluates all outputs at `x`.
@@ -215,24 +237,52 @@ mod tests {
     #[test]
     fn interpolates_its_centres_when_all_points_are_centres() {
         let x = latin_hypercube::<2>(30, 3);
-        let y: Vec<[f64; 1]> = x.iter().map(|p| [(3.0 * p[0]).sin() + p[1] * p[1]]).collect();
-        let s = RbfSettings { spread: 0.3, max_centres: 30, goal: 0.0 };
+        let y: Vec<[f64; 1]> = x
+            .iter()
+            .map(|p| [(3.0 * p[0]).sin() + p[1] * p[1]])
+            .collect();
+        let s = RbfSettings {
+            spread: 0.3,
+            max_centres: 30,
+            goal: 0.0,
+        };
         let net = RbfNetwork::train(&x, &y, &s).unwrap();
         // 29 centres and the bias span the 30 training values
         assert!(net.n_centres() >= 29);
         for (p, v) in x.iter().zip(&y) {
-            assert!((net.eval(p)[0] - v[0]).abs() < 1e-6, "{} vs {}", net.eval(p)[0], v[0]);
+            assert!(
+                (net.eval(p)[0] - v[0]).abs() < 1e-6,
+                "{} vs {}",
+                net.eval(p)[0],
+                v[0]
+            );
         }
     }
 
     #[test]
     fn approximates_a_smooth_function() {
         let x = latin_hypercube::<3>(300, 11);
-        let f = |p: &[f64; 3]| [p[0] * p[0] * (1.0 + 0.5 * p[1]) - 0.3 * p[2], (p[1] - 0.5).powi(2)];
+        let f = |p: &[f64; 3]| {
+            [
+                p[0] * p[0] * (1.0 + 0.5 * p[1]) - 0.3 * p[2],
+                (p[1] - 0.5).powi(2),
+            ]
+        };
         let y: Vec<[f64; 2]> = x.iter().map(f).collect();
-        let net = RbfNetwork::train(&x, &y, &RbfSettings { spread: 0.5, ..Default::default() }).unwrap();
+        let net = RbfNetwork::train(
+            &x,
+            &y,
+            &RbfSettings {
+                spread: 0.5,
+                ..Default::default()
+            },
+        )
+        .unwrap();
         let test = latin_hypercube::<3>(200, 99);
-        let worst = test.iter().map(|p| (net.eval(p)[0] - f(p)[0]).abs()).fold(0.0, f64::max);
+        let worst = test
+            .iter()
+            .map(|p| (net.eval(p)[0] - f(p)[0]).abs())
+            .fold(0.0, f64::max);
         assert!(worst < 0.01, "worst error {worst}");
     }
 }

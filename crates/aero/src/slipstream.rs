@@ -26,8 +26,16 @@ pub fn slipstream(radius_m: f64, s_m: f64, u_p_m_s: f64, v0_m_s: f64) -> Slipstr
     let k_s = 1.0 + s / (s * s + radius_m * radius_m).sqrt();
     let num = u_p_m_s + v0_m_s;
     let den = u_p_m_s + k_s * v0_m_s;
-    let ratio = if den.abs() > 1e-9 { (num / den).clamp(0.25, 4.0) } else { 1.0 };
-    SlipstreamStation { k_s, induced_m_s: k_s * v0_m_s, diameter_m: 2.0 * radius_m * ratio.sqrt() }
+    let ratio = if den.abs() > 1e-9 {
+        (num / den).clamp(0.25, 4.0)
+    } else {
+        1.0
+    };
+    SlipstreamStation {
+        k_s,
+        induced_m_s: k_s * v0_m_s,
+        diameter_m: 2.0 * radius_m * ratio.sqrt(),
+    }
 }
 
 #[cfg(test)]

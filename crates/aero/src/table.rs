@@ -133,10 +133,7 @@ impl Table {
                 return Err(self.error(
                     w[1].0,
                     name,
-                    format!(
-                        "not increasing: {} follows {}",
-                        w[1].1[j], w[0].1[j]
-                    ),
+                    format!("not increasing: {} follows {}", w[1].1[j], w[0].1[j]),
                 ));
             }
         }

@@ -51,7 +51,12 @@ pub enum HldConfig {
 
 impl HldConfig {
     /// The four configurations of the paper, in its order.
-    pub const ALL: [HldConfig; 4] = [HldConfig::None, HldConfig::Flaps, HldConfig::Slats, HldConfig::FlapsSlats];
+    pub const ALL: [HldConfig; 4] = [
+        HldConfig::None,
+        HldConfig::Flaps,
+        HldConfig::Slats,
+        HldConfig::FlapsSlats,
+    ];
 
     /// Whether flaps are deployed.
     pub fn flaps(self) -> bool {
@@ -170,7 +175,11 @@ impl HldParams {
             ("stall_flaps_slats_deg", self.stall_flaps_slats_deg),
         ] {
             if !(s[0] < 0.0 && s[1] > 0.0 && s[1] < 60.0 && s[0] > -60.0) {
-                return Err((n.to_string(), s[0], "need lower < 0 < upper, within +-60 deg".into()));
+                return Err((
+                    n.to_string(),
+                    s[0],
+                    "need lower < 0 < upper, within +-60 deg".into(),
+                ));
             }
         }
         Ok(())
@@ -208,7 +217,13 @@ pub struct WingCurves {
 
 impl WingCurves {
     /// Curves for a wing of aspect ratio `ar` with a configuration.
-    pub fn new(section: Arc<SectionData>, ar: f64, e: f64, cfg: HldConfig, hld: &HldParams) -> Self {
+    pub fn new(
+        section: Arc<SectionData>,
+        ar: f64,
+        e: f64,
+        cfg: HldConfig,
+        hld: &HldParams,
+    ) -> Self {
         let a2 = section.lift_slope_per_rad();
         let a3 = helmbold(a2, ar);
         let (mut flap_dcl, mut flap_dcd, mut flap_dcm) = (0.0, 0.0, 0.0);
@@ -250,7 +265,10 @@ impl WingCurves {
         let a4 = a3 + 30f64.to_radians();
         let (s1, ds1) = smoothstep((a - a1) / (a2 - a1));
         let (s2, ds2) = smoothstep((a - a3) / (a4 - a3));
-        (a - d * (s1 - s2), 1.0 - d * (ds1 / (a2 - a1) - ds2 / (a4 - a3)))
+        (
+            a - d * (s1 - s2),
+            1.0 - d * (ds1 / (a2 - a1) - ds2 / (a4 - a3)),
+        )
     }
 
     /// Coefficients of the finite wing at angle of attack `alpha_rad` (wrapped to -pi..pi).
@@ -297,7 +315,9 @@ mod tests {
 
     fn section() -> Arc<SectionData> {
         // thin-airfoil-like: cl = 2 pi sin(a) cos(a)-ish, cd from flat plate
-        let x: Vec<f64> = (0..=360).map(|i| -PI + i as f64 * 1f64.to_radians()).collect();
+        let x: Vec<f64> = (0..=360)
+            .map(|i| -PI + i as f64 * 1f64.to_radians())
+            .collect();
         let cl: Vec<f64> = x.iter().map(|a| PI * (2.0 * a).sin()).collect();
         let cd: Vec<f64> = x.iter().map(|a| 0.01 + 1.8 * a.sin().powi(2)).collect();
         let cm: Vec<f64> = x.iter().map(|a| -0.1 * a.sin()).collect();
@@ -337,7 +357,9 @@ mod tests {
         let a = 27f64.to_radians();
         let expect = 1.1 * clean.lift_ratio * s.coeffs(a - 10f64.to_radians()).cl;
         assert!((slats.coeffs(a).cl - expect).abs() < 1e-9);
-        assert!(HldConfig::ALL.iter().all(|c| c.name().parse::<HldConfig>().unwrap() == *c));
+        assert!(HldConfig::ALL
+            .iter()
+            .all(|c| c.name().parse::<HldConfig>().unwrap() == *c));
         assert!("foo".parse::<HldConfig>().is_err());
     }
 

@@ -7,7 +7,9 @@ use tailsit_aero::rbf::latin_hypercube;
 use tailsit_aero::*;
 
 fn data(p: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../data").join(p)
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../data")
+        .join(p)
 }
 
 fn naca0012() -> &'static SectionData {
@@ -55,7 +57,10 @@ fn bemt_is_finite_everywhere_including_zero_speed() {
         for u in [-15.0, -5.0, 0.0, 5.0, 40.0] {
             for w in [0.0, 10.0, 40.0] {
                 let o = p.solve(1.225, om, u, w);
-                assert!(o.thrust_n.is_finite() && o.induced_velocity_m_s.is_finite(), "{om} {u} {w}: {o:?}");
+                assert!(
+                    o.thrust_n.is_finite() && o.induced_velocity_m_s.is_finite(),
+                    "{om} {u} {w}: {o:?}"
+                );
             }
         }
     }
@@ -83,9 +88,14 @@ fn metamodel_error_against_direct_bemt_on_held_out_sample() {
     let t0 = std::time::Instant::now();
     let s = MetamodelSettings::default();
     let m = PropellerMetamodel::train(p, &s).unwrap();
-    println!("trained {} centres in {:.3} s", m.n_centres(), t0.elapsed().as_secs_f64());
+    println!(
+        "trained {} centres in {:.3} s",
+        m.n_centres(),
+        t0.elapsed().as_secs_f64()
+    );
     let held = latin_hypercube::<3>(600, 424242);
-    let (mut e_max, mut e2, mut t_max, mut q_max, mut eq_max, mut ev_max) = (0.0f64, 0.0, 0.0f64, 0.0f64, 0.0f64, 0.0f64);
+    let (mut e_max, mut e2, mut t_max, mut q_max, mut eq_max, mut ev_max) =
+        (0.0f64, 0.0, 0.0f64, 0.0f64, 0.0f64, 0.0f64);
     for x in &held {
         let om = s.omega_rad_s[0] + x[0] * (s.omega_rad_s[1] - s.omega_rad_s[0]);
         let u = s.u_p_m_s[0] + x[1] * (s.u_p_m_s[1] - s.u_p_m_s[0]);
@@ -105,8 +115,14 @@ fn metamodel_error_against_direct_bemt_on_held_out_sample() {
         "metamodel thrust error: max {:.3} N ({:.2} % of T_max {:.1} N), rms {:.3} N ({:.2} %); torque max err {:.4} N m of {:.3}; v0 max err {:.3} m/s",
         e_max, 100.0 * e_max / t_max, t_max, rms, 100.0 * rms / t_max, eq_max, q_max, ev_max
     );
-    assert!(rms <= 0.01 * t_max, "rms thrust error {rms} N above 1 % of {t_max} N");
-    assert!(e_max <= 0.02 * t_max, "max thrust error {e_max} N above 2 % of {t_max} N");
+    assert!(
+        rms <= 0.01 * t_max,
+        "rms thrust error {rms} N above 1 % of {t_max} N"
+    );
+    assert!(
+        e_max <= 0.02 * t_max,
+        "max thrust error {e_max} N above 2 % of {t_max} N"
+    );
     // deterministic: the same seed gives the same network
     let m2 = PropellerMetamodel::train(p, &s).unwrap();
     assert_eq!(m.eval(600.0, 3.0, 2.0), m2.eval(600.0, 3.0, 2.0));
@@ -119,7 +135,10 @@ fn blade_file_errors_name_file_and_field() {
     let f = dir.join("bad.csv");
     std::fs::write(&f, "# diameter_m: 11\n# blades: 2\n# airfoil: x.csv\nr_over_R,c_over_R,beta_deg\n0.2,0.1,30\n0.9,0.1,10\n").unwrap();
     let e = Propeller::from_file(&f).unwrap_err().to_string();
-    assert!(e.contains("bad.csv") && e.contains("diameter_m") && e.contains("metres"), "{e}");
+    assert!(
+        e.contains("bad.csv") && e.contains("diameter_m") && e.contains("metres"),
+        "{e}"
+    );
     std::fs::write(&f, "# diameter_m: 0.28\n# blades: 2\n# airfoil: x.csv\nr_over_R,c_over_R,beta_deg\n0.2,0.1,30\n0.1,0.1,10\n").unwrap();
     let e = Propeller::from_file(&f).unwrap_err().to_string();
     assert!(e.contains("bad.csv:6") && e.contains("r_over_R"), "{e}");

@@ -1,1 +1,40 @@
-//! tailsit-dynamics: not yet written.
+//! # tailsit-dynamics
+//!
+//! The whole-vehicle longitudinal model of a twin-propeller tail-sitter (Section
+//! III of the paper) on top of `tailsit-aero`: the vehicle description
+//! ([`vehicle`]), the force and moment build-up and equations of motion
+//! ([`model`]), state and control types ([`state`]), Runge-Kutta integration
+//! ([`integrate`]) and simulation ([`sim`]).
+//!
+//! The equations of motion, (1)-(7) of the paper:
+//!
+//! ```text
+//! U'     = -Q W - g sin(theta) + X_a / m
+//! W'     =  Q U + g cos(theta) + Z_a / (m + m_v)
+//! theta' =  Q
+//! Q'     =  M_a / J_Y
+//! X'     =  U cos(theta) + W sin(theta)
+//! H'     =  U sin(theta) - W cos(theta)
+//! omega' = (T_m - Q_p) / J_pm
+//! ```
+//!
+//! ```no_run
+//! use tailsit_dynamics::{model::{Dynamics, Vehicle}, state::{State, Control}};
+//! use tailsit_aero::HldConfig;
+//! let v = Vehicle::reference(HldConfig::Slats).unwrap();
+//! let (xdot, diag) = v.derivative(&State::new(10.0, 1.0, 0.1, 0.0, 0.0, 0.0, 600.0), &Control::new(0.0, 7.0));
+//! println!("U' = {} m/s^2, thrust {} N", xdot[0], diag.thrust_n);
+//! ```
+#![warn(missing_docs)]
+
+mod error;
+pub mod integrate;
+pub mod model;
+pub mod sim;
+pub mod state;
+pub mod vehicle;
+
+pub use error::DynamicsError;
+pub use model::{Diagnostics, Dynamics, Vehicle};
+pub use state::{Control, State};
+pub use vehicle::VehicleSpec;

@@ -1,1 +1,15 @@
-//! tailsit-trim: not yet written (see the issue tracker).
+//! # tailsit-trim
+//!
+//! Steady trimmed flight of the tail-sitter from hover to horizontal flight
+//! (Section IV of the paper): the trim solver ([`solver`]), the constraints of
+//! Fig. 2 and 3 ([`constraints`]) and the rayon-parallel envelope grid with its
+//! constraint lines ([`grid`]).
+#![warn(missing_docs)]
+
+pub mod constraints;
+pub mod grid;
+pub mod solver;
+
+pub use constraints::{ConstraintKind, Margins};
+pub use grid::{GridSettings, TrimGrid};
+pub use solver::{solve_trim, TrimPoint, TrimSettings, TrimStatus};

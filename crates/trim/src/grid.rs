@@ -1,0 +1,405 @@
+//! The trim envelope over airspeed and flight-path angle, in parallel.
+//!
+//! The grid is solved row by row (one airspeed per row). A serial "spine" first
+//! solves the row nearest `gamma = 0` for every airspeed, from hover upwards, each
+//! point warm-started from the previous one. The rows are then solved in parallel
+//! (rayon), each marching outwards from its spine point in both directions with
+//! warm starts from its neighbour; a failed point is retried from the spine point
+//! and from the default guess. Every row depends only on the spine, never on the
+//! scheduling of other rows, so the output is bit-identical on 1 and N threads.
+use crate::constraints::{ConstraintKind, Margins};
+use crate::solver::{default_guess, solve_trim, TrimGuess, TrimPoint, TrimSettings};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use tailsit_dynamics::Vehicle;
+
+/// Grid settings.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct GridSettings {
+    /// Airspeed range, m/s (default 0..20).
+    pub airspeed_m_s: [f64; 2],
+    /// Airspeed step, m/s (default 0.25).
+    pub airspeed_step_m_s: f64,
+    /// Flight-path-angle range, deg (default -90..90).
+    pub gamma_deg: [f64; 2],
+    /// Flight-path-angle step, deg (default 1).
+    pub gamma_step_deg: f64,
+    /// Worker threads; 0 = rayon's default (default 0).
+    pub threads: usize,
+    /// Trim solver settings.
+    pub trim: TrimSettings,
+}
+
+impl Default for GridSettings {
+    fn default() -> Self {
+        GridSettings {
+            airspeed_m_s: [0.0, 20.0],
+            airspeed_step_m_s: 0.25,
+            gamma_deg: [-90.0, 90.0],
+            gamma_step_deg: 1.0,
+            threads: 0,
+            trim: TrimSettings::default(),
+        }
+    }
+}
+
+/// Grid input errors.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum GridError {
+    /// A range or step is invalid.
+    #[error("{0}")]
+    Settings(String),
+    /// The thread pool could not be built.
+    #[error("thread pool: {0}")]
+    Threads(String),
+}
+
+impl GridSettings {
+    /// Checks the ranges and steps.
+    pub fn validate(&self) -> Result<(), GridError> {
+        let [v0, v1] = self.airspeed_m_s;
+        let [g0, g1] = self.gamma_deg;
+        let all = [v0, v1, g0, g1, self.airspeed_step_m_s, self.gamma_step_deg];
+        if all.iter().any(|x| !x.is_finite()) {
+            return Err(GridError::Settings(format!("grid values must be finite numbers, got airspeed {v0}..{v1} step {}, gamma {g0}..{g1} step {}", self.airspeed_step_m_s, self.gamma_step_deg)));
+        }
+        if v0 < 0.0 || v1 < v0 {
+            return Err(GridError::Settings(format!(
+                "airspeed range {v0}..{v1} m/s must satisfy 0 <= min <= max"
+            )));
+        }
+        if v1 > 60.0 {
+            return Err(GridError::Settings(format!(
+                "airspeed {v1} m/s is beyond the model's range (<= 60 m/s)"
+            )));
+        }
+        if g0 < -90.0 || g1 > 90.0 || g1 < g0 {
+            return Err(GridError::Settings(format!(
+                "gamma range {g0}..{g1} deg must satisfy -90 <= min <= max <= 90"
+            )));
+        }
+        if !(self.airspeed_step_m_s > 0.0) || !(self.gamma_step_deg > 0.0) {
+            return Err(GridError::Settings(format!(
+                "steps must be positive, got {} m/s and {} deg",
+                self.airspeed_step_m_s, self.gamma_step_deg
+            )));
+        }
+        let n = self.n_airspeed() * self.n_gamma();
+        if n > 50_000_000 {
+            return Err(GridError::Settings(format!(
+                "{n} grid points is too many (limit 5e7)"
+            )));
+        }
+        Ok(())
+    }
+    /// Number of airspeeds.
+    pub fn n_airspeed(&self) -> usize {
+        ((self.airspeed_m_s[1] - self.airspeed_m_s[0]) / self.airspeed_step_m_s + 1e-9).floor()
+            as usize
+            + 1
+    }
+    /// Number of flight-path angles.
+    pub fn n_gamma(&self) -> usize {
+        ((self.gamma_deg[1] - self.gamma_deg[0]) / self.gamma_step_deg + 1e-9).floor() as usize + 1
+    }
+    /// Airspeed of row `i`, m/s.
+    pub fn airspeed(&self, i: usize) -> f64 {
+        self.airspeed_m_s[0] + i as f64 * self.airspeed_step_m_s
+    }
+    /// Flight-path angle of column `j`, deg.
+    pub fn gamma(&self, j: usize) -> f64 {
+        self.gamma_deg[0] + j as f64 * self.gamma_step_deg
+    }
+}
+
+/// One grid point: the trim and its constraint margins.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GridPoint {
+    /// The trim.
+    pub trim: TrimPoint,
+    /// Constraint margins (meaningful when converged).
+    pub margins: Margins,
+}
+
+impl GridPoint {
+    /// Converged and inside every feasibility-bounding constraint.
+    pub fn feasible(&self) -> bool {
+        self.trim.converged() && self.margins.feasible()
+    }
+}
+
+/// Per-airspeed envelope summary.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct EnvelopeRow {
+    /// Airspeed, m/s.
+    pub airspeed_m_s: f64,
+    /// Lowest feasible gamma, deg (NaN if none).
+    pub gamma_min_deg: f64,
+    /// Highest feasible gamma, deg (NaN if none).
+    pub gamma_max_deg: f64,
+    /// Largest feasible descent rate -V sin(gamma), m/s (NaN if none).
+    pub max_descent_rate_m_s: f64,
+    /// The constraint that limits the lowest feasible gamma.
+    pub limiting_low: Option<ConstraintKind>,
+    /// Whether level flight (gamma = 0, or the grid's gamma nearest 0) is feasible.
+    pub level_feasible: bool,
+    /// Converged points in the row.
+    pub converged: usize,
+}
+
+/// A solved grid.
+#[derive(Debug, Clone)]
+pub struct TrimGrid {
+    /// Settings it was solved with.
+    pub settings: GridSettings,
+    /// Points, row-major (airspeed rows, gamma columns).
+    pub points: Vec<GridPoint>,
+}
+
+impl TrimGrid {
+    /// Solves the grid (see the module docs).
+    pub fn solve(vehicle: &Vehicle, settings: &GridSettings) -> Result<Self, GridError> {
+        Self::solve_with_progress(vehicle, settings, &|_| {})
+    }
+
+    /// Solves the grid, calling `progress(rows_done)` after each row.
+    pub fn solve_with_progress(
+        vehicle: &Vehicle,
+        settings: &GridSettings,
+        progress: &(dyn Fn(usize) + Sync),
+    ) -> Result<Self, GridError> {
+        settings.validate()?;
+        let nv = settings.n_airspeed();
+        let ng = settings.n_gamma();
+        let j0 = (0..ng)
+            .min_by(|a, b| {
+                settings
+                    .gamma(*a)
+                    .abs()
+                    .total_cmp(&settings.gamma(*b).abs())
+            })
+            .unwrap_or(0);
+        let ts = &settings.trim;
+        // spine: hover first (it warm-starts the low speeds), then upwards in airspeed
+        let hover = solve_with_retries(
+            vehicle,
+            0.0,
+            settings.gamma(j0).to_radians(),
+            &[default_guess(vehicle, 0.0)],
+            ts,
+        );
+        let mut spine = Vec::with_capacity(nv);
+        let mut last: Option<TrimPoint> = Some(hover).filter(|p| p.converged());
+        for i in 0..nv {
+            let v = settings.airspeed(i);
+            let g = settings.gamma(j0).to_radians();
+            let p = if v == 0.0 {
+                hover
+            } else {
+                let mut guesses = Vec::new();
+                if let Some(l) = last {
+                    let mut gl = l.guess();
+                    if l.hover {
+                        gl.0[0] = l.state.theta_rad() - g; // theta -> alpha
+                    }
+                    guesses.push(gl);
+                }
+                guesses.push(default_guess(vehicle, v));
+                solve_with_retries(vehicle, v, g, &guesses, ts)
+            };
+            if p.converged() {
+                last = Some(p);
+            }
+            spine.push(p);
+        }
+        let done = std::sync::atomic::AtomicUsize::new(0);
+        let solve_row = |i: usize| -> Vec<GridPoint> {
+            let v = settings.airspeed(i);
+            let mut row: Vec<Option<TrimPoint>> = vec![None; ng];
+            if v == 0.0 {
+                for j in 0..ng {
+                    let mut p = hover;
+                    p.gamma_rad = settings.gamma(j).to_radians();
+                    row[j] = Some(p);
+                }
+            } else {
+                row[j0] = Some(spine[i]);
+                for dir in [1isize, -1] {
+                    let mut prev = spine[i];
+                    let mut j = j0 as isize + dir;
+                    while j >= 0 && (j as usize) < ng {
+                        let g = settings.gamma(j as usize).to_radians();
+                        let mut guesses = vec![];
+                        if prev.converged() {
+                            guesses.push(prev.guess());
+                        }
+                        if spine[i].converged() {
+                            guesses.push(spine[i].guess());
+                        }
+                        guesses.push(default_guess(vehicle, v));
+                        let p = solve_with_retries(vehicle, v, g, &guesses, ts);
+                        if p.converged() {
+                            prev = p;
+                        }
+                        row[j as usize] = Some(p);
+                        j += dir;
+                    }
+                }
+            }
+            let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+            progress(n);
+            row.into_iter()
+                .map(|p| {
+                    let trim = p.unwrap_or(spine[i]);
+                    GridPoint {
+                        trim,
+                        margins: Margins::at(vehicle, &trim),
+                    }
+                })
+                .collect()
+        };
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(settings.threads)
+            .build()
+            .map_err(|e| GridError::Threads(e.to_string()))?;
+        let rows: Vec<Vec<GridPoint>> =
+            pool.install(|| (0..nv).into_par_iter().map(solve_row).collect());
+        Ok(TrimGrid {
+            settings: *settings,
+            points: rows.into_iter().flatten().collect(),
+        })
+    }
+
+    /// Point at row `i` (airspeed) and column `j` (gamma).
+    pub fn at(&self, i: usize, j: usize) -> &GridPoint {
+        &self.points[i * self.settings.n_gamma() + j]
+    }
+
+    /// Envelope summary per airspeed.
+    pub fn envelope(&self) -> Vec<EnvelopeRow> {
+        let s = &self.settings;
+        let ng = s.n_gamma();
+        let j0 = (0..ng)
+            .min_by(|a, b| s.gamma(*a).abs().total_cmp(&s.gamma(*b).abs()))
+            .unwrap_or(0);
+        (0..s.n_airspeed())
+            .map(|i| {
+                let v = s.airspeed(i);
+                let (mut gmin, mut gmax, mut dmax) = (f64::NAN, f64::NAN, f64::NAN);
+                let mut lim = None;
+                let mut conv = 0;
+                for j in 0..ng {
+                    let p = self.at(i, j);
+                    conv += p.trim.converged() as usize;
+                    if p.feasible() {
+                        let g = s.gamma(j);
+                        if gmin.is_nan() {
+                            gmin = g;
+                            // the constraint that fails just below (or the tightest here)
+                            lim = Some(if j > 0 && self.at(i, j - 1).trim.converged() {
+                                tightest_violated(&self.at(i, j - 1).margins)
+                            } else {
+                                p.margins.limiting()
+                            });
+                        }
+                        gmax = g;
+                        let rate = if v == 0.0 {
+                            0.0
+                        } else {
+                            -v * g.to_radians().sin()
+                        };
+                        dmax = if dmax.is_nan() { rate } else { dmax.max(rate) };
+                    }
+                }
+                EnvelopeRow {
+                    airspeed_m_s: v,
+                    gamma_min_deg: gmin,
+                    gamma_max_deg: gmax,
+                    max_descent_rate_m_s: dmax,
+                    limiting_low: lim,
+                    level_feasible: self.at(i, j0).feasible(),
+                    converged: conv,
+                }
+            })
+            .collect()
+    }
+
+    /// Zero-margin contour of a constraint as line segments in (airspeed m/s, gamma deg).
+    pub fn constraint_line(&self, k: ConstraintKind) -> Vec<[(f64, f64); 2]> {
+        self.contour(
+            |p| {
+                if p.trim.converged() {
+                    p.margins.get(k)
+                } else {
+                    f64::NAN
+                }
+            },
+            0.0,
+        )
+    }
+
+    /// Contour at `level` of a per-point value (NaN cells skipped), as segments in (V, gamma deg).
+    pub fn contour(&self, value: impl Fn(&GridPoint) -> f64, level: f64) -> Vec<[(f64, f64); 2]> {
+        let s = &self.settings;
+        let (nv, ng) = (s.n_airspeed(), s.n_gamma());
+        let mut segs = Vec::new();
+        for i in 0..nv.saturating_sub(1) {
+            for j in 0..ng.saturating_sub(1) {
+                let c = [(i, j), (i + 1, j), (i + 1, j + 1), (i, j + 1)];
+                let f: Vec<f64> = c
+                    .iter()
+                    .map(|(a, b)| value(self.at(*a, *b)) - level)
+                    .collect();
+                if f.iter().any(|x| !x.is_finite()) {
+                    continue;
+                }
+                let mut pts = Vec::new();
+                for e in 0..4 {
+                    let (a, b) = (e, (e + 1) % 4);
+                    if (f[a] < 0.0) != (f[b] < 0.0) {
+                        let t = f[a] / (f[a] - f[b]);
+                        let (ia, ja) = c[a];
+                        let (ib, jb) = c[b];
+                        let vv = s.airspeed(ia) + t * (s.airspeed(ib) - s.airspeed(ia));
+                        let gg = s.gamma(ja) + t * (s.gamma(jb) - s.gamma(ja));
+                        pts.push((vv, gg));
+                    }
+                }
+                for k in (0..pts.len() / 2 * 2).step_by(2) {
+                    segs.push([pts[k], pts[k + 1]]);
+                }
+            }
+        }
+        segs
+    }
+}
+
+fn tightest_violated(m: &Margins) -> ConstraintKind {
+    let mut best = (m.limiting(), f64::INFINITY);
+    for (k, v) in ConstraintKind::ALL.iter().zip(&m.values) {
+        if k.bounds_feasibility() && *v < 0.0 && *v < best.1 {
+            best = (*k, *v);
+        }
+    }
+    best.0
+}
+
+fn solve_with_retries(
+    vehicle: &Vehicle,
+    v: f64,
+    g: f64,
+    guesses: &[TrimGuess],
+    ts: &TrimSettings,
+) -> TrimPoint {
+    let mut first = None;
+    for gs in guesses {
+        let p = solve_trim(vehicle, v, g, *gs, ts);
+        if p.converged() || p.status == crate::TrimStatus::OutOfRange {
+            return p;
+        }
+        first.get_or_insert(p);
+    }
+    first.unwrap_or_else(|| solve_trim(vehicle, v, g, default_guess(vehicle, v), ts))
+}

@@ -1,0 +1,362 @@
+//! Trim at one airspeed and flight-path angle.
+//!
+//! With `V` and `gamma` given, the unknowns are the angle of attack `alpha`, the
+//! shaft speed `omega`, the elevator `delta_e` and the throttle `delta_thr`
+//! (`U = V cos alpha`, `W = V sin alpha`, `theta = gamma + alpha`, `Q = 0`), and the
+//! equations are `U' = W' = Q' = omega' = 0`. In hover (`V = 0`) `alpha` and `gamma`
+//! are meaningless and the pitch angle `theta` replaces `alpha` as the first
+//! unknown; a hover trim is reported with `hover = true` and the `gamma` it was
+//! asked for (every gamma of the `V = 0` row is the same hover).
+//!
+//! The residual is scaled to comparable units: `U'` and `W'` in m/s^2,
+//! `Q' J_Y / (m c)` (m/s^2) and `omega' J_pm / 0.05 N m` (dimensionless torque
+//! imbalance per 0.05 N m). Newton's method with a forward-difference Jacobian and a
+//! backtracking (Armijo) line search on `|r|^2`, falling back to a
+//! Levenberg-Marquardt step when the Newton direction does not descend.
+//! Converged means `max |r_i| <= tol` (default 1e-9).
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+use tailsit_dynamics::{Control, Diagnostics, Dynamics, State, Vehicle};
+
+/// Solver settings.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct TrimSettings {
+    /// Convergence tolerance on the largest scaled residual (default 1e-9).
+    pub tol: f64,
+    /// Iteration limit (default 60).
+    pub max_iter: usize,
+}
+
+impl Default for TrimSettings {
+    fn default() -> Self {
+        TrimSettings {
+            tol: 1e-9,
+            max_iter: 60,
+        }
+    }
+}
+
+/// Outcome of a trim solve.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TrimStatus {
+    /// Converged to the tolerance, inside the model's range.
+    Converged,
+    /// The iteration limit was reached.
+    IterationLimit,
+    /// The Jacobian is singular: no descent step was found, or the residual stalled at a
+    /// non-zero local minimum of |r|^2 (where J^T r = 0), i.e. no trim nearby.
+    SingularJacobian,
+    /// The iterate left the physical domain (non-positive shaft speed or throttle, NaN).
+    Diverged,
+    /// A propeller operating point of the (converged or final) iterate lies outside the
+    /// metamodel's training box: no trim inside the model's range was found.
+    OutOfRange,
+}
+
+impl TrimStatus {
+    /// Name as written in files.
+    pub fn name(self) -> &'static str {
+        match self {
+            TrimStatus::Converged => "converged",
+            TrimStatus::IterationLimit => "iteration_limit",
+            TrimStatus::SingularJacobian => "singular_jacobian",
+            TrimStatus::Diverged => "diverged",
+            TrimStatus::OutOfRange => "out_of_range",
+        }
+    }
+}
+
+/// The trim unknowns: `(alpha or theta [rad], omega [rad/s], elevator [rad], throttle [V])`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrimGuess(pub [f64; 4]);
+
+/// A solved (or failed) trim point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrimPoint {
+    /// Airspeed, m/s.
+    pub airspeed_m_s: f64,
+    /// Flight-path angle asked for, rad.
+    pub gamma_rad: f64,
+    /// Whether this is the hover trim (V = 0).
+    pub hover: bool,
+    /// Status.
+    pub status: TrimStatus,
+    /// Newton iterations.
+    pub iterations: usize,
+    /// Model evaluations.
+    pub evaluations: usize,
+    /// Largest scaled residual at the end.
+    pub residual: f64,
+    /// The state (X = H = 0).
+    pub state: State,
+    /// The control.
+    pub control: Control,
+    /// Diagnostics at the final iterate.
+    pub diag: Diagnostics,
+}
+
+impl TrimPoint {
+    /// Whether the point is a valid trim.
+    pub fn converged(&self) -> bool {
+        self.status == TrimStatus::Converged
+    }
+    /// The unknowns, to warm-start a neighbour.
+    pub fn guess(&self) -> TrimGuess {
+        let first = if self.hover {
+            self.state.theta_rad()
+        } else {
+            self.state.alpha_rad()
+        };
+        TrimGuess([
+            first,
+            self.state.omega_rad_s(),
+            self.control.elevator_rad(),
+            self.control.throttle_v(),
+        ])
+    }
+}
+
+struct Problem<'a> {
+    v: &'a Vehicle,
+    airspeed: f64,
+    gamma: f64,
+    hover: bool,
+    scale: [f64; 4],
+}
+
+impl Problem<'_> {
+    fn state_control(&self, z: &[f64; 4]) -> (State, Control) {
+        let (theta, u, w) = if self.hover {
+            (z[0], 0.0, 0.0)
+        } else {
+            (
+                self.gamma + z[0],
+                self.airspeed * z[0].cos(),
+                self.airspeed * z[0].sin(),
+            )
+        };
+        (
+            State::new(u, w, theta, 0.0, 0.0, 0.0, z[1]),
+            Control::new(z[2], z[3]),
+        )
+    }
+
+    fn residual(&self, z: &[f64; 4]) -> ([f64; 4], Diagnostics) {
+        let (x, u) = self.state_control(z);
+        let (xd, d) = self.v.derivative(&x, &u);
+        let r = [
+            xd[0] * self.scale[0],
+            xd[1] * self.scale[1],
+            xd[3] * self.scale[2],
+            xd[6] * self.scale[3],
+        ];
+        (r, d)
+    }
+}
+
+fn norm2(r: &[f64; 4]) -> f64 {
+    r.iter().map(|v| v * v).sum()
+}
+fn norm_inf(r: &[f64; 4]) -> f64 {
+    r.iter().fold(0.0f64, |m, v| m.max(v.abs()))
+}
+
+/// A default first guess for a trim at airspeed `v` (used by the grid's first point).
+pub fn default_guess(vehicle: &Vehicle, airspeed_m_s: f64) -> TrimGuess {
+    let thr = 0.5 * (vehicle.spec.limits.throttle_v[0] + vehicle.spec.limits.throttle_v[1]) + 0.5;
+    let om = 0.75 * vehicle.spec.propulsion.motor.no_load_speed_rad_s(thr);
+    if airspeed_m_s == 0.0 {
+        TrimGuess([80f64.to_radians(), om, 0.0, thr])
+    } else {
+        TrimGuess([5f64.to_radians(), om, 0.0, thr])
+    }
+}
+
+/// Solves one trim point from a guess.
+pub fn solve_trim(
+    vehicle: &Vehicle,
+    airspeed_m_s: f64,
+    gamma_rad: f64,
+    guess: TrimGuess,
+    s: &TrimSettings,
+) -> TrimPoint {
+    let hover = airspeed_m_s == 0.0;
+    let spec = &vehicle.spec;
+    let scale = [
+        1.0,
+        1.0,
+        spec.mass.pitch_inertia_kg_m2 / (spec.mass.mass_kg * spec.wing.chord_m),
+        spec.propulsion.motor.inertia_kg_m2 / 0.05,
+    ];
+    let p = Problem {
+        v: vehicle,
+        airspeed: airspeed_m_s,
+        gamma: gamma_rad,
+        hover,
+        scale,
+    };
+    let xs = [1.0, 1000.0, 1.0, 10.0]; // variable scales
+    let mut z = guess.0;
+    let mut evals = 0usize;
+    let finish =
+        |z: [f64; 4], status: TrimStatus, it: usize, evals: usize, res: f64, d: Diagnostics| {
+            let (x, u) = p.state_control(&z);
+            TrimPoint {
+                airspeed_m_s,
+                gamma_rad,
+                hover,
+                status,
+                iterations: it,
+                evaluations: evals,
+                residual: res,
+                state: x,
+                control: u,
+                diag: d,
+            }
+        };
+    if !(airspeed_m_s.is_finite()
+        && airspeed_m_s >= 0.0
+        && gamma_rad.is_finite()
+        && z.iter().all(|v| v.is_finite()))
+    {
+        return finish(
+            z,
+            TrimStatus::Diverged,
+            0,
+            0,
+            f64::NAN,
+            Diagnostics::default(),
+        );
+    }
+    let (mut r, mut d) = p.residual(&z);
+    evals += 1;
+    let mut f = norm2(&r);
+    let mut outside = 0usize;
+    let mut history = [f64::INFINITY; 4];
+    for it in 0..=s.max_iter {
+        // stagnation at a non-zero minimum of |r|^2 (where J^T r = 0 with r != 0, so J is
+        // singular): no trim nearby
+        history.rotate_left(1);
+        history[3] = f;
+        if it >= 4 && history[3] > (1.0 - 1e-3) * history[0] && norm_inf(&r) > 1e3 * s.tol {
+            let st = if d.in_model_range {
+                TrimStatus::SingularJacobian
+            } else {
+                TrimStatus::OutOfRange
+            };
+            return finish(z, st, it, evals, norm_inf(&r), d);
+        }
+        let res = norm_inf(&r);
+        if !res.is_finite() || z[1] <= 0.0 || z[3] <= 0.0 {
+            return finish(z, TrimStatus::Diverged, it, evals, res, d);
+        }
+        // the iterate keeps leaving the metamodel's box: the trim (if any) is outside the model
+        outside = if d.in_model_range { 0 } else { outside + 1 };
+        if outside >= 4 && res > s.tol {
+            return finish(z, TrimStatus::OutOfRange, it, evals, res, d);
+        }
+        if res <= s.tol {
+            let st = if d.in_model_range {
+                TrimStatus::Converged
+            } else {
+                TrimStatus::OutOfRange
+            };
+            return finish(z, st, it, evals, res, d);
+        }
+        if it == s.max_iter {
+            return finish(z, TrimStatus::IterationLimit, it, evals, res, d);
+        }
+        // forward-difference Jacobian in scaled variables
+        let mut jac = nalgebra::Matrix4::<f64>::zeros();
+        for k in 0..4 {
+            let h = 1e-7 * xs[k] * (1.0 + (z[k] / xs[k]).abs());
+            let mut zp = z;
+            zp[k] += h;
+            let (rp, _) = p.residual(&zp);
+            evals += 1;
+            for i in 0..4 {
+                jac[(i, k)] = (rp[i] - r[i]) / h * xs[k];
+            }
+        }
+        let rv = nalgebra::Vector4::from(r);
+        let newton = jac.lu().solve(&(-rv));
+        let mut accepted = false;
+        for attempt in 0..2 {
+            let dir = match (attempt, &newton) {
+                (0, Some(dz)) if dz.iter().all(|v| v.is_finite()) => *dz,
+                (0, _) => continue,
+                _ => {
+                    // Levenberg-Marquardt step
+                    let jt = jac.transpose();
+                    let mu = 1e-3 * (jt * jac).diagonal().max().max(1e-12);
+                    match (jt * jac + nalgebra::Matrix4::identity() * mu)
+                        .lu()
+                        .solve(&(-(jt * rv)))
+                    {
+                        Some(dz) => dz,
+                        None => break,
+                    }
+                }
+            };
+            // limit the step: 0.3 rad in angles, 30 % in omega and throttle
+            let mut lim = 1.0f64;
+            let caps = [
+                0.3,
+                0.3 * z[1].abs().max(50.0) / xs[1],
+                0.3,
+                0.3 * z[3].abs().max(1.0) / xs[3],
+            ];
+            for k in 0..4 {
+                if dir[k].abs() > caps[k] {
+                    lim = lim.min(caps[k] / dir[k].abs());
+                }
+            }
+            let mut t = lim;
+            for _ in 0..16 {
+                let mut zn = z;
+                for k in 0..4 {
+                    zn[k] += t * dir[k] * xs[k];
+                }
+                if !p.hover {
+                    zn[0] = wrap(zn[0]);
+                }
+                if zn[1] > 0.0 && zn[3] > 0.0 {
+                    let (rn, dn) = p.residual(&zn);
+                    evals += 1;
+                    let fnew = norm2(&rn);
+                    if fnew.is_finite() && fnew <= (1.0 - 1e-4 * t) * f {
+                        z = zn;
+                        r = rn;
+                        d = dn;
+                        f = fnew;
+                        accepted = true;
+                        break;
+                    }
+                }
+                t *= 0.5;
+            }
+            if accepted {
+                break;
+            }
+        }
+        if !accepted {
+            let res = norm_inf(&r);
+            if !d.in_model_range {
+                return finish(z, TrimStatus::OutOfRange, it, evals, res, d);
+            }
+            if res <= s.tol * 1e3 {
+                // stagnated at round-off just above the tolerance: not a trim
+                return finish(z, TrimStatus::IterationLimit, it, evals, res, d);
+            }
+            return finish(z, TrimStatus::SingularJacobian, it, evals, res, d);
+        }
+    }
+    let res = norm_inf(&r);
+    finish(z, TrimStatus::IterationLimit, s.max_iter, evals, res, d)
+}
+
+fn wrap(a: f64) -> f64 {
+    (a + PI).rem_euclid(2.0 * PI) - PI
+}
