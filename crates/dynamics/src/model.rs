@@ -124,7 +124,8 @@ pub struct Vehicle {
 
 /// Where the reference vehicle file lives.
 pub fn reference_vehicle_path() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../data/vehicles/reference.toml")
+    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../data/vehicles/reference.toml");
+    std::fs::canonicalize(&p).unwrap_or(p)
 }
 
 impl Vehicle {

@@ -1,0 +1,366 @@
+//! `tailsit`: flight analysis of propeller-driven tail-sitter UAVs.
+//!
+//! Exit status: 0 on success, 2 for bad input (arguments, files), 1 when a solver
+//! or simulation fails.
+use anyhow::{Context, Result};
+use clap::{Args, Parser, Subcommand};
+use indicatif::{ProgressBar, ProgressStyle};
+use std::path::PathBuf;
+use std::process::ExitCode;
+use tailsit_aero::HldConfig;
+use tailsit_cli::atomic::write_atomic;
+use tailsit_cli::mcap_log::McapLog;
+use tailsit_cli::output;
+use tailsit_dynamics::sim::{simulate, ControlSchedule, SimSettings};
+use tailsit_dynamics::vehicle::PropellerModelKind;
+use tailsit_dynamics::{Control, State, Vehicle};
+use tailsit_trim::grid::{GridSettings, TrimGrid};
+use tailsit_trim::solver::{default_guess, solve_trim, TrimSettings};
+
+#[derive(Parser, Debug)]
+#[command(name = "tailsit", version, about = "Flight analysis of propeller-driven tail-sitter VTOL UAVs", long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    cmd: Cmd,
+}
+
+#[derive(Subcommand, Debug)]
+enum Cmd {
+    /// Trimmed flight over airspeed and flight-path angle (Fig. 2 and 3 of the paper).
+    Trim(TrimArgs),
+    /// Simulate from a trim or a state with held or scheduled controls.
+    Simulate(SimArgs),
+}
+
+#[derive(Args, Debug)]
+struct VehicleArgs {
+    /// Vehicle file (TOML); default: the reference vehicle data/vehicles/reference.toml.
+    #[arg(long)]
+    vehicle: Option<PathBuf>,
+    /// High-lift devices: none, flaps, slats or flaps+slats (default: the file's).
+    #[arg(long, value_parser = parse_hld)]
+    hld: Option<HldConfig>,
+    /// Use the direct BEMT instead of the RBF metamodel for the propellers.
+    #[arg(long)]
+    bemt: bool,
+}
+
+fn parse_hld(s: &str) -> Result<HldConfig, String> {
+    s.parse()
+}
+
+#[derive(Args, Debug)]
+struct TrimArgs {
+    #[command(flatten)]
+    vehicle: VehicleArgs,
+    /// Solve one point at this airspeed, m/s (with --gamma).
+    #[arg(long)]
+    v: Option<f64>,
+    /// Flight-path angle of the single point, deg (default 0).
+    #[arg(long, allow_hyphen_values = true)]
+    gamma: Option<f64>,
+    /// Airspeed range of the grid, m/s.
+    #[arg(long, num_args = 2, value_names = ["MIN", "MAX"], default_values_t = [0.0, 20.0])]
+    v_range: Vec<f64>,
+    /// Airspeed step, m/s.
+    #[arg(long, default_value_t = 0.25)]
+    v_step: f64,
+    /// Flight-path-angle range, deg.
+    #[arg(long, num_args = 2, value_names = ["MIN", "MAX"], default_values_t = [-90.0, 90.0], allow_hyphen_values = true)]
+    gamma_range: Vec<f64>,
+    /// Flight-path-angle step, deg.
+    #[arg(long, default_value_t = 1.0)]
+    gamma_step: f64,
+    /// Worker threads (0 = all cores).
+    #[arg(long, default_value_t = 0)]
+    threads: usize,
+    /// Write every grid point to this CSV file.
+    #[arg(long)]
+    csv: Option<PathBuf>,
+    /// Write the envelope lines and summary to this JSON file.
+    #[arg(long)]
+    json: Option<PathBuf>,
+    /// Draw the envelope figure (SVG).
+    #[arg(long)]
+    plot: Option<PathBuf>,
+}
+
+#[derive(Args, Debug)]
+struct SimArgs {
+    #[command(flatten)]
+    vehicle: VehicleArgs,
+    /// Start from the trim at this airspeed, m/s (default 0 = hover).
+    #[arg(long, default_value_t = 0.0)]
+    trim_v: f64,
+    /// Flight-path angle of the starting trim, deg.
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    trim_gamma: f64,
+    /// Start from this state instead: U,W,theta_deg,Q_deg_s,X,H,omega (m/s, deg, m, rad/s).
+    #[arg(long, allow_hyphen_values = true, value_delimiter = ',', num_args = 7)]
+    state: Option<Vec<f64>>,
+    /// Hold these controls: elevator_deg,throttle_v (default: the trim's).
+    #[arg(long, allow_hyphen_values = true, value_delimiter = ',', num_args = 2)]
+    controls: Option<Vec<f64>>,
+    /// Follow a control schedule CSV (time_s,elevator_deg,throttle_v).
+    #[arg(long)]
+    schedule: Option<PathBuf>,
+    /// Duration, s.
+    #[arg(long, default_value_t = 10.0)]
+    duration: f64,
+    /// Integration step, s.
+    #[arg(long, default_value_t = 0.001)]
+    step: f64,
+    /// Log every n-th step.
+    #[arg(long, default_value_t = 10)]
+    log_every: usize,
+    /// Write the trajectory as CSV.
+    #[arg(long)]
+    csv: Option<PathBuf>,
+    /// Write the trajectory as MCAP (Foxglove).
+    #[arg(long)]
+    mcap: Option<PathBuf>,
+}
+
+/// An error with its exit status.
+struct Failure {
+    code: u8,
+    err: anyhow::Error,
+}
+
+fn input<E: Into<anyhow::Error>>(e: E) -> Failure {
+    Failure { code: 2, err: e.into() }
+}
+fn solver<E: Into<anyhow::Error>>(e: E) -> Failure {
+    Failure { code: 1, err: e.into() }
+}
+
+fn load_vehicle(a: &VehicleArgs) -> Result<Vehicle, Failure> {
+    let path = a.vehicle.clone().unwrap_or_else(tailsit_dynamics::model::reference_vehicle_path);
+    let mut v = Vehicle::from_file(&path).map_err(input)?;
+    if let Some(h) = a.hld {
+        v = v.with_hld(h);
+    }
+    if a.bemt {
+        v = v.with_propeller_model(PropellerModelKind::Bemt).map_err(input)?;
+    }
+    Ok(v)
+}
+
+fn finite(name: &str, v: f64) -> Result<f64, Failure> {
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(input(anyhow::anyhow!("--{name} must be a finite number, got {v}")))
+    }
+}
+
+fn run_trim(a: TrimArgs) -> Result<(), Failure> {
+    let vehicle = load_vehicle(&a.vehicle)?;
+    if let Some(v) = a.v {
+        let v = finite("v", v)?;
+        let g = finite("gamma", a.gamma.unwrap_or(0.0))?;
+        if !(0.0..=60.0).contains(&v) || !(-90.0..=90.0).contains(&g) {
+            return Err(input(anyhow::anyhow!("need 0 <= --v <= 60 m/s and -90 <= --gamma <= 90 deg, got {v} and {g}")));
+        }
+        return trim_point(&vehicle, v, g);
+    }
+    let s = GridSettings {
+        airspeed_m_s: [a.v_range[0], a.v_range[1]],
+        airspeed_step_m_s: a.v_step,
+        gamma_deg: [a.gamma_range[0], a.gamma_range[1]],
+        gamma_step_deg: a.gamma_step,
+        threads: a.threads,
+        trim: TrimSettings::default(),
+    };
+    s.validate().map_err(input)?;
+    let nv = s.n_airspeed();
+    let bar = ProgressBar::new(nv as u64);
+    bar.set_style(ProgressStyle::with_template("trim {bar:40} {pos}/{len} airspeeds {elapsed}").unwrap_or_else(|_| ProgressStyle::default_bar()));
+    let t0 = std::time::Instant::now();
+    let grid = TrimGrid::solve_with_progress(&vehicle, &s, &|n| bar.set_position(n as u64)).map_err(solver)?;
+    bar.finish_and_clear();
+    let elapsed = t0.elapsed().as_secs_f64();
+    let env = grid.envelope();
+    let conv = grid.points.iter().filter(|p| p.trim.converged()).count();
+    let feas = grid.points.iter().filter(|p| p.feasible()).count();
+    println!("tailsit trim: {} with {} ({})", vehicle.spec.name, vehicle.hld(), vehicle.source.display());
+    println!(
+        "grid: V {}..{} m/s step {}, gamma {}..{} deg step {}; {} points, {} converged, {} feasible; {:.2} s",
+        s.airspeed_m_s[0], s.airspeed_m_s[1], s.airspeed_step_m_s, s.gamma_deg[0], s.gamma_deg[1], s.gamma_step_deg, grid.points.len(), conv, feas, elapsed
+    );
+    println!("{:>8} {:>10} {:>10} {:>12} {:>6}  limiting (lowest gamma)", "V m/s", "gmin deg", "gmax deg", "descent m/s", "level");
+    let every = ((1.0 / s.airspeed_step_m_s).round() as usize).max(1);
+    for r in env.iter().step_by(every) {
+        let f = |x: f64| if x.is_nan() { "-".to_string() } else { format!("{x:.1}") };
+        println!(
+            "{:>8.2} {:>10} {:>10} {:>12} {:>6}  {}",
+            r.airspeed_m_s,
+            f(r.gamma_min_deg),
+            f(r.gamma_max_deg),
+            f(r.max_descent_rate_m_s),
+            if r.level_feasible { "yes" } else { "no" },
+            r.limiting_low.map(|k| k.name()).unwrap_or("no feasible trim")
+        );
+    }
+    if let Some(p) = &a.csv {
+        write_atomic(p, |w| output::write_trim_csv(w, &grid)).with_context(|| format!("writing {}", p.display())).map_err(input)?;
+        println!("wrote {}", p.display());
+    }
+    if let Some(p) = &a.json {
+        let lines: serde_json::Map<String, serde_json::Value> = tailsit_trim::ConstraintKind::ALL
+            .iter()
+            .filter(|k| k.bounds_feasibility())
+            .map(|k| (k.name().to_string(), serde_json::to_value(grid.constraint_line(*k)).unwrap_or_default()))
+            .collect();
+        let doc = serde_json::json!({
+            "vehicle": vehicle.spec.name, "hld": vehicle.hld().name(), "settings": s,
+            "points": grid.points.len(), "converged": conv, "feasible": feas, "solve_time_s": elapsed,
+            "envelope": env, "constraint_lines_v_m_s_gamma_deg": lines,
+        });
+        write_atomic(p, |w| serde_json::to_writer_pretty(&mut *w, &doc).map_err(std::io::Error::other)).with_context(|| format!("writing {}", p.display())).map_err(input)?;
+        println!("wrote {}", p.display());
+    }
+    if let Some(p) = &a.plot {
+        let title = format!("Trimmed pitch attitude and constraints ({})", vehicle.hld());
+        tailsit_cli::plot::write_trim_envelope_svg(p, &grid, &title).map_err(input)?;
+        println!("wrote {}", p.display());
+    }
+    Ok(())
+}
+
+fn trim_point(vehicle: &Vehicle, v: f64, g: f64) -> Result<(), Failure> {
+    // continuation from hover along the airspeed for a robust start
+    let ts = TrimSettings::default();
+    let mut guess = default_guess(vehicle, 0.0);
+    let mut p = solve_trim(vehicle, 0.0, g.to_radians(), guess, &ts);
+    let n = (v / 0.5).ceil() as usize;
+    for k in 1..=n {
+        let vk = v * k as f64 / n as f64;
+        if p.converged() {
+            guess = p.guess();
+            if p.hover {
+                guess.0[0] -= g.to_radians();
+            }
+        }
+        p = solve_trim(vehicle, vk, g.to_radians(), guess, &ts);
+    }
+    let m = tailsit_trim::Margins::at(vehicle, &p);
+    println!("tailsit trim at V = {v} m/s, gamma = {g} deg ({} with {})", vehicle.spec.name, vehicle.hld());
+    println!("status: {} after {} iterations, {} evaluations, residual {:.2e}", p.status.name(), p.iterations, p.evaluations, p.residual);
+    if !p.converged() {
+        return Err(solver(anyhow::anyhow!("no trim found at V = {v} m/s, gamma = {g} deg: {}", p.status.name())));
+    }
+    let x = &p.state;
+    let d = &p.diag;
+    if p.hover {
+        println!("hover: gamma is meaningless at V = 0 (reported as asked)");
+    }
+    println!("alpha {:.3} deg, theta {:.3} deg, U {:.3} m/s, W {:.3} m/s", x.alpha_rad().to_degrees(), x.theta_rad().to_degrees(), x.u_m_s(), x.w_m_s());
+    println!("omega {:.1} rad/s ({:.0} rpm), elevator {:.3} deg, throttle {:.3} V", x.omega_rad_s(), x.omega_rad_s() * 60.0 / std::f64::consts::TAU, p.control.elevator_rad().to_degrees(), p.control.throttle_v());
+    println!("thrust {:.3} N per propeller, motor current {:.2} A per motor, electrical power {:.1} W", d.thrust_n, d.motor_current_a, d.electrical_power_w);
+    println!(
+        "main wing alpha: free {:.2} deg, immersed {:.2} deg ({:.0} % immersed, slipstream {:.2} m/s); tail alpha {:.2} deg (geometric {:.2}); downwash {:.2} deg",
+        d.alpha_wing_free_rad.to_degrees(), d.alpha_wing_immersed_rad.to_degrees(), 100.0 * d.immersed_fraction, d.slipstream_speed_m_s,
+        d.alpha_tail_rad.to_degrees(), d.alpha_tail_geometric_rad.to_degrees(), d.downwash_rad.to_degrees()
+    );
+    println!("dynamic pressure: free {:.2} Pa, immersed {:.2} Pa", d.q_free_pa, d.q_immersed_pa);
+    println!("constraint margins (positive = satisfied):");
+    for (k, val) in tailsit_trim::ConstraintKind::ALL.iter().zip(m.values) {
+        println!("  {:<20} {:>9.3} {}{}", k.name(), val, k.unit(), if k.bounds_feasibility() { "" } else { "  (reported only)" });
+    }
+    println!("feasible: {} (limiting: {})", if m.feasible() { "yes" } else { "no" }, m.limiting().name());
+    Ok(())
+}
+
+fn run_sim(a: SimArgs) -> Result<(), Failure> {
+    let vehicle = load_vehicle(&a.vehicle)?;
+    let settings = SimSettings { duration_s: a.duration, step_s: a.step, log_every: a.log_every, ..Default::default() };
+    settings.validate().map_err(input)?;
+    let (x0, u_trim) = if let Some(s) = &a.state {
+        for v in s {
+            finite("state", *v)?;
+        }
+        (State::new(s[0], s[1], s[2].to_radians(), s[3].to_radians(), s[4], s[5], s[6]), None)
+    } else {
+        let v = finite("trim-v", a.trim_v)?;
+        let g = finite("trim-gamma", a.trim_gamma)?;
+        let grid = TrimGrid::solve(&vehicle, &GridSettings { airspeed_m_s: [0.0, v], airspeed_step_m_s: (v / 20.0).max(0.25), gamma_deg: [g, g], gamma_step_deg: 1.0, ..Default::default() }).map_err(input)?;
+        let p = grid.points.last().map(|p| p.trim).ok_or_else(|| solver(anyhow::anyhow!("no trim")))?;
+        if !p.converged() {
+            return Err(solver(anyhow::anyhow!("no trim at V = {v} m/s, gamma = {g} deg ({}) to start from", p.status.name())));
+        }
+        (p.state, Some(p.control))
+    };
+    let schedule = if let Some(f) = &a.schedule {
+        ControlSchedule::from_csv(f).map_err(input)?
+    } else if let Some(c) = &a.controls {
+        ControlSchedule::constant(Control::new(finite("controls", c[0])?.to_radians(), finite("controls", c[1])?))
+    } else if let Some(u) = u_trim {
+        ControlSchedule::constant(u)
+    } else {
+        return Err(input(anyhow::anyhow!("--state needs --controls or --schedule")));
+    };
+    let mut mcap = match &a.mcap {
+        Some(p) => Some(McapLog::create(p).map_err(input)?),
+        None => None,
+    };
+    let mut rows: Vec<tailsit_dynamics::sim::Sample> = Vec::new();
+    let mut log_err = None;
+    let t0 = std::time::Instant::now();
+    let result = simulate(&vehicle, &x0, &schedule, &settings, &mut |s| {
+        if let Some(m) = mcap.as_mut() {
+            if let Err(e) = m.log(s) {
+                log_err.get_or_insert(e);
+            }
+        }
+        rows.push(*s);
+    });
+    let wall = t0.elapsed().as_secs_f64();
+    if let Some(m) = mcap.take() {
+        m.finish().map_err(input)?; // complete (summary, index) even after a failure
+        if let Some(p) = &a.mcap {
+            println!("wrote {}", p.display());
+        }
+    }
+    if let Some(e) = log_err {
+        return Err(input(e));
+    }
+    let xf = result.map_err(solver)?;
+    println!("simulated {} s at {} s steps in {:.3} s wall ({:.0} x real time)", a.duration, a.step, wall, a.duration / wall.max(1e-9));
+    println!("final state: {xf}");
+    if let Some(p) = &a.csv {
+        write_atomic(p, |w| {
+            use std::io::Write;
+            writeln!(w, "{}", output::sim_columns().join(","))?;
+            for s in &rows {
+                writeln!(w, "{}", output::sim_row(s).join(","))?;
+            }
+            Ok(())
+        })
+        .map_err(input)?;
+        println!("wrote {}", p.display());
+    }
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            let code = if e.use_stderr() { 2 } else { 0 };
+            let _ = e.print();
+            return ExitCode::from(code);
+        }
+    };
+    let r = match cli.cmd {
+        Cmd::Trim(a) => run_trim(a),
+        Cmd::Simulate(a) => run_sim(a),
+    };
+    match r {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(f) => {
+            eprintln!("tailsit: error: {:#}", f.err);
+            ExitCode::from(f.code)
+        }
+    }
+}

@@ -1,0 +1,115 @@
+//! MCAP logging of trajectories for Foxglove.
+//!
+//! Channels (JSON encoding, JSON-schema schemas): `/state`, `/controls`, `/forces`,
+//! `/diagnostics`, and `/pose` as `foxglove.FrameTransform` (parent `world`, child
+//! `tailsit`; world frame x east (horizontal flight direction), z up, the vehicle's
+//! pitch about the world y axis) so the flight plays back in the 3D panel. Log time
+//! is simulation time in nanoseconds. The file goes through [`crate::atomic::AtomicFile`];
+//! [`McapLog::finish`] writes the summary and index, and is also what a failing run
+//! calls before reporting its error, so the file is always complete.
+use crate::atomic::AtomicFile;
+use mcap::records::MessageHeader;
+use serde_json::json;
+use std::collections::BTreeMap;
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::Path;
+use tailsit_dynamics::sim::Sample;
+
+const FRAME_TRANSFORM_SCHEMA: &str = r#"{"title":"foxglove.FrameTransform","type":"object","properties":{"timestamp":{"type":"object","properties":{"sec":{"type":"integer"},"nsec":{"type":"integer"}}},"parent_frame_id":{"type":"string"},"child_frame_id":{"type":"string"},"translation":{"type":"object","properties":{"x":{"type":"number"},"y":{"type":"number"},"z":{"type":"number"}}},"rotation":{"type":"object","properties":{"x":{"type":"number"},"y":{"type":"number"},"z":{"type":"number"},"w":{"type":"number"}}}}}"#;
+
+fn object_schema(title: &str, fields: &[&str]) -> String {
+    let props: serde_json::Map<String, serde_json::Value> = fields.iter().map(|f| (f.to_string(), json!({"type": "number"}))).collect();
+    json!({"title": title, "type": "object", "properties": props}).to_string()
+}
+
+const STATE_FIELDS: [&str; 8] = ["u_m_s", "w_m_s", "theta_deg", "q_deg_s", "x_m", "h_m", "omega_rad_s", "airspeed_m_s"];
+const CONTROL_FIELDS: [&str; 2] = ["elevator_deg", "throttle_v"];
+const FORCE_FIELDS: [&str; 4] = ["x_force_n", "z_force_n", "pitch_moment_nm", "thrust_n"];
+const DIAG_FIELDS: [&str; 8] = ["alpha_deg", "gamma_deg", "alpha_wing_immersed_deg", "alpha_tail_deg", "motor_current_a", "electrical_power_w", "climb_rate_m_s", "q_immersed_pa"];
+
+/// An MCAP trajectory log.
+pub struct McapLog {
+    file: Option<AtomicFile>,
+    writer: Option<mcap::Writer<BufWriter<File>>>,
+    channels: [u16; 5],
+    seq: u32,
+}
+
+impl std::fmt::Debug for McapLog {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "McapLog(seq {})", self.seq)
+    }
+}
+
+/// Errors of the MCAP log.
+#[derive(Debug, thiserror::Error)]
+pub enum McapLogError {
+    /// File error.
+    #[error("{0}")]
+    Io(#[from] std::io::Error),
+    /// MCAP error.
+    #[error("mcap: {0}")]
+    Mcap(#[from] mcap::McapError),
+}
+
+impl McapLog {
+    /// Opens a log that will appear at `path` when finished.
+    pub fn create(path: &Path) -> Result<Self, McapLogError> {
+        let mut file = AtomicFile::create(path)?;
+        let opts = mcap::WriteOptions::new().compression(None).profile("");
+        let mut w = mcap::Writer::with_options(file.take_writer(), opts)?;
+        let mut ch = [0u16; 5];
+        let specs: [(&str, String, &str); 5] = [
+            ("tailsit.State", object_schema("tailsit.State", &STATE_FIELDS), "/state"),
+            ("tailsit.Controls", object_schema("tailsit.Controls", &CONTROL_FIELDS), "/controls"),
+            ("tailsit.Forces", object_schema("tailsit.Forces", &FORCE_FIELDS), "/forces"),
+            ("tailsit.Diagnostics", object_schema("tailsit.Diagnostics", &DIAG_FIELDS), "/diagnostics"),
+            ("foxglove.FrameTransform", FRAME_TRANSFORM_SCHEMA.to_string(), "/pose"),
+        ];
+        for (i, (name, schema, topic)) in specs.iter().enumerate() {
+            let sid = w.add_schema(name, "jsonschema", schema.as_bytes())?;
+            ch[i] = w.add_channel(sid, topic, "json", &BTreeMap::new())?;
+        }
+        Ok(McapLog { file: Some(file), writer: Some(w), channels: ch, seq: 0 })
+    }
+
+    /// Logs one sample on every channel.
+    pub fn log(&mut self, s: &Sample) -> Result<(), McapLogError> {
+        let Some(w) = self.writer.as_mut() else { return Ok(()) };
+        let t_ns = (s.time_s.max(0.0) * 1e9).round() as u64;
+        let x = &s.state;
+        let d = &s.diag;
+        let msgs = [
+            json!({"u_m_s": x.u_m_s(), "w_m_s": x.w_m_s(), "theta_deg": x.theta_rad().to_degrees(), "q_deg_s": x.q_rad_s().to_degrees(), "x_m": x.x_m(), "h_m": x.h_m(), "omega_rad_s": x.omega_rad_s(), "airspeed_m_s": x.airspeed_m_s()}),
+            json!({"elevator_deg": s.control.elevator_rad().to_degrees(), "throttle_v": s.control.throttle_v()}),
+            json!({"x_force_n": d.x_force_n, "z_force_n": d.z_force_n, "pitch_moment_nm": d.pitch_moment_nm, "thrust_n": d.thrust_n}),
+            json!({"alpha_deg": x.alpha_rad().to_degrees(), "gamma_deg": x.gamma_rad().to_degrees(), "alpha_wing_immersed_deg": d.alpha_wing_immersed_rad.to_degrees(), "alpha_tail_deg": d.alpha_tail_rad.to_degrees(), "motor_current_a": d.motor_current_a, "electrical_power_w": d.electrical_power_w, "climb_rate_m_s": x.climb_rate_m_s(), "q_immersed_pa": d.q_immersed_pa}),
+            {
+                // nose along world x at theta = 0; positive theta pitches the nose up,
+                // a rotation of -theta about world y (x east, y north, z up)
+                let half = -0.5 * x.theta_rad();
+                json!({"timestamp": {"sec": t_ns / 1_000_000_000, "nsec": t_ns % 1_000_000_000}, "parent_frame_id": "world", "child_frame_id": "tailsit",
+                       "translation": {"x": x.x_m(), "y": 0.0, "z": x.h_m()}, "rotation": {"x": 0.0, "y": half.sin(), "z": 0.0, "w": half.cos()}})
+            },
+        ];
+        for (c, m) in self.channels.iter().zip(msgs.iter()) {
+            let data = m.to_string();
+            w.write_to_known_channel(&MessageHeader { channel_id: *c, sequence: self.seq, log_time: t_ns, publish_time: t_ns }, data.as_bytes())?;
+        }
+        self.seq += 1;
+        Ok(())
+    }
+
+    /// Writes the summary and index and moves the file into place.
+    pub fn finish(mut self) -> Result<(), McapLogError> {
+        if let Some(mut w) = self.writer.take() {
+            w.finish()?;
+            drop(w);
+        }
+        if let Some(f) = self.file.take() {
+            f.commit_taken()?;
+        }
+        Ok(())
+    }
+}
