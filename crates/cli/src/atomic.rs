@@ -15,11 +15,28 @@ pub struct AtomicFile {
 impl AtomicFile {
     /// Creates the temporary file `.<name>.tmp-<pid>` in the target's directory.
     pub fn create(target: &Path) -> std::io::Result<Self> {
-        let dir = target.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-        let name = target.file_name().ok_or_else(|| std::io::Error::new(std::io::ErrorKind::InvalidInput, format!("'{}' is not a file name", target.display())))?;
-        let tmp = dir.join(format!(".{}.tmp-{}", name.to_string_lossy(), std::process::id()));
-        let f = File::create(&tmp).map_err(|e| std::io::Error::new(e.kind(), format!("{}: {e}", tmp.display())))?;
-        Ok(AtomicFile { tmp, target: target.to_path_buf(), writer: Some(BufWriter::new(f)) })
+        let dir = target
+            .parent()
+            .filter(|p| !p.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
+        let name = target.file_name().ok_or_else(|| {
+            std::io::Error::new(
+                std::io::ErrorKind::InvalidInput,
+                format!("'{}' is not a file name", target.display()),
+            )
+        })?;
+        let tmp = dir.join(format!(
+            ".{}.tmp-{}",
+            name.to_string_lossy(),
+            std::process::id()
+        ));
+        let f = File::create(&tmp)
+            .map_err(|e| std::io::Error::new(e.kind(), format!("{}: {e}", tmp.display())))?;
+        Ok(AtomicFile {
+            tmp,
+            target: target.to_path_buf(),
+            writer: Some(BufWriter::new(f)),
+        })
     }
 
     /// The writer.
@@ -38,14 +55,18 @@ impl AtomicFile {
             w.flush()?;
             w.get_ref().sync_all()?;
         }
-        std::fs::rename(&self.tmp, &self.target).map_err(|e| std::io::Error::new(e.kind(), format!("{}: {e}", self.target.display())))?;
+        std::fs::rename(&self.tmp, &self.target).map_err(|e| {
+            std::io::Error::new(e.kind(), format!("{}: {e}", self.target.display()))
+        })?;
         self.tmp = PathBuf::new();
         Ok(())
     }
 
     /// Renames a file that was written through [`AtomicFile::take_writer`] and already flushed.
     pub fn commit_taken(mut self) -> std::io::Result<()> {
-        std::fs::rename(&self.tmp, &self.target).map_err(|e| std::io::Error::new(e.kind(), format!("{}: {e}", self.target.display())))?;
+        std::fs::rename(&self.tmp, &self.target).map_err(|e| {
+            std::io::Error::new(e.kind(), format!("{}: {e}", self.target.display()))
+        })?;
         self.tmp = PathBuf::new();
         Ok(())
     }
@@ -66,7 +87,10 @@ impl Drop for AtomicFile {
 }
 
 /// Writes a whole file atomically with a closure.
-pub fn write_atomic(target: &Path, f: impl FnOnce(&mut BufWriter<File>) -> std::io::Result<()>) -> std::io::Result<()> {
+pub fn write_atomic(
+    target: &Path,
+    f: impl FnOnce(&mut BufWriter<File>) -> std::io::Result<()>,
+) -> std::io::Result<()> {
     let mut a = AtomicFile::create(target)?;
     f(a.writer())?;
     a.commit()
@@ -88,7 +112,11 @@ mod tests {
         });
         assert!(r.is_err());
         assert_eq!(std::fs::read_to_string(&p).unwrap(), "good\n");
-        let leftovers: Vec<_> = std::fs::read_dir(&dir).unwrap().filter_map(|e| e.ok()).filter(|e| e.file_name().to_string_lossy().contains(".tmp-")).collect();
+        let leftovers: Vec<_> = std::fs::read_dir(&dir)
+            .unwrap()
+            .filter_map(|e| e.ok())
+            .filter(|e| e.file_name().to_string_lossy().contains(".tmp-"))
+            .collect();
         assert!(leftovers.is_empty(), "temporary files left: {leftovers:?}");
     }
 }

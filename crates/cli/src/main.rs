@@ -50,11 +50,12 @@ fn parse_hld(s: &str) -> Result<HldConfig, String> {
 }
 
 #[derive(Args, Debug)]
+#[command(allow_negative_numbers = true)]
 struct TrimArgs {
     #[command(flatten)]
     vehicle: VehicleArgs,
     /// Solve one point at this airspeed, m/s (with --gamma).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     v: Option<f64>,
     /// Flight-path angle of the single point, deg (default 0).
     #[arg(long, allow_hyphen_values = true)]
@@ -86,6 +87,7 @@ struct TrimArgs {
 }
 
 #[derive(Args, Debug)]
+#[command(allow_negative_numbers = true)]
 struct SimArgs {
     #[command(flatten)]
     vehicle: VehicleArgs,
@@ -128,20 +130,31 @@ struct Failure {
 }
 
 fn input<E: Into<anyhow::Error>>(e: E) -> Failure {
-    Failure { code: 2, err: e.into() }
+    Failure {
+        code: 2,
+        err: e.into(),
+    }
 }
 fn solver<E: Into<anyhow::Error>>(e: E) -> Failure {
-    Failure { code: 1, err: e.into() }
+    Failure {
+        code: 1,
+        err: e.into(),
+    }
 }
 
 fn load_vehicle(a: &VehicleArgs) -> Result<Vehicle, Failure> {
-    let path = a.vehicle.clone().unwrap_or_else(tailsit_dynamics::model::reference_vehicle_path);
+    let path = a
+        .vehicle
+        .clone()
+        .unwrap_or_else(tailsit_dynamics::model::reference_vehicle_path);
     let mut v = Vehicle::from_file(&path).map_err(input)?;
     if let Some(h) = a.hld {
         v = v.with_hld(h);
     }
     if a.bemt {
-        v = v.with_propeller_model(PropellerModelKind::Bemt).map_err(input)?;
+        v = v
+            .with_propeller_model(PropellerModelKind::Bemt)
+            .map_err(input)?;
     }
     Ok(v)
 }
@@ -150,7 +163,9 @@ fn finite(name: &str, v: f64) -> Result<f64, Failure> {
     if v.is_finite() {
         Ok(v)
     } else {
-        Err(input(anyhow::anyhow!("--{name} must be a finite number, got {v}")))
+        Err(input(anyhow::anyhow!(
+            "--{name} must be a finite number, got {v}"
+        )))
     }
 }
 
@@ -160,7 +175,9 @@ fn run_trim(a: TrimArgs) -> Result<(), Failure> {
         let v = finite("v", v)?;
         let g = finite("gamma", a.gamma.unwrap_or(0.0))?;
         if !(0.0..=60.0).contains(&v) || !(-90.0..=90.0).contains(&g) {
-            return Err(input(anyhow::anyhow!("need 0 <= --v <= 60 m/s and -90 <= --gamma <= 90 deg, got {v} and {g}")));
+            return Err(input(anyhow::anyhow!(
+                "need 0 <= --v <= 60 m/s and -90 <= --gamma <= 90 deg, got {v} and {g}"
+            )));
         }
         return trim_point(&vehicle, v, g);
     }
@@ -175,23 +192,41 @@ fn run_trim(a: TrimArgs) -> Result<(), Failure> {
     s.validate().map_err(input)?;
     let nv = s.n_airspeed();
     let bar = ProgressBar::new(nv as u64);
-    bar.set_style(ProgressStyle::with_template("trim {bar:40} {pos}/{len} airspeeds {elapsed}").unwrap_or_else(|_| ProgressStyle::default_bar()));
+    bar.set_style(
+        ProgressStyle::with_template("trim {bar:40} {pos}/{len} airspeeds {elapsed}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
     let t0 = std::time::Instant::now();
-    let grid = TrimGrid::solve_with_progress(&vehicle, &s, &|n| bar.set_position(n as u64)).map_err(solver)?;
+    let grid = TrimGrid::solve_with_progress(&vehicle, &s, &|n| bar.set_position(n as u64))
+        .map_err(solver)?;
     bar.finish_and_clear();
     let elapsed = t0.elapsed().as_secs_f64();
     let env = grid.envelope();
     let conv = grid.points.iter().filter(|p| p.trim.converged()).count();
     let feas = grid.points.iter().filter(|p| p.feasible()).count();
-    println!("tailsit trim: {} with {} ({})", vehicle.spec.name, vehicle.hld(), vehicle.source.display());
+    println!(
+        "tailsit trim: {} with {} ({})",
+        vehicle.spec.name,
+        vehicle.hld(),
+        vehicle.source.display()
+    );
     println!(
         "grid: V {}..{} m/s step {}, gamma {}..{} deg step {}; {} points, {} converged, {} feasible; {:.2} s",
         s.airspeed_m_s[0], s.airspeed_m_s[1], s.airspeed_step_m_s, s.gamma_deg[0], s.gamma_deg[1], s.gamma_step_deg, grid.points.len(), conv, feas, elapsed
     );
-    println!("{:>8} {:>10} {:>10} {:>12} {:>6}  limiting (lowest gamma)", "V m/s", "gmin deg", "gmax deg", "descent m/s", "level");
+    println!(
+        "{:>8} {:>10} {:>10} {:>12} {:>6}  limiting (lowest gamma)",
+        "V m/s", "gmin deg", "gmax deg", "descent m/s", "level"
+    );
     let every = ((1.0 / s.airspeed_step_m_s).round() as usize).max(1);
     for r in env.iter().step_by(every) {
-        let f = |x: f64| if x.is_nan() { "-".to_string() } else { format!("{x:.1}") };
+        let f = |x: f64| {
+            if x.is_nan() {
+                "-".to_string()
+            } else {
+                format!("{x:.1}")
+            }
+        };
         println!(
             "{:>8.2} {:>10} {:>10} {:>12} {:>6}  {}",
             r.airspeed_m_s,
@@ -199,25 +234,38 @@ fn run_trim(a: TrimArgs) -> Result<(), Failure> {
             f(r.gamma_max_deg),
             f(r.max_descent_rate_m_s),
             if r.level_feasible { "yes" } else { "no" },
-            r.limiting_low.map(|k| k.name()).unwrap_or("no feasible trim")
+            r.limiting_low
+                .map(|k| k.name())
+                .unwrap_or("no feasible trim")
         );
     }
     if let Some(p) = &a.csv {
-        write_atomic(p, |w| output::write_trim_csv(w, &grid)).with_context(|| format!("writing {}", p.display())).map_err(input)?;
+        write_atomic(p, |w| output::write_trim_csv(w, &grid))
+            .with_context(|| format!("writing {}", p.display()))
+            .map_err(input)?;
         println!("wrote {}", p.display());
     }
     if let Some(p) = &a.json {
         let lines: serde_json::Map<String, serde_json::Value> = tailsit_trim::ConstraintKind::ALL
             .iter()
             .filter(|k| k.bounds_feasibility())
-            .map(|k| (k.name().to_string(), serde_json::to_value(grid.constraint_line(*k)).unwrap_or_default()))
+            .map(|k| {
+                (
+                    k.name().to_string(),
+                    serde_json::to_value(grid.constraint_line(*k)).unwrap_or_default(),
+                )
+            })
             .collect();
         let doc = serde_json::json!({
             "vehicle": vehicle.spec.name, "hld": vehicle.hld().name(), "settings": s,
             "points": grid.points.len(), "converged": conv, "feasible": feas, "solve_time_s": elapsed,
             "envelope": env, "constraint_lines_v_m_s_gamma_deg": lines,
         });
-        write_atomic(p, |w| serde_json::to_writer_pretty(&mut *w, &doc).map_err(std::io::Error::other)).with_context(|| format!("writing {}", p.display())).map_err(input)?;
+        write_atomic(p, |w| {
+            serde_json::to_writer_pretty(&mut *w, &doc).map_err(std::io::Error::other)
+        })
+        .with_context(|| format!("writing {}", p.display()))
+        .map_err(input)?;
         println!("wrote {}", p.display());
     }
     if let Some(p) = &a.plot {
@@ -245,60 +293,143 @@ fn trim_point(vehicle: &Vehicle, v: f64, g: f64) -> Result<(), Failure> {
         p = solve_trim(vehicle, vk, g.to_radians(), guess, &ts);
     }
     let m = tailsit_trim::Margins::at(vehicle, &p);
-    println!("tailsit trim at V = {v} m/s, gamma = {g} deg ({} with {})", vehicle.spec.name, vehicle.hld());
-    println!("status: {} after {} iterations, {} evaluations, residual {:.2e}", p.status.name(), p.iterations, p.evaluations, p.residual);
+    println!(
+        "tailsit trim at V = {v} m/s, gamma = {g} deg ({} with {})",
+        vehicle.spec.name,
+        vehicle.hld()
+    );
+    println!(
+        "status: {} after {} iterations, {} evaluations, residual {:.2e}",
+        p.status.name(),
+        p.iterations,
+        p.evaluations,
+        p.residual
+    );
     if !p.converged() {
-        return Err(solver(anyhow::anyhow!("no trim found at V = {v} m/s, gamma = {g} deg: {}", p.status.name())));
+        return Err(solver(anyhow::anyhow!(
+            "no trim found at V = {v} m/s, gamma = {g} deg: {}",
+            p.status.name()
+        )));
     }
     let x = &p.state;
     let d = &p.diag;
     if p.hover {
         println!("hover: gamma is meaningless at V = 0 (reported as asked)");
     }
-    println!("alpha {:.3} deg, theta {:.3} deg, U {:.3} m/s, W {:.3} m/s", x.alpha_rad().to_degrees(), x.theta_rad().to_degrees(), x.u_m_s(), x.w_m_s());
-    println!("omega {:.1} rad/s ({:.0} rpm), elevator {:.3} deg, throttle {:.3} V", x.omega_rad_s(), x.omega_rad_s() * 60.0 / std::f64::consts::TAU, p.control.elevator_rad().to_degrees(), p.control.throttle_v());
-    println!("thrust {:.3} N per propeller, motor current {:.2} A per motor, electrical power {:.1} W", d.thrust_n, d.motor_current_a, d.electrical_power_w);
+    println!(
+        "alpha {:.3} deg, theta {:.3} deg, U {:.3} m/s, W {:.3} m/s",
+        x.alpha_rad().to_degrees(),
+        x.theta_rad().to_degrees(),
+        x.u_m_s(),
+        x.w_m_s()
+    );
+    println!(
+        "omega {:.1} rad/s ({:.0} rpm), elevator {:.3} deg, throttle {:.3} V",
+        x.omega_rad_s(),
+        x.omega_rad_s() * 60.0 / std::f64::consts::TAU,
+        p.control.elevator_rad().to_degrees(),
+        p.control.throttle_v()
+    );
+    println!(
+        "thrust {:.3} N per propeller, motor current {:.2} A per motor, electrical power {:.1} W",
+        d.thrust_n, d.motor_current_a, d.electrical_power_w
+    );
     println!(
         "main wing alpha: free {:.2} deg, immersed {:.2} deg ({:.0} % immersed, slipstream {:.2} m/s); tail alpha {:.2} deg (geometric {:.2}); downwash {:.2} deg",
         d.alpha_wing_free_rad.to_degrees(), d.alpha_wing_immersed_rad.to_degrees(), 100.0 * d.immersed_fraction, d.slipstream_speed_m_s,
         d.alpha_tail_rad.to_degrees(), d.alpha_tail_geometric_rad.to_degrees(), d.downwash_rad.to_degrees()
     );
-    println!("dynamic pressure: free {:.2} Pa, immersed {:.2} Pa", d.q_free_pa, d.q_immersed_pa);
+    println!(
+        "dynamic pressure: free {:.2} Pa, immersed {:.2} Pa",
+        d.q_free_pa, d.q_immersed_pa
+    );
     println!("constraint margins (positive = satisfied):");
     for (k, val) in tailsit_trim::ConstraintKind::ALL.iter().zip(m.values) {
-        println!("  {:<20} {:>9.3} {}{}", k.name(), val, k.unit(), if k.bounds_feasibility() { "" } else { "  (reported only)" });
+        println!(
+            "  {:<20} {:>9.3} {}{}",
+            k.name(),
+            val,
+            k.unit(),
+            if k.bounds_feasibility() {
+                ""
+            } else {
+                "  (reported only)"
+            }
+        );
     }
-    println!("feasible: {} (limiting: {})", if m.feasible() { "yes" } else { "no" }, m.limiting().name());
+    println!(
+        "feasible: {} (limiting: {})",
+        if m.feasible() { "yes" } else { "no" },
+        m.limiting().name()
+    );
     Ok(())
 }
 
 fn run_sim(a: SimArgs) -> Result<(), Failure> {
     let vehicle = load_vehicle(&a.vehicle)?;
-    let settings = SimSettings { duration_s: a.duration, step_s: a.step, log_every: a.log_every, ..Default::default() };
+    let settings = SimSettings {
+        duration_s: a.duration,
+        step_s: a.step,
+        log_every: a.log_every,
+        ..Default::default()
+    };
     settings.validate().map_err(input)?;
     let (x0, u_trim) = if let Some(s) = &a.state {
         for v in s {
             finite("state", *v)?;
         }
-        (State::new(s[0], s[1], s[2].to_radians(), s[3].to_radians(), s[4], s[5], s[6]), None)
+        (
+            State::new(
+                s[0],
+                s[1],
+                s[2].to_radians(),
+                s[3].to_radians(),
+                s[4],
+                s[5],
+                s[6],
+            ),
+            None,
+        )
     } else {
         let v = finite("trim-v", a.trim_v)?;
         let g = finite("trim-gamma", a.trim_gamma)?;
-        let grid = TrimGrid::solve(&vehicle, &GridSettings { airspeed_m_s: [0.0, v], airspeed_step_m_s: (v / 20.0).max(0.25), gamma_deg: [g, g], gamma_step_deg: 1.0, ..Default::default() }).map_err(input)?;
-        let p = grid.points.last().map(|p| p.trim).ok_or_else(|| solver(anyhow::anyhow!("no trim")))?;
+        let grid = TrimGrid::solve(
+            &vehicle,
+            &GridSettings {
+                airspeed_m_s: [0.0, v],
+                airspeed_step_m_s: (v / 20.0).max(0.25),
+                gamma_deg: [g, g],
+                gamma_step_deg: 1.0,
+                ..Default::default()
+            },
+        )
+        .map_err(input)?;
+        let p = grid
+            .points
+            .last()
+            .map(|p| p.trim)
+            .ok_or_else(|| solver(anyhow::anyhow!("no trim")))?;
         if !p.converged() {
-            return Err(solver(anyhow::anyhow!("no trim at V = {v} m/s, gamma = {g} deg ({}) to start from", p.status.name())));
+            return Err(solver(anyhow::anyhow!(
+                "no trim at V = {v} m/s, gamma = {g} deg ({}) to start from",
+                p.status.name()
+            )));
         }
         (p.state, Some(p.control))
     };
     let schedule = if let Some(f) = &a.schedule {
         ControlSchedule::from_csv(f).map_err(input)?
     } else if let Some(c) = &a.controls {
-        ControlSchedule::constant(Control::new(finite("controls", c[0])?.to_radians(), finite("controls", c[1])?))
+        ControlSchedule::constant(Control::new(
+            finite("controls", c[0])?.to_radians(),
+            finite("controls", c[1])?,
+        ))
     } else if let Some(u) = u_trim {
         ControlSchedule::constant(u)
     } else {
-        return Err(input(anyhow::anyhow!("--state needs --controls or --schedule")));
+        return Err(input(anyhow::anyhow!(
+            "--state needs --controls or --schedule"
+        )));
     };
     let mut mcap = match &a.mcap {
         Some(p) => Some(McapLog::create(p).map_err(input)?),
@@ -326,7 +457,13 @@ fn run_sim(a: SimArgs) -> Result<(), Failure> {
         return Err(input(e));
     }
     let xf = result.map_err(solver)?;
-    println!("simulated {} s at {} s steps in {:.3} s wall ({:.0} x real time)", a.duration, a.step, wall, a.duration / wall.max(1e-9));
+    println!(
+        "simulated {} s at {} s steps in {:.3} s wall ({:.0} x real time)",
+        a.duration,
+        a.step,
+        wall,
+        a.duration / wall.max(1e-9)
+    );
     println!("final state: {xf}");
     if let Some(p) = &a.csv {
         write_atomic(p, |w| {
@@ -347,9 +484,21 @@ fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(c) => c,
         Err(e) => {
-            let code = if e.use_stderr() { 2 } else { 0 };
-            let _ = e.print();
-            return ExitCode::from(code);
+            if !e.use_stderr() {
+                let _ = e.print(); // --help, --version
+                return ExitCode::SUCCESS;
+            }
+            // one clear line: clap's first line, without its usage block
+            let msg = e.to_string();
+            let first = msg
+                .lines()
+                .find(|l| !l.trim().is_empty())
+                .unwrap_or("invalid arguments");
+            eprintln!(
+                "tailsit: {} (see 'tailsit --help')",
+                first.trim_start_matches("error: ")
+            );
+            return ExitCode::from(2);
         }
     };
     let r = match cli.cmd {

@@ -19,14 +19,35 @@ use tailsit_dynamics::sim::Sample;
 const FRAME_TRANSFORM_SCHEMA: &str = r#"{"title":"foxglove.FrameTransform","type":"object","properties":{"timestamp":{"type":"object","properties":{"sec":{"type":"integer"},"nsec":{"type":"integer"}}},"parent_frame_id":{"type":"string"},"child_frame_id":{"type":"string"},"translation":{"type":"object","properties":{"x":{"type":"number"},"y":{"type":"number"},"z":{"type":"number"}}},"rotation":{"type":"object","properties":{"x":{"type":"number"},"y":{"type":"number"},"z":{"type":"number"},"w":{"type":"number"}}}}}"#;
 
 fn object_schema(title: &str, fields: &[&str]) -> String {
-    let props: serde_json::Map<String, serde_json::Value> = fields.iter().map(|f| (f.to_string(), json!({"type": "number"}))).collect();
+    let props: serde_json::Map<String, serde_json::Value> = fields
+        .iter()
+        .map(|f| (f.to_string(), json!({"type": "number"})))
+        .collect();
     json!({"title": title, "type": "object", "properties": props}).to_string()
 }
 
-const STATE_FIELDS: [&str; 8] = ["u_m_s", "w_m_s", "theta_deg", "q_deg_s", "x_m", "h_m", "omega_rad_s", "airspeed_m_s"];
+const STATE_FIELDS: [&str; 8] = [
+    "u_m_s",
+    "w_m_s",
+    "theta_deg",
+    "q_deg_s",
+    "x_m",
+    "h_m",
+    "omega_rad_s",
+    "airspeed_m_s",
+];
 const CONTROL_FIELDS: [&str; 2] = ["elevator_deg", "throttle_v"];
 const FORCE_FIELDS: [&str; 4] = ["x_force_n", "z_force_n", "pitch_moment_nm", "thrust_n"];
-const DIAG_FIELDS: [&str; 8] = ["alpha_deg", "gamma_deg", "alpha_wing_immersed_deg", "alpha_tail_deg", "motor_current_a", "electrical_power_w", "climb_rate_m_s", "q_immersed_pa"];
+const DIAG_FIELDS: [&str; 8] = [
+    "alpha_deg",
+    "gamma_deg",
+    "alpha_wing_immersed_deg",
+    "alpha_tail_deg",
+    "motor_current_a",
+    "electrical_power_w",
+    "climb_rate_m_s",
+    "q_immersed_pa",
+];
 
 /// An MCAP trajectory log.
 pub struct McapLog {
@@ -61,22 +82,49 @@ impl McapLog {
         let mut w = mcap::Writer::with_options(file.take_writer(), opts)?;
         let mut ch = [0u16; 5];
         let specs: [(&str, String, &str); 5] = [
-            ("tailsit.State", object_schema("tailsit.State", &STATE_FIELDS), "/state"),
-            ("tailsit.Controls", object_schema("tailsit.Controls", &CONTROL_FIELDS), "/controls"),
-            ("tailsit.Forces", object_schema("tailsit.Forces", &FORCE_FIELDS), "/forces"),
-            ("tailsit.Diagnostics", object_schema("tailsit.Diagnostics", &DIAG_FIELDS), "/diagnostics"),
-            ("foxglove.FrameTransform", FRAME_TRANSFORM_SCHEMA.to_string(), "/pose"),
+            (
+                "tailsit.State",
+                object_schema("tailsit.State", &STATE_FIELDS),
+                "/state",
+            ),
+            (
+                "tailsit.Controls",
+                object_schema("tailsit.Controls", &CONTROL_FIELDS),
+                "/controls",
+            ),
+            (
+                "tailsit.Forces",
+                object_schema("tailsit.Forces", &FORCE_FIELDS),
+                "/forces",
+            ),
+            (
+                "tailsit.Diagnostics",
+                object_schema("tailsit.Diagnostics", &DIAG_FIELDS),
+                "/diagnostics",
+            ),
+            (
+                "foxglove.FrameTransform",
+                FRAME_TRANSFORM_SCHEMA.to_string(),
+                "/pose",
+            ),
         ];
         for (i, (name, schema, topic)) in specs.iter().enumerate() {
             let sid = w.add_schema(name, "jsonschema", schema.as_bytes())?;
             ch[i] = w.add_channel(sid, topic, "json", &BTreeMap::new())?;
         }
-        Ok(McapLog { file: Some(file), writer: Some(w), channels: ch, seq: 0 })
+        Ok(McapLog {
+            file: Some(file),
+            writer: Some(w),
+            channels: ch,
+            seq: 0,
+        })
     }
 
     /// Logs one sample on every channel.
     pub fn log(&mut self, s: &Sample) -> Result<(), McapLogError> {
-        let Some(w) = self.writer.as_mut() else { return Ok(()) };
+        let Some(w) = self.writer.as_mut() else {
+            return Ok(());
+        };
         let t_ns = (s.time_s.max(0.0) * 1e9).round() as u64;
         let x = &s.state;
         let d = &s.diag;
@@ -95,7 +143,15 @@ impl McapLog {
         ];
         for (c, m) in self.channels.iter().zip(msgs.iter()) {
             let data = m.to_string();
-            w.write_to_known_channel(&MessageHeader { channel_id: *c, sequence: self.seq, log_time: t_ns, publish_time: t_ns }, data.as_bytes())?;
+            w.write_to_known_channel(
+                &MessageHeader {
+                    channel_id: *c,
+                    sequence: self.seq,
+                    log_time: t_ns,
+                    publish_time: t_ns,
+                },
+                data.as_bytes(),
+            )?;
         }
         self.seq += 1;
         Ok(())

@@ -8,8 +8,23 @@ use tailsit_trim::grid::{GridPoint, TrimGrid};
 /// Column names of a trim CSV, in order.
 pub fn trim_columns() -> Vec<String> {
     let mut c: Vec<String> = [
-        "airspeed_m_s", "gamma_deg", "hover", "status", "iterations", "evaluations", "residual", "feasible", "limiting",
-        "alpha_deg", "theta_deg", "u_m_s", "w_m_s", "omega_rad_s", "elevator_deg", "throttle_v", "climb_rate_m_s",
+        "airspeed_m_s",
+        "gamma_deg",
+        "hover",
+        "status",
+        "iterations",
+        "evaluations",
+        "residual",
+        "feasible",
+        "limiting",
+        "alpha_deg",
+        "theta_deg",
+        "u_m_s",
+        "w_m_s",
+        "omega_rad_s",
+        "elevator_deg",
+        "throttle_v",
+        "climb_rate_m_s",
     ]
     .iter()
     .map(|s| s.to_string())
@@ -24,18 +39,45 @@ pub fn trim_columns() -> Vec<String> {
 /// Diagnostic columns (degrees for angles).
 pub fn diag_columns() -> [&'static str; 17] {
     [
-        "alpha_wing_free_deg", "alpha_wing_immersed_deg", "alpha_tail_deg", "alpha_tail_geometric_deg", "downwash_deg",
-        "thrust_n", "prop_torque_nm", "inplane_force_n", "induced_velocity_m_s", "slipstream_speed_m_s",
-        "motor_current_a", "electrical_power_w", "q_free_pa", "q_immersed_pa", "immersed_fraction", "pitch_moment_nm", "in_model_range",
+        "alpha_wing_free_deg",
+        "alpha_wing_immersed_deg",
+        "alpha_tail_deg",
+        "alpha_tail_geometric_deg",
+        "downwash_deg",
+        "thrust_n",
+        "prop_torque_nm",
+        "inplane_force_n",
+        "induced_velocity_m_s",
+        "slipstream_speed_m_s",
+        "motor_current_a",
+        "electrical_power_w",
+        "q_free_pa",
+        "q_immersed_pa",
+        "immersed_fraction",
+        "pitch_moment_nm",
+        "in_model_range",
     ]
 }
 
 fn diag_values(d: &Diagnostics) -> [f64; 17] {
     [
-        d.alpha_wing_free_rad.to_degrees(), d.alpha_wing_immersed_rad.to_degrees(), d.alpha_tail_rad.to_degrees(),
-        d.alpha_tail_geometric_rad.to_degrees(), d.downwash_rad.to_degrees(), d.thrust_n, d.prop_torque_nm, d.inplane_force_n,
-        d.induced_velocity_m_s, d.slipstream_speed_m_s, d.motor_current_a, d.electrical_power_w, d.q_free_pa, d.q_immersed_pa,
-        d.immersed_fraction, d.pitch_moment_nm, d.in_model_range as u8 as f64,
+        d.alpha_wing_free_rad.to_degrees(),
+        d.alpha_wing_immersed_rad.to_degrees(),
+        d.alpha_tail_rad.to_degrees(),
+        d.alpha_tail_geometric_rad.to_degrees(),
+        d.downwash_rad.to_degrees(),
+        d.thrust_n,
+        d.prop_torque_nm,
+        d.inplane_force_n,
+        d.induced_velocity_m_s,
+        d.slipstream_speed_m_s,
+        d.motor_current_a,
+        d.electrical_power_w,
+        d.q_free_pa,
+        d.q_immersed_pa,
+        d.immersed_fraction,
+        d.pitch_moment_nm,
+        d.in_model_range as u8 as f64,
     ]
 }
 
@@ -53,8 +95,16 @@ pub fn trim_row(p: &GridPoint) -> Vec<String> {
         format!("{}", t.evaluations),
         format!("{:e}", t.residual),
         format!("{}", p.feasible() as u8),
-        if ok { p.margins.limiting().name().to_string() } else { String::new() },
-        num(if t.hover { f64::NAN } else { t.state.alpha_rad().to_degrees() }),
+        if ok {
+            p.margins.limiting().name().to_string()
+        } else {
+            String::new()
+        },
+        num(if t.hover {
+            f64::NAN
+        } else {
+            t.state.alpha_rad().to_degrees()
+        }),
         num(t.state.theta_rad().to_degrees()),
         num(t.state.u_m_s()),
         num(t.state.w_m_s()),
@@ -79,9 +129,38 @@ pub fn write_trim_csv(w: &mut impl Write, grid: &TrimGrid) -> std::io::Result<()
 
 /// Column names of a simulation CSV.
 pub fn sim_columns() -> Vec<String> {
-    let mut c = vec!["time_s".to_string(), "u_m_s".into(), "w_m_s".into(), "theta_deg".into(), "q_deg_s".into(), "x_m".into(), "h_m".into(), "omega_rad_s".into()];
-    c.extend(["elevator_deg", "throttle_v", "airspeed_m_s", "alpha_deg", "gamma_deg", "climb_rate_m_s"].iter().map(|s| s.to_string()));
-    c.extend(["u_dot_m_s2", "w_dot_m_s2", "q_dot_rad_s2", "omega_dot_rad_s2"].iter().map(|s| s.to_string()));
+    let mut c = vec![
+        "time_s".to_string(),
+        "u_m_s".into(),
+        "w_m_s".into(),
+        "theta_deg".into(),
+        "q_deg_s".into(),
+        "x_m".into(),
+        "h_m".into(),
+        "omega_rad_s".into(),
+    ];
+    c.extend(
+        [
+            "elevator_deg",
+            "throttle_v",
+            "airspeed_m_s",
+            "alpha_deg",
+            "gamma_deg",
+            "climb_rate_m_s",
+        ]
+        .iter()
+        .map(|s| s.to_string()),
+    );
+    c.extend(
+        [
+            "u_dot_m_s2",
+            "w_dot_m_s2",
+            "q_dot_rad_s2",
+            "omega_dot_rad_s2",
+        ]
+        .iter()
+        .map(|s| s.to_string()),
+    );
     c.extend(diag_columns().iter().map(|s| s.to_string()));
     c
 }
@@ -90,9 +169,24 @@ pub fn sim_columns() -> Vec<String> {
 pub fn sim_row(s: &Sample) -> Vec<String> {
     let x = &s.state;
     let mut v = vec![
-        s.time_s, x.u_m_s(), x.w_m_s(), x.theta_rad().to_degrees(), x.q_rad_s().to_degrees(), x.x_m(), x.h_m(), x.omega_rad_s(),
-        s.control.elevator_rad().to_degrees(), s.control.throttle_v(), x.airspeed_m_s(), x.alpha_rad().to_degrees(), x.gamma_rad().to_degrees(), x.climb_rate_m_s(),
-        s.derivative[0], s.derivative[1], s.derivative[3], s.derivative[6],
+        s.time_s,
+        x.u_m_s(),
+        x.w_m_s(),
+        x.theta_rad().to_degrees(),
+        x.q_rad_s().to_degrees(),
+        x.x_m(),
+        x.h_m(),
+        x.omega_rad_s(),
+        s.control.elevator_rad().to_degrees(),
+        s.control.throttle_v(),
+        x.airspeed_m_s(),
+        x.alpha_rad().to_degrees(),
+        x.gamma_rad().to_degrees(),
+        x.climb_rate_m_s(),
+        s.derivative[0],
+        s.derivative[1],
+        s.derivative[3],
+        s.derivative[6],
     ];
     v.extend(diag_values(&s.diag));
     v.iter().map(|f| format!("{f}")).collect()

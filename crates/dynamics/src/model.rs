@@ -100,9 +100,29 @@ pub trait Dynamics: Send + Sync {
     fn derivative(&self, x: &State, u: &Control) -> (SVector<f64, 7>, Diagnostics);
 }
 
+/// Switches for parts of the model (for tests and studies; not in vehicle files).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ModelSwitches {
+    /// Aerodynamic forces of wing, tail, fins, fuselage and gear (default on).
+    pub aerodynamics: bool,
+    /// Propeller forces and motor torque (default on).
+    pub propulsion: bool,
+}
+
+impl Default for ModelSwitches {
+    fn default() -> Self {
+        ModelSwitches {
+            aerodynamics: true,
+            propulsion: true,
+        }
+    }
+}
+
 /// A loaded, ready-to-evaluate vehicle.
 #[derive(Debug, Clone)]
 pub struct Vehicle {
+    /// Which parts of the model are active.
+    pub switches: ModelSwitches,
     /// The description it was built from.
     pub spec: VehicleSpec,
     /// The file it came from (or `<built-in>`).
@@ -184,6 +204,7 @@ impl Vehicle {
         let fus_cd0 = tail_section.coeffs(0.0).cd;
         let fus_cd90 = tail_section.coeffs(FRAC_PI_2).cd;
         Ok(Vehicle {
+            switches: ModelSwitches::default(),
             hld: w.hld,
             spec,
             source: path.to_path_buf(),
@@ -273,6 +294,9 @@ impl Vehicle {
     /// Propeller forces at one operating point with the selected model.
     #[inline]
     pub fn propeller_forces(&self, omega: f64, u_p: f64, w_p: f64) -> (PropellerOutput, bool) {
+        if !self.switches.propulsion {
+            return (PropellerOutput::default(), true);
+        }
         match &self.metamodel {
             Some(m) => (m.eval(omega, u_p, w_p), m.in_range(omega, u_p, w_p)),
             None => (
@@ -355,6 +379,21 @@ impl Vehicle {
             .sum::<f64>()
             * inv_np;
         d.prop_torque_nm = prop_q_sum * inv_np;
+
+        if !self.switches.aerodynamics {
+            let mo = if self.switches.propulsion {
+                self.motor(ctl.throttle_v(), omega)
+            } else {
+                MotorOutput::default()
+            };
+            d.motor_torque_nm = mo.torque_nm;
+            d.motor_current_a = mo.current_a;
+            d.electrical_power_w = mo.power_w * n_p as f64;
+            d.x_force_n = fx;
+            d.z_force_n = fz;
+            d.pitch_moment_nm = m;
+            return d;
+        }
 
         // 2. main wing
         let wg = &s.wing;
@@ -507,7 +546,11 @@ impl Vehicle {
         }
 
         // motor
-        let mo = self.motor(ctl.throttle_v(), omega);
+        let mo = if self.switches.propulsion {
+            self.motor(ctl.throttle_v(), omega)
+        } else {
+            MotorOutput::default()
+        };
         d.motor_torque_nm = mo.torque_nm;
         d.motor_current_a = mo.current_a;
         d.electrical_power_w = mo.power_w * n_p as f64;

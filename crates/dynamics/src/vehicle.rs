@@ -11,6 +11,23 @@ use tailsit_aero::metamodel::MetamodelSettings;
 use tailsit_aero::motor::Motor;
 use tailsit_aero::wing::{HldConfig, HldParams};
 
+/// Fields a vehicle file must give (geometry and mass); everything else has a default.
+pub const REQUIRED_FIELDS: [&str; 13] = [
+    "mass.mass_kg",
+    "mass.pitch_inertia_kg_m2",
+    "wing.span_m",
+    "wing.chord_m",
+    "wing.x_m",
+    "wing.airfoil",
+    "tail.span_m",
+    "tail.chord_m",
+    "tail.x_m",
+    "tail.airfoil",
+    "propulsion.blade",
+    "propulsion.mounts",
+    "fuselage.frontal_area_m2",
+];
+
 /// Whole-vehicle description (a vehicle file).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -337,10 +354,28 @@ impl Default for VehicleSpec {
 impl VehicleSpec {
     /// Parses a vehicle file's text; `path` names it in errors.
     pub fn from_toml_str(text: &str, path: &Path) -> Result<Self, DynamicsError> {
-        let spec: VehicleSpec = toml::from_str(text).map_err(|e| DynamicsError::Parse {
+        let parse_err = |e: toml::de::Error| DynamicsError::Parse {
             path: path.to_path_buf(),
             message: e.to_string().trim_end().replace('\n', " | "),
-        })?;
+        };
+        let spec: VehicleSpec = toml::from_str(text).map_err(parse_err)?;
+        let value: toml::Table = toml::from_str(text).map_err(parse_err)?;
+        for key in REQUIRED_FIELDS {
+            let mut cur: Option<&toml::Value> = None;
+            let mut table = Some(&value);
+            for part in key.split('.') {
+                cur = table.and_then(|t| t.get(part));
+                table = cur.and_then(|v| v.as_table());
+            }
+            if cur.is_none() {
+                return Err(DynamicsError::Invalid {
+                    path: path.to_path_buf(),
+                    field: key.to_string(),
+                    value: "(missing)".into(),
+                    message: "required field is missing".into(),
+                });
+            }
+        }
         spec.validate(path)?;
         Ok(spec)
     }

@@ -1,0 +1,190 @@
+//! The `tailsit` binary: bad invocations exit 2 with one clear line, a solver
+//! failure exits 1, outputs are well formed, and the MCAP log reads back.
+use std::path::PathBuf;
+use std::process::Command;
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_tailsit"))
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("tailsit_cli_{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d.join(name)
+}
+
+#[test]
+fn bad_invocations_exit_2_with_one_line() {
+    let cases: &[(&[&str], &str)] = &[
+        (&["trim", "--v-step", "0"], "steps must be positive"),
+        (&["trim", "--hld", "foo"], "unknown high-lift configuration"),
+        (&["trim", "--v-range", "5", "1"], "airspeed range"),
+        (&["trim", "--gamma-range", "-100", "0"], "gamma range"),
+        (&["trim", "--v", "nan"], "finite"),
+        (&["trim", "--v", "-3"], "--v"),
+        (
+            &["trim", "--vehicle", "/nonexistent/v.toml"],
+            "/nonexistent/v.toml",
+        ),
+        (&["simulate", "--duration", "-1"], "duration"),
+        (&["simulate", "--state", "1,2,3"], "state"),
+        (&["frobnicate"], "frobnicate"),
+    ];
+    for (args, needle) in cases {
+        let out = bin().args(*args).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        let lines: Vec<_> = err.lines().filter(|l| !l.trim().is_empty()).collect();
+        assert_eq!(
+            lines.len(),
+            1,
+            "{args:?} printed {} lines: {err}",
+            lines.len()
+        );
+        assert!(err.contains(needle), "{args:?}: '{needle}' not in {err}");
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn solver_failure_exits_1() {
+    // a 80-deg dive at 20 m/s needs more negative thrust than the propellers can give
+    let out = bin()
+        .args(["trim", "--v", "20", "--gamma", "-80"])
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no trim"));
+}
+
+#[test]
+fn trim_grid_outputs_are_well_formed() {
+    let (csv, json, svg) = (tmp("g.csv"), tmp("g.json"), tmp("g.svg"));
+    let out = bin()
+        .args([
+            "trim",
+            "--hld",
+            "slats",
+            "--v-step",
+            "2",
+            "--gamma-step",
+            "10",
+            "--csv",
+        ])
+        .arg(&csv)
+        .arg("--json")
+        .arg(&json)
+        .arg("--plot")
+        .arg(&svg)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("limiting"), "{stdout}");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert!(header.contains(&"throttle_v") && header.contains(&"margin_immersed_wing_stall_deg"));
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 11 * 19);
+    assert!(rows.iter().all(|r| r.len() == header.len()));
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(doc["envelope"].as_array().unwrap().len(), 11);
+    assert!(doc["constraint_lines_v_m_s_gamma_deg"]["immersed_wing_stall"].is_array());
+    let s = std::fs::read_to_string(&svg).unwrap();
+    assert!(s.starts_with("<svg") && s.trim_end().ends_with("</svg>"));
+}
+
+#[test]
+fn single_point_prints_everything() {
+    let out = bin()
+        .args(["trim", "--v", "8", "--gamma", "0"])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let s = String::from_utf8_lossy(&out.stdout);
+    for k in [
+        "status: converged",
+        "throttle",
+        "immersed",
+        "immersed_wing_stall",
+        "feasible: no",
+    ] {
+        assert!(s.contains(k), "'{k}' missing: {s}");
+    }
+}
+
+#[test]
+fn simulate_writes_csv_and_mcap_that_reads_back() {
+    let (csv, mc) = (tmp("s.csv"), tmp("s.mcap"));
+    let out = bin()
+        .args([
+            "simulate",
+            "--trim-v",
+            "10",
+            "--duration",
+            "1",
+            "--step",
+            "0.001",
+            "--log-every",
+            "10",
+            "--csv",
+        ])
+        .arg(&csv)
+        .arg("--mcap")
+        .arg(&mc)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert_eq!(text.lines().count(), 1 + 101);
+    let bytes = std::fs::read(&mc).unwrap();
+    let summary = mcap::Summary::read(&bytes)
+        .unwrap()
+        .expect("summary written");
+    let topics: Vec<String> = summary.channels.values().map(|c| c.topic.clone()).collect();
+    for t in ["/state", "/controls", "/forces", "/diagnostics", "/pose"] {
+        assert!(topics.iter().any(|x| x == t), "{t} missing from {topics:?}");
+    }
+    let pose = summary
+        .channels
+        .values()
+        .find(|c| c.topic == "/pose")
+        .unwrap();
+    assert_eq!(
+        pose.schema.as_ref().unwrap().name,
+        "foxglove.FrameTransform"
+    );
+    assert_eq!(pose.message_encoding, "json");
+    let mut n = 0;
+    let mut last_x = 0.0;
+    let mut last_t = 0;
+    for m in mcap::MessageStream::new(&bytes).unwrap() {
+        let m = m.unwrap();
+        if m.channel.topic == "/state" {
+            let v: serde_json::Value = serde_json::from_slice(&m.data).unwrap();
+            last_x = v["x_m"].as_f64().unwrap();
+            last_t = m.log_time;
+            n += 1;
+        }
+    }
+    assert_eq!(n, 101);
+    assert_eq!(last_t, 1_000_000_000);
+    // level flight at 10 m/s: 10 m in 1 s
+    assert!((last_x - 10.0).abs() < 1e-3, "x after 1 s: {last_x}");
+    assert_eq!(summary.stats.unwrap().message_count, 5 * 101);
+}

@@ -1,0 +1,202 @@
+//! Physics of the vehicle model: continuity through 0, 90 and 180 deg, cancelling
+//! torque reactions, elevator sign, ballistic flight with the forces off, and the
+//! vehicle-file loader's errors.
+use std::path::Path;
+use std::sync::OnceLock;
+use tailsit_aero::HldConfig;
+use tailsit_dynamics::model::{reference_vehicle_path, ModelSwitches};
+use tailsit_dynamics::sim::{simulate, ControlSchedule, SimSettings};
+use tailsit_dynamics::*;
+
+fn vehicle() -> &'static Vehicle {
+    static V: OnceLock<Vehicle> = OnceLock::new();
+    V.get_or_init(|| Vehicle::reference(HldConfig::None).unwrap())
+}
+
+#[test]
+fn forces_are_continuous_through_0_90_and_180_deg() {
+    let v = vehicle();
+    let u = Control::new(0.0, 7.0);
+    for speed in [3.0, 10.0] {
+        let eval = |a: f64| {
+            let d = v.forces(
+                &State::new(speed * a.cos(), speed * a.sin(), 0.3, 0.0, 0.0, 0.0, 600.0),
+                &u,
+            );
+            [d.x_force_n, d.z_force_n, d.pitch_moment_nm]
+        };
+        let step = 0.01f64.to_radians();
+        let mut prev = eval(-std::f64::consts::PI);
+        let mut worst = 0.0f64;
+        let mut a = -std::f64::consts::PI + step;
+        while a <= std::f64::consts::PI {
+            let cur = eval(a);
+            for k in 0..3 {
+                worst = worst.max((cur[k] - prev[k]).abs());
+            }
+            prev = cur;
+            a += step;
+        }
+        println!("V = {speed} m/s: largest change of X, Z or M over a 0.01 deg step of alpha: {worst:.4}");
+        // a jump would show as a change far above the smooth variation (forces ~ 10 N over ~ 1 rad)
+        assert!(worst < 0.05, "discontinuity: {worst}");
+    }
+}
+
+#[test]
+fn counter_rotating_propellers_cancel_torque_reactions() {
+    let v = vehicle();
+    for (uu, ww) in [(0.0, 0.0), (8.0, 3.0), (16.0, 0.5)] {
+        let d = v.forces(
+            &State::new(uu, ww, 0.5, 0.0, 0.0, 0.0, 650.0),
+            &Control::new(0.0, 7.0),
+        );
+        assert!(d.prop_torque_nm > 0.05);
+        assert!(
+            d.roll_torque_reaction_nm.abs() < 1e-12,
+            "net roll torque {}",
+            d.roll_torque_reaction_nm
+        );
+    }
+}
+
+#[test]
+fn elevator_trailing_edge_down_pitches_nose_down() {
+    let v = vehicle();
+    for x in [
+        State::new(0.0, 0.0, 1.4, 0.0, 0.0, 0.0, 600.0),
+        State::new(14.0, 1.0, 0.1, 0.0, 0.0, 0.0, 500.0),
+    ] {
+        let m = |de: f64| {
+            v.forces(&x, &Control::new(de.to_radians(), 6.5))
+                .pitch_moment_nm
+        };
+        assert!(
+            m(5.0) < m(0.0) && m(0.0) < m(-5.0),
+            "M(+5) {} M(0) {} M(-5) {}",
+            m(5.0),
+            m(0.0),
+            m(-5.0)
+        );
+    }
+}
+
+#[test]
+fn ballistic_flight_with_forces_off_is_exact() {
+    let mut v = vehicle().clone();
+    v.switches = ModelSwitches {
+        aerodynamics: false,
+        propulsion: false,
+    };
+    let g = v.spec.environment.g_m_s2;
+    let (theta, u0, w0) = (0.4f64, 12.0, -2.0);
+    let x0 = State::new(u0, w0, theta, 0.0, 0.0, 100.0, 300.0);
+    let mut last = x0;
+    let t_end = 3.0;
+    simulate(
+        &v,
+        &x0,
+        &ControlSchedule::constant(Control::new(0.0, 5.0)),
+        &SimSettings {
+            duration_s: t_end,
+            step_s: 0.01,
+            ..Default::default()
+        },
+        &mut |s| last = s.state,
+    )
+    .unwrap();
+    let (vx, vz) = (
+        u0 * theta.cos() + w0 * theta.sin(),
+        u0 * theta.sin() - w0 * theta.cos(),
+    );
+    let (x, h) = (vx * t_end, 100.0 + vz * t_end - 0.5 * g * t_end * t_end);
+    println!(
+        "ballistic: X error {:.2e} m, H error {:.2e} m",
+        (last.x_m() - x).abs(),
+        (last.h_m() - h).abs()
+    );
+    assert!((last.x_m() - x).abs() < 1e-10 && (last.h_m() - h).abs() < 1e-10);
+    assert_eq!(last.omega_rad_s(), 300.0);
+    // with a pitch rate the body axes rotate; energy is conserved to RK4 accuracy
+    let x0 = State::new(u0, w0, theta, 0.8, 0.0, 100.0, 300.0);
+    let e = |s: &State| 0.5 * (s.u_m_s().powi(2) + s.w_m_s().powi(2)) + g * s.h_m();
+    let mut worst = 0.0f64;
+    let e0 = e(&x0);
+    simulate(
+        &v,
+        &x0,
+        &ControlSchedule::constant(Control::new(0.0, 5.0)),
+        &SimSettings {
+            duration_s: t_end,
+            step_s: 0.005,
+            ..Default::default()
+        },
+        &mut |s| worst = worst.max((e(&s.state) - e0).abs() / e0),
+    )
+    .unwrap();
+    println!("relative energy drift with Q = 0.8 rad/s: {worst:.2e}");
+    assert!(worst < 1e-9);
+}
+
+#[test]
+fn vehicle_file_errors_name_file_field_and_value() {
+    let text = std::fs::read_to_string(reference_vehicle_path()).unwrap();
+    let p = Path::new("my_vehicle.toml");
+    let check = |t: &str, needles: &[&str]| {
+        let e = VehicleSpec::from_toml_str(t, p).unwrap_err().to_string();
+        for n in needles {
+            assert!(e.contains(n), "'{n}' not in: {e}");
+        }
+    };
+    check(
+        &text.replace("mass_kg = 2.0", "mass_kg = -2.0"),
+        &["my_vehicle.toml", "mass.mass_kg", "-2"],
+    );
+    check(
+        &text.replace("span_m = 1.0 ", "span_m = 0.0 "),
+        &["my_vehicle.toml", "wing.span_m", "positive"],
+    );
+    check(
+        &text.replace("span_m = 1.0 ", "span_m = 100.0 "),
+        &["wing.span_m", "100", "unit"],
+    );
+    check(
+        &text.replace("chord_m = 0.25", "chord_m = \"wide\""),
+        &["my_vehicle.toml", "chord_m"],
+    );
+    check(
+        &text.replace("chord_m = 0.25", "cord_m = 0.25"),
+        &["my_vehicle.toml", "cord_m"],
+    );
+    check(
+        &text.replace("mass_kg = 2.0", "# no mass"),
+        &["my_vehicle.toml", "mass.mass_kg", "missing"],
+    );
+    check(
+        &text.replace("hld = \"none\"", "hld = \"fowler\""),
+        &["my_vehicle.toml", "fowler"],
+    );
+    check(
+        &text.replace("spin = -1.0", "spin = 0.5"),
+        &["propulsion.mounts[1].spin"],
+    );
+    assert!(VehicleSpec::from_toml_str(&text, p).is_ok());
+}
+
+#[test]
+fn metamodel_and_bemt_agree_on_the_vehicle() {
+    let v = vehicle();
+    let b = v
+        .clone()
+        .with_propeller_model(vehicle::PropellerModelKind::Bemt)
+        .unwrap();
+    let x = State::new(9.0, 3.0, 0.6, 0.0, 0.0, 0.0, 520.0);
+    let u = Control::new(-0.1, 5.5);
+    let (dm, db) = (v.forces(&x, &u), b.forces(&x, &u));
+    println!(
+        "thrust metamodel {:.3} N, BEMT {:.3} N",
+        dm.thrust_n, db.thrust_n
+    );
+    assert!((dm.thrust_n - db.thrust_n).abs() < 0.15);
+    assert!((dm.z_force_n - db.z_force_n).abs() < 0.3);
+}
