@@ -5,6 +5,7 @@ use tailsit::aero::HldConfig;
 use tailsit::dynamics::sim::{simulate, ControlSchedule, SimSettings};
 use tailsit::dynamics::{Control, Vehicle};
 use tailsit::trim::grid::{GridSettings, TrimGrid};
+use tailsit::trim::solver::{solve_trim, TrimSettings};
 use tailsit::trim::TrimPoint;
 
 fn trim(v: &Vehicle, speed: f64) -> TrimPoint {
@@ -27,7 +28,20 @@ fn trim(v: &Vehicle, speed: f64) -> TrimPoint {
 #[test]
 fn trimmed_hover_held_for_10_s_stays_put() {
     let v = Vehicle::reference(HldConfig::None).unwrap();
-    let p = trim(&v, 0.0);
+    // the open-loop hover is unstable, so the drift grows from the trim residual: refine
+    // the trim to 5e-12 (a residual of 1e-9, the grid default, drifts ~ 1e-3 m in 10 s)
+    let p0 = trim(&v, 0.0);
+    let p = solve_trim(
+        &v,
+        0.0,
+        0.0,
+        p0.guess(),
+        &TrimSettings {
+            tol: 5e-12,
+            ..Default::default()
+        },
+    );
+    assert!(p.converged(), "{:?} {}", p.status, p.residual);
     let mut last = p.state;
     let t = std::time::Instant::now();
     simulate(
@@ -44,7 +58,6 @@ fn trimmed_hover_held_for_10_s_stays_put() {
         "hover held 10 s at 1 ms: drift {drift:.2e} m, speed {:.2e} m/s, pitch change {:.2e} deg ({:.0} x real time); trim residual {:.1e}",
         last.airspeed_m_s(), (last.theta_rad() - p.state.theta_rad()).to_degrees(), 10.0 / wall, p.residual
     );
-    // residual 1e-9 m/s^2 over 10 s gives at most ~ 0.5e-7 m; allow growth of the (unstable) hover mode
     assert!(drift < 1e-4, "hover drifted {drift} m");
     assert!(last.airspeed_m_s() < 1e-4);
 }

@@ -174,8 +174,11 @@ impl SectionData {
 
     #[inline]
     fn eval(&self, alpha_rad: f64) -> ([f64; 3], [f64; 3]) {
-        let a = if alpha_rad.is_finite() {
-            (alpha_rad + PI).rem_euclid(2.0 * PI)
+        let a = alpha_rad + PI;
+        let a = if (0.0..2.0 * PI).contains(&a) {
+            a
+        } else if alpha_rad.is_finite() {
+            a.rem_euclid(2.0 * PI)
         } else {
             return ([f64::NAN; 3], [f64::NAN; 3]);
         };

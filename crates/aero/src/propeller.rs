@@ -195,12 +195,16 @@ impl Propeller {
         w_p: f64,
         v0: f64,
     ) -> (f64, f64, f64) {
-        const SIN_PSI: [f64; N_AZIMUTH] = [0.0, 1.0, 0.0, -1.0];
-        let n_psi = if w_p == 0.0 { 1 } else { N_AZIMUTH };
+        // four azimuths 0, 90, 180, 270 deg: sin psi = 0, 1, 0, -1; the two with
+        // sin psi = 0 are identical, so three distinct ones with weights 2, 1, 1
+        const SIN_PSI: [f64; 3] = [0.0, 1.0, -1.0];
+        const WEIGHT: [f64; 3] = [2.0, 1.0, 1.0];
+        let n_psi = if w_p == 0.0 { 1 } else { 3 };
         let u_a = u_p + v0;
         let (mut t, mut q, mut h) = (0.0, 0.0, 0.0);
         for j in 0..n_psi {
             let sp = SIN_PSI[j];
+            let (mut tj, mut qj, mut hj) = (0.0, 0.0, 0.0);
             for i in 0..N_RADIAL {
                 let u_t = omega * self.r[i] + w_p * sp;
                 let w2 = u_t * u_t + u_a * u_a;
@@ -214,12 +218,16 @@ impl Propeller {
                 let (cphi, sphi) = (u_t / w, u_a / w);
                 let dt = qc * (s.cl * cphi - s.cd * sphi);
                 let dft = qc * (s.cl * sphi + s.cd * cphi);
-                t += dt;
-                q += dft * self.r[i];
-                h += dft * sp;
+                tj += dt;
+                qj += dft * self.r[i];
+                hj += dft * sp;
             }
+            let wj = if n_psi == 1 { 1.0 } else { WEIGHT[j] };
+            t += wj * tj;
+            q += wj * qj;
+            h += wj * hj;
         }
-        let k = self.blades as f64 / n_psi as f64;
+        let k = self.blades as f64 / if n_psi == 1 { 1.0 } else { N_AZIMUTH as f64 };
         (t * k, q * k, h * k)
     }
 

@@ -1,1 +1,56 @@
-fn main() {}
+//! Benchmarks: one force evaluation and one RK4 step (metamodel and direct BEMT),
+//! and a 10 s simulation at 1 ms.
+use criterion::{criterion_group, criterion_main, Criterion};
+use std::hint::black_box;
+use tailsit_aero::HldConfig;
+use tailsit_dynamics::integrate::{step, Rk4};
+use tailsit_dynamics::sim::{simulate, ControlSchedule, SimSettings};
+use tailsit_dynamics::vehicle::PropellerModelKind;
+use tailsit_dynamics::*;
+
+fn benches(c: &mut Criterion) {
+    let meta = Vehicle::reference(HldConfig::None).unwrap();
+    let bemt = meta
+        .clone()
+        .with_propeller_model(PropellerModelKind::Bemt)
+        .unwrap();
+    let x = State::new(9.0, 3.0, 0.6, 0.01, 0.0, 0.0, 520.0);
+    let u = Control::new(-0.1, 5.5);
+    for (name, v) in [("metamodel", &meta), ("bemt", &bemt)] {
+        c.bench_function(&format!("force_eval_{name}"), |b| {
+            b.iter(|| black_box(v.forces(black_box(&x), black_box(&u))))
+        });
+        c.bench_function(&format!("rk4_step_{name}"), |b| {
+            b.iter(|| {
+                let mut f = |_t: f64, y: &nalgebra::SVector<f64, 7>| v.derivative(&State(*y), &u).0;
+                black_box(step::<Rk4, 7>(&mut f, 0.0, &x.0, 1e-3))
+            })
+        });
+    }
+    let hover = State::new(0.0, 0.0, 1.37, 0.0, 0.0, 0.0, 534.0);
+    let sched = ControlSchedule::constant(Control::new(0.0277, 5.877));
+    c.bench_function("simulate_10s_1ms_metamodel", |b| {
+        b.iter(|| {
+            let mut n = 0usize;
+            simulate(
+                &meta,
+                &hover,
+                &sched,
+                &SimSettings {
+                    log_every: 1000,
+                    ..Default::default()
+                },
+                &mut |_| n += 1,
+            )
+            .unwrap();
+            black_box(n)
+        })
+    });
+}
+
+criterion_group! {
+    name = g;
+    config = Criterion::default().sample_size(10).measurement_time(std::time::Duration::from_secs(2)).warm_up_time(std::time::Duration::from_millis(500));
+    targets = benches
+}
+criterion_main!(g);

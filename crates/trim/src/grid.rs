@@ -228,6 +228,7 @@ impl TrimGrid {
                 row[j0] = Some(spine[i]);
                 for dir in [1isize, -1] {
                     let mut prev = spine[i];
+                    let mut failures = 0usize;
                     let mut j = j0 as isize + dir;
                     while j >= 0 && (j as usize) < ng {
                         let g = settings.gamma(j as usize).to_radians();
@@ -235,16 +236,74 @@ impl TrimGrid {
                         if prev.converged() {
                             guesses.push(prev.guess());
                         }
-                        if spine[i].converged() {
-                            guesses.push(spine[i].guess());
+                        // past two failures in a row the march has left the trimmable
+                        // region: keep trying from the last trim, and from one guess on the
+                        // stalled high-incidence branch (steep descents with the wing stalled,
+                        // not connected to the attached branch), cycling through four
+                        // (alpha, elevator) pairs; the fill passes below spread what it finds
+                        if failures < 2 || guesses.is_empty() {
+                            if spine[i].converged() {
+                                guesses.push(spine[i].guess());
+                            }
+                            guesses.push(default_guess(vehicle, v));
                         }
-                        guesses.push(default_guess(vehicle, v));
+                        let mut high = if prev.converged() {
+                            prev.guess()
+                        } else {
+                            default_guess(vehicle, v)
+                        };
+                        let (a_deg, de_deg) = [
+                            (20.0f64, -15.0f64),
+                            (45.0, -15.0),
+                            (20.0, 10.0),
+                            (30.0, 10.0),
+                        ][(j as usize) % 4];
+                        high.0[0] = a_deg.to_radians();
+                        high.0[2] = de_deg.to_radians();
+                        guesses.push(high);
                         let p = solve_with_retries(vehicle, v, g, &guesses, ts);
                         if p.converged() {
                             prev = p;
+                            failures = 0;
+                        } else {
+                            failures += 1;
                         }
                         row[j as usize] = Some(p);
                         j += dir;
+                    }
+                }
+            }
+            if v > 0.0 {
+                // fill passes: retry failed points from converged neighbours in the row
+                // (picks up branches the outward march entered from the far side)
+                for _ in 0..4 {
+                    let mut changed = false;
+                    for j in 0..ng {
+                        if row[j].map(|p| p.converged()).unwrap_or(false) {
+                            continue;
+                        }
+                        let nbrs: Vec<TrimGuess> = [j.wrapping_sub(1), j + 1]
+                            .iter()
+                            .filter(|&&k| k < ng)
+                            .filter_map(|&k| row[k].filter(|p| p.converged()).map(|p| p.guess()))
+                            .collect();
+                        if nbrs.is_empty() {
+                            continue;
+                        }
+                        let p = solve_with_retries(
+                            vehicle,
+                            v,
+                            settings.gamma(j).to_radians(),
+                            &nbrs,
+                            ts,
+                        );
+                        if p.converged() {
+                            row[j] = Some(p);
+                            changed = true;
+                        }
+                    }
+                    if !changed {
+                        break;
                     }
                 }
             }

@@ -10,9 +10,10 @@
 //!
 //! The residual is scaled to comparable units: `U'` and `W'` in m/s^2,
 //! `Q' J_Y / (m c)` (m/s^2) and `omega' J_pm / 0.05 N m` (dimensionless torque
-//! imbalance per 0.05 N m). Newton's method with a forward-difference Jacobian and a
-//! backtracking (Armijo) line search on `|r|^2`, falling back to a
-//! Levenberg-Marquardt step when the Newton direction does not descend.
+//! imbalance per 0.05 N m). Quasi-Newton: a forward-difference Jacobian, then
+//! Broyden rank-one updates (refreshed by finite differences whenever the updated
+//! model fails to give descent), a backtracking (Armijo) line search on `|r|^2`,
+//! and a Levenberg-Marquardt step when the Newton direction does not descend.
 //! Converged means `max |r_i| <= tol` (default 1e-9).
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
@@ -235,12 +236,14 @@ pub fn solve_trim(
     let mut f = norm2(&r);
     let mut outside = 0usize;
     let mut history = [f64::INFINITY; 4];
+    let mut jac_broyden: Option<nalgebra::Matrix4<f64>> = None;
+    let mut fresh = false;
     for it in 0..=s.max_iter {
         // stagnation at a non-zero minimum of |r|^2 (where J^T r = 0 with r != 0, so J is
         // singular): no trim nearby
         history.rotate_left(1);
         history[3] = f;
-        if it >= 4 && history[3] > (1.0 - 1e-3) * history[0] && norm_inf(&r) > 1e3 * s.tol {
+        if it >= 4 && history[3] > (1.0 - 1e-2) * history[0] && norm_inf(&r) > 1e3 * s.tol {
             let st = if d.in_model_range {
                 TrimStatus::SingularJacobian
             } else {
@@ -268,18 +271,26 @@ pub fn solve_trim(
         if it == s.max_iter {
             return finish(z, TrimStatus::IterationLimit, it, evals, res, d);
         }
-        // forward-difference Jacobian in scaled variables
-        let mut jac = nalgebra::Matrix4::<f64>::zeros();
-        for k in 0..4 {
-            let h = 1e-7 * xs[k] * (1.0 + (z[k] / xs[k]).abs());
-            let mut zp = z;
-            zp[k] += h;
-            let (rp, _) = p.residual(&zp);
-            evals += 1;
-            for i in 0..4 {
-                jac[(i, k)] = (rp[i] - r[i]) / h * xs[k];
+        // forward-difference Jacobian in scaled variables, refreshed when a Broyden
+        // update fails to give a descent step
+        let jac = match jac_broyden {
+            Some(j) => j,
+            None => {
+                let mut j = nalgebra::Matrix4::<f64>::zeros();
+                for k in 0..4 {
+                    let h = 1e-7 * xs[k] * (1.0 + (z[k] / xs[k]).abs());
+                    let mut zp = z;
+                    zp[k] += h;
+                    let (rp, _) = p.residual(&zp);
+                    evals += 1;
+                    for i in 0..4 {
+                        j[(i, k)] = (rp[i] - r[i]) / h * xs[k];
+                    }
+                }
+                fresh = true;
+                j
             }
-        }
+        };
         let rv = nalgebra::Vector4::from(r);
         let newton = jac.lu().solve(&(-rv));
         let mut accepted = false;
@@ -314,7 +325,7 @@ pub fn solve_trim(
                 }
             }
             let mut t = lim;
-            for _ in 0..16 {
+            for _ in 0..8 {
                 let mut zn = z;
                 for k in 0..4 {
                     zn[k] += t * dir[k] * xs[k];
@@ -327,6 +338,16 @@ pub fn solve_trim(
                     evals += 1;
                     let fnew = norm2(&rn);
                     if fnew.is_finite() && fnew <= (1.0 - 1e-4 * t) * f {
+                        // Broyden's ("good") rank-one update in scaled variables
+                        let sv = dir * t;
+                        let yv = nalgebra::Vector4::from(rn) - nalgebra::Vector4::from(r);
+                        let ss = sv.dot(&sv);
+                        jac_broyden = if ss > 0.0 {
+                            Some(jac + (yv - jac * sv) * sv.transpose() / ss)
+                        } else {
+                            None
+                        };
+                        fresh = false;
                         z = zn;
                         r = rn;
                         d = dn;
@@ -340,6 +361,11 @@ pub fn solve_trim(
             if accepted {
                 break;
             }
+        }
+        if !accepted && !fresh {
+            // the quasi-Newton model failed: recompute the Jacobian and try again
+            jac_broyden = None;
+            continue;
         }
         if !accepted {
             let res = norm_inf(&r);
