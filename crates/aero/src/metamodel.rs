@@ -33,6 +33,9 @@ pub struct MetamodelSettings {
     pub max_centres: usize,
     /// Air density used for training, kg/m^3 (default 1.225).
     pub rho_kg_m3: f64,
+    /// Relative singular-value cutoff of the weight solve (default 1e-6: keeps the weights
+    /// small, so that round-off does not make the model noisy for finite differences).
+    pub rcond: f64,
 }
 
 impl Default for MetamodelSettings {
@@ -46,6 +49,7 @@ impl Default for MetamodelSettings {
             spread: 0.5,
             max_centres: 120,
             rho_kg_m3: 1.225,
+            rcond: 1e-6,
         }
     }
 }
@@ -114,6 +118,7 @@ impl PropellerMetamodel {
             spread: s.spread,
             max_centres: s.max_centres,
             goal: 1e-9,
+            rcond: s.rcond,
         };
         m.net = RbfNetwork::train(&x, &y, &rs)?;
         m.scale = scale;
@@ -140,6 +145,11 @@ impl PropellerMetamodel {
     /// The training box and settings.
     pub fn settings(&self) -> &MetamodelSettings {
         &self.settings
+    }
+
+    /// Largest output weight of the network (scaled outputs).
+    pub fn max_weight(&self) -> f64 {
+        self.net.max_weight()
     }
 
     /// Number of RBF centres.

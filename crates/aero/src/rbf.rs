@@ -71,6 +71,8 @@ pub struct RbfSettings {
     pub max_centres: usize,
     /// Stop when the unexplained fraction of the (normalised) output energy falls below this (default 1e-7).
     pub goal: f64,
+    /// Singular values below `rcond * sigma_max` are dropped in the weight solve (default 1e-9).
+    pub rcond: f64,
 }
 
 impl Default for RbfSettings {
@@ -79,6 +81,7 @@ impl Default for RbfSettings {
             spread: 0.5,
             max_centres: 120,
             goal: 1e-7,
+            rcond: 1e-9,
         }
     }
 }
@@ -169,11 +172,16 @@ impl<const D: usize, const K: usize> RbfNetwork<D, K> {
             a[(i, m)] = 1.0;
         }
         let svd = a.svd(true, true);
+        // truncate small singular values: wide Gaussians make the basis ill-conditioned,
+        // and an untruncated solve gives huge, cancelling weights whose round-off shows
+        // as noise in the model (and in finite-difference derivatives)
+        let smax = svd.singular_values.max();
+        let cutoff = s.rcond * smax;
         let mut weights = vec![[0.0; K]; m];
         let mut bias = [0.0; K];
         for k in 0..K {
             let rhs = DVector::from_iterator(n, y.iter().map(|v| v[k]));
-            let sol = svd.solve(&rhs, 1e-12).map_err(|e| AeroError::Numerical {
+            let sol = svd.solve(&rhs, cutoff).map_err(|e| AeroError::Numerical {
                 what: "RBF weights".into(),
                 message: e.to_string(),
             })?;
@@ -206,6 +214,11 @@ impl<const D: usize, const K: usize> RbfNetwork<D, K> {
             }
         }
         out
+    }
+
+    /// Largest output weight magnitude (a conditioning indicator).
+    pub fn max_weight(&self) -> f64 {
+        self.weights.iter().flat_map(|w| w.iter()).fold(0.0f64, |m, v| m.max(v.abs()))
     }
 
     /// Number of centres.
@@ -244,7 +257,7 @@ mod tests {
         let s = RbfSettings {
             spread: 0.3,
             max_centres: 30,
-            goal: 0.0,
+            goal: 0.0, rcond: 1e-12,
         };
         let net = RbfNetwork::train(&x, &y, &s).unwrap();
         // 29 centres and the bias span the 30 training values

@@ -1,1 +1,17 @@
-//! tailsit-transition: not yet written (see the issue tracker).
+//! # tailsit-transition
+//!
+//! Optimal outbound (hover to forward flight) and inbound transitions (Section V of
+//! the paper): an SQP solver over Clarabel ([`sqp`], [`qp`]) for any [`nlp::Nlp`],
+//! and the transcription of the transition problem ([`problem`]).
+#![warn(missing_docs)]
+
+pub mod nlp;
+pub mod qp;
+pub mod sqp;
+
+pub use nlp::Nlp;
+pub use sqp::{Sqp, SqpResult, SqpSettings, SqpStatus};
+pub mod problem;
+pub use problem::{Direction, TransitionNlp, TransitionSettings, Weights};
+pub mod solve;
+pub use solve::{solve_transition, TransitionResult};

@@ -1,0 +1,316 @@
+//! The SQP's quadratic subproblem, solved by Clarabel with its structure built once.
+//!
+//! In the step `d`: `min 1/2 d'Bd + grad'd` subject to `J_e d = -c` (zero cone),
+//! `-J_i d <= g` and the box `lo - x <= d <= hi - x` (nonnegative cone). The
+//! matrices' sparsity patterns are fixed at construction; each iteration only
+//! overwrites their values (Clarabel's data updating, presolve off). An elastic
+//! variant (slacks on every constraint row, penalised linearly) is built on first
+//! need, for iterations at which the QP is inconsistent.
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::{DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
+
+/// Outcome of a QP solve.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum QpStatus {
+    /// Solved (or almost).
+    Solved,
+    /// Primal infeasible: the linearised constraints are inconsistent.
+    Infeasible,
+    /// Anything else Clarabel reported (iteration limit, numerical error, ...).
+    Failed,
+    /// Clarabel reached its iteration limit or stalled with a nearly solved QP.
+    Inaccurate,
+}
+
+/// A QP solution.
+#[derive(Debug, Clone)]
+pub struct QpSolution {
+    /// Status.
+    pub status: QpStatus,
+    /// Step.
+    pub d: Vec<f64>,
+    /// Equality multipliers.
+    pub lambda: Vec<f64>,
+    /// Inequality multipliers (>= 0).
+    pub mu: Vec<f64>,
+    /// Lower- and upper-bound multipliers (>= 0).
+    pub mu_lo: Vec<f64>,
+    /// Upper-bound multipliers.
+    pub mu_hi: Vec<f64>,
+    /// Clarabel iterations.
+    pub iterations: u32,
+}
+
+/// Builds CSC matrices with a fixed pattern from (row, col) lists.
+#[derive(Debug, Clone)]
+pub(crate) struct Pattern {
+    pub m: usize,
+    pub n: usize,
+    colptr: Vec<usize>,
+    rowval: Vec<usize>,
+    /// for each input entry, its position in nzval (duplicates accumulate)
+    pos: Vec<usize>,
+}
+
+impl Pattern {
+    pub fn new(m: usize, n: usize, entries: &[(usize, usize)]) -> Self {
+        let mut idx: Vec<usize> = (0..entries.len()).collect();
+        idx.sort_by_key(|&k| (entries[k].1, entries[k].0));
+        let mut colptr = vec![0usize; n + 1];
+        let mut rowval = Vec::with_capacity(entries.len());
+        let mut pos = vec![0usize; entries.len()];
+        let mut last: Option<(usize, usize)> = None;
+        for &k in &idx {
+            let (r, c) = entries[k];
+            if last != Some((r, c)) {
+                rowval.push(r);
+                colptr[c + 1] += 1;
+                last = Some((r, c));
+            }
+            pos[k] = rowval.len() - 1;
+        }
+        for c in 0..n {
+            colptr[c + 1] += colptr[c];
+        }
+        Pattern { m, n, colptr, rowval, pos }
+    }
+    pub fn matrix(&self, values: &[f64]) -> CscMatrix<f64> {
+        let mut nz = vec![0.0; self.rowval.len()];
+        for (k, &p) in self.pos.iter().enumerate() {
+            nz[p] += values[k];
+        }
+        CscMatrix::new(self.m, self.n, self.colptr.clone(), self.rowval.clone(), nz)
+    }
+}
+
+fn settings() -> DefaultSettings<f64> {
+    DefaultSettingsBuilder::default()
+        .verbose(false)
+        .presolve_enable(false)
+        .input_sparse_dropzeros(false)
+        .max_iter(100)
+        .build()
+        .expect("valid Clarabel settings")
+}
+
+/// The QP subproblem of one NLP, reused across SQP iterations.
+pub struct QpSubproblem {
+    n: usize,
+    me: usize,
+    mi: usize,
+    p_pattern: Pattern,
+    a_pattern: Pattern,
+    jac_rows: Vec<usize>,
+    lo_idx: Vec<usize>,
+    hi_idx: Vec<usize>,
+    solver: Option<DefaultSolver<f64>>,
+    elastic: Option<(Pattern, Pattern, DefaultSolver<f64>)>,
+    cones: Vec<SupportedConeT<f64>>,
+    /// accumulated Clarabel time, s
+    pub time_s: f64,
+}
+
+impl std::fmt::Debug for QpSubproblem {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "QpSubproblem(n {}, m_eq {}, m_ineq {})", self.n, self.me, self.mi)
+    }
+}
+
+impl QpSubproblem {
+    /// `hess` lists the upper-triangle (row <= col) entries of B; `jac` the
+    /// constraint Jacobian entries (rows: equalities then inequalities); `lo_idx` and
+    /// `hi_idx` the variables with a finite lower / upper bound (only those get box rows).
+    pub fn new(n: usize, me: usize, mi: usize, hess: &[(usize, usize)], jac: &[(usize, usize)], lo_idx: Vec<usize>, hi_idx: Vec<usize>) -> Self {
+        let p_pattern = Pattern::new(n, n, hess);
+        // A = [J_e; -J_i; -I_lo; I_hi]
+        let mut a: Vec<(usize, usize)> = jac.to_vec();
+        let nb = lo_idx.len() + hi_idx.len();
+        for (k, &i) in lo_idx.iter().enumerate() {
+            a.push((me + mi + k, i));
+        }
+        for (k, &i) in hi_idx.iter().enumerate() {
+            a.push((me + mi + lo_idx.len() + k, i));
+        }
+        let a_pattern = Pattern::new(me + mi + nb, n, &a);
+        let cones = vec![SupportedConeT::ZeroConeT(me), SupportedConeT::NonnegativeConeT(mi + nb)];
+        QpSubproblem { n, me, mi, p_pattern, a_pattern, jac_rows: jac.iter().map(|e| e.0).collect(), lo_idx, hi_idx, solver: None, elastic: None, cones, time_s: 0.0 }
+    }
+
+    /// Values of the constraint rows' Jacobian part: inequality rows enter as -J_i.
+    fn signed_jacobian(&self, jac_vals: &[f64]) -> Vec<f64> {
+        jac_vals.iter().zip(&self.jac_rows).map(|(&v, &r)| if r >= self.me { -v } else { v }).collect()
+    }
+
+    /// Solves the QP at one iterate (values in the structures given to [`QpSubproblem::new`]).
+    #[allow(clippy::too_many_arguments)]
+    pub fn solve(
+        &mut self,
+        hess_vals: &[f64],
+        grad: &[f64],
+        jac_vals: &[f64],
+        c_eq: &[f64],
+        g_ineq: &[f64],
+        d_lo: &[f64],
+        d_hi: &[f64],
+    ) -> QpSolution {
+        let t0 = std::time::Instant::now();
+        let p = self.p_pattern.matrix(hess_vals);
+        let mut av = self.signed_jacobian(jac_vals);
+        av.extend(std::iter::repeat_n(-1.0, self.lo_idx.len()));
+        av.extend(std::iter::repeat_n(1.0, self.hi_idx.len()));
+        let a = self.a_pattern.matrix(&av);
+        let mut b = Vec::with_capacity(self.me + self.mi + self.lo_idx.len() + self.hi_idx.len());
+        b.extend(c_eq.iter().map(|v| -v));
+        b.extend_from_slice(g_ineq);
+        b.extend(self.lo_idx.iter().map(|&i| -d_lo[i]));
+        b.extend(self.hi_idx.iter().map(|&i| d_hi[i]));
+        let q = grad.to_vec();
+        let ok = match self.solver.as_mut() {
+            Some(s) => s.update_P(&p).is_ok() && s.update_A(&a).is_ok() && s.update_q(&q).is_ok() && s.update_b(&b).is_ok(),
+            None => false,
+        };
+        if !ok {
+            self.solver = DefaultSolver::new(&p, &q, &a, &b, &self.cones, settings()).ok();
+        }
+        let out = match self.solver.as_mut() {
+            None => QpSolution { status: QpStatus::Failed, d: vec![0.0; self.n], lambda: vec![0.0; self.me], mu: vec![0.0; self.mi], mu_lo: vec![0.0; self.n], mu_hi: vec![0.0; self.n], iterations: 0 },
+            Some(s) => {
+                s.solve();
+                let sol = &s.solution;
+                let status = match sol.status {
+                    SolverStatus::Solved | SolverStatus::AlmostSolved => QpStatus::Solved,
+                    SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => QpStatus::Infeasible,
+                    SolverStatus::MaxIterations | SolverStatus::InsufficientProgress if sol.x.iter().all(|v| v.is_finite()) => QpStatus::Inaccurate,
+                    _ => QpStatus::Failed,
+                };
+                if std::env::var("TAILSIT_SQP_DEBUG").is_ok() && status != QpStatus::Solved {
+                    eprintln!("  clarabel: {:?} after {} iterations", sol.status, sol.iterations);
+                }
+                let z = &sol.z;
+                let (me, mi, n) = (self.me, self.mi, self.n);
+                let nl = self.lo_idx.len();
+                let mut mu_lo = vec![0.0; n];
+                let mut mu_hi = vec![0.0; n];
+                for (k, &i) in self.lo_idx.iter().enumerate() {
+                    mu_lo[i] = z[me + mi + k];
+                }
+                for (k, &i) in self.hi_idx.iter().enumerate() {
+                    mu_hi[i] = z[me + mi + nl + k];
+                }
+                QpSolution { status, d: sol.x.clone(), lambda: z[..me].to_vec(), mu: z[me..me + mi].to_vec(), mu_lo, mu_hi, iterations: sol.iterations }
+            }
+        };
+        self.time_s += t0.elapsed().as_secs_f64();
+        out
+    }
+
+    /// The elastic QP: slacks `p, q >= 0` on the equalities (`J_e d + c = p - q`) and
+    /// `t >= 0` on the inequalities (`g + J_i d + t >= 0`), cost `nu * sum(p + q + t)`.
+    /// Returns the step part and the elastic multipliers.
+    #[allow(clippy::too_many_arguments)]
+    pub fn solve_elastic(
+        &mut self,
+        hess: &[(usize, usize)],
+        hess_vals: &[f64],
+        grad: &[f64],
+        jac: &[(usize, usize)],
+        jac_vals: &[f64],
+        c_eq: &[f64],
+        g_ineq: &[f64],
+        d_lo: &[f64],
+        d_hi: &[f64],
+        nu: f64,
+    ) -> QpSolution {
+        let t0 = std::time::Instant::now();
+        let (n, me, mi) = (self.n, self.me, self.mi);
+        let ne = n + 2 * me + mi; // d, p, q, t
+        if self.elastic.is_none() {
+            let mut hp = hess.to_vec();
+            for k in n..ne {
+                hp.push((k, k)); // tiny regularisation keeps P's pattern fixed
+            }
+            let mut a: Vec<(usize, usize)> = jac.to_vec();
+            for i in 0..me {
+                a.push((i, n + i));
+                a.push((i, n + me + i));
+            }
+            for i in 0..mi {
+                a.push((me + i, n + 2 * me + i));
+            }
+            for i in 0..n {
+                a.push((me + mi + i, i));
+                a.push((me + mi + n + i, i));
+            }
+            for k in 0..(2 * me + mi) {
+                a.push((me + mi + 2 * n + k, n + k));
+            }
+            let pp = Pattern::new(ne, ne, &hp);
+            let ap = Pattern::new(me + mi + 2 * n + 2 * me + mi, ne, &a);
+            let cones = vec![SupportedConeT::ZeroConeT(me), SupportedConeT::NonnegativeConeT(mi + 2 * n + 2 * me + mi)];
+            let pm = pp.matrix(&vec![1.0; hp.len()]);
+            let am = ap.matrix(&vec![1.0; a.len()]);
+            let b = vec![0.0; me + mi + 2 * n + 2 * me + mi];
+            let q = vec![0.0; ne];
+            match DefaultSolver::new(&pm, &q, &am, &b, &cones, settings()) {
+                Ok(s) => self.elastic = Some((pp, ap, s)),
+                Err(_) => {
+                    return QpSolution { status: QpStatus::Failed, d: vec![0.0; n], lambda: vec![0.0; me], mu: vec![0.0; mi], mu_lo: vec![0.0; n], mu_hi: vec![0.0; n], iterations: 0 };
+                }
+            }
+        }
+        let (pp, ap, s) = self.elastic.as_mut().expect("built above");
+        let mut hv = hess_vals.to_vec();
+        hv.extend(std::iter::repeat_n(1e-8, ne - n));
+        // values in the order the pattern was given: J, equality slacks (p, q), inequality
+        // slacks, box rows (lower, upper per variable), slack sign rows
+        let mut av: Vec<f64> = jac.iter().zip(jac_vals).map(|(&(r, _), &v)| if r >= me { -v } else { v }).collect();
+        for _ in 0..me {
+            av.push(-1.0);
+            av.push(1.0);
+        }
+        av.extend(std::iter::repeat_n(-1.0, mi));
+        for _ in 0..n {
+            av.push(-1.0);
+            av.push(1.0);
+        }
+        av.extend(std::iter::repeat_n(-1.0, 2 * me + mi));
+        let pm = pp.matrix(&hv);
+        let am = ap.matrix(&av);
+        let mut b = Vec::new();
+        b.extend(c_eq.iter().map(|v| -v));
+        b.extend_from_slice(g_ineq);
+        for i in 0..n {
+            b.push(-d_lo[i]);
+        }
+        for i in 0..n {
+            b.push(d_hi[i]);
+        }
+        b.extend(std::iter::repeat_n(0.0, 2 * me + mi));
+        let mut q = grad.to_vec();
+        q.extend(std::iter::repeat_n(nu, 2 * me + mi));
+        let ok = s.update_P(&pm).is_ok() && s.update_A(&am).is_ok() && s.update_q(&q).is_ok() && s.update_b(&b).is_ok();
+        let status = if ok {
+            s.solve();
+            match s.solution.status {
+                SolverStatus::Solved | SolverStatus::AlmostSolved => QpStatus::Solved,
+                SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => QpStatus::Infeasible,
+                _ => QpStatus::Failed,
+            }
+        } else {
+            QpStatus::Failed
+        };
+        let sol = &s.solution;
+        let z = &sol.z;
+        let out = QpSolution {
+            status,
+            d: sol.x[..n].to_vec(),
+            lambda: z[..me].to_vec(),
+            mu: z[me..me + mi].to_vec(),
+            mu_lo: vec![0.0; n],
+            mu_hi: vec![0.0; n],
+            iterations: sol.iterations,
+        };
+        self.time_s += t0.elapsed().as_secs_f64();
+        out
+    }
+}

@@ -1,0 +1,115 @@
+//! Solving a transition: build the NLP, run the SQP, and return time histories.
+use crate::nlp::Nlp;
+use crate::problem::{TransitionError, TransitionNlp, TransitionSettings};
+use crate::sqp::{IterationInfo, Sqp, SqpSettings, SqpStatus};
+use tailsit_dynamics::integrate::Method;
+use tailsit_dynamics::sim::{simulate, ControlSchedule, SimSettings};
+use tailsit_dynamics::{Control, Diagnostics, State, Vehicle};
+
+/// One node of the optimal trajectory.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Node {
+    /// Time, s.
+    pub time_s: f64,
+    /// State.
+    pub state: State,
+    /// Control.
+    pub control: Control,
+    /// Control rates over the following interval (elevator rad/s, throttle V/s; zero at the last node).
+    pub rates: [f64; 2],
+    /// Diagnostics.
+    pub diag: Diagnostics,
+}
+
+/// Result of a transition solve.
+#[derive(Debug, Clone)]
+pub struct TransitionResult {
+    /// SQP status.
+    pub status: SqpStatus,
+    /// SQP iterations.
+    pub iterations: usize,
+    /// Final time, s.
+    pub t_f_s: f64,
+    /// Objective (11).
+    pub objective: f64,
+    /// Largest constraint violation (scaled units).
+    pub violation: f64,
+    /// Scaled KKT stationarity.
+    pub kkt: f64,
+    /// The nodes.
+    pub nodes: Vec<Node>,
+    /// Wall time, s.
+    pub time_s: f64,
+    /// Time in Clarabel, s.
+    pub qp_time_s: f64,
+    /// Time in model evaluations and derivatives, s.
+    pub eval_time_s: f64,
+    /// Settings used.
+    pub settings: TransitionSettings,
+}
+
+impl TransitionResult {
+    /// Largest altitude change from the start, m (signed extreme).
+    pub fn max_altitude_change_m(&self) -> f64 {
+        self.nodes.iter().map(|n| n.state.h_m()).fold(0.0, |m: f64, h| if h.abs() > m.abs() { h } else { m })
+    }
+    /// Highest altitude above the start, m.
+    pub fn max_climb_m(&self) -> f64 {
+        self.nodes.iter().map(|n| n.state.h_m()).fold(f64::NEG_INFINITY, f64::max)
+    }
+    /// Smallest rate of climb over the nodes, m/s.
+    pub fn min_climb_rate_m_s(&self) -> f64 {
+        self.nodes.iter().map(|n| n.state.climb_rate_m_s()).fold(f64::INFINITY, f64::min)
+    }
+    /// Mean throttle over time, V.
+    pub fn mean_throttle_v(&self) -> f64 {
+        self.nodes.iter().map(|n| n.control.throttle_v()).sum::<f64>() / self.nodes.len() as f64
+    }
+    /// The control schedule (piecewise linear through the nodes).
+    pub fn schedule(&self) -> ControlSchedule {
+        ControlSchedule { time_s: self.nodes.iter().map(|n| n.time_s).collect(), controls: self.nodes.iter().map(|n| n.control).collect() }
+    }
+}
+
+/// Solves a transition, calling `observe` after every SQP iteration.
+pub fn solve_transition(vehicle: &Vehicle, settings: TransitionSettings, sqp: SqpSettings, observe: &mut dyn FnMut(&IterationInfo)) -> Result<TransitionResult, TransitionError> {
+    let nlp = TransitionNlp::new(vehicle, settings)?;
+    let r = Sqp::new(&nlp, sqp).solve(observe);
+    Ok(result_from(&nlp, vehicle, &r.x, r.status, r.iterations, r.objective, r.violation, r.kkt, r.time_s, r.qp_time_s, r.eval_time_s))
+}
+
+/// Builds the result from a solution vector.
+#[allow(clippy::too_many_arguments)]
+pub fn result_from(nlp: &TransitionNlp<'_>, vehicle: &Vehicle, z: &[f64], status: SqpStatus, iterations: usize, objective: f64, violation: f64, kkt: f64, time_s: f64, qp_time_s: f64, eval_time_s: f64) -> TransitionResult {
+    let n = nlp.settings.nodes;
+    let tf = nlp.t_f(z);
+    let nodes = (0..=n)
+        .map(|k| {
+            let y = nlp.node(z, k);
+            let state = State::new(y[0], y[1], y[2], y[3], y[4], y[5], y[6]);
+            let control = Control::new(y[7], y[8]);
+            Node { time_s: tf * k as f64 / n as f64, state, control, rates: if k < n { nlp.rates(z, k) } else { [0.0; 2] }, diag: vehicle.forces(&state, &control) }
+        })
+        .collect();
+    let _ = nlp.n();
+    TransitionResult { status, iterations, t_f_s: tf, objective, violation, kkt, nodes, time_s, qp_time_s, eval_time_s, settings: nlp.settings }
+}
+
+/// Replays the optimal controls open-loop through the RK4 simulator with `refine`
+/// steps per shooting sub-step; returns the largest difference of the end state
+/// (U, W m/s; theta deg; X, H m) from the optimised one.
+pub fn replay_end_difference(vehicle: &Vehicle, r: &TransitionResult, refine: usize) -> Result<f64, tailsit_dynamics::DynamicsError> {
+    let n = r.settings.nodes;
+    let h = r.t_f_s / (n * r.settings.substeps * refine.max(1)) as f64;
+    let mut last = r.nodes[0].state;
+    simulate(vehicle, &r.nodes[0].state, &r.schedule(), &SimSettings { duration_s: r.t_f_s, step_s: h, log_every: usize::MAX, method: Method::Rk4 }, &mut |s| last = s.state)?;
+    let e = &r.nodes[n].state;
+    let d = [
+        (last.u_m_s() - e.u_m_s()).abs(),
+        (last.w_m_s() - e.w_m_s()).abs(),
+        (last.theta_rad() - e.theta_rad()).abs().to_degrees(),
+        (last.x_m() - e.x_m()).abs(),
+        (last.h_m() - e.h_m()).abs(),
+    ];
+    Ok(d.iter().fold(0.0f64, |m, v| m.max(*v)))
+}

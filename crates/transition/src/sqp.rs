@@ -1,0 +1,658 @@
+//! A sequential-quadratic-programming solver for [`Nlp`]s, with Clarabel as the QP
+//! solver.
+//!
+//! * **Hessian**: partitioned damped BFGS over the elements of a partially separable
+//!   Lagrangian ([`Nlp::elements`]): each element keeps a dense matrix in its own
+//!   variables, updated from its own gradient difference, and the QP's Hessian is
+//!   their sum (Griewank and Toint's partitioned quasi-Newton update). Powell's
+//!   damping keeps every element positive definite, so Clarabel always gets a convex
+//!   QP. For multiple shooting an element is one shooting interval with the final
+//!   time, which keeps the QP sparse (block-arrow structure).
+//! * **Globalisation**: an l1 merit function `f + nu (|c|_1 + |min(g, 0)|_1)` with a
+//!   backtracking Armijo line search; `nu` grows to stay above the multipliers. An
+//!   inconsistent QP is replaced by its elastic version.
+//! * **Termination** on the scaled KKT conditions: `|grad L|_inf <= tol max(1, |grad f|_inf)`,
+//!   constraint violation `<= tol_constraint`, complementarity `<= tol`.
+//! * Written as init / step / terminate over a state struct, driven by a loop that
+//!   calls an observer after every iteration (progress output, logging).
+use crate::nlp::Nlp;
+use crate::qp::{QpStatus, QpSubproblem};
+use serde::{Deserialize, Serialize};
+
+/// SQP settings.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SqpSettings {
+    /// KKT tolerance (default 1e-6).
+    pub tol: f64,
+    /// Constraint-violation tolerance, in the NLP's (scaled) units (default 1e-6).
+    pub tol_constraint: f64,
+    /// Looser tolerance for the "acceptable" status (default 1e-4).
+    pub tol_acceptable: f64,
+    /// Iteration limit (default 300).
+    pub max_iter: usize,
+    /// Wall-time limit, s (default 60).
+    pub max_time_s: f64,
+    /// Hessian approximation (default: finite-difference element Hessians where the NLP
+    /// provides element Lagrangians, partitioned BFGS otherwise).
+    pub hessian: HessianKind,
+}
+
+/// Which Hessian of the Lagrangian the QP uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum HessianKind {
+    /// Element Hessians by second-order finite differences of the element Lagrangians,
+    /// eigenvalues clipped positive ("convexified exact" Hessian); BFGS where unavailable.
+    #[default]
+    ExactElements,
+    /// Partitioned damped BFGS only.
+    Bfgs,
+}
+
+impl Default for SqpSettings {
+    fn default() -> Self {
+        SqpSettings { tol: 1e-6, tol_constraint: 1e-6, tol_acceptable: 1e-4, max_iter: 300, max_time_s: 60.0, hessian: HessianKind::ExactElements }
+    }
+}
+
+/// Final status of a solve.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SqpStatus {
+    /// KKT conditions met to `tol`.
+    Optimal,
+    /// Stopped (line search or iteration limit) at a point meeting `tol_acceptable`.
+    Acceptable,
+    /// Iteration limit.
+    IterationLimit,
+    /// Time limit.
+    TimeLimit,
+    /// The elastic QP could not reduce the constraint violation: locally infeasible.
+    LocallyInfeasible {
+        /// The most violated constraint.
+        most_violated: String,
+        /// Its violation.
+        violation: f64,
+    },
+    /// The line search found no acceptable step.
+    LineSearchFailure,
+    /// Clarabel failed on the QP.
+    QpFailure(String),
+    /// A model evaluation produced a non-finite number.
+    NonFinite,
+}
+
+impl SqpStatus {
+    /// Short name.
+    pub fn name(&self) -> &'static str {
+        match self {
+            SqpStatus::Optimal => "optimal",
+            SqpStatus::Acceptable => "acceptable",
+            SqpStatus::IterationLimit => "iteration_limit",
+            SqpStatus::TimeLimit => "time_limit",
+            SqpStatus::LocallyInfeasible { .. } => "locally_infeasible",
+            SqpStatus::LineSearchFailure => "line_search_failure",
+            SqpStatus::QpFailure(_) => "qp_failure",
+            SqpStatus::NonFinite => "non_finite",
+        }
+    }
+    /// Whether the result is a usable optimum.
+    pub fn success(&self) -> bool {
+        matches!(self, SqpStatus::Optimal | SqpStatus::Acceptable)
+    }
+}
+
+/// What the observer sees after each iteration.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IterationInfo {
+    /// Iteration number (1-based).
+    pub iteration: usize,
+    /// Objective.
+    pub objective: f64,
+    /// Largest constraint violation.
+    pub violation: f64,
+    /// Scaled stationarity.
+    pub kkt: f64,
+    /// Step length taken.
+    pub step: f64,
+    /// Whether the elastic QP was used.
+    pub elastic: bool,
+}
+
+/// Result of a solve: always the best iterate, with its status.
+#[derive(Debug, Clone)]
+pub struct SqpResult {
+    /// Status.
+    pub status: SqpStatus,
+    /// The final (best) iterate.
+    pub x: Vec<f64>,
+    /// Objective there.
+    pub objective: f64,
+    /// Largest constraint violation there.
+    pub violation: f64,
+    /// Scaled stationarity there.
+    pub kkt: f64,
+    /// Equality multipliers.
+    pub lambda: Vec<f64>,
+    /// Inequality multipliers.
+    pub mu: Vec<f64>,
+    /// Iterations.
+    pub iterations: usize,
+    /// Wall time, s.
+    pub time_s: f64,
+    /// Time in Clarabel, s.
+    pub qp_time_s: f64,
+    /// Time in NLP function and derivative evaluations, s.
+    pub eval_time_s: f64,
+}
+
+struct State {
+    x: Vec<f64>,
+    f: f64,
+    grad: Vec<f64>,
+    ceq: Vec<f64>,
+    cin: Vec<f64>,
+    jac: Vec<f64>,
+    lambda: Vec<f64>,
+    mu: Vec<f64>,
+    mu_lo: Vec<f64>,
+    mu_hi: Vec<f64>,
+}
+
+/// The solver.
+#[derive(Debug)]
+pub struct Sqp<'a, P: Nlp + ?Sized> {
+    nlp: &'a P,
+    settings: SqpSettings,
+    structure: Vec<(usize, usize)>,
+    blocks: Vec<Vec<usize>>,
+    // for each Jacobian entry: (element, local column) of the row's element
+    entry_elem: Vec<(usize, usize)>,
+    hess_entries: Vec<(usize, usize)>,
+    b: Vec<nalgebra::DMatrix<f64>>,
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+    eval_time: f64,
+}
+
+impl std::fmt::Debug for State {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "State(f {})", self.f)
+    }
+}
+
+fn inf_norm(v: &[f64]) -> f64 {
+    v.iter().fold(0.0f64, |m, x| m.max(x.abs()))
+}
+
+impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
+    /// Prepares a solver for an NLP.
+    pub fn new(nlp: &'a P, settings: SqpSettings) -> Self {
+        let n = nlp.n();
+        let elements = nlp.elements();
+        let structure = nlp.jacobian_structure();
+        let m = nlp.m_eq() + nlp.m_ineq();
+        let mut row_elem = vec![usize::MAX; m];
+        let mut blocks = Vec::with_capacity(elements.len());
+        for (e, (vars, rows)) in elements.iter().enumerate() {
+            for &r in rows {
+                row_elem[r] = e;
+            }
+            blocks.push(vars.clone());
+        }
+        // a variable in no element gets an element of its own
+        let mut covered = vec![false; n];
+        for b in &blocks {
+            for &i in b {
+                covered[i] = true;
+            }
+        }
+        for (i, c) in covered.iter().enumerate() {
+            if !c {
+                blocks.push(vec![i]);
+            }
+        }
+        let entry_elem: Vec<(usize, usize)> = structure
+            .iter()
+            .map(|&(r, c)| {
+                let e = row_elem[r];
+                let local = if e == usize::MAX { usize::MAX } else { blocks[e].iter().position(|&v| v == c).unwrap_or(usize::MAX) };
+                (e, local)
+            })
+            .collect();
+        let mut hess_entries = Vec::new();
+        for b in &blocks {
+            for (a, &i) in b.iter().enumerate() {
+                for &j in &b[a..] {
+                    hess_entries.push((i.min(j), i.max(j)));
+                }
+            }
+        }
+        // variables shared by several elements: split the initial identity among them
+        let mut share = vec![0usize; n];
+        for b in &blocks {
+            for &i in b {
+                share[i] += 1;
+            }
+        }
+        let b = blocks.iter().map(|bl| nalgebra::DMatrix::from_diagonal(&nalgebra::DVector::from_iterator(bl.len(), bl.iter().map(|&i| 1.0 / share[i] as f64)))).collect();
+        let (lo, hi) = nlp.bounds();
+        Sqp { nlp, settings, structure, blocks, entry_elem, hess_entries, b, lo, hi, eval_time: 0.0 }
+    }
+
+    fn evaluate(&mut self, x: Vec<f64>) -> State {
+        let t0 = std::time::Instant::now();
+        let p = self.nlp;
+        let (n, me, mi) = (p.n(), p.m_eq(), p.m_ineq());
+        let f = p.objective(&x);
+        let mut grad = vec![0.0; n];
+        p.gradient(&x, &mut grad);
+        let mut ceq = vec![0.0; me];
+        let mut cin = vec![0.0; mi];
+        p.constraints(&x, &mut ceq, &mut cin);
+        let mut jac = vec![0.0; self.structure.len()];
+        p.jacobian_values(&x, &mut jac);
+        self.eval_time += t0.elapsed().as_secs_f64();
+        State { x, f, grad, ceq, cin, jac, lambda: vec![0.0; me], mu: vec![0.0; mi], mu_lo: vec![0.0; n], mu_hi: vec![0.0; n] }
+    }
+
+    fn merit_parts(&mut self, x: &[f64]) -> (f64, f64, bool) {
+        let t0 = std::time::Instant::now();
+        let p = self.nlp;
+        let f = p.objective(x);
+        let mut ceq = vec![0.0; p.m_eq()];
+        let mut cin = vec![0.0; p.m_ineq()];
+        p.constraints(x, &mut ceq, &mut cin);
+        self.eval_time += t0.elapsed().as_secs_f64();
+        let v = ceq.iter().map(|c| c.abs()).sum::<f64>() + cin.iter().map(|g| (-g).max(0.0)).sum::<f64>();
+        let finite = f.is_finite() && v.is_finite();
+        (f, v, finite)
+    }
+
+    fn violation(s: &State) -> f64 {
+        inf_norm(&s.ceq).max(s.cin.iter().fold(0.0f64, |m, g| m.max(-g)))
+    }
+
+    /// Gradient of the Lagrangian with the given multipliers.
+    fn grad_lagrangian(&self, s: &State, lambda: &[f64], mu: &[f64], mu_lo: &[f64], mu_hi: &[f64]) -> Vec<f64> {
+        let me = self.nlp.m_eq();
+        let mut g = s.grad.clone();
+        for (k, &(r, c)) in self.structure.iter().enumerate() {
+            if r < me {
+                g[c] += s.jac[k] * lambda[r];
+            } else {
+                g[c] -= s.jac[k] * mu[r - me];
+            }
+        }
+        for i in 0..g.len() {
+            g[i] += mu_hi[i] - mu_lo[i];
+        }
+        g
+    }
+
+    /// Replaces every element matrix by its finite-difference Hessian (of the NLP's
+    /// element Lagrangian), with eigenvalues clipped to stay positive definite. Returns
+    /// false when the NLP does not provide element Lagrangians.
+    fn exact_hessians(&mut self, s: &State) -> bool {
+        let p = self.nlp;
+        let n_el = p.elements().len();
+        if self.settings.hessian == HessianKind::Bfgs || p.element_lagrangian(&s.x, 0, &s.lambda, &s.mu).is_none() {
+            return false;
+        }
+        let t0 = std::time::Instant::now();
+        let mut x = s.x.clone();
+        for e in 0..n_el.min(self.blocks.len()) {
+            let vars = self.blocks[e].clone();
+            let ne = vars.len();
+            let h: Vec<f64> = vars.iter().map(|&i| 1e-4 * (1.0 + s.x[i].abs())).collect();
+            let l = |x: &[f64]| p.element_lagrangian(x, e, &s.lambda, &s.mu).unwrap_or(f64::NAN);
+            let l0 = l(&x);
+            let mut li = vec![0.0; ne];
+            for a in 0..ne {
+                x[vars[a]] += h[a];
+                li[a] = l(&x);
+                x[vars[a]] = s.x[vars[a]];
+            }
+            let mut hm = nalgebra::DMatrix::<f64>::zeros(ne, ne);
+            for a in 0..ne {
+                for b in a..ne {
+                    x[vars[a]] += h[a];
+                    x[vars[b]] += h[b];
+                    let lab = l(&x);
+                    x[vars[a]] = s.x[vars[a]];
+                    x[vars[b]] = s.x[vars[b]];
+                    let v = (lab - li[a] - li[b] + l0) / (h[a] * h[b]);
+                    hm[(a, b)] = v;
+                    hm[(b, a)] = v;
+                }
+            }
+            if hm.iter().any(|v| !v.is_finite()) {
+                continue;
+            }
+            // convexify: clip eigenvalues at a small positive floor
+            let eig = nalgebra::SymmetricEigen::new(hm);
+            let top = eig.eigenvalues.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let floor = (1e-6 * top).max(1e-6);
+            let d = nalgebra::DMatrix::from_diagonal(&eig.eigenvalues.map(|v| v.abs().max(floor)));
+            self.b[e] = &eig.eigenvectors * d * eig.eigenvectors.transpose();
+        }
+        self.eval_time += t0.elapsed().as_secs_f64();
+        true
+    }
+
+    /// Gradient of every element's Lagrangian share in its local variables (bounds are
+    /// linear and carry no curvature).
+    fn element_gradients(&self, s: &State, lambda: &[f64], mu: &[f64]) -> Vec<Vec<f64>> {
+        let me = self.nlp.m_eq();
+        let n_elem_nlp = self.nlp.elements().len();
+        let mut g: Vec<Vec<f64>> = self.blocks.iter().map(|b| vec![0.0; b.len()]).collect();
+        for (e, ge) in g.iter_mut().enumerate().take(n_elem_nlp) {
+            self.nlp.element_objective_gradient(&s.x, e, ge);
+        }
+        for (k, &(r, _)) in self.structure.iter().enumerate() {
+            let (e, local) = self.entry_elem[k];
+            if e == usize::MAX || local == usize::MAX {
+                continue;
+            }
+            let m = if r < me { lambda[r] } else { -mu[r - me] };
+            g[e][local] += m * s.jac[k];
+        }
+        g
+    }
+
+    fn kkt(&self, s: &State) -> f64 {
+        let gl = self.grad_lagrangian(s, &s.lambda, &s.mu, &s.mu_lo, &s.mu_hi);
+        let stat = inf_norm(&gl) / inf_norm(&s.grad).max(1.0);
+        let comp = s.cin.iter().zip(&s.mu).fold(0.0f64, |m, (g, u)| m.max((g * u).abs()));
+        stat.max(comp)
+    }
+
+    fn hess_values(&self) -> Vec<f64> {
+        let mut v = Vec::with_capacity(self.hess_entries.len());
+        for (bi, b) in self.blocks.iter().enumerate() {
+            for a in 0..b.len() {
+                for c in a..b.len() {
+                    v.push(self.b[bi][(a, c)]);
+                }
+            }
+        }
+        v
+    }
+
+    /// Runs to termination, calling `observe` after every iteration.
+    pub fn solve(mut self, observe: &mut dyn FnMut(&IterationInfo)) -> SqpResult {
+        let t_start = std::time::Instant::now();
+        let p = self.nlp;
+        let (n, me, mi) = (p.n(), p.m_eq(), p.m_ineq());
+        let mut x0 = p.initial_guess();
+        for i in 0..n {
+            x0[i] = x0[i].clamp(self.lo[i], self.hi[i]);
+        }
+        let mut s = self.evaluate(x0);
+        let lo_idx: Vec<usize> = (0..n).collect();
+        let hi_idx: Vec<usize> = (0..n).collect();
+        let mut qp = QpSubproblem::new(n, me, mi, &self.hess_entries, &self.structure, lo_idx, hi_idx);
+        let mut nu = 1.0f64;
+        let mut filter: Vec<(f64, f64)> = Vec::new();
+        let theta_ref = (s.ceq.iter().map(|c| c.abs()).sum::<f64>() + s.cin.iter().map(|g| (-g).max(0.0)).sum::<f64>()).max(1.0);
+        let mut status = SqpStatus::IterationLimit;
+        let mut iterations = 0;
+        let finish = |s: &State, status: SqpStatus, it: usize, kkt: f64, qp_time: f64, eval_time: f64| SqpResult {
+            status,
+            x: s.x.clone(),
+            objective: s.f,
+            violation: Self::violation(s),
+            kkt,
+            lambda: s.lambda.clone(),
+            mu: s.mu.clone(),
+            iterations: it,
+            time_s: t_start.elapsed().as_secs_f64(),
+            qp_time_s: qp_time,
+            eval_time_s: eval_time,
+        };
+        if !(s.f.is_finite() && s.grad.iter().chain(&s.ceq).chain(&s.cin).chain(&s.jac).all(|v| v.is_finite())) {
+            return finish(&s, SqpStatus::NonFinite, 0, f64::NAN, 0.0, self.eval_time);
+        }
+        let mut kkt = f64::INFINITY;
+        // box trust region on the step (scaled variables): doubled after a full step,
+        // shrunk to the accepted length after a short one
+        let mut radius = std::env::var("TAILSIT_SQP_RADIUS").ok().and_then(|v| v.parse().ok()).unwrap_or(10.0f64);
+        let fixed_radius = std::env::var("TAILSIT_SQP_RADIUS").is_ok();
+        let mut scaled = vec![false; self.blocks.len()];
+        for it in 1..=self.settings.max_iter {
+            iterations = it;
+            if t_start.elapsed().as_secs_f64() > self.settings.max_time_s {
+                status = SqpStatus::TimeLimit;
+                break;
+            }
+            // QP
+            let d_lo: Vec<f64> = (0..n).map(|i| (self.lo[i] - s.x[i]).max(-radius)).collect();
+            let d_hi: Vec<f64> = (0..n).map(|i| (self.hi[i] - s.x[i]).min(radius)).collect();
+            let hv = self.hess_values();
+            let mut sol = qp.solve(&hv, &s.grad, &s.jac, &s.ceq, &s.cin, &d_lo, &d_hi);
+            let mut elastic = false;
+            if sol.status == QpStatus::Inaccurate {
+                // a nearly solved QP still gives a useful direction; the line search judges it
+                sol.status = QpStatus::Solved;
+            }
+            if sol.status != QpStatus::Solved {
+                elastic = true;
+                let nu_e = (10.0 * nu).max(100.0);
+                sol = qp.solve_elastic(&self.hess_entries, &hv, &s.grad, &self.structure, &s.jac, &s.ceq, &s.cin, &d_lo, &d_hi, nu_e);
+                if sol.status != QpStatus::Solved {
+                    status = SqpStatus::QpFailure(format!("{:?}", sol.status));
+                    break;
+                }
+            }
+            let d = sol.d.clone();
+            if std::env::var("TAILSIT_SQP_DEBUG").is_ok() {
+                let (mut bi, mut bv) = (0, 0.0f64);
+                for (i, v) in sol.lambda.iter().chain(sol.mu.iter()).enumerate() {
+                    if v.abs() > bv {
+                        bv = v.abs();
+                        bi = i;
+                    }
+                }
+                eprintln!("  qp {:?} {} it, |d| {:.2e}, nu {:.2e}, mult {:.2e} ({})", sol.status, sol.iterations, inf_norm(&d), nu, bv, p.constraint_name(bi));
+            }
+            // penalty parameter: above the multipliers of the (non-elastic) QP; it may
+            // come down slowly when they fall, so that round-off in the violation does not
+            // dominate the merit function near the solution
+            if !elastic {
+                let target = 2.0 * inf_norm(&sol.lambda).max(inf_norm(&sol.mu)) + 1.0;
+                if nu < target {
+                    nu = target;
+                } else if nu > 10.0 * target {
+                    nu = (0.25 * nu).max(target);
+                }
+            }
+            // filter line search (Fletcher-Leyffer; Waechter-Biegler's switching rule):
+            // a trial point is accepted if the filter does not dominate it and it reduces
+            // either the violation theta (l1) or, in f-type iterations, the objective (Armijo)
+            let theta0 = s.ceq.iter().map(|c| c.abs()).sum::<f64>() + s.cin.iter().map(|g| (-g).max(0.0)).sum::<f64>();
+            let f0 = s.f;
+            let gd: f64 = s.grad.iter().zip(&d).map(|(a, b)| a * b).sum();
+            let (theta_min, theta_max) = (1e-4 * theta_ref, 1e4 * theta_ref);
+            let tol_f = 10.0 * f64::EPSILON * f0.abs().max(1.0);
+            let judge = |alpha: f64, f: f64, v: f64, finite: bool, filter: &[(f64, f64)]| -> Option<bool> {
+                if !finite || v > theta_max {
+                    return None;
+                }
+                if filter.iter().any(|&(tj, fj)| !(v < (1.0 - 1e-5) * tj || f < fj - 1e-5 * tj)) {
+                    return None;
+                }
+                let switching = gd < 0.0 && alpha * (-gd).powf(2.3) > theta0.powf(1.1);
+                if switching && theta0 <= theta_min {
+                    return (f <= f0 + 1e-4 * alpha * gd + tol_f).then_some(true);
+                }
+                (v <= (1.0 - 1e-5) * theta0 || f <= f0 - 1e-5 * theta0 + tol_f).then_some(false)
+            };
+            let mut alpha = 1.0;
+            let mut accepted: Option<(Vec<f64>, bool)> = None;
+            // full step, then a second-order correction (against the Maratos effect):
+            // the QP again with the constraints' constant terms moved to x + d
+            let x_full: Vec<f64> = (0..n).map(|i| (s.x[i] + d[i]).clamp(self.lo[i], self.hi[i])).collect();
+            let (f1, v1, fin1) = self.merit_parts(&x_full);
+            if let Some(ft) = judge(1.0, f1, v1, fin1, &filter) {
+                accepted = Some((x_full, ft));
+            } else if fin1 && !elastic && v1 > theta0 {
+                let t0 = std::time::Instant::now();
+                let mut ce = vec![0.0; me];
+                let mut ci = vec![0.0; mi];
+                p.constraints(&x_full, &mut ce, &mut ci);
+                self.eval_time += t0.elapsed().as_secs_f64();
+                // c(x+d) - J d
+                let mut jd = vec![0.0; me + mi];
+                for (k, &(r, c)) in self.structure.iter().enumerate() {
+                    jd[r] += s.jac[k] * d[c];
+                }
+                let ce2: Vec<f64> = (0..me).map(|r| ce[r] - jd[r]).collect();
+                let ci2: Vec<f64> = (0..mi).map(|r| ci[r] - jd[me + r]).collect();
+                let soc = qp.solve(&hv, &s.grad, &s.jac, &ce2, &ci2, &d_lo, &d_hi);
+                if soc.status == QpStatus::Solved {
+                    let xs: Vec<f64> = (0..n).map(|i| (s.x[i] + soc.d[i]).clamp(self.lo[i], self.hi[i])).collect();
+                    let (f2, v2, fin2) = self.merit_parts(&xs);
+                    if let Some(ft) = judge(1.0, f2, v2, fin2, &filter) {
+                        accepted = Some((xs, ft));
+                    }
+                }
+            }
+            if accepted.is_none() {
+                alpha = 0.5;
+            }
+            for _ in 0..40 {
+                if accepted.is_some() || alpha < 1e-10 {
+                    break;
+                }
+                let xt: Vec<f64> = (0..n).map(|i| (s.x[i] + alpha * d[i]).clamp(self.lo[i], self.hi[i])).collect();
+                let (f, v, finite) = self.merit_parts(&xt);
+                if let Some(ft) = judge(alpha, f, v, finite, &filter) {
+                    accepted = Some((xt, ft));
+                    break;
+                }
+                alpha *= 0.5;
+            }
+            if accepted.is_none() && theta0 > 0.0 {
+                // feasibility restoration: the elastic QP's step, accepted if it reduces theta
+                let r = qp.solve_elastic(&self.hess_entries, &hv, &vec![0.0; n], &self.structure, &s.jac, &s.ceq, &s.cin, &d_lo, &d_hi, 1.0);
+                if r.status == QpStatus::Solved {
+                    let xr: Vec<f64> = (0..n).map(|i| (s.x[i] + r.d[i]).clamp(self.lo[i], self.hi[i])).collect();
+                    let (_, vr, fin) = self.merit_parts(&xr);
+                    if fin && vr < (1.0 - 1e-5) * theta0 {
+                        filter.push((theta0, f0));
+                        accepted = Some((xr, true));
+                        alpha = 1.0;
+                    }
+                }
+            }
+            if let Some((_, ft)) = &accepted {
+                if !ft {
+                    filter.push(((1.0 - 1e-5) * theta0, f0 - 1e-5 * theta0));
+                }
+            }
+            let accepted = accepted.map(|a| a.0);
+            let Some(xn) = accepted else {
+                // no progress possible along d
+                kkt = self.kkt(&s);
+                status = if kkt <= self.settings.tol_acceptable && Self::violation(&s) <= self.settings.tol_acceptable { SqpStatus::Acceptable } else { SqpStatus::LineSearchFailure };
+                break;
+            };
+            let mut sn = self.evaluate(xn);
+            if !(sn.f.is_finite() && sn.grad.iter().chain(&sn.jac).all(|v| v.is_finite())) {
+                status = SqpStatus::NonFinite;
+                break;
+            }
+            // multipliers: full QP multipliers (the step's)
+            sn.lambda = sol.lambda.clone();
+            sn.mu = sol.mu.clone();
+            sn.mu_lo = sol.mu_lo.clone();
+            sn.mu_hi = sol.mu_hi.clone();
+            if self.exact_hessians(&sn) {
+                let dn = inf_norm(&d);
+                if !fixed_radius {
+                    radius = if alpha >= 1.0 { (2.0 * radius).min(1e3) } else { (alpha.max(0.25) * dn).clamp(1e-4, radius) };
+                }
+                s = sn;
+                kkt = self.kkt(&s);
+                let viol = Self::violation(&s);
+                observe(&IterationInfo { iteration: it, objective: s.f, violation: viol, kkt, step: alpha, elastic });
+                if kkt <= self.settings.tol && viol <= self.settings.tol_constraint {
+                    status = SqpStatus::Optimal;
+                    break;
+                }
+                continue;
+            }
+            // partitioned damped BFGS, element by element
+            let ge_new = self.element_gradients(&sn, &sn.lambda, &sn.mu);
+            let ge_old = self.element_gradients(&s, &sn.lambda, &sn.mu);
+            for (bi, blk) in self.blocks.iter().enumerate() {
+                let sv = nalgebra::DVector::from_iterator(blk.len(), blk.iter().map(|&i| sn.x[i] - s.x[i]));
+                let mut yv = nalgebra::DVector::from_iterator(blk.len(), (0..blk.len()).map(|a| ge_new[bi][a] - ge_old[bi][a]));
+                let ss = sv.dot(&sv);
+                if ss < 1e-20 {
+                    continue;
+                }
+                let bm = &mut self.b[bi];
+                if !scaled[bi] {
+                    // Shanno-Phua initial scaling of the element
+                    let sy0 = sv.dot(&yv);
+                    if sy0 > 1e-16 {
+                        *bm = nalgebra::DMatrix::identity(blk.len(), blk.len()) * (yv.dot(&yv) / sy0).clamp(1e-4, 1e6);
+                        scaled[bi] = true;
+                    }
+                }
+                let bs = &*bm * &sv;
+                let sbs = sv.dot(&bs);
+                let sy = sv.dot(&yv);
+                if sy < 0.2 * sbs {
+                    let theta = 0.8 * sbs / (sbs - sy);
+                    yv = &yv * theta + &bs * (1.0 - theta);
+                }
+                let sy = sv.dot(&yv);
+                if sy > 1e-16 && sbs > 1e-16 {
+                    *bm += &yv * yv.transpose() / sy - &bs * bs.transpose() / sbs;
+                }
+            }
+            let dn = inf_norm(&d);
+            if !fixed_radius {
+                radius = if alpha >= 1.0 { (2.0 * radius).min(1e3) } else { (alpha.max(0.25) * dn).clamp(1e-4, radius) };
+            }
+            s = sn;
+            kkt = self.kkt(&s);
+            let viol = Self::violation(&s);
+            observe(&IterationInfo { iteration: it, objective: s.f, violation: viol, kkt, step: alpha, elastic });
+            if kkt <= self.settings.tol && viol <= self.settings.tol_constraint {
+                status = SqpStatus::Optimal;
+                break;
+            }
+            if elastic && it > 3 && viol > 1e-3 && alpha < 1e-3 {
+                let (row, v) = most_violated(&s);
+                status = SqpStatus::LocallyInfeasible { most_violated: p.constraint_name(row), violation: v };
+                break;
+            }
+        }
+        if status == SqpStatus::IterationLimit || status == SqpStatus::TimeLimit {
+            let viol = Self::violation(&s);
+            if kkt <= self.settings.tol_acceptable && viol <= self.settings.tol_acceptable {
+                status = SqpStatus::Acceptable;
+            }
+        }
+        finish(&s, status, iterations, kkt, qp.time_s, self.eval_time)
+    }
+}
+
+fn most_violated(s: &State) -> (usize, f64) {
+    let mut best = (0, 0.0);
+    for (i, c) in s.ceq.iter().enumerate() {
+        if c.abs() > best.1 {
+            best = (i, c.abs());
+        }
+    }
+    for (i, g) in s.cin.iter().enumerate() {
+        if -g > best.1 {
+            best = (s.ceq.len() + i, -g);
+        }
+    }
+    best
+}

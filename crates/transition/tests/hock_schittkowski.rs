@@ -1,0 +1,157 @@
+//! The SQP solver on standard small NLPs with known optima (Hock & Schittkowski).
+use tailsit_transition::nlp::{fd_jacobian_values, Nlp};
+use tailsit_transition::{Sqp, SqpSettings, SqpStatus};
+
+struct Hs {
+    name: &'static str,
+    n: usize,
+    me: usize,
+    mi: usize,
+    x0: Vec<f64>,
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+    f: fn(&[f64]) -> f64,
+    c: fn(&[f64], &mut [f64], &mut [f64]),
+    f_star: f64,
+    x_star: Vec<f64>,
+}
+
+impl Nlp for Hs {
+    fn n(&self) -> usize {
+        self.n
+    }
+    fn m_eq(&self) -> usize {
+        self.me
+    }
+    fn m_ineq(&self) -> usize {
+        self.mi
+    }
+    fn bounds(&self) -> (Vec<f64>, Vec<f64>) {
+        (self.lo.clone(), self.hi.clone())
+    }
+    fn initial_guess(&self) -> Vec<f64> {
+        self.x0.clone()
+    }
+    fn objective(&self, x: &[f64]) -> f64 {
+        (self.f)(x)
+    }
+    fn gradient(&self, x: &[f64], g: &mut [f64]) {
+        for i in 0..self.n {
+            let h = 1e-6 * (1.0 + x[i].abs());
+            let mut xp = x.to_vec();
+            xp[i] += h;
+            let fp = (self.f)(&xp);
+            xp[i] -= 2.0 * h;
+            g[i] = (fp - (self.f)(&xp)) / (2.0 * h);
+        }
+    }
+    fn constraints(&self, x: &[f64], eq: &mut [f64], ineq: &mut [f64]) {
+        (self.c)(x, eq, ineq)
+    }
+    fn jacobian_structure(&self) -> Vec<(usize, usize)> {
+        (0..self.me + self.mi).flat_map(|r| (0..self.n).map(move |c| (r, c))).collect()
+    }
+    fn jacobian_values(&self, x: &[f64], v: &mut [f64]) {
+        let s = self.jacobian_structure();
+        fd_jacobian_values(self, x, &s, v, true);
+    }
+}
+
+const INF: f64 = f64::INFINITY;
+
+fn problems() -> Vec<Hs> {
+    vec![
+        Hs {
+            name: "HS6",
+            n: 2,
+            me: 1,
+            mi: 0,
+            x0: vec![-1.2, 1.0],
+            lo: vec![-INF; 2],
+            hi: vec![INF; 2],
+            f: |x| (1.0 - x[0]).powi(2),
+            c: |x, e, _| e[0] = 10.0 * (x[1] - x[0] * x[0]),
+            f_star: 0.0,
+            x_star: vec![1.0, 1.0],
+        },
+        Hs {
+            name: "HS21",
+            n: 2,
+            me: 0,
+            mi: 1,
+            x0: vec![-1.0, -1.0],
+            lo: vec![2.0, -50.0],
+            hi: vec![50.0, 50.0],
+            f: |x| 0.01 * x[0] * x[0] + x[1] * x[1] - 100.0,
+            c: |x, _, i| i[0] = 10.0 * x[0] - x[1] - 10.0,
+            f_star: -99.96,
+            x_star: vec![2.0, 0.0],
+        },
+        Hs {
+            name: "HS35",
+            n: 3,
+            me: 0,
+            mi: 1,
+            x0: vec![0.5, 0.5, 0.5],
+            lo: vec![0.0; 3],
+            hi: vec![INF; 3],
+            f: |x| 9.0 - 8.0 * x[0] - 6.0 * x[1] - 4.0 * x[2] + 2.0 * x[0] * x[0] + 2.0 * x[1] * x[1] + x[2] * x[2] + 2.0 * x[0] * x[1] + 2.0 * x[0] * x[2],
+            c: |x, _, i| i[0] = 3.0 - x[0] - x[1] - 2.0 * x[2],
+            f_star: 1.0 / 9.0,
+            x_star: vec![4.0 / 3.0, 7.0 / 9.0, 4.0 / 9.0],
+        },
+        Hs {
+            name: "HS71",
+            n: 4,
+            me: 1,
+            mi: 1,
+            x0: vec![1.0, 5.0, 5.0, 1.0],
+            lo: vec![1.0; 4],
+            hi: vec![5.0; 4],
+            f: |x| x[0] * x[3] * (x[0] + x[1] + x[2]) + x[2],
+            c: |x, e, i| {
+                e[0] = x.iter().map(|v| v * v).sum::<f64>() - 40.0;
+                i[0] = x.iter().product::<f64>() - 25.0;
+            },
+            f_star: 17.014_017_3,
+            x_star: vec![1.0, 4.742_999_6, 3.821_149_9, 1.379_408_3],
+        },
+    ]
+}
+
+#[test]
+fn sqp_solves_hock_schittkowski_problems() {
+    for p in problems() {
+        let r = Sqp::new(&p, SqpSettings::default()).solve(&mut |_| {});
+        let dx = r.x.iter().zip(&p.x_star).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        println!("{}: {:?} in {} iterations, f = {:.8} (f* = {:.8}), |x - x*| = {:.2e}, violation {:.1e}", p.name, r.status, r.iterations, r.objective, p.f_star, dx, r.violation);
+        assert_eq!(r.status, SqpStatus::Optimal, "{}", p.name);
+        assert!((r.objective - p.f_star).abs() < 1e-5 * (1.0 + p.f_star.abs()), "{}: f = {}", p.name, r.objective);
+        assert!(dx < 1e-4, "{}: x = {:?}", p.name, r.x);
+    }
+}
+
+#[test]
+fn inconsistent_constraints_are_reported_not_panicked() {
+    // x0 + x1 = 1 and x0 + x1 = 3 cannot both hold
+    let p = Hs {
+        name: "inconsistent",
+        n: 2,
+        me: 2,
+        mi: 0,
+        x0: vec![0.0, 0.0],
+        lo: vec![-10.0; 2],
+        hi: vec![10.0; 2],
+        f: |x| x[0] * x[0] + x[1] * x[1],
+        c: |x, e, _| {
+            e[0] = x[0] + x[1] - 1.0;
+            e[1] = x[0] + x[1] - 3.0;
+        },
+        f_star: 0.0,
+        x_star: vec![0.0, 0.0],
+    };
+    let r = Sqp::new(&p, SqpSettings { max_iter: 50, ..Default::default() }).solve(&mut |_| {});
+    println!("inconsistent: {:?} after {} iterations, violation {}", r.status, r.iterations, r.violation);
+    assert!(!r.status.success());
+    assert!(r.violation > 0.5);
+}
