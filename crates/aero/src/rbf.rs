@@ -218,7 +218,10 @@ impl<const D: usize, const K: usize> RbfNetwork<D, K> {
 
     /// Largest output weight magnitude (a conditioning indicator).
     pub fn max_weight(&self) -> f64 {
-        self.weights.iter().flat_map(|w| w.iter()).fold(0.0f64, |m, v| m.max(v.abs()))
+        self.weights
+            .iter()
+            .flat_map(|w| w.iter())
+            .fold(0.0f64, |m, v| m.max(v.abs()))
     }
 
     /// Number of centres.
@@ -257,7 +260,8 @@ mod tests {
         let s = RbfSettings {
             spread: 0.3,
             max_centres: 30,
-            goal: 0.0, rcond: 1e-12,
+            goal: 0.0,
+            rcond: 1e-12,
         };
         let net = RbfNetwork::train(&x, &y, &s).unwrap();
         // 29 centres and the bias span the 30 training values

@@ -30,6 +30,42 @@ enum Cmd {
     Trim(TrimArgs),
     /// Simulate from a trim or a state with held or scheduled controls.
     Simulate(SimArgs),
+    /// Optimal outbound or inbound transition (Section V of the paper), by SQP.
+    Transition(TransitionArgs),
+}
+
+#[derive(Args, Debug)]
+#[command(allow_negative_numbers = true)]
+struct TransitionArgs {
+    #[command(flatten)]
+    vehicle: VehicleArgs,
+    /// outbound (hover to forward flight) or inbound (forward flight to hover).
+    #[arg(long, default_value = "outbound")]
+    direction: tailsit_transition::Direction,
+    /// Weights of (11): fastest = (1,0,1e-3,1e-7), flat = (0.1,1,0.1,1e-5), or W1,W2,W3,W4.
+    #[arg(long, default_value = "fastest")]
+    weights: tailsit_transition::Weights,
+    /// Forward-flight speed, m/s.
+    #[arg(long, default_value_t = 16.0)]
+    speed: f64,
+    /// Shooting intervals.
+    #[arg(long, default_value_t = 80)]
+    nodes: usize,
+    /// Initial guess of the final time, s.
+    #[arg(long, default_value_t = 5.0)]
+    t_f_guess: f64,
+    /// Print one line per SQP iteration.
+    #[arg(long)]
+    verbose: bool,
+    /// Write the time histories as CSV.
+    #[arg(long)]
+    csv: Option<PathBuf>,
+    /// Write the trajectory as MCAP (Foxglove).
+    #[arg(long)]
+    mcap: Option<PathBuf>,
+    /// Draw the trajectory figure (SVG).
+    #[arg(long)]
+    plot: Option<PathBuf>,
 }
 
 #[derive(Args, Debug)]
@@ -480,6 +516,120 @@ fn run_sim(a: SimArgs) -> Result<(), Failure> {
     Ok(())
 }
 
+fn run_transition(a: TransitionArgs) -> Result<(), Failure> {
+    use tailsit_transition::*;
+    let vehicle = load_vehicle(&a.vehicle)?;
+    let settings = TransitionSettings {
+        direction: a.direction,
+        speed_m_s: finite("speed", a.speed)?,
+        weights: a.weights,
+        nodes: a.nodes,
+        t_f_guess_s: finite("t-f-guess", a.t_f_guess)?,
+        ..Default::default()
+    };
+    let bar = if a.verbose {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::new_spinner()
+    };
+    bar.set_message("SQP");
+    let verbose = a.verbose;
+    let r = solve_transition(&vehicle, settings, SqpSettings::default(), &mut |i| {
+        if verbose {
+            println!(
+                "iter {:4}  J {:.6}  violation {:.2e}  kkt {:.2e}  step {:.3}{}",
+                i.iteration,
+                i.objective,
+                i.violation,
+                i.kkt,
+                i.step,
+                if i.elastic { "  (elastic)" } else { "" }
+            );
+        } else {
+            bar.set_message(format!("SQP iteration {} (kkt {:.1e})", i.iteration, i.kkt));
+            bar.tick();
+        }
+    })
+    .map_err(input)?;
+    bar.finish_and_clear();
+    let replay = solve::replay_end_difference(&vehicle, &r, 10).map_err(solver)?;
+    println!(
+        "tailsit transition: {:?} {} with {} (weights {:?}, {} nodes)",
+        settings.direction,
+        vehicle.spec.name,
+        vehicle.hld(),
+        settings.weights.0,
+        settings.nodes
+    );
+    println!(
+        "status: {} after {} SQP iterations, KKT {:.1e}, violation {:.1e}",
+        r.status.name(),
+        r.iterations,
+        r.kkt,
+        r.violation
+    );
+    println!("t_f {:.3} s, objective {:.5}, largest altitude change {:.3} m, smallest rate of climb {:.3} m/s, mean throttle {:.2} V", r.t_f_s, r.objective, r.max_altitude_change_m(), r.min_climb_rate_m_s(), r.mean_throttle_v());
+    let (lo, hi) = vehicle.wing_stall_rad();
+    let worst_stall = r
+        .nodes
+        .iter()
+        .map(|n| {
+            (n.diag.alpha_wing_immersed_rad - lo)
+                .min(hi - n.diag.alpha_wing_immersed_rad)
+                .to_degrees()
+        })
+        .fold(f64::INFINITY, f64::min);
+    let tl = vehicle.spec.limits.tail_alpha_deg;
+    let worst_tail = r
+        .nodes
+        .iter()
+        .map(|n| {
+            (n.diag.alpha_tail_rad.to_degrees() - tl[0])
+                .min(tl[1] - n.diag.alpha_tail_rad.to_degrees())
+        })
+        .fold(f64::INFINITY, f64::min);
+    println!(
+        "worst margins: immersed-wing stall {:.3} deg, tail stall {:.3} deg",
+        worst_stall, worst_tail
+    );
+    println!("solve time {:.3} s (Clarabel {:.3} s, model and derivatives {:.3} s); open-loop replay at 10x finer steps: end-state difference {:.3e}", r.time_s, r.qp_time_s, r.eval_time_s, replay);
+    if let Some(p) = &a.csv {
+        write_atomic(p, |w| output::write_transition_csv(w, &vehicle, &r))
+            .with_context(|| format!("writing {}", p.display()))
+            .map_err(input)?;
+        println!("wrote {}", p.display());
+    }
+    if let Some(p) = &a.mcap {
+        let mut m = McapLog::create(p).map_err(input)?;
+        for n in &r.nodes {
+            m.log(&output::node_sample(&vehicle, n)).map_err(input)?;
+        }
+        m.finish().map_err(input)?;
+        println!("wrote {}", p.display());
+    }
+    if let Some(p) = &a.plot {
+        let svg = tailsit_cli::plot::transition_svg(
+            &r,
+            &format!(
+                "{:?} transition ({}, weights {:?})",
+                settings.direction,
+                vehicle.hld(),
+                settings.weights.0
+            ),
+        )
+        .map_err(input)?;
+        write_atomic(p, |w| std::io::Write::write_all(w, svg.as_bytes())).map_err(input)?;
+        println!("wrote {}", p.display());
+    }
+    if !r.status.success() {
+        return Err(solver(anyhow::anyhow!(
+            "the SQP did not converge: {} (best iterate written)",
+            r.status.name()
+        )));
+    }
+    Ok(())
+}
+
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(c) => c,
@@ -504,6 +654,7 @@ fn main() -> ExitCode {
     let r = match cli.cmd {
         Cmd::Trim(a) => run_trim(a),
         Cmd::Simulate(a) => run_sim(a),
+        Cmd::Transition(a) => run_transition(a),
     };
     match r {
         Ok(()) => ExitCode::SUCCESS,

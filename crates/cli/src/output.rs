@@ -191,3 +191,61 @@ pub fn sim_row(s: &Sample) -> Vec<String> {
     v.extend(diag_values(&s.diag));
     v.iter().map(|f| format!("{f}")).collect()
 }
+
+/// Column names of a transition CSV.
+pub fn transition_columns() -> Vec<String> {
+    let mut c = sim_columns();
+    c.extend(
+        [
+            "elevator_rate_deg_s",
+            "throttle_rate_v_s",
+            "margin_wing_stall_deg",
+            "margin_tail_stall_deg",
+            "margin_climb_rate_m_s",
+        ]
+        .iter()
+        .map(|s| s.to_string()),
+    );
+    c
+}
+
+/// A transition node as a simulation sample (state derivative recomputed).
+pub fn node_sample(v: &tailsit_dynamics::Vehicle, n: &tailsit_transition::solve::Node) -> Sample {
+    use tailsit_dynamics::Dynamics;
+    let (xd, diag) = v.derivative(&n.state, &n.control);
+    Sample {
+        time_s: n.time_s,
+        state: n.state,
+        control: n.control,
+        derivative: xd,
+        diag,
+    }
+}
+
+/// Writes a transition's nodes as CSV.
+pub fn write_transition_csv(
+    w: &mut impl Write,
+    v: &tailsit_dynamics::Vehicle,
+    r: &tailsit_transition::TransitionResult,
+) -> std::io::Result<()> {
+    writeln!(w, "{}", transition_columns().join(","))?;
+    let (lo, hi) = v.wing_stall_rad();
+    let t = v.spec.limits.tail_alpha_deg;
+    for n in &r.nodes {
+        let s = node_sample(v, n);
+        let mut row = sim_row(&s);
+        let a = n.diag.alpha_wing_immersed_rad;
+        let at = n.diag.alpha_tail_rad.to_degrees();
+        for x in [
+            n.rates[0].to_degrees(),
+            n.rates[1],
+            (a - lo).min(hi - a).to_degrees(),
+            (at - t[0]).min(t[1] - at),
+            n.state.climb_rate_m_s() - v.spec.limits.min_climb_rate_m_s,
+        ] {
+            row.push(format!("{x}"));
+        }
+        writeln!(w, "{}", row.join(","))?;
+    }
+    Ok(())
+}

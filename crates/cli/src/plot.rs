@@ -191,3 +191,146 @@ pub fn write_trim_envelope_svg(path: &Path, grid: &TrimGrid, title: &str) -> Res
     crate::atomic::write_atomic(path, |w| std::io::Write::write_all(w, svg.as_bytes()))
         .map_err(|e| PlotError(e.to_string()))
 }
+
+type NodeValue = Box<dyn Fn(&tailsit_transition::solve::Node) -> f64>;
+
+/// The transition figure of the paper (Fig. 4-6): the X-H trajectory with the pitch
+/// attitude drawn as arrows every 0.1 t_f, and panels of airspeed, pitch, elevator,
+/// throttle and immersed-wing angle of attack against time.
+pub fn transition_svg(
+    r: &tailsit_transition::TransitionResult,
+    title: &str,
+) -> Result<String, PlotError> {
+    let mut buf = String::new();
+    {
+        let root = SVGBackend::with_string(&mut buf, (900, 1200)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| PlotError(e.to_string()))?;
+        let root = root
+            .titled(title, ("sans-serif", 20))
+            .map_err(|e| PlotError(e.to_string()))?;
+        let (top, bottom) = root.split_vertically(420);
+        let e =
+            |e: plotters::drawing::DrawingAreaErrorKind<std::io::Error>| PlotError(e.to_string());
+        let xs: Vec<f64> = r.nodes.iter().map(|n| n.state.x_m()).collect();
+        let hs: Vec<f64> = r.nodes.iter().map(|n| n.state.h_m()).collect();
+        let (x0, x1) = (
+            xs.iter().cloned().fold(f64::INFINITY, f64::min),
+            xs.iter().cloned().fold(f64::NEG_INFINITY, f64::max),
+        );
+        let (h0, h1) = (
+            hs.iter().cloned().fold(f64::INFINITY, f64::min),
+            hs.iter().cloned().fold(f64::NEG_INFINITY, f64::max),
+        );
+        let span = (x1 - x0).max(h1 - h0).max(1.0);
+        let arrow = 0.05 * span;
+        let mut chart = ChartBuilder::on(&top)
+            .margin(10)
+            .x_label_area_size(35)
+            .y_label_area_size(50)
+            .build_cartesian_2d(
+                (x0 - 2.0 * arrow)..(x1 + 2.0 * arrow),
+                (h0 - 2.0 * arrow).min(-1.0)..(h1 + 2.0 * arrow).max(1.0),
+            )
+            .map_err(e)?;
+        chart
+            .configure_mesh()
+            .x_desc("X, m")
+            .y_desc("H, m")
+            .draw()
+            .map_err(e)?;
+        chart
+            .draw_series(LineSeries::new(
+                xs.iter().cloned().zip(hs.iter().cloned()),
+                BLACK.stroke_width(1),
+            ))
+            .map_err(e)?;
+        // attitude arrows every 0.1 t_f (linear interpolation between nodes)
+        for k in 0..=10 {
+            let t = r.t_f_s * k as f64 / 10.0;
+            let i = r
+                .nodes
+                .partition_point(|n| n.time_s < t)
+                .clamp(1, r.nodes.len() - 1);
+            let (a, b) = (&r.nodes[i - 1], &r.nodes[i]);
+            let w = if b.time_s > a.time_s {
+                ((t - a.time_s) / (b.time_s - a.time_s)).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            let lerp = |p: f64, q: f64| p + w * (q - p);
+            let (x, h, th) = (
+                lerp(a.state.x_m(), b.state.x_m()),
+                lerp(a.state.h_m(), b.state.h_m()),
+                lerp(a.state.theta_rad(), b.state.theta_rad()),
+            );
+            let tip = (x + arrow * th.cos(), h + arrow * th.sin());
+            let back = th + std::f64::consts::PI;
+            let hw = 0.35 * arrow;
+            let wing1 = (
+                tip.0 + hw * (back + 0.4).cos(),
+                tip.1 + hw * (back + 0.4).sin(),
+            );
+            let wing2 = (
+                tip.0 + hw * (back - 0.4).cos(),
+                tip.1 + hw * (back - 0.4).sin(),
+            );
+            let col = RGBColor(200, 40, 40);
+            chart
+                .draw_series(std::iter::once(PathElement::new(
+                    vec![(x, h), tip],
+                    col.stroke_width(2),
+                )))
+                .map_err(e)?;
+            chart
+                .draw_series(std::iter::once(PathElement::new(
+                    vec![wing1, tip, wing2],
+                    col.stroke_width(2),
+                )))
+                .map_err(e)?;
+        }
+        let panels = bottom.split_evenly((5, 1));
+        let series: [(&str, NodeValue); 5] = [
+            ("airspeed, m/s", Box::new(|n| n.state.airspeed_m_s())),
+            (
+                "pitch theta, deg",
+                Box::new(|n| n.state.theta_rad().to_degrees()),
+            ),
+            (
+                "elevator, deg",
+                Box::new(|n| n.control.elevator_rad().to_degrees()),
+            ),
+            ("throttle, V", Box::new(|n| n.control.throttle_v())),
+            (
+                "immersed-wing alpha, deg",
+                Box::new(|n| n.diag.alpha_wing_immersed_rad.to_degrees()),
+            ),
+        ];
+        for (area, (label, f)) in panels.iter().zip(series.iter()) {
+            let ys: Vec<f64> = r.nodes.iter().map(f).collect();
+            let (lo, hi) = (
+                ys.iter().cloned().fold(f64::INFINITY, f64::min),
+                ys.iter().cloned().fold(f64::NEG_INFINITY, f64::max),
+            );
+            let pad = ((hi - lo) * 0.1).max(0.5);
+            let mut c = ChartBuilder::on(area)
+                .margin(6)
+                .x_label_area_size(25)
+                .y_label_area_size(50)
+                .build_cartesian_2d(0.0..r.t_f_s.max(1e-3), (lo - pad)..(hi + pad))
+                .map_err(e)?;
+            c.configure_mesh()
+                .y_desc(*label)
+                .x_desc("time, s")
+                .label_style(("sans-serif", 10))
+                .draw()
+                .map_err(e)?;
+            c.draw_series(LineSeries::new(
+                r.nodes.iter().map(|n| n.time_s).zip(ys.iter().cloned()),
+                RGBColor(30, 60, 160).stroke_width(2),
+            ))
+            .map_err(e)?;
+        }
+        root.present().map_err(|e| PlotError(e.to_string()))?;
+    }
+    Ok(buf)
+}

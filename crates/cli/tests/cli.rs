@@ -188,3 +188,51 @@ fn simulate_writes_csv_and_mcap_that_reads_back() {
     assert!((last_x - 10.0).abs() < 1e-3, "x after 1 s: {last_x}");
     assert_eq!(summary.stats.unwrap().message_count, 5 * 101);
 }
+
+#[test]
+fn transition_writes_csv_mcap_and_svg() {
+    let (csv, mc, svg) = (tmp("t.csv"), tmp("t.mcap"), tmp("t.svg"));
+    let out = bin()
+        .args([
+            "transition",
+            "--direction",
+            "outbound",
+            "--nodes",
+            "20",
+            "--csv",
+        ])
+        .arg(&csv)
+        .arg("--mcap")
+        .arg(&mc)
+        .arg("--plot")
+        .arg(&svg)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{stdout} {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for k in ["status: optimal", "t_f", "replay", "worst margins"] {
+        assert!(stdout.contains(k), "'{k}' missing: {stdout}");
+    }
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    assert!(header.contains(&"margin_wing_stall_deg") && header.contains(&"throttle_rate_v_s"));
+    assert_eq!(text.lines().count(), 1 + 21);
+    let bytes = std::fs::read(&mc).unwrap();
+    let summary = mcap::Summary::read(&bytes).unwrap().expect("summary");
+    assert_eq!(summary.stats.unwrap().message_count, 5 * 21);
+    assert!(std::fs::read_to_string(&svg).unwrap().starts_with("<svg"));
+    let bad = bin()
+        .args(["transition", "--weights", "1,2"])
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(2));
+    let bad = bin()
+        .args(["transition", "--speed", "50"])
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(2));
+}

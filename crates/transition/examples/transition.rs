@@ -4,20 +4,62 @@ use tailsit_dynamics::Vehicle;
 use tailsit_transition::*;
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let a: Vec<String> = std::env::args().collect();
-    let dir: Direction = a.get(1).map(|s| s.parse()).transpose()?.unwrap_or(Direction::Outbound);
+    let dir: Direction = a
+        .get(1)
+        .map(|s| s.parse())
+        .transpose()?
+        .unwrap_or(Direction::Outbound);
     let hld = a.get(2).map(|s| s.parse()).transpose()?.unwrap_or_default();
-    let w: Weights = a.get(3).map(|s| s.parse()).transpose()?.unwrap_or(Weights::FASTEST);
+    let w: Weights = a
+        .get(3)
+        .map(|s| s.parse())
+        .transpose()?
+        .unwrap_or(Weights::FASTEST);
     let nodes: usize = a.get(4).map(|s| s.parse()).transpose()?.unwrap_or(40);
     let v = Vehicle::reference(hld)?;
     let tfg: f64 = a.get(5).map(|s| s.parse()).transpose()?.unwrap_or(5.0);
-    let s = TransitionSettings { direction: dir, weights: w, nodes, t_f_guess_s: tfg, ..Default::default() };
-    let sq = SqpSettings { hessian: if std::env::var("BFGS").is_ok() { sqp::HessianKind::Bfgs } else { sqp::HessianKind::ExactElements }, ..Default::default() };
-    let r = solve_transition(&v, s, sq, &mut |i| if std::env::var("V").is_ok() { println!("{:3} f {:.6} viol {:.2e} kkt {:.2e} step {:.3} {}", i.iteration, i.objective, i.violation, i.kkt, i.step, if i.elastic {"elastic"} else {""}) })?;
+    let s = TransitionSettings {
+        direction: dir,
+        weights: w,
+        nodes,
+        t_f_guess_s: tfg,
+        ..Default::default()
+    };
+    let sq = SqpSettings {
+        hessian: if std::env::var("BFGS").is_ok() {
+            sqp::HessianKind::Bfgs
+        } else {
+            sqp::HessianKind::ExactElements
+        },
+        ..Default::default()
+    };
+    let r = solve_transition(&v, s, sq, &mut |i| {
+        if std::env::var("V").is_ok() {
+            println!(
+                "{:3} f {:.6} viol {:.2e} kkt {:.2e} step {:.3} {}",
+                i.iteration,
+                i.objective,
+                i.violation,
+                i.kkt,
+                i.step,
+                if i.elastic { "elastic" } else { "" }
+            )
+        }
+    })?;
     println!("{:?} in {} iterations, {:.3} s (QP {:.3} s, evals {:.3} s); t_f {:.3} s, J {:.5}, viol {:.1e}, kkt {:.1e}", r.status, r.iterations, r.time_s, r.qp_time_s, r.eval_time_s, r.t_f_s, r.objective, r.violation, r.kkt);
-    println!("max dH {:.3} m, max climb {:.3} m, min climb rate {:.3} m/s, mean throttle {:.2} V", r.max_altitude_change_m(), r.max_climb_m(), r.min_climb_rate_m_s(), r.mean_throttle_v());
+    println!(
+        "max dH {:.3} m, max climb {:.3} m, min climb rate {:.3} m/s, mean throttle {:.2} V",
+        r.max_altitude_change_m(),
+        r.max_climb_m(),
+        r.min_climb_rate_m_s(),
+        r.mean_throttle_v()
+    );
     for n in r.nodes.iter().step_by((nodes / 10).max(1)) {
         println!("t {:6.3} V {:6.2} theta {:6.1} H {:6.2} X {:6.2} de {:6.1} thr {:5.2} a_im {:6.1} a_t {:6.1}", n.time_s, n.state.airspeed_m_s(), n.state.theta_rad().to_degrees(), n.state.h_m(), n.state.x_m(), n.control.elevator_rad().to_degrees(), n.control.throttle_v(), n.diag.alpha_wing_immersed_rad.to_degrees(), n.diag.alpha_tail_rad.to_degrees());
     }
-    println!("replay end difference: {:.2e}", solve::replay_end_difference(&v, &r, 10)?);
+    println!(
+        "replay end difference: {:.2e}",
+        solve::replay_end_difference(&v, &r, 10)?
+    );
     Ok(())
 }

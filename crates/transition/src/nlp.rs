@@ -34,7 +34,10 @@ pub trait Nlp {
     /// elements may share variables (their matrices are summed). Returns
     /// `(variables, constraint rows)` per element. Default: one element with everything.
     fn elements(&self) -> Vec<(Vec<usize>, Vec<usize>)> {
-        vec![((0..self.n()).collect(), (0..self.m_eq() + self.m_ineq()).collect())]
+        vec![(
+            (0..self.n()).collect(),
+            (0..self.m_eq() + self.m_ineq()).collect(),
+        )]
     }
     /// Gradient of element `e`'s share of the objective, in the order of that element's
     /// variables. Default (one element): the whole gradient.
@@ -63,7 +66,13 @@ pub trait Nlp {
 
 /// Dense forward-difference Jacobian in the given structure (a default for small
 /// problems and tests).
-pub fn fd_jacobian_values<P: Nlp + ?Sized>(p: &P, x: &[f64], structure: &[(usize, usize)], values: &mut [f64], central: bool) {
+pub fn fd_jacobian_values<P: Nlp + ?Sized>(
+    p: &P,
+    x: &[f64],
+    structure: &[(usize, usize)],
+    values: &mut [f64],
+    central: bool,
+) {
     let (me, mi) = (p.m_eq(), p.m_ineq());
     let mut e0 = vec![0.0; me];
     let mut i0 = vec![0.0; mi];
@@ -90,8 +99,16 @@ pub fn fd_jacobian_values<P: Nlp + ?Sized>(p: &P, x: &[f64], structure: &[(usize
         }
         xp[j] = x[j];
         for &(k, r) in entries {
-            let (fp, f0, fm) = if r < me { (ep[r], e0[r], em[r]) } else { (ip[r - me], i0[r - me], im[r - me]) };
-            values[k] = if central { (fp - fm) / (2.0 * h) } else { (fp - f0) / h };
+            let (fp, f0, fm) = if r < me {
+                (ep[r], e0[r], em[r])
+            } else {
+                (ip[r - me], i0[r - me], im[r - me])
+            };
+            values[k] = if central {
+                (fp - fm) / (2.0 * h)
+            } else {
+                (fp - f0) / h
+            };
         }
     }
 }

@@ -56,7 +56,9 @@ impl std::str::FromStr for Direction {
         match s {
             "outbound" => Ok(Direction::Outbound),
             "inbound" => Ok(Direction::Inbound),
-            o => Err(format!("unknown direction '{o}' (expected outbound or inbound)")),
+            o => Err(format!(
+                "unknown direction '{o}' (expected outbound or inbound)"
+            )),
         }
     }
 }
@@ -79,7 +81,8 @@ impl std::str::FromStr for Weights {
             "fastest" => Ok(Weights::FASTEST),
             "flat" => Ok(Weights::FLAT),
             _ => {
-                let v: Result<Vec<f64>, _> = s.split(',').map(|x| x.trim().parse::<f64>()).collect();
+                let v: Result<Vec<f64>, _> =
+                    s.split(',').map(|x| x.trim().parse::<f64>()).collect();
                 match v {
                     Ok(v) if v.len() == 4 && v.iter().all(|x| x.is_finite() && *x >= 0.0) && v[0] > 0.0 => Ok(Weights([v[0], v[1], v[2], v[3]])),
                     _ => Err(format!("weights '{s}': expected fastest, flat or four non-negative numbers W1,W2,W3,W4 with W1 > 0")),
@@ -99,7 +102,7 @@ pub struct TransitionSettings {
     pub speed_m_s: f64,
     /// Weights (default fastest).
     pub weights: Weights,
-    /// Shooting intervals N (default 40).
+    /// Shooting intervals N (default 80: doubling to 160 changes the fastest outbound t_f by 0.9 %).
     pub nodes: usize,
     /// RK4 sub-steps per interval (default 2).
     pub substeps: usize,
@@ -111,7 +114,15 @@ pub struct TransitionSettings {
 
 impl Default for TransitionSettings {
     fn default() -> Self {
-        TransitionSettings { direction: Direction::Outbound, speed_m_s: 16.0, weights: Weights::FASTEST, nodes: 40, substeps: 2, t_f_guess_s: 5.0, t_f_bounds_s: [0.5, 40.0] }
+        TransitionSettings {
+            direction: Direction::Outbound,
+            speed_m_s: 16.0,
+            weights: Weights::FASTEST,
+            nodes: 80,
+            substeps: 2,
+            t_f_guess_s: 5.0,
+            t_f_bounds_s: [0.5, 40.0],
+        }
     }
 }
 
@@ -155,33 +166,67 @@ pub struct TransitionNlp<'a> {
 
 /// The level-flight trims from hover to `speed` (gamma = 0), every 0.25 m/s.
 pub fn trim_manifold(vehicle: &Vehicle, speed: f64) -> Result<Vec<TrimPoint>, TransitionError> {
-    let g = TrimGrid::solve(vehicle, &GridSettings { airspeed_m_s: [0.0, speed], airspeed_step_m_s: 0.25, gamma_deg: [0.0, 0.0], gamma_step_deg: 1.0, ..Default::default() }).map_err(|e| TransitionError::Settings(e.to_string()))?;
+    let g = TrimGrid::solve(
+        vehicle,
+        &GridSettings {
+            airspeed_m_s: [0.0, speed],
+            airspeed_step_m_s: 0.25,
+            gamma_deg: [0.0, 0.0],
+            gamma_step_deg: 1.0,
+            ..Default::default()
+        },
+    )
+    .map_err(|e| TransitionError::Settings(e.to_string()))?;
     Ok(g.points.iter().map(|p| p.trim).collect())
 }
 
 impl<'a> TransitionNlp<'a> {
     /// Builds the NLP: boundary trims and the initial guess from the trim manifold
     /// (level trims interpolated along a linear speed schedule).
-    pub fn new(vehicle: &'a Vehicle, settings: TransitionSettings) -> Result<Self, TransitionError> {
+    pub fn new(
+        vehicle: &'a Vehicle,
+        settings: TransitionSettings,
+    ) -> Result<Self, TransitionError> {
         let s = &settings;
         if !(s.speed_m_s.is_finite() && s.speed_m_s >= 2.0 && s.speed_m_s <= 24.0) {
-            return Err(TransitionError::Settings(format!("speed {} m/s must be within 2..24 m/s (the metamodel's range)", s.speed_m_s)));
+            return Err(TransitionError::Settings(format!(
+                "speed {} m/s must be within 2..24 m/s (the metamodel's range)",
+                s.speed_m_s
+            )));
         }
         if !(4..=400).contains(&s.nodes) || !(1..=20).contains(&s.substeps) {
-            return Err(TransitionError::Settings(format!("nodes {} must be 4..400 and substeps {} 1..20", s.nodes, s.substeps)));
+            return Err(TransitionError::Settings(format!(
+                "nodes {} must be 4..400 and substeps {} 1..20",
+                s.nodes, s.substeps
+            )));
         }
-        if !(s.t_f_bounds_s[0] > 0.0 && s.t_f_bounds_s[1] > s.t_f_bounds_s[0] && (s.t_f_bounds_s[0]..=s.t_f_bounds_s[1]).contains(&s.t_f_guess_s)) {
-            return Err(TransitionError::Settings(format!("final-time bounds {:?} must be increasing, positive and contain the guess {}", s.t_f_bounds_s, s.t_f_guess_s)));
+        if !(s.t_f_bounds_s[0] > 0.0
+            && s.t_f_bounds_s[1] > s.t_f_bounds_s[0]
+            && (s.t_f_bounds_s[0]..=s.t_f_bounds_s[1]).contains(&s.t_f_guess_s))
+        {
+            return Err(TransitionError::Settings(format!(
+                "final-time bounds {:?} must be increasing, positive and contain the guess {}",
+                s.t_f_bounds_s, s.t_f_guess_s
+            )));
         }
         if s.weights.0.iter().any(|w| !w.is_finite() || *w < 0.0) || s.weights.0[0] <= 0.0 {
-            return Err(TransitionError::Settings(format!("weights {:?}: need w1 > 0 and w2..w4 >= 0", s.weights.0)));
+            return Err(TransitionError::Settings(format!(
+                "weights {:?}: need w1 > 0 and w2..w4 >= 0",
+                s.weights.0
+            )));
         }
         let manifold = trim_manifold(vehicle, s.speed_m_s)?;
         let hover = manifold[0];
         let level = *manifold.last().expect("non-empty");
-        for (p, what) in [(hover, "hover".to_string()), (level, format!("level flight at {} m/s", s.speed_m_s))] {
+        for (p, what) in [
+            (hover, "hover".to_string()),
+            (level, format!("level flight at {} m/s", s.speed_m_s)),
+        ] {
             if !p.converged() {
-                return Err(TransitionError::NoTrim(format!("{what} ({})", p.status.name())));
+                return Err(TransitionError::NoTrim(format!(
+                    "{what} ({})",
+                    p.status.name()
+                )));
             }
         }
         let (start_trim, end_trim) = match s.direction {
@@ -190,7 +235,17 @@ impl<'a> TransitionNlp<'a> {
         };
         let y_of = |p: &TrimPoint, x_m: f64| -> [f64; NY] {
             let x = p.state;
-            [x.u_m_s(), x.w_m_s(), x.theta_rad(), 0.0, x_m, 0.0, x.omega_rad_s(), p.control.elevator_rad(), p.control.throttle_v()]
+            [
+                x.u_m_s(),
+                x.w_m_s(),
+                x.theta_rad(),
+                0.0,
+                x_m,
+                0.0,
+                x.omega_rad_s(),
+                p.control.elevator_rad(),
+                p.control.throttle_v(),
+            ]
         };
         let start = y_of(&start_trim, 0.0);
         // initial guess: speed linear in time along the manifold
@@ -198,9 +253,15 @@ impl<'a> TransitionNlp<'a> {
         let tf = s.t_f_guess_s;
         let conv: Vec<&TrimPoint> = manifold.iter().filter(|p| p.converged()).collect();
         let at_speed = |v: f64| -> [f64; NY] {
-            let i = conv.partition_point(|p| p.airspeed_m_s < v).min(conv.len() - 1);
+            let i = conv
+                .partition_point(|p| p.airspeed_m_s < v)
+                .min(conv.len() - 1);
             let (a, b) = (conv[i.saturating_sub(1)], conv[i]);
-            let t = if b.airspeed_m_s > a.airspeed_m_s { ((v - a.airspeed_m_s) / (b.airspeed_m_s - a.airspeed_m_s)).clamp(0.0, 1.0) } else { 0.0 };
+            let t = if b.airspeed_m_s > a.airspeed_m_s {
+                ((v - a.airspeed_m_s) / (b.airspeed_m_s - a.airspeed_m_s)).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
             let (ya, yb) = (y_of(a, 0.0), y_of(b, 0.0));
             // hover has alpha meaningless: take its theta, and U = W = 0 consistently
             let mut y = [0.0; NY];
@@ -243,7 +304,8 @@ impl<'a> TransitionNlp<'a> {
             }
             if k < n {
                 for j in 0..NR {
-                    guess[k * NB + NY + j] = (nodes_y[k + 1][7 + j] - nodes_y[k][7 + j]) / h / SR[j];
+                    guess[k * NB + NY + j] =
+                        (nodes_y[k + 1][7 + j] - nodes_y[k][7 + j]) / h / SR[j];
                 }
             }
         }
@@ -257,9 +319,26 @@ impl<'a> TransitionNlp<'a> {
             start_trim,
             end_trim,
             stall: vehicle.wing_stall_rad(),
-            tail: (lim.tail_alpha_deg[0].to_radians(), lim.tail_alpha_deg[1].to_radians()),
+            tail: (
+                lim.tail_alpha_deg[0].to_radians(),
+                lim.tail_alpha_deg[1].to_radians(),
+            ),
             min_climb: lim.min_climb_rate_m_s,
         })
+    }
+
+    /// Replaces the initial guess by another solution of the same size (a warm start,
+    /// e.g. the fastest transition as the start for a flatter one).
+    pub fn with_initial_guess(mut self, z: Vec<f64>) -> Result<Self, TransitionError> {
+        if z.len() != self.guess.len() || z.iter().any(|v| !v.is_finite()) {
+            return Err(TransitionError::Settings(format!(
+                "warm start has {} values, need {} finite ones",
+                z.len(),
+                self.guess.len()
+            )));
+        }
+        self.guess = z;
+        Ok(self)
     }
 
     fn n_nodes(&self) -> usize {
@@ -286,7 +365,10 @@ impl<'a> TransitionNlp<'a> {
     }
 
     fn split(y: &[f64; NY]) -> (State, Control) {
-        (State::new(y[0], y[1], y[2], y[3], y[4], y[5], y[6]), Control::new(y[7], y[8]))
+        (
+            State::new(y[0], y[1], y[2], y[3], y[4], y[5], y[6]),
+            Control::new(y[7], y[8]),
+        )
     }
 
     /// Integrates one interval of length `h` from `y` with rates `r` (RK4 sub-steps).
@@ -328,7 +410,11 @@ impl<'a> TransitionNlp<'a> {
         out[1] = (self.stall.1 - a) * 5.0;
         out[2] = (at - self.tail.0) * 5.0;
         out[3] = (self.tail.1 - at) * 5.0;
-        out[4] = if k == self.n_nodes() { 1.0 } else { (x.climb_rate_m_s() - self.min_climb) / 2.0 };
+        out[4] = if k == self.n_nodes() {
+            1.0
+        } else {
+            (x.climb_rate_m_s() - self.min_climb) / 2.0
+        };
     }
 
     /// Final-trim equalities, scaled.
@@ -355,9 +441,15 @@ impl<'a> TransitionNlp<'a> {
     /// Names of constraint rows, for messages.
     fn row_name(&self, row: usize) -> String {
         let n = self.n_nodes();
-        let names = ["U", "W", "theta", "Q", "X", "H", "omega", "elevator", "throttle"];
+        let names = [
+            "U", "W", "theta", "Q", "X", "H", "omega", "elevator", "throttle",
+        ];
         if row < NY * n {
-            format!("continuity of {} over interval {}", names[row % NY], row / NY)
+            format!(
+                "continuity of {} over interval {}",
+                names[row % NY],
+                row / NY
+            )
         } else if row < NY * n + NY {
             format!("initial {}", names[row - NY * n])
         } else if row < NY * n + NY + NFINAL {
@@ -365,7 +457,13 @@ impl<'a> TransitionNlp<'a> {
             format!("final trim {}", f[row - NY * n - NY])
         } else {
             let k = row - NY * n - NY - NFINAL;
-            let p = ["immersed-wing stall (lower)", "immersed-wing stall (upper)", "tail stall (lower)", "tail stall (upper)", "rate of climb"];
+            let p = [
+                "immersed-wing stall (lower)",
+                "immersed-wing stall (upper)",
+                "tail stall (lower)",
+                "tail stall (upper)",
+                "rate of climb",
+            ];
             format!("{} at node {}", p[k % NPATH], k / NPATH)
         }
     }
@@ -509,7 +607,15 @@ impl Nlp for TransitionNlp<'_> {
             let mut cols = [[0.0; NY]; NB + 1];
             for j in 0..NB + 1 {
                 let (mut yp, mut rp, mut hp) = (y, r, h);
-                let step_z = 1e-7 * (1.0 + if j < NY { (y[j] / SY[j]).abs() } else if j < NB { (r[j - NY] / SR[j - NY]).abs() } else { (tf / ST).abs() });
+                let step_z = 1e-7
+                    * (1.0
+                        + if j < NY {
+                            (y[j] / SY[j]).abs()
+                        } else if j < NB {
+                            (r[j - NY] / SR[j - NY]).abs()
+                        } else {
+                            (tf / ST).abs()
+                        });
                 let dphys = if j < NY {
                     yp[j] += step_z * SY[j];
                     step_z

@@ -7,7 +7,9 @@
 //! variant (slacks on every constraint row, penalised linearly) is built on first
 //! need, for iterations at which the QP is inconsistent.
 use clarabel::algebra::CscMatrix;
-use clarabel::solver::{DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
+use clarabel::solver::{
+    DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
+};
 
 /// Outcome of a QP solve.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -72,7 +74,13 @@ impl Pattern {
         for c in 0..n {
             colptr[c + 1] += colptr[c];
         }
-        Pattern { m, n, colptr, rowval, pos }
+        Pattern {
+            m,
+            n,
+            colptr,
+            rowval,
+            pos,
+        }
     }
     pub fn matrix(&self, values: &[f64]) -> CscMatrix<f64> {
         let mut nz = vec![0.0; self.rowval.len()];
@@ -112,7 +120,11 @@ pub struct QpSubproblem {
 
 impl std::fmt::Debug for QpSubproblem {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "QpSubproblem(n {}, m_eq {}, m_ineq {})", self.n, self.me, self.mi)
+        write!(
+            f,
+            "QpSubproblem(n {}, m_eq {}, m_ineq {})",
+            self.n, self.me, self.mi
+        )
     }
 }
 
@@ -120,7 +132,15 @@ impl QpSubproblem {
     /// `hess` lists the upper-triangle (row <= col) entries of B; `jac` the
     /// constraint Jacobian entries (rows: equalities then inequalities); `lo_idx` and
     /// `hi_idx` the variables with a finite lower / upper bound (only those get box rows).
-    pub fn new(n: usize, me: usize, mi: usize, hess: &[(usize, usize)], jac: &[(usize, usize)], lo_idx: Vec<usize>, hi_idx: Vec<usize>) -> Self {
+    pub fn new(
+        n: usize,
+        me: usize,
+        mi: usize,
+        hess: &[(usize, usize)],
+        jac: &[(usize, usize)],
+        lo_idx: Vec<usize>,
+        hi_idx: Vec<usize>,
+    ) -> Self {
         let p_pattern = Pattern::new(n, n, hess);
         // A = [J_e; -J_i; -I_lo; I_hi]
         let mut a: Vec<(usize, usize)> = jac.to_vec();
@@ -132,13 +152,33 @@ impl QpSubproblem {
             a.push((me + mi + lo_idx.len() + k, i));
         }
         let a_pattern = Pattern::new(me + mi + nb, n, &a);
-        let cones = vec![SupportedConeT::ZeroConeT(me), SupportedConeT::NonnegativeConeT(mi + nb)];
-        QpSubproblem { n, me, mi, p_pattern, a_pattern, jac_rows: jac.iter().map(|e| e.0).collect(), lo_idx, hi_idx, solver: None, elastic: None, cones, time_s: 0.0 }
+        let cones = vec![
+            SupportedConeT::ZeroConeT(me),
+            SupportedConeT::NonnegativeConeT(mi + nb),
+        ];
+        QpSubproblem {
+            n,
+            me,
+            mi,
+            p_pattern,
+            a_pattern,
+            jac_rows: jac.iter().map(|e| e.0).collect(),
+            lo_idx,
+            hi_idx,
+            solver: None,
+            elastic: None,
+            cones,
+            time_s: 0.0,
+        }
     }
 
     /// Values of the constraint rows' Jacobian part: inequality rows enter as -J_i.
     fn signed_jacobian(&self, jac_vals: &[f64]) -> Vec<f64> {
-        jac_vals.iter().zip(&self.jac_rows).map(|(&v, &r)| if r >= self.me { -v } else { v }).collect()
+        jac_vals
+            .iter()
+            .zip(&self.jac_rows)
+            .map(|(&v, &r)| if r >= self.me { -v } else { v })
+            .collect()
     }
 
     /// Solves the QP at one iterate (values in the structures given to [`QpSubproblem::new`]).
@@ -166,26 +206,42 @@ impl QpSubproblem {
         b.extend(self.hi_idx.iter().map(|&i| d_hi[i]));
         let q = grad.to_vec();
         let ok = match self.solver.as_mut() {
-            Some(s) => s.update_P(&p).is_ok() && s.update_A(&a).is_ok() && s.update_q(&q).is_ok() && s.update_b(&b).is_ok(),
+            Some(s) => {
+                s.update_P(&p).is_ok()
+                    && s.update_A(&a).is_ok()
+                    && s.update_q(&q).is_ok()
+                    && s.update_b(&b).is_ok()
+            }
             None => false,
         };
         if !ok {
             self.solver = DefaultSolver::new(&p, &q, &a, &b, &self.cones, settings()).ok();
         }
         let out = match self.solver.as_mut() {
-            None => QpSolution { status: QpStatus::Failed, d: vec![0.0; self.n], lambda: vec![0.0; self.me], mu: vec![0.0; self.mi], mu_lo: vec![0.0; self.n], mu_hi: vec![0.0; self.n], iterations: 0 },
+            None => QpSolution {
+                status: QpStatus::Failed,
+                d: vec![0.0; self.n],
+                lambda: vec![0.0; self.me],
+                mu: vec![0.0; self.mi],
+                mu_lo: vec![0.0; self.n],
+                mu_hi: vec![0.0; self.n],
+                iterations: 0,
+            },
             Some(s) => {
                 s.solve();
                 let sol = &s.solution;
                 let status = match sol.status {
                     SolverStatus::Solved | SolverStatus::AlmostSolved => QpStatus::Solved,
-                    SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => QpStatus::Infeasible,
-                    SolverStatus::MaxIterations | SolverStatus::InsufficientProgress if sol.x.iter().all(|v| v.is_finite()) => QpStatus::Inaccurate,
+                    SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
+                        QpStatus::Infeasible
+                    }
+                    SolverStatus::MaxIterations | SolverStatus::InsufficientProgress
+                        if sol.x.iter().all(|v| v.is_finite()) =>
+                    {
+                        QpStatus::Inaccurate
+                    }
                     _ => QpStatus::Failed,
                 };
-                if std::env::var("TAILSIT_SQP_DEBUG").is_ok() && status != QpStatus::Solved {
-                    eprintln!("  clarabel: {:?} after {} iterations", sol.status, sol.iterations);
-                }
                 let z = &sol.z;
                 let (me, mi, n) = (self.me, self.mi, self.n);
                 let nl = self.lo_idx.len();
@@ -197,7 +253,15 @@ impl QpSubproblem {
                 for (k, &i) in self.hi_idx.iter().enumerate() {
                     mu_hi[i] = z[me + mi + nl + k];
                 }
-                QpSolution { status, d: sol.x.clone(), lambda: z[..me].to_vec(), mu: z[me..me + mi].to_vec(), mu_lo, mu_hi, iterations: sol.iterations }
+                QpSolution {
+                    status,
+                    d: sol.x.clone(),
+                    lambda: z[..me].to_vec(),
+                    mu: z[me..me + mi].to_vec(),
+                    mu_lo,
+                    mu_hi,
+                    iterations: sol.iterations,
+                }
             }
         };
         self.time_s += t0.elapsed().as_secs_f64();
@@ -246,7 +310,10 @@ impl QpSubproblem {
             }
             let pp = Pattern::new(ne, ne, &hp);
             let ap = Pattern::new(me + mi + 2 * n + 2 * me + mi, ne, &a);
-            let cones = vec![SupportedConeT::ZeroConeT(me), SupportedConeT::NonnegativeConeT(mi + 2 * n + 2 * me + mi)];
+            let cones = vec![
+                SupportedConeT::ZeroConeT(me),
+                SupportedConeT::NonnegativeConeT(mi + 2 * n + 2 * me + mi),
+            ];
             let pm = pp.matrix(&vec![1.0; hp.len()]);
             let am = ap.matrix(&vec![1.0; a.len()]);
             let b = vec![0.0; me + mi + 2 * n + 2 * me + mi];
@@ -254,7 +321,15 @@ impl QpSubproblem {
             match DefaultSolver::new(&pm, &q, &am, &b, &cones, settings()) {
                 Ok(s) => self.elastic = Some((pp, ap, s)),
                 Err(_) => {
-                    return QpSolution { status: QpStatus::Failed, d: vec![0.0; n], lambda: vec![0.0; me], mu: vec![0.0; mi], mu_lo: vec![0.0; n], mu_hi: vec![0.0; n], iterations: 0 };
+                    return QpSolution {
+                        status: QpStatus::Failed,
+                        d: vec![0.0; n],
+                        lambda: vec![0.0; me],
+                        mu: vec![0.0; mi],
+                        mu_lo: vec![0.0; n],
+                        mu_hi: vec![0.0; n],
+                        iterations: 0,
+                    };
                 }
             }
         }
@@ -263,7 +338,11 @@ impl QpSubproblem {
         hv.extend(std::iter::repeat_n(1e-8, ne - n));
         // values in the order the pattern was given: J, equality slacks (p, q), inequality
         // slacks, box rows (lower, upper per variable), slack sign rows
-        let mut av: Vec<f64> = jac.iter().zip(jac_vals).map(|(&(r, _), &v)| if r >= me { -v } else { v }).collect();
+        let mut av: Vec<f64> = jac
+            .iter()
+            .zip(jac_vals)
+            .map(|(&(r, _), &v)| if r >= me { -v } else { v })
+            .collect();
         for _ in 0..me {
             av.push(-1.0);
             av.push(1.0);
@@ -288,12 +367,17 @@ impl QpSubproblem {
         b.extend(std::iter::repeat_n(0.0, 2 * me + mi));
         let mut q = grad.to_vec();
         q.extend(std::iter::repeat_n(nu, 2 * me + mi));
-        let ok = s.update_P(&pm).is_ok() && s.update_A(&am).is_ok() && s.update_q(&q).is_ok() && s.update_b(&b).is_ok();
+        let ok = s.update_P(&pm).is_ok()
+            && s.update_A(&am).is_ok()
+            && s.update_q(&q).is_ok()
+            && s.update_b(&b).is_ok();
         let status = if ok {
             s.solve();
             match s.solution.status {
                 SolverStatus::Solved | SolverStatus::AlmostSolved => QpStatus::Solved,
-                SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => QpStatus::Infeasible,
+                SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
+                    QpStatus::Infeasible
+                }
                 _ => QpStatus::Failed,
             }
         } else {

@@ -51,36 +51,127 @@ pub struct TransitionResult {
 impl TransitionResult {
     /// Largest altitude change from the start, m (signed extreme).
     pub fn max_altitude_change_m(&self) -> f64 {
-        self.nodes.iter().map(|n| n.state.h_m()).fold(0.0, |m: f64, h| if h.abs() > m.abs() { h } else { m })
+        self.nodes
+            .iter()
+            .map(|n| n.state.h_m())
+            .fold(0.0, |m: f64, h| if h.abs() > m.abs() { h } else { m })
     }
     /// Highest altitude above the start, m.
     pub fn max_climb_m(&self) -> f64 {
-        self.nodes.iter().map(|n| n.state.h_m()).fold(f64::NEG_INFINITY, f64::max)
+        self.nodes
+            .iter()
+            .map(|n| n.state.h_m())
+            .fold(f64::NEG_INFINITY, f64::max)
     }
     /// Smallest rate of climb over the nodes, m/s.
     pub fn min_climb_rate_m_s(&self) -> f64 {
-        self.nodes.iter().map(|n| n.state.climb_rate_m_s()).fold(f64::INFINITY, f64::min)
+        self.nodes
+            .iter()
+            .map(|n| n.state.climb_rate_m_s())
+            .fold(f64::INFINITY, f64::min)
     }
     /// Mean throttle over time, V.
     pub fn mean_throttle_v(&self) -> f64 {
-        self.nodes.iter().map(|n| n.control.throttle_v()).sum::<f64>() / self.nodes.len() as f64
+        self.nodes
+            .iter()
+            .map(|n| n.control.throttle_v())
+            .sum::<f64>()
+            / self.nodes.len() as f64
     }
     /// The control schedule (piecewise linear through the nodes).
     pub fn schedule(&self) -> ControlSchedule {
-        ControlSchedule { time_s: self.nodes.iter().map(|n| n.time_s).collect(), controls: self.nodes.iter().map(|n| n.control).collect() }
+        ControlSchedule {
+            time_s: self.nodes.iter().map(|n| n.time_s).collect(),
+            controls: self.nodes.iter().map(|n| n.control).collect(),
+        }
     }
 }
 
 /// Solves a transition, calling `observe` after every SQP iteration.
-pub fn solve_transition(vehicle: &Vehicle, settings: TransitionSettings, sqp: SqpSettings, observe: &mut dyn FnMut(&IterationInfo)) -> Result<TransitionResult, TransitionError> {
+///
+/// The initial guess comes from the trim manifold. When the weights are not the
+/// fastest set, the fastest transition is solved first and used as a warm start
+/// (a homotopy in the weights); the better of the two solves' results (by status,
+/// then objective) is returned, and the reported iterations and times cover both.
+pub fn solve_transition(
+    vehicle: &Vehicle,
+    settings: TransitionSettings,
+    sqp: SqpSettings,
+    observe: &mut dyn FnMut(&IterationInfo),
+) -> Result<TransitionResult, TransitionError> {
     let nlp = TransitionNlp::new(vehicle, settings)?;
-    let r = Sqp::new(&nlp, sqp).solve(observe);
-    Ok(result_from(&nlp, vehicle, &r.x, r.status, r.iterations, r.objective, r.violation, r.kkt, r.time_s, r.qp_time_s, r.eval_time_s))
+    let direct = Sqp::new(&nlp, sqp).solve(observe);
+    if settings.weights == crate::problem::Weights::FASTEST {
+        return Ok(result_from(
+            &nlp,
+            vehicle,
+            &direct.x,
+            direct.status,
+            direct.iterations,
+            direct.objective,
+            direct.violation,
+            direct.kkt,
+            direct.time_s,
+            direct.qp_time_s,
+            direct.eval_time_s,
+        ));
+    }
+    let fast_settings = TransitionSettings {
+        weights: crate::problem::Weights::FASTEST,
+        ..settings
+    };
+    let fast_nlp = TransitionNlp::new(vehicle, fast_settings)?;
+    let fast = Sqp::new(&fast_nlp, sqp).solve(&mut |_| {});
+    let mut best = direct;
+    let (mut it, mut t, mut tq, mut te) = (
+        best.iterations + fast.iterations,
+        best.time_s + fast.time_s,
+        best.qp_time_s + fast.qp_time_s,
+        best.eval_time_s + fast.eval_time_s,
+    );
+    if fast.status.success() {
+        let warm = TransitionNlp::new(vehicle, settings)?.with_initial_guess(fast.x.clone())?;
+        let w = Sqp::new(&warm, sqp).solve(observe);
+        it += w.iterations;
+        t += w.time_s;
+        tq += w.qp_time_s;
+        te += w.eval_time_s;
+        let better = (w.status.success() && !best.status.success())
+            || (w.status.success() == best.status.success() && w.objective < best.objective);
+        if better {
+            best = w;
+        }
+    }
+    Ok(result_from(
+        &nlp,
+        vehicle,
+        &best.x,
+        best.status,
+        it,
+        best.objective,
+        best.violation,
+        best.kkt,
+        t,
+        tq,
+        te,
+    ))
 }
 
 /// Builds the result from a solution vector.
 #[allow(clippy::too_many_arguments)]
-pub fn result_from(nlp: &TransitionNlp<'_>, vehicle: &Vehicle, z: &[f64], status: SqpStatus, iterations: usize, objective: f64, violation: f64, kkt: f64, time_s: f64, qp_time_s: f64, eval_time_s: f64) -> TransitionResult {
+pub fn result_from(
+    nlp: &TransitionNlp<'_>,
+    vehicle: &Vehicle,
+    z: &[f64],
+    status: SqpStatus,
+    iterations: usize,
+    objective: f64,
+    violation: f64,
+    kkt: f64,
+    time_s: f64,
+    qp_time_s: f64,
+    eval_time_s: f64,
+) -> TransitionResult {
     let n = nlp.settings.nodes;
     let tf = nlp.t_f(z);
     let nodes = (0..=n)
@@ -88,21 +179,54 @@ pub fn result_from(nlp: &TransitionNlp<'_>, vehicle: &Vehicle, z: &[f64], status
             let y = nlp.node(z, k);
             let state = State::new(y[0], y[1], y[2], y[3], y[4], y[5], y[6]);
             let control = Control::new(y[7], y[8]);
-            Node { time_s: tf * k as f64 / n as f64, state, control, rates: if k < n { nlp.rates(z, k) } else { [0.0; 2] }, diag: vehicle.forces(&state, &control) }
+            Node {
+                time_s: tf * k as f64 / n as f64,
+                state,
+                control,
+                rates: if k < n { nlp.rates(z, k) } else { [0.0; 2] },
+                diag: vehicle.forces(&state, &control),
+            }
         })
         .collect();
     let _ = nlp.n();
-    TransitionResult { status, iterations, t_f_s: tf, objective, violation, kkt, nodes, time_s, qp_time_s, eval_time_s, settings: nlp.settings }
+    TransitionResult {
+        status,
+        iterations,
+        t_f_s: tf,
+        objective,
+        violation,
+        kkt,
+        nodes,
+        time_s,
+        qp_time_s,
+        eval_time_s,
+        settings: nlp.settings,
+    }
 }
 
 /// Replays the optimal controls open-loop through the RK4 simulator with `refine`
 /// steps per shooting sub-step; returns the largest difference of the end state
 /// (U, W m/s; theta deg; X, H m) from the optimised one.
-pub fn replay_end_difference(vehicle: &Vehicle, r: &TransitionResult, refine: usize) -> Result<f64, tailsit_dynamics::DynamicsError> {
+pub fn replay_end_difference(
+    vehicle: &Vehicle,
+    r: &TransitionResult,
+    refine: usize,
+) -> Result<f64, tailsit_dynamics::DynamicsError> {
     let n = r.settings.nodes;
     let h = r.t_f_s / (n * r.settings.substeps * refine.max(1)) as f64;
     let mut last = r.nodes[0].state;
-    simulate(vehicle, &r.nodes[0].state, &r.schedule(), &SimSettings { duration_s: r.t_f_s, step_s: h, log_every: usize::MAX, method: Method::Rk4 }, &mut |s| last = s.state)?;
+    simulate(
+        vehicle,
+        &r.nodes[0].state,
+        &r.schedule(),
+        &SimSettings {
+            duration_s: r.t_f_s,
+            step_s: h,
+            log_every: usize::MAX,
+            method: Method::Rk4,
+        },
+        &mut |s| last = s.state,
+    )?;
     let e = &r.nodes[n].state;
     let d = [
         (last.u_m_s() - e.u_m_s()).abs(),

@@ -36,6 +36,11 @@ pub struct SqpSettings {
     /// Hessian approximation (default: finite-difference element Hessians where the NLP
     /// provides element Lagrangians, partitioned BFGS otherwise).
     pub hessian: HessianKind,
+    /// With element Hessians: recompute them at the first five iterations and then every
+    /// n-th, with BFGS updates in between (default 3).
+    pub hessian_refresh: usize,
+    /// Initial box trust region on the step, scaled variables (default 10).
+    pub trust_radius: f64,
 }
 
 /// Which Hessian of the Lagrangian the QP uses.
@@ -52,7 +57,16 @@ pub enum HessianKind {
 
 impl Default for SqpSettings {
     fn default() -> Self {
-        SqpSettings { tol: 1e-6, tol_constraint: 1e-6, tol_acceptable: 1e-4, max_iter: 300, max_time_s: 60.0, hessian: HessianKind::ExactElements }
+        SqpSettings {
+            tol: 1e-6,
+            tol_constraint: 1e-6,
+            tol_acceptable: 1e-4,
+            max_iter: 300,
+            max_time_s: 60.0,
+            hessian: HessianKind::ExactElements,
+            hessian_refresh: 3,
+            trust_radius: 10.0,
+        }
     }
 }
 
@@ -217,7 +231,11 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
             .iter()
             .map(|&(r, c)| {
                 let e = row_elem[r];
-                let local = if e == usize::MAX { usize::MAX } else { blocks[e].iter().position(|&v| v == c).unwrap_or(usize::MAX) };
+                let local = if e == usize::MAX {
+                    usize::MAX
+                } else {
+                    blocks[e].iter().position(|&v| v == c).unwrap_or(usize::MAX)
+                };
                 (e, local)
             })
             .collect();
@@ -236,9 +254,28 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
                 share[i] += 1;
             }
         }
-        let b = blocks.iter().map(|bl| nalgebra::DMatrix::from_diagonal(&nalgebra::DVector::from_iterator(bl.len(), bl.iter().map(|&i| 1.0 / share[i] as f64)))).collect();
+        let b = blocks
+            .iter()
+            .map(|bl| {
+                nalgebra::DMatrix::from_diagonal(&nalgebra::DVector::from_iterator(
+                    bl.len(),
+                    bl.iter().map(|&i| 1.0 / share[i] as f64),
+                ))
+            })
+            .collect();
         let (lo, hi) = nlp.bounds();
-        Sqp { nlp, settings, structure, blocks, entry_elem, hess_entries, b, lo, hi, eval_time: 0.0 }
+        Sqp {
+            nlp,
+            settings,
+            structure,
+            blocks,
+            entry_elem,
+            hess_entries,
+            b,
+            lo,
+            hi,
+            eval_time: 0.0,
+        }
     }
 
     fn evaluate(&mut self, x: Vec<f64>) -> State {
@@ -254,7 +291,18 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
         let mut jac = vec![0.0; self.structure.len()];
         p.jacobian_values(&x, &mut jac);
         self.eval_time += t0.elapsed().as_secs_f64();
-        State { x, f, grad, ceq, cin, jac, lambda: vec![0.0; me], mu: vec![0.0; mi], mu_lo: vec![0.0; n], mu_hi: vec![0.0; n] }
+        State {
+            x,
+            f,
+            grad,
+            ceq,
+            cin,
+            jac,
+            lambda: vec![0.0; me],
+            mu: vec![0.0; mi],
+            mu_lo: vec![0.0; n],
+            mu_hi: vec![0.0; n],
+        }
     }
 
     fn merit_parts(&mut self, x: &[f64]) -> (f64, f64, bool) {
@@ -265,7 +313,8 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
         let mut cin = vec![0.0; p.m_ineq()];
         p.constraints(x, &mut ceq, &mut cin);
         self.eval_time += t0.elapsed().as_secs_f64();
-        let v = ceq.iter().map(|c| c.abs()).sum::<f64>() + cin.iter().map(|g| (-g).max(0.0)).sum::<f64>();
+        let v = ceq.iter().map(|c| c.abs()).sum::<f64>()
+            + cin.iter().map(|g| (-g).max(0.0)).sum::<f64>();
         let finite = f.is_finite() && v.is_finite();
         (f, v, finite)
     }
@@ -275,7 +324,14 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
     }
 
     /// Gradient of the Lagrangian with the given multipliers.
-    fn grad_lagrangian(&self, s: &State, lambda: &[f64], mu: &[f64], mu_lo: &[f64], mu_hi: &[f64]) -> Vec<f64> {
+    fn grad_lagrangian(
+        &self,
+        s: &State,
+        lambda: &[f64],
+        mu: &[f64],
+        mu_lo: &[f64],
+        mu_hi: &[f64],
+    ) -> Vec<f64> {
         let me = self.nlp.m_eq();
         let mut g = s.grad.clone();
         for (k, &(r, c)) in self.structure.iter().enumerate() {
@@ -297,7 +353,9 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
     fn exact_hessians(&mut self, s: &State) -> bool {
         let p = self.nlp;
         let n_el = p.elements().len();
-        if self.settings.hessian == HessianKind::Bfgs || p.element_lagrangian(&s.x, 0, &s.lambda, &s.mu).is_none() {
+        if self.settings.hessian == HessianKind::Bfgs
+            || p.element_lagrangian(&s.x, 0, &s.lambda, &s.mu).is_none()
+        {
             return false;
         }
         let t0 = std::time::Instant::now();
@@ -306,7 +364,10 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
             let vars = self.blocks[e].clone();
             let ne = vars.len();
             let h: Vec<f64> = vars.iter().map(|&i| 1e-4 * (1.0 + s.x[i].abs())).collect();
-            let l = |x: &[f64]| p.element_lagrangian(x, e, &s.lambda, &s.mu).unwrap_or(f64::NAN);
+            let l = |x: &[f64]| {
+                p.element_lagrangian(x, e, &s.lambda, &s.mu)
+                    .unwrap_or(f64::NAN)
+            };
             let l0 = l(&x);
             let mut li = vec![0.0; ne];
             for a in 0..ne {
@@ -364,7 +425,11 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
     fn kkt(&self, s: &State) -> f64 {
         let gl = self.grad_lagrangian(s, &s.lambda, &s.mu, &s.mu_lo, &s.mu_hi);
         let stat = inf_norm(&gl) / inf_norm(&s.grad).max(1.0);
-        let comp = s.cin.iter().zip(&s.mu).fold(0.0f64, |m, (g, u)| m.max((g * u).abs()));
+        let comp = s
+            .cin
+            .iter()
+            .zip(&s.mu)
+            .fold(0.0f64, |m, (g, u)| m.max((g * u).abs()));
         stat.max(comp)
     }
 
@@ -392,33 +457,52 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
         let mut s = self.evaluate(x0);
         let lo_idx: Vec<usize> = (0..n).collect();
         let hi_idx: Vec<usize> = (0..n).collect();
-        let mut qp = QpSubproblem::new(n, me, mi, &self.hess_entries, &self.structure, lo_idx, hi_idx);
+        let mut qp = QpSubproblem::new(
+            n,
+            me,
+            mi,
+            &self.hess_entries,
+            &self.structure,
+            lo_idx,
+            hi_idx,
+        );
         let mut nu = 1.0f64;
         let mut filter: Vec<(f64, f64)> = Vec::new();
-        let theta_ref = (s.ceq.iter().map(|c| c.abs()).sum::<f64>() + s.cin.iter().map(|g| (-g).max(0.0)).sum::<f64>()).max(1.0);
+        let theta_ref = (s.ceq.iter().map(|c| c.abs()).sum::<f64>()
+            + s.cin.iter().map(|g| (-g).max(0.0)).sum::<f64>())
+        .max(1.0);
         let mut status = SqpStatus::IterationLimit;
         let mut iterations = 0;
-        let finish = |s: &State, status: SqpStatus, it: usize, kkt: f64, qp_time: f64, eval_time: f64| SqpResult {
-            status,
-            x: s.x.clone(),
-            objective: s.f,
-            violation: Self::violation(s),
-            kkt,
-            lambda: s.lambda.clone(),
-            mu: s.mu.clone(),
-            iterations: it,
-            time_s: t_start.elapsed().as_secs_f64(),
-            qp_time_s: qp_time,
-            eval_time_s: eval_time,
-        };
-        if !(s.f.is_finite() && s.grad.iter().chain(&s.ceq).chain(&s.cin).chain(&s.jac).all(|v| v.is_finite())) {
+        let finish =
+            |s: &State, status: SqpStatus, it: usize, kkt: f64, qp_time: f64, eval_time: f64| {
+                SqpResult {
+                    status,
+                    x: s.x.clone(),
+                    objective: s.f,
+                    violation: Self::violation(s),
+                    kkt,
+                    lambda: s.lambda.clone(),
+                    mu: s.mu.clone(),
+                    iterations: it,
+                    time_s: t_start.elapsed().as_secs_f64(),
+                    qp_time_s: qp_time,
+                    eval_time_s: eval_time,
+                }
+            };
+        if !(s.f.is_finite()
+            && s.grad
+                .iter()
+                .chain(&s.ceq)
+                .chain(&s.cin)
+                .chain(&s.jac)
+                .all(|v| v.is_finite()))
+        {
             return finish(&s, SqpStatus::NonFinite, 0, f64::NAN, 0.0, self.eval_time);
         }
         let mut kkt = f64::INFINITY;
         // box trust region on the step (scaled variables): doubled after a full step,
         // shrunk to the accepted length after a short one
-        let mut radius = std::env::var("TAILSIT_SQP_RADIUS").ok().and_then(|v| v.parse().ok()).unwrap_or(10.0f64);
-        let fixed_radius = std::env::var("TAILSIT_SQP_RADIUS").is_ok();
+        let mut radius = self.settings.trust_radius;
         let mut scaled = vec![false; self.blocks.len()];
         for it in 1..=self.settings.max_iter {
             iterations = it;
@@ -439,23 +523,24 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
             if sol.status != QpStatus::Solved {
                 elastic = true;
                 let nu_e = (10.0 * nu).max(100.0);
-                sol = qp.solve_elastic(&self.hess_entries, &hv, &s.grad, &self.structure, &s.jac, &s.ceq, &s.cin, &d_lo, &d_hi, nu_e);
+                sol = qp.solve_elastic(
+                    &self.hess_entries,
+                    &hv,
+                    &s.grad,
+                    &self.structure,
+                    &s.jac,
+                    &s.ceq,
+                    &s.cin,
+                    &d_lo,
+                    &d_hi,
+                    nu_e,
+                );
                 if sol.status != QpStatus::Solved {
                     status = SqpStatus::QpFailure(format!("{:?}", sol.status));
                     break;
                 }
             }
             let d = sol.d.clone();
-            if std::env::var("TAILSIT_SQP_DEBUG").is_ok() {
-                let (mut bi, mut bv) = (0, 0.0f64);
-                for (i, v) in sol.lambda.iter().chain(sol.mu.iter()).enumerate() {
-                    if v.abs() > bv {
-                        bv = v.abs();
-                        bi = i;
-                    }
-                }
-                eprintln!("  qp {:?} {} it, |d| {:.2e}, nu {:.2e}, mult {:.2e} ({})", sol.status, sol.iterations, inf_norm(&d), nu, bv, p.constraint_name(bi));
-            }
             // penalty parameter: above the multipliers of the (non-elastic) QP; it may
             // come down slowly when they fall, so that round-off in the violation does not
             // dominate the merit function near the solution
@@ -470,29 +555,36 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
             // filter line search (Fletcher-Leyffer; Waechter-Biegler's switching rule):
             // a trial point is accepted if the filter does not dominate it and it reduces
             // either the violation theta (l1) or, in f-type iterations, the objective (Armijo)
-            let theta0 = s.ceq.iter().map(|c| c.abs()).sum::<f64>() + s.cin.iter().map(|g| (-g).max(0.0)).sum::<f64>();
+            let theta0 = s.ceq.iter().map(|c| c.abs()).sum::<f64>()
+                + s.cin.iter().map(|g| (-g).max(0.0)).sum::<f64>();
             let f0 = s.f;
             let gd: f64 = s.grad.iter().zip(&d).map(|(a, b)| a * b).sum();
             let (theta_min, theta_max) = (1e-4 * theta_ref, 1e4 * theta_ref);
             let tol_f = 10.0 * f64::EPSILON * f0.abs().max(1.0);
-            let judge = |alpha: f64, f: f64, v: f64, finite: bool, filter: &[(f64, f64)]| -> Option<bool> {
-                if !finite || v > theta_max {
-                    return None;
-                }
-                if filter.iter().any(|&(tj, fj)| !(v < (1.0 - 1e-5) * tj || f < fj - 1e-5 * tj)) {
-                    return None;
-                }
-                let switching = gd < 0.0 && alpha * (-gd).powf(2.3) > theta0.powf(1.1);
-                if switching && theta0 <= theta_min {
-                    return (f <= f0 + 1e-4 * alpha * gd + tol_f).then_some(true);
-                }
-                (v <= (1.0 - 1e-5) * theta0 || f <= f0 - 1e-5 * theta0 + tol_f).then_some(false)
-            };
+            let judge =
+                |alpha: f64, f: f64, v: f64, finite: bool, filter: &[(f64, f64)]| -> Option<bool> {
+                    if !finite || v > theta_max {
+                        return None;
+                    }
+                    if filter
+                        .iter()
+                        .any(|&(tj, fj)| !(v < (1.0 - 1e-5) * tj || f < fj - 1e-5 * tj))
+                    {
+                        return None;
+                    }
+                    let switching = gd < 0.0 && alpha * (-gd).powf(2.3) > theta0.powf(1.1);
+                    if switching && theta0 <= theta_min {
+                        return (f <= f0 + 1e-4 * alpha * gd + tol_f).then_some(true);
+                    }
+                    (v <= (1.0 - 1e-5) * theta0 || f <= f0 - 1e-5 * theta0 + tol_f).then_some(false)
+                };
             let mut alpha = 1.0;
             let mut accepted: Option<(Vec<f64>, bool)> = None;
             // full step, then a second-order correction (against the Maratos effect):
             // the QP again with the constraints' constant terms moved to x + d
-            let x_full: Vec<f64> = (0..n).map(|i| (s.x[i] + d[i]).clamp(self.lo[i], self.hi[i])).collect();
+            let x_full: Vec<f64> = (0..n)
+                .map(|i| (s.x[i] + d[i]).clamp(self.lo[i], self.hi[i]))
+                .collect();
             let (f1, v1, fin1) = self.merit_parts(&x_full);
             if let Some(ft) = judge(1.0, f1, v1, fin1, &filter) {
                 accepted = Some((x_full, ft));
@@ -511,7 +603,9 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
                 let ci2: Vec<f64> = (0..mi).map(|r| ci[r] - jd[me + r]).collect();
                 let soc = qp.solve(&hv, &s.grad, &s.jac, &ce2, &ci2, &d_lo, &d_hi);
                 if soc.status == QpStatus::Solved {
-                    let xs: Vec<f64> = (0..n).map(|i| (s.x[i] + soc.d[i]).clamp(self.lo[i], self.hi[i])).collect();
+                    let xs: Vec<f64> = (0..n)
+                        .map(|i| (s.x[i] + soc.d[i]).clamp(self.lo[i], self.hi[i]))
+                        .collect();
                     let (f2, v2, fin2) = self.merit_parts(&xs);
                     if let Some(ft) = judge(1.0, f2, v2, fin2, &filter) {
                         accepted = Some((xs, ft));
@@ -525,7 +619,9 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
                 if accepted.is_some() || alpha < 1e-10 {
                     break;
                 }
-                let xt: Vec<f64> = (0..n).map(|i| (s.x[i] + alpha * d[i]).clamp(self.lo[i], self.hi[i])).collect();
+                let xt: Vec<f64> = (0..n)
+                    .map(|i| (s.x[i] + alpha * d[i]).clamp(self.lo[i], self.hi[i]))
+                    .collect();
                 let (f, v, finite) = self.merit_parts(&xt);
                 if let Some(ft) = judge(alpha, f, v, finite, &filter) {
                     accepted = Some((xt, ft));
@@ -535,9 +631,22 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
             }
             if accepted.is_none() && theta0 > 0.0 {
                 // feasibility restoration: the elastic QP's step, accepted if it reduces theta
-                let r = qp.solve_elastic(&self.hess_entries, &hv, &vec![0.0; n], &self.structure, &s.jac, &s.ceq, &s.cin, &d_lo, &d_hi, 1.0);
+                let r = qp.solve_elastic(
+                    &self.hess_entries,
+                    &hv,
+                    &vec![0.0; n],
+                    &self.structure,
+                    &s.jac,
+                    &s.ceq,
+                    &s.cin,
+                    &d_lo,
+                    &d_hi,
+                    1.0,
+                );
                 if r.status == QpStatus::Solved {
-                    let xr: Vec<f64> = (0..n).map(|i| (s.x[i] + r.d[i]).clamp(self.lo[i], self.hi[i])).collect();
+                    let xr: Vec<f64> = (0..n)
+                        .map(|i| (s.x[i] + r.d[i]).clamp(self.lo[i], self.hi[i]))
+                        .collect();
                     let (_, vr, fin) = self.merit_parts(&xr);
                     if fin && vr < (1.0 - 1e-5) * theta0 {
                         filter.push((theta0, f0));
@@ -555,7 +664,13 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
             let Some(xn) = accepted else {
                 // no progress possible along d
                 kkt = self.kkt(&s);
-                status = if kkt <= self.settings.tol_acceptable && Self::violation(&s) <= self.settings.tol_acceptable { SqpStatus::Acceptable } else { SqpStatus::LineSearchFailure };
+                status = if kkt <= self.settings.tol_acceptable
+                    && Self::violation(&s) <= self.settings.tol_acceptable
+                {
+                    SqpStatus::Acceptable
+                } else {
+                    SqpStatus::LineSearchFailure
+                };
                 break;
             };
             let mut sn = self.evaluate(xn);
@@ -568,15 +683,25 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
             sn.mu = sol.mu.clone();
             sn.mu_lo = sol.mu_lo.clone();
             sn.mu_hi = sol.mu_hi.clone();
-            if self.exact_hessians(&sn) {
+            let refresh = self.settings.hessian_refresh.max(1);
+            if (it <= 5 || it % refresh == 0) && self.exact_hessians(&sn) {
                 let dn = inf_norm(&d);
-                if !fixed_radius {
-                    radius = if alpha >= 1.0 { (2.0 * radius).min(1e3) } else { (alpha.max(0.25) * dn).clamp(1e-4, radius) };
-                }
+                radius = if alpha >= 1.0 {
+                    (2.0 * radius).min(1e3)
+                } else {
+                    (alpha.max(0.25) * dn).clamp(1e-4, radius)
+                };
                 s = sn;
                 kkt = self.kkt(&s);
                 let viol = Self::violation(&s);
-                observe(&IterationInfo { iteration: it, objective: s.f, violation: viol, kkt, step: alpha, elastic });
+                observe(&IterationInfo {
+                    iteration: it,
+                    objective: s.f,
+                    violation: viol,
+                    kkt,
+                    step: alpha,
+                    elastic,
+                });
                 if kkt <= self.settings.tol && viol <= self.settings.tol_constraint {
                     status = SqpStatus::Optimal;
                     break;
@@ -587,8 +712,14 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
             let ge_new = self.element_gradients(&sn, &sn.lambda, &sn.mu);
             let ge_old = self.element_gradients(&s, &sn.lambda, &sn.mu);
             for (bi, blk) in self.blocks.iter().enumerate() {
-                let sv = nalgebra::DVector::from_iterator(blk.len(), blk.iter().map(|&i| sn.x[i] - s.x[i]));
-                let mut yv = nalgebra::DVector::from_iterator(blk.len(), (0..blk.len()).map(|a| ge_new[bi][a] - ge_old[bi][a]));
+                let sv = nalgebra::DVector::from_iterator(
+                    blk.len(),
+                    blk.iter().map(|&i| sn.x[i] - s.x[i]),
+                );
+                let mut yv = nalgebra::DVector::from_iterator(
+                    blk.len(),
+                    (0..blk.len()).map(|a| ge_new[bi][a] - ge_old[bi][a]),
+                );
                 let ss = sv.dot(&sv);
                 if ss < 1e-20 {
                     continue;
@@ -598,7 +729,8 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
                     // Shanno-Phua initial scaling of the element
                     let sy0 = sv.dot(&yv);
                     if sy0 > 1e-16 {
-                        *bm = nalgebra::DMatrix::identity(blk.len(), blk.len()) * (yv.dot(&yv) / sy0).clamp(1e-4, 1e6);
+                        *bm = nalgebra::DMatrix::identity(blk.len(), blk.len())
+                            * (yv.dot(&yv) / sy0).clamp(1e-4, 1e6);
                         scaled[bi] = true;
                     }
                 }
@@ -615,20 +747,32 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
                 }
             }
             let dn = inf_norm(&d);
-            if !fixed_radius {
-                radius = if alpha >= 1.0 { (2.0 * radius).min(1e3) } else { (alpha.max(0.25) * dn).clamp(1e-4, radius) };
-            }
+            radius = if alpha >= 1.0 {
+                (2.0 * radius).min(1e3)
+            } else {
+                (alpha.max(0.25) * dn).clamp(1e-4, radius)
+            };
             s = sn;
             kkt = self.kkt(&s);
             let viol = Self::violation(&s);
-            observe(&IterationInfo { iteration: it, objective: s.f, violation: viol, kkt, step: alpha, elastic });
+            observe(&IterationInfo {
+                iteration: it,
+                objective: s.f,
+                violation: viol,
+                kkt,
+                step: alpha,
+                elastic,
+            });
             if kkt <= self.settings.tol && viol <= self.settings.tol_constraint {
                 status = SqpStatus::Optimal;
                 break;
             }
             if elastic && it > 3 && viol > 1e-3 && alpha < 1e-3 {
                 let (row, v) = most_violated(&s);
-                status = SqpStatus::LocallyInfeasible { most_violated: p.constraint_name(row), violation: v };
+                status = SqpStatus::LocallyInfeasible {
+                    most_violated: p.constraint_name(row),
+                    violation: v,
+                };
                 break;
             }
         }

@@ -8,7 +8,14 @@ use tailsit_transition::{TransitionNlp, TransitionSettings};
 #[test]
 fn jacobian_and_gradient_match_central_differences() {
     let v = Vehicle::reference(HldConfig::None).unwrap();
-    let nlp = TransitionNlp::new(&v, TransitionSettings { nodes: 10, ..Default::default() }).unwrap();
+    let nlp = TransitionNlp::new(
+        &v,
+        TransitionSettings {
+            nodes: 10,
+            ..Default::default()
+        },
+    )
+    .unwrap();
     let mut z = nlp.initial_guess();
     // move off the guess a little so that nothing is at a special point
     for (i, x) in z.iter_mut().enumerate() {
@@ -28,7 +35,11 @@ fn jacobian_and_gradient_match_central_differences() {
     }
     let (r, c) = s[worst.1];
     println!("Jacobian: {} entries, worst relative difference {:.2e} at row {} ({}), column {}: {} vs {}", s.len(), worst.0, r, nlp.constraint_name(r), c, ours[worst.1], central[worst.1]);
-    assert!(worst.0 < 1e-4, "Jacobian differs from central differences by {:.2e}", worst.0);
+    assert!(
+        worst.0 < 1e-4,
+        "Jacobian differs from central differences by {:.2e}",
+        worst.0
+    );
     let mut g = vec![0.0; nlp.n()];
     nlp.gradient(&z, &mut g);
     let mut gw = 0.0f64;
@@ -49,7 +60,14 @@ fn jacobian_and_gradient_match_central_differences() {
 #[ignore]
 fn probe_kink() {
     let v = Vehicle::reference(HldConfig::None).unwrap();
-    let nlp = TransitionNlp::new(&v, TransitionSettings { nodes: 10, ..Default::default() }).unwrap();
+    let nlp = TransitionNlp::new(
+        &v,
+        TransitionSettings {
+            nodes: 10,
+            ..Default::default()
+        },
+    )
+    .unwrap();
     let mut z = nlp.initial_guess();
     for (i, x) in z.iter_mut().enumerate() {
         *x += 1e-3 * ((i * 7919) % 13) as f64 / 13.0;
@@ -73,9 +91,16 @@ fn probe_kink() {
 fn probe_force_noise() {
     use tailsit_dynamics::{Control, Dynamics, State};
     let mut v = Vehicle::reference(HldConfig::None).unwrap();
-    if std::env::var("NOPROP").is_ok() { v.switches.propulsion = false; }
-    if std::env::var("NOAERO").is_ok() { v.switches.aerodynamics = false; }
-    println!("max weight {:e}", v.metamodel().map(|m| m.max_weight()).unwrap_or(0.0));
+    if std::env::var("NOPROP").is_ok() {
+        v.switches.propulsion = false;
+    }
+    if std::env::var("NOAERO").is_ok() {
+        v.switches.aerodynamics = false;
+    }
+    println!(
+        "max weight {:e}",
+        v.metamodel().map(|m| m.max_weight()).unwrap_or(0.0)
+    );
     let base = State::new(3.0, 2.0, 0.8, 0.3, 0.0, 0.0, 560.0);
     let u = Control::new(0.02, 6.0);
     for comp in [0usize, 1, 3, 6] {
@@ -87,6 +112,9 @@ fn probe_force_noise() {
             vals.push(xd[3]);
         }
         let slopes: Vec<f64> = vals.windows(2).map(|w| (w[1] - w[0]) / 1e-7).collect();
-        println!("comp {comp}: Qdot slopes {:?}", slopes.iter().map(|s| format!("{s:.5}")).collect::<Vec<_>>());
+        println!(
+            "comp {comp}: Qdot slopes {:?}",
+            slopes.iter().map(|s| format!("{s:.5}")).collect::<Vec<_>>()
+        );
     }
 }

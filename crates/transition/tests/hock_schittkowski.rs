@@ -49,7 +49,9 @@ impl Nlp for Hs {
         (self.c)(x, eq, ineq)
     }
     fn jacobian_structure(&self) -> Vec<(usize, usize)> {
-        (0..self.me + self.mi).flat_map(|r| (0..self.n).map(move |c| (r, c))).collect()
+        (0..self.me + self.mi)
+            .flat_map(|r| (0..self.n).map(move |c| (r, c)))
+            .collect()
     }
     fn jacobian_values(&self, x: &[f64], v: &mut [f64]) {
         let s = self.jacobian_structure();
@@ -95,7 +97,14 @@ fn problems() -> Vec<Hs> {
             x0: vec![0.5, 0.5, 0.5],
             lo: vec![0.0; 3],
             hi: vec![INF; 3],
-            f: |x| 9.0 - 8.0 * x[0] - 6.0 * x[1] - 4.0 * x[2] + 2.0 * x[0] * x[0] + 2.0 * x[1] * x[1] + x[2] * x[2] + 2.0 * x[0] * x[1] + 2.0 * x[0] * x[2],
+            f: |x| {
+                9.0 - 8.0 * x[0] - 6.0 * x[1] - 4.0 * x[2]
+                    + 2.0 * x[0] * x[0]
+                    + 2.0 * x[1] * x[1]
+                    + x[2] * x[2]
+                    + 2.0 * x[0] * x[1]
+                    + 2.0 * x[0] * x[2]
+            },
             c: |x, _, i| i[0] = 3.0 - x[0] - x[1] - 2.0 * x[2],
             f_star: 1.0 / 9.0,
             x_star: vec![4.0 / 3.0, 7.0 / 9.0, 4.0 / 9.0],
@@ -123,10 +132,18 @@ fn problems() -> Vec<Hs> {
 fn sqp_solves_hock_schittkowski_problems() {
     for p in problems() {
         let r = Sqp::new(&p, SqpSettings::default()).solve(&mut |_| {});
-        let dx = r.x.iter().zip(&p.x_star).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        let dx =
+            r.x.iter()
+                .zip(&p.x_star)
+                .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
         println!("{}: {:?} in {} iterations, f = {:.8} (f* = {:.8}), |x - x*| = {:.2e}, violation {:.1e}", p.name, r.status, r.iterations, r.objective, p.f_star, dx, r.violation);
         assert_eq!(r.status, SqpStatus::Optimal, "{}", p.name);
-        assert!((r.objective - p.f_star).abs() < 1e-5 * (1.0 + p.f_star.abs()), "{}: f = {}", p.name, r.objective);
+        assert!(
+            (r.objective - p.f_star).abs() < 1e-5 * (1.0 + p.f_star.abs()),
+            "{}: f = {}",
+            p.name,
+            r.objective
+        );
         assert!(dx < 1e-4, "{}: x = {:?}", p.name, r.x);
     }
 }
@@ -150,8 +167,18 @@ fn inconsistent_constraints_are_reported_not_panicked() {
         f_star: 0.0,
         x_star: vec![0.0, 0.0],
     };
-    let r = Sqp::new(&p, SqpSettings { max_iter: 50, ..Default::default() }).solve(&mut |_| {});
-    println!("inconsistent: {:?} after {} iterations, violation {}", r.status, r.iterations, r.violation);
+    let r = Sqp::new(
+        &p,
+        SqpSettings {
+            max_iter: 50,
+            ..Default::default()
+        },
+    )
+    .solve(&mut |_| {});
+    println!(
+        "inconsistent: {:?} after {} iterations, violation {}",
+        r.status, r.iterations, r.violation
+    );
     assert!(!r.status.success());
     assert!(r.violation > 0.5);
 }

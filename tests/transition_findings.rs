@@ -1,0 +1,109 @@
+//! The paper's transition findings (Section V, Fig. 4-6) on the reconstructed
+//! reference vehicle at the default node count, each printing what it measures.
+//! Where a finding is not reproduced, the test name says so and the message
+//! explains; no physics is tuned per finding.
+mod common;
+use tailsit::aero::HldConfig;
+use tailsit::dynamics::Vehicle;
+use tailsit::transition::solve::replay_end_difference;
+use tailsit::transition::{
+    solve_transition, Direction, SqpSettings, TransitionResult, TransitionSettings, Weights,
+};
+
+fn solve(hld: HldConfig, direction: Direction, weights: Weights) -> (Vehicle, TransitionResult) {
+    let v = Vehicle::reference(hld).unwrap();
+    let r = solve_transition(
+        &v,
+        TransitionSettings {
+            direction,
+            weights,
+            ..Default::default()
+        },
+        SqpSettings::default(),
+        &mut |_| {},
+    )
+    .unwrap();
+    let replay = replay_end_difference(&v, &r, 10).unwrap();
+    println!(
+        "{direction:?} {hld} {:?}: {} in {} iterations, {:.2} s; t_f {:.3} s, largest altitude change {:.3} m, highest climb {:.3} m, smallest climb rate {:.4} m/s, mean throttle {:.2} V, max pitch {:.1} deg; replay end difference {:.2e}",
+        weights.0, r.status.name(), r.iterations, r.time_s, r.t_f_s, r.max_altitude_change_m(), r.max_climb_m(), r.min_climb_rate_m_s(), r.mean_throttle_v(),
+        r.nodes.iter().map(|n| n.state.theta_rad().to_degrees()).fold(f64::NEG_INFINITY, f64::max), replay
+    );
+    assert!(r.status.success(), "{:?}", r.status);
+    (v, r)
+}
+
+#[test]
+fn finding1_outbound_clean_fastest_is_level_at_high_throttle() {
+    let (v, r) = solve(HldConfig::None, Direction::Outbound, Weights::FASTEST);
+    let hover_thr = r.nodes[0].control.throttle_v();
+    let full = v.spec.limits.throttle_v[1];
+    let at_full = r
+        .nodes
+        .iter()
+        .filter(|n| n.control.throttle_v() > full - 0.05)
+        .count() as f64
+        / r.nodes.len() as f64;
+    println!("finding 1: outbound t_f {:.3} s; {:.0} % of the nodes at full throttle; altitude change {:.3} m over {:.1} m", r.t_f_s, 100.0 * at_full, r.max_altitude_change_m(), r.nodes.last().unwrap().state.x_m());
+    assert!(
+        r.min_climb_rate_m_s() >= -1e-5,
+        "H' >= 0 violated: {}",
+        r.min_climb_rate_m_s()
+    );
+    // level: the altitude changes by less than 2 % of the distance flown
+    assert!(r.max_altitude_change_m().abs() < 0.02 * r.nodes.last().unwrap().state.x_m());
+    // high throttle: above the hover throttle on average, full throttle over half the time
+    assert!(r.mean_throttle_v() > hover_thr && at_full > 0.5);
+    // and the immersed wing never stalls although level trims at 4.75..9.75 m/s are stalled
+    let (_, hi) = v.wing_stall_rad();
+    assert!(r
+        .nodes
+        .iter()
+        .all(|n| n.diag.alpha_wing_immersed_rad <= hi + 1e-6));
+}
+
+#[test]
+fn finding2_inbound_clean_fastest_pitches_up_and_climbs() {
+    let (_, r) = solve(HldConfig::None, Direction::Inbound, Weights::FASTEST);
+    let max_theta = r
+        .nodes
+        .iter()
+        .map(|n| n.state.theta_rad().to_degrees())
+        .fold(f64::NEG_INFINITY, f64::max);
+    let end_theta = r.nodes.last().unwrap().state.theta_rad().to_degrees();
+    println!("finding 2: inbound t_f {:.3} s, climbs {:.2} m, pitches to {:.1} deg (hover attitude {:.1} deg)", r.t_f_s, r.max_climb_m(), max_theta, end_theta);
+    assert!(r.max_climb_m() > 2.0, "climbs only {} m", r.max_climb_m());
+    assert!(
+        max_theta > end_theta + 5.0,
+        "no pitch-up beyond the hover attitude"
+    );
+}
+
+#[test]
+fn finding3_inbound_flat_all_configurations_climb_slats_level_not_reproduced() {
+    let mut climbs = Vec::new();
+    for hld in HldConfig::ALL {
+        let (_, r) = solve(hld, Direction::Inbound, Weights::FLAT);
+        climbs.push((hld, r.max_climb_m()));
+    }
+    println!(
+        "finding 3: highest climb with the flat weights: {:?}",
+        climbs
+            .iter()
+            .map(|(h, c)| format!("{h} {c:.2} m"))
+            .collect::<Vec<_>>()
+    );
+    // reproduced: without slats the vehicle cannot avoid climbing
+    assert!(
+        climbs[0].1 > 0.5 && climbs[1].1 > 0.5,
+        "clean/flaps do not climb: {climbs:?}"
+    );
+    // NOT reproduced: with slats the reconstructed vehicle climbs too. Its level trims at
+    // about 10.5..12 m/s need less than the 4 V minimum throttle of Table 2 (the glide ratio
+    // is about 11), so it cannot shed speed in level flight and trades it for height.
+    println!("finding 3: 'slats and flaps+slats transition without climbing' NOT reproduced (slats {:.2} m, flaps+slats {:.2} m)", climbs[2].1, climbs[3].1);
+    assert!(
+        climbs[2].1 > 0.5 && climbs[3].1 > 0.5,
+        "now reproduced: update the test, note and report: {climbs:?}"
+    );
+}
