@@ -380,6 +380,12 @@ impl VehicleSpec {
         Ok(spec)
     }
 
+    /// The description as TOML text (every field, units in the names).
+    pub fn to_toml_string(&self) -> Result<String, DynamicsError> {
+        toml::to_string(self)
+            .map_err(|e| DynamicsError::Input(format!("cannot write the vehicle as TOML: {e}")))
+    }
+
     /// Reads and validates a vehicle file.
     pub fn from_file(path: impl AsRef<Path>) -> Result<Self, DynamicsError> {
         let path = path.as_ref();

@@ -23,6 +23,9 @@ fn regress_force_model_is_smooth_at_finite_difference_scale() {
         let mean = slopes.iter().sum::<f64>() / slopes.len() as f64;
         let spread = slopes.iter().fold(0.0f64, |m, s| m.max((s - mean).abs()));
         println!("state {comp}: dQ'/dx = {mean:.6}, spread of 1e-7 slopes {spread:.2e}");
-        assert!(spread <= 1e-4 * (1.0 + mean.abs()), "noisy model along state {comp}: spread {spread}");
+        assert!(
+            spread <= 1e-4 * (1.0 + mean.abs()),
+            "noisy model along state {comp}: spread {spread}"
+        );
     }
 }

@@ -149,8 +149,8 @@ const ST: f64 = 5.0;
 
 /// The transcribed transition NLP (see the module docs).
 #[derive(Debug, Clone)]
-pub struct TransitionNlp<'a> {
-    vehicle: &'a Vehicle,
+pub struct TransitionNlp {
+    vehicle: std::sync::Arc<Vehicle>,
     /// Settings.
     pub settings: TransitionSettings,
     start: [f64; NY],
@@ -180,13 +180,10 @@ pub fn trim_manifold(vehicle: &Vehicle, speed: f64) -> Result<Vec<TrimPoint>, Tr
     Ok(g.points.iter().map(|p| p.trim).collect())
 }
 
-impl<'a> TransitionNlp<'a> {
+impl TransitionNlp {
     /// Builds the NLP: boundary trims and the initial guess from the trim manifold
     /// (level trims interpolated along a linear speed schedule).
-    pub fn new(
-        vehicle: &'a Vehicle,
-        settings: TransitionSettings,
-    ) -> Result<Self, TransitionError> {
+    pub fn new(vehicle: &Vehicle, settings: TransitionSettings) -> Result<Self, TransitionError> {
         let s = &settings;
         if !(s.speed_m_s.is_finite() && s.speed_m_s >= 2.0 && s.speed_m_s <= 24.0) {
             return Err(TransitionError::Settings(format!(
@@ -312,7 +309,7 @@ impl<'a> TransitionNlp<'a> {
         guess[n * NB + NY] = tf / ST;
         let lim = &vehicle.spec.limits;
         Ok(TransitionNlp {
-            vehicle,
+            vehicle: std::sync::Arc::new(vehicle.clone()),
             settings,
             start,
             guess,
@@ -469,7 +466,7 @@ impl<'a> TransitionNlp<'a> {
     }
 }
 
-impl Nlp for TransitionNlp<'_> {
+impl Nlp for TransitionNlp {
     fn n(&self) -> usize {
         self.n_nodes() * NB + NY + 1
     }

@@ -1,5 +1,4 @@
 //! Solving a transition: build the NLP, run the SQP, and return time histories.
-use crate::nlp::Nlp;
 use crate::problem::{TransitionError, TransitionNlp, TransitionSettings};
 use crate::sqp::{IterationInfo, Sqp, SqpSettings, SqpStatus};
 use tailsit_dynamics::integrate::Method;
@@ -46,6 +45,8 @@ pub struct TransitionResult {
     pub eval_time_s: f64,
     /// Settings used.
     pub settings: TransitionSettings,
+    /// The NLP solution vector (scaled variables of [`TransitionNlp`]).
+    pub x: Vec<f64>,
 }
 
 impl TransitionResult {
@@ -160,7 +161,7 @@ pub fn solve_transition(
 /// Builds the result from a solution vector.
 #[allow(clippy::too_many_arguments)]
 pub fn result_from(
-    nlp: &TransitionNlp<'_>,
+    nlp: &TransitionNlp,
     vehicle: &Vehicle,
     z: &[f64],
     status: SqpStatus,
@@ -188,7 +189,6 @@ pub fn result_from(
             }
         })
         .collect();
-    let _ = nlp.n();
     TransitionResult {
         status,
         iterations,
@@ -201,6 +201,7 @@ pub fn result_from(
         qp_time_s,
         eval_time_s,
         settings: nlp.settings,
+        x: z.to_vec(),
     }
 }
 

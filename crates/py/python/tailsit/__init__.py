@@ -1,0 +1,32 @@
+"""tailsit: flight analysis of propeller-driven tail-sitter VTOL UAVs.
+
+Trim envelopes (``trim_grid``, ``trim_envelope``, ``trim_point``), optimal
+transitions by SQP (``transition``) and the NLP behind them for other solvers
+(``TransitionNlp``), simulation (``simulate``), and the models (``Vehicle.forces``,
+``Vehicle.propeller``, ``Vehicle.motor``, ``airfoil_coefficients``). SI units;
+angles in radians except where a name ends in ``_deg``.
+
+Errors: every exception is a ``TailsitError``; ``VehicleFileError`` for vehicle
+files and tables, ``InputError`` for bad arguments, ``SolverError`` for failed
+solves and simulations.
+"""
+from ._tailsit import (  # noqa: F401
+    InputError,
+    SolverError,
+    TailsitError,
+    TransitionNlp,
+    Vehicle,
+    VehicleFileError,
+    airfoil_coefficients,
+    simulate,
+    transition,
+    trim_envelope,
+    trim_grid,
+    trim_point,
+)
+
+__all__ = [
+    "TailsitError", "VehicleFileError", "InputError", "SolverError",
+    "Vehicle", "TransitionNlp", "airfoil_coefficients", "simulate", "transition",
+    "trim_envelope", "trim_grid", "trim_point",
+]

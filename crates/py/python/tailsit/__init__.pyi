@@ -1,0 +1,75 @@
+from os import PathLike
+from typing import Dict, List, Optional, Sequence, Tuple, Union
+
+import numpy as np
+import numpy.typing as npt
+
+Array = npt.NDArray[np.float64]
+
+class TailsitError(Exception): ...
+class VehicleFileError(TailsitError): ...
+class InputError(TailsitError): ...
+class SolverError(TailsitError): ...
+
+class Vehicle:
+    """A tail-sitter vehicle (vehicle file + high-lift configuration)."""
+    @staticmethod
+    def reference(hld: str = "none") -> "Vehicle":
+        """The reference vehicle with hld in {"none", "flaps", "slats", "flaps+slats"}."""
+    @staticmethod
+    def load(path: Union[str, PathLike], hld: Optional[str] = None) -> "Vehicle":
+        """Loads a vehicle TOML file; raises VehicleFileError naming file, field and value."""
+    def with_hld(self, hld: str) -> "Vehicle": ...
+    def with_propeller_model(self, model: str) -> "Vehicle":
+        """model: "metamodel" (RBF, default) or "bemt" (direct blade element/momentum)."""
+    @property
+    def hld(self) -> str: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def mass_kg(self) -> float: ...
+    def spec_toml(self) -> str:
+        """Every parameter as TOML text (units in the names)."""
+    def with_spec_toml(self, toml: str) -> "Vehicle":
+        """A copy with changed parameters (validated)."""
+    def forces(self, states: Array, controls: Array) -> Dict[str, Array]:
+        """Forces (N), moments (N m) and diagnostics for states (n, 7) [U, W m/s, theta rad,
+        Q rad/s, X, H m, omega rad/s] and controls (n, 2) [elevator rad, throttle V]."""
+    def derivative(self, states: Array, controls: Array) -> Array:
+        """State derivatives (n, 7), equations (1)-(7)."""
+    def propeller(self, omega_rad_s: Array, u_p_m_s: Array, w_p_m_s: Array, model: str = "metamodel") -> Dict[str, Array]:
+        """thrust_n, torque_nm, inplane_force_n, induced_velocity_m_s of one propeller."""
+    def motor(self, voltage_v: Array, omega_rad_s: Array) -> Dict[str, Array]:
+        """torque_nm, current_a, power_w of one motor, equation (8)."""
+
+class TransitionNlp:
+    """The NLP of a transition: min f(x) s.t. c(x) = 0, g(x) >= 0, lo <= x <= hi."""
+    def __init__(self, vehicle: Vehicle, direction: str = "outbound", weights: Union[str, Sequence[float], None] = None, speed_m_s: float = 16.0, nodes: int = 80) -> None: ...
+    @property
+    def n(self) -> int: ...
+    @property
+    def m_eq(self) -> int: ...
+    @property
+    def m_ineq(self) -> int: ...
+    def initial_guess(self) -> Array: ...
+    def bounds(self) -> Tuple[Array, Array]: ...
+    def objective(self, x: Array) -> float: ...
+    def gradient(self, x: Array) -> Array: ...
+    def constraints(self, x: Array) -> Tuple[Array, Array]: ...
+    def jacobian_structure(self) -> Tuple[npt.NDArray[np.int64], npt.NDArray[np.int64]]: ...
+    def jacobian_values(self, x: Array) -> Array: ...
+    def t_f(self, x: Array) -> float:
+        """Final time, s."""
+
+def airfoil_coefficients(path: Union[str, PathLike], alpha_deg: Array) -> Dict[str, Array]:
+    """cl, cd, cm of a table file at angles of attack in degrees."""
+def trim_point(vehicle: Vehicle, airspeed_m_s: float, gamma_deg: float = 0.0) -> Dict[str, object]:
+    """One trim (airspeed m/s, flight-path angle deg): the fields of one trim_grid row."""
+def trim_grid(vehicle: Vehicle, v_range: Tuple[float, float] = (0.0, 20.0), v_step: float = 0.25, gamma_range: Tuple[float, float] = (-90.0, 90.0), gamma_step: float = 1.0, threads: int = 0) -> Dict[str, Union[Array, List[str]]]:
+    """The trim envelope grid: one equal-length array per CSV column (units in the names)."""
+def trim_envelope(vehicle: Vehicle, v_range: Tuple[float, float] = (0.0, 20.0), v_step: float = 0.25, gamma_range: Tuple[float, float] = (-90.0, 90.0), gamma_step: float = 1.0) -> Dict[str, object]:
+    """Per airspeed: gamma_min_deg, gamma_max_deg, max_descent_rate_m_s, level_feasible; and line_* segments."""
+def transition(vehicle: Vehicle, direction: str = "outbound", weights: Union[str, Sequence[float], None] = None, speed_m_s: float = 16.0, nodes: int = 80) -> Dict[str, object]:
+    """Optimal transition by the built-in SQP: status, iterations, t_f_s, time histories."""
+def simulate(vehicle: Vehicle, state: Array, times_s: Array, controls: Array, duration_s: float = 10.0, step_s: float = 0.001, log_every: int = 10, csv: Optional[Union[str, PathLike]] = None, mcap: Optional[Union[str, PathLike]] = None) -> Dict[str, Array]:
+    """RK4 simulation with a control schedule; writes CSV and MCAP like the CLI."""

@@ -1,0 +1,59 @@
+"""Every error class is raised by a real bad input; MCAP from Python reads back."""
+import numpy as np
+import pytest
+
+import tailsit
+
+
+def test_error_hierarchy():
+    for cls in (tailsit.VehicleFileError, tailsit.InputError, tailsit.SolverError):
+        assert issubclass(cls, tailsit.TailsitError)
+
+
+def test_vehicle_file_error(tmp_path):
+    with pytest.raises(tailsit.VehicleFileError, match="no_such.toml"):
+        tailsit.Vehicle.load(tmp_path / "no_such.toml")
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[mass]\nmass_kg = -2.0\n")
+    with pytest.raises(tailsit.VehicleFileError, match="bad.toml"):
+        tailsit.Vehicle.load(bad)
+
+
+def test_input_errors():
+    v = tailsit.Vehicle.reference()
+    with pytest.raises(tailsit.InputError, match="unknown high-lift"):
+        tailsit.Vehicle.reference("fowler")
+    with pytest.raises(tailsit.InputError, match="shape"):
+        v.forces(np.zeros((3, 6)), np.zeros((3, 2)))
+    with pytest.raises(tailsit.InputError, match="not finite"):
+        v.propeller(np.array([np.nan]), np.array([0.0]), np.array([0.0]))
+    with pytest.raises(tailsit.InputError, match="steps must be positive"):
+        tailsit.trim_grid(v, v_step=0.0)
+    with pytest.raises(TypeError):
+        v.forces(np.zeros((3, 7), dtype=np.int64), np.zeros((3, 2)))
+
+
+def test_solver_error():
+    v = tailsit.Vehicle.reference()
+    hover = np.array([0.0, 0.0, 1.37, 0.0, 0.0, 0.0, 534.0])
+    # a throttle schedule that makes the simulation blow up is refused with the state
+    with pytest.raises(tailsit.InputError):
+        tailsit.simulate(v, hover, np.array([0.0, 0.0]), np.array([[0.0, 6.0], [0.0, 6.0]]))
+    with pytest.raises(tailsit.SolverError, match="non-finite"):
+        tailsit.simulate(v, np.array([0.0, 0.0, 1.37, 0.0, 0.0, 0.0, 1e308]), np.array([0.0]), np.array([[0.0, 6.0]]), duration_s=0.1)
+
+
+def test_mcap_from_python_reads_back(tmp_path):
+    mcap_reader = pytest.importorskip("mcap.reader")
+    v = tailsit.Vehicle.reference()
+    p = tmp_path / "hover.mcap"
+    hover = np.array([0.0, 0.0, 1.3757, 0.0, 0.0, 0.0, 534.0])
+    r = tailsit.simulate(v, hover, np.array([0.0]), np.array([[0.0277, 5.877]]), duration_s=1.0, step_s=0.01, log_every=1, mcap=p)
+    assert len(r["time_s"]) == 101
+    with open(p, "rb") as f:
+        reader = mcap_reader.make_reader(f)
+        summary = reader.get_summary()
+        topics = {c.topic for c in summary.channels.values()}
+        assert {"/state", "/controls", "/forces", "/diagnostics", "/pose"} <= topics
+        n = sum(1 for _ in reader.iter_messages(topics=["/pose"]))
+    assert n == 101

@@ -1,0 +1,60 @@
+"""Vectorised model calls agree with scalar ones; basic physics through the wheel."""
+import numpy as np
+import pytest
+
+import tailsit
+
+
+@pytest.fixture(scope="module")
+def vehicle():
+    return tailsit.Vehicle.reference("none")
+
+
+def test_vectorised_forces_equal_scalar_calls(vehicle):
+    rng = np.random.default_rng(1)
+    n = 25
+    states = np.column_stack([
+        rng.uniform(0, 16, n), rng.uniform(-3, 3, n), rng.uniform(0, 1.5, n), rng.uniform(-0.5, 0.5, n),
+        np.zeros(n), np.zeros(n), rng.uniform(400, 800, n),
+    ])
+    controls = np.column_stack([rng.uniform(-0.3, 0.3, n), rng.uniform(4, 9.5, n)])
+    many = vehicle.forces(states, controls)
+    for i in range(n):
+        one = vehicle.forces(states[i:i + 1], controls[i:i + 1])
+        for k, v in many.items():
+            assert v[i] == one[k][0], k
+    xd = vehicle.derivative(states, controls)
+    assert xd.shape == (n, 7)
+    for i in range(n):
+        assert np.array_equal(xd[i], vehicle.derivative(states[i:i + 1], controls[i:i + 1])[0])
+
+
+def test_propeller_metamodel_close_to_bemt_and_motor_physics(vehicle):
+    om = np.linspace(400, 900, 11)
+    up = np.linspace(0, 15, 11)
+    wp = np.linspace(0, 8, 11)
+    meta = vehicle.propeller(om, up, wp, model="metamodel")
+    bemt = vehicle.propeller(om, up, wp, model="bemt")
+    assert np.max(np.abs(meta["thrust_n"] - bemt["thrust_n"])) < 0.6
+    scalar = [vehicle.propeller(om[i:i + 1], up[i:i + 1], wp[i:i + 1], model="bemt")["thrust_n"][0] for i in range(11)]
+    assert np.array_equal(np.array(scalar), bemt["thrust_n"])
+    kt = 60 / (2 * np.pi) / 985.0
+    m = vehicle.motor(np.array([9.5]), np.array([9.5 / kt]))
+    assert abs(m["torque_nm"][0]) < 1e-12
+
+
+def test_naca0012_table_is_symmetric(root):
+    a = np.linspace(-180, 180, 721)
+    c = tailsit.airfoil_coefficients(root / "data/airfoils/naca0012_re150k.csv", a)
+    assert np.allclose(c["cl"], -c["cl"][::-1], atol=1e-9)
+    assert np.allclose(c["cd"], c["cd"][::-1], atol=1e-9)
+
+
+def test_vehicle_parameters_can_be_read_and_changed(vehicle):
+    text = vehicle.spec_toml()
+    assert "mass_kg = 2.0" in text
+    heavier = vehicle.with_spec_toml(text.replace("mass_kg = 2.0", "mass_kg = 2.2"))
+    assert heavier.mass_kg == 2.2
+    a = tailsit.trim_point(vehicle, 0.0)
+    b = tailsit.trim_point(heavier, 0.0)
+    assert b["throttle_v"] > a["throttle_v"]

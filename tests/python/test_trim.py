@@ -1,0 +1,34 @@
+"""The wheel's trim grid agrees with the CLI's CSV for the same input."""
+import csv
+import subprocess
+
+import numpy as np
+
+import tailsit
+
+
+def test_trim_grid_matches_cli_csv(cli, tmp_path):
+    out = tmp_path / "grid.csv"
+    subprocess.run([cli, "trim", "--hld", "slats", "--v-step", "2", "--gamma-step", "10", "--csv", str(out)], check=True, capture_output=True)
+    with open(out) as f:
+        rows = list(csv.DictReader(f))
+    g = tailsit.trim_grid(tailsit.Vehicle.reference("slats"), v_step=2.0, gamma_step=10.0)
+    assert set(g.keys()) == set(rows[0].keys())
+    assert all(len(v) == len(rows) for v in g.values())
+    for k in ["airspeed_m_s", "gamma_deg", "theta_deg", "throttle_v", "elevator_deg", "margin_immersed_wing_stall_deg"]:
+        cli_vals = np.array([float(r[k]) if r[k] != "" else np.nan for r in rows])
+        assert np.allclose(cli_vals, g[k], equal_nan=True, rtol=0, atol=1e-12), k
+    assert [r["status"] for r in rows] == list(g["status"])
+
+
+def test_envelope_lines_and_point():
+    v = tailsit.Vehicle.reference("none")
+    e = tailsit.trim_envelope(v, v_step=1.0, gamma_step=2.0)
+    n = len(e["airspeed_m_s"])
+    assert len(e["gamma_min_deg"]) == n and len(e["level_feasible"]) == n
+    # the clean stall band: level flight infeasible somewhere between 5 and 9 m/s
+    band = [s for s, ok in zip(e["airspeed_m_s"], e["level_feasible"]) if not ok]
+    assert band and 4.0 <= min(band) <= 6.0 and 8.0 <= max(band) <= 10.0
+    assert len(e["line_immersed_wing_stall"]) > 0
+    p = tailsit.trim_point(v, 8.0, 0.0)
+    assert p["status"] == "converged" and p["feasible"] == 0.0
