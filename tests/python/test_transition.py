@@ -63,3 +63,18 @@ def test_slsqp_confirms_the_builtin_sqp_optimum(nlp):
     print(f"SLSQP from the built-in optimum (+1e-4): success {r1.success}, {r1.nit} iterations, t_f {nlp.t_f(r1.x):.5f} s")
     assert r1.success
     assert abs(nlp.t_f(r1.x) - builtin["t_f_s"]) < 1e-3 * builtin["t_f_s"]
+
+
+def test_wheel_transition_matches_cli_csv(cli, tmp_path):
+    import csv
+    import subprocess
+
+    out = tmp_path / "t.csv"
+    subprocess.run([cli, "transition", "--direction", "outbound", "--nodes", "10", "--csv", str(out)], check=True, capture_output=True)
+    with open(out) as f:
+        rows = list(csv.DictReader(f))
+    r = tailsit.transition(tailsit.Vehicle.reference("none"), "outbound", "fastest", nodes=10)
+    assert len(rows) == len(r["time_s"]) == 11
+    for k_cli, k_py, scale in [("time_s", "time_s", 1.0), ("h_m", "h_m", 1.0), ("x_m", "x_m", 1.0), ("throttle_v", "throttle_v", 1.0), ("theta_deg", "theta_rad", np.pi / 180)]:
+        a = np.array([float(x[k_cli]) for x in rows]) * scale
+        assert np.allclose(a, r[k_py], rtol=1e-9, atol=1e-9), k_cli

@@ -134,10 +134,10 @@ struct SimArgs {
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     trim_gamma: f64,
     /// Start from this state instead: U,W,theta_deg,Q_deg_s,X,H,omega (m/s, deg, m, rad/s).
-    #[arg(long, allow_hyphen_values = true, value_delimiter = ',', num_args = 7)]
+    #[arg(long, allow_hyphen_values = true, value_delimiter = ',')]
     state: Option<Vec<f64>>,
     /// Hold these controls: elevator_deg,throttle_v (default: the trim's).
-    #[arg(long, allow_hyphen_values = true, value_delimiter = ',', num_args = 2)]
+    #[arg(long, allow_hyphen_values = true, value_delimiter = ',')]
     controls: Option<Vec<f64>>,
     /// Follow a control schedule CSV (time_s,elevator_deg,throttle_v).
     #[arg(long)]
@@ -410,6 +410,12 @@ fn run_sim(a: SimArgs) -> Result<(), Failure> {
         ..Default::default()
     };
     settings.validate().map_err(input)?;
+    if a.state.as_ref().is_some_and(|s| s.len() != 7) {
+        return Err(input(anyhow::anyhow!("--state needs 7 comma-separated values U,W,theta_deg,Q_deg_s,X,H,omega")));
+    }
+    if a.controls.as_ref().is_some_and(|c| c.len() != 2) {
+        return Err(input(anyhow::anyhow!("--controls needs 2 comma-separated values elevator_deg,throttle_v")));
+    }
     let (x0, u_trim) = if let Some(s) = &a.state {
         for v in s {
             finite("state", *v)?;
