@@ -411,10 +411,14 @@ fn run_sim(a: SimArgs) -> Result<(), Failure> {
     };
     settings.validate().map_err(input)?;
     if a.state.as_ref().is_some_and(|s| s.len() != 7) {
-        return Err(input(anyhow::anyhow!("--state needs 7 comma-separated values U,W,theta_deg,Q_deg_s,X,H,omega")));
+        return Err(input(anyhow::anyhow!(
+            "--state needs 7 comma-separated values U,W,theta_deg,Q_deg_s,X,H,omega"
+        )));
     }
     if a.controls.as_ref().is_some_and(|c| c.len() != 2) {
-        return Err(input(anyhow::anyhow!("--controls needs 2 comma-separated values elevator_deg,throttle_v")));
+        return Err(input(anyhow::anyhow!(
+            "--controls needs 2 comma-separated values elevator_deg,throttle_v"
+        )));
     }
     let (x0, u_trim) = if let Some(s) = &a.state {
         for v in s {

@@ -242,11 +242,29 @@ fn failed_simulation_still_finalises_the_mcap_and_writes_no_csv() {
     let (csv, mc) = (tmp("fail.csv"), tmp("fail.mcap"));
     let _ = std::fs::remove_file(&csv);
     // an absurd shaft speed makes the model produce non-finite numbers
-    let out = bin().args(["simulate", "--state", "0,0,80,0,0,0,1e308", "--controls", "0,6", "--duration", "1", "--csv"]).arg(&csv).arg("--mcap").arg(&mc).output().unwrap();
+    let out = bin()
+        .args([
+            "simulate",
+            "--state",
+            "0,0,80,0,0,0,1e308",
+            "--controls",
+            "0,6",
+            "--duration",
+            "1",
+            "--csv",
+        ])
+        .arg(&csv)
+        .arg("--mcap")
+        .arg(&mc)
+        .output()
+        .unwrap();
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{err}");
     assert!(err.contains("non-finite"), "{err}");
     assert!(!csv.exists(), "a failed run must not leave a CSV");
     let bytes = std::fs::read(&mc).unwrap();
-    assert!(mcap::Summary::read(&bytes).unwrap().is_some(), "MCAP not finalised");
+    assert!(
+        mcap::Summary::read(&bytes).unwrap().is_some(),
+        "MCAP not finalised"
+    );
 }

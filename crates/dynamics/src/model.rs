@@ -381,17 +381,7 @@ impl Vehicle {
         d.prop_torque_nm = prop_q_sum * inv_np;
 
         if !self.switches.aerodynamics {
-            let mo = if self.switches.propulsion {
-                self.motor(ctl.throttle_v(), omega)
-            } else {
-                MotorOutput::default()
-            };
-            d.motor_torque_nm = mo.torque_nm;
-            d.motor_current_a = mo.current_a;
-            d.electrical_power_w = mo.power_w * n_p as f64;
-            d.x_force_n = fx;
-            d.z_force_n = fz;
-            d.pitch_moment_nm = m;
+            self.finish(&mut d, ctl, omega, n_p, (fx, fz, m));
             return d;
         }
 
@@ -545,7 +535,19 @@ impl Vehicle {
             m += qbar * s.fuselage.volume_m3 * (2.0 * alpha).sin();
         }
 
-        // motor
+        self.finish(&mut d, ctl, omega, n_p, (fx, fz, m));
+        d
+    }
+
+    /// Motor outputs and force totals into the diagnostics.
+    fn finish(
+        &self,
+        d: &mut Diagnostics,
+        ctl: &Control,
+        omega: f64,
+        n_p: usize,
+        (fx, fz, m): (f64, f64, f64),
+    ) {
         let mo = if self.switches.propulsion {
             self.motor(ctl.throttle_v(), omega)
         } else {
@@ -557,7 +559,6 @@ impl Vehicle {
         d.x_force_n = fx;
         d.z_force_n = fz;
         d.pitch_moment_nm = m;
-        d
     }
 
     /// Forces of one lifting-surface portion at local velocity `(u, w)`:

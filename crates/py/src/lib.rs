@@ -443,6 +443,30 @@ fn airfoil_coefficients<'py>(
     Ok(d)
 }
 
+/// Validates the grid settings and solves the grid with the GIL released.
+fn solve_grid(
+    py: Python<'_>,
+    vehicle: &Vehicle,
+    v_range: (f64, f64),
+    v_step: f64,
+    gamma_range: (f64, f64),
+    gamma_step: f64,
+    threads: usize,
+) -> PyResult<tailsit_trim::TrimGrid> {
+    let s = tailsit_trim::GridSettings {
+        airspeed_m_s: [v_range.0, v_range.1],
+        airspeed_step_m_s: v_step,
+        gamma_deg: [gamma_range.0, gamma_range.1],
+        gamma_step_deg: gamma_step,
+        threads,
+        ..Default::default()
+    };
+    s.validate().map_err(input_err)?;
+    let veh = vehicle.inner.clone();
+    py.detach(|| tailsit_trim::TrimGrid::solve(&veh, &s))
+        .map_err(solver_err)
+}
+
 /// Columns of a trim grid as a dict of equal-length arrays (the CLI's CSV columns).
 fn grid_columns<'py>(py: Python<'py>, g: &tailsit_trim::TrimGrid) -> PyResult<Bound<'py, PyDict>> {
     let names = tailsit_cli::output::trim_columns();
@@ -521,19 +545,15 @@ fn trim_grid<'py>(
     gamma_step: f64,
     threads: usize,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let s = tailsit_trim::GridSettings {
-        airspeed_m_s: [v_range.0, v_range.1],
-        airspeed_step_m_s: v_step,
-        gamma_deg: [gamma_range.0, gamma_range.1],
-        gamma_step_deg: gamma_step,
+    let grid = solve_grid(
+        py,
+        vehicle,
+        v_range,
+        v_step,
+        gamma_range,
+        gamma_step,
         threads,
-        ..Default::default()
-    };
-    s.validate().map_err(input_err)?;
-    let veh = vehicle.inner.clone();
-    let grid = py
-        .detach(|| tailsit_trim::TrimGrid::solve(&veh, &s))
-        .map_err(solver_err)?;
+    )?;
     grid_columns(py, &grid)
 }
 
@@ -549,18 +569,7 @@ fn trim_envelope<'py>(
     gamma_range: (f64, f64),
     gamma_step: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let s = tailsit_trim::GridSettings {
-        airspeed_m_s: [v_range.0, v_range.1],
-        airspeed_step_m_s: v_step,
-        gamma_deg: [gamma_range.0, gamma_range.1],
-        gamma_step_deg: gamma_step,
-        ..Default::default()
-    };
-    s.validate().map_err(input_err)?;
-    let veh = vehicle.inner.clone();
-    let grid = py
-        .detach(|| tailsit_trim::TrimGrid::solve(&veh, &s))
-        .map_err(solver_err)?;
+    let grid = solve_grid(py, vehicle, v_range, v_step, gamma_range, gamma_step, 0)?;
     let env = grid.envelope();
     let d = PyDict::new(py);
     d.set_item(

@@ -684,66 +684,45 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
             sn.mu_lo = sol.mu_lo.clone();
             sn.mu_hi = sol.mu_hi.clone();
             let refresh = self.settings.hessian_refresh.max(1);
-            if (it <= 5 || it % refresh == 0) && self.exact_hessians(&sn) {
-                let dn = inf_norm(&d);
-                radius = if alpha >= 1.0 {
-                    (2.0 * radius).min(1e3)
-                } else {
-                    (alpha.max(0.25) * dn).clamp(1e-4, radius)
-                };
-                s = sn;
-                kkt = self.kkt(&s);
-                let viol = Self::violation(&s);
-                observe(&IterationInfo {
-                    iteration: it,
-                    objective: s.f,
-                    violation: viol,
-                    kkt,
-                    step: alpha,
-                    elastic,
-                });
-                if kkt <= self.settings.tol && viol <= self.settings.tol_constraint {
-                    status = SqpStatus::Optimal;
-                    break;
-                }
-                continue;
-            }
-            // partitioned damped BFGS, element by element
-            let ge_new = self.element_gradients(&sn, &sn.lambda, &sn.mu);
-            let ge_old = self.element_gradients(&s, &sn.lambda, &sn.mu);
-            for (bi, blk) in self.blocks.iter().enumerate() {
-                let sv = nalgebra::DVector::from_iterator(
-                    blk.len(),
-                    blk.iter().map(|&i| sn.x[i] - s.x[i]),
-                );
-                let mut yv = nalgebra::DVector::from_iterator(
-                    blk.len(),
-                    (0..blk.len()).map(|a| ge_new[bi][a] - ge_old[bi][a]),
-                );
-                let ss = sv.dot(&sv);
-                if ss < 1e-20 {
-                    continue;
-                }
-                let bm = &mut self.b[bi];
-                if !scaled[bi] {
-                    // Shanno-Phua initial scaling of the element
-                    let sy0 = sv.dot(&yv);
-                    if sy0 > 1e-16 {
-                        *bm = nalgebra::DMatrix::identity(blk.len(), blk.len())
-                            * (yv.dot(&yv) / sy0).clamp(1e-4, 1e6);
-                        scaled[bi] = true;
+            let exact = (it <= 5 || it % refresh == 0) && self.exact_hessians(&sn);
+            if !exact {
+                // partitioned damped BFGS, element by element
+                let ge_new = self.element_gradients(&sn, &sn.lambda, &sn.mu);
+                let ge_old = self.element_gradients(&s, &sn.lambda, &sn.mu);
+                for (bi, blk) in self.blocks.iter().enumerate() {
+                    let sv = nalgebra::DVector::from_iterator(
+                        blk.len(),
+                        blk.iter().map(|&i| sn.x[i] - s.x[i]),
+                    );
+                    let mut yv = nalgebra::DVector::from_iterator(
+                        blk.len(),
+                        (0..blk.len()).map(|a| ge_new[bi][a] - ge_old[bi][a]),
+                    );
+                    let ss = sv.dot(&sv);
+                    if ss < 1e-20 {
+                        continue;
                     }
-                }
-                let bs = &*bm * &sv;
-                let sbs = sv.dot(&bs);
-                let sy = sv.dot(&yv);
-                if sy < 0.2 * sbs {
-                    let theta = 0.8 * sbs / (sbs - sy);
-                    yv = &yv * theta + &bs * (1.0 - theta);
-                }
-                let sy = sv.dot(&yv);
-                if sy > 1e-16 && sbs > 1e-16 {
-                    *bm += &yv * yv.transpose() / sy - &bs * bs.transpose() / sbs;
+                    let bm = &mut self.b[bi];
+                    if !scaled[bi] {
+                        // Shanno-Phua initial scaling of the element
+                        let sy0 = sv.dot(&yv);
+                        if sy0 > 1e-16 {
+                            *bm = nalgebra::DMatrix::identity(blk.len(), blk.len())
+                                * (yv.dot(&yv) / sy0).clamp(1e-4, 1e6);
+                            scaled[bi] = true;
+                        }
+                    }
+                    let bs = &*bm * &sv;
+                    let sbs = sv.dot(&bs);
+                    let sy = sv.dot(&yv);
+                    if sy < 0.2 * sbs {
+                        let theta = 0.8 * sbs / (sbs - sy);
+                        yv = &yv * theta + &bs * (1.0 - theta);
+                    }
+                    let sy = sv.dot(&yv);
+                    if sy > 1e-16 && sbs > 1e-16 {
+                        *bm += &yv * yv.transpose() / sy - &bs * bs.transpose() / sbs;
+                    }
                 }
             }
             let dn = inf_norm(&d);
