@@ -21,95 +21,18 @@ fn grids() -> &'static Vec<TrimGrid> {
     })
 }
 
-/// Lowest feasible gamma within [-30, 0] deg per airspeed (None: no shallow descent or level trim).
-fn shallow_gamma_min(g: &TrimGrid) -> Vec<(f64, Option<f64>)> {
-    let s = g.settings;
-    (0..s.n_airspeed())
-        .map(|i| {
-            let gm = (0..s.n_gamma())
-                .filter(|&j| (-30.0..=0.0).contains(&s.gamma(j)) && g.at(i, j).feasible())
-                .map(|j| s.gamma(j))
-                .next();
-            (s.airspeed(i), gm)
-        })
-        .collect()
-}
+use tailsit::trim::findings::{connected_hover_to_level, min_descent_from, shallow_gamma_min, stall_band};
 
-/// Airspeeds at which neither level flight nor any descent down to -30 deg is feasible.
-fn stall_band(g: &TrimGrid) -> Vec<f64> {
-    shallow_gamma_min(g)
-        .into_iter()
-        .filter(|(_, gm)| gm.is_none())
-        .map(|(v, _)| v)
-        .collect()
-}
-
-fn min_descent_from(g: &TrimGrid, v_from: f64) -> (f64, f64) {
-    // an airspeed with no feasible trim at all counts as -infinity
-    let mut best = (f64::INFINITY, f64::NAN);
-    for r in g.envelope().iter().filter(|r| r.airspeed_m_s >= v_from) {
-        let rate = if r.max_descent_rate_m_s.is_nan() {
-            f64::NEG_INFINITY
-        } else {
-            r.max_descent_rate_m_s
-        };
-        if rate < best.0 {
-            best = (rate, r.airspeed_m_s);
-        }
-    }
-    best
-}
-
-/// Clean-band metric: mean over the clean stall band of the lowest feasible gamma of
-/// the configuration (>= -30 deg; +1 deg where none up to 0 deg). Lower is better.
+/// Clean-band metric of configuration `cfg` (see `findings::band_score`).
 fn band_score(cfg: usize) -> f64 {
-    let band = stall_band(&grids()[0]);
-    let m = shallow_gamma_min(&grids()[cfg]);
-    let s = grids()[cfg].settings;
-    let vals: Vec<f64> = band
-        .iter()
-        .map(|v| {
-            let i = m.iter().position(|(vv, _)| (vv - v).abs() < 1e-9).unwrap();
-            m[i].1.unwrap_or_else(|| {
-                (0..s.n_gamma())
-                    .filter(|&j| s.gamma(j) > 0.0 && grids()[cfg].at(i, j).feasible())
-                    .map(|j| s.gamma(j))
-                    .next()
-                    .unwrap_or(90.0)
-            })
-        })
-        .collect();
-    vals.iter().sum::<f64>() / vals.len().max(1) as f64
+    tailsit::trim::findings::band_score(&grids()[cfg], &stall_band(&grids()[0]))
 }
 
 #[test]
 fn finding1_clean_feasible_from_hover_to_forward_flight_with_stall_band() {
     let g = &grids()[0];
     let s = g.settings;
-    // connectivity of the feasible set from hover (row 0) to level flight at 16 m/s
-    let (nv, ng) = (s.n_airspeed(), s.n_gamma());
-    let mut seen = vec![false; nv * ng];
-    let mut stack: Vec<(usize, usize)> = (0..ng)
-        .filter(|&j| g.at(0, j).feasible())
-        .map(|j| (0, j))
-        .collect();
-    while let Some((i, j)) = stack.pop() {
-        if seen[i * ng + j] {
-            continue;
-        }
-        seen[i * ng + j] = true;
-        let nb = [
-            (i.wrapping_sub(1), j),
-            (i + 1, j),
-            (i, j.wrapping_sub(1)),
-            (i, j + 1),
-        ];
-        for (a, b) in nb {
-            if a < nv && b < ng && !seen[a * ng + b] && g.at(a, b).feasible() {
-                stack.push((a, b));
-            }
-        }
-    }
+    let connected = connected_hover_to_level(g, 16.0);
     let i16 = ((16.0 - s.airspeed_m_s[0]) / s.airspeed_step_m_s).round() as usize;
     let j0 = ((0.0 - s.gamma_deg[0]) / s.gamma_step_deg).round() as usize;
     let band = stall_band(g);
@@ -123,12 +46,9 @@ fn finding1_clean_feasible_from_hover_to_forward_flight_with_stall_band() {
         .count();
     println!(
         "finding 1 (clean): feasible trims connect hover to level 16 m/s: {}; no level or shallow-descent trim for V in {lo}..{hi} m/s ({} of {} airspeeds; paper: about 4..8 m/s); level at 16 m/s: theta {:.2} deg, throttle {:.2} V",
-        seen[i16 * ng + j0], worst, nv, g.at(i16, j0).trim.state.theta_rad().to_degrees(), g.at(i16, j0).trim.control.throttle_v()
+        connected, worst, s.n_airspeed(), g.at(i16, j0).trim.state.theta_rad().to_degrees(), g.at(i16, j0).trim.control.throttle_v()
     );
-    assert!(
-        seen[i16 * ng + j0],
-        "no feasible path from hover to level flight at 16 m/s"
-    );
+    assert!(connected, "no feasible path from hover to level flight at 16 m/s");
     assert!(
         !band.is_empty(),
         "no stall band: level flight feasible at every airspeed"

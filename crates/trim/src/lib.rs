@@ -7,6 +7,7 @@
 #![warn(missing_docs)]
 
 pub mod constraints;
+pub mod findings;
 pub mod grid;
 pub mod solver;
 
