@@ -21,7 +21,9 @@ fn grids() -> &'static Vec<TrimGrid> {
     })
 }
 
-use tailsit::trim::findings::{connected_hover_to_level, min_descent_from, shallow_gamma_min, stall_band};
+use tailsit::trim::findings::{
+    connected_hover_to_level, min_descent_from, shallow_gamma_min, stall_band,
+};
 
 /// Clean-band metric of configuration `cfg` (see `findings::band_score`).
 fn band_score(cfg: usize) -> f64 {
@@ -48,7 +50,10 @@ fn finding1_clean_feasible_from_hover_to_forward_flight_with_stall_band() {
         "finding 1 (clean): feasible trims connect hover to level 16 m/s: {}; no level or shallow-descent trim for V in {lo}..{hi} m/s ({} of {} airspeeds; paper: about 4..8 m/s); level at 16 m/s: theta {:.2} deg, throttle {:.2} V",
         connected, worst, s.n_airspeed(), g.at(i16, j0).trim.state.theta_rad().to_degrees(), g.at(i16, j0).trim.control.throttle_v()
     );
-    assert!(connected, "no feasible path from hover to level flight at 16 m/s");
+    assert!(
+        connected,
+        "no feasible path from hover to level flight at 16 m/s"
+    );
     assert!(
         !band.is_empty(),
         "no stall band: level flight feasible at every airspeed"

@@ -10,3 +10,4 @@ pub mod atomic;
 pub mod mcap_log;
 pub mod output;
 pub mod plot;
+pub mod reproduce;

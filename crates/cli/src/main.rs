@@ -32,6 +32,24 @@ enum Cmd {
     Simulate(SimArgs),
     /// Optimal outbound or inbound transition (Section V of the paper), by SQP.
     Transition(TransitionArgs),
+    /// The paper's whole analysis: figures, data and a findings table in DIR/report.md.
+    Reproduce(ReproduceArgs),
+}
+
+#[derive(Args, Debug)]
+struct ReproduceArgs {
+    /// Output folder (created if missing).
+    #[arg(long)]
+    out: PathBuf,
+    /// Vehicle file (default: the reference vehicle).
+    #[arg(long)]
+    vehicle: Option<PathBuf>,
+    /// Coarse grids and 40 nodes (quick look, tests).
+    #[arg(long)]
+    coarse: bool,
+    /// Shooting intervals of the transitions.
+    #[arg(long, default_value_t = 80)]
+    nodes: usize,
 }
 
 #[derive(Args, Debug)]
@@ -640,6 +658,50 @@ fn run_transition(a: TransitionArgs) -> Result<(), Failure> {
     Ok(())
 }
 
+fn run_reproduce(a: ReproduceArgs) -> Result<(), Failure> {
+    if let Some(v) = &a.vehicle {
+        tailsit_dynamics::VehicleSpec::from_file(v).map_err(input)?;
+    }
+    if !(4..=400).contains(&a.nodes) {
+        return Err(input(anyhow::anyhow!(
+            "--nodes {} must be within 4..400",
+            a.nodes
+        )));
+    }
+    let s = tailsit_cli::reproduce::ReproduceSettings {
+        coarse: a.coarse,
+        nodes: a.nodes,
+    };
+    let t0 = std::time::Instant::now();
+    let r = tailsit_cli::reproduce::run(a.vehicle.as_deref(), &a.out, &s, &mut |line| {
+        eprintln!("{line}")
+    })
+    .map_err(|e| input(anyhow::anyhow!(e)))?;
+    println!(
+        "tailsit reproduce: {} stages in {:.1} s; report {}",
+        r.stages.len(),
+        t0.elapsed().as_secs_f64(),
+        tailsit_cli::reproduce::describe(&a.out).display()
+    );
+    for f in &r.findings {
+        println!("  {}. {:<95} {}", f.number, f.paper, f.verdict.text());
+    }
+    if !r.ok() {
+        let failed: Vec<_> = r
+            .stages
+            .iter()
+            .filter(|s| s.error.is_some())
+            .map(|s| s.name)
+            .collect();
+        return Err(solver(anyhow::anyhow!(
+            "{} stage(s) failed: {} (see the report)",
+            failed.len(),
+            failed.join("; ")
+        )));
+    }
+    Ok(())
+}
+
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(c) => c,
@@ -665,6 +727,7 @@ fn main() -> ExitCode {
         Cmd::Trim(a) => run_trim(a),
         Cmd::Simulate(a) => run_sim(a),
         Cmd::Transition(a) => run_transition(a),
+        Cmd::Reproduce(a) => run_reproduce(a),
     };
     match r {
         Ok(()) => ExitCode::SUCCESS,

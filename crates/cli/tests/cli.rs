@@ -268,3 +268,92 @@ fn failed_simulation_still_finalises_the_mcap_and_writes_no_csv() {
         "MCAP not finalised"
     );
 }
+
+#[test]
+fn reproduce_coarse_writes_every_file_well_formed() {
+    let dir = tmp("repro");
+    let out = bin()
+        .args(["reproduce", "--coarse", "--out"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{stdout} {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let report = std::fs::read_to_string(dir.join("report.md")).unwrap();
+    // eight findings rows, each with a measured figure and a verdict
+    let rows: Vec<&str> = report
+        .lines()
+        .filter(|l| l.starts_with("| ") && l.chars().nth(2).is_some_and(|c| c.is_ascii_digit()))
+        .collect();
+    assert_eq!(rows.len(), 8, "{report}");
+    for r in &rows {
+        let cells: Vec<&str> = r.split('|').map(str::trim).collect();
+        assert!(
+            cells.len() >= 5 && cells[2..5].iter().all(|c| !c.is_empty()),
+            "empty cell in {r}"
+        );
+        assert!(
+            [
+                "reproduced",
+                "partly reproduced",
+                "not reproduced",
+                "failed"
+            ]
+            .contains(&cells[4]),
+            "{r}"
+        );
+    }
+    let mut svgs = 0;
+    for e in std::fs::read_dir(&dir).unwrap() {
+        let p = e.unwrap().path();
+        let name = p.file_name().unwrap().to_string_lossy().to_string();
+        let ext = p
+            .extension()
+            .map(|e| e.to_string_lossy().to_string())
+            .unwrap_or_default();
+        match ext.as_str() {
+            "svg" => {
+                let s = std::fs::read_to_string(&p).unwrap();
+                assert!(
+                    s.starts_with("<svg") && s.trim_end().ends_with("</svg>"),
+                    "{name}"
+                );
+                assert_eq!(
+                    s.matches('<').count(),
+                    s.matches('>').count(),
+                    "{name}: unbalanced tags"
+                );
+                assert!(
+                    report.contains(&format!("({name})")),
+                    "{name} not in the report"
+                );
+                svgs += 1;
+            }
+            "csv" => {
+                let s = std::fs::read_to_string(&p).unwrap();
+                let n = s.lines().next().unwrap().split(',').count();
+                assert!(
+                    s.lines().count() > 2 && s.lines().all(|l| l.split(',').count() == n),
+                    "{name}: ragged CSV"
+                );
+            }
+            "mcap" => {
+                let b = std::fs::read(&p).unwrap();
+                let summary = mcap::Summary::read(&b).unwrap().expect("summary");
+                assert!(summary.stats.unwrap().message_count > 0, "{name}");
+            }
+            "json" => {
+                let _: serde_json::Value =
+                    serde_json::from_str(&std::fs::read_to_string(&p).unwrap()).unwrap();
+            }
+            "md" => {}
+            other => panic!("unexpected file {name} ({other})"),
+        }
+    }
+    // 4 trim figures, 6 transition figures, the comparison, 3 maps
+    assert_eq!(svgs, 14);
+}

@@ -520,6 +520,21 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
                 // a nearly solved QP still gives a useful direction; the line search judges it
                 sol.status = QpStatus::Solved;
             }
+            if sol.status == QpStatus::Failed {
+                // a numerical failure of Clarabel: regularise the Hessian (each element
+                // + delta I, delta = 1e-3 of its largest diagonal) and retry once
+                for bm in self.b.iter_mut() {
+                    let delta = 1e-3 * bm.diagonal().iter().fold(1e-6f64, |m, v| m.max(v.abs()));
+                    for k in 0..bm.nrows() {
+                        bm[(k, k)] += delta;
+                    }
+                }
+                let hv2 = self.hess_values();
+                sol = qp.solve(&hv2, &s.grad, &s.jac, &s.ceq, &s.cin, &d_lo, &d_hi);
+                if sol.status == QpStatus::Inaccurate {
+                    sol.status = QpStatus::Solved;
+                }
+            }
             if sol.status != QpStatus::Solved {
                 elastic = true;
                 let nu_e = (10.0 * nu).max(100.0);
