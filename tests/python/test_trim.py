@@ -32,3 +32,15 @@ def test_envelope_lines_and_point():
     assert len(e["line_immersed_wing_stall"]) > 0
     p = tailsit.trim_point(v, 8.0, 0.0)
     assert p["status"] == "converged" and p["feasible"] == 0.0
+
+
+def test_trim_residual_vanishes_at_the_trim():
+    v = tailsit.Vehicle.reference("none")
+    for speed in (0.0, 12.0):
+        p = tailsit.trim_point(v, speed, 0.0)
+        first = np.radians(p["theta_deg"] if speed == 0.0 else p["alpha_deg"])
+        z = np.array([first, p["omega_rad_s"], np.radians(p["elevator_deg"]), p["throttle_v"]])
+        r = tailsit.trim_residual(v, speed, 0.0, z)
+        assert r.shape == (4,) and np.max(np.abs(r)) <= 1e-8
+        z[3] += 0.5
+        assert np.max(np.abs(tailsit.trim_residual(v, speed, 0.0, z))) > 1e-3

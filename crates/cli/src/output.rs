@@ -81,30 +81,44 @@ fn diag_values(d: &Diagnostics) -> [f64; 17] {
     ]
 }
 
-/// One trim point as CSV fields (non-converged points have empty solution fields).
-pub fn trim_row(p: &GridPoint) -> Vec<String> {
+/// A trim-CSV field: a number (None = empty: the solution of a non-converged point) or text.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Field {
+    /// A number (empty when None).
+    Num(Option<f64>),
+    /// Text (status, limiting constraint).
+    Text(String),
+}
+
+impl Field {
+    /// As written in the CSV.
+    pub fn to_csv(&self) -> String {
+        match self {
+            Field::Num(Some(v)) => format!("{v}"),
+            Field::Num(None) => String::new(),
+            Field::Text(t) => t.clone(),
+        }
+    }
+}
+
+/// One trim point as typed fields in [`trim_columns`] order (non-converged points have
+/// empty solution fields).
+pub fn trim_fields(p: &GridPoint) -> Vec<Field> {
     let t = &p.trim;
     let ok = t.converged();
-    let num = |v: f64| if ok { format!("{v}") } else { String::new() };
+    let num = |v: f64| Field::Num(ok.then_some(v));
+    let all = |v: f64| Field::Num(Some(v));
     let mut r = vec![
-        format!("{}", t.airspeed_m_s),
-        format!("{}", t.gamma_rad.to_degrees()),
-        format!("{}", t.hover as u8),
-        t.status.name().to_string(),
-        format!("{}", t.iterations),
-        format!("{}", t.evaluations),
-        format!("{:e}", t.residual),
-        format!("{}", p.feasible() as u8),
-        if ok {
-            p.margins.limiting().name().to_string()
-        } else {
-            String::new()
-        },
-        num(if t.hover {
-            f64::NAN
-        } else {
-            t.state.alpha_rad().to_degrees()
-        }),
+        all(t.airspeed_m_s),
+        all(t.gamma_rad.to_degrees()),
+        all(t.hover as u8 as f64),
+        Field::Text(t.status.name().to_string()),
+        all(t.iterations as f64),
+        all(t.evaluations as f64),
+        all(t.residual),
+        all(p.feasible() as u8 as f64),
+        Field::Text(if ok { p.margins.limiting().name().to_string() } else { String::new() }),
+        num(if t.hover { f64::NAN } else { t.state.alpha_rad().to_degrees() }),
         num(t.state.theta_rad().to_degrees()),
         num(t.state.u_m_s()),
         num(t.state.w_m_s()),
@@ -116,6 +130,11 @@ pub fn trim_row(p: &GridPoint) -> Vec<String> {
     r.extend(diag_values(&t.diag).iter().map(|v| num(*v)));
     r.extend(p.margins.values.iter().map(|v| num(*v)));
     r
+}
+
+/// One trim point as CSV fields.
+pub fn trim_row(p: &GridPoint) -> Vec<String> {
+    trim_fields(p).iter().map(Field::to_csv).collect()
 }
 
 /// Writes the grid as CSV, one row per point.

@@ -23,10 +23,11 @@ from ._tailsit import (  # noqa: F401
     trim_envelope,
     trim_grid,
     trim_point,
+    trim_residual,
 )
 
 __all__ = [
     "TailsitError", "VehicleFileError", "InputError", "SolverError",
     "Vehicle", "TransitionNlp", "airfoil_coefficients", "simulate", "transition",
-    "trim_envelope", "trim_grid", "trim_point",
+    "trim_envelope", "trim_grid", "trim_point", "trim_residual",
 ]

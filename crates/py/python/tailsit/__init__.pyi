@@ -67,6 +67,8 @@ def trim_point(vehicle: Vehicle, airspeed_m_s: float, gamma_deg: float = 0.0) ->
     """One trim (airspeed m/s, flight-path angle deg): the fields of one trim_grid row."""
 def trim_grid(vehicle: Vehicle, v_range: Tuple[float, float] = (0.0, 20.0), v_step: float = 0.25, gamma_range: Tuple[float, float] = (-90.0, 90.0), gamma_step: float = 1.0, threads: int = 0) -> Dict[str, Union[Array, List[str]]]:
     """The trim envelope grid: one equal-length array per CSV column (units in the names)."""
+def trim_residual(vehicle: Vehicle, airspeed_m_s: float, gamma_deg: float, z: Array) -> Array:
+    """Scaled trim residual (4,) at unknowns z = (alpha rad, omega rad/s, elevator rad, throttle V)."""
 def trim_envelope(vehicle: Vehicle, v_range: Tuple[float, float] = (0.0, 20.0), v_step: float = 0.25, gamma_range: Tuple[float, float] = (-90.0, 90.0), gamma_step: float = 1.0) -> Dict[str, object]:
     """Per airspeed: gamma_min_deg, gamma_max_deg, max_descent_rate_m_s, level_feasible; and line_* segments."""
 def transition(vehicle: Vehicle, direction: str = "outbound", weights: Union[str, Sequence[float], None] = None, speed_m_s: float = 16.0, nodes: int = 80) -> Dict[str, object]:
