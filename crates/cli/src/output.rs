@@ -117,8 +117,16 @@ pub fn trim_fields(p: &GridPoint) -> Vec<Field> {
         all(t.evaluations as f64),
         all(t.residual),
         all(p.feasible() as u8 as f64),
-        Field::Text(if ok { p.margins.limiting().name().to_string() } else { String::new() }),
-        num(if t.hover { f64::NAN } else { t.state.alpha_rad().to_degrees() }),
+        Field::Text(if ok {
+            p.margins.limiting().name().to_string()
+        } else {
+            String::new()
+        }),
+        num(if t.hover {
+            f64::NAN
+        } else {
+            t.state.alpha_rad().to_degrees()
+        }),
         num(t.state.theta_rad().to_degrees()),
         num(t.state.u_m_s()),
         num(t.state.w_m_s()),

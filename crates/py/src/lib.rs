@@ -470,7 +470,11 @@ fn solve_grid(
 /// Columns of a trim grid as a dict of equal-length arrays (the CLI's CSV columns).
 fn grid_columns<'py>(py: Python<'py>, g: &tailsit_trim::TrimGrid) -> PyResult<Bound<'py, PyDict>> {
     let names = tailsit_cli::output::trim_columns();
-    let rows: Vec<Vec<tailsit_cli::output::Field>> = g.points.iter().map(tailsit_cli::output::trim_fields).collect();
+    let rows: Vec<Vec<tailsit_cli::output::Field>> = g
+        .points
+        .iter()
+        .map(tailsit_cli::output::trim_fields)
+        .collect();
     let d = PyDict::new(py);
     for (j, name) in names.iter().enumerate() {
         if name == "status" || name == "limiting" {
@@ -564,12 +568,23 @@ fn trim_grid<'py>(
 /// rad/s, elevator rad, throttle V) for an airspeed (m/s) and flight-path angle (deg):
 /// what the built-in trim solver drives below 1e-9, for use with other root finders.
 #[pyfunction]
-fn trim_residual<'py>(py: Python<'py>, vehicle: &Vehicle, airspeed_m_s: f64, gamma_deg: f64, z: PyReadonlyArray1<'py, f64>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+fn trim_residual<'py>(
+    py: Python<'py>,
+    vehicle: &Vehicle,
+    airspeed_m_s: f64,
+    gamma_deg: f64,
+    z: PyReadonlyArray1<'py, f64>,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
     let z = vec1(&z, "z")?;
     if z.len() != 4 {
         return Err(input_err(format!("z must have 4 values, got {}", z.len())));
     }
-    let r = tailsit_trim::solver::trim_residual(&vehicle.inner, finite("airspeed_m_s", airspeed_m_s)?, finite("gamma_deg", gamma_deg)?.to_radians(), &[z[0], z[1], z[2], z[3]]);
+    let r = tailsit_trim::solver::trim_residual(
+        &vehicle.inner,
+        finite("airspeed_m_s", airspeed_m_s)?,
+        finite("gamma_deg", gamma_deg)?.to_radians(),
+        &[z[0], z[1], z[2], z[3]],
+    );
     Ok(r.to_vec().into_pyarray(py))
 }
 

@@ -167,10 +167,26 @@ fn norm_inf(r: &[f64; 4]) -> f64 {
 /// The scaled trim residual the solver drives to zero (`U'`, `W'`, `Q' J_Y/(m c)`,
 /// `omega' J_pm/0.05 N m`), at unknowns `z` = (alpha, or theta in hover, rad; omega rad/s;
 /// elevator rad; throttle V). For other solvers (the benchmark against scipy).
-pub fn trim_residual(vehicle: &Vehicle, airspeed_m_s: f64, gamma_rad: f64, z: &[f64; 4]) -> [f64; 4] {
+pub fn trim_residual(
+    vehicle: &Vehicle,
+    airspeed_m_s: f64,
+    gamma_rad: f64,
+    z: &[f64; 4],
+) -> [f64; 4] {
     let spec = &vehicle.spec;
-    let scale = [1.0, 1.0, spec.mass.pitch_inertia_kg_m2 / (spec.mass.mass_kg * spec.wing.chord_m), spec.propulsion.motor.inertia_kg_m2 / 0.05];
-    let p = Problem { v: vehicle, airspeed: airspeed_m_s, gamma: gamma_rad, hover: airspeed_m_s == 0.0, scale };
+    let scale = [
+        1.0,
+        1.0,
+        spec.mass.pitch_inertia_kg_m2 / (spec.mass.mass_kg * spec.wing.chord_m),
+        spec.propulsion.motor.inertia_kg_m2 / 0.05,
+    ];
+    let p = Problem {
+        v: vehicle,
+        airspeed: airspeed_m_s,
+        gamma: gamma_rad,
+        hover: airspeed_m_s == 0.0,
+        scale,
+    };
     p.residual(z).0
 }
 
