@@ -360,45 +360,32 @@ fn reproduce_coarse_writes_every_file_well_formed() {
 
 #[test]
 fn killed_run_leaves_no_partial_output() {
-    // a large grid written to CSV, killed while solving: the target file must not appear
+    // a large grid written to CSV, killed while solving: no file appears, and an existing
+    // good file survives a killed rewrite
     let csv = tmp("killed.csv");
     let _ = std::fs::remove_file(&csv);
-    let mut child = bin()
-        .args([
-            "trim",
-            "--v-step",
-            "0.05",
-            "--gamma-step",
-            "0.2",
-            "--threads",
-            "1",
-            "--csv",
-        ])
-        .arg(&csv)
-        .spawn()
-        .unwrap();
-    std::thread::sleep(std::time::Duration::from_millis(1500));
-    child.kill().unwrap();
-    let _ = child.wait();
+    let run_and_kill = || {
+        let mut child = bin()
+            .args([
+                "trim",
+                "--v-step",
+                "0.05",
+                "--gamma-step",
+                "0.2",
+                "--threads",
+                "1",
+                "--csv",
+            ])
+            .arg(&csv)
+            .spawn()
+            .unwrap();
+        std::thread::sleep(std::time::Duration::from_millis(1500));
+        child.kill().unwrap();
+        let _ = child.wait();
+    };
+    run_and_kill();
     assert!(!csv.exists(), "a killed run left {}", csv.display());
-    // and an existing good file survives a killed rewrite
     std::fs::write(&csv, "good\n").unwrap();
-    let mut child = bin()
-        .args([
-            "trim",
-            "--v-step",
-            "0.05",
-            "--gamma-step",
-            "0.2",
-            "--threads",
-            "1",
-            "--csv",
-        ])
-        .arg(&csv)
-        .spawn()
-        .unwrap();
-    std::thread::sleep(std::time::Duration::from_millis(1500));
-    child.kill().unwrap();
-    let _ = child.wait();
+    run_and_kill();
     assert_eq!(std::fs::read_to_string(&csv).unwrap(), "good\n");
 }

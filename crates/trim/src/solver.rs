@@ -164,6 +164,17 @@ fn norm_inf(r: &[f64; 4]) -> f64 {
     r.iter().fold(0.0f64, |m, v| m.max(v.abs()))
 }
 
+/// Scales of the four residual components (see the module docs).
+fn residual_scale(vehicle: &Vehicle) -> [f64; 4] {
+    let spec = &vehicle.spec;
+    [
+        1.0,
+        1.0,
+        spec.mass.pitch_inertia_kg_m2 / (spec.mass.mass_kg * spec.wing.chord_m),
+        spec.propulsion.motor.inertia_kg_m2 / 0.05,
+    ]
+}
+
 /// The scaled trim residual the solver drives to zero (`U'`, `W'`, `Q' J_Y/(m c)`,
 /// `omega' J_pm/0.05 N m`), at unknowns `z` = (alpha, or theta in hover, rad; omega rad/s;
 /// elevator rad; throttle V). For other solvers (the benchmark against scipy).
@@ -173,19 +184,12 @@ pub fn trim_residual(
     gamma_rad: f64,
     z: &[f64; 4],
 ) -> [f64; 4] {
-    let spec = &vehicle.spec;
-    let scale = [
-        1.0,
-        1.0,
-        spec.mass.pitch_inertia_kg_m2 / (spec.mass.mass_kg * spec.wing.chord_m),
-        spec.propulsion.motor.inertia_kg_m2 / 0.05,
-    ];
     let p = Problem {
         v: vehicle,
         airspeed: airspeed_m_s,
         gamma: gamma_rad,
         hover: airspeed_m_s == 0.0,
-        scale,
+        scale: residual_scale(vehicle),
     };
     p.residual(z).0
 }
@@ -210,19 +214,12 @@ pub fn solve_trim(
     s: &TrimSettings,
 ) -> TrimPoint {
     let hover = airspeed_m_s == 0.0;
-    let spec = &vehicle.spec;
-    let scale = [
-        1.0,
-        1.0,
-        spec.mass.pitch_inertia_kg_m2 / (spec.mass.mass_kg * spec.wing.chord_m),
-        spec.propulsion.motor.inertia_kg_m2 / 0.05,
-    ];
     let p = Problem {
         v: vehicle,
         airspeed: airspeed_m_s,
         gamma: gamma_rad,
         hover,
-        scale,
+        scale: residual_scale(vehicle),
     };
     let xs = [1.0, 1000.0, 1.0, 10.0]; // variable scales
     let mut z = guess.0;
