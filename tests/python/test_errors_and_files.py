@@ -29,8 +29,13 @@ def test_input_errors():
         v.propeller(np.array([np.nan]), np.array([0.0]), np.array([0.0]))
     with pytest.raises(tailsit.InputError, match="steps must be positive"):
         tailsit.trim_grid(v, v_step=0.0)
-    with pytest.raises(TypeError):
-        v.forces(np.zeros((3, 7), dtype=np.int64), np.zeros((3, 2)))
+    # integer arrays and lists are converted to float64; wrong shapes are refused
+    s_int = np.array([[10, 1, 0, 0, 0, 0, 500]] * 3, dtype=np.int64)
+    c = np.array([[0.0, 6.0]] * 3)
+    assert np.array_equal(v.forces(s_int, c)["thrust_n"], v.forces(s_int.astype(float), c)["thrust_n"])
+    assert v.derivative([[10, 1, 0, 0, 0, 0, 500]], [[0, 6]]).shape == (1, 7)
+    with pytest.raises(tailsit.InputError, match="shape"):
+        v.derivative(np.zeros((2, 7)), np.zeros((3, 2)))
 
 
 def test_solver_error():

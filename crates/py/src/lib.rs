@@ -8,7 +8,8 @@
 #![allow(clippy::useless_conversion)] // pyo3's PyResult conversions
 
 use numpy::{
-    IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods,
+    AllowTypeChange, IntoPyArray, PyArray1, PyArray2, PyArrayLike1, PyArrayLike2, PyReadonlyArray1,
+    PyReadonlyArray2, PyUntypedArrayMethods,
 };
 use pyo3::create_exception;
 use pyo3::exceptions::PyException;
@@ -167,8 +168,8 @@ impl Vehicle {
     fn forces<'py>(
         &self,
         py: Python<'py>,
-        states: PyReadonlyArray2<'py, f64>,
-        controls: PyReadonlyArray2<'py, f64>,
+        states: PyArrayLike2<'py, f64, AllowTypeChange>,
+        controls: PyArrayLike2<'py, f64, AllowTypeChange>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let (xs, us) = rows(&states, &controls)?;
         let v = self.inner.clone();
@@ -181,8 +182,8 @@ impl Vehicle {
     fn derivative<'py>(
         &self,
         py: Python<'py>,
-        states: PyReadonlyArray2<'py, f64>,
-        controls: PyReadonlyArray2<'py, f64>,
+        states: PyArrayLike2<'py, f64, AllowTypeChange>,
+        controls: PyArrayLike2<'py, f64, AllowTypeChange>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let (xs, us) = rows(&states, &controls)?;
         let v = self.inner.clone();
@@ -202,9 +203,9 @@ impl Vehicle {
     fn propeller<'py>(
         &self,
         py: Python<'py>,
-        omega_rad_s: PyReadonlyArray1<'py, f64>,
-        u_p_m_s: PyReadonlyArray1<'py, f64>,
-        w_p_m_s: PyReadonlyArray1<'py, f64>,
+        omega_rad_s: PyArrayLike1<'py, f64, AllowTypeChange>,
+        u_p_m_s: PyArrayLike1<'py, f64, AllowTypeChange>,
+        w_p_m_s: PyArrayLike1<'py, f64, AllowTypeChange>,
         model: &str,
     ) -> PyResult<Bound<'py, PyDict>> {
         let (om, up, wp) = (
@@ -273,8 +274,8 @@ impl Vehicle {
     fn motor<'py>(
         &self,
         py: Python<'py>,
-        voltage_v: PyReadonlyArray1<'py, f64>,
-        omega_rad_s: PyReadonlyArray1<'py, f64>,
+        voltage_v: PyArrayLike1<'py, f64, AllowTypeChange>,
+        omega_rad_s: PyArrayLike1<'py, f64, AllowTypeChange>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let (vv, om) = (
             vec1(&voltage_v, "voltage_v")?,
@@ -422,7 +423,7 @@ fn diag_dict<'py>(
 fn airfoil_coefficients<'py>(
     py: Python<'py>,
     path: PathBuf,
-    alpha_deg: PyReadonlyArray1<'py, f64>,
+    alpha_deg: PyArrayLike1<'py, f64, AllowTypeChange>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let s = SectionData::from_file(&path).map_err(vehicle_err)?;
     let a = vec1(&alpha_deg, "alpha_deg")?;
@@ -573,7 +574,7 @@ fn trim_residual<'py>(
     vehicle: &Vehicle,
     airspeed_m_s: f64,
     gamma_deg: f64,
-    z: PyReadonlyArray1<'py, f64>,
+    z: PyArrayLike1<'py, f64, AllowTypeChange>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     let z = vec1(&z, "z")?;
     if z.len() != 4 {
@@ -810,7 +811,7 @@ impl TransitionNlp {
     fn gradient<'py>(
         &self,
         py: Python<'py>,
-        x: PyReadonlyArray1<'py, f64>,
+        x: PyArrayLike1<'py, f64, AllowTypeChange>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let x = self.check(&x)?;
         let mut g = vec![0.0; x.len()];
@@ -821,7 +822,7 @@ impl TransitionNlp {
     fn constraints<'py>(
         &self,
         py: Python<'py>,
-        x: PyReadonlyArray1<'py, f64>,
+        x: PyArrayLike1<'py, f64, AllowTypeChange>,
     ) -> PyResult<ArrayPair<'py>> {
         let x = self.check(&x)?;
         let mut e = vec![0.0; self.inner.m_eq()];
@@ -851,7 +852,7 @@ impl TransitionNlp {
     fn jacobian_values<'py>(
         &self,
         py: Python<'py>,
-        x: PyReadonlyArray1<'py, f64>,
+        x: PyArrayLike1<'py, f64, AllowTypeChange>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let x = self.check(&x)?;
         let mut v = vec![0.0; self.inner.jacobian_structure().len()];
@@ -889,9 +890,9 @@ impl TransitionNlp {
 fn simulate<'py>(
     py: Python<'py>,
     vehicle: &Vehicle,
-    state: PyReadonlyArray1<'py, f64>,
-    times_s: PyReadonlyArray1<'py, f64>,
-    controls: PyReadonlyArray2<'py, f64>,
+    state: PyArrayLike1<'py, f64, AllowTypeChange>,
+    times_s: PyArrayLike1<'py, f64, AllowTypeChange>,
+    controls: PyArrayLike2<'py, f64, AllowTypeChange>,
     duration_s: f64,
     step_s: f64,
     log_every: usize,
