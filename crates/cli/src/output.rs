@@ -194,6 +194,11 @@ pub fn sim_columns() -> Vec<String> {
 
 /// One simulation sample as CSV fields.
 pub fn sim_row(s: &Sample) -> Vec<String> {
+    sim_values(s).iter().map(|f| format!("{f}")).collect()
+}
+
+/// One simulation sample as numbers, in [`sim_columns`] order.
+pub fn sim_values(s: &Sample) -> Vec<f64> {
     let x = &s.state;
     let mut v = vec![
         s.time_s,
@@ -216,7 +221,7 @@ pub fn sim_row(s: &Sample) -> Vec<String> {
         s.derivative[6],
     ];
     v.extend(diag_values(&s.diag));
-    v.iter().map(|f| format!("{f}")).collect()
+    v
 }
 
 /// Column names of a transition CSV.

@@ -69,6 +69,11 @@ fn finite(name: &str, v: f64) -> PyResult<f64> {
     }
 }
 
+/// Puts one column (a float64 array) into a result dict.
+fn set_col(d: &Bound<'_, PyDict>, name: &str, values: impl Iterator<Item = f64>) -> PyResult<()> {
+    d.set_item(name, values.collect::<Vec<f64>>().into_pyarray(d.py()))
+}
+
 /// Two arrays (equalities, inequalities).
 type ArrayPair<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>);
 
@@ -238,33 +243,13 @@ impl Vehicle {
                 .collect()
         });
         let d = PyDict::new(py);
-        d.set_item(
-            "thrust_n",
-            out.iter()
-                .map(|o| o.thrust_n)
-                .collect::<Vec<_>>()
-                .into_pyarray(py),
-        )?;
-        d.set_item(
-            "torque_nm",
-            out.iter()
-                .map(|o| o.torque_nm)
-                .collect::<Vec<_>>()
-                .into_pyarray(py),
-        )?;
-        d.set_item(
-            "inplane_force_n",
-            out.iter()
-                .map(|o| o.inplane_force_n)
-                .collect::<Vec<_>>()
-                .into_pyarray(py),
-        )?;
-        d.set_item(
+        set_col(&d, "thrust_n", out.iter().map(|o| o.thrust_n))?;
+        set_col(&d, "torque_nm", out.iter().map(|o| o.torque_nm))?;
+        set_col(&d, "inplane_force_n", out.iter().map(|o| o.inplane_force_n))?;
+        set_col(
+            &d,
             "induced_velocity_m_s",
-            out.iter()
-                .map(|o| o.induced_velocity_m_s)
-                .collect::<Vec<_>>()
-                .into_pyarray(py),
+            out.iter().map(|o| o.induced_velocity_m_s),
         )?;
         Ok(d)
     }
@@ -289,27 +274,9 @@ impl Vehicle {
         let m = self.inner.spec.propulsion.motor;
         let out: Vec<_> = vv.iter().zip(&om).map(|(a, b)| m.eval(*a, *b)).collect();
         let d = PyDict::new(py);
-        d.set_item(
-            "torque_nm",
-            out.iter()
-                .map(|o| o.torque_nm)
-                .collect::<Vec<_>>()
-                .into_pyarray(py),
-        )?;
-        d.set_item(
-            "current_a",
-            out.iter()
-                .map(|o| o.current_a)
-                .collect::<Vec<_>>()
-                .into_pyarray(py),
-        )?;
-        d.set_item(
-            "power_w",
-            out.iter()
-                .map(|o| o.power_w)
-                .collect::<Vec<_>>()
-                .into_pyarray(py),
-        )?;
+        set_col(&d, "torque_nm", out.iter().map(|o| o.torque_nm))?;
+        set_col(&d, "current_a", out.iter().map(|o| o.current_a))?;
+        set_col(&d, "power_w", out.iter().map(|o| o.power_w))?;
         Ok(d)
     }
 
@@ -429,18 +396,9 @@ fn airfoil_coefficients<'py>(
     let a = vec1(&alpha_deg, "alpha_deg")?;
     let c: Vec<_> = a.iter().map(|x| s.coeffs(x.to_radians())).collect();
     let d = PyDict::new(py);
-    d.set_item(
-        "cl",
-        c.iter().map(|x| x.cl).collect::<Vec<_>>().into_pyarray(py),
-    )?;
-    d.set_item(
-        "cd",
-        c.iter().map(|x| x.cd).collect::<Vec<_>>().into_pyarray(py),
-    )?;
-    d.set_item(
-        "cm",
-        c.iter().map(|x| x.cm).collect::<Vec<_>>().into_pyarray(py),
-    )?;
+    set_col(&d, "cl", c.iter().map(|x| x.cl))?;
+    set_col(&d, "cd", c.iter().map(|x| x.cd))?;
+    set_col(&d, "cm", c.iter().map(|x| x.cm))?;
     Ok(d)
 }
 
@@ -604,33 +562,13 @@ fn trim_envelope<'py>(
     let grid = solve_grid(py, vehicle, v_range, v_step, gamma_range, gamma_step, 0)?;
     let env = grid.envelope();
     let d = PyDict::new(py);
-    d.set_item(
-        "airspeed_m_s",
-        env.iter()
-            .map(|r| r.airspeed_m_s)
-            .collect::<Vec<_>>()
-            .into_pyarray(py),
-    )?;
-    d.set_item(
-        "gamma_min_deg",
-        env.iter()
-            .map(|r| r.gamma_min_deg)
-            .collect::<Vec<_>>()
-            .into_pyarray(py),
-    )?;
-    d.set_item(
-        "gamma_max_deg",
-        env.iter()
-            .map(|r| r.gamma_max_deg)
-            .collect::<Vec<_>>()
-            .into_pyarray(py),
-    )?;
-    d.set_item(
+    set_col(&d, "airspeed_m_s", env.iter().map(|r| r.airspeed_m_s))?;
+    set_col(&d, "gamma_min_deg", env.iter().map(|r| r.gamma_min_deg))?;
+    set_col(&d, "gamma_max_deg", env.iter().map(|r| r.gamma_max_deg))?;
+    set_col(
+        &d,
         "max_descent_rate_m_s",
-        env.iter()
-            .map(|r| r.max_descent_rate_m_s)
-            .collect::<Vec<_>>()
-            .into_pyarray(py),
+        env.iter().map(|r| r.max_descent_rate_m_s),
     )?;
     d.set_item(
         "level_feasible",
