@@ -7,6 +7,7 @@
 #![warn(missing_docs)]
 
 pub mod atomic;
+pub mod interrupt;
 pub mod mcap_log;
 pub mod output;
 pub mod plot;

@@ -9,13 +9,15 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 use tailsit_aero::HldConfig;
 use tailsit_cli::atomic::write_atomic;
+use tailsit_cli::atomic::AtomicFile;
 use tailsit_cli::mcap_log::McapLog;
 use tailsit_cli::output;
 use tailsit_dynamics::sim::{simulate, ControlSchedule, SimSettings};
 use tailsit_dynamics::vehicle::PropellerModelKind;
 use tailsit_dynamics::{Control, State, Vehicle};
-use tailsit_trim::grid::{GridSettings, TrimGrid};
+use tailsit_trim::grid::{GridError, GridSettings, RunControl, TrimGrid, STREAM_BATCH_ROWS};
 use tailsit_trim::solver::{default_guess, solve_trim, TrimSettings};
+use tailsit_trim::GridSummary;
 
 #[derive(Parser, Debug)]
 #[command(name = "tailsit", version, about = "Flight analysis of propeller-driven tail-sitter VTOL UAVs", long_about = None)]
@@ -251,13 +253,48 @@ fn run_trim(a: TrimArgs) -> Result<(), Failure> {
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
     let t0 = std::time::Instant::now();
-    let grid = TrimGrid::solve_with_progress(&vehicle, &s, &|n| bar.set_position(n as u64))
-        .map_err(solver)?;
+    let cancel = tailsit_cli::interrupt::install();
+    // rows stream into the CSV (a temporary file, renamed when the grid is done) and a
+    // row-by-row summary: memory stays bounded however fine the grid
+    let mut csv = match &a.csv {
+        Some(p) => {
+            let mut f = AtomicFile::create(p)
+                .with_context(|| format!("writing {}", p.display()))
+                .map_err(input)?;
+            output::write_trim_csv_header(f.writer())
+                .with_context(|| format!("writing {}", p.display()))
+                .map_err(input)?;
+            Some((p.clone(), f))
+        }
+        None => None,
+    };
+    let mut summary = GridSummary::new(&s);
+    let ctl = RunControl {
+        progress: &|n| bar.set_position(n as u64),
+        cancel: Some(cancel),
+    };
+    let solved = TrimGrid::solve_streaming(&vehicle, &s, ctl, STREAM_BATCH_ROWS, &mut |i, row| {
+        if let Some((p, f)) = &mut csv {
+            output::write_trim_csv_rows(f.writer(), row)
+                .map_err(|e| GridError::Output(format!("writing {}: {e}", p.display())))?;
+        }
+        summary.push_row(i, row)
+    });
     bar.finish_and_clear();
+    match solved {
+        Ok(()) => {}
+        Err(GridError::Cancelled) => {
+            return Err(Failure {
+                code: 130,
+                err: anyhow::anyhow!("interrupted: the grid was not finished, no file written"),
+            })
+        }
+        Err(e @ GridError::Output(_)) => return Err(input(e)),
+        Err(e) => return Err(solver(e)),
+    }
     let elapsed = t0.elapsed().as_secs_f64();
-    let env = grid.envelope();
-    let conv = grid.points.iter().filter(|p| p.trim.converged()).count();
-    let feas = grid.points.iter().filter(|p| p.feasible()).count();
+    let env = &summary.envelope;
+    let (conv, feas, npoints) = (summary.converged, summary.feasible, summary.points);
     println!(
         "tailsit trim: {} with {} ({})",
         vehicle.spec.name,
@@ -266,7 +303,7 @@ fn run_trim(a: TrimArgs) -> Result<(), Failure> {
     );
     println!(
         "grid: V {}..{} m/s step {}, gamma {}..{} deg step {}; {} points, {} converged, {} feasible; {:.2} s",
-        s.airspeed_m_s[0], s.airspeed_m_s[1], s.airspeed_step_m_s, s.gamma_deg[0], s.gamma_deg[1], s.gamma_step_deg, grid.points.len(), conv, feas, elapsed
+        s.airspeed_m_s[0], s.airspeed_m_s[1], s.airspeed_step_m_s, s.gamma_deg[0], s.gamma_deg[1], s.gamma_step_deg, npoints, conv, feas, elapsed
     );
     println!(
         "{:>8} {:>10} {:>10} {:>12} {:>6}  limiting (lowest gamma)",
@@ -293,8 +330,8 @@ fn run_trim(a: TrimArgs) -> Result<(), Failure> {
                 .unwrap_or("no feasible trim")
         );
     }
-    if let Some(p) = &a.csv {
-        write_atomic(p, |w| output::write_trim_csv(w, &grid))
+    if let Some((p, f)) = csv {
+        f.commit()
             .with_context(|| format!("writing {}", p.display()))
             .map_err(input)?;
         println!("wrote {}", p.display());
@@ -306,13 +343,13 @@ fn run_trim(a: TrimArgs) -> Result<(), Failure> {
             .map(|k| {
                 (
                     k.name().to_string(),
-                    serde_json::to_value(grid.constraint_line(*k)).unwrap_or_default(),
+                    serde_json::to_value(summary.constraint_line(*k)).unwrap_or_default(),
                 )
             })
             .collect();
         let doc = serde_json::json!({
             "vehicle": vehicle.spec.name, "hld": vehicle.hld().name(), "settings": s,
-            "points": grid.points.len(), "converged": conv, "feasible": feas, "solve_time_s": elapsed,
+            "points": npoints, "converged": conv, "feasible": feas, "solve_time_s": elapsed,
             "envelope": env, "constraint_lines_v_m_s_gamma_deg": lines,
         });
         write_atomic(p, |w| {
@@ -324,8 +361,11 @@ fn run_trim(a: TrimArgs) -> Result<(), Failure> {
     }
     if let Some(p) = &a.plot {
         let title = format!("Trimmed pitch attitude and constraints ({})", vehicle.hld());
-        tailsit_cli::plot::write_trim_envelope_svg(p, &grid, &title).map_err(input)?;
+        tailsit_cli::plot::write_trim_envelope_svg(p, &summary, &title).map_err(input)?;
         println!("wrote {}", p.display());
+    }
+    if let Some(b) = tailsit_cli::interrupt::peak_rss_bytes() {
+        println!("peak memory (resident): {:.1} MiB", b as f64 / 1048576.0);
     }
     Ok(())
 }
@@ -562,7 +602,8 @@ fn run_transition(a: TransitionArgs) -> Result<(), Failure> {
     };
     bar.set_message("SQP");
     let verbose = a.verbose;
-    let r = solve_transition(&vehicle, settings, SqpSettings::default(), &mut |i| {
+    let cancel = tailsit_cli::interrupt::install();
+    let mut observe = |i: &sqp::IterationInfo| {
         if verbose {
             println!(
                 "iter {:4}  J {:.6}  violation {:.2e}  kkt {:.2e}  step {:.3}{}",
@@ -577,9 +618,25 @@ fn run_transition(a: TransitionArgs) -> Result<(), Failure> {
             bar.set_message(format!("SQP iteration {} (kkt {:.1e})", i.iteration, i.kkt));
             bar.tick();
         }
-    })
+    };
+    let r = solve_transition_with_cancel(
+        &vehicle,
+        settings,
+        SqpSettings::default(),
+        &mut observe,
+        Some(cancel),
+    )
     .map_err(input)?;
     bar.finish_and_clear();
+    if r.status == SqpStatus::Interrupted {
+        return Err(Failure {
+            code: 130,
+            err: anyhow::anyhow!(
+                "interrupted after {} SQP iterations: no file written",
+                r.iterations
+            ),
+        });
+    }
     let replay = solve::replay_end_difference(&vehicle, &r, 10).map_err(solver)?;
     println!(
         "tailsit transition: {:?} {} with {} (weights {:?}, {} nodes)",
@@ -652,7 +709,7 @@ fn run_transition(a: TransitionArgs) -> Result<(), Failure> {
     if !r.status.success() {
         return Err(solver(anyhow::anyhow!(
             "the SQP did not converge: {} (best iterate written)",
-            r.status.name()
+            r.status
         )));
     }
     Ok(())

@@ -147,8 +147,18 @@ pub fn trim_row(p: &GridPoint) -> Vec<String> {
 
 /// Writes the grid as CSV, one row per point.
 pub fn write_trim_csv(w: &mut impl Write, grid: &TrimGrid) -> std::io::Result<()> {
-    writeln!(w, "{}", trim_columns().join(","))?;
-    for p in &grid.points {
+    write_trim_csv_header(w)?;
+    write_trim_csv_rows(w, &grid.points)
+}
+
+/// Writes the header line of a trim CSV.
+pub fn write_trim_csv_header(w: &mut impl Write) -> std::io::Result<()> {
+    writeln!(w, "{}", trim_columns().join(","))
+}
+
+/// Writes trim points as CSV lines (streamed grids write one airspeed row at a time).
+pub fn write_trim_csv_rows(w: &mut impl Write, points: &[GridPoint]) -> std::io::Result<()> {
+    for p in points {
         writeln!(w, "{}", trim_row(p).join(","))?;
     }
     Ok(())

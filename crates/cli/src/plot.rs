@@ -4,7 +4,7 @@
 use plotters::prelude::*;
 use std::path::Path;
 use tailsit_trim::constraints::ConstraintKind;
-use tailsit_trim::grid::TrimGrid;
+use tailsit_trim::summary::GridSummary;
 
 /// Errors of the plotting code.
 #[derive(Debug, thiserror::Error)]
@@ -17,7 +17,7 @@ fn polar(v: f64, g_deg: f64) -> (f64, f64) {
 }
 
 /// Renders the envelope figure into an SVG string.
-pub fn trim_envelope_svg(grid: &TrimGrid, title: &str) -> Result<String, PlotError> {
+pub fn trim_envelope_svg(grid: &GridSummary, title: &str) -> Result<String, PlotError> {
     let mut buf = String::new();
     {
         let vmax = grid.settings.airspeed_m_s[1].max(1.0);
@@ -42,10 +42,9 @@ pub fn trim_envelope_svg(grid: &TrimGrid, title: &str) -> Result<String, PlotErr
             |e: plotters::drawing::DrawingAreaErrorKind<std::io::Error>| PlotError(e.to_string());
         // feasible points
         let feas: Vec<(f64, f64)> = grid
-            .points
+            .feasible_sample
             .iter()
-            .filter(|p| p.feasible())
-            .map(|p| polar(p.trim.airspeed_m_s, p.trim.gamma_rad.to_degrees()))
+            .map(|(v, g)| polar(*v, *g))
             .collect();
         chart
             .draw_series(
@@ -90,17 +89,7 @@ pub fn trim_envelope_svg(grid: &TrimGrid, title: &str) -> Result<String, PlotErr
         }
         // theta contours
         let light = RGBColor(150, 170, 220);
-        for th in (-30..=90).step_by(10) {
-            let segs = grid.contour(
-                |p| {
-                    if p.trim.converged() && !p.trim.hover {
-                        p.trim.state.theta_rad().to_degrees()
-                    } else {
-                        f64::NAN
-                    }
-                },
-                th as f64,
-            );
+        for (th, segs) in &grid.theta_contours {
             chart
                 .draw_series(segs.iter().map(|s| {
                     PathElement::new(
@@ -186,7 +175,11 @@ pub fn trim_envelope_svg(grid: &TrimGrid, title: &str) -> Result<String, PlotErr
 }
 
 /// Writes the envelope figure atomically.
-pub fn write_trim_envelope_svg(path: &Path, grid: &TrimGrid, title: &str) -> Result<(), PlotError> {
+pub fn write_trim_envelope_svg(
+    path: &Path,
+    grid: &GridSummary,
+    title: &str,
+) -> Result<(), PlotError> {
     let svg = trim_envelope_svg(grid, title)?;
     crate::atomic::write_atomic(path, |w| std::io::Write::write_all(w, svg.as_bytes()))
         .map_err(|e| PlotError(e.to_string()))

@@ -187,7 +187,7 @@ pub fn run(
             .map_err(err)?;
             crate::plot::write_trim_envelope_svg(
                 &out.join(format!("{stem}.svg")),
-                &g,
+                &tailsit_trim::GridSummary::from_grid(&g),
                 &format!("Trimmed pitch attitude and constraints ({cfg})"),
             )
             .map_err(err)?;

@@ -389,3 +389,121 @@ fn killed_run_leaves_no_partial_output() {
     run_and_kill();
     assert_eq!(std::fs::read_to_string(&csv).unwrap(), "good\n");
 }
+
+fn leftovers(dir: &std::path::Path) -> Vec<String> {
+    std::fs::read_dir(dir)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().to_string())
+        .filter(|n| n.contains(".tmp-"))
+        .collect()
+}
+
+/// Sends SIGINT (what Ctrl-C sends) to a child, with the system's `kill`.
+fn interrupt(child: &std::process::Child) {
+    let ok = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(ok.success());
+}
+
+#[test]
+fn ctrl_c_stops_a_grid_cleanly() {
+    // SIGINT while a fine grid streams to CSV: exit 130 with one line, no CSV and no
+    // temporary file left, and an existing good file untouched
+    let dir = tmp("sigint");
+    std::fs::create_dir_all(&dir).unwrap();
+    let csv = dir.join("fine.csv");
+    std::fs::write(&csv, "good\n").unwrap();
+    let child = bin()
+        .args([
+            "trim",
+            "--v-step",
+            "0.05",
+            "--gamma-step",
+            "0.2",
+            "--threads",
+            "1",
+            "--csv",
+        ])
+        .arg(&csv)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    interrupt(&child);
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(130), "{err}");
+    assert!(err.contains("interrupted"), "{err}");
+    assert_eq!(std::fs::read_to_string(&csv).unwrap(), "good\n");
+    assert!(leftovers(&dir).is_empty(), "{:?}", leftovers(&dir));
+}
+
+#[test]
+fn ctrl_c_stops_a_transition_cleanly() {
+    let dir = tmp("sigint_tr");
+    std::fs::create_dir_all(&dir).unwrap();
+    let csv = dir.join("inbound.csv");
+    let _ = std::fs::remove_file(&csv);
+    let child = bin()
+        .args([
+            "transition",
+            "--direction",
+            "inbound",
+            "--hld",
+            "slats",
+            "--nodes",
+            "160",
+            "--csv",
+        ])
+        .arg(&csv)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(2500));
+    interrupt(&child);
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(130), "{err}");
+    assert!(err.contains("interrupted after"), "{err}");
+    assert!(!csv.exists());
+    assert!(leftovers(&dir).is_empty(), "{:?}", leftovers(&dir));
+}
+
+#[test]
+fn fine_grid_streams_with_bounded_memory() {
+    // 0.05 m/s x 0.2 deg: 401 x 901 = 361 301 points (~200 MB of CSV); the rows stream
+    // to the file, so the peak resident memory stays near the default grid's
+    let csv = tmp("fine.csv");
+    let out = bin()
+        .args(["trim", "--v-step", "0.05", "--gamma-step", "0.2", "--csv"])
+        .arg(&csv)
+        .output()
+        .unwrap();
+    let so = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let peak_mib: f64 = so
+        .lines()
+        .find_map(|l| l.strip_prefix("peak memory (resident): "))
+        .and_then(|l| l.trim_end_matches(" MiB").parse().ok())
+        .expect("peak memory line");
+    let f = std::io::BufReader::new(std::fs::File::open(&csv).unwrap());
+    let lines = std::io::BufRead::lines(f).count();
+    assert_eq!(lines, 401 * 901 + 1);
+    let bytes = std::fs::metadata(&csv).unwrap().len() as f64;
+    println!(
+        "fine grid: {lines} lines, {:.0} MB CSV, peak RSS {peak_mib:.1} MiB",
+        bytes / 1e6
+    );
+    // the whole grid held in memory would take > 361 301 x 400 B = 145 MB
+    assert!(peak_mib < 64.0, "peak RSS {peak_mib} MiB");
+    std::fs::remove_file(&csv).unwrap();
+}

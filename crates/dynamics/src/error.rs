@@ -49,6 +49,12 @@ pub enum DynamicsError {
         /// Which quantity.
         what: String,
     },
+    /// The caller's cancel flag stopped a simulation.
+    #[error("interrupted at t = {time_s} s")]
+    Interrupted {
+        /// Simulation time reached, s.
+        time_s: f64,
+    },
 }
 
 #[cfg(test)]

@@ -151,6 +151,19 @@ pub fn simulate<D: Dynamics + ?Sized>(
     settings: &SimSettings,
     observe: &mut dyn FnMut(&Sample),
 ) -> Result<State, DynamicsError> {
+    simulate_with_cancel(model, x0, schedule, settings, observe, None)
+}
+
+/// [`simulate`] that stops with [`DynamicsError::Interrupted`] within 1000 steps of
+/// `cancel` being set (e.g. by a Ctrl-C handler).
+pub fn simulate_with_cancel<D: Dynamics + ?Sized>(
+    model: &D,
+    x0: &State,
+    schedule: &ControlSchedule,
+    settings: &SimSettings,
+    observe: &mut dyn FnMut(&Sample),
+    cancel: Option<&std::sync::atomic::AtomicBool>,
+) -> Result<State, DynamicsError> {
     settings.validate()?;
     if !x0.is_finite() {
         return Err(DynamicsError::Input(format!(
@@ -162,6 +175,9 @@ pub fn simulate<D: Dynamics + ?Sized>(
     let mut x = *x0;
     for k in 0..=n {
         let t = k as f64 * h;
+        if k % 1000 == 0 && cancel.is_some_and(|c| c.load(std::sync::atomic::Ordering::Relaxed)) {
+            return Err(DynamicsError::Interrupted { time_s: t });
+        }
         let u = schedule.at(t);
         if k % settings.log_every == 0 || k == n {
             let (xd, diag) = model.derivative(&x, &u);

@@ -8,14 +8,15 @@
 #![allow(clippy::useless_conversion)] // pyo3's PyResult conversions
 
 use numpy::{
-    AllowTypeChange, IntoPyArray, PyArray1, PyArray2, PyArrayLike1, PyArrayLike2, PyReadonlyArray1,
-    PyReadonlyArray2, PyUntypedArrayMethods,
+    AllowTypeChange, IntoPyArray, PyArray1, PyArray2, PyArrayLike1, PyArrayLike2,
+    PyUntypedArrayMethods,
 };
 use pyo3::create_exception;
 use pyo3::exceptions::PyException;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use tailsit_aero::{HldConfig, SectionData};
 use tailsit_dynamics::vehicle::PropellerModelKind;
@@ -72,6 +73,42 @@ fn finite(name: &str, v: f64) -> PyResult<f64> {
 /// Puts one column (a float64 array) into a result dict.
 fn set_col(d: &Bound<'_, PyDict>, name: &str, values: impl Iterator<Item = f64>) -> PyResult<()> {
     d.set_item(name, values.collect::<Vec<f64>>().into_pyarray(d.py()))
+}
+
+/// Runs `f` on a worker thread with the GIL released while this thread checks for
+/// Python signals (Ctrl-C) every 50 ms. On KeyboardInterrupt (or any exception a
+/// signal handler raises) the cancel flag is set, the worker is joined (the trim grid
+/// stops before its next row, the SQP before its next iteration, a simulation within
+/// 1000 steps) and the exception propagates.
+fn interruptible<T: Send>(py: Python<'_>, f: impl FnOnce(&AtomicBool) -> T + Send) -> PyResult<T> {
+    let cancel = AtomicBool::new(false);
+    std::thread::scope(|scope| {
+        let (tx, mut rx) = std::sync::mpsc::channel::<()>();
+        let flag = &cancel;
+        let worker = scope.spawn(move || {
+            let r = f(flag);
+            let _ = tx.send(());
+            r
+        });
+        loop {
+            let (got, back) = py.detach(move || {
+                let g = rx.recv_timeout(std::time::Duration::from_millis(50));
+                (g, rx)
+            });
+            rx = back;
+            if !matches!(got, Err(std::sync::mpsc::RecvTimeoutError::Timeout)) {
+                break;
+            }
+            if let Err(e) = py.check_signals() {
+                cancel.store(true, Ordering::Relaxed);
+                let _ = py.detach(move || worker.join());
+                return Err(e);
+            }
+        }
+        py.detach(move || worker.join()).map_err(|_| {
+            pyo3::exceptions::PyRuntimeError::new_err("tailsit: worker thread panicked")
+        })
+    })
 }
 
 /// Two arrays (equalities, inequalities).
@@ -173,8 +210,8 @@ impl Vehicle {
     fn forces<'py>(
         &self,
         py: Python<'py>,
-        states: PyArrayLike2<'py, f64, AllowTypeChange>,
-        controls: PyArrayLike2<'py, f64, AllowTypeChange>,
+        states: Bound<'py, PyAny>,
+        controls: Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let (xs, us) = rows(&states, &controls)?;
         let v = self.inner.clone();
@@ -187,8 +224,8 @@ impl Vehicle {
     fn derivative<'py>(
         &self,
         py: Python<'py>,
-        states: PyArrayLike2<'py, f64, AllowTypeChange>,
-        controls: PyArrayLike2<'py, f64, AllowTypeChange>,
+        states: Bound<'py, PyAny>,
+        controls: Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let (xs, us) = rows(&states, &controls)?;
         let v = self.inner.clone();
@@ -208,9 +245,9 @@ impl Vehicle {
     fn propeller<'py>(
         &self,
         py: Python<'py>,
-        omega_rad_s: PyArrayLike1<'py, f64, AllowTypeChange>,
-        u_p_m_s: PyArrayLike1<'py, f64, AllowTypeChange>,
-        w_p_m_s: PyArrayLike1<'py, f64, AllowTypeChange>,
+        omega_rad_s: Bound<'py, PyAny>,
+        u_p_m_s: Bound<'py, PyAny>,
+        w_p_m_s: Bound<'py, PyAny>,
         model: &str,
     ) -> PyResult<Bound<'py, PyDict>> {
         let (om, up, wp) = (
@@ -259,8 +296,8 @@ impl Vehicle {
     fn motor<'py>(
         &self,
         py: Python<'py>,
-        voltage_v: PyArrayLike1<'py, f64, AllowTypeChange>,
-        omega_rad_s: PyArrayLike1<'py, f64, AllowTypeChange>,
+        voltage_v: Bound<'py, PyAny>,
+        omega_rad_s: Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let (vv, om) = (
             vec1(&voltage_v, "voltage_v")?,
@@ -289,8 +326,47 @@ impl Vehicle {
     }
 }
 
-fn vec1(a: &PyReadonlyArray1<'_, f64>, name: &str) -> PyResult<Vec<f64>> {
-    let v = a
+/// What an array argument is, for error messages.
+fn describe(a: &Bound<'_, PyAny>) -> String {
+    let ty = a
+        .get_type()
+        .name()
+        .map(|n| n.to_string())
+        .unwrap_or_else(|_| "?".into());
+    match a.getattr("dtype") {
+        Ok(d) => format!("{ty} of dtype {d}"),
+        Err(_) => ty,
+    }
+}
+
+/// Complex input would be cast to float64 with its imaginary part dropped: refused.
+fn refuse_complex(a: &Bound<'_, PyAny>, name: &str) -> PyResult<()> {
+    let complex = a
+        .py()
+        .import("numpy")?
+        .getattr("iscomplexobj")?
+        .call1((a,))?
+        .is_truthy()?;
+    if complex {
+        return Err(input_err(format!(
+            "{name} must be real numbers, got complex values ({})",
+            describe(a)
+        )));
+    }
+    Ok(())
+}
+
+/// A 1-D array argument: anything numpy converts to float64 (arrays of any numeric
+/// dtype, lists, tuples); anything else, and non-finite values, raise InputError.
+fn vec1(a: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec<f64>> {
+    refuse_complex(a, name)?;
+    let arr: PyArrayLike1<'_, f64, AllowTypeChange> = a.extract().map_err(|_| {
+        input_err(format!(
+            "{name} must be a 1-D array of numbers, got {}",
+            describe(a)
+        ))
+    })?;
+    let v = arr
         .as_slice()
         .map_err(|_| input_err(format!("{name} must be a contiguous float64 array")))?
         .to_vec();
@@ -300,10 +376,26 @@ fn vec1(a: &PyReadonlyArray1<'_, f64>, name: &str) -> PyResult<Vec<f64>> {
     Ok(v)
 }
 
+/// A 2-D array argument of numbers (converted to float64), or InputError.
+fn mat2<'py>(
+    a: &Bound<'py, PyAny>,
+    name: &str,
+) -> PyResult<PyArrayLike2<'py, f64, AllowTypeChange>> {
+    refuse_complex(a, name)?;
+    let arr: PyArrayLike2<'py, f64, AllowTypeChange> = a.extract().map_err(|_| {
+        input_err(format!(
+            "{name} must be a 2-D array of numbers, got {}",
+            describe(a)
+        ))
+    })?;
+    Ok(arr)
+}
+
 fn rows(
-    states: &PyReadonlyArray2<'_, f64>,
-    controls: &PyReadonlyArray2<'_, f64>,
+    states: &Bound<'_, PyAny>,
+    controls: &Bound<'_, PyAny>,
 ) -> PyResult<(Vec<State>, Vec<Control>)> {
+    let (states, controls) = (mat2(states, "states")?, mat2(controls, "controls")?);
     let (s, c) = (states.shape(), controls.shape());
     if s[1] != 7 {
         return Err(input_err(format!(
@@ -390,7 +482,7 @@ fn diag_dict<'py>(
 fn airfoil_coefficients<'py>(
     py: Python<'py>,
     path: PathBuf,
-    alpha_deg: PyArrayLike1<'py, f64, AllowTypeChange>,
+    alpha_deg: Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let s = SectionData::from_file(&path).map_err(vehicle_err)?;
     let a = vec1(&alpha_deg, "alpha_deg")?;
@@ -422,8 +514,14 @@ fn solve_grid(
     };
     s.validate().map_err(input_err)?;
     let veh = vehicle.inner.clone();
-    py.detach(|| tailsit_trim::TrimGrid::solve(&veh, &s))
-        .map_err(solver_err)
+    interruptible(py, |cancel| {
+        let ctl = tailsit_trim::RunControl {
+            progress: &|_| {},
+            cancel: Some(cancel),
+        };
+        tailsit_trim::TrimGrid::solve_with_control(&veh, &s, ctl)
+    })?
+    .map_err(solver_err)
 }
 
 /// Columns of a trim grid as a dict of equal-length arrays (the CLI's CSV columns).
@@ -532,7 +630,7 @@ fn trim_residual<'py>(
     vehicle: &Vehicle,
     airspeed_m_s: f64,
     gamma_deg: f64,
-    z: PyArrayLike1<'py, f64, AllowTypeChange>,
+    z: Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     let z = vec1(&z, "z")?;
     if z.len() != 4 {
@@ -634,18 +732,19 @@ fn transition<'py>(
     let w = weights.unwrap_or_else(|| pyo3::types::PyString::new(py, "fastest").into_any());
     let s = parse_transition(direction, &w, speed_m_s, nodes)?;
     let veh = vehicle.inner.clone();
-    let r = py
-        .detach(|| {
-            tailsit_transition::solve_transition(
-                &veh,
-                s,
-                tailsit_transition::SqpSettings::default(),
-                &mut |_| {},
-            )
-        })
-        .map_err(input_err)?;
+    let r = interruptible(py, |cancel| {
+        tailsit_transition::solve_transition_with_cancel(
+            &veh,
+            s,
+            tailsit_transition::SqpSettings::default(),
+            &mut |_| {},
+            Some(cancel),
+        )
+    })?
+    .map_err(input_err)?;
     let d = PyDict::new(py);
     d.set_item("status", r.status.name())?;
+    d.set_item("status_detail", r.status.to_string())?;
     d.set_item("iterations", r.iterations)?;
     d.set_item("t_f_s", r.t_f_s)?;
     d.set_item("objective", r.objective)?;
@@ -741,7 +840,7 @@ impl TransitionNlp {
         (lo.into_pyarray(py), hi.into_pyarray(py))
     }
     /// Objective (11).
-    fn objective(&self, x: PyReadonlyArray1<'_, f64>) -> PyResult<f64> {
+    fn objective(&self, x: Bound<'_, PyAny>) -> PyResult<f64> {
         let x = self.check(&x)?;
         Ok(self.inner.objective(&x))
     }
@@ -749,7 +848,7 @@ impl TransitionNlp {
     fn gradient<'py>(
         &self,
         py: Python<'py>,
-        x: PyArrayLike1<'py, f64, AllowTypeChange>,
+        x: Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let x = self.check(&x)?;
         let mut g = vec![0.0; x.len()];
@@ -757,11 +856,7 @@ impl TransitionNlp {
         Ok(g.into_pyarray(py))
     }
     /// Constraints: (equalities, inequalities >= 0).
-    fn constraints<'py>(
-        &self,
-        py: Python<'py>,
-        x: PyArrayLike1<'py, f64, AllowTypeChange>,
-    ) -> PyResult<ArrayPair<'py>> {
+    fn constraints<'py>(&self, py: Python<'py>, x: Bound<'py, PyAny>) -> PyResult<ArrayPair<'py>> {
         let x = self.check(&x)?;
         let mut e = vec![0.0; self.inner.m_eq()];
         let mut i = vec![0.0; self.inner.m_ineq()];
@@ -790,7 +885,7 @@ impl TransitionNlp {
     fn jacobian_values<'py>(
         &self,
         py: Python<'py>,
-        x: PyArrayLike1<'py, f64, AllowTypeChange>,
+        x: Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let x = self.check(&x)?;
         let mut v = vec![0.0; self.inner.jacobian_structure().len()];
@@ -799,14 +894,14 @@ impl TransitionNlp {
         Ok(v.into_pyarray(py))
     }
     /// Final time (s) of a solution vector.
-    fn t_f(&self, x: PyReadonlyArray1<'_, f64>) -> PyResult<f64> {
+    fn t_f(&self, x: Bound<'_, PyAny>) -> PyResult<f64> {
         let x = self.check(&x)?;
         Ok(self.inner.t_f(&x))
     }
 }
 
 impl TransitionNlp {
-    fn check(&self, x: &PyReadonlyArray1<'_, f64>) -> PyResult<Vec<f64>> {
+    fn check(&self, x: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
         let v = vec1(x, "x")?;
         if v.len() != self.inner.n() {
             return Err(input_err(format!(
@@ -828,9 +923,9 @@ impl TransitionNlp {
 fn simulate<'py>(
     py: Python<'py>,
     vehicle: &Vehicle,
-    state: PyArrayLike1<'py, f64, AllowTypeChange>,
-    times_s: PyArrayLike1<'py, f64, AllowTypeChange>,
-    controls: PyArrayLike2<'py, f64, AllowTypeChange>,
+    state: Bound<'py, PyAny>,
+    times_s: Bound<'py, PyAny>,
+    controls: Bound<'py, PyAny>,
     duration_s: f64,
     step_s: f64,
     log_every: usize,
@@ -845,6 +940,7 @@ fn simulate<'py>(
         )));
     }
     let t = vec1(&times_s, "times_s")?;
+    let controls = mat2(&controls, "controls")?;
     let c = controls.shape();
     if c[1] != 2 || c[0] != t.len() {
         return Err(input_err(format!(
@@ -866,13 +962,18 @@ fn simulate<'py>(
     settings.validate().map_err(input_err)?;
     let x0 = State::new(x0[0], x0[1], x0[2], x0[3], x0[4], x0[5], x0[6]);
     let veh = vehicle.inner.clone();
-    let (samples, result) = py.detach(|| {
+    let (samples, result) = interruptible(py, |cancel| {
         let mut samples = Vec::new();
-        let r = tailsit_dynamics::sim::simulate(&*veh, &x0, &sched, &settings, &mut |s| {
-            samples.push(*s)
-        });
+        let r = tailsit_dynamics::sim::simulate_with_cancel(
+            &*veh,
+            &x0,
+            &sched,
+            &settings,
+            &mut |s| samples.push(*s),
+            Some(cancel),
+        );
         (samples, r)
-    });
+    })?;
     if let Some(p) = &mcap {
         let mut m = tailsit_cli::mcap_log::McapLog::create(p).map_err(input_err)?;
         for s in &samples {

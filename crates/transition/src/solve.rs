@@ -1,6 +1,7 @@
 //! Solving a transition: build the NLP, run the SQP, and return time histories.
 use crate::problem::{TransitionError, TransitionNlp, TransitionSettings};
 use crate::sqp::{IterationInfo, Sqp, SqpSettings, SqpStatus};
+use std::sync::atomic::AtomicBool;
 use tailsit_dynamics::integrate::Method;
 use tailsit_dynamics::sim::{simulate, ControlSchedule, SimSettings};
 use tailsit_dynamics::{Control, Diagnostics, State, Vehicle};
@@ -100,9 +101,22 @@ pub fn solve_transition(
     sqp: SqpSettings,
     observe: &mut dyn FnMut(&IterationInfo),
 ) -> Result<TransitionResult, TransitionError> {
+    solve_transition_with_cancel(vehicle, settings, sqp, observe, None)
+}
+
+/// [`solve_transition`] that stops with [`SqpStatus::Interrupted`] at the next SQP
+/// iteration once `cancel` is set (e.g. by a Ctrl-C handler).
+pub fn solve_transition_with_cancel(
+    vehicle: &Vehicle,
+    settings: TransitionSettings,
+    sqp: SqpSettings,
+    observe: &mut dyn FnMut(&IterationInfo),
+    cancel: Option<&AtomicBool>,
+) -> Result<TransitionResult, TransitionError> {
     let nlp = TransitionNlp::new(vehicle, settings)?;
-    let direct = Sqp::new(&nlp, sqp).solve(observe);
-    if settings.weights == crate::problem::Weights::FASTEST {
+    let direct = Sqp::new(&nlp, sqp).with_cancel(cancel).solve(observe);
+    let interrupted = direct.status == SqpStatus::Interrupted;
+    if settings.weights == crate::problem::Weights::FASTEST || interrupted {
         return Ok(result_from(
             &nlp,
             vehicle,
@@ -122,7 +136,9 @@ pub fn solve_transition(
         ..settings
     };
     let fast_nlp = TransitionNlp::new(vehicle, fast_settings)?;
-    let fast = Sqp::new(&fast_nlp, sqp).solve(&mut |_| {});
+    let fast = Sqp::new(&fast_nlp, sqp)
+        .with_cancel(cancel)
+        .solve(&mut |_| {});
     let mut best = direct;
     let (mut it, mut t, mut tq, mut te) = (
         best.iterations + fast.iterations,
@@ -132,16 +148,20 @@ pub fn solve_transition(
     );
     if fast.status.success() {
         let warm = TransitionNlp::new(vehicle, settings)?.with_initial_guess(fast.x.clone())?;
-        let w = Sqp::new(&warm, sqp).solve(observe);
+        let w = Sqp::new(&warm, sqp).with_cancel(cancel).solve(observe);
         it += w.iterations;
         t += w.time_s;
         tq += w.qp_time_s;
         te += w.eval_time_s;
-        let better = (w.status.success() && !best.status.success())
+        let better = w.status == SqpStatus::Interrupted
+            || (w.status.success() && !best.status.success())
             || (w.status.success() == best.status.success() && w.objective < best.objective);
         if better {
             best = w;
         }
+    }
+    if fast.status == SqpStatus::Interrupted {
+        best.status = SqpStatus::Interrupted;
     }
     Ok(result_from(
         &nlp,

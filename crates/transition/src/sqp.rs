@@ -94,7 +94,13 @@ pub enum SqpStatus {
     /// Clarabel failed on the QP.
     QpFailure(String),
     /// A model evaluation produced a non-finite number.
-    NonFinite,
+    NonFinite {
+        /// Which quantity (objective, a named constraint or Jacobian entry) and the
+        /// variables it depends on.
+        what: String,
+    },
+    /// Stopped by the caller's cancel flag (e.g. Ctrl-C).
+    Interrupted,
 }
 
 impl SqpStatus {
@@ -108,12 +114,30 @@ impl SqpStatus {
             SqpStatus::LocallyInfeasible { .. } => "locally_infeasible",
             SqpStatus::LineSearchFailure => "line_search_failure",
             SqpStatus::QpFailure(_) => "qp_failure",
-            SqpStatus::NonFinite => "non_finite",
+            SqpStatus::NonFinite { .. } => "non_finite",
+            SqpStatus::Interrupted => "interrupted",
         }
     }
     /// Whether the result is a usable optimum.
     pub fn success(&self) -> bool {
         matches!(self, SqpStatus::Optimal | SqpStatus::Acceptable)
+    }
+}
+
+impl std::fmt::Display for SqpStatus {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            SqpStatus::LocallyInfeasible {
+                most_violated,
+                violation,
+            } => write!(
+                f,
+                "locally_infeasible (most violated: {most_violated}, by {violation:.3e})"
+            ),
+            SqpStatus::QpFailure(m) => write!(f, "qp_failure ({m})"),
+            SqpStatus::NonFinite { what } => write!(f, "non_finite: {what}"),
+            s => f.write_str(s.name()),
+        }
     }
 }
 
@@ -188,6 +212,7 @@ pub struct Sqp<'a, P: Nlp + ?Sized> {
     lo: Vec<f64>,
     hi: Vec<f64>,
     eval_time: f64,
+    cancel: Option<&'a std::sync::atomic::AtomicBool>,
 }
 
 impl std::fmt::Debug for State {
@@ -275,6 +300,7 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
             lo,
             hi,
             eval_time: 0.0,
+            cancel: None,
         }
     }
 
@@ -445,6 +471,58 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
         v
     }
 
+    /// Names the first non-finite quantity of an evaluation and the variables it
+    /// depends on (for a transition: the node's state, controls and t_f).
+    fn non_finite_where(&self, s: &State) -> String {
+        let show = |cols: &[usize]| -> String {
+            let v: Vec<String> = cols
+                .iter()
+                .take(16)
+                .map(|&c| format!("x[{c}] = {:.6e}", s.x[c]))
+                .collect();
+            v.join(", ")
+        };
+        let row_cols = |row: usize| -> Vec<usize> {
+            self.structure
+                .iter()
+                .filter(|(r, _)| *r == row)
+                .map(|(_, c)| *c)
+                .collect()
+        };
+        if !s.f.is_finite() {
+            return format!("objective = {}", s.f);
+        }
+        if let Some(i) = s.grad.iter().position(|v| !v.is_finite()) {
+            return format!("objective gradient at {}", show(&[i]));
+        }
+        let me = self.nlp.m_eq();
+        let c = s.ceq.iter().chain(&s.cin).position(|v| !v.is_finite());
+        let row = c.or_else(|| {
+            s.jac
+                .iter()
+                .position(|v| !v.is_finite())
+                .map(|k| self.structure[k].0)
+        });
+        match row {
+            Some(r) => {
+                let val = if r < me { s.ceq[r] } else { s.cin[r - me] };
+                format!(
+                    "constraint '{}' = {val} (or its Jacobian row) at {}",
+                    self.nlp.constraint_name(r),
+                    show(&row_cols(r))
+                )
+            }
+            None => "an evaluation".into(),
+        }
+    }
+
+    /// Stops the solve (status [`SqpStatus::Interrupted`]) at the start of the next
+    /// iteration once `cancel` is set, e.g. by a Ctrl-C handler.
+    pub fn with_cancel(mut self, cancel: Option<&'a std::sync::atomic::AtomicBool>) -> Self {
+        self.cancel = cancel;
+        self
+    }
+
     /// Runs to termination, calling `observe` after every iteration.
     pub fn solve(mut self, observe: &mut dyn FnMut(&IterationInfo)) -> SqpResult {
         let t_start = std::time::Instant::now();
@@ -497,7 +575,15 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
                 .chain(&s.jac)
                 .all(|v| v.is_finite()))
         {
-            return finish(&s, SqpStatus::NonFinite, 0, f64::NAN, 0.0, self.eval_time);
+            let what = self.non_finite_where(&s);
+            return finish(
+                &s,
+                SqpStatus::NonFinite { what },
+                0,
+                f64::NAN,
+                0.0,
+                self.eval_time,
+            );
         }
         let mut kkt = f64::INFINITY;
         // box trust region on the step (scaled variables): doubled after a full step,
@@ -508,6 +594,13 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
             iterations = it;
             if t_start.elapsed().as_secs_f64() > self.settings.max_time_s {
                 status = SqpStatus::TimeLimit;
+                break;
+            }
+            if self
+                .cancel
+                .is_some_and(|c| c.load(std::sync::atomic::Ordering::Relaxed))
+            {
+                status = SqpStatus::Interrupted;
                 break;
             }
             // QP
@@ -690,7 +783,9 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
             };
             let mut sn = self.evaluate(xn);
             if !(sn.f.is_finite() && sn.grad.iter().chain(&sn.jac).all(|v| v.is_finite())) {
-                status = SqpStatus::NonFinite;
+                status = SqpStatus::NonFinite {
+                    what: self.non_finite_where(&sn),
+                };
                 break;
             }
             // multipliers: full QP multipliers (the step's)

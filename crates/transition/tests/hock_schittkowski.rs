@@ -182,3 +182,58 @@ fn inconsistent_constraints_are_reported_not_panicked() {
     assert!(!r.status.success());
     assert!(r.violation > 0.5);
 }
+
+#[test]
+fn nan_in_a_constraint_is_reported_with_its_variables() {
+    // the square root is NaN for x0 < 0, where the solve starts
+    let p = Hs {
+        name: "nan",
+        n: 2,
+        me: 0,
+        mi: 1,
+        x0: vec![-2.0, 0.5],
+        lo: vec![-10.0; 2],
+        hi: vec![10.0; 2],
+        f: |x| x[0] * x[0] + x[1] * x[1],
+        c: |x, _, i| i[0] = x[0].sqrt() - x[1],
+        f_star: 0.0,
+        x_star: vec![0.0, 0.0],
+    };
+    let r = Sqp::new(&p, SqpSettings::default()).solve(&mut |_| {});
+    match &r.status {
+        SqpStatus::NonFinite { what } => {
+            assert!(what.contains("inequality 0"), "{what}");
+            assert!(what.contains("x[0] = -2.0"), "{what}");
+        }
+        s => panic!("expected non_finite, got {s:?}"),
+    }
+    assert_eq!(r.status.name(), "non_finite");
+}
+
+#[test]
+fn cancel_flag_stops_the_solve() {
+    let p = Hs {
+        name: "cancel",
+        n: 2,
+        me: 1,
+        mi: 0,
+        x0: vec![3.0, -1.0],
+        lo: vec![-10.0; 2],
+        hi: vec![10.0; 2],
+        f: |x| (x[0] - 1.0).powi(2) + (x[1] - 2.0).powi(4),
+        c: |x, e, _| e[0] = x[0] * x[1] - 1.5,
+        f_star: 0.0,
+        x_star: vec![0.0, 0.0],
+    };
+    let stop = std::sync::atomic::AtomicBool::new(false);
+    let mut seen = 0;
+    let r = Sqp::new(&p, SqpSettings::default())
+        .with_cancel(Some(&stop))
+        .solve(&mut |i| {
+            seen = i.iteration;
+            stop.store(true, std::sync::atomic::Ordering::Relaxed);
+        });
+    assert_eq!(r.status, SqpStatus::Interrupted);
+    assert_eq!(seen, 1, "stopped after the first iteration");
+    assert_eq!(r.iterations, 2);
+}

@@ -11,6 +11,7 @@ use crate::constraints::{ConstraintKind, Margins};
 use crate::solver::{default_guess, solve_trim, TrimGuess, TrimPoint, TrimSettings};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use tailsit_dynamics::Vehicle;
 
 /// Grid settings.
@@ -54,6 +55,12 @@ pub enum GridError {
     /// The thread pool could not be built.
     #[error("thread pool: {0}")]
     Threads(String),
+    /// The run was cancelled (Ctrl-C) before it finished.
+    #[error("interrupted before the grid was finished")]
+    Cancelled,
+    /// The row sink failed (e.g. the output file could not be written).
+    #[error("{0}")]
+    Output(String),
 }
 
 impl GridSettings {
@@ -158,10 +165,213 @@ pub struct TrimGrid {
     pub points: Vec<GridPoint>,
 }
 
+/// How a long grid run reports progress and is stopped.
+#[derive(Clone, Copy)]
+pub struct RunControl<'a> {
+    /// Called with the number of rows done after each row (from worker threads).
+    pub progress: &'a (dyn Fn(usize) + Sync),
+    /// When set to `true` (e.g. by a Ctrl-C handler) the run stops before the next
+    /// row and returns [`GridError::Cancelled`].
+    pub cancel: Option<&'a AtomicBool>,
+}
+
+impl Default for RunControl<'_> {
+    fn default() -> Self {
+        RunControl {
+            progress: &|_| {},
+            cancel: None,
+        }
+    }
+}
+
+impl std::fmt::Debug for RunControl<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("RunControl")
+            .field("cancel", &self.cancel)
+            .finish_non_exhaustive()
+    }
+}
+
+impl RunControl<'_> {
+    fn cancelled(&self) -> bool {
+        self.cancel
+            .map(|c| c.load(Ordering::Relaxed))
+            .unwrap_or(false)
+    }
+}
+
+/// The spine of a grid: the hover trim, the column nearest `gamma = 0` and its trims.
+struct Spine {
+    j0: usize,
+    hover: TrimPoint,
+    points: Vec<TrimPoint>,
+}
+
+/// Column nearest `gamma = 0`.
+pub(crate) fn level_column(settings: &GridSettings) -> usize {
+    (0..settings.n_gamma())
+        .min_by(|a, b| {
+            settings
+                .gamma(*a)
+                .abs()
+                .total_cmp(&settings.gamma(*b).abs())
+        })
+        .unwrap_or(0)
+}
+
+fn solve_spine(vehicle: &Vehicle, settings: &GridSettings) -> Spine {
+    let nv = settings.n_airspeed();
+    let j0 = level_column(settings);
+    let ts = &settings.trim;
+    // hover first (it warm-starts the low speeds), then upwards in airspeed
+    let hover = solve_with_retries(
+        vehicle,
+        0.0,
+        settings.gamma(j0).to_radians(),
+        &[default_guess(vehicle, 0.0)],
+        ts,
+    );
+    let mut points = Vec::with_capacity(nv);
+    let mut last: Option<TrimPoint> = Some(hover).filter(|p| p.converged());
+    for i in 0..nv {
+        let v = settings.airspeed(i);
+        let g = settings.gamma(j0).to_radians();
+        let p = if v == 0.0 {
+            hover
+        } else {
+            let mut guesses = Vec::new();
+            if let Some(l) = last {
+                let mut gl = l.guess();
+                if l.hover {
+                    gl.0[0] = l.state.theta_rad() - g; // theta -> alpha
+                }
+                guesses.push(gl);
+            }
+            guesses.push(default_guess(vehicle, v));
+            solve_with_retries(vehicle, v, g, &guesses, ts)
+        };
+        if p.converged() {
+            last = Some(p);
+        }
+        points.push(p);
+    }
+    Spine { j0, hover, points }
+}
+
+/// Solves row `i` (one airspeed) from its spine point.
+fn solve_row(
+    vehicle: &Vehicle,
+    settings: &GridSettings,
+    spine: &Spine,
+    i: usize,
+) -> Vec<GridPoint> {
+    let ng = settings.n_gamma();
+    let ts = &settings.trim;
+    let (j0, hover, spine_i) = (spine.j0, spine.hover, spine.points[i]);
+    let v = settings.airspeed(i);
+    let mut row: Vec<Option<TrimPoint>> = vec![None; ng];
+    if v == 0.0 {
+        for j in 0..ng {
+            let mut p = hover;
+            p.gamma_rad = settings.gamma(j).to_radians();
+            row[j] = Some(p);
+        }
+    } else {
+        row[j0] = Some(spine_i);
+        for dir in [1isize, -1] {
+            let mut prev = spine_i;
+            let mut failures = 0usize;
+            let mut j = j0 as isize + dir;
+            while j >= 0 && (j as usize) < ng {
+                let g = settings.gamma(j as usize).to_radians();
+                let mut guesses = vec![];
+                if prev.converged() {
+                    guesses.push(prev.guess());
+                }
+                // past two failures in a row the march has left the trimmable
+                // region: keep trying from the last trim, and from one guess on the
+                // stalled high-incidence branch (steep descents with the wing stalled,
+                // not connected to the attached branch), cycling through four
+                // (alpha, elevator) pairs; the fill passes below spread what it finds
+                if failures < 2 || guesses.is_empty() {
+                    if spine_i.converged() {
+                        guesses.push(spine_i.guess());
+                    }
+                    guesses.push(default_guess(vehicle, v));
+                }
+                let mut high = if prev.converged() {
+                    prev.guess()
+                } else {
+                    default_guess(vehicle, v)
+                };
+                let (a_deg, de_deg) = [
+                    (20.0f64, -15.0f64),
+                    (45.0, -15.0),
+                    (20.0, 10.0),
+                    (30.0, 10.0),
+                ][(j as usize) % 4];
+                high.0[0] = a_deg.to_radians();
+                high.0[2] = de_deg.to_radians();
+                guesses.push(high);
+                let p = solve_with_retries(vehicle, v, g, &guesses, ts);
+                if p.converged() {
+                    prev = p;
+                    failures = 0;
+                } else {
+                    failures += 1;
+                }
+                row[j as usize] = Some(p);
+                j += dir;
+            }
+        }
+        // fill passes: retry failed points from converged neighbours in the row
+        // (picks up branches the outward march entered from the far side)
+        for _ in 0..4 {
+            let mut changed = false;
+            for j in 0..ng {
+                if row[j].map(|p| p.converged()).unwrap_or(false) {
+                    continue;
+                }
+                let nbrs: Vec<TrimGuess> = [j.wrapping_sub(1), j + 1]
+                    .iter()
+                    .filter(|&&k| k < ng)
+                    .filter_map(|&k| row[k].filter(|p| p.converged()).map(|p| p.guess()))
+                    .collect();
+                if nbrs.is_empty() {
+                    continue;
+                }
+                let p = solve_with_retries(vehicle, v, settings.gamma(j).to_radians(), &nbrs, ts);
+                if p.converged() {
+                    row[j] = Some(p);
+                    changed = true;
+                }
+            }
+            if !changed {
+                break;
+            }
+        }
+    }
+    row.into_iter()
+        .map(|p| {
+            let trim = p.unwrap_or(spine_i);
+            GridPoint {
+                trim,
+                margins: Margins::at(vehicle, &trim),
+            }
+        })
+        .collect()
+}
+
+/// Receives the rows of a streamed grid: `(row index, points)`.
+pub type RowSink<'a> = dyn FnMut(usize, &[GridPoint]) -> Result<(), GridError> + 'a;
+
+/// Rows solved in parallel per batch when streaming.
+pub const STREAM_BATCH_ROWS: usize = 16;
+
 impl TrimGrid {
     /// Solves the grid (see the module docs).
     pub fn solve(vehicle: &Vehicle, settings: &GridSettings) -> Result<Self, GridError> {
-        Self::solve_with_progress(vehicle, settings, &|_| {})
+        Self::solve_with_control(vehicle, settings, RunControl::default())
     }
 
     /// Solves the grid, calling `progress(rows_done)` after each row.
@@ -170,165 +380,83 @@ impl TrimGrid {
         settings: &GridSettings,
         progress: &(dyn Fn(usize) + Sync),
     ) -> Result<Self, GridError> {
-        settings.validate()?;
-        let nv = settings.n_airspeed();
-        let ng = settings.n_gamma();
-        let j0 = (0..ng)
-            .min_by(|a, b| {
-                settings
-                    .gamma(*a)
-                    .abs()
-                    .total_cmp(&settings.gamma(*b).abs())
-            })
-            .unwrap_or(0);
-        let ts = &settings.trim;
-        // spine: hover first (it warm-starts the low speeds), then upwards in airspeed
-        let hover = solve_with_retries(
+        Self::solve_with_control(
             vehicle,
-            0.0,
-            settings.gamma(j0).to_radians(),
-            &[default_guess(vehicle, 0.0)],
-            ts,
-        );
-        let mut spine = Vec::with_capacity(nv);
-        let mut last: Option<TrimPoint> = Some(hover).filter(|p| p.converged());
-        for i in 0..nv {
-            let v = settings.airspeed(i);
-            let g = settings.gamma(j0).to_radians();
-            let p = if v == 0.0 {
-                hover
-            } else {
-                let mut guesses = Vec::new();
-                if let Some(l) = last {
-                    let mut gl = l.guess();
-                    if l.hover {
-                        gl.0[0] = l.state.theta_rad() - g; // theta -> alpha
-                    }
-                    guesses.push(gl);
-                }
-                guesses.push(default_guess(vehicle, v));
-                solve_with_retries(vehicle, v, g, &guesses, ts)
-            };
-            if p.converged() {
-                last = Some(p);
-            }
-            spine.push(p);
-        }
-        let done = std::sync::atomic::AtomicUsize::new(0);
-        let solve_row = |i: usize| -> Vec<GridPoint> {
-            let v = settings.airspeed(i);
-            let mut row: Vec<Option<TrimPoint>> = vec![None; ng];
-            if v == 0.0 {
-                for j in 0..ng {
-                    let mut p = hover;
-                    p.gamma_rad = settings.gamma(j).to_radians();
-                    row[j] = Some(p);
-                }
-            } else {
-                row[j0] = Some(spine[i]);
-                for dir in [1isize, -1] {
-                    let mut prev = spine[i];
-                    let mut failures = 0usize;
-                    let mut j = j0 as isize + dir;
-                    while j >= 0 && (j as usize) < ng {
-                        let g = settings.gamma(j as usize).to_radians();
-                        let mut guesses = vec![];
-                        if prev.converged() {
-                            guesses.push(prev.guess());
-                        }
-                        // past two failures in a row the march has left the trimmable
-                        // region: keep trying from the last trim, and from one guess on the
-                        // stalled high-incidence branch (steep descents with the wing stalled,
-                        // not connected to the attached branch), cycling through four
-                        // (alpha, elevator) pairs; the fill passes below spread what it finds
-                        if failures < 2 || guesses.is_empty() {
-                            if spine[i].converged() {
-                                guesses.push(spine[i].guess());
-                            }
-                            guesses.push(default_guess(vehicle, v));
-                        }
-                        let mut high = if prev.converged() {
-                            prev.guess()
-                        } else {
-                            default_guess(vehicle, v)
-                        };
-                        let (a_deg, de_deg) = [
-                            (20.0f64, -15.0f64),
-                            (45.0, -15.0),
-                            (20.0, 10.0),
-                            (30.0, 10.0),
-                        ][(j as usize) % 4];
-                        high.0[0] = a_deg.to_radians();
-                        high.0[2] = de_deg.to_radians();
-                        guesses.push(high);
-                        let p = solve_with_retries(vehicle, v, g, &guesses, ts);
-                        if p.converged() {
-                            prev = p;
-                            failures = 0;
-                        } else {
-                            failures += 1;
-                        }
-                        row[j as usize] = Some(p);
-                        j += dir;
-                    }
-                }
-            }
-            if v > 0.0 {
-                // fill passes: retry failed points from converged neighbours in the row
-                // (picks up branches the outward march entered from the far side)
-                for _ in 0..4 {
-                    let mut changed = false;
-                    for j in 0..ng {
-                        if row[j].map(|p| p.converged()).unwrap_or(false) {
-                            continue;
-                        }
-                        let nbrs: Vec<TrimGuess> = [j.wrapping_sub(1), j + 1]
-                            .iter()
-                            .filter(|&&k| k < ng)
-                            .filter_map(|&k| row[k].filter(|p| p.converged()).map(|p| p.guess()))
-                            .collect();
-                        if nbrs.is_empty() {
-                            continue;
-                        }
-                        let p = solve_with_retries(
-                            vehicle,
-                            v,
-                            settings.gamma(j).to_radians(),
-                            &nbrs,
-                            ts,
-                        );
-                        if p.converged() {
-                            row[j] = Some(p);
-                            changed = true;
-                        }
-                    }
-                    if !changed {
-                        break;
-                    }
-                }
-            }
-            let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-            progress(n);
-            row.into_iter()
-                .map(|p| {
-                    let trim = p.unwrap_or(spine[i]);
-                    GridPoint {
-                        trim,
-                        margins: Margins::at(vehicle, &trim),
-                    }
-                })
-                .collect()
-        };
+            settings,
+            RunControl {
+                progress,
+                cancel: None,
+            },
+        )
+    }
+
+    /// Solves the grid with progress reporting and cancellation, keeping it in memory.
+    pub fn solve_with_control(
+        vehicle: &Vehicle,
+        settings: &GridSettings,
+        ctl: RunControl<'_>,
+    ) -> Result<Self, GridError> {
+        let mut points = Vec::with_capacity(settings.n_airspeed() * settings.n_gamma());
+        Self::solve_streaming(vehicle, settings, ctl, usize::MAX, &mut |_, row| {
+            points.extend_from_slice(row);
+            Ok(())
+        })?;
+        Ok(TrimGrid {
+            settings: *settings,
+            points,
+        })
+    }
+
+    /// Solves the grid and hands each row to `sink(i, row)` in airspeed order, holding
+    /// at most `batch_rows` rows (solved in parallel) in memory at a time: memory stays
+    /// bounded however fine the grid. Every row depends only on the spine, so the rows
+    /// are bit-identical to [`TrimGrid::solve`]'s for any batch size and thread count.
+    /// A sink error stops the run and is returned.
+    pub fn solve_streaming(
+        vehicle: &Vehicle,
+        settings: &GridSettings,
+        ctl: RunControl<'_>,
+        batch_rows: usize,
+        sink: &mut RowSink<'_>,
+    ) -> Result<(), GridError> {
+        settings.validate()?;
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(settings.threads)
             .build()
             .map_err(|e| GridError::Threads(e.to_string()))?;
-        let rows: Vec<Vec<GridPoint>> =
-            pool.install(|| (0..nv).into_par_iter().map(solve_row).collect());
-        Ok(TrimGrid {
-            settings: *settings,
-            points: rows.into_iter().flatten().collect(),
-        })
+        if ctl.cancelled() {
+            return Err(GridError::Cancelled);
+        }
+        let nv = settings.n_airspeed();
+        let spine = solve_spine(vehicle, settings);
+        let done = AtomicUsize::new(0);
+        let batch = batch_rows.clamp(1, nv.max(1));
+        let mut start = 0;
+        while start < nv {
+            let end = (start + batch).min(nv);
+            let rows: Vec<Option<Vec<GridPoint>>> = pool.install(|| {
+                (start..end)
+                    .into_par_iter()
+                    .map(|i| {
+                        if ctl.cancelled() {
+                            return None;
+                        }
+                        let r = solve_row(vehicle, settings, &spine, i);
+                        (ctl.progress)(done.fetch_add(1, Ordering::Relaxed) + 1);
+                        Some(r)
+                    })
+                    .collect()
+            });
+            if ctl.cancelled() {
+                return Err(GridError::Cancelled);
+            }
+            for (k, r) in rows.into_iter().enumerate() {
+                let r = r.ok_or(GridError::Cancelled)?;
+                sink(start + k, &r)?;
+            }
+            start = end;
+        }
+        Ok(())
     }
 
     /// Point at row `i` (airspeed) and column `j` (gamma).
@@ -336,102 +464,127 @@ impl TrimGrid {
         &self.points[i * self.settings.n_gamma() + j]
     }
 
+    /// Row `i` (one airspeed).
+    pub fn row(&self, i: usize) -> &[GridPoint] {
+        let ng = self.settings.n_gamma();
+        &self.points[i * ng..(i + 1) * ng]
+    }
+
     /// Envelope summary per airspeed.
     pub fn envelope(&self) -> Vec<EnvelopeRow> {
         let s = &self.settings;
-        let ng = s.n_gamma();
-        let j0 = (0..ng)
-            .min_by(|a, b| s.gamma(*a).abs().total_cmp(&s.gamma(*b).abs()))
-            .unwrap_or(0);
+        let j0 = level_column(s);
         (0..s.n_airspeed())
-            .map(|i| {
-                let v = s.airspeed(i);
-                let (mut gmin, mut gmax, mut dmax) = (f64::NAN, f64::NAN, f64::NAN);
-                let mut lim = None;
-                let mut conv = 0;
-                for j in 0..ng {
-                    let p = self.at(i, j);
-                    conv += p.trim.converged() as usize;
-                    if p.feasible() {
-                        let g = s.gamma(j);
-                        if gmin.is_nan() {
-                            gmin = g;
-                            // the constraint that fails just below (or the tightest here)
-                            lim = Some(if j > 0 && self.at(i, j - 1).trim.converged() {
-                                tightest_violated(&self.at(i, j - 1).margins)
-                            } else {
-                                p.margins.limiting()
-                            });
-                        }
-                        gmax = g;
-                        let rate = if v == 0.0 {
-                            0.0
-                        } else {
-                            -v * g.to_radians().sin()
-                        };
-                        dmax = if dmax.is_nan() { rate } else { dmax.max(rate) };
-                    }
-                }
-                EnvelopeRow {
-                    airspeed_m_s: v,
-                    gamma_min_deg: gmin,
-                    gamma_max_deg: gmax,
-                    max_descent_rate_m_s: dmax,
-                    limiting_low: lim,
-                    level_feasible: self.at(i, j0).feasible(),
-                    converged: conv,
-                }
-            })
+            .map(|i| envelope_row(s, j0, i, self.row(i)))
             .collect()
     }
 
     /// Zero-margin contour of a constraint as line segments in (airspeed m/s, gamma deg).
     pub fn constraint_line(&self, k: ConstraintKind) -> Vec<[(f64, f64); 2]> {
-        self.contour(
-            |p| {
-                if p.trim.converged() {
-                    p.margins.get(k)
-                } else {
-                    f64::NAN
-                }
-            },
-            0.0,
-        )
+        self.contour(|p| constraint_value(p, k), 0.0)
     }
 
     /// Contour at `level` of a per-point value (NaN cells skipped), as segments in (V, gamma deg).
     pub fn contour(&self, value: impl Fn(&GridPoint) -> f64, level: f64) -> Vec<[(f64, f64); 2]> {
         let s = &self.settings;
-        let (nv, ng) = (s.n_airspeed(), s.n_gamma());
         let mut segs = Vec::new();
-        for i in 0..nv.saturating_sub(1) {
-            for j in 0..ng.saturating_sub(1) {
-                let c = [(i, j), (i + 1, j), (i + 1, j + 1), (i, j + 1)];
-                let f: Vec<f64> = c
-                    .iter()
-                    .map(|(a, b)| value(self.at(*a, *b)) - level)
-                    .collect();
-                if f.iter().any(|x| !x.is_finite()) {
-                    continue;
-                }
-                let mut pts = Vec::new();
-                for e in 0..4 {
-                    let (a, b) = (e, (e + 1) % 4);
-                    if (f[a] < 0.0) != (f[b] < 0.0) {
-                        let t = f[a] / (f[a] - f[b]);
-                        let (ia, ja) = c[a];
-                        let (ib, jb) = c[b];
-                        let vv = s.airspeed(ia) + t * (s.airspeed(ib) - s.airspeed(ia));
-                        let gg = s.gamma(ja) + t * (s.gamma(jb) - s.gamma(ja));
-                        pts.push((vv, gg));
-                    }
-                }
-                for k in (0..pts.len() / 2 * 2).step_by(2) {
-                    segs.push([pts[k], pts[k + 1]]);
-                }
-            }
+        for i in 0..s.n_airspeed().saturating_sub(1) {
+            contour_between_rows(s, i, self.row(i), self.row(i + 1), &value, level, &mut segs);
         }
         segs
+    }
+}
+
+/// A constraint's margin at a converged point, NaN elsewhere (the contour input).
+pub(crate) fn constraint_value(p: &GridPoint, k: ConstraintKind) -> f64 {
+    if p.trim.converged() {
+        p.margins.get(k)
+    } else {
+        f64::NAN
+    }
+}
+
+/// The envelope summary of row `i`.
+pub(crate) fn envelope_row(
+    s: &GridSettings,
+    j0: usize,
+    i: usize,
+    row: &[GridPoint],
+) -> EnvelopeRow {
+    let v = s.airspeed(i);
+    let (mut gmin, mut gmax, mut dmax) = (f64::NAN, f64::NAN, f64::NAN);
+    let mut lim = None;
+    let mut conv = 0;
+    for (j, p) in row.iter().enumerate() {
+        conv += p.trim.converged() as usize;
+        if p.feasible() {
+            let g = s.gamma(j);
+            if gmin.is_nan() {
+                gmin = g;
+                // the constraint that fails just below (or the tightest here)
+                lim = Some(if j > 0 && row[j - 1].trim.converged() {
+                    tightest_violated(&row[j - 1].margins)
+                } else {
+                    p.margins.limiting()
+                });
+            }
+            gmax = g;
+            let rate = if v == 0.0 {
+                0.0
+            } else {
+                -v * g.to_radians().sin()
+            };
+            dmax = if dmax.is_nan() { rate } else { dmax.max(rate) };
+        }
+    }
+    EnvelopeRow {
+        airspeed_m_s: v,
+        gamma_min_deg: gmin,
+        gamma_max_deg: gmax,
+        max_descent_rate_m_s: dmax,
+        limiting_low: lim,
+        level_feasible: row[j0].feasible(),
+        converged: conv,
+    }
+}
+
+/// Marching squares over the cells between rows `i` and `i + 1`.
+pub(crate) fn contour_between_rows(
+    s: &GridSettings,
+    i: usize,
+    lo: &[GridPoint],
+    hi: &[GridPoint],
+    value: &impl Fn(&GridPoint) -> f64,
+    level: f64,
+    segs: &mut Vec<[(f64, f64); 2]>,
+) {
+    let ng = lo.len().min(hi.len());
+    for j in 0..ng.saturating_sub(1) {
+        let c = [(i, j), (i + 1, j), (i + 1, j + 1), (i, j + 1)];
+        let f = [
+            value(&lo[j]) - level,
+            value(&hi[j]) - level,
+            value(&hi[j + 1]) - level,
+            value(&lo[j + 1]) - level,
+        ];
+        if f.iter().any(|x| !x.is_finite()) {
+            continue;
+        }
+        let mut pts = Vec::with_capacity(4);
+        for e in 0..4 {
+            let (a, b) = (e, (e + 1) % 4);
+            if (f[a] < 0.0) != (f[b] < 0.0) {
+                let t = f[a] / (f[a] - f[b]);
+                let (ia, ja) = c[a];
+                let (ib, jb) = c[b];
+                let vv = s.airspeed(ia) + t * (s.airspeed(ib) - s.airspeed(ia));
+                let gg = s.gamma(ja) + t * (s.gamma(jb) - s.gamma(ja));
+                pts.push((vv, gg));
+            }
+        }
+        for k in (0..pts.len() / 2 * 2).step_by(2) {
+            segs.push([pts[k], pts[k + 1]]);
+        }
     }
 }
 

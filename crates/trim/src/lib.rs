@@ -10,7 +10,9 @@ pub mod constraints;
 pub mod findings;
 pub mod grid;
 pub mod solver;
+pub mod summary;
 
 pub use constraints::{ConstraintKind, Margins};
-pub use grid::{GridSettings, TrimGrid};
+pub use grid::{GridError, GridSettings, RunControl, TrimGrid};
 pub use solver::{solve_trim, TrimPoint, TrimSettings, TrimStatus};
+pub use summary::GridSummary;
