@@ -81,6 +81,17 @@ impl SectionData {
             if r[2] < 0.0 {
                 return Err(t.error(*line, "cd", format!("negative drag {}", r[2])));
             }
+            // section coefficients of any airfoil stay within a few units (flat plate
+            // at 90 deg: cd ~ 2); larger values are a unit or column mistake
+            for (k, name) in [(1, "cl"), (2, "cd"), (3, "cm")] {
+                if r[k].abs() > 10.0 {
+                    return Err(t.error(
+                        *line,
+                        name,
+                        format!("{:.3e} is not a section coefficient (|value| <= 10)", r[k]),
+                    ));
+                }
+            }
         }
         let x: Vec<f64> = t.rows.iter().map(|r| r.1[0].to_radians()).collect();
         let cols: [Vec<f64>; 3] = [1, 2, 3].map(|k| t.rows.iter().map(|r| r.1[k]).collect());

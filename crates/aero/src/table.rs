@@ -21,12 +21,54 @@ pub struct Table {
     pub rows: Vec<(usize, Vec<f64>)>,
 }
 
+/// Largest input file tailsit reads, bytes (64 MiB): every table and vehicle file is
+/// far smaller, and the limit keeps a wrong path (a device, a huge log) from hanging
+/// the loader or exhausting memory.
+pub const MAX_INPUT_BYTES: u64 = 64 << 20;
+
+/// Reads a UTF-8 text input file of at most [`MAX_INPUT_BYTES`]; the one reader of
+/// every tailsit input (tables, vehicle files, control schedules).
+pub fn read_text(path: &Path) -> std::io::Result<String> {
+    use std::io::Read;
+    let f = std::fs::File::open(path)?;
+    if f.metadata()?.is_dir() {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            "is a directory",
+        ));
+    }
+    let mut text = String::new();
+    f.take(MAX_INPUT_BYTES + 1).read_to_string(&mut text)?;
+    if text.len() as u64 > MAX_INPUT_BYTES {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            format!("larger than the {} MiB input limit", MAX_INPUT_BYTES >> 20),
+        ));
+    }
+    // a byte-order mark (spreadsheet exports) is not part of the header
+    if let Some(t) = text.strip_prefix('\u{feff}') {
+        text = t.to_string();
+    }
+    Ok(text)
+}
+
+/// Quoted input in messages, clipped to 60 characters.
+fn clip(s: &str) -> String {
+    if s.chars().count() > 60 {
+        let mut c: String = s.chars().take(57).collect();
+        c.push_str("...");
+        c
+    } else {
+        s.to_string()
+    }
+}
+
 impl Table {
     /// Reads and parses a table file, requiring exactly the `expected` columns.
     pub fn read(path: &Path, expected: &[&str]) -> Result<Self, AeroError> {
-        let text = std::fs::read_to_string(path).map_err(|source| AeroError::Io {
+        let text = read_text(path).map_err(|cause| AeroError::Io {
             path: path.to_path_buf(),
-            source,
+            cause,
         })?;
         Self::parse(&text, path, expected)
     }
@@ -71,7 +113,7 @@ impl Table {
                             col,
                             format!(
                                 "header is '{}', expected '{}' (units are part of the column names)",
-                                line,
+                                clip(line),
                                 expected.join(",")
                             ),
                         ));
@@ -90,11 +132,11 @@ impl Table {
                     }
                     let mut row = Vec::with_capacity(fields.len());
                     for (f, c) in fields.iter().zip(cols) {
-                        let v: f64 = f
-                            .parse()
-                            .map_err(|_| err(lineno, c, format!("'{f}' is not a number")))?;
+                        let v: f64 = f.parse().map_err(|_| {
+                            err(lineno, c, format!("'{}' is not a number", clip(f)))
+                        })?;
                         if !v.is_finite() {
-                            return Err(err(lineno, c, format!("'{f}' is not finite")));
+                            return Err(err(lineno, c, format!("'{}' is not finite", clip(f))));
                         }
                         row.push(v);
                     }

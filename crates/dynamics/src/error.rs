@@ -9,12 +9,12 @@ pub enum DynamicsError {
     #[error(transparent)]
     Aero(#[from] tailsit_aero::AeroError),
     /// A vehicle file could not be read.
-    #[error("{path}: cannot read: {source}")]
+    #[error("{path}: cannot read: {cause}")]
     Io {
         /// The file.
         path: PathBuf,
         /// The cause.
-        source: std::io::Error,
+        cause: std::io::Error,
     },
     /// A vehicle file is not valid TOML or has a missing, unknown or mistyped field.
     #[error("{path}: {message}")]

@@ -351,12 +351,30 @@ impl Default for VehicleSpec {
     }
 }
 
+/// A parser message on one line, each part clipped to 120 characters (the TOML
+/// parser quotes the offending line, which may be megabytes long).
+fn one_line(msg: &str) -> String {
+    msg.trim_end()
+        .lines()
+        .map(|l| {
+            if l.chars().count() > 120 {
+                let mut c: String = l.chars().take(117).collect();
+                c.push_str("...");
+                c
+            } else {
+                l.to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join(" | ")
+}
+
 impl VehicleSpec {
     /// Parses a vehicle file's text; `path` names it in errors.
     pub fn from_toml_str(text: &str, path: &Path) -> Result<Self, DynamicsError> {
         let parse_err = |e: toml::de::Error| DynamicsError::Parse {
             path: path.to_path_buf(),
-            message: e.to_string().trim_end().replace('\n', " | "),
+            message: one_line(&e.to_string()),
         };
         let spec: VehicleSpec = toml::from_str(text).map_err(parse_err)?;
         let value: toml::Table = toml::from_str(text).map_err(parse_err)?;
@@ -389,9 +407,9 @@ impl VehicleSpec {
     /// Reads and validates a vehicle file.
     pub fn from_file(path: impl AsRef<Path>) -> Result<Self, DynamicsError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|source| DynamicsError::Io {
+        let text = tailsit_aero::table::read_text(path).map_err(|cause| DynamicsError::Io {
             path: path.to_path_buf(),
-            source,
+            cause,
         })?;
         Self::from_toml_str(&text, path)
     }
@@ -487,6 +505,31 @@ impl VehicleSpec {
         fin("gear.cd_on_wing_area", self.gear.cd_on_wing_area, 1.0)?;
         if self.propulsion.mounts.is_empty() {
             return Err(bad("propulsion.mounts", 0.0, "need at least one propeller"));
+        }
+        if self.propulsion.mounts.len() > 16 {
+            return Err(bad(
+                "propulsion.mounts",
+                self.propulsion.mounts.len() as f64,
+                "at most 16 propellers",
+            ));
+        }
+        if self.fins.count > 16 {
+            return Err(bad("fins.count", self.fins.count as f64, "at most 16 fins"));
+        }
+        let mm = &self.propulsion.metamodel;
+        if !(20..=20_000).contains(&mm.samples) {
+            return Err(bad(
+                "propulsion.metamodel.samples",
+                mm.samples as f64,
+                "need 20..20000 training samples",
+            ));
+        }
+        if mm.max_centres == 0 || mm.max_centres > 1000 || mm.max_centres > mm.samples {
+            return Err(bad(
+                "propulsion.metamodel.max_centres",
+                mm.max_centres as f64,
+                "need 1..1000 centres and no more than the samples",
+            ));
         }
         for (i, m) in self.propulsion.mounts.iter().enumerate() {
             fin(&format!("propulsion.mounts[{i}].x_m"), m.x_m, 10.0)?;
