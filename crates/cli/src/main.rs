@@ -19,6 +19,17 @@ use tailsit_trim::grid::{GridError, GridSettings, RunControl, TrimGrid, STREAM_B
 use tailsit_trim::solver::{default_guess, solve_trim, TrimSettings};
 use tailsit_trim::GridSummary;
 
+/// `println!` that never panics: when stdout is a closed pipe (`tailsit trim | head`)
+/// the run stops quietly with status 141, as a program killed by SIGPIPE would.
+macro_rules! say {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        if writeln!(std::io::stdout(), $($t)*).is_err() {
+            std::process::exit(141);
+        }
+    }};
+}
+
 #[derive(Parser, Debug)]
 #[command(name = "tailsit", version, about = "Flight analysis of propeller-driven tail-sitter VTOL UAVs", long_about = None)]
 struct Cli {
@@ -295,19 +306,23 @@ fn run_trim(a: TrimArgs) -> Result<(), Failure> {
     let elapsed = t0.elapsed().as_secs_f64();
     let env = &summary.envelope;
     let (conv, feas, npoints) = (summary.converged, summary.feasible, summary.points);
-    println!(
+    say!(
         "tailsit trim: {} with {} ({})",
         vehicle.spec.name,
         vehicle.hld(),
         vehicle.source.display()
     );
-    println!(
+    say!(
         "grid: V {}..{} m/s step {}, gamma {}..{} deg step {}; {} points, {} converged, {} feasible; {:.2} s",
         s.airspeed_m_s[0], s.airspeed_m_s[1], s.airspeed_step_m_s, s.gamma_deg[0], s.gamma_deg[1], s.gamma_step_deg, npoints, conv, feas, elapsed
     );
-    println!(
+    say!(
         "{:>8} {:>10} {:>10} {:>12} {:>6}  limiting (lowest gamma)",
-        "V m/s", "gmin deg", "gmax deg", "descent m/s", "level"
+        "V m/s",
+        "gmin deg",
+        "gmax deg",
+        "descent m/s",
+        "level"
     );
     let every = ((1.0 / s.airspeed_step_m_s).round() as usize).max(1);
     for r in env.iter().step_by(every) {
@@ -318,7 +333,7 @@ fn run_trim(a: TrimArgs) -> Result<(), Failure> {
                 format!("{x:.1}")
             }
         };
-        println!(
+        say!(
             "{:>8.2} {:>10} {:>10} {:>12} {:>6}  {}",
             r.airspeed_m_s,
             f(r.gamma_min_deg),
@@ -334,7 +349,7 @@ fn run_trim(a: TrimArgs) -> Result<(), Failure> {
         f.commit()
             .with_context(|| format!("writing {}", p.display()))
             .map_err(input)?;
-        println!("wrote {}", p.display());
+        say!("wrote {}", p.display());
     }
     if let Some(p) = &a.json {
         let lines: serde_json::Map<String, serde_json::Value> = tailsit_trim::ConstraintKind::ALL
@@ -357,15 +372,15 @@ fn run_trim(a: TrimArgs) -> Result<(), Failure> {
         })
         .with_context(|| format!("writing {}", p.display()))
         .map_err(input)?;
-        println!("wrote {}", p.display());
+        say!("wrote {}", p.display());
     }
     if let Some(p) = &a.plot {
         let title = format!("Trimmed pitch attitude and constraints ({})", vehicle.hld());
         tailsit_cli::plot::write_trim_envelope_svg(p, &summary, &title).map_err(input)?;
-        println!("wrote {}", p.display());
+        say!("wrote {}", p.display());
     }
     if let Some(b) = tailsit_cli::interrupt::peak_rss_bytes() {
-        println!("peak memory (resident): {:.1} MiB", b as f64 / 1048576.0);
+        say!("peak memory (resident): {:.1} MiB", b as f64 / 1048576.0);
     }
     Ok(())
 }
@@ -387,12 +402,12 @@ fn trim_point(vehicle: &Vehicle, v: f64, g: f64) -> Result<(), Failure> {
         p = solve_trim(vehicle, vk, g.to_radians(), guess, &ts);
     }
     let m = tailsit_trim::Margins::at(vehicle, &p);
-    println!(
+    say!(
         "tailsit trim at V = {v} m/s, gamma = {g} deg ({} with {})",
         vehicle.spec.name,
         vehicle.hld()
     );
-    println!(
+    say!(
         "status: {} after {} iterations, {} evaluations, residual {:.2e}",
         p.status.name(),
         p.iterations,
@@ -408,38 +423,41 @@ fn trim_point(vehicle: &Vehicle, v: f64, g: f64) -> Result<(), Failure> {
     let x = &p.state;
     let d = &p.diag;
     if p.hover {
-        println!("hover: gamma is meaningless at V = 0 (reported as asked)");
+        say!("hover: gamma is meaningless at V = 0 (reported as asked)");
     }
-    println!(
+    say!(
         "alpha {:.3} deg, theta {:.3} deg, U {:.3} m/s, W {:.3} m/s",
         x.alpha_rad().to_degrees(),
         x.theta_rad().to_degrees(),
         x.u_m_s(),
         x.w_m_s()
     );
-    println!(
+    say!(
         "omega {:.1} rad/s ({:.0} rpm), elevator {:.3} deg, throttle {:.3} V",
         x.omega_rad_s(),
         x.omega_rad_s() * 60.0 / std::f64::consts::TAU,
         p.control.elevator_rad().to_degrees(),
         p.control.throttle_v()
     );
-    println!(
+    say!(
         "thrust {:.3} N per propeller, motor current {:.2} A per motor, electrical power {:.1} W",
-        d.thrust_n, d.motor_current_a, d.electrical_power_w
+        d.thrust_n,
+        d.motor_current_a,
+        d.electrical_power_w
     );
-    println!(
+    say!(
         "main wing alpha: free {:.2} deg, immersed {:.2} deg ({:.0} % immersed, slipstream {:.2} m/s); tail alpha {:.2} deg (geometric {:.2}); downwash {:.2} deg",
         d.alpha_wing_free_rad.to_degrees(), d.alpha_wing_immersed_rad.to_degrees(), 100.0 * d.immersed_fraction, d.slipstream_speed_m_s,
         d.alpha_tail_rad.to_degrees(), d.alpha_tail_geometric_rad.to_degrees(), d.downwash_rad.to_degrees()
     );
-    println!(
+    say!(
         "dynamic pressure: free {:.2} Pa, immersed {:.2} Pa",
-        d.q_free_pa, d.q_immersed_pa
+        d.q_free_pa,
+        d.q_immersed_pa
     );
-    println!("constraint margins (positive = satisfied):");
+    say!("constraint margins (positive = satisfied):");
     for (k, val) in tailsit_trim::ConstraintKind::ALL.iter().zip(m.values) {
-        println!(
+        say!(
             "  {:<20} {:>9.3} {}{}",
             k.name(),
             val,
@@ -451,7 +469,7 @@ fn trim_point(vehicle: &Vehicle, v: f64, g: f64) -> Result<(), Failure> {
             }
         );
     }
-    println!(
+    say!(
         "feasible: {} (limiting: {})",
         if m.feasible() { "yes" } else { "no" },
         m.limiting().name()
@@ -554,21 +572,21 @@ fn run_sim(a: SimArgs) -> Result<(), Failure> {
     if let Some(m) = mcap.take() {
         m.finish().map_err(input)?; // complete (summary, index) even after a failure
         if let Some(p) = &a.mcap {
-            println!("wrote {}", p.display());
+            say!("wrote {}", p.display());
         }
     }
     if let Some(e) = log_err {
         return Err(input(e));
     }
     let xf = result.map_err(solver)?;
-    println!(
+    say!(
         "simulated {} s at {} s steps in {:.3} s wall ({:.0} x real time)",
         a.duration,
         a.step,
         wall,
         a.duration / wall.max(1e-9)
     );
-    println!("final state: {xf}");
+    say!("final state: {xf}");
     if let Some(p) = &a.csv {
         write_atomic(p, |w| {
             use std::io::Write;
@@ -579,7 +597,7 @@ fn run_sim(a: SimArgs) -> Result<(), Failure> {
             Ok(())
         })
         .map_err(input)?;
-        println!("wrote {}", p.display());
+        say!("wrote {}", p.display());
     }
     Ok(())
 }
@@ -605,7 +623,7 @@ fn run_transition(a: TransitionArgs) -> Result<(), Failure> {
     let cancel = tailsit_cli::interrupt::install();
     let mut observe = |i: &sqp::IterationInfo| {
         if verbose {
-            println!(
+            say!(
                 "iter {:4}  J {:.6}  violation {:.2e}  kkt {:.2e}  step {:.3}{}",
                 i.iteration,
                 i.objective,
@@ -638,7 +656,7 @@ fn run_transition(a: TransitionArgs) -> Result<(), Failure> {
         });
     }
     let replay = solve::replay_end_difference(&vehicle, &r, 10).map_err(solver)?;
-    println!(
+    say!(
         "tailsit transition: {:?} {} with {} (weights {:?}, {} nodes)",
         settings.direction,
         vehicle.spec.name,
@@ -646,14 +664,14 @@ fn run_transition(a: TransitionArgs) -> Result<(), Failure> {
         settings.weights.0,
         settings.nodes
     );
-    println!(
+    say!(
         "status: {} after {} SQP iterations, KKT {:.1e}, violation {:.1e}",
         r.status.name(),
         r.iterations,
         r.kkt,
         r.violation
     );
-    println!("t_f {:.3} s, objective {:.5}, largest altitude change {:.3} m, smallest rate of climb {:.3} m/s, mean throttle {:.2} V", r.t_f_s, r.objective, r.max_altitude_change_m(), r.min_climb_rate_m_s(), r.mean_throttle_v());
+    say!("t_f {:.3} s, objective {:.5}, largest altitude change {:.3} m, smallest rate of climb {:.3} m/s, mean throttle {:.2} V", r.t_f_s, r.objective, r.max_altitude_change_m(), r.min_climb_rate_m_s(), r.mean_throttle_v());
     let (lo, hi) = vehicle.wing_stall_rad();
     let worst_stall = r
         .nodes
@@ -673,16 +691,17 @@ fn run_transition(a: TransitionArgs) -> Result<(), Failure> {
                 .min(tl[1] - n.diag.alpha_tail_rad.to_degrees())
         })
         .fold(f64::INFINITY, f64::min);
-    println!(
+    say!(
         "worst margins: immersed-wing stall {:.3} deg, tail stall {:.3} deg",
-        worst_stall, worst_tail
+        worst_stall,
+        worst_tail
     );
-    println!("solve time {:.3} s (Clarabel {:.3} s, model and derivatives {:.3} s); open-loop replay at 10x finer steps: end-state difference {:.3e}", r.time_s, r.qp_time_s, r.eval_time_s, replay);
+    say!("solve time {:.3} s (Clarabel {:.3} s, model and derivatives {:.3} s); open-loop replay at 10x finer steps: end-state difference {:.3e}", r.time_s, r.qp_time_s, r.eval_time_s, replay);
     if let Some(p) = &a.csv {
         write_atomic(p, |w| output::write_transition_csv(w, &vehicle, &r))
             .with_context(|| format!("writing {}", p.display()))
             .map_err(input)?;
-        println!("wrote {}", p.display());
+        say!("wrote {}", p.display());
     }
     if let Some(p) = &a.mcap {
         let mut m = McapLog::create(p).map_err(input)?;
@@ -690,7 +709,7 @@ fn run_transition(a: TransitionArgs) -> Result<(), Failure> {
             m.log(&output::node_sample(&vehicle, n)).map_err(input)?;
         }
         m.finish().map_err(input)?;
-        println!("wrote {}", p.display());
+        say!("wrote {}", p.display());
     }
     if let Some(p) = &a.plot {
         let svg = tailsit_cli::plot::transition_svg(
@@ -704,7 +723,7 @@ fn run_transition(a: TransitionArgs) -> Result<(), Failure> {
         )
         .map_err(input)?;
         write_atomic(p, |w| std::io::Write::write_all(w, svg.as_bytes())).map_err(input)?;
-        println!("wrote {}", p.display());
+        say!("wrote {}", p.display());
     }
     if !r.status.success() {
         return Err(solver(anyhow::anyhow!(
@@ -734,14 +753,14 @@ fn run_reproduce(a: ReproduceArgs) -> Result<(), Failure> {
         eprintln!("{line}")
     })
     .map_err(|e| input(anyhow::anyhow!(e)))?;
-    println!(
+    say!(
         "tailsit reproduce: {} stages in {:.1} s; report {}",
         r.stages.len(),
         t0.elapsed().as_secs_f64(),
         tailsit_cli::reproduce::describe(&a.out).display()
     );
     for f in &r.findings {
-        println!("  {}. {:<95} {}", f.number, f.paper, f.verdict.text());
+        say!("  {}. {:<95} {}", f.number, f.paper, f.verdict.text());
     }
     if !r.ok() {
         let failed: Vec<_> = r

@@ -507,3 +507,19 @@ fn fine_grid_streams_with_bounded_memory() {
     assert!(peak_mib < 64.0, "peak RSS {peak_mib} MiB");
     std::fs::remove_file(&csv).unwrap();
 }
+
+#[test]
+fn a_closed_stdout_pipe_stops_quietly_without_a_panic() {
+    // `tailsit trim | head -1` where head has already gone: no panic message, status 141
+    let mut child = bin()
+        .args(["trim", "--v-step", "1", "--gamma-step", "5"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take()); // the reader closes before anything is printed
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+    assert_eq!(out.status.code(), Some(141), "{err}");
+}

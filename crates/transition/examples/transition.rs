@@ -46,7 +46,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             )
         }
     })?;
-    println!("{:?} in {} iterations, {:.3} s (QP {:.3} s, evals {:.3} s); t_f {:.3} s, J {:.5}, viol {:.1e}, kkt {:.1e}", r.status, r.iterations, r.time_s, r.qp_time_s, r.eval_time_s, r.t_f_s, r.objective, r.violation, r.kkt);
+    println!("{:?} in {} iterations, {:.3} s (QP {:.3} s, evals {:.3} s of which Hessians {:.3} s); t_f {:.3} s, J {:.5}, viol {:.1e}, kkt {:.1e}", r.status, r.iterations, r.time_s, r.qp_time_s, r.eval_time_s, r.hessian_time_s, r.t_f_s, r.objective, r.violation, r.kkt);
     println!(
         "max dH {:.3} m, max climb {:.3} m, min climb rate {:.3} m/s, mean throttle {:.2} V",
         r.max_altitude_change_m(),

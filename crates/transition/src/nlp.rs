@@ -5,8 +5,8 @@
 //! inequalities). The Lagrangian may be split into elements for the partitioned
 //! quasi-Newton Hessian (each element gets its own dense damped-BFGS matrix).
 
-/// A smooth nonlinear program.
-pub trait Nlp {
+/// A smooth nonlinear program. `Sync`: the solver evaluates elements in parallel.
+pub trait Nlp: Sync {
     /// Number of variables.
     fn n(&self) -> usize;
     /// Number of equality constraints.

@@ -540,16 +540,22 @@ impl Nlp for TransitionNlp {
         g[self.i_tf()] = dj_dtf * ST;
     }
     fn constraints(&self, z: &[f64], eq: &mut [f64], ineq: &mut [f64]) {
+        use rayon::prelude::*;
         let n = self.n_nodes();
         let h = self.t_f(z) / n as f64;
-        for k in 0..n {
-            let y = self.node(z, k);
-            let y1 = self.node(z, k + 1);
-            let yn = self.shoot(&y, &self.rates(z, k), h);
-            for i in 0..NY {
-                eq[k * NY + i] = (yn[i] - y1[i]) / SY[i];
-            }
-        }
+        // the shooting intervals are independent: in parallel (same result on any thread count)
+        eq[..n * NY]
+            .par_chunks_mut(NY)
+            .with_min_len(4)
+            .enumerate()
+            .for_each(|(k, out)| {
+                let y = self.node(z, k);
+                let y1 = self.node(z, k + 1);
+                let yn = self.shoot(&y, &self.rates(z, k), h);
+                for i in 0..NY {
+                    out[i] = (yn[i] - y1[i]) / SY[i];
+                }
+            });
         let y0 = self.node(z, 0);
         for i in 0..NY {
             eq[n * NY + i] = (y0[i] - self.start[i]) / SY[i];
@@ -592,53 +598,57 @@ impl Nlp for TransitionNlp {
         s
     }
     fn jacobian_values(&self, z: &[f64], v: &mut [f64]) {
+        use rayon::prelude::*;
         let n = self.n_nodes();
         let tf = self.t_f(z);
         let h = tf / n as f64;
-        let mut idx = 0;
-        for k in 0..n {
-            let y = self.node(z, k);
-            let r = self.rates(z, k);
-            let base = self.shoot(&y, &r, h);
-            // columns: y_k (9), r_k (2), then t_f
-            let mut cols = [[0.0; NY]; NB + 1];
-            for j in 0..NB + 1 {
-                let (mut yp, mut rp, mut hp) = (y, r, h);
-                let step_z = 1e-7
-                    * (1.0
-                        + if j < NY {
-                            (y[j] / SY[j]).abs()
-                        } else if j < NB {
-                            (r[j - NY] / SR[j - NY]).abs()
-                        } else {
-                            (tf / ST).abs()
-                        });
-                let dphys = if j < NY {
-                    yp[j] += step_z * SY[j];
-                    step_z
-                } else if j < NB {
-                    rp[j - NY] += step_z * SR[j - NY];
-                    step_z
-                } else {
-                    hp = (tf + step_z * ST) / n as f64;
-                    step_z
-                };
-                let out = self.shoot(&yp, &rp, hp);
-                for i in 0..NY {
-                    cols[j][i] = (out[i] - base[i]) / SY[i] / dphys;
+        // per shooting interval: NY rows of (NB + 2) entries, independent, in parallel
+        const BLOCK: usize = NY * (NB + 2);
+        v[..n * BLOCK]
+            .par_chunks_mut(BLOCK)
+            .enumerate()
+            .for_each(|(k, out)| {
+                let y = self.node(z, k);
+                let r = self.rates(z, k);
+                let base = self.shoot(&y, &r, h);
+                // columns: y_k (9), r_k (2), then t_f
+                let mut cols = [[0.0; NY]; NB + 1];
+                for j in 0..NB + 1 {
+                    let (mut yp, mut rp, mut hp) = (y, r, h);
+                    let step_z = 1e-7
+                        * (1.0
+                            + if j < NY {
+                                (y[j] / SY[j]).abs()
+                            } else if j < NB {
+                                (r[j - NY] / SR[j - NY]).abs()
+                            } else {
+                                (tf / ST).abs()
+                            });
+                    if j < NY {
+                        yp[j] += step_z * SY[j];
+                    } else if j < NB {
+                        rp[j - NY] += step_z * SR[j - NY];
+                    } else {
+                        hp = (tf + step_z * ST) / n as f64;
+                    }
+                    let o = self.shoot(&yp, &rp, hp);
+                    for i in 0..NY {
+                        cols[j][i] = (o[i] - base[i]) / SY[i] / step_z;
+                    }
                 }
-            }
-            for i in 0..NY {
-                for j in 0..NB {
-                    v[idx] = cols[j][i];
+                let mut idx = 0;
+                for i in 0..NY {
+                    for j in 0..NB {
+                        out[idx] = cols[j][i];
+                        idx += 1;
+                    }
+                    out[idx] = -1.0;
+                    idx += 1;
+                    out[idx] = cols[NB][i];
                     idx += 1;
                 }
-                v[idx] = -1.0;
-                idx += 1;
-                v[idx] = cols[NB][i];
-                idx += 1;
-            }
-        }
+            });
+        let mut idx = n * BLOCK;
         for _ in 0..NY {
             v[idx] = 1.0;
             idx += 1;

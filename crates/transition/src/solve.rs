@@ -44,6 +44,8 @@ pub struct TransitionResult {
     pub qp_time_s: f64,
     /// Time in model evaluations and derivatives, s.
     pub eval_time_s: f64,
+    /// Of which in the finite-difference element Hessians, s.
+    pub hessian_time_s: f64,
     /// Settings used.
     pub settings: TransitionSettings,
     /// The NLP solution vector (scaled variables of [`TransitionNlp`]).
@@ -117,7 +119,7 @@ pub fn solve_transition_with_cancel(
     let direct = Sqp::new(&nlp, sqp).with_cancel(cancel).solve(observe);
     let interrupted = direct.status == SqpStatus::Interrupted;
     if settings.weights == crate::problem::Weights::FASTEST || interrupted {
-        return Ok(result_from(
+        let mut r = result_from(
             &nlp,
             vehicle,
             &direct.x,
@@ -129,7 +131,9 @@ pub fn solve_transition_with_cancel(
             direct.time_s,
             direct.qp_time_s,
             direct.eval_time_s,
-        ));
+        );
+        r.hessian_time_s = direct.hessian_time_s;
+        return Ok(r);
     }
     let fast_settings = TransitionSettings {
         weights: crate::problem::Weights::FASTEST,
@@ -140,11 +144,12 @@ pub fn solve_transition_with_cancel(
         .with_cancel(cancel)
         .solve(&mut |_| {});
     let mut best = direct;
-    let (mut it, mut t, mut tq, mut te) = (
+    let (mut it, mut t, mut tq, mut te, mut th) = (
         best.iterations + fast.iterations,
         best.time_s + fast.time_s,
         best.qp_time_s + fast.qp_time_s,
         best.eval_time_s + fast.eval_time_s,
+        best.hessian_time_s + fast.hessian_time_s,
     );
     if fast.status.success() {
         let warm = TransitionNlp::new(vehicle, settings)?.with_initial_guess(fast.x.clone())?;
@@ -153,6 +158,7 @@ pub fn solve_transition_with_cancel(
         t += w.time_s;
         tq += w.qp_time_s;
         te += w.eval_time_s;
+        th += w.hessian_time_s;
         let better = w.status == SqpStatus::Interrupted
             || (w.status.success() && !best.status.success())
             || (w.status.success() == best.status.success() && w.objective < best.objective);
@@ -163,7 +169,7 @@ pub fn solve_transition_with_cancel(
     if fast.status == SqpStatus::Interrupted {
         best.status = SqpStatus::Interrupted;
     }
-    Ok(result_from(
+    let mut r = result_from(
         &nlp,
         vehicle,
         &best.x,
@@ -175,7 +181,9 @@ pub fn solve_transition_with_cancel(
         t,
         tq,
         te,
-    ))
+    );
+    r.hessian_time_s = th;
+    Ok(r)
 }
 
 /// Builds the result from a solution vector.
@@ -220,6 +228,7 @@ pub fn result_from(
         time_s,
         qp_time_s,
         eval_time_s,
+        hessian_time_s: 0.0,
         settings: nlp.settings,
         x: z.to_vec(),
     }

@@ -181,8 +181,10 @@ pub struct SqpResult {
     pub time_s: f64,
     /// Time in Clarabel, s.
     pub qp_time_s: f64,
-    /// Time in NLP function and derivative evaluations, s.
+    /// Time in NLP function and derivative evaluations, s (Hessians included).
     pub eval_time_s: f64,
+    /// Of which in the finite-difference element Hessians, s.
+    pub hessian_time_s: f64,
 }
 
 struct State {
@@ -212,6 +214,7 @@ pub struct Sqp<'a, P: Nlp + ?Sized> {
     lo: Vec<f64>,
     hi: Vec<f64>,
     eval_time: f64,
+    hess_time: f64,
     cancel: Option<&'a std::sync::atomic::AtomicBool>,
 }
 
@@ -300,6 +303,7 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
             lo,
             hi,
             eval_time: 0.0,
+            hess_time: 0.0,
             cancel: None,
         }
     }
@@ -385,46 +389,61 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
             return false;
         }
         let t0 = std::time::Instant::now();
-        let mut x = s.x.clone();
-        for e in 0..n_el.min(self.blocks.len()) {
-            let vars = self.blocks[e].clone();
-            let ne = vars.len();
-            let h: Vec<f64> = vars.iter().map(|&i| 1e-4 * (1.0 + s.x[i].abs())).collect();
-            let l = |x: &[f64]| {
-                p.element_lagrangian(x, e, &s.lambda, &s.mu)
-                    .unwrap_or(f64::NAN)
-            };
-            let l0 = l(&x);
-            let mut li = vec![0.0; ne];
-            for a in 0..ne {
-                x[vars[a]] += h[a];
-                li[a] = l(&x);
-                x[vars[a]] = s.x[vars[a]];
-            }
-            let mut hm = nalgebra::DMatrix::<f64>::zeros(ne, ne);
-            for a in 0..ne {
-                for b in a..ne {
+        // elements are independent: evaluated in parallel, each with the same arithmetic
+        // whatever the thread count (bit-identical results)
+        use rayon::prelude::*;
+        let blocks = &self.blocks;
+        let new: Vec<Option<nalgebra::DMatrix<f64>>> = (0..n_el.min(blocks.len()))
+            .into_par_iter()
+            .map(|e| {
+                let mut x = s.x.clone();
+                let vars = &blocks[e];
+                let ne = vars.len();
+                let h: Vec<f64> = vars.iter().map(|&i| 1e-4 * (1.0 + s.x[i].abs())).collect();
+                let l = |x: &[f64]| {
+                    p.element_lagrangian(x, e, &s.lambda, &s.mu)
+                        .unwrap_or(f64::NAN)
+                };
+                let l0 = l(&x);
+                let mut li = vec![0.0; ne];
+                for a in 0..ne {
                     x[vars[a]] += h[a];
-                    x[vars[b]] += h[b];
-                    let lab = l(&x);
+                    li[a] = l(&x);
                     x[vars[a]] = s.x[vars[a]];
-                    x[vars[b]] = s.x[vars[b]];
-                    let v = (lab - li[a] - li[b] + l0) / (h[a] * h[b]);
-                    hm[(a, b)] = v;
-                    hm[(b, a)] = v;
                 }
+                let mut hm = nalgebra::DMatrix::<f64>::zeros(ne, ne);
+                for a in 0..ne {
+                    for b in a..ne {
+                        x[vars[a]] += h[a];
+                        x[vars[b]] += h[b];
+                        let lab = l(&x);
+                        x[vars[a]] = s.x[vars[a]];
+                        x[vars[b]] = s.x[vars[b]];
+                        let v = (lab - li[a] - li[b] + l0) / (h[a] * h[b]);
+                        hm[(a, b)] = v;
+                        hm[(b, a)] = v;
+                    }
+                }
+                if hm.iter().any(|v| !v.is_finite()) {
+                    return None;
+                }
+                // convexify: clip eigenvalues at a small positive floor
+                let eig = nalgebra::SymmetricEigen::new(hm);
+                let top = eig.eigenvalues.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                let floor = (1e-6 * top).max(1e-6);
+                let d =
+                    nalgebra::DMatrix::from_diagonal(&eig.eigenvalues.map(|v| v.abs().max(floor)));
+                Some(&eig.eigenvectors * d * eig.eigenvectors.transpose())
+            })
+            .collect();
+        for (e, m) in new.into_iter().enumerate() {
+            if let Some(m) = m {
+                self.b[e] = m;
             }
-            if hm.iter().any(|v| !v.is_finite()) {
-                continue;
-            }
-            // convexify: clip eigenvalues at a small positive floor
-            let eig = nalgebra::SymmetricEigen::new(hm);
-            let top = eig.eigenvalues.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-            let floor = (1e-6 * top).max(1e-6);
-            let d = nalgebra::DMatrix::from_diagonal(&eig.eigenvalues.map(|v| v.abs().max(floor)));
-            self.b[e] = &eig.eigenvectors * d * eig.eigenvectors.transpose();
         }
-        self.eval_time += t0.elapsed().as_secs_f64();
+        let dt = t0.elapsed().as_secs_f64();
+        self.eval_time += dt;
+        self.hess_time += dt;
         true
     }
 
@@ -552,7 +571,7 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
         let mut status = SqpStatus::IterationLimit;
         let mut iterations = 0;
         let finish =
-            |s: &State, status: SqpStatus, it: usize, kkt: f64, qp_time: f64, eval_time: f64| {
+            |s: &State, status: SqpStatus, it: usize, kkt: f64, qp_time: f64, times: (f64, f64)| {
                 SqpResult {
                     status,
                     x: s.x.clone(),
@@ -564,7 +583,8 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
                     iterations: it,
                     time_s: t_start.elapsed().as_secs_f64(),
                     qp_time_s: qp_time,
-                    eval_time_s: eval_time,
+                    eval_time_s: times.0,
+                    hessian_time_s: times.1,
                 }
             };
         if !(s.f.is_finite()
@@ -582,7 +602,7 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
                 0,
                 f64::NAN,
                 0.0,
-                self.eval_time,
+                (self.eval_time, self.hess_time),
             );
         }
         let mut kkt = f64::INFINITY;
@@ -871,7 +891,14 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
                 status = SqpStatus::Acceptable;
             }
         }
-        finish(&s, status, iterations, kkt, qp.time_s, self.eval_time)
+        finish(
+            &s,
+            status,
+            iterations,
+            kkt,
+            qp.time_s,
+            (self.eval_time, self.hess_time),
+        )
     }
 }
 
