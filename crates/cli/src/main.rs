@@ -12,7 +12,7 @@ use tailsit_cli::atomic::write_atomic;
 use tailsit_cli::atomic::AtomicFile;
 use tailsit_cli::mcap_log::McapLog;
 use tailsit_cli::output;
-use tailsit_dynamics::sim::{simulate, ControlSchedule, SimSettings};
+use tailsit_dynamics::sim::{simulate_with_cancel, ControlSchedule, SimSettings};
 use tailsit_dynamics::vehicle::PropellerModelKind;
 use tailsit_dynamics::{Control, State, Vehicle};
 use tailsit_trim::grid::{GridError, GridSettings, RunControl, TrimGrid, STREAM_BATCH_ROWS};
@@ -560,14 +560,22 @@ fn run_sim(a: SimArgs) -> Result<(), Failure> {
     let mut rows: Vec<tailsit_dynamics::sim::Sample> = Vec::new();
     let mut log_err = None;
     let t0 = std::time::Instant::now();
-    let result = simulate(&vehicle, &x0, &schedule, &settings, &mut |s| {
-        if let Some(m) = mcap.as_mut() {
-            if let Err(e) = m.log(s) {
-                log_err.get_or_insert(e);
+    let cancel = tailsit_cli::interrupt::install();
+    let result = simulate_with_cancel(
+        &vehicle,
+        &x0,
+        &schedule,
+        &settings,
+        &mut |s| {
+            if let Some(m) = mcap.as_mut() {
+                if let Err(e) = m.log(s) {
+                    log_err.get_or_insert(e);
+                }
             }
-        }
-        rows.push(*s);
-    });
+            rows.push(*s);
+        },
+        Some(cancel),
+    );
     let wall = t0.elapsed().as_secs_f64();
     if let Some(m) = mcap.take() {
         m.finish().map_err(input)?; // complete (summary, index) even after a failure
@@ -577,6 +585,12 @@ fn run_sim(a: SimArgs) -> Result<(), Failure> {
     }
     if let Some(e) = log_err {
         return Err(input(e));
+    }
+    if let Err(e @ tailsit_dynamics::DynamicsError::Interrupted { .. }) = &result {
+        return Err(Failure {
+            code: 130,
+            err: anyhow::anyhow!("{e}: no CSV written (an MCAP keeps the samples so far)"),
+        });
     }
     let xf = result.map_err(solver)?;
     say!(

@@ -523,3 +523,42 @@ fn a_closed_stdout_pipe_stops_quietly_without_a_panic() {
     assert!(!err.contains("panicked"), "{err}");
     assert_eq!(out.status.code(), Some(141), "{err}");
 }
+
+#[test]
+fn ctrl_c_stops_a_simulation_with_a_finalised_mcap_and_no_csv() {
+    let dir = tmp("sigint_sim");
+    std::fs::create_dir_all(&dir).unwrap();
+    let (csv, mc) = (dir.join("long.csv"), dir.join("long.mcap"));
+    let _ = std::fs::remove_file(&csv);
+    let child = bin()
+        .args([
+            "simulate",
+            "--trim-v",
+            "12",
+            "--duration",
+            "5000",
+            "--log-every",
+            "100",
+            "--csv",
+        ])
+        .arg(&csv)
+        .arg("--mcap")
+        .arg(&mc)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    interrupt(&child);
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(130), "{err}");
+    assert!(err.contains("interrupted at t ="), "{err}");
+    assert!(!csv.exists());
+    let bytes = std::fs::read(&mc).unwrap();
+    assert!(
+        mcap::Summary::read(&bytes).unwrap().is_some(),
+        "MCAP not finalised"
+    );
+    assert!(leftovers(&dir).is_empty(), "{:?}", leftovers(&dir));
+}

@@ -526,26 +526,26 @@ fn solve_grid(
 
 /// Columns of a trim grid as a dict of equal-length arrays (the CLI's CSV columns).
 fn grid_columns<'py>(py: Python<'py>, g: &tailsit_trim::TrimGrid) -> PyResult<Bound<'py, PyDict>> {
+    use tailsit_cli::output::Field;
     let names = tailsit_cli::output::trim_columns();
-    let rows: Vec<Vec<tailsit_cli::output::Field>> = g
-        .points
-        .iter()
-        .map(tailsit_cli::output::trim_fields)
-        .collect();
+    // one pass over the points into per-column vectors (no table of rows in between)
+    let n = g.points.len();
+    let mut nums: Vec<Vec<f64>> = (0..names.len()).map(|_| Vec::with_capacity(n)).collect();
+    let mut texts: Vec<Vec<String>> = vec![Vec::new(); names.len()];
+    for p in &g.points {
+        for (j, f) in tailsit_cli::output::trim_fields(p).into_iter().enumerate() {
+            match f {
+                Field::Num(v) => nums[j].push(v.unwrap_or(f64::NAN)),
+                Field::Text(t) => texts[j].push(t),
+            }
+        }
+    }
     let d = PyDict::new(py);
     for (j, name) in names.iter().enumerate() {
-        if name == "status" || name == "limiting" {
-            let v: Vec<String> = rows.iter().map(|r| r[j].to_csv()).collect();
-            d.set_item(name, v)?;
+        if texts[j].len() == n && n > 0 {
+            d.set_item(name, std::mem::take(&mut texts[j]))?;
         } else {
-            let v: Vec<f64> = rows
-                .iter()
-                .map(|r| match &r[j] {
-                    tailsit_cli::output::Field::Num(Some(x)) => *x,
-                    _ => f64::NAN,
-                })
-                .collect();
-            d.set_item(name, v.into_pyarray(py))?;
+            d.set_item(name, std::mem::take(&mut nums[j]).into_pyarray(py))?;
         }
     }
     Ok(d)

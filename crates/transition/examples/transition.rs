@@ -31,6 +31,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         } else {
             sqp::HessianKind::ExactElements
         },
+        hessian_refresh: std::env::var("REFRESH")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(3),
         ..Default::default()
     };
     let r = solve_transition(&v, s, sq, &mut |i| {

@@ -66,12 +66,16 @@ def airfoil_coefficients(path: Union[str, PathLike], alpha_deg: Array) -> Dict[s
 def trim_point(vehicle: Vehicle, airspeed_m_s: float, gamma_deg: float = 0.0) -> Dict[str, object]:
     """One trim (airspeed m/s, flight-path angle deg): the fields of one trim_grid row."""
 def trim_grid(vehicle: Vehicle, v_range: Tuple[float, float] = (0.0, 20.0), v_step: float = 0.25, gamma_range: Tuple[float, float] = (-90.0, 90.0), gamma_step: float = 1.0, threads: int = 0) -> Dict[str, Union[Array, List[str]]]:
-    """The trim envelope grid: one equal-length array per CSV column (units in the names)."""
+    """The trim envelope grid: one equal-length array per CSV column (units in the names).
+    Ctrl-C raises KeyboardInterrupt before the next airspeed row."""
 def trim_residual(vehicle: Vehicle, airspeed_m_s: float, gamma_deg: float, z: Array) -> Array:
     """Scaled trim residual (4,) at unknowns z = (alpha rad, omega rad/s, elevator rad, throttle V)."""
 def trim_envelope(vehicle: Vehicle, v_range: Tuple[float, float] = (0.0, 20.0), v_step: float = 0.25, gamma_range: Tuple[float, float] = (-90.0, 90.0), gamma_step: float = 1.0) -> Dict[str, object]:
     """Per airspeed: gamma_min_deg, gamma_max_deg, max_descent_rate_m_s, level_feasible; and line_* segments."""
 def transition(vehicle: Vehicle, direction: str = "outbound", weights: Union[str, Sequence[float], None] = None, speed_m_s: float = 16.0, nodes: int = 80) -> Dict[str, object]:
-    """Optimal transition by the built-in SQP: status, iterations, t_f_s, time histories."""
+    """Optimal transition by the built-in SQP: status (and status_detail naming, e.g., the
+    non-finite constraint), iterations, t_f_s, timings, time histories. Ctrl-C raises
+    KeyboardInterrupt at the next SQP iteration."""
 def simulate(vehicle: Vehicle, state: Array, times_s: Array, controls: Array, duration_s: float = 10.0, step_s: float = 0.001, log_every: int = 10, csv: Optional[Union[str, PathLike]] = None, mcap: Optional[Union[str, PathLike]] = None) -> Dict[str, Array]:
-    """RK4 simulation with a control schedule; writes CSV and MCAP like the CLI."""
+    """RK4 simulation with a control schedule; writes CSV and MCAP like the CLI.
+    Ctrl-C raises KeyboardInterrupt within 1000 steps."""
