@@ -399,13 +399,23 @@ fn leftovers(dir: &std::path::Path) -> Vec<String> {
         .collect()
 }
 
-/// Sends SIGINT (what Ctrl-C sends) to a child, with the system's `kill`.
-fn interrupt(child: &std::process::Child) {
+/// Runs a prepared `tailsit` command, sends it SIGINT (what Ctrl-C sends, with the
+/// system's `kill`) after `after_ms`, and returns its exit code and stderr.
+fn run_interrupted(cmd: &mut Command, after_ms: u64) -> (Option<i32>, String) {
+    let child = cmd
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(after_ms));
     let ok = Command::new("kill")
         .args(["-INT", &child.id().to_string()])
         .status()
         .unwrap();
     assert!(ok.success());
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr).to_string();
+    (out.status.code(), err)
 }
 
 #[test]
@@ -416,27 +426,22 @@ fn ctrl_c_stops_a_grid_cleanly() {
     std::fs::create_dir_all(&dir).unwrap();
     let csv = dir.join("fine.csv");
     std::fs::write(&csv, "good\n").unwrap();
-    let child = bin()
-        .args([
-            "trim",
-            "--v-step",
-            "0.05",
-            "--gamma-step",
-            "0.2",
-            "--threads",
-            "1",
-            "--csv",
-        ])
-        .arg(&csv)
-        .stdout(std::process::Stdio::piped())
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    std::thread::sleep(std::time::Duration::from_millis(1500));
-    interrupt(&child);
-    let out = child.wait_with_output().unwrap();
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(130), "{err}");
+    let (code, err) = run_interrupted(
+        bin()
+            .args([
+                "trim",
+                "--v-step",
+                "0.05",
+                "--gamma-step",
+                "0.2",
+                "--threads",
+                "1",
+                "--csv",
+            ])
+            .arg(&csv),
+        1500,
+    );
+    assert_eq!(code, Some(130), "{err}");
     assert!(err.contains("interrupted"), "{err}");
     assert_eq!(std::fs::read_to_string(&csv).unwrap(), "good\n");
     assert!(leftovers(&dir).is_empty(), "{:?}", leftovers(&dir));
@@ -448,27 +453,22 @@ fn ctrl_c_stops_a_transition_cleanly() {
     std::fs::create_dir_all(&dir).unwrap();
     let csv = dir.join("inbound.csv");
     let _ = std::fs::remove_file(&csv);
-    let child = bin()
-        .args([
-            "transition",
-            "--direction",
-            "inbound",
-            "--hld",
-            "slats",
-            "--nodes",
-            "160",
-            "--csv",
-        ])
-        .arg(&csv)
-        .stdout(std::process::Stdio::piped())
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    std::thread::sleep(std::time::Duration::from_millis(2500));
-    interrupt(&child);
-    let out = child.wait_with_output().unwrap();
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(130), "{err}");
+    let (code, err) = run_interrupted(
+        bin()
+            .args([
+                "transition",
+                "--direction",
+                "inbound",
+                "--hld",
+                "slats",
+                "--nodes",
+                "160",
+                "--csv",
+            ])
+            .arg(&csv),
+        2500,
+    );
+    assert_eq!(code, Some(130), "{err}");
     assert!(err.contains("interrupted after"), "{err}");
     assert!(!csv.exists());
     assert!(leftovers(&dir).is_empty(), "{:?}", leftovers(&dir));
@@ -530,29 +530,24 @@ fn ctrl_c_stops_a_simulation_with_a_finalised_mcap_and_no_csv() {
     std::fs::create_dir_all(&dir).unwrap();
     let (csv, mc) = (dir.join("long.csv"), dir.join("long.mcap"));
     let _ = std::fs::remove_file(&csv);
-    let child = bin()
-        .args([
-            "simulate",
-            "--trim-v",
-            "12",
-            "--duration",
-            "5000",
-            "--log-every",
-            "100",
-            "--csv",
-        ])
-        .arg(&csv)
-        .arg("--mcap")
-        .arg(&mc)
-        .stdout(std::process::Stdio::piped())
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    std::thread::sleep(std::time::Duration::from_millis(1500));
-    interrupt(&child);
-    let out = child.wait_with_output().unwrap();
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(130), "{err}");
+    let (code, err) = run_interrupted(
+        bin()
+            .args([
+                "simulate",
+                "--trim-v",
+                "12",
+                "--duration",
+                "5000",
+                "--log-every",
+                "100",
+                "--csv",
+            ])
+            .arg(&csv)
+            .arg("--mcap")
+            .arg(&mc),
+        1500,
+    );
+    assert_eq!(code, Some(130), "{err}");
     assert!(err.contains("interrupted at t ="), "{err}");
     assert!(!csv.exists());
     let bytes = std::fs::read(&mc).unwrap();
