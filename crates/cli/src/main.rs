@@ -763,10 +763,25 @@ fn run_reproduce(a: ReproduceArgs) -> Result<(), Failure> {
         nodes: a.nodes,
     };
     let t0 = std::time::Instant::now();
-    let r = tailsit_cli::reproduce::run(a.vehicle.as_deref(), &a.out, &s, &mut |line| {
-        eprintln!("{line}")
-    })
-    .map_err(|e| input(anyhow::anyhow!(e)))?;
+    let cancel = tailsit_cli::interrupt::install();
+    let r = tailsit_cli::reproduce::run_with_cancel(
+        a.vehicle.as_deref(),
+        &a.out,
+        &s,
+        &mut |line| eprintln!("{line}"),
+        Some(cancel),
+    )
+    .map_err(|e| {
+        let code = if cancel.load(std::sync::atomic::Ordering::Relaxed) {
+            130
+        } else {
+            2
+        };
+        Failure {
+            code,
+            err: anyhow::anyhow!(e),
+        }
+    })?;
     say!(
         "tailsit reproduce: {} stages in {:.1} s; report {}",
         r.stages.len(),

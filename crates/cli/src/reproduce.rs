@@ -14,10 +14,12 @@ use crate::output;
 use plotters::prelude::*;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
 use tailsit_aero::HldConfig;
 use tailsit_dynamics::Vehicle;
 use tailsit_transition::{
-    solve_transition, Direction, SqpSettings, TransitionResult, TransitionSettings, Weights,
+    solve_transition_with_cancel, Direction, SqpSettings, TransitionResult, TransitionSettings,
+    Weights,
 };
 use tailsit_trim::findings;
 use tailsit_trim::grid::{GridSettings, TrimGrid};
@@ -133,6 +135,20 @@ pub fn run(
     s: &ReproduceSettings,
     progress: &mut dyn FnMut(&str),
 ) -> Result<Report, String> {
+    run_with_cancel(vehicle, out, s, progress, None)
+}
+
+/// [`run`] that stops at the next grid row or SQP iteration once `cancel` is set
+/// (Ctrl-C): the stages already finished keep their files, the report is not written
+/// and the error says where it stopped.
+pub fn run_with_cancel(
+    vehicle: Option<&Path>,
+    out: &Path,
+    s: &ReproduceSettings,
+    progress: &mut dyn FnMut(&str),
+    cancel: Option<&AtomicBool>,
+) -> Result<Report, String> {
+    let cancelled = || cancel.is_some_and(|c| c.load(Ordering::Relaxed));
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
     let path = vehicle
         .map(Path::to_path_buf)
@@ -146,7 +162,11 @@ pub fn run(
         progress(&format!("reproduce: {name} ..."));
         let t0 = std::time::Instant::now();
         let mut files = Vec::new();
-        let r = f(&mut files);
+        let r = if cancelled() {
+            Err("interrupted".to_string())
+        } else {
+            f(&mut files)
+        };
         let secs = t0.elapsed().as_secs_f64();
         progress(&format!(
             "reproduce: {name} {} in {secs:.1} s",
@@ -174,7 +194,11 @@ pub fn run(
     stage("trim envelopes (Fig. 2, 3)", progress, &mut |files| {
         for (k, cfg) in HldConfig::ALL.iter().enumerate() {
             let v = base.clone().with_hld(*cfg);
-            let g = TrimGrid::solve(&v, &gs).map_err(err)?;
+            let ctl = tailsit_trim::RunControl {
+                progress: &|_| {},
+                cancel,
+            };
+            let g = TrimGrid::solve_with_control(&v, &gs, ctl).map_err(err)?;
             let stem = format!("trim_{}", cfg.name().replace('+', "_"));
             write_atomic(&out.join(format!("{stem}.csv")), |w| {
                 output::write_trim_csv(w, &g)
@@ -207,7 +231,7 @@ pub fn run(
                  w: Weights|
      -> Result<(Vehicle, TransitionResult), String> {
         let v = base.clone().with_hld(cfg);
-        let r = solve_transition(
+        let r = solve_transition_with_cancel(
             &v,
             TransitionSettings {
                 direction: dir,
@@ -217,6 +241,7 @@ pub fn run(
             },
             SqpSettings::default(),
             &mut |_| {},
+            cancel,
         )
         .map_err(err)?;
         if !r.status.success() {
@@ -354,6 +379,22 @@ pub fn run(
 
     // findings
     let findings = evaluate(&grids, outbound.as_ref(), inbound.as_ref(), &flat);
+    if cancelled() {
+        let done: Vec<&str> = stages
+            .iter()
+            .filter(|s| s.error.is_none())
+            .map(|s| s.name)
+            .collect();
+        return Err(format!(
+            "interrupted; finished stages ({}) keep their files in {}, no report written",
+            if done.is_empty() {
+                "none".to_string()
+            } else {
+                done.join("; ")
+            },
+            out.display()
+        ));
+    }
     let report = Report { stages, findings };
     let md = markdown(&report, &base, &path, s, nodes);
     write_atomic(&out.join("report.md"), |w| {

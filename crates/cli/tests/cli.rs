@@ -557,3 +557,14 @@ fn ctrl_c_stops_a_simulation_with_a_finalised_mcap_and_no_csv() {
     );
     assert!(leftovers(&dir).is_empty(), "{:?}", leftovers(&dir));
 }
+
+#[test]
+fn ctrl_c_stops_reproduce_without_a_report() {
+    let dir = tmp("sigint_repro");
+    let _ = std::fs::remove_dir_all(&dir);
+    let (code, err) = run_interrupted(bin().args(["reproduce", "--out"]).arg(&dir), 3000);
+    assert_eq!(code, Some(130), "{err}");
+    assert!(err.contains("interrupted"), "{err}");
+    assert!(!dir.join("report.md").exists());
+    assert!(leftovers(&dir).is_empty(), "{:?}", leftovers(&dir));
+}
