@@ -3,6 +3,18 @@
 use std::path::PathBuf;
 use std::process::Command;
 
+/// A fine grid (0.05 m/s x 0.2 deg, one thread: ~10 s) written to the CSV given next.
+const FINE_GRID_ONE_THREAD_CSV: [&str; 8] = [
+    "trim",
+    "--v-step",
+    "0.05",
+    "--gamma-step",
+    "0.2",
+    "--threads",
+    "1",
+    "--csv",
+];
+
 fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_tailsit"))
 }
@@ -366,16 +378,7 @@ fn killed_run_leaves_no_partial_output() {
     let _ = std::fs::remove_file(&csv);
     let run_and_kill = || {
         let mut child = bin()
-            .args([
-                "trim",
-                "--v-step",
-                "0.05",
-                "--gamma-step",
-                "0.2",
-                "--threads",
-                "1",
-                "--csv",
-            ])
+            .args(FINE_GRID_ONE_THREAD_CSV)
             .arg(&csv)
             .spawn()
             .unwrap();
@@ -426,21 +429,7 @@ fn ctrl_c_stops_a_grid_cleanly() {
     std::fs::create_dir_all(&dir).unwrap();
     let csv = dir.join("fine.csv");
     std::fs::write(&csv, "good\n").unwrap();
-    let (code, err) = run_interrupted(
-        bin()
-            .args([
-                "trim",
-                "--v-step",
-                "0.05",
-                "--gamma-step",
-                "0.2",
-                "--threads",
-                "1",
-                "--csv",
-            ])
-            .arg(&csv),
-        1500,
-    );
+    let (code, err) = run_interrupted(bin().args(FINE_GRID_ONE_THREAD_CSV).arg(&csv), 1500);
     assert_eq!(code, Some(130), "{err}");
     assert!(err.contains("interrupted"), "{err}");
     assert_eq!(std::fs::read_to_string(&csv).unwrap(), "good\n");
