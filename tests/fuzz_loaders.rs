@@ -109,10 +109,8 @@ fn vehicle_corpus_is_refused_with_named_errors() {
             Ok(()) => println!("{name}: accepted ({took:.2} s)"),
             Err(e) => {
                 println!("{name}: {e}");
-                assert!(
-                    e.contains(&name) || e.contains("none.csv") || e.contains("propellers"),
-                    "{name}: {e}"
-                );
+                // the vehicle file is named, also when a table it refers to is bad
+                assert!(e.contains(&name), "{name}: {e}");
                 assert!(e.len() < 2000, "{name}: a {} character message", e.len());
             }
         }

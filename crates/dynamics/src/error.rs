@@ -8,6 +8,17 @@ pub enum DynamicsError {
     /// An aero model failed to load or build.
     #[error(transparent)]
     Aero(#[from] tailsit_aero::AeroError),
+    /// A table a vehicle file refers to could not be loaded (the table's own error,
+    /// prefixed with the vehicle file and the field that names the table).
+    #[error("{path}: field '{field}': {cause}")]
+    Referenced {
+        /// The vehicle file.
+        path: PathBuf,
+        /// The field naming the table (e.g. `propulsion.blade`).
+        field: String,
+        /// The table's error (it names the table file, line and column).
+        cause: tailsit_aero::AeroError,
+    },
     /// A vehicle file could not be read.
     #[error("{path}: cannot read: {cause}")]
     Io {

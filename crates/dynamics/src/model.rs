@@ -166,9 +166,23 @@ impl Vehicle {
     pub fn build(spec: VehicleSpec, path: &Path) -> Result<Self, DynamicsError> {
         spec.validate(path)?;
         let dir = path.parent().unwrap_or(Path::new("."));
-        let wing_section = Arc::new(SectionData::from_file(dir.join(&spec.wing.airfoil))?);
-        let tail_section = Arc::new(SectionData::from_file(dir.join(&spec.tail.airfoil))?);
-        let propeller = Arc::new(Propeller::from_file(dir.join(&spec.propulsion.blade))?);
+        let referenced = |field: &str| {
+            let path = path.to_path_buf();
+            let field = field.to_string();
+            move |cause| DynamicsError::Referenced { path, field, cause }
+        };
+        let wing_section = Arc::new(
+            SectionData::from_file(dir.join(&spec.wing.airfoil))
+                .map_err(referenced("wing.airfoil"))?,
+        );
+        let tail_section = Arc::new(
+            SectionData::from_file(dir.join(&spec.tail.airfoil))
+                .map_err(referenced("tail.airfoil"))?,
+        );
+        let propeller = Arc::new(
+            Propeller::from_file(dir.join(&spec.propulsion.blade))
+                .map_err(referenced("propulsion.blade"))?,
+        );
         let metamodel = match spec.propulsion.model {
             PropellerModelKind::Metamodel => Some(Arc::new(PropellerMetamodel::train(
                 &propeller,
