@@ -357,12 +357,29 @@ pub fn run_with_cancel(
                     }
                 }
             }
-            let svg = flat_comparison_svg(&flat)?;
-            write_atomic(&out.join("inbound_flat_comparison.svg"), |w| {
-                std::io::Write::write_all(w, svg.as_bytes())
-            })
-            .map_err(err)?;
-            files.push("inbound_flat_comparison.svg".into());
+            let series: Vec<(String, Vec<(f64, f64)>)> = HldConfig::ALL
+                .iter()
+                .zip(&flat)
+                .filter_map(|(cfg, r)| {
+                    let r = r.as_ref()?;
+                    let xh = r.nodes.iter().map(|n| (n.state.x_m(), n.state.h_m()));
+                    Some((cfg.name().to_string(), xh.collect()))
+                })
+                .collect();
+            if !series.is_empty() {
+                let svg = line_chart(
+                    "Flat inbound transitions (w = 0.1, 1, 0.1, 1e-5)",
+                    "X, m",
+                    "H, m",
+                    &series,
+                    SeriesLabelPosition::UpperLeft,
+                )?;
+                write_atomic(&out.join("inbound_flat_comparison.svg"), |w| {
+                    std::io::Write::write_all(w, svg.as_bytes())
+                })
+                .map_err(err)?;
+                files.push("inbound_flat_comparison.svg".into());
+            }
             first_err.map_or(Ok(()), Err)
         },
     );
@@ -552,74 +569,21 @@ fn evaluate(
     f
 }
 
-fn flat_comparison_svg(flat: &[Option<TransitionResult>]) -> Result<String, String> {
-    let mut buf = String::new();
-    {
-        let root = SVGBackend::with_string(&mut buf, (900, 450)).into_drawing_area();
-        root.fill(&WHITE).map_err(err)?;
-        let all: Vec<(f64, f64)> = flat
-            .iter()
-            .flatten()
-            .flat_map(|r| r.nodes.iter().map(|n| (n.state.x_m(), n.state.h_m())))
-            .collect();
-        let xmax = all.iter().map(|p| p.0).fold(1.0, f64::max);
-        let hmax = all.iter().map(|p| p.1).fold(1.0, f64::max);
-        let mut c = ChartBuilder::on(&root)
-            .caption(
-                "Flat inbound transitions (w = 0.1, 1, 0.1, 1e-5)",
-                ("sans-serif", 18),
-            )
-            .margin(10)
-            .x_label_area_size(35)
-            .y_label_area_size(45)
-            .build_cartesian_2d(-0.5..xmax * 1.05, -0.5..hmax * 1.15)
-            .map_err(err)?;
-        c.configure_mesh()
-            .x_desc("X, m")
-            .y_desc("H, m")
-            .draw()
-            .map_err(err)?;
-        let cols = [
-            BLACK,
-            RGBColor(200, 120, 0),
-            RGBColor(30, 90, 200),
-            RGBColor(30, 150, 60),
-        ];
-        for ((cfg, r), col) in HldConfig::ALL.iter().zip(flat).zip(cols) {
-            if let Some(r) = r {
-                c.draw_series(LineSeries::new(
-                    r.nodes.iter().map(|n| (n.state.x_m(), n.state.h_m())),
-                    col.stroke_width(2),
-                ))
-                .map_err(err)?
-                .label(cfg.name())
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2))
-                });
-            }
-        }
-        c.configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .background_style(WHITE.mix(0.9))
-            .border_style(BLACK)
-            .draw()
-            .map_err(err)?;
-        root.present().map_err(err)?;
-    }
-    Ok(buf)
-}
-
 fn line_chart(
     title: &str,
     xdesc: &str,
     ydesc: &str,
     series: &[(String, Vec<(f64, f64)>)],
+    legend: SeriesLabelPosition,
 ) -> Result<String, String> {
     let mut buf = String::new();
     {
         let root = SVGBackend::with_string(&mut buf, (800, 450)).into_drawing_area();
         root.fill(&WHITE).map_err(err)?;
         let pts: Vec<&(f64, f64)> = series.iter().flat_map(|s| s.1.iter()).collect();
+        if pts.is_empty() {
+            return Err(format!("{title}: nothing to plot"));
+        }
         let (x0, x1) = (
             pts.iter().map(|p| p.0).fold(f64::INFINITY, f64::min),
             pts.iter().map(|p| p.0).fold(f64::NEG_INFINITY, f64::max),
@@ -651,7 +615,7 @@ fn line_chart(
                 });
         }
         c.configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
+            .position(legend)
             .background_style(WHITE.mix(0.9))
             .border_style(BLACK)
             .draw()
@@ -705,6 +669,7 @@ fn maps(v: &Vehicle, out: &Path, files: &mut Files) -> Result<(), String> {
             "shaft speed, rad/s",
             "thrust, N",
             &series,
+            SeriesLabelPosition::UpperRight,
         )?,
         files,
     )?;
@@ -736,6 +701,7 @@ fn maps(v: &Vehicle, out: &Path, files: &mut Files) -> Result<(), String> {
             "shaft speed, rad/s",
             "torque, N m",
             &series,
+            SeriesLabelPosition::UpperRight,
         )?,
         files,
     )?;
@@ -770,6 +736,7 @@ fn maps(v: &Vehicle, out: &Path, files: &mut Files) -> Result<(), String> {
             "angle of attack, deg",
             "C_L",
             &series,
+            SeriesLabelPosition::UpperRight,
         )?,
         files,
     )?;

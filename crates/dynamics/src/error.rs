@@ -17,7 +17,7 @@ pub enum DynamicsError {
         /// The field naming the table (e.g. `propulsion.blade`).
         field: String,
         /// The table's error (it names the table file, line and column).
-        cause: tailsit_aero::AeroError,
+        cause: Box<tailsit_aero::AeroError>,
     },
     /// A vehicle file could not be read.
     #[error("{path}: cannot read: {cause}")]

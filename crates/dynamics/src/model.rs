@@ -169,7 +169,11 @@ impl Vehicle {
         let referenced = |field: &str| {
             let path = path.to_path_buf();
             let field = field.to_string();
-            move |cause| DynamicsError::Referenced { path, field, cause }
+            move |cause| DynamicsError::Referenced {
+                path,
+                field,
+                cause: Box::new(cause),
+            }
         };
         let wing_section = Arc::new(
             SectionData::from_file(dir.join(&spec.wing.airfoil))

@@ -653,50 +653,14 @@ impl Nlp for TransitionNlp {
             v[idx] = 1.0;
             idx += 1;
         }
-        // final trim
+        // final trim, then the path rows of every node: functions of one node's y only
         let yn = self.node(z, n);
-        let mut f0 = [0.0; NFINAL];
-        self.final_eq(&yn, &mut f0);
-        let mut fc = [[0.0; NFINAL]; NY];
-        for j in 0..NY {
-            let mut yp = yn;
-            let dz = 1e-7 * (1.0 + (yn[j] / SY[j]).abs());
-            yp[j] += dz * SY[j];
-            let mut fp = [0.0; NFINAL];
-            self.final_eq(&yp, &mut fp);
-            for i in 0..NFINAL {
-                fc[j][i] = (fp[i] - f0[i]) / dz;
-            }
-        }
-        for i in 0..NFINAL {
-            for j in 0..NY {
-                v[idx] = fc[j][i];
-                idx += 1;
-            }
-        }
-        // path
+        idx += fd_rows::<NFINAL>(&yn, |y, out| self.final_eq(y, out), &mut v[idx..]);
         for k in 0..=n {
             let y = self.node(z, k);
-            let mut p0 = [0.0; NPATH];
-            self.path(k, &y, &mut p0);
-            let mut pc = [[0.0; NPATH]; NY];
-            for j in 0..NY {
-                let mut yp = y;
-                let dz = 1e-7 * (1.0 + (y[j] / SY[j]).abs());
-                yp[j] += dz * SY[j];
-                let mut pp = [0.0; NPATH];
-                self.path(k, &yp, &mut pp);
-                for i in 0..NPATH {
-                    pc[j][i] = (pp[i] - p0[i]) / dz;
-                }
-            }
-            for i in 0..NPATH {
-                for j in 0..NY {
-                    v[idx] = pc[j][i];
-                    idx += 1;
-                }
-            }
+            idx += fd_rows::<NPATH>(&y, |y, out| self.path(k, y, out), &mut v[idx..]);
         }
+        debug_assert_eq!(idx, v.len());
     }
     fn elements(&self) -> Vec<(Vec<usize>, Vec<usize>)> {
         // element k < N: node k's variables (y_k, r_k) and t_f; its continuity rows and
@@ -782,4 +746,32 @@ impl Nlp for TransitionNlp {
     fn constraint_name(&self, row: usize) -> String {
         self.row_name(row)
     }
+}
+
+/// Forward-difference Jacobian of `f(y)` (K rows) in the scaled node variables, written
+/// row-major (K x NY) into `out`; returns the number of values written.
+fn fd_rows<const K: usize>(
+    y: &[f64; NY],
+    f: impl Fn(&[f64; NY], &mut [f64]),
+    out: &mut [f64],
+) -> usize {
+    let mut f0 = [0.0; K];
+    f(y, &mut f0);
+    let mut cols = [[0.0; K]; NY];
+    for j in 0..NY {
+        let mut yp = *y;
+        let dz = 1e-7 * (1.0 + (y[j] / SY[j]).abs());
+        yp[j] += dz * SY[j];
+        let mut fp = [0.0; K];
+        f(&yp, &mut fp);
+        for i in 0..K {
+            cols[j][i] = (fp[i] - f0[i]) / dz;
+        }
+    }
+    for i in 0..K {
+        for j in 0..NY {
+            out[i * NY + j] = cols[j][i];
+        }
+    }
+    K * NY
 }

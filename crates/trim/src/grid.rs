@@ -374,22 +374,6 @@ impl TrimGrid {
         Self::solve_with_control(vehicle, settings, RunControl::default())
     }
 
-    /// Solves the grid, calling `progress(rows_done)` after each row.
-    pub fn solve_with_progress(
-        vehicle: &Vehicle,
-        settings: &GridSettings,
-        progress: &(dyn Fn(usize) + Sync),
-    ) -> Result<Self, GridError> {
-        Self::solve_with_control(
-            vehicle,
-            settings,
-            RunControl {
-                progress,
-                cancel: None,
-            },
-        )
-    }
-
     /// Solves the grid with progress reporting and cancellation, keeping it in memory.
     pub fn solve_with_control(
         vehicle: &Vehicle,
