@@ -6,20 +6,22 @@
 //! does not overshoot near stall. For speed that spline is resampled once, at load,
 //! onto a uniform 0.25 deg grid with its exact values and slopes, and evaluated by
 //! cubic Hermite interpolation there: O(1) per lookup and still C1.
+use crate::real::Real;
 use crate::table::Table;
 use crate::AeroError;
+use num_dual::Dual64;
 use std::f64::consts::PI;
 use std::path::Path;
 
 /// Section coefficients at one angle of attack.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct SectionCoeffs {
+pub struct SectionCoeffs<T = f64> {
     /// Lift coefficient.
-    pub cl: f64,
+    pub cl: T,
     /// Drag coefficient.
-    pub cd: f64,
+    pub cd: T,
     /// Pitching-moment coefficient about the quarter chord (nose up positive).
-    pub cm: f64,
+    pub cm: T,
 }
 
 /// Full-circle section data with C1 periodic interpolation.
@@ -164,8 +166,8 @@ impl SectionData {
 
     /// Coefficients at `alpha_rad` (any real angle; wrapped to -pi..pi).
     #[inline]
-    pub fn coeffs(&self, alpha_rad: f64) -> SectionCoeffs {
-        let (v, _) = self.eval(alpha_rad);
+    pub fn coeffs<T: Real>(&self, alpha_rad: T) -> SectionCoeffs<T> {
+        let v = self.eval(alpha_rad);
         SectionCoeffs {
             cl: v[0],
             cd: v[1],
@@ -173,61 +175,53 @@ impl SectionData {
         }
     }
 
-    /// Coefficients and their derivatives with respect to alpha (per rad).
-    #[inline]
+    /// Coefficients and their slopes d/dalpha (per rad) at `alpha_rad`.
     pub fn coeffs_with_slope(&self, alpha_rad: f64) -> (SectionCoeffs, SectionCoeffs) {
-        let (v, d) = self.eval(alpha_rad);
+        let c = self.coeffs(Dual64::from_re(alpha_rad).derivative());
         (
             SectionCoeffs {
-                cl: v[0],
-                cd: v[1],
-                cm: v[2],
+                cl: c.cl.re,
+                cd: c.cd.re,
+                cm: c.cm.re,
             },
             SectionCoeffs {
-                cl: d[0],
-                cd: d[1],
-                cm: d[2],
+                cl: c.cl.eps,
+                cd: c.cd.eps,
+                cm: c.cm.eps,
             },
         )
     }
 
+    /// The resampled Hermite spline at `alpha_rad`, in the scalar of the caller (its
+    /// derivatives are those of the cubic on the interval the real part falls in).
     #[inline]
-    fn eval(&self, alpha_rad: f64) -> ([f64; 3], [f64; 3]) {
-        let a = alpha_rad + PI;
-        let a = if (0.0..2.0 * PI).contains(&a) {
-            a
-        } else if alpha_rad.is_finite() {
-            a.rem_euclid(2.0 * PI)
+    fn eval<T: Real>(&self, alpha_rad: T) -> [T; 3] {
+        let two_pi = 2.0 * PI;
+        let ar = alpha_rad.val() + PI;
+        let a = if (0.0..two_pi).contains(&ar) {
+            alpha_rad + PI
+        } else if ar.is_finite() {
+            (alpha_rad + PI).with_val(ar.rem_euclid(two_pi))
         } else {
-            return ([f64::NAN; 3], [f64::NAN; 3]);
+            return [T::cst(f64::NAN); 3];
         };
         let n = self.val.len() - 1;
         let s = a * self.inv_h;
-        let i = (s as usize).min(n - 1);
+        let i = ((s.val().max(0.0)) as usize).min(n - 1);
         let t = s - i as f64;
         let h = self.h;
         let (t2, t3) = (t * t, t * t * t);
-        let h00 = 2.0 * t3 - 3.0 * t2 + 1.0;
-        let h10 = t3 - 2.0 * t2 + t;
-        let h01 = -2.0 * t3 + 3.0 * t2;
+        let h00 = t3 * 2.0 - t2 * 3.0 + 1.0; // = 2 t^3 - 3 t^2 + 1
+        let h10 = t3 - t2 * 2.0 + t;
+        let h01 = t2 * 3.0 - t3 * 2.0;
         let h11 = t3 - t2;
-        let d00 = (6.0 * t2 - 6.0 * t) * self.inv_h;
-        let d10 = 3.0 * t2 - 4.0 * t + 1.0;
-        let d01 = (-6.0 * t2 + 6.0 * t) * self.inv_h;
-        let d11 = 3.0 * t2 - 2.0 * t;
         let (v0, v1, m0, m1) = (
             &self.val[i],
             &self.val[i + 1],
             &self.der[i],
             &self.der[i + 1],
         );
-        let mut v = [0.0; 3];
-        let mut d = [0.0; 3];
-        for k in 0..3 {
-            v[k] = h00 * v0[k] + h10 * h * m0[k] + h01 * v1[k] + h11 * h * m1[k];
-            d[k] = d00 * v0[k] + d10 * m0[k] + d01 * v1[k] + d11 * m1[k];
-        }
-        (v, d)
+        std::array::from_fn(|k| h00 * v0[k] + h10 * h * m0[k] + h01 * v1[k] + h11 * h * m1[k])
     }
 
     /// Lift-curve slope (per rad) near zero lift, from a central difference of the

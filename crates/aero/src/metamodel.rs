@@ -10,6 +10,7 @@
 //! says so, so that callers can flag the point as out of the model's range.
 use crate::propeller::{Propeller, PropellerOutput};
 use crate::rbf::{latin_hypercube, RbfNetwork, RbfSettings};
+use crate::real::Real;
 use crate::AeroError;
 use serde::{Deserialize, Serialize};
 
@@ -159,13 +160,13 @@ impl PropellerMetamodel {
 
     /// Evaluates thrust, torque, induced velocity and H force.
     #[inline]
-    pub fn eval(&self, omega_rad_s: f64, u_p_m_s: f64, w_p_m_s: f64) -> PropellerOutput {
+    pub fn eval<T: Real>(&self, omega_rad_s: T, u_p_m_s: T, w_p_m_s: T) -> PropellerOutput<T> {
         let s = &self.settings;
         let x = [
             ((omega_rad_s - s.omega_rad_s[0]) / (s.omega_rad_s[1] - s.omega_rad_s[0]))
-                .clamp(0.0, 1.0),
-            ((u_p_m_s - s.u_p_m_s[0]) / (s.u_p_m_s[1] - s.u_p_m_s[0])).clamp(0.0, 1.0),
-            (w_p_m_s / s.w_p_max_m_s).powi(2).min(1.0),
+                .clamp_r(0.0, 1.0),
+            ((u_p_m_s - s.u_p_m_s[0]) / (s.u_p_m_s[1] - s.u_p_m_s[0])).clamp_r(0.0, 1.0),
+            (w_p_m_s / s.w_p_max_m_s).powi(2).min_r(T::cst(1.0)),
         ];
         let y = self.net.eval(&x);
         PropellerOutput {

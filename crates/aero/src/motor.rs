@@ -5,6 +5,7 @@
 //! `V_e = 0`; voltages below 1 mV are evaluated at 1 mV (the trim and transition
 //! problems keep the throttle within 4..9.5 V, Table 2). The current is the one that
 //! produces that torque, `I = T_m/K_t + I_0`, and the electrical power is `V_e I`.
+use crate::real::Real;
 use crate::AeroError;
 use serde::{Deserialize, Serialize};
 
@@ -35,13 +36,13 @@ impl Default for Motor {
 
 /// Motor operating point.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct MotorOutput {
+pub struct MotorOutput<T = f64> {
     /// Shaft torque, N m.
-    pub torque_nm: f64,
+    pub torque_nm: T,
     /// Current, A.
-    pub current_a: f64,
+    pub current_a: T,
     /// Electrical input power, W.
-    pub power_w: f64,
+    pub power_w: T,
 }
 
 impl Motor {
@@ -57,11 +58,12 @@ impl Motor {
 
     /// Torque, current and power at a voltage and shaft speed.
     #[inline]
-    pub fn eval(&self, voltage_v: f64, omega_rad_s: f64) -> MotorOutput {
+    pub fn eval<T: Real>(&self, voltage_v: T, omega_rad_s: T) -> MotorOutput<T> {
         let kt = self.kt_nm_per_a();
-        let v = voltage_v.max(1e-3);
-        let torque =
-            kt * (v / self.resistance_ohm - self.no_load_current_a) * (1.0 - kt / v * omega_rad_s);
+        let v = voltage_v.max_r(T::cst(1e-3));
+        let torque = (v / self.resistance_ohm - self.no_load_current_a)
+            * kt
+            * (-(T::cst(kt).div_r(v) * omega_rad_s) + 1.0);
         let current = torque / kt + self.no_load_current_a;
         MotorOutput {
             torque_nm: torque,

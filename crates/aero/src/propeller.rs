@@ -23,8 +23,10 @@
 //! The H force is along the in-plane relative wind: it opposes the in-plane
 //! motion of the propeller (`H` has the sign of `W_p`).
 use crate::airfoil::SectionData;
+use crate::real::Real;
 use crate::table::Table;
 use crate::AeroError;
+use num_dual::Dual64;
 use std::f64::consts::PI;
 use std::path::Path;
 use std::sync::Arc;
@@ -34,15 +36,15 @@ const N_AZIMUTH: usize = 4;
 
 /// Propeller forces at one operating point.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct PropellerOutput {
+pub struct PropellerOutput<T = f64> {
     /// Thrust along the shaft, N.
-    pub thrust_n: f64,
+    pub thrust_n: T,
     /// Shaft (drag) torque, N m.
-    pub torque_nm: f64,
+    pub torque_nm: T,
     /// In-plane force along the in-plane relative wind (sign of `W_p`), N.
-    pub inplane_force_n: f64,
+    pub inplane_force_n: T,
     /// Uniform induced velocity at the disk, m/s.
-    pub induced_velocity_m_s: f64,
+    pub induced_velocity_m_s: T,
 }
 
 /// A propeller: blade stations, section data, air density.
@@ -200,35 +202,34 @@ impl Propeller {
 
     /// Blade-element thrust, torque and H force for a given induced velocity.
     #[inline]
-    pub fn blade_element(
-        &self,
-        rho: f64,
-        omega: f64,
-        u_p: f64,
-        w_p: f64,
-        v0: f64,
-    ) -> (f64, f64, f64) {
+    pub fn blade_element<T: Real>(&self, rho: f64, omega: T, u_p: T, w_p: T, v0: T) -> (T, T, T) {
         // four azimuths 0, 90, 180, 270 deg: sin psi = 0, 1, 0, -1; the two with
         // sin psi = 0 are identical, so three distinct ones with weights 2, 1, 1
         const SIN_PSI: [f64; 3] = [0.0, 1.0, -1.0];
         const WEIGHT: [f64; 3] = [2.0, 1.0, 1.0];
-        let n_psi = if w_p == 0.0 { 1 } else { 3 };
+        // (with derivatives, always the three: at W_p = 0 they carry d/dW_p)
+        let n_psi = if w_p.val() == 0.0 && T::NDERIV == 0 {
+            1
+        } else {
+            3
+        };
         let u_a = u_p + v0;
-        let (mut t, mut q, mut h) = (0.0, 0.0, 0.0);
+        let zero = T::cst(0.0);
+        let (mut t, mut q, mut h) = (zero, zero, zero);
         for j in 0..n_psi {
             let sp = SIN_PSI[j];
-            let (mut tj, mut qj, mut hj) = (0.0, 0.0, 0.0);
+            let (mut tj, mut qj, mut hj) = (zero, zero, zero);
             for i in 0..N_RADIAL {
                 let u_t = omega * self.r[i] + w_p * sp;
                 let w2 = u_t * u_t + u_a * u_a;
-                if w2 < 1e-12 {
+                if w2.val() < 1e-12 {
                     continue;
                 }
                 let w = w2.sqrt();
-                let phi = u_a.atan2(u_t);
-                let s = self.section.coeffs(self.beta[i] - phi);
-                let qc = 0.5 * rho * w2 * self.c_dr[i];
-                let (cphi, sphi) = (u_t / w, u_a / w);
+                let phi = u_a.atan2_r(u_t);
+                let s = self.section.coeffs(-phi + self.beta[i]);
+                let qc = w2 * (0.5 * rho) * self.c_dr[i];
+                let (cphi, sphi) = (u_t.div_r(w), u_a.div_r(w));
                 let dt = qc * (s.cl * cphi - s.cd * sphi);
                 let dft = qc * (s.cl * sphi + s.cd * cphi);
                 tj += dt;
@@ -236,9 +237,9 @@ impl Propeller {
                 hj += dft * sp;
             }
             let wj = if n_psi == 1 { 1.0 } else { WEIGHT[j] };
-            t += wj * tj;
-            q += wj * qj;
-            h += wj * hj;
+            t += tj * wj;
+            q += qj * wj;
+            h += hj * wj;
         }
         let k = self.blades as f64 / if n_psi == 1 { 1.0 } else { N_AZIMUTH as f64 };
         (t * k, q * k, h * k)
@@ -246,27 +247,71 @@ impl Propeller {
 
     /// Momentum-theory thrust for an induced velocity (Glauert).
     #[inline]
-    pub fn momentum_thrust(&self, rho: f64, u_p: f64, w_p: f64, v0: f64) -> f64 {
-        2.0 * rho * self.disk_area_m2() * v0 * ((u_p + v0).powi(2) + w_p * w_p).sqrt()
+    pub fn momentum_thrust<T: Real>(&self, rho: f64, u_p: T, w_p: T, v0: T) -> T {
+        v0 * (2.0 * rho * self.disk_area_m2()) * ((u_p + v0).powi(2) + w_p * w_p).sqrt()
     }
 
     /// Solves the BEMT at shaft speed `omega_rad_s` (>= 0), axial inflow `u_p_m_s`
     /// and in-plane inflow `w_p_m_s`, with air density `rho_kg_m3`.
-    pub fn solve(
+    pub fn solve<T: Real>(
         &self,
         rho_kg_m3: f64,
-        omega_rad_s: f64,
-        u_p_m_s: f64,
-        w_p_m_s: f64,
-    ) -> PropellerOutput {
-        let (rho, om, u, w) = (rho_kg_m3, omega_rad_s.max(0.0), u_p_m_s, w_p_m_s);
+        omega_rad_s: T,
+        u_p_m_s: T,
+        w_p_m_s: T,
+    ) -> PropellerOutput<T> {
+        let om = omega_rad_s.max_r(T::cst(0.0));
+        let (v0, root) = self.induced_root(rho_kg_m3, om.val(), u_p_m_s.val(), w_p_m_s.val());
+        let v = match root {
+            Root::Solved if T::NDERIV > 0 => {
+                // implicit-function theorem: the root's derivatives are those of
+                // R(v, p) = T_BE - T_mom = 0, dv/dp = -R_p / R_v; taken by chord-Newton
+                // steps in the caller's scalar from the converged real root (the slope
+                // R_v in f64), each step making one more derivative order exact
+                let r = |v: T| {
+                    self.blade_element(rho_kg_m3, om, u_p_m_s, w_p_m_s, v).0
+                        - self.momentum_thrust(rho_kg_m3, u_p_m_s, w_p_m_s, v)
+                };
+                let d = Dual64::from_re(v0).derivative();
+                let (omd, ud, wd) = (
+                    Dual64::from(om.val()),
+                    Dual64::from(u_p_m_s.val()),
+                    Dual64::from(w_p_m_s.val()),
+                );
+                let r_v = (self.blade_element(rho_kg_m3, omd, ud, wd, d).0
+                    - self.momentum_thrust(rho_kg_m3, ud, wd, d))
+                .eps;
+                let mut v = T::cst(v0);
+                if r_v != 0.0 && r_v.is_finite() {
+                    for _ in 0..T::NDERIV {
+                        v = (v - r(v) / r_v).with_val(v0);
+                    }
+                }
+                v
+            }
+            Root::Solved => T::cst(v0),
+            // windmilling past the turbulent-wake limit: v0 is held at -U_p / 2
+            Root::Held => (u_p_m_s.max_r(T::cst(0.0)) * -0.5).with_val(v0),
+        };
+        let (thrust, torque, h) = self.blade_element(rho_kg_m3, om, u_p_m_s, w_p_m_s, v);
+        PropellerOutput {
+            thrust_n: thrust,
+            torque_nm: torque,
+            inplane_force_n: h,
+            induced_velocity_m_s: v,
+        }
+    }
+
+    /// The induced velocity at one operating point (real values): the root of
+    /// `T_BE(v0) = T_mom(v0)` chosen as the module documentation says.
+    fn induced_root(&self, rho: f64, om: f64, u: f64, w: f64) -> (f64, Root) {
         let f =
             |v: f64| self.blade_element(rho, om, u, w, v).0 - self.momentum_thrust(rho, u, w, v);
         let v_b = (-u).max(0.0);
         let f_b = f(v_b);
         let scale = (om * self.radius_m()).max(u.abs()).max(w.abs()).max(1.0);
-        let v0 = if f_b == 0.0 {
-            v_b
+        if f_b == 0.0 {
+            (v_b, Root::Solved)
         } else if f_b > 0.0 {
             // root above v_b: f decreases there; expand until it changes sign
             let mut hi = v_b + 0.05 * scale;
@@ -277,25 +322,27 @@ impl Propeller {
                 f_hi = f(hi);
                 n += 1;
             }
-            illinois(&f, v_b, f_b, hi, f_hi)
+            (illinois(&f, v_b, f_b, hi, f_hi), Root::Solved)
         } else {
             // windmilling: root in [-u/2, 0]
             let lo = -0.5 * u.max(0.0);
             let f_lo = f(lo);
             if f_lo < 0.0 {
-                lo
+                (lo, Root::Held)
             } else {
-                illinois(&f, lo, f_lo, v_b, f_b)
+                (illinois(&f, lo, f_lo, v_b, f_b), Root::Solved)
             }
-        };
-        let (thrust, torque, h) = self.blade_element(rho, om, u, w, v0);
-        PropellerOutput {
-            thrust_n: thrust,
-            torque_nm: torque,
-            inplane_force_n: h,
-            induced_velocity_m_s: v0,
         }
     }
+}
+
+/// How the induced velocity was found.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Root {
+    /// A root of the momentum/blade-element balance.
+    Solved,
+    /// Held at the turbulent-wake limit `-U_p / 2`.
+    Held,
 }
 
 /// Illinois regula falsi on a bracket with f(a), f(b) of opposite signs.

@@ -10,6 +10,7 @@
 //! least squares on the chosen centres. Several outputs share the centres (the
 //! selection maximises the summed normalised error reduction), so one evaluation
 //! costs one exponential per centre for all outputs.
+use crate::real::Real;
 use crate::AeroError;
 use nalgebra::{DMatrix, DVector};
 
@@ -200,7 +201,34 @@ impl<const D: usize, const K: usize> RbfNetwork<D, K> {
 
     /// Evaluates all outputs at `x`.
     #[inline]
-    pub fn eval(&self, x: &[f64; D]) -> [f64; K] {
+    pub fn eval<T: Real>(&self, x: &[T; D]) -> [T; K] {
+        let x0: [f64; D] = std::array::from_fn(|k| x[k].val());
+        if T::NDERIV == 0 {
+            return self.eval_f64(&x0).map(T::cst);
+        }
+        // the exact gradient (and Hessian) of the Gaussian sum in f64, composed with
+        // the inputs' derivative parts by the chain rule: y(x0 + dx) = y + g dx
+        // + dx' H dx / 2, exact to the second order (dx has no real part)
+        let (y, g, h) = self.eval_derivatives(&x0, T::NDERIV >= 2);
+        let dx: [T; D] = std::array::from_fn(|k| x[k] - x0[k]);
+        std::array::from_fn(|j| {
+            let mut out = T::cst(y[j]);
+            for k in 0..D {
+                let mut t = T::cst(g[j][k]);
+                if T::NDERIV >= 2 {
+                    t += dx[k] * (0.5 * h[j][k][k]);
+                    for l in (k + 1)..D {
+                        t += dx[l] * h[j][k][l];
+                    }
+                }
+                out += dx[k] * t;
+            }
+            out
+        })
+    }
+
+    #[inline]
+    fn eval_f64(&self, x: &[f64; D]) -> [f64; K] {
         let mut out = self.bias;
         for (c, w) in self.centres.iter().zip(&self.weights) {
             let mut d2 = 0.0;
@@ -214,6 +242,53 @@ impl<const D: usize, const K: usize> RbfNetwork<D, K> {
             }
         }
         out
+    }
+
+    /// Values, gradients and (when `hessian`) Hessians of every output at `x`:
+    /// `d phi/dx = -2 b2 (x - c) phi`, `d2 phi/dx2 = (4 b2^2 (x - c)(x - c)' - 2 b2 I) phi`.
+    #[allow(clippy::type_complexity)]
+    pub fn eval_derivatives(
+        &self,
+        x: &[f64; D],
+        hessian: bool,
+    ) -> ([f64; K], [[f64; D]; K], [[[f64; D]; D]; K]) {
+        let mut y = self.bias;
+        let mut g = [[0.0; D]; K];
+        let mut h = [[[0.0; D]; D]; K];
+        let b2 = self.b2;
+        for (c, w) in self.centres.iter().zip(&self.weights) {
+            let mut d2 = 0.0;
+            let mut d = [0.0; D];
+            for k in 0..D {
+                d[k] = x[k] - c[k];
+                d2 += d[k] * d[k];
+            }
+            let phi = (-d2 * b2).exp();
+            for j in 0..K {
+                let wp = w[j] * phi;
+                y[j] += wp;
+                for k in 0..D {
+                    g[j][k] -= 2.0 * b2 * d[k] * wp;
+                    if hessian {
+                        for l in k..D {
+                            let mut v = 4.0 * b2 * b2 * d[k] * d[l] * wp;
+                            if k == l {
+                                v -= 2.0 * b2 * wp;
+                            }
+                            h[j][k][l] += v;
+                        }
+                    }
+                }
+            }
+        }
+        for j in 0..K {
+            for k in 0..D {
+                for l in 0..k {
+                    h[j][k][l] = h[j][l][k];
+                }
+            }
+        }
+        (y, g, h)
     }
 
     /// The network's parameters: centres, weights, bias and the Gaussian exponent

@@ -29,6 +29,7 @@
 //!
 //! Stall angles for the constraints are data of the configuration (Table 1).
 use crate::airfoil::{SectionCoeffs, SectionData};
+use crate::real::Real;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 use std::fmt;
@@ -201,13 +202,15 @@ impl HldParams {
     }
 }
 
-fn smoothstep(t: f64) -> (f64, f64) {
-    if t <= 0.0 {
-        (0.0, 0.0)
-    } else if t >= 1.0 {
-        (1.0, 0.0)
+/// The smooth step `3 t^2 - 2 t^3` on [0, 1] (0 below, 1 above).
+#[inline]
+fn smoothstep<T: Real>(t: T) -> T {
+    if t.val() <= 0.0 {
+        T::cst(0.0)
+    } else if t.val() >= 1.0 {
+        T::cst(1.0)
     } else {
-        (t * t * (3.0 - 2.0 * t), 6.0 * t * (1.0 - t))
+        t * t * (-(t * 2.0) + 3.0)
     }
 }
 
@@ -289,45 +292,45 @@ impl WingCurves {
 
     /// The slat's lift ramp: 0 below 5 deg, 1 from the delayed stall on to 30 deg, back
     /// to 0 by 60 deg (the same smooth steps as the angle map).
-    fn ramp(&self, a: f64) -> f64 {
-        if self.slat_delay_rad == 0.0 {
-            return 0.0;
-        }
-        let d = self.slat_delay_rad;
-        let a1 = 5f64.to_radians();
-        let a2 = a1 + 2.0 * d;
-        let a3 = 30f64.to_radians().max(a2);
-        let a4 = a3 + 30f64.to_radians();
-        smoothstep((a - a1) / (a2 - a1)).0 - smoothstep((a - a3) / (a4 - a3)).0
+    #[inline]
+    fn ramp<T: Real>(&self, a: T) -> T {
+        let [a1, a2, a3, a4] = self.slat_knots();
+        smoothstep((a - a1) / (a2 - a1)) - smoothstep((a - a3) / (a4 - a3))
     }
 
-    /// The slat's angle map phi(a) and its derivative.
-    fn phi(&self, a: f64) -> (f64, f64) {
-        if self.slat_delay_rad == 0.0 {
-            return (a, 1.0);
-        }
-        let d = self.slat_delay_rad;
+    /// The knots of the slat's angle map and lift ramp, rad.
+    #[inline]
+    fn slat_knots(&self) -> [f64; 4] {
         let a1 = 5f64.to_radians();
-        let a2 = a1 + 2.0 * d;
+        let a2 = a1 + 2.0 * self.slat_delay_rad;
         let a3 = 30f64.to_radians().max(a2);
-        let a4 = a3 + 30f64.to_radians();
-        let (s1, ds1) = smoothstep((a - a1) / (a2 - a1));
-        let (s2, ds2) = smoothstep((a - a3) / (a4 - a3));
-        (
-            a - d * (s1 - s2),
-            1.0 - d * (ds1 / (a2 - a1) - ds2 / (a4 - a3)),
-        )
+        [a1, a2, a3, a3 + 30f64.to_radians()]
+    }
+
+    /// The slat's angle map phi(a): `a` below 5 deg, `a - d_stall` from the delayed
+    /// stall to 30 deg, back to `a` by 60 deg.
+    #[inline]
+    fn phi<T: Real>(&self, a: T) -> T {
+        if self.slat_delay_rad == 0.0 {
+            return a;
+        }
+        a - self.ramp(a) * self.slat_delay_rad
     }
 
     /// Coefficients of the finite wing at angle of attack `alpha_rad` (wrapped to -pi..pi).
     #[inline]
-    pub fn coeffs(&self, alpha_rad: f64) -> SectionCoeffs {
+    pub fn coeffs<T: Real>(&self, alpha_rad: T) -> SectionCoeffs<T> {
         let a = wrap_pi(alpha_rad);
-        let (p, _) = self.phi(a);
-        let s = self.section.coeffs(p);
-        let c2 = a.cos().powi(2);
-        let cl = self.lift_ratio * (s.cl * self.slat_chord + self.slat_ramp * self.ramp(a))
-            + self.flap_dcl * c2;
+        let s = self.section.coeffs(self.phi(a));
+        let ca = a.cos();
+        let c2 = ca * ca;
+        let ramp = if self.slat_delay_rad == 0.0 {
+            T::cst(0.0)
+        } else {
+            self.ramp(a)
+        };
+        let cl =
+            (s.cl * self.slat_chord + ramp * self.slat_ramp) * self.lift_ratio + c2 * self.flap_dcl;
         let cd = s.cd * self.slat_chord
             + self.slat_cd
             + self.flap_dcd
@@ -349,13 +352,14 @@ pub fn flap_tau(chord_ratio: f64) -> (f64, f64) {
     (1.0 - (thf - thf.sin()) / PI, thf)
 }
 
-/// Wraps an angle to [-pi, pi).
+/// Wraps an angle to [-pi, pi) (derivatives unchanged).
 #[inline]
-pub fn wrap_pi(a: f64) -> f64 {
-    if (-PI..PI).contains(&a) {
+pub fn wrap_pi<T: Real>(a: T) -> T {
+    let v = a.val();
+    if (-PI..PI).contains(&v) {
         a
     } else {
-        (a + PI).rem_euclid(2.0 * PI) - PI
+        a.with_val((v + PI).rem_euclid(2.0 * PI) - PI)
     }
 }
 
@@ -399,7 +403,9 @@ mod tests {
         // phi is monotone
         let mut prev = f64::NEG_INFINITY;
         for i in -1800..1800 {
-            let (p, dp) = slats.phi((i as f64 * 0.1).to_radians());
+            let pd =
+                slats.phi(num_dual::Dual64::from_re((i as f64 * 0.1).to_radians()).derivative());
+            let (p, dp) = (pd.re, pd.eps);
             assert!(p > prev && dp > 0.0);
             prev = p;
         }

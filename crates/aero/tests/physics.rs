@@ -53,7 +53,7 @@ proptest! {
 #[test]
 fn bemt_is_finite_everywhere_including_zero_speed() {
     let p = prop();
-    for om in [0.0, 1.0, 300.0, 1200.0] {
+    for om in [0.0f64, 1.0, 300.0, 1200.0] {
         for u in [-15.0, -5.0, 0.0, 5.0, 40.0] {
             for w in [0.0, 10.0, 40.0] {
                 let o = p.solve(1.225, om, u, w);
@@ -142,4 +142,53 @@ fn blade_file_errors_name_file_and_field() {
     std::fs::write(&f, "# diameter_m: 0.28\n# blades: 2\n# airfoil: x.csv\nr_over_R,c_over_R,beta_deg\n0.2,0.1,30\n0.1,0.1,10\n").unwrap();
     let e = Propeller::from_file(&f).unwrap_err().to_string();
     assert!(e.contains("bad.csv:6") && e.contains("r_over_R"), "{e}");
+}
+
+#[test]
+fn metamodel_second_order_taylor_remainder_shrinks_as_h_cubed() {
+    // the Gaussian sum is smooth: r(h) = y(p + h d) - y - h g.d - h^2/2 d'Hd falls by 8
+    // when h halves (a wrong Hessian would leave an h^2 term, a ratio of 4; the
+    // fourth-order term still adds to the ratio at these steps, hence up to 12), for
+    // every output, at operating points across the box
+    use tailsit_aero::real::{gradient_hessian, Dual2SVec64};
+    use tailsit_aero::{MetamodelSettings, PropellerMetamodel};
+    let p = prop();
+    let m = PropellerMetamodel::train(p, &MetamodelSettings::default()).unwrap();
+    for (om, u, w) in [(400.0, 2.0, 3.0), (700.0, 12.0, 8.0), (900.0, -2.0, 15.0)] {
+        let d = [40.0, 1.5, -1.0];
+        let s: [Dual2SVec64<3>; 3] =
+            std::array::from_fn(|i| Dual2SVec64::from_re([om, u, w][i]).derivative(i));
+        let o = m.eval(s[0], s[1], s[2]);
+        for (k, y) in [
+            o.thrust_n,
+            o.torque_nm,
+            o.induced_velocity_m_s,
+            o.inplane_force_n,
+        ]
+        .iter()
+        .enumerate()
+        {
+            let (g, h) = gradient_hessian(y);
+            let gd: f64 = (0..3).map(|i| g[i] * d[i]).sum();
+            let dhd: f64 = (0..9)
+                .map(|ij| d[ij / 3] * h[(ij / 3, ij % 3)] * d[ij % 3])
+                .sum();
+            let f = |t: f64| {
+                let o = m.eval(om + t * d[0], u + t * d[1], w + t * d[2]);
+                [
+                    o.thrust_n,
+                    o.torque_nm,
+                    o.induced_velocity_m_s,
+                    o.inplane_force_n,
+                ][k]
+            };
+            let r = |t: f64| (f(t) - f(0.0) - t * gd - 0.5 * t * t * dhd).abs();
+            let (r1, r2, r3) = (r(0.04), r(0.02), r(0.01));
+            let (q1, q2) = (r1 / r2, r2 / r3);
+            assert!(
+                (6.0..12.0).contains(&q1) && (6.0..12.0).contains(&q2),
+                "output {k} at {om} {u} {w}: remainders {r1:e} {r2:e} {r3:e}"
+            );
+        }
+    }
 }

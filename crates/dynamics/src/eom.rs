@@ -9,28 +9,48 @@
 //! H'     =  U sin(theta) - W cos(theta)
 //! omega' = (T_m - Q_p) / J_pm
 //! ```
-use crate::model::{Diagnostics, Dynamics, FlightLimits, ModelScales};
+use crate::model::{Diagnostics, Dual1, Dual2, Dynamics, FlightLimits, ModelScales};
 use crate::state::{Control, State, StateDerivative};
 use crate::vehicle::Vehicle;
 use nalgebra::SVector;
+use tailsit_aero::Real;
 
-impl Dynamics for Vehicle {
-    fn derivative(&self, x: &State, u: &Control) -> (StateDerivative, Diagnostics) {
-        let d = self.forces(x, u);
+impl Vehicle {
+    /// The equations of motion in any scalar of the model (values, or dual numbers
+    /// for exact derivatives): the state derivative `(U', W', theta', Q', X', H',
+    /// omega')` and the diagnostics at states `x` and controls `u` (ordered as in
+    /// [`State`] and [`Control`]).
+    pub fn derivative_generic<T: Real>(&self, x: &[T; 7], u: &[T; 2]) -> ([T; 7], Diagnostics<T>) {
+        let d = self.forces_generic(x, u);
         let s = &self.spec;
         let (m, g) = (s.mass.mass_kg, s.environment.g_m_s2);
-        let (uu, ww, th, q) = (x.u_m_s(), x.w_m_s(), x.theta_rad(), x.q_rad_s());
+        let (uu, ww, th, q) = (x[0], x[1], x[2], x[3]);
         let (st, ct) = th.sin_cos();
-        let xd = SVector::from([
-            -q * ww - g * st + d.x_force_n / m,
-            q * uu + g * ct + d.z_force_n / (m + self.virtual_mass_kg),
+        let xd = [
+            -(q * ww) - st * g + d.x_force_n / m,
+            q * uu + ct * g + d.z_force_n / (m + self.virtual_mass_kg),
             q,
             d.pitch_moment_nm / s.mass.pitch_inertia_kg_m2,
             uu * ct + ww * st,
             uu * st - ww * ct,
             (d.motor_torque_nm - d.prop_torque_nm) / s.propulsion.motor.inertia_kg_m2,
-        ]);
-        (StateDerivative(xd), d)
+        ];
+        (xd, d)
+    }
+}
+
+impl Dynamics for Vehicle {
+    fn derivative(&self, x: &State, u: &Control) -> (StateDerivative, Diagnostics) {
+        let (xd, d) = self.derivative_generic::<f64>(&x.0.into(), &u.0.into());
+        (StateDerivative(SVector::from(xd)), d)
+    }
+
+    fn derivative_dual(&self, x: &[Dual1; 7], u: &[Dual1; 2]) -> ([Dual1; 7], Diagnostics<Dual1>) {
+        self.derivative_generic(x, u)
+    }
+
+    fn derivative_dual2(&self, x: &[Dual2; 7], u: &[Dual2; 2]) -> ([Dual2; 7], Diagnostics<Dual2>) {
+        self.derivative_generic(x, u)
     }
 
     fn limits(&self) -> FlightLimits {

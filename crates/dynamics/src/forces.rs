@@ -28,58 +28,73 @@ use tailsit_aero::motor::MotorOutput;
 use tailsit_aero::propeller::PropellerOutput;
 use tailsit_aero::slipstream::slipstream;
 use tailsit_aero::wing::WingCurves;
+use tailsit_aero::Real;
 
 /// Where a lifting surface sits and how it is set (body axes from the CG).
-struct SurfaceGeometry {
+struct SurfaceGeometry<T> {
     x_m: f64,
     z_m: f64,
     span_m: f64,
     chord_m: f64,
     area_m2: f64,
-    incidence_rad: f64,
+    incidence_rad: T,
     /// Added to the section angle (the elevator's `tau_e delta_e`; zero on the wing).
-    elevator_rad: f64,
+    elevator_rad: T,
 }
 
 /// What one lifting surface returns besides its forces.
-#[derive(Default)]
-struct SurfaceLoads {
-    immersed_area_m2: f64,
+struct SurfaceLoads<T> {
+    immersed_area_m2: T,
     /// Sums over the immersed portions of area x angle of attack, dynamic pressure, speed.
-    alpha_area_sum: f64,
-    q_area_sum: f64,
-    speed_area_sum: f64,
+    alpha_area_sum: T,
+    q_area_sum: T,
+    speed_area_sum: T,
     /// Equation (9) sums over all portions: `S q C_L / (pi AR)` and `S q`.
-    sq_eps: f64,
-    sq: f64,
-    alpha_free_rad: f64,
-    q_free_pa: f64,
+    sq_eps: T,
+    sq: T,
+    alpha_free_rad: T,
+    q_free_pa: T,
 }
+
+/// Force and moment totals (X_a, Z_a, M_a) being accumulated.
+type Totals<'a, T> = (&'a mut T, &'a mut T, &'a mut T);
 
 impl Vehicle {
     /// Forces, moments and diagnostics at a state and control.
     pub fn forces(&self, x: &State, ctl: &Control) -> Diagnostics {
+        let xs: [f64; 7] = x.0.into();
+        let us: [f64; 2] = ctl.0.into();
+        self.forces_generic(&xs, &us)
+    }
+
+    /// [`Vehicle::forces`] in any scalar of the model: states `(U, W, theta, Q, X, H,
+    /// omega)` and controls `(delta_e, throttle)` as in [`State`] and [`Control`].
+    pub fn forces_generic<T: Real>(&self, x: &[T; 7], ctl: &[T; 2]) -> Diagnostics<T> {
         let s = &self.spec;
         let rho = s.environment.rho_kg_m3;
-        let (u, w, q) = (x.u_m_s(), x.w_m_s(), x.q_rad_s());
-        let omega = x.omega_rad_s();
+        let (u, w, q) = (x[0], x[1], x[3]);
+        let omega = x[6];
         let v2 = u * u + w * w;
-        let alpha = w.atan2(u);
-        let qbar = 0.5 * rho * v2;
-        let mut d = Diagnostics {
-            airspeed_m_s: v2.sqrt(),
-            alpha_rad: alpha,
-            q_free_pa: qbar,
-            in_model_range: true,
-            ..Default::default()
-        };
-        let (mut fx, mut fz, mut m) = (0.0, 0.0, 0.0);
+        let (airspeed, alpha) = speed_and_angle(u, w, v2);
+        let qbar = v2 * (0.5 * rho);
+        let mut d = Diagnostics::zeroed();
+        d.airspeed_m_s = airspeed;
+        d.alpha_rad = alpha;
+        d.q_free_pa = qbar;
+        let zero = T::cst(0.0);
+        let (mut fx, mut fz, mut m) = (zero, zero, zero);
         let radius = self.propeller.radius_m();
         let n_p = s.propulsion.mounts.len();
 
         // 1. propellers
-        let mut props = [PropellerOutput::default(); MAX_PROPELLERS];
-        let mut prop_q_sum = 0.0;
+        let none = PropellerOutput {
+            thrust_n: zero,
+            torque_nm: zero,
+            inplane_force_n: zero,
+            induced_velocity_m_s: zero,
+        };
+        let mut props = [none; MAX_PROPELLERS];
+        let mut prop_q_sum = zero;
         for (i, mt) in s.propulsion.mounts.iter().enumerate().take(MAX_PROPELLERS) {
             let up = u + q * mt.z_m;
             let wp = w - q * mt.x_m;
@@ -95,24 +110,17 @@ impl Vehicle {
             props[i] = o;
             fx += o.thrust_n;
             fz -= o.inplane_force_n;
-            m += mt.z_m * o.thrust_n + mt.x_m * o.inplane_force_n;
+            m += o.thrust_n * mt.z_m + o.inplane_force_n * mt.x_m;
             prop_q_sum += o.torque_nm;
-            d.roll_torque_reaction_nm += mt.spin * o.torque_nm;
+            d.roll_torque_reaction_nm += o.torque_nm * mt.spin;
         }
         let inv_np = 1.0 / n_p as f64;
-        d.thrust_n = props.iter().take(n_p).map(|p| p.thrust_n).sum::<f64>() * inv_np;
-        d.inplane_force_n = props
-            .iter()
-            .take(n_p)
-            .map(|p| p.inplane_force_n)
-            .sum::<f64>()
-            * inv_np;
-        d.induced_velocity_m_s = props
-            .iter()
-            .take(n_p)
-            .map(|p| p.induced_velocity_m_s)
-            .sum::<f64>()
-            * inv_np;
+        let mean = |f: fn(&PropellerOutput<T>) -> T| {
+            props.iter().take(n_p).map(f).fold(zero, |a, b| a + b) * inv_np
+        };
+        d.thrust_n = mean(|p| p.thrust_n);
+        d.inplane_force_n = mean(|p| p.inplane_force_n);
+        d.induced_velocity_m_s = mean(|p| p.induced_velocity_m_s);
         d.prop_torque_nm = prop_q_sum * inv_np;
 
         if !self.switches.aerodynamics {
@@ -130,42 +138,47 @@ impl Vehicle {
                 span_m: wg.span_m,
                 chord_m: wg.chord_m,
                 area_m2: self.wing_area_m2,
-                incidence_rad: wg.incidence_deg.to_radians(),
-                elevator_rad: 0.0,
+                incidence_rad: T::cst(wg.incidence_deg.to_radians()),
+                elevator_rad: zero,
             },
             (u, w, q),
             &props,
             (&mut fx, &mut fz, &mut m),
         );
         let s_im_total = wing.immersed_area_m2;
+        let has_im = s_im_total.val() > 0.0;
         let af = wing.alpha_free_rad;
         let (sq_eps, sq) = (wing.sq_eps, wing.sq);
         d.alpha_wing_free_rad = af;
-        d.alpha_wing_immersed_rad = if s_im_total > 0.0 {
-            wing.alpha_area_sum / s_im_total
+        d.alpha_wing_immersed_rad = if has_im {
+            wing.alpha_area_sum.div_r(s_im_total)
         } else {
             af
         };
-        d.q_immersed_pa = if s_im_total > 0.0 {
-            wing.q_area_sum / s_im_total
+        d.q_immersed_pa = if has_im {
+            wing.q_area_sum.div_r(s_im_total)
         } else {
             wing.q_free_pa
         };
         let (ul, wl) = (u + q * wg.z_m, w - q * wg.x_m);
-        d.slipstream_speed_m_s = if s_im_total > 0.0 {
-            wing.speed_area_sum / s_im_total
+        d.slipstream_speed_m_s = if has_im {
+            wing.speed_area_sum.div_r(s_im_total)
         } else {
-            ul.hypot(wl)
+            ul.hypot_r(wl)
         };
         d.immersed_fraction = s_im_total / self.wing_area_m2;
 
         // 3. downwash, equation (9)
-        let eps = if sq > 1e-12 { sq_eps / sq } else { 0.0 };
+        let eps = if sq.val() > 1e-12 {
+            sq_eps.div_r(sq)
+        } else {
+            zero
+        };
         d.downwash_rad = eps;
 
         // 4. horizontal tail, split the same way; the elevator acts as a plain flap
         let tl = &s.tail;
-        let de = self.elevator_tau * ctl.elevator_rad();
+        let de = ctl[0] * self.elevator_tau;
         let tail = self.lifting_surface(
             &self.tail,
             &SurfaceGeometry {
@@ -174,7 +187,7 @@ impl Vehicle {
                 span_m: tl.span_m,
                 chord_m: tl.chord_m,
                 area_m2: self.tail_area_m2,
-                incidence_rad: tl.incidence_deg.to_radians() - eps,
+                incidence_rad: -eps + tl.incidence_deg.to_radians(),
                 elevator_rad: de,
             },
             (u, w, q),
@@ -183,8 +196,8 @@ impl Vehicle {
         );
         let (st_im, atf) = (tail.immersed_area_m2, tail.alpha_free_rad);
         d.alpha_tail_free_rad = atf + de;
-        d.alpha_tail_geometric_rad = if st_im > 0.0 {
-            tail.alpha_area_sum / st_im
+        d.alpha_tail_geometric_rad = if st_im.val() > 0.0 {
+            tail.alpha_area_sum.div_r(st_im)
         } else {
             atf
         };
@@ -202,27 +215,27 @@ impl Vehicle {
                 )
                 .induced_m_s
             } else {
-                0.0
+                zero
             };
             let (uf, wf) = (u + ind, w - q * fins.x_m);
-            let vf = uf.hypot(wf);
-            if vf > 1e-9 {
-                let dr = 0.5 * rho * vf * fins.area_m2 * fins.cd0; // D / V
+            let vf = uf.hypot_r(wf);
+            if vf.val() > 1e-9 {
+                let dr = vf * (0.5 * rho) * fins.area_m2 * fins.cd0; // D / V
                 fx -= dr * uf;
                 fz -= dr * wf;
-                m += fins.x_m * dr * wf;
+                m += dr * fins.x_m * wf;
             }
         }
 
         // 6. fuselage and gear
         let v = d.airspeed_m_s;
-        if v > 1e-9 {
+        if v.val() > 1e-9 {
             let dd = qbar
-                * (s.fuselage.frontal_area_m2 * self.fuselage_cd(alpha)
+                * (self.fuselage_cd(alpha) * s.fuselage.frontal_area_m2
                     + self.wing_area_m2 * s.gear.cd_on_wing_area);
-            fx -= dd * u / v;
-            fz -= dd * w / v;
-            m += qbar * s.fuselage.volume_m3 * (2.0 * alpha).sin();
+            fx -= (dd * u).div_r(v);
+            fz -= (dd * w).div_r(v);
+            m += qbar * s.fuselage.volume_m3 * (alpha * 2.0).sin();
         }
 
         self.finish(&mut d, ctl, omega, n_p, (fx, fz, m));
@@ -230,18 +243,23 @@ impl Vehicle {
     }
 
     /// Motor outputs and force totals into the diagnostics.
-    fn finish(
+    fn finish<T: Real>(
         &self,
-        d: &mut Diagnostics,
-        ctl: &Control,
-        omega: f64,
+        d: &mut Diagnostics<T>,
+        ctl: &[T; 2],
+        omega: T,
         n_p: usize,
-        (fx, fz, m): (f64, f64, f64),
+        (fx, fz, m): (T, T, T),
     ) {
         let mo = if self.switches.propulsion {
-            self.motor(ctl.throttle_v(), omega)
+            self.motor(ctl[1], omega)
         } else {
-            MotorOutput::default()
+            let z = T::cst(0.0);
+            MotorOutput {
+                torque_nm: z,
+                current_a: z,
+                power_w: z,
+            }
         };
         d.motor_torque_nm = mo.torque_nm;
         d.motor_current_a = mo.current_a;
@@ -258,21 +276,22 @@ impl Vehicle {
     /// `(U + Q z + k_s v0, W - Q x)`, the free rest `(U + Q z, W - Q x)`. Forces and
     /// moments about the CG are added to `acc` (immersed portions first, then the free
     /// part); the area-weighted sums the diagnostics and the downwash need are returned.
-    fn lifting_surface(
+    fn lifting_surface<T: Real>(
         &self,
         curves: &WingCurves,
-        g: &SurfaceGeometry,
-        (u, w, q): (f64, f64, f64),
-        props: &[PropellerOutput; MAX_PROPELLERS],
-        (fx, fz, m): (&mut f64, &mut f64, &mut f64),
-    ) -> SurfaceLoads {
+        g: &SurfaceGeometry<T>,
+        (u, w, q): (T, T, T),
+        props: &[PropellerOutput<T>; MAX_PROPELLERS],
+        (fx, fz, m): Totals<'_, T>,
+    ) -> SurfaceLoads<T> {
         let s = &self.spec;
         let rho = s.environment.rho_kg_m3;
         let radius = self.propeller.radius_m();
         let n_p = s.propulsion.mounts.len().min(MAX_PROPELLERS);
+        let zero = T::cst(0.0);
         let (ul, wl) = (u + q * g.z_m, w - q * g.x_m);
-        let mut widths = [0.0; MAX_PROPELLERS];
-        let mut induced = [0.0; MAX_PROPELLERS];
+        let mut widths = [zero; MAX_PROPELLERS];
+        let mut induced = [zero; MAX_PROPELLERS];
         for (i, mt) in s.propulsion.mounts.iter().enumerate().take(MAX_PROPELLERS) {
             let st = slipstream(
                 radius,
@@ -284,108 +303,133 @@ impl Vehicle {
             induced[i] = st.induced_m_s;
         }
         immersed_widths(&s.propulsion.mounts, g.span_m, &mut widths);
-        let mut out = SurfaceLoads::default();
+        let mut out = SurfaceLoads {
+            immersed_area_m2: zero,
+            alpha_area_sum: zero,
+            q_area_sum: zero,
+            speed_area_sum: zero,
+            sq_eps: zero,
+            sq: zero,
+            alpha_free_rad: zero,
+            q_free_pa: zero,
+        };
         for i in 0..n_p {
             let area = widths[i] * g.chord_m;
-            if area <= 0.0 {
+            if area.val() <= 0.0 {
                 continue;
             }
             let (ui, wi) = (ul + induced[i], wl);
-            let (fxi, fzi, mi, ai, qi, cl) = self.surface(
-                curves,
-                ui,
-                wi,
-                g.incidence_rad,
-                g.elevator_rad,
-                area,
-                g.chord_m,
-                rho,
-            );
-            *fx += fxi;
-            *fz += fzi;
-            *m += mi + g.z_m * fxi - g.x_m * fzi;
+            let p = self.surface(curves, ui, wi, g, area, rho);
+            *fx += p.fx;
+            *fz += p.fz;
+            *m += p.m + p.fx * g.z_m - p.fz * g.x_m;
             out.immersed_area_m2 += area;
-            out.alpha_area_sum += ai * area;
-            out.q_area_sum += qi * area;
+            out.alpha_area_sum += p.alpha * area;
+            out.q_area_sum += p.q * area;
             out.speed_area_sum += (ui * ui + wi * wi).sqrt() * area;
-            out.sq_eps += area * qi * cl / (PI * curves.aspect_ratio);
-            out.sq += area * qi;
+            out.sq_eps += area * p.q * p.cl / (PI * curves.aspect_ratio);
+            out.sq += area * p.q;
         }
-        let s_free = (g.area_m2 - out.immersed_area_m2).max(0.0);
-        let (fxf, fzf, mf, af, qf, clf) = self.surface(
-            curves,
-            ul,
-            wl,
-            g.incidence_rad,
-            g.elevator_rad,
-            s_free,
-            g.chord_m,
-            rho,
-        );
-        *fx += fxf;
-        *fz += fzf;
-        *m += mf + g.z_m * fxf - g.x_m * fzf;
-        out.sq_eps += s_free * qf * clf / (PI * curves.aspect_ratio);
-        out.sq += s_free * qf;
-        out.alpha_free_rad = af;
-        out.q_free_pa = qf;
+        let s_free = (-out.immersed_area_m2 + g.area_m2).max_r(zero);
+        let p = self.surface(curves, ul, wl, g, s_free, rho);
+        *fx += p.fx;
+        *fz += p.fz;
+        *m += p.m + p.fx * g.z_m - p.fz * g.x_m;
+        out.sq_eps += s_free * p.q * p.cl / (PI * curves.aspect_ratio);
+        out.sq += s_free * p.q;
+        out.alpha_free_rad = p.alpha;
+        out.q_free_pa = p.q;
         out
     }
 
-    /// Forces of one lifting-surface portion at local velocity `(u, w)`:
-    /// returns (F_x, F_z, own moment about its quarter chord, angle of attack, q, C_L).
+    /// Forces of one lifting-surface portion of `area` at local velocity `(u, w)`.
     #[inline]
-    #[allow(clippy::type_complexity)]
-    fn surface(
+    fn surface<T: Real>(
         &self,
         curves: &WingCurves,
-        u: f64,
-        w: f64,
-        incidence: f64,
-        extra: f64,
-        area: f64,
-        chord: f64,
+        u: T,
+        w: T,
+        g: &SurfaceGeometry<T>,
+        area: T,
         rho: f64,
-    ) -> (f64, f64, f64, f64, f64, f64) {
+    ) -> Portion<T> {
         let v2 = u * u + w * w;
-        let a = w.atan2(u) + incidence;
-        if area <= 0.0 || v2 < 1e-18 {
-            return (0.0, 0.0, 0.0, a, 0.5 * rho * v2, 0.0);
+        let a = speed_and_angle(u, w, v2).1 + g.incidence_rad;
+        let qd = v2 * (0.5 * rho);
+        let zero = T::cst(0.0);
+        if area.val() <= 0.0 || v2.val() < 1e-18 {
+            return Portion {
+                fx: zero,
+                fz: zero,
+                m: zero,
+                alpha: a,
+                q: qd,
+                cl: zero,
+            };
         }
         let v = v2.sqrt();
-        let qd = 0.5 * rho * v2;
-        let c = curves.coeffs(a + extra);
+        let c = curves.coeffs(a + g.elevator_rad);
         let (l, dr) = (qd * area * c.cl, qd * area * c.cd);
         // lift perpendicular to the local velocity, drag along it
-        let fx = (l * w - dr * u) / v;
-        let fz = (-l * u - dr * w) / v;
-        (fx, fz, qd * area * chord * c.cm, a, qd, c.cl)
+        Portion {
+            fx: (l * w - dr * u).div_r(v),
+            fz: (-(l * u) - dr * w).div_r(v),
+            m: qd * area * g.chord_m * c.cm,
+            alpha: a,
+            q: qd,
+            cl: c.cl,
+        }
     }
+}
+
+/// Speed and flow angle `atan2(w, u)` of a velocity `(u, w)` with `v2 = u^2 + w^2`.
+/// At rest (`v2 < 1e-18`) neither has a derivative (the speed has a kink, the angle
+/// is undefined); both are returned as constants there, which is right for every
+/// force (they vanish as `V^2`) and keeps the derivatives finite in hover.
+#[inline]
+fn speed_and_angle<T: Real>(u: T, w: T, v2: T) -> (T, T) {
+    if v2.val() < 1e-18 {
+        (T::cst(v2.val().sqrt()), T::cst(w.val().atan2(u.val())))
+    } else {
+        (v2.sqrt(), w.atan2_r(u))
+    }
+}
+
+/// Forces of one lifting-surface portion: `F_x`, `F_z`, its own moment about its
+/// quarter chord, its angle of attack, dynamic pressure and lift coefficient.
+struct Portion<T> {
+    fx: T,
+    fz: T,
+    m: T,
+    alpha: T,
+    q: T,
+    cl: T,
 }
 
 /// Immersed widths: each slipstream interval `[y - d/2, y + d/2]` clipped to the
 /// span; where two intervals overlap, the overlap is shared equally.
-fn immersed_widths(
+fn immersed_widths<T: Real>(
     mounts: &[crate::spec::PropellerMount],
     span: f64,
-    widths: &mut [f64; MAX_PROPELLERS],
+    widths: &mut [T; MAX_PROPELLERS],
 ) {
     let n = mounts.len().min(MAX_PROPELLERS);
-    let half = 0.5 * span;
-    let mut iv = [(0.0, 0.0); MAX_PROPELLERS];
+    let half = T::cst(0.5 * span);
+    let zero = T::cst(0.0);
+    let mut iv = [(zero, zero); MAX_PROPELLERS];
     for i in 0..n {
         let (lo, hi) = (
-            mounts[i].y_m - 0.5 * widths[i],
-            mounts[i].y_m + 0.5 * widths[i],
+            -(widths[i] * 0.5) + mounts[i].y_m,
+            widths[i] * 0.5 + mounts[i].y_m,
         );
-        iv[i] = (lo.max(-half), hi.min(half));
-        widths[i] = (iv[i].1 - iv[i].0).max(0.0);
+        iv[i] = (lo.max_r(-half), hi.min_r(half));
+        widths[i] = (iv[i].1 - iv[i].0).max_r(zero);
     }
     for i in 0..n {
         for j in (i + 1)..n {
-            let ov = (iv[i].1.min(iv[j].1) - iv[i].0.max(iv[j].0)).max(0.0);
-            widths[i] -= 0.5 * ov;
-            widths[j] -= 0.5 * ov;
+            let ov = (iv[i].1.min_r(iv[j].1) - iv[i].0.max_r(iv[j].0)).max_r(zero);
+            widths[i] -= ov * 0.5;
+            widths[j] -= ov * 0.5;
         }
     }
 }

@@ -43,7 +43,9 @@ pub mod state;
 pub mod vehicle;
 
 pub use error::DynamicsError;
-pub use model::{Diagnostics, Dynamics, FlightLimits, ModelScales, ModelSwitches};
+pub use model::{
+    Diagnostics, Dual1, Dual2, Dynamics, FlightLimits, Jacobians, ModelScales, ModelSwitches, NDIR,
+};
 pub use spec::VehicleSpec;
 pub use state::{Control, State, StateDerivative};
 pub use vehicle::Vehicle;

@@ -5,70 +5,200 @@
 //! equations of motion in [`crate::eom`].
 use crate::state::{Control, State, StateDerivative};
 pub use crate::vehicle::{reference_vehicle_path, Vehicle};
+use nalgebra::{SMatrix, SVector};
+use tailsit_aero::real::{gradient, Dual2SVec64, DualSVec64};
+use tailsit_aero::Real;
 
-/// Everything a solver may want to know about one model evaluation (SI units).
+/// Everything a solver may want to know about one model evaluation (SI units), in the
+/// model's scalar (`f64`, or dual numbers carrying derivatives).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Diagnostics {
+pub struct Diagnostics<T = f64> {
     /// Airspeed at the CG, m/s.
-    pub airspeed_m_s: f64,
+    pub airspeed_m_s: T,
     /// Free-stream angle of attack at the CG, rad.
-    pub alpha_rad: f64,
+    pub alpha_rad: T,
     /// Free-stream (non-immersed) main-wing angle of attack incl. incidence, rad.
-    pub alpha_wing_free_rad: f64,
+    pub alpha_wing_free_rad: T,
     /// Immersed main-wing angle of attack incl. incidence (area-weighted over propellers), rad.
-    pub alpha_wing_immersed_rad: f64,
+    pub alpha_wing_immersed_rad: T,
     /// Immersed horizontal-tail effective angle of attack, rad: local flow angle plus
     /// incidence, minus downwash, plus the elevator's `tau_e delta_e` (the angle at which
     /// the tail's section curves are evaluated, so the one at which the tail stalls).
-    pub alpha_tail_rad: f64,
+    pub alpha_tail_rad: T,
     /// Immersed horizontal-tail geometric angle of attack (without the elevator term), rad.
-    pub alpha_tail_geometric_rad: f64,
+    pub alpha_tail_geometric_rad: T,
     /// Free horizontal-tail effective angle of attack, rad.
-    pub alpha_tail_free_rad: f64,
+    pub alpha_tail_free_rad: T,
     /// Downwash at the tail, rad.
-    pub downwash_rad: f64,
+    pub downwash_rad: T,
     /// Thrust of one propeller (mean over propellers), N.
-    pub thrust_n: f64,
+    pub thrust_n: T,
     /// Propeller shaft torque (mean), N m.
-    pub prop_torque_nm: f64,
+    pub prop_torque_nm: T,
     /// Propeller in-plane force (mean), N.
-    pub inplane_force_n: f64,
+    pub inplane_force_n: T,
     /// Induced velocity at the disk (mean), m/s.
-    pub induced_velocity_m_s: f64,
+    pub induced_velocity_m_s: T,
     /// Slipstream speed over the immersed main wing, m/s.
-    pub slipstream_speed_m_s: f64,
+    pub slipstream_speed_m_s: T,
     /// Motor torque (per motor), N m.
-    pub motor_torque_nm: f64,
+    pub motor_torque_nm: T,
     /// Motor current (per motor), A.
-    pub motor_current_a: f64,
+    pub motor_current_a: T,
     /// Electrical power of all motors, W.
-    pub electrical_power_w: f64,
+    pub electrical_power_w: T,
     /// Free-stream dynamic pressure, Pa.
-    pub q_free_pa: f64,
+    pub q_free_pa: T,
     /// Dynamic pressure on the immersed main wing, Pa.
-    pub q_immersed_pa: f64,
+    pub q_immersed_pa: T,
     /// Immersed fraction of the main-wing area.
-    pub immersed_fraction: f64,
+    pub immersed_fraction: T,
     /// Body-axis aerodynamic + propulsive force X_a, N.
-    pub x_force_n: f64,
+    pub x_force_n: T,
     /// Body-axis force Z_a, N.
-    pub z_force_n: f64,
+    pub z_force_n: T,
     /// Pitching moment about the CG M_a, N m.
-    pub pitch_moment_nm: f64,
+    pub pitch_moment_nm: T,
     /// Net roll torque reaction of the propellers, N m (zero for a counter-rotating pair).
-    pub roll_torque_reaction_nm: f64,
+    pub roll_torque_reaction_nm: T,
     /// Whether every propeller operating point lies inside the metamodel's training box.
     pub in_model_range: bool,
+}
+
+impl<T: Real> Diagnostics<T> {
+    /// All quantities zero, `in_model_range` true.
+    pub fn zeroed() -> Self {
+        let z = T::cst(0.0);
+        Diagnostics {
+            airspeed_m_s: z,
+            alpha_rad: z,
+            alpha_wing_free_rad: z,
+            alpha_wing_immersed_rad: z,
+            alpha_tail_rad: z,
+            alpha_tail_geometric_rad: z,
+            alpha_tail_free_rad: z,
+            downwash_rad: z,
+            thrust_n: z,
+            prop_torque_nm: z,
+            inplane_force_n: z,
+            induced_velocity_m_s: z,
+            slipstream_speed_m_s: z,
+            motor_torque_nm: z,
+            motor_current_a: z,
+            electrical_power_w: z,
+            q_free_pa: z,
+            q_immersed_pa: z,
+            immersed_fraction: z,
+            x_force_n: z,
+            z_force_n: z,
+            pitch_moment_nm: z,
+            roll_torque_reaction_nm: z,
+            in_model_range: true,
+        }
+    }
+}
+
+impl<T> Diagnostics<T> {
+    /// Each quantity mapped by `f` (e.g. to its real part or its gradient).
+    pub fn map<U>(&self, f: impl Fn(&T) -> U) -> Diagnostics<U> {
+        Diagnostics {
+            airspeed_m_s: f(&self.airspeed_m_s),
+            alpha_rad: f(&self.alpha_rad),
+            alpha_wing_free_rad: f(&self.alpha_wing_free_rad),
+            alpha_wing_immersed_rad: f(&self.alpha_wing_immersed_rad),
+            alpha_tail_rad: f(&self.alpha_tail_rad),
+            alpha_tail_geometric_rad: f(&self.alpha_tail_geometric_rad),
+            alpha_tail_free_rad: f(&self.alpha_tail_free_rad),
+            downwash_rad: f(&self.downwash_rad),
+            thrust_n: f(&self.thrust_n),
+            prop_torque_nm: f(&self.prop_torque_nm),
+            inplane_force_n: f(&self.inplane_force_n),
+            induced_velocity_m_s: f(&self.induced_velocity_m_s),
+            slipstream_speed_m_s: f(&self.slipstream_speed_m_s),
+            motor_torque_nm: f(&self.motor_torque_nm),
+            motor_current_a: f(&self.motor_current_a),
+            electrical_power_w: f(&self.electrical_power_w),
+            q_free_pa: f(&self.q_free_pa),
+            q_immersed_pa: f(&self.q_immersed_pa),
+            immersed_fraction: f(&self.immersed_fraction),
+            x_force_n: f(&self.x_force_n),
+            z_force_n: f(&self.z_force_n),
+            pitch_moment_nm: f(&self.pitch_moment_nm),
+            roll_torque_reaction_nm: f(&self.roll_torque_reaction_nm),
+            in_model_range: self.in_model_range,
+        }
+    }
+}
+
+/// How many derivative directions the dual-number evaluations of [`Dynamics`] carry:
+/// enough for the largest consumer, one shooting interval of the transition (nine
+/// augmented states, two control rates and the final time). Seeding fewer leaves the
+/// other directions zero.
+pub const NDIR: usize = 12;
+/// A first-order dual number over [`NDIR`] directions (value and gradient).
+pub type Dual1 = DualSVec64<NDIR>;
+/// A second-order dual number over [`NDIR`] directions (value, gradient, Hessian).
+pub type Dual2 = Dual2SVec64<NDIR>;
+
+/// Exact first derivatives of the model at one state and control.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Jacobians {
+    /// The state derivative.
+    pub derivative: StateDerivative,
+    /// The diagnostics.
+    pub diagnostics: Diagnostics,
+    /// `A = d xdot / d x` (7 x 7, states ordered as in [`State`]).
+    pub a: SMatrix<f64, 7, 7>,
+    /// `B = d xdot / d u` (7 x 2, controls ordered as in [`Control`]).
+    pub b: SMatrix<f64, 7, 2>,
+    /// The gradient of every diagnostic with respect to `(x, u)` (nine entries: the
+    /// seven states, then the two controls).
+    pub diagnostics_gradient: Diagnostics<SVector<f64, 9>>,
 }
 
 /// The model interface of trim, the optimiser and the simulator (each takes the
 /// model through it, never through the vehicle's description).
 ///
-/// Shaped for derivatives: a later capability adds the Jacobians of
-/// [`Dynamics::derivative`] with respect to state and control next to it.
+/// Values come from [`Dynamics::derivative`]; exact derivatives from the same source
+/// evaluated in dual numbers ([`Dynamics::derivative_dual`],
+/// [`Dynamics::derivative_dual2`], and the Jacobians of [`Dynamics::jacobians`]).
 pub trait Dynamics: Send + Sync + std::fmt::Debug {
     /// State derivative and diagnostics at a state and control.
     fn derivative(&self, x: &State, u: &Control) -> (StateDerivative, Diagnostics);
+    /// [`Dynamics::derivative`] in first-order dual numbers: states and controls carry
+    /// derivatives with respect to up to [`NDIR`] parameters of the caller, the result
+    /// carries the exact derivatives of the state derivative and of every diagnostic.
+    fn derivative_dual(&self, x: &[Dual1; 7], u: &[Dual1; 2]) -> ([Dual1; 7], Diagnostics<Dual1>);
+    /// [`Dynamics::derivative`] in second-order dual numbers (gradients and Hessians
+    /// with respect to up to [`NDIR`] parameters of the caller).
+    fn derivative_dual2(&self, x: &[Dual2; 7], u: &[Dual2; 2]) -> ([Dual2; 7], Diagnostics<Dual2>);
+    /// Exact `A = d xdot/dx`, `B = d xdot/du` and the diagnostics' gradients.
+    fn jacobians(&self, x: &State, u: &Control) -> Jacobians {
+        let xs: [Dual1; 7] = std::array::from_fn(|i| Dual1::from_re(x.0[i]).derivative(i));
+        let us: [Dual1; 2] = std::array::from_fn(|i| Dual1::from_re(u.0[i]).derivative(7 + i));
+        let (f, d) = self.derivative_dual(&xs, &us);
+        let grad9 = |v: &Dual1| -> SVector<f64, 9> {
+            let g = gradient(v);
+            SVector::from_fn(|i, _| g[i])
+        };
+        let mut a = SMatrix::<f64, 7, 7>::zeros();
+        let mut b = SMatrix::<f64, 7, 2>::zeros();
+        for i in 0..7 {
+            let g = grad9(&f[i]);
+            for j in 0..7 {
+                a[(i, j)] = g[j];
+            }
+            b[(i, 0)] = g[7];
+            b[(i, 1)] = g[8];
+        }
+        Jacobians {
+            derivative: StateDerivative(SVector::from_fn(|i, _| f[i].val())),
+            diagnostics: d.map(|v| v.val()),
+            a,
+            b,
+            diagnostics_gradient: d.map(grad9),
+        }
+    }
     /// The flight limits of Table 2 and the main-wing stall angles of Table 1 for the
     /// model's configuration.
     fn limits(&self) -> FlightLimits;

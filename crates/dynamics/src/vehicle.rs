@@ -10,7 +10,7 @@ use tailsit_aero::metamodel::PropellerMetamodel;
 use tailsit_aero::motor::MotorOutput;
 use tailsit_aero::propeller::{Propeller, PropellerOutput};
 use tailsit_aero::wing::{flap_tau, HldConfig, WingCurves};
-use tailsit_aero::{MetamodelCache, SectionData};
+use tailsit_aero::{MetamodelCache, Real, SectionData};
 
 /// A loaded, ready-to-evaluate vehicle.
 #[derive(Debug, Clone)]
@@ -207,12 +207,27 @@ impl Vehicle {
 
     /// Propeller forces at one operating point with the selected model.
     #[inline]
-    pub fn propeller_forces(&self, omega: f64, u_p: f64, w_p: f64) -> (PropellerOutput, bool) {
+    pub fn propeller_forces<T: Real>(
+        &self,
+        omega: T,
+        u_p: T,
+        w_p: T,
+    ) -> (PropellerOutput<T>, bool) {
         if !self.switches.propulsion {
-            return (PropellerOutput::default(), true);
+            let z = T::cst(0.0);
+            let none = PropellerOutput {
+                thrust_n: z,
+                torque_nm: z,
+                inplane_force_n: z,
+                induced_velocity_m_s: z,
+            };
+            return (none, true);
         }
         match &self.metamodel {
-            Some(m) => (m.eval(omega, u_p, w_p), m.in_range(omega, u_p, w_p)),
+            Some(m) => (
+                m.eval(omega, u_p, w_p),
+                m.in_range(omega.val(), u_p.val(), w_p.val()),
+            ),
             None => (
                 self.propeller
                     .solve(self.spec.environment.rho_kg_m3, omega, u_p, w_p),
@@ -222,17 +237,17 @@ impl Vehicle {
     }
 
     /// Motor output at a throttle voltage and shaft speed.
-    pub fn motor(&self, throttle_v: f64, omega: f64) -> MotorOutput {
+    pub fn motor<T: Real>(&self, throttle_v: T, omega: T) -> MotorOutput<T> {
         self.spec.propulsion.motor.eval(throttle_v, omega)
     }
 
     /// Fuselage drag coefficient on the frontal area.
-    pub fn fuselage_cd(&self, alpha_rad: f64) -> f64 {
+    pub fn fuselage_cd<T: Real>(&self, alpha_rad: T) -> T {
         let a = tailsit_aero::wing::wrap_pi(alpha_rad).abs();
-        let a = a.min(PI - a); // mirror 90..180 onto 90..0
+        let a = a.min_r(-a + PI); // mirror 90..180 onto 90..0
         let f = ((self.tail_section.coeffs(a).cd - self.fus_cd0) / (self.fus_cd90 - self.fus_cd0))
-            .clamp(0.0, 1.0);
+            .clamp_r(0.0, 1.0);
         let s = &self.spec.fuselage;
-        s.cd_axial + (s.cd_normal - s.cd_axial) * f
+        f * (s.cd_normal - s.cd_axial) + s.cd_axial
     }
 }

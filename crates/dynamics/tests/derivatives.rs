@@ -1,0 +1,319 @@
+//! Exact derivatives of the model against independent differences.
+//!
+//! The model is piecewise smooth: its section tables are C1 cubic splines (knots
+//! every 0.25 deg), and it has a few clamps. A difference quotient that straddles a
+//! knot is off by `h` times the jump of the second derivative, so each derivative is
+//! compared with the two one-sided, Richardson-extrapolated quotients (error
+//! `O(h^2)`), forward and backward: the one whose interval stays inside the smooth
+//! piece the state lies in is accurate, and the exact derivative must match it.
+//! Errors are relative to the largest entry of the same row of the Jacobian.
+//!
+//! Tolerances are those of the reference, not of the exact derivatives: the direct
+//! BEMT model is differentiated to 1e-8 (the target; measured 2.7e-9), but the
+//! metamodel's Gaussian sum cancels large weights and its values carry rounding noise
+//! of about 4e-13 relative (2e-12 N on a 6 N thrust, seen as jitter from one 1e-6 m/s
+//! step to the next), which limits any difference quotient to about 1e-6 of a row
+//! (measured worst 5.7e-7 with the O(h^3) quotient at its best step); there the
+//! comparison is at 1e-5. A complex-step reference would remove that limit.
+use nalgebra::SVector;
+use tailsit_aero::real::gradient_hessian;
+use tailsit_aero::{HldConfig, Real};
+use tailsit_dynamics::spec::PropellerModelKind;
+use tailsit_dynamics::{Control, Dual2, Dynamics, State, Vehicle};
+
+/// States `(U, W, theta, Q, X, H, omega)` and controls `(delta_e, throttle)` where the
+/// derivatives are checked: named regimes, then deterministic pseudo-random ones.
+fn cases() -> Vec<(&'static str, [f64; 7], [f64; 2])> {
+    let mut c = vec![
+        (
+            "hover",
+            [0.0, 0.0, 1.57, 0.0, 0.0, 0.0, 600.0],
+            [0.05, 7.0],
+        ),
+        (
+            "hover, small pitch rate",
+            [0.0, 0.0, 1.5, 0.3, 1.0, 2.0, 620.0],
+            [-0.1, 7.2],
+        ),
+        (
+            "slow climb",
+            [2.0, 0.5, 1.2, 0.1, 0.0, 5.0, 650.0],
+            [-0.1, 7.5],
+        ),
+        (
+            "stall band, alpha ~31 deg",
+            [5.0, 3.0, 0.6, 0.2, 0.0, 0.0, 600.0],
+            [0.2, 7.0],
+        ),
+        (
+            "stalled, alpha ~60 deg",
+            [3.0, 5.2, 1.0, -0.4, 0.0, 0.0, 640.0],
+            [0.3, 7.8],
+        ),
+        (
+            "fast level flight",
+            [18.0, 1.0, 0.05, -0.05, 0.0, 0.0, 520.0],
+            [0.02, 6.0],
+        ),
+        (
+            "reverse flow",
+            [-3.0, 1.0, 1.8, 0.0, 0.0, 0.0, 550.0],
+            [0.0, 7.0],
+        ),
+        (
+            "vertical descent",
+            [-2.0, 0.3, 1.57, 0.0, 0.0, 0.0, 560.0],
+            [0.1, 6.5],
+        ),
+        (
+            "windmilling",
+            [20.0, 0.5, 0.0, 0.0, 0.0, 0.0, 300.0],
+            [0.0, 4.0],
+        ),
+        (
+            "edge of the metamodel box",
+            [23.5, 0.2, 0.0, 0.0, 0.0, 0.0, 990.0],
+            [0.0, 9.5],
+        ),
+        (
+            "low edge of the box",
+            [-4.8, 2.0, 1.7, 0.0, 0.0, 0.0, 260.0],
+            [0.0, 4.0],
+        ),
+    ];
+    let mut s: u64 = 0x2545_f491_4f6c_dd1d;
+    let mut r = move || {
+        s ^= s << 13;
+        s ^= s >> 7;
+        s ^= s << 17;
+        (s >> 11) as f64 / (1u64 << 53) as f64
+    };
+    for _ in 0..30 {
+        let x = [
+            -4.0 + 26.0 * r(),
+            -8.0 + 16.0 * r(),
+            -0.2 + 2.0 * r(),
+            -1.0 + 2.0 * r(),
+            0.0,
+            0.0,
+            280.0 + 700.0 * r(),
+        ];
+        c.push(("random", x, [-0.4 + 0.8 * r(), 4.0 + 5.5 * r()]));
+    }
+    c
+}
+
+/// The relative difference step: near the optimum for an O(h^3) quotient given the
+/// model's rounding noise (the metamodel's Gaussian sum cancels to about 1e-13).
+const STEP: f64 = 1e-4;
+
+fn eval(v: &Vehicle, z: &[f64; 9]) -> SVector<f64, 7> {
+    let x = State(SVector::from_fn(|i, _| z[i]));
+    let u = Control(SVector::from([z[7], z[8]]));
+    v.derivative(&x, &u).0 .0
+}
+
+/// Forward and backward Richardson-extrapolated quotients of `f` along `j`.
+fn one_sided<const N: usize>(
+    f: impl Fn(&[f64; 9]) -> SVector<f64, N>,
+    z: &[f64; 9],
+    j: usize,
+) -> [SVector<f64, N>; 2] {
+    let h = STEP * z[j].abs().max(1.0);
+    let f0 = f(z);
+    let at = |dh: f64| {
+        let mut p = *z;
+        p[j] += dh;
+        f(&p)
+    };
+    // three one-sided quotients at h, h/2, h/4, extrapolated to O(h^3)
+    let rich = |s: f64| {
+        let d = |k: f64| (at(s * h / k) - f0) / (s * h / k);
+        let (d1, d2, d4) = (d(1.0), d(2.0), d(4.0));
+        let r1 = d2 * 2.0 - d1;
+        let r2 = d4 * 2.0 - d2;
+        (r2 * 4.0 - r1) / 3.0
+    };
+    [rich(1.0), rich(-1.0)]
+}
+
+/// Largest error of `exact` (N x 9) against the better one-sided quotient, relative to
+/// the largest entry of each row; returns the worst (error, row, column).
+fn worst<const N: usize>(
+    exact: &nalgebra::SMatrix<f64, N, 9>,
+    f: impl Fn(&[f64; 9]) -> SVector<f64, N>,
+    z: &[f64; 9],
+    floor: f64,
+) -> (f64, usize, usize) {
+    let fd: Vec<[SVector<f64, N>; 2]> = (0..9).map(|j| one_sided(&f, z, j)).collect();
+    let mut w = (0.0, 0, 0);
+    for i in 0..N {
+        let scale = (0..9).map(|j| exact[(i, j)].abs()).fold(floor, f64::max);
+        for j in 0..9 {
+            let e = fd[j]
+                .iter()
+                .map(|d| (d[i] - exact[(i, j)]).abs())
+                .fold(f64::INFINITY, f64::min)
+                / scale;
+            if e > w.0 {
+                w = (e, i, j);
+            }
+        }
+    }
+    w
+}
+
+/// `bit_exact`: the dual evaluation's values must equal the plain one bit for bit (the
+/// metamodel path; the BEMT evaluates all azimuths when carrying derivatives, so its
+/// values at `W_p = 0` agree to rounding only).
+fn check_first_derivatives(v: &Vehicle, label: &str, tol: f64, bit_exact: bool) -> f64 {
+    let mut worst_all: f64 = 0.0;
+    for (name, x, u) in cases() {
+        let z: [f64; 9] = std::array::from_fn(|i| if i < 7 { x[i] } else { u[i - 7] });
+        let j = v.jacobians(&State(SVector::from(x)), &Control(SVector::from(u)));
+        let plain = eval(v, &z);
+        if bit_exact {
+            assert_eq!(j.derivative.0, plain, "{label} {name}: values moved");
+        } else {
+            let e = (j.derivative.0 - plain).amax() / plain.amax();
+            assert!(e < 1e-14, "{label} {name}: values moved by {e:e}");
+        }
+        let mut ab = nalgebra::SMatrix::<f64, 7, 9>::zeros();
+        ab.fixed_view_mut::<7, 7>(0, 0).copy_from(&j.a);
+        ab.fixed_view_mut::<7, 2>(0, 7).copy_from(&j.b);
+        assert!(ab.iter().all(|a| a.is_finite()), "{label} {name}: {ab}");
+        let (e, i, k) = worst(&ab, |p| eval(v, p), &z, 1e-300);
+        assert!(
+            e <= tol,
+            "{label} {name}: d xdot[{i}]/dz[{k}] off by {e:.2e} of its row (exact {}, state {x:?} {u:?})",
+            ab[(i, k)]
+        );
+        // the constraint diagnostics
+        let dg = &j.diagnostics_gradient;
+        let rows = [
+            dg.alpha_wing_immersed_rad,
+            dg.alpha_tail_rad,
+            dg.alpha_wing_free_rad,
+        ];
+        let exact = nalgebra::SMatrix::<f64, 3, 9>::from_fn(|i, k| rows[i][k]);
+        let diag = |p: &[f64; 9]| {
+            let x = State(SVector::from_fn(|i, _| p[i]));
+            let d = v.derivative(&x, &Control(SVector::from([p[7], p[8]]))).1;
+            SVector::from([
+                d.alpha_wing_immersed_rad,
+                d.alpha_tail_rad,
+                d.alpha_wing_free_rad,
+            ])
+        };
+        if x[0].hypot(x[1]) > 0.0 {
+            let (e2, i2, k2) = worst(&exact, diag, &z, 1e-300);
+            assert!(
+                e2 <= tol,
+                "{label} {name}: diagnostic {i2} d/dz[{k2}] off by {e2:.2e}"
+            );
+            worst_all = worst_all.max(e2);
+        }
+        worst_all = worst_all.max(e);
+    }
+    worst_all
+}
+
+#[test]
+fn jacobians_match_one_sided_differences_metamodel() {
+    for hld in HldConfig::ALL {
+        let v = Vehicle::reference(hld).unwrap();
+        let w = check_first_derivatives(&v, hld.name(), 1e-5, true);
+        eprintln!("{hld}: worst relative error {w:.2e}");
+    }
+}
+
+#[test]
+fn jacobians_match_one_sided_differences_bemt() {
+    // the direct BEMT: the induced velocity is an implicit root, differentiated by
+    // the implicit-function theorem
+    let v = Vehicle::reference(HldConfig::Slats)
+        .unwrap()
+        .with_propeller_model(PropellerModelKind::Bemt)
+        .unwrap();
+    let w = check_first_derivatives(&v, "bemt", 1e-8, false);
+    eprintln!("bemt: worst relative error {w:.2e}");
+}
+
+/// Exact gradient of every state derivative (rows), for the Hessian checks.
+fn gradients(v: &Vehicle, z: &[f64; 9]) -> nalgebra::SMatrix<f64, 7, 9> {
+    let j = v.jacobians(
+        &State(SVector::from_fn(|i, _| z[i])),
+        &Control(SVector::from([z[7], z[8]])),
+    );
+    let mut ab = nalgebra::SMatrix::<f64, 7, 9>::zeros();
+    ab.fixed_view_mut::<7, 7>(0, 0).copy_from(&j.a);
+    ab.fixed_view_mut::<7, 2>(0, 7).copy_from(&j.b);
+    ab
+}
+
+fn hessians(v: &Vehicle, z: &[f64; 9]) -> Vec<(SVector<f64, 12>, nalgebra::SMatrix<f64, 12, 12>)> {
+    let xs: [Dual2; 7] = std::array::from_fn(|i| Dual2::from_re(z[i]).derivative(i));
+    let us: [Dual2; 2] = std::array::from_fn(|i| Dual2::from_re(z[7 + i]).derivative(7 + i));
+    let (f, _) = v.derivative_dual2(&xs, &us);
+    for i in 0..7 {
+        // second-order duals divide through reciprocals: equal values to rounding
+        let e = eval(v, z)[i];
+        assert!((f[i].val() - e).abs() <= 1e-14 * e.abs().max(1.0));
+    }
+    f.iter().map(gradient_hessian).collect()
+}
+
+#[test]
+fn hessians_match_differences_of_the_exact_gradient_and_are_symmetric() {
+    for (label, v) in [
+        (
+            "metamodel",
+            Vehicle::reference(HldConfig::FlapsSlats).unwrap(),
+        ),
+        (
+            "bemt",
+            Vehicle::reference(HldConfig::None)
+                .unwrap()
+                .with_propeller_model(PropellerModelKind::Bemt)
+                .unwrap(),
+        ),
+    ] {
+        let mut worst_all: f64 = 0.0;
+        // at rest (U = W = 0) the free-stream forces, V^2 C(alpha), have no second
+        // derivative (it depends on the direction of approach): those states are left out
+        for (name, x, u) in cases()
+            .into_iter()
+            .filter(|c| c.1[0] != 0.0 || c.1[1] != 0.0)
+            .take(16)
+        {
+            let z: [f64; 9] = std::array::from_fn(|i| if i < 7 { x[i] } else { u[i - 7] });
+            let hs = hessians(&v, &z);
+            let g = gradients(&v, &z);
+            for i in 0..7 {
+                let (gi, hi) = &hs[i];
+                let gs = g.row(i).amax().max(1e-300);
+                for k in 0..9 {
+                    assert!(
+                        (gi[k] - g[(i, k)]).abs() <= 1e-13 * gs,
+                        "{label} {name}: gradients of the two duals differ"
+                    );
+                }
+                // only the first nine directions are seeded: the rest stays zero
+                assert!(gi.iter().skip(9).all(|v| *v == 0.0));
+                let h9 = nalgebra::SMatrix::<f64, 9, 9>::from_fn(|a, b| hi[(a, b)]);
+                assert!((h9 - h9.transpose()).amax() <= 1e-12 * h9.amax().max(1e-300));
+                // row i of the Hessian, as the Jacobian of the exact gradient of xdot[i]
+                let grad_i =
+                    |p: &[f64; 9]| -> SVector<f64, 9> { gradients(&v, p).row(i).transpose() };
+                // (a row that is zero, e.g. that of theta' = Q, is compared absolutely)
+                let (e, a, b) = worst(&h9, grad_i, &z, 1e-3);
+                assert!(
+                    e <= 1e-5,
+                    "{label} {name}: d2 xdot[{i}]/dz[{a}]dz[{b}] off by {e:.2e} of its row"
+                );
+                worst_all = worst_all.max(e);
+            }
+        }
+        eprintln!("{label}: Hessians, worst relative error {worst_all:.2e}");
+    }
+}
