@@ -29,6 +29,34 @@ fn benches(c: &mut Criterion) {
             })
         });
     }
+    // one model evaluation: value alone, with first derivatives (all 9 state and
+    // control directions seeded, NDIR carried), with second derivatives
+    c.bench_function("derivative_value_metamodel", |b| {
+        b.iter(|| black_box(meta.derivative(black_box(&x), black_box(&u))))
+    });
+    c.bench_function("derivative_jacobians_metamodel", |b| {
+        b.iter(|| black_box(meta.jacobians(black_box(&x), black_box(&u))))
+    });
+    {
+        use tailsit_aero::real::DualSVec64;
+        let x4: [DualSVec64<4>; 7] = std::array::from_fn(|i| {
+            let d = DualSVec64::<4>::from_re(x.0[i]);
+            if i < 4 {
+                d.derivative(i)
+            } else {
+                d
+            }
+        });
+        let u4: [DualSVec64<4>; 2] = std::array::from_fn(|i| DualSVec64::<4>::from_re(u.0[i]));
+        c.bench_function("derivative_dual4_metamodel", |b| {
+            b.iter(|| black_box(meta.derivative_generic(black_box(&x4), black_box(&u4))))
+        });
+    }
+    let xs: [Dual2; 7] = std::array::from_fn(|i| Dual2::from_re(x.0[i]).derivative(i));
+    let us: [Dual2; 2] = std::array::from_fn(|i| Dual2::from_re(u.0[i]).derivative(7 + i));
+    c.bench_function("derivative_hessians_metamodel", |b| {
+        b.iter(|| black_box(meta.derivative_dual2(black_box(&xs), black_box(&us))))
+    });
     let hover = State::new(0.0, 0.0, 1.37, 0.0, 0.0, 0.0, 534.0);
     let sched = ControlSchedule::constant(Control::new(0.0277, 5.877));
     c.bench_function("simulate_10s_1ms_metamodel", |b| {

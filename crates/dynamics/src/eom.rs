@@ -9,7 +9,7 @@
 //! H'     =  U sin(theta) - W cos(theta)
 //! omega' = (T_m - Q_p) / J_pm
 //! ```
-use crate::model::{Diagnostics, Dual1, Dual2, Dynamics, FlightLimits, ModelScales};
+use crate::model::{Diagnostics, Dual1, Dual2, Dual4, Dynamics, FlightLimits, ModelScales};
 use crate::state::{Control, State, StateDerivative};
 use crate::vehicle::Vehicle;
 use nalgebra::SVector;
@@ -46,6 +46,10 @@ impl Dynamics for Vehicle {
     }
 
     fn derivative_dual(&self, x: &[Dual1; 7], u: &[Dual1; 2]) -> ([Dual1; 7], Diagnostics<Dual1>) {
+        self.derivative_generic(x, u)
+    }
+
+    fn derivative_dual4(&self, x: &[Dual4; 7], u: &[Dual4; 2]) -> ([Dual4; 7], Diagnostics<Dual4>) {
         self.derivative_generic(x, u)
     }
 

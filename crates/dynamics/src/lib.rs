@@ -44,7 +44,8 @@ pub mod vehicle;
 
 pub use error::DynamicsError;
 pub use model::{
-    Diagnostics, Dual1, Dual2, Dynamics, FlightLimits, Jacobians, ModelScales, ModelSwitches, NDIR,
+    Diagnostics, Dual1, Dual2, Dual4, Dynamics, FlightLimits, Jacobians, ModelScales,
+    ModelSwitches, NDIR,
 };
 pub use spec::VehicleSpec;
 pub use state::{Control, State, StateDerivative};

@@ -140,6 +140,10 @@ pub type Dual1 = DualSVec64<NDIR>;
 /// A second-order dual number over [`NDIR`] directions (value, gradient, Hessian).
 pub type Dual2 = Dual2SVec64<NDIR>;
 
+/// A first-order dual number over four directions: the trim's unknowns (or any
+/// four-parameter sensitivity), three times cheaper than [`Dual1`].
+pub type Dual4 = DualSVec64<4>;
+
 /// Exact first derivatives of the model at one state and control.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Jacobians {
@@ -169,6 +173,8 @@ pub trait Dynamics: Send + Sync + std::fmt::Debug {
     /// derivatives with respect to up to [`NDIR`] parameters of the caller, the result
     /// carries the exact derivatives of the state derivative and of every diagnostic.
     fn derivative_dual(&self, x: &[Dual1; 7], u: &[Dual1; 2]) -> ([Dual1; 7], Diagnostics<Dual1>);
+    /// [`Dynamics::derivative`] in first-order dual numbers over four directions.
+    fn derivative_dual4(&self, x: &[Dual4; 7], u: &[Dual4; 2]) -> ([Dual4; 7], Diagnostics<Dual4>);
     /// [`Dynamics::derivative`] in second-order dual numbers (gradients and Hessians
     /// with respect to up to [`NDIR`] parameters of the caller).
     fn derivative_dual2(&self, x: &[Dual2; 7], u: &[Dual2; 2]) -> ([Dual2; 7], Diagnostics<Dual2>);

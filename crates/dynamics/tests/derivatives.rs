@@ -25,11 +25,7 @@ use tailsit_dynamics::{Control, Dual2, Dynamics, State, Vehicle};
 /// derivatives are checked: named regimes, then deterministic pseudo-random ones.
 fn cases() -> Vec<(&'static str, [f64; 7], [f64; 2])> {
     let mut c = vec![
-        (
-            "hover",
-            [0.0, 0.0, 1.57, 0.0, 0.0, 0.0, 600.0],
-            [0.05, 7.0],
-        ),
+        ("hover", [0.0, 0.0, 1.57, 0.0, 0.0, 0.0, 600.0], [0.05, 7.0]),
         (
             "hover, small pitch rate",
             [0.0, 0.0, 1.5, 0.3, 1.0, 2.0, 620.0],

@@ -388,12 +388,22 @@ fn solve_row(
         row[j0] = Some(spine_i);
         for dir in [1isize, -1] {
             let mut prev = spine_i;
+            // the converged point before `prev`, when the two are neighbours
+            let mut before: Option<TrimPoint> = None;
             let mut failures = 0usize;
             let mut j = j0 as isize + dir;
             while j >= 0 && (j as usize) < ng {
                 let g = settings.gamma(j as usize).to_radians();
                 let mut guesses = vec![];
                 if prev.converged() {
+                    // secant predictor along the march: extrapolate the last two trims
+                    if let Some(b) = before {
+                        let (p0, p1) = (b.guess().0, prev.guess().0);
+                        let sec = TrimGuess(std::array::from_fn(|k| 2.0 * p1[k] - p0[k]));
+                        if sec.0[1] > 0.0 && sec.0[3] > 0.0 {
+                            guesses.push(sec);
+                        }
+                    }
                     guesses.push(prev.guess());
                 }
                 // past two failures in a row the march has left the trimmable
@@ -423,10 +433,12 @@ fn solve_row(
                 guesses.push(high);
                 let p = solve_with_retries(vehicle, v, g, &guesses, ts);
                 if p.converged() {
+                    before = (failures == 0 && prev.converged()).then_some(prev);
                     prev = p;
                     failures = 0;
                 } else {
                     failures += 1;
+                    before = None;
                 }
                 row[j as usize] = Some(p);
                 j += dir;
@@ -700,7 +712,7 @@ fn solve_with_retries(
     let mut first = None;
     for gs in guesses {
         let p = solve_trim(vehicle, v, g, *gs, ts);
-        if p.converged() || p.status == crate::TrimStatus::OutOfRange {
+        if p.converged() {
             return p;
         }
         first.get_or_insert(p);

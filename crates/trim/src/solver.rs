@@ -10,14 +10,17 @@
 //!
 //! The residual is scaled to comparable units: `U'` and `W'` in m/s^2,
 //! `Q' J_Y / (m c)` (m/s^2) and `omega' J_pm / 0.05 N m` (dimensionless torque
-//! imbalance per 0.05 N m). Quasi-Newton: a forward-difference Jacobian, then
-//! Broyden rank-one updates (refreshed by finite differences whenever the updated
-//! model fails to give descent), a backtracking (Armijo) line search on `|r|^2`,
-//! and a Levenberg-Marquardt step when the Newton direction does not descend.
+//! imbalance per 0.05 N m). Newton with the exact 4 x 4 Jacobian (the model in
+//! four-direction dual numbers, [`Dynamics::derivative_dual4`]; each trial point
+//! carries it, so an accepted full step costs one evaluation), a backtracking
+//! (Armijo) line search on `|r|^2`, and a Levenberg-Marquardt step when the Newton
+//! direction does not descend.
 //! Converged means `max |r_i| <= tol` (default 1e-9).
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
-use tailsit_dynamics::{Control, Diagnostics, Dynamics, State};
+use tailsit_aero::real::gradient;
+use tailsit_aero::real::DualNum;
+use tailsit_dynamics::{Control, Diagnostics, Dual4, Dynamics, State};
 
 /// Solver settings.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -158,6 +161,40 @@ impl Problem<'_> {
     }
 }
 
+impl Problem<'_> {
+    /// The scaled residual, its exact Jacobian with respect to the unknowns (the
+    /// model in four-direction dual numbers; columns in the solver's scaled variables
+    /// `z_k / xs_k`) and the diagnostics. The residual is bit for bit that of
+    /// [`Problem::residual`].
+    fn residual_jacobian(
+        &self,
+        z: &[f64; 4],
+        xs: &[f64; 4],
+    ) -> ([f64; 4], nalgebra::Matrix4<f64>, Diagnostics) {
+        let zd: [Dual4; 4] = std::array::from_fn(|k| Dual4::from_re(z[k]).derivative(k));
+        let c = |v: f64| Dual4::from_re(v);
+        let (theta, u, w) = if self.hover {
+            (zd[0], c(0.0), c(0.0))
+        } else {
+            let (sa, ca) = zd[0].sin_cos();
+            (zd[0] + self.gamma, ca * self.airspeed, sa * self.airspeed)
+        };
+        let x = [u, w, theta, c(0.0), c(0.0), c(0.0), zd[1]];
+        let (xd, d) = self.v.derivative_dual4(&x, &[zd[2], zd[3]]);
+        let e = [xd[0], xd[1], xd[3], xd[6]]; // U', W', Q', omega'
+        let mut r = [0.0; 4];
+        let mut j = nalgebra::Matrix4::<f64>::zeros();
+        for i in 0..4 {
+            r[i] = e[i].re * self.scale[i];
+            let g = gradient(&e[i]);
+            for k in 0..4 {
+                j[(i, k)] = g[k] * self.scale[i] * xs[k];
+            }
+        }
+        (r, j, d.map(|v| v.re))
+    }
+}
+
 fn norm2(r: &[f64; 4]) -> f64 {
     r.iter().map(|v| v * v).sum()
 }
@@ -256,19 +293,14 @@ pub fn solve_trim(
             Diagnostics::default(),
         );
     }
-    let (mut r, mut d) = p.residual(&z);
+    let (mut r, mut jac, mut d) = p.residual_jacobian(&z, &xs);
     evals += 1;
     let mut f = norm2(&r);
     let mut outside = 0usize;
     let mut history = [f64::INFINITY; 4];
-    let mut jac_broyden: Option<nalgebra::Matrix4<f64>> = None;
-    let mut fresh = false;
     for it in 0..=s.max_iter {
         // stagnation at a non-zero minimum of |r|^2 (where J^T r = 0 with r != 0, so J is
-        // singular): no trim nearby. Less than 1 % decrease over the last two iterations
-        // (it was three): failed solves took 72 % of the grid's model evaluations with the
-        // three-iteration window; this one needs 22 % fewer evaluations in all at the same
-        // coverage (+27, +10, +33, -14 converged points on the four default grids)
+        // singular): no trim nearby; less than 1 % decrease over the last two iterations
         history.rotate_left(1);
         history[3] = f;
         if it >= 3 && history[3] > (1.0 - 1e-2) * history[1] && norm_inf(&r) > 1e3 * s.tol {
@@ -294,31 +326,31 @@ pub fn solve_trim(
             } else {
                 TrimStatus::OutOfRange
             };
-            return finish(z, st, it, evals, res, d);
+            // polish: Newton converges quadratically with the exact Jacobian, so up to
+            // two more full steps take the trim to round-off, wherever the iteration
+            // came from (a trim is then the same point whichever guess found it)
+            let (mut z, mut r, mut d, mut evals) = (z, r, d, evals);
+            let mut jac = jac;
+            for _ in 0..2 {
+                let Some(dz) = jac.lu().solve(&(-nalgebra::Vector4::from(r))) else {
+                    break;
+                };
+                let mut zn = z;
+                for k in 0..4 {
+                    zn[k] += dz[k] * xs[k];
+                }
+                let (rn, jn, dn) = p.residual_jacobian(&zn, &xs);
+                evals += 1;
+                if !(norm_inf(&rn) < norm_inf(&r)) || dn.in_model_range != d.in_model_range {
+                    break;
+                }
+                (z, r, jac, d) = (zn, rn, jn, dn);
+            }
+            return finish(z, st, it, evals, norm_inf(&r), d);
         }
         if it == s.max_iter {
             return finish(z, TrimStatus::IterationLimit, it, evals, res, d);
         }
-        // forward-difference Jacobian in scaled variables, refreshed when a Broyden
-        // update fails to give a descent step
-        let jac = match jac_broyden {
-            Some(j) => j,
-            None => {
-                let mut j = nalgebra::Matrix4::<f64>::zeros();
-                for k in 0..4 {
-                    let h = 1e-7 * xs[k] * (1.0 + (z[k] / xs[k]).abs());
-                    let mut zp = z;
-                    zp[k] += h;
-                    let (rp, _) = p.residual(&zp);
-                    evals += 1;
-                    for i in 0..4 {
-                        j[(i, k)] = (rp[i] - r[i]) / h * xs[k];
-                    }
-                }
-                fresh = true;
-                j
-            }
-        };
         let rv = nalgebra::Vector4::from(r);
         let newton = jac.lu().solve(&(-rv));
         let mut accepted = false;
@@ -362,20 +394,28 @@ pub fn solve_trim(
                     zn[0] = wrap(zn[0]);
                 }
                 if zn[1] > 0.0 && zn[3] > 0.0 {
-                    let (rn, dn) = p.residual(&zn);
+                    // the first trial carries the Jacobian (the full Newton step is the
+                    // common case, and then it is ready for the next iteration);
+                    // backtracking trials are values only, and the Jacobian follows
+                    // at the point accepted
+                    let first = t == lim;
+                    let (rn, jn, dn) = if first {
+                        let (rn, jn, dn) = p.residual_jacobian(&zn, &xs);
+                        (rn, Some(jn), dn)
+                    } else {
+                        let (rn, dn) = p.residual(&zn);
+                        (rn, None, dn)
+                    };
                     evals += 1;
                     let fnew = norm2(&rn);
                     if fnew.is_finite() && fnew <= (1.0 - 1e-4 * t) * f {
-                        // Broyden's ("good") rank-one update in scaled variables
-                        let sv = dir * t;
-                        let yv = nalgebra::Vector4::from(rn) - nalgebra::Vector4::from(r);
-                        let ss = sv.dot(&sv);
-                        jac_broyden = if ss > 0.0 {
-                            Some(jac + (yv - jac * sv) * sv.transpose() / ss)
-                        } else {
-                            None
+                        jac = match jn {
+                            Some(j) => j,
+                            None => {
+                                evals += 1;
+                                p.residual_jacobian(&zn, &xs).1
+                            }
                         };
-                        fresh = false;
                         z = zn;
                         r = rn;
                         d = dn;
@@ -389,11 +429,6 @@ pub fn solve_trim(
             if accepted {
                 break;
             }
-        }
-        if !accepted && !fresh {
-            // the quasi-Newton model failed: recompute the Jacobian and try again
-            jac_broyden = None;
-            continue;
         }
         if !accepted {
             let res = norm_inf(&r);

@@ -2,11 +2,11 @@
 //! finds: the share of "physically trimmable" points (a trim exists within the
 //! model's range, found from any of 24 starting guesses) that the grid converges.
 //!
-//! The target is 99 %. The grid reaches 97.7 % on the clean default grid: the
-//! points it misses are isolated trims on the stalled, high-incidence branch (steep
-//! descents at 6-14 m/s with the wing at 20-45 deg or the flow from behind at 135 deg),
-//! which the continuation does not reach from the attached branch. The assertion pins
-//! the achieved 97 % so that a regression shows; the shortfall is reported, not hidden.
+//! The target is 99 %. With the exact-Jacobian Newton and retries that go on past a
+//! guess whose iterate left the metamodel's box, the clean default grid converges
+//! 99.55 % (11 832 of 11 886; it was 98.6 % with the quasi-Newton solver, which stopped
+//! at the first guess that left the box). The rest are isolated trims on the stalled,
+//! high-incidence branch of steep descents that the continuation does not reach.
 use tailsit_aero::HldConfig;
 use tailsit_dynamics::Vehicle;
 use tailsit_trim::grid::{GridSettings, TrimGrid};
@@ -59,6 +59,6 @@ fn grid_converges_at_least_99_percent_of_trimmable_points() {
         if share < 0.99 {
             println!("{cfg}: target of 99 % NOT met ({:.2} %)", 100.0 * share);
         }
-        assert!(share >= 0.97, "{cfg}: only {:.2} %", 100.0 * share);
+        assert!(share >= 0.99, "{cfg}: only {:.2} %", 100.0 * share);
     }
 }
