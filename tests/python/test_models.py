@@ -58,3 +58,37 @@ def test_vehicle_parameters_can_be_read_and_changed(vehicle):
     a = tailsit.trim_point(vehicle, 0.0)
     b = tailsit.trim_point(heavier, 0.0)
     assert b["throttle_v"] > a["throttle_v"]
+
+
+def test_jacobian_is_exact_vectorised_and_matches_differences():
+    # A, B from the model's dual numbers against central differences of `derivative`
+    # (the metamodel's rounding noise, ~4e-13 relative, limits the differences to
+    # about 1e-6 of a row; see crates/dynamics/tests/derivatives.rs)
+    v = tailsit.Vehicle.reference("slats")
+    xs = np.array([
+        [0.3, 0.1, 1.4, 0.0, 0.0, 0.0, 540.0],
+        [6.0, 2.5, 0.5, 0.1, 0.0, 0.0, 600.0],
+        [16.0, 0.8, 0.05, 0.0, 0.0, 0.0, 520.0],
+    ])
+    us = np.array([[0.03, 5.9], [0.1, 6.5], [0.15, 5.2]])
+    a, b = v.jacobian(xs, us)
+    assert a.shape == (3, 7, 7) and b.shape == (3, 7, 2)
+    for k in range(3):
+        z = np.concatenate([xs[k], us[k]])
+        for j in range(9):
+            h = 1e-5 * max(1.0, abs(z[j]))
+            zp, zm = z.copy(), z.copy()
+            zp[j] += h
+            zm[j] -= h
+            fd = (v.derivative(zp[None, :7], zp[None, 7:])[0] - v.derivative(zm[None, :7], zm[None, 7:])[0]) / (2 * h)
+            exact = a[k][:, j] if j < 7 else b[k][:, j - 7]
+            scale = np.maximum(np.abs(np.concatenate([a[k], b[k]], axis=1)).max(axis=1), 1e-9)
+            assert np.all(np.abs(fd - exact) <= 1e-5 * scale), (k, j, fd, exact)
+    # theta' = Q and X' = U cos(theta) + W sin(theta): rows known in closed form
+    assert np.array_equal(a[:, 2, :], np.tile(np.eye(7)[3], (3, 1)))
+    th = xs[:, 2]
+    np.testing.assert_allclose(a[:, 4, 0], np.cos(th), rtol=0, atol=1e-15)
+    np.testing.assert_allclose(a[:, 4, 1], np.sin(th), rtol=0, atol=1e-15)
+    # empty input gives empty arrays of the right shape
+    a0, b0 = v.jacobian(np.zeros((0, 7)), np.zeros((0, 2)))
+    assert a0.shape == (0, 7, 7) and b0.shape == (0, 7, 2)

@@ -4,7 +4,7 @@ pub(crate) use crate::errors::{input_err, py_err};
 pub(crate) use crate::interrupt::interruptible;
 pub(crate) use crate::vehicle::Vehicle;
 pub(crate) use numpy::{
-    AllowTypeChange, IntoPyArray, PyArray1, PyArray2, PyArrayLike1, PyArrayLike2,
+    AllowTypeChange, IntoPyArray, PyArray1, PyArray2, PyArray3, PyArrayLike1, PyArrayLike2,
     PyUntypedArrayMethods,
 };
 pub(crate) use pyo3::prelude::*;

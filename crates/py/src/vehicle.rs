@@ -134,6 +134,48 @@ impl Vehicle {
         numpy::PyArray2::from_vec2(py, &out).map_err(input_err)
     }
 
+    /// Exact Jacobians of the state derivative for states (n, 7) and controls (n, 2):
+    /// returns `(A, B)` with `A[k] = d xdot/dx` (n, 7, 7) and `B[k] = d xdot/du`
+    /// (n, 7, 2), from the model in dual numbers (no finite differences). Rows and
+    /// columns are ordered as in `derivative`.
+    fn jacobian<'py>(
+        &self,
+        py: Python<'py>,
+        states: Bound<'py, PyAny>,
+        controls: Bound<'py, PyAny>,
+    ) -> PyResult<(Bound<'py, PyArray3<f64>>, Bound<'py, PyArray3<f64>>)> {
+        let (xs, us) = rows(&states, &controls)?;
+        let v = self.inner.clone();
+        let (a, b): (Vec<Vec<Vec<f64>>>, Vec<Vec<Vec<f64>>>) = py.detach(|| {
+            xs.iter()
+                .zip(&us)
+                .map(|(x, u)| {
+                    let j = v.jacobians(x, u);
+                    (
+                        (0..7)
+                            .map(|i| (0..7).map(|k| j.a[(i, k)]).collect())
+                            .collect(),
+                        (0..7)
+                            .map(|i| (0..2).map(|k| j.b[(i, k)]).collect())
+                            .collect(),
+                    )
+                })
+                .unzip()
+        });
+        let empty = |cols: usize| numpy::ndarray::Array3::<f64>::zeros((0, 7, cols));
+        let a = if a.is_empty() {
+            PyArray3::from_owned_array(py, empty(7))
+        } else {
+            PyArray3::from_vec3(py, &a).map_err(input_err)?
+        };
+        let b = if b.is_empty() {
+            PyArray3::from_owned_array(py, empty(2))
+        } else {
+            PyArray3::from_vec3(py, &b).map_err(input_err)?
+        };
+        Ok((a, b))
+    }
+
     /// Propeller thrust (N), torque (N m), in-plane force (N) and induced velocity (m/s)
     /// of one propeller at shaft speeds omega (rad/s) and inflow U_p, W_p (m/s), with
     /// the vehicle's model ("metamodel" or "bemt" for the direct BEMT).

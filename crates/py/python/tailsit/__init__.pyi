@@ -41,6 +41,8 @@ class Vehicle:
         Q rad/s, X, H m, omega rad/s] and controls (n, 2) [elevator rad, throttle V]."""
     def derivative(self, states: Array, controls: Array) -> Array:
         """State derivatives (n, 7), equations (1)-(7)."""
+    def jacobian(self, states: Array, controls: Array) -> Tuple[Array, Array]:
+        """Exact Jacobians (A (n, 7, 7) = d xdot/dx, B (n, 7, 2) = d xdot/du), no finite differences."""
     def propeller(self, omega_rad_s: Array, u_p_m_s: Array, w_p_m_s: Array, model: str = "metamodel") -> Dict[str, Array]:
         """thrust_n, torque_nm, inplane_force_n, induced_velocity_m_s of one propeller."""
     def motor(self, voltage_v: Array, omega_rad_s: Array) -> Dict[str, Array]:
