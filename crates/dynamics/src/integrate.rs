@@ -1,5 +1,6 @@
 //! Explicit Runge-Kutta integration behind a small Butcher-table abstraction.
 use nalgebra::SVector;
+use tailsit_aero::Real;
 
 /// An explicit Runge-Kutta method given by its Butcher table.
 pub trait ButcherTable {
@@ -73,20 +74,38 @@ pub fn step<B: ButcherTable, const N: usize>(
     y: &SVector<f64, N>,
     h: f64,
 ) -> SVector<f64, N> {
-    let mut k: [SVector<f64, N>; 8] = [SVector::zeros(); 8];
+    let mut g = |t: f64, v: &[f64; N]| -> [f64; N] { f(t, &SVector::from(*v)).into() };
+    SVector::from(step_generic::<B, f64, N>(&mut g, t, &(*y).into(), h))
+}
+
+/// [`step`] in any scalar of the model (dual numbers propagate the sensitivities
+/// through every stage: the exact derivative of the discrete step).
+pub fn step_generic<B: ButcherTable, T: Real, const N: usize>(
+    f: &mut impl FnMut(T, &[T; N]) -> [T; N],
+    t: T,
+    y: &[T; N],
+    h: T,
+) -> [T; N] {
+    let mut k: [[T; N]; 8] = [[T::cst(0.0); N]; 8];
     for i in 0..B::STAGES {
         let mut yi = *y;
         for j in 0..i {
             let a = B::a(i, j);
             if a != 0.0 {
-                yi += k[j] * (h * a);
+                let ha = h * a;
+                for n in 0..N {
+                    yi[n] += k[j][n] * ha;
+                }
             }
         }
-        k[i] = f(t + B::c(i) * h, &yi);
+        k[i] = f(t + h * B::c(i), &yi);
     }
     let mut out = *y;
     for i in 0..B::STAGES {
-        out += k[i] * (h * B::b(i));
+        let hb = h * B::b(i);
+        for n in 0..N {
+            out[n] += k[i][n] * hb;
+        }
     }
     out
 }

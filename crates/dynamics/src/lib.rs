@@ -44,7 +44,7 @@ pub mod vehicle;
 
 pub use error::DynamicsError;
 pub use model::{
-    Diagnostics, Dual1, Dual2, Dual4, Dynamics, FlightLimits, Jacobians, ModelScales,
+    Diagnostics, Dual1, Dual2, Dual4, Dynamics, FlightLimits, Jacobians, ModelScalar, ModelScales,
     ModelSwitches, NDIR,
 };
 pub use spec::VehicleSpec;

@@ -144,6 +144,55 @@ pub type Dual2 = Dual2SVec64<NDIR>;
 /// four-parameter sensitivity), three times cheaper than [`Dual1`].
 pub type Dual4 = DualSVec64<4>;
 
+/// The scalars [`Dynamics`] evaluates in: `f64` (values) and the dual numbers
+/// [`Dual1`], [`Dual4`], [`Dual2`], so that a consumer can write one generic function
+/// (an RK4 interval, a constraint) and get values and exact derivatives from it.
+pub trait ModelScalar: Real {
+    /// The model's state derivative and diagnostics in this scalar.
+    fn evaluate(
+        model: &dyn Dynamics,
+        x: &[Self; 7],
+        u: &[Self; 2],
+    ) -> ([Self; 7], Diagnostics<Self>);
+}
+
+impl ModelScalar for f64 {
+    fn evaluate(model: &dyn Dynamics, x: &[f64; 7], u: &[f64; 2]) -> ([f64; 7], Diagnostics) {
+        let (xd, d) = model.derivative(&State(SVector::from(*x)), &Control(SVector::from(*u)));
+        (xd.0.into(), d)
+    }
+}
+
+impl ModelScalar for Dual1 {
+    fn evaluate(
+        model: &dyn Dynamics,
+        x: &[Self; 7],
+        u: &[Self; 2],
+    ) -> ([Self; 7], Diagnostics<Self>) {
+        model.derivative_dual(x, u)
+    }
+}
+
+impl ModelScalar for Dual4 {
+    fn evaluate(
+        model: &dyn Dynamics,
+        x: &[Self; 7],
+        u: &[Self; 2],
+    ) -> ([Self; 7], Diagnostics<Self>) {
+        model.derivative_dual4(x, u)
+    }
+}
+
+impl ModelScalar for Dual2 {
+    fn evaluate(
+        model: &dyn Dynamics,
+        x: &[Self; 7],
+        u: &[Self; 2],
+    ) -> ([Self; 7], Diagnostics<Self>) {
+        model.derivative_dual2(x, u)
+    }
+}
+
 /// Exact first derivatives of the model at one state and control.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Jacobians {

@@ -54,6 +54,19 @@ pub trait Nlp: Sync {
         let _ = (x, e, lambda, mu);
         None
     }
+    /// The exact Hessian of [`Nlp::element_lagrangian`] over element `e`'s variables
+    /// (in the order of [`Nlp::elements`]), when the NLP can give it; the solver
+    /// differentiates the element Lagrangian by finite differences otherwise.
+    fn element_hessian(
+        &self,
+        x: &[f64],
+        e: usize,
+        lambda: &[f64],
+        mu: &[f64],
+    ) -> Option<nalgebra::DMatrix<f64>> {
+        let _ = (x, e, lambda, mu);
+        None
+    }
     /// Name of a constraint row, for messages.
     fn constraint_name(&self, row: usize) -> String {
         if row < self.m_eq() {

@@ -30,13 +30,19 @@
 //!
 //! **Variables** (scaled to order one): per node `k = 0..N-1` the augmented state
 //! `y_k = (x_k, u_k)` and the rates `r_k`; the last node `y_N`; then `t_f`.
-//! **Derivatives**: forward differences that exploit the block structure (each
-//! shooting interval depends only on its own `y_k`, `r_k` and `t_f`); the objective
-//! gradient is analytic.
+//! **Derivatives**, exact, no finite differences: each shooting interval, each path
+//! and final-trim row is written once, generic over the model's scalar
+//! ([`tailsit_dynamics::ModelScalar`]); evaluated in first-order dual numbers seeded on
+//! the interval's own `y_k`, `r_k` and `t_f` it gives the Jacobian's blocks (through
+//! every RK4 stage), and the element Lagrangian in second-order duals gives the SQP's
+//! element Hessians ([`crate::nlp::Nlp::element_hessian`]). The objective gradient is
+//! analytic.
 use crate::nlp::Nlp;
 use serde::{Deserialize, Serialize};
-use tailsit_dynamics::integrate::{step, Rk4};
-use tailsit_dynamics::{Control, Dynamics, State};
+use tailsit_aero::real::{gradient, gradient_hessian};
+use tailsit_dynamics::integrate::{step_generic, Rk4};
+use tailsit_dynamics::Dynamics;
+use tailsit_dynamics::{Dual1, Dual2, ModelScalar};
 use tailsit_trim::grid::trim_family;
 use tailsit_trim::solver::TrimSettings;
 use tailsit_trim::TrimPoint;
@@ -375,33 +381,84 @@ impl TransitionNlp {
         z[self.i_tf()] * ST
     }
 
-    fn split(y: &[f64; NY]) -> (State, Control) {
-        (
-            State::new(y[0], y[1], y[2], y[3], y[4], y[5], y[6]),
-            Control::new(y[7], y[8]),
-        )
+    /// Node `k`'s augmented state, rates and the final time in the scalar `T`, each
+    /// seeded (for dual numbers) with its own direction in the scaled variables:
+    /// `y` on directions 0..NY, the rates on NY..NB and `t_f` on NB (on NY at the last
+    /// node, which has no rates): the order of an element's variables.
+    fn seeded<T: Seed>(&self, z: &[f64], k: usize, n: usize) -> ([T; NY], [T; NR], T) {
+        let y = std::array::from_fn(|i| T::seed(z[k * NB + i], i) * SY[i]);
+        let r = if k < n {
+            std::array::from_fn(|j| T::seed(z[k * NB + NY + j], NY + j) * SR[j])
+        } else {
+            [T::cst(0.0); NR]
+        };
+        let tf = T::seed(z[self.i_tf()], if k < n { NB } else { NY }) * ST;
+        (y, r, tf)
+    }
+
+    /// One element's share of the Lagrangian (objective, the multipliers times its
+    /// constraint rows), in any seedable scalar: the value for `f64`, its gradient and
+    /// Hessian over the element's variables for [`Dual2`].
+    fn element_lagrangian_generic<T: Seed>(
+        &self,
+        z: &[f64],
+        e: usize,
+        lambda: &[f64],
+        mu: &[f64],
+    ) -> T {
+        let n = self.n_nodes();
+        let (y, r, tf) = self.seeded::<T>(z, e, n);
+        let h = tf / n as f64;
+        let w = self.settings.weights.0;
+        let dh = y[5] - self.start[5];
+        let wt = if e == 0 || e == n { 0.5 } else { 1.0 };
+        let mut l = tf * w[0] / (n + 1) as f64 + h * w[1] * wt * dh * dh;
+        if e < n {
+            l += h * (r[0] * w[2] * r[0] + r[1] * w[3] * r[1]);
+            let yn = self.shoot_generic(&y, &r, h);
+            let y1 = self.node(z, e + 1);
+            for i in 0..NY {
+                l += (yn[i] - y1[i]) * lambda[e * NY + i] / SY[i];
+            }
+            if e == 0 {
+                for i in 0..NY {
+                    l += (y[i] - self.start[i]) * lambda[n * NY + i] / SY[i];
+                }
+            }
+        } else {
+            let f = self.final_eq_generic(&y);
+            for i in 0..NFINAL {
+                l += f[i] * lambda[n * NY + NY + i];
+            }
+        }
+        let p = self.path_generic(e, &y);
+        for i in 0..NPATH {
+            l -= p[i] * mu[e * NPATH + i];
+        }
+        l
     }
 
     /// Integrates one interval of length `h` from `y` with rates `r` (RK4 sub-steps).
     pub fn shoot(&self, y: &[f64; NY], r: &[f64; NR], h: f64) -> [f64; NY] {
+        self.shoot_generic(y, r, h)
+    }
+
+    /// [`TransitionNlp::shoot`] in any scalar of the model: in dual numbers it gives
+    /// the exact derivatives of the discrete interval map (through every RK4 stage).
+    fn shoot_generic<T: ModelScalar>(&self, y: &[T; NY], r: &[T; NR], h: T) -> [T; NY] {
         let m = self.settings.substeps;
         let hs = h / m as f64;
-        let mut f = |_t: f64, v: &nalgebra::SVector<f64, NY>| {
-            let (x, u) = Self::split(&(*v).into());
-            let xd = self.vehicle.derivative(&x, &u).0.to_vector();
-            let mut out = nalgebra::SVector::<f64, NY>::zeros();
-            for i in 0..7 {
-                out[i] = xd[i];
-            }
-            out[7] = r[0];
-            out[8] = r[1];
-            out
+        let model = &*self.vehicle;
+        let mut f = |_t: T, v: &[T; NY]| -> [T; NY] {
+            let x: [T; 7] = std::array::from_fn(|i| v[i]);
+            let (xd, _) = T::evaluate(model, &x, &[v[7], v[8]]);
+            std::array::from_fn(|i| if i < 7 { xd[i] } else { r[i - 7] })
         };
-        let mut v = nalgebra::SVector::<f64, NY>::from(*y);
+        let mut v = *y;
         for _ in 0..m {
-            v = step::<Rk4, NY>(&mut f, 0.0, &v, hs);
+            v = step_generic::<Rk4, T, NY>(&mut f, T::cst(0.0), &v, hs);
         }
-        v.into()
+        v
     }
 
     /// Path-constraint values at node `k` (>= 0 when satisfied), scaled. At node 0 the
@@ -409,44 +466,47 @@ impl TransitionNlp {
     /// final trim condition: those rows are the constant 1 (never active), which keeps
     /// the constraint gradients linearly independent (no degenerate multipliers).
     fn path(&self, k: usize, y: &[f64; NY], out: &mut [f64]) {
+        out[..NPATH].copy_from_slice(&self.path_generic(k, y));
+    }
+
+    fn path_generic<T: ModelScalar>(&self, k: usize, y: &[T; NY]) -> [T; NPATH] {
         if k == 0 {
-            out.iter_mut().for_each(|v| *v = 1.0);
-            return;
+            return [T::cst(1.0); NPATH];
         }
-        let (x, u) = Self::split(y);
-        let d = self.vehicle.derivative(&x, &u).1;
+        let x: [T; 7] = std::array::from_fn(|i| y[i]);
+        let d = T::evaluate(&*self.vehicle, &x, &[y[7], y[8]]).1;
         let a = d.alpha_wing_immersed_rad;
         let at = d.alpha_tail_rad;
-        out[0] = (a - self.stall.0) * 5.0;
-        out[1] = (self.stall.1 - a) * 5.0;
-        out[2] = (at - self.tail.0) * 5.0;
-        out[3] = (self.tail.1 - at) * 5.0;
-        out[4] = if k == self.n_nodes() {
-            1.0
-        } else {
-            (x.climb_rate_m_s() - self.min_climb) / 2.0
-        };
+        let climb = x[0] * x[2].sin() - x[1] * x[2].cos();
+        [
+            (a - self.stall.0) * 5.0,
+            (-a + self.stall.1) * 5.0,
+            (at - self.tail.0) * 5.0,
+            (-at + self.tail.1) * 5.0,
+            if k == self.n_nodes() {
+                T::cst(1.0)
+            } else {
+                (climb - self.min_climb) / 2.0
+            },
+        ]
     }
 
     /// Final-trim equalities, scaled.
     fn final_eq(&self, y: &[f64; NY], out: &mut [f64]) {
-        let (x, u) = Self::split(y);
-        let e = self.vehicle.derivative(&x, &u).0.trim_equations(); // U', W', Q', omega'
-        out[0] = e[0];
-        out[1] = e[1];
-        out[2] = e[2];
-        out[3] = e[3] / 500.0;
-        out[4] = x.q_rad_s();
-        match self.settings.direction {
-            Direction::Outbound => {
-                out[5] = (x.airspeed_m_s() - self.settings.speed_m_s) / 10.0;
-                out[6] = x.climb_rate_m_s() / 10.0;
-            }
-            Direction::Inbound => {
-                out[5] = x.u_m_s() / 10.0;
-                out[6] = x.w_m_s() / 10.0;
-            }
-        }
+        out[..NFINAL].copy_from_slice(&self.final_eq_generic(y));
+    }
+
+    fn final_eq_generic<T: ModelScalar>(&self, y: &[T; NY]) -> [T; NFINAL] {
+        let x: [T; 7] = std::array::from_fn(|i| y[i]);
+        let e = T::evaluate(&*self.vehicle, &x, &[y[7], y[8]]).0; // U', W', Q', omega' = e[0, 1, 3, 6]
+        let (a, b) = match self.settings.direction {
+            Direction::Outbound => (
+                (x[0].hypot_r(x[1]) - self.settings.speed_m_s) / 10.0,
+                (x[0] * x[2].sin() - x[1] * x[2].cos()) / 10.0,
+            ),
+            Direction::Inbound => (x[0] / 10.0, x[1] / 10.0),
+        };
+        [e[0], e[1], e[3], e[6] / 500.0, x[3], a, b]
     }
 
     /// Names of constraint rows, for messages.
@@ -614,51 +674,25 @@ impl Nlp for TransitionNlp {
     fn jacobian_values(&self, z: &[f64], v: &mut [f64]) {
         use rayon::prelude::*;
         let n = self.n_nodes();
-        let tf = self.t_f(z);
-        let h = tf / n as f64;
-        // per shooting interval: NY rows of (NB + 2) entries, independent, in parallel
+        // per shooting interval: NY rows of (NB + 2) entries, independent, in parallel;
+        // exact: the interval map in dual numbers seeded on (y_k, r_k, t_f), scaled
         const BLOCK: usize = NY * (NB + 2);
         v[..n * BLOCK]
             .par_chunks_mut(BLOCK)
             .enumerate()
             .for_each(|(k, out)| {
-                let y = self.node(z, k);
-                let r = self.rates(z, k);
-                let base = self.shoot(&y, &r, h);
-                // columns: y_k (9), r_k (2), then t_f
-                let mut cols = [[0.0; NY]; NB + 1];
-                for j in 0..NB + 1 {
-                    let (mut yp, mut rp, mut hp) = (y, r, h);
-                    let step_z = 1e-7
-                        * (1.0
-                            + if j < NY {
-                                (y[j] / SY[j]).abs()
-                            } else if j < NB {
-                                (r[j - NY] / SR[j - NY]).abs()
-                            } else {
-                                (tf / ST).abs()
-                            });
-                    if j < NY {
-                        yp[j] += step_z * SY[j];
-                    } else if j < NB {
-                        rp[j - NY] += step_z * SR[j - NY];
-                    } else {
-                        hp = (tf + step_z * ST) / n as f64;
-                    }
-                    let o = self.shoot(&yp, &rp, hp);
-                    for i in 0..NY {
-                        cols[j][i] = (o[i] - base[i]) / SY[i] / step_z;
-                    }
-                }
+                let (y, r, tf) = self.seeded::<Dual1>(z, k, n);
+                let o = self.shoot_generic(&y, &r, tf / n as f64);
                 let mut idx = 0;
                 for i in 0..NY {
+                    let g = gradient(&(o[i] / SY[i]));
                     for j in 0..NB {
-                        out[idx] = cols[j][i];
+                        out[idx] = g[j];
                         idx += 1;
                     }
                     out[idx] = -1.0;
                     idx += 1;
-                    out[idx] = cols[NB][i];
+                    out[idx] = g[NB];
                     idx += 1;
                 }
             });
@@ -668,11 +702,11 @@ impl Nlp for TransitionNlp {
             idx += 1;
         }
         // final trim, then the path rows of every node: functions of one node's y only
-        let yn = self.node(z, n);
-        idx += fd_rows::<NFINAL>(&yn, |y, out| self.final_eq(y, out), &mut v[idx..]);
+        let (yn, _, _) = self.seeded::<Dual1>(z, n, n);
+        idx += grad_rows(&self.final_eq_generic(&yn), &mut v[idx..]);
         for k in 0..=n {
-            let y = self.node(z, k);
-            idx += fd_rows::<NPATH>(&y, |y, out| self.path(k, y, out), &mut v[idx..]);
+            let (y, _, _) = self.seeded::<Dual1>(z, k, n);
+            idx += grad_rows(&self.path_generic(k, &y), &mut v[idx..]);
         }
         debug_assert_eq!(idx, v.len());
     }
@@ -702,40 +736,21 @@ impl Nlp for TransitionNlp {
         out
     }
     fn element_lagrangian(&self, z: &[f64], e: usize, lambda: &[f64], mu: &[f64]) -> Option<f64> {
-        let n = self.n_nodes();
-        let tf = self.t_f(z);
-        let h = tf / n as f64;
-        let w = self.settings.weights.0;
-        let dh = z[e * NB + 5] * SY[5] - self.start[5];
-        let wt = if e == 0 || e == n { 0.5 } else { 1.0 };
-        let mut l = w[0] * tf / (n + 1) as f64 + w[1] * h * wt * dh * dh;
-        let y = self.node(z, e);
-        if e < n {
-            let r = self.rates(z, e);
-            l += h * (w[2] * r[0] * r[0] + w[3] * r[1] * r[1]);
-            let yn = self.shoot(&y, &r, h);
-            let y1 = self.node(z, e + 1);
-            for i in 0..NY {
-                l += lambda[e * NY + i] * (yn[i] - y1[i]) / SY[i];
-            }
-            if e == 0 {
-                for i in 0..NY {
-                    l += lambda[n * NY + i] * (y[i] - self.start[i]) / SY[i];
-                }
-            }
-        } else {
-            let mut f = [0.0; NFINAL];
-            self.final_eq(&y, &mut f);
-            for i in 0..NFINAL {
-                l += lambda[n * NY + NY + i] * f[i];
-            }
-        }
-        let mut p = [0.0; NPATH];
-        self.path(e, &y, &mut p);
-        for i in 0..NPATH {
-            l -= mu[e * NPATH + i] * p[i];
-        }
-        Some(l)
+        Some(self.element_lagrangian_generic::<f64>(z, e, lambda, mu))
+    }
+    fn element_hessian(
+        &self,
+        z: &[f64],
+        e: usize,
+        lambda: &[f64],
+        mu: &[f64],
+    ) -> Option<nalgebra::DMatrix<f64>> {
+        // exact: the element Lagrangian in second-order duals over its variables
+        // (y_e, r_e, t_f), or (y_N, t_f) for the last element
+        let l = self.element_lagrangian_generic::<Dual2>(z, e, lambda, mu);
+        let (_, h) = gradient_hessian(&l);
+        let ne = if e < self.n_nodes() { NB + 1 } else { NY + 1 };
+        Some(nalgebra::DMatrix::from_fn(ne, ne, |a, b| h[(a, b)]))
     }
     fn element_objective_gradient(&self, z: &[f64], e: usize, g: &mut [f64]) {
         // element e's objective share: node e's trapezoid and rate terms, plus w1 t_f / (N+1)
@@ -762,30 +777,133 @@ impl Nlp for TransitionNlp {
     }
 }
 
-/// Forward-difference Jacobian of `f(y)` (K rows) in the scaled node variables, written
-/// row-major (K x NY) into `out`; returns the number of values written.
-fn fd_rows<const K: usize>(
-    y: &[f64; NY],
-    f: impl Fn(&[f64; NY], &mut [f64]),
-    out: &mut [f64],
-) -> usize {
-    let mut f0 = [0.0; K];
-    f(y, &mut f0);
-    let mut cols = [[0.0; K]; NY];
-    for j in 0..NY {
-        let mut yp = *y;
-        let dz = 1e-7 * (1.0 + (y[j] / SY[j]).abs());
-        yp[j] += dz * SY[j];
-        let mut fp = [0.0; K];
-        f(&yp, &mut fp);
-        for i in 0..K {
-            cols[j][i] = (fp[i] - f0[i]) / dz;
-        }
+/// A model scalar that can be seeded with one derivative direction.
+trait Seed: ModelScalar {
+    /// `v` as a variable along direction `dir` (a constant for `f64`).
+    fn seed(v: f64, dir: usize) -> Self;
+}
+
+impl Seed for f64 {
+    fn seed(v: f64, _: usize) -> f64 {
+        v
     }
+}
+
+impl Seed for Dual1 {
+    fn seed(v: f64, dir: usize) -> Self {
+        Dual1::from_re(v).derivative(dir)
+    }
+}
+
+impl Seed for Dual2 {
+    fn seed(v: f64, dir: usize) -> Self {
+        Dual2::from_re(v).derivative(dir)
+    }
+}
+
+/// The gradients of `K` functions of one node's variables (seeded as in
+/// [`TransitionNlp::seeded`]: the first NY directions), row-major (K x NY) into `out`;
+/// returns the number of values written.
+fn grad_rows<const K: usize>(f: &[Dual1; K], out: &mut [f64]) -> usize {
     for i in 0..K {
+        let g = gradient(&f[i]);
         for j in 0..NY {
-            out[i * NY + j] = cols[j][i];
+            out[i * NY + j] = g[j];
         }
     }
     K * NY
+}
+
+#[cfg(test)]
+mod hessian_tests {
+    use super::*;
+    use tailsit_aero::HldConfig;
+    use tailsit_dynamics::Vehicle;
+
+    /// The exact element Hessians (second-order duals through the RK4 sub-steps)
+    /// against one-sided, Richardson-extrapolated differences of the exact element
+    /// gradient (first-order duals), the better side of each. The step is small (1e-7
+    /// in the scaled variables): the Lagrangian sums dozens of table lookups and clamps
+    /// through eight RK4 stages, and its curvature changes on scales down to 1e-6 (one
+    /// entry of about 4.6e4 measured -2.2e5 and +1.1e5 by forward and backward
+    /// differences at 1e-3, converging to the exact value only below 1e-7); second
+    /// differences of values cannot resolve that, differences of the exact gradient can.
+    #[test]
+    fn element_hessians_match_differences_of_the_exact_gradient() {
+        let v = Vehicle::reference(HldConfig::Slats).unwrap();
+        let nlp = TransitionNlp::new(
+            &v,
+            TransitionSettings {
+                nodes: 6,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        let mut z = nlp.initial_guess();
+        for (i, x) in z.iter_mut().enumerate() {
+            *x += 1e-3 * ((i * 7919) % 13) as f64 / 13.0;
+        }
+        let (me, mi) = (nlp.m_eq(), nlp.m_ineq());
+        let lambda: Vec<f64> = (0..me)
+            .map(|i| ((i * 37) % 11) as f64 / 11.0 - 0.5)
+            .collect();
+        let mu: Vec<f64> = (0..mi).map(|i| ((i * 53) % 7) as f64 / 7.0).collect();
+        let mut worst: f64 = 0.0;
+        let mut checked = 0;
+        for (e, (vars, _)) in nlp.elements().iter().enumerate() {
+            // near hover (the end nodes) the free-stream forces V^2 C(alpha) curve on the
+            // scale of V itself: compared where V > 1 m/s
+            let y = nlp.node(&z, e);
+            if y[0].hypot(y[1]) < 1.0 {
+                continue;
+            }
+            checked += 1;
+            let h = nlp.element_hessian(&z, e, &lambda, &mu).unwrap();
+            assert!((&h - h.transpose()).amax() <= 1e-12 * h.amax());
+            let ne = vars.len();
+            let grad = |x: &[f64]| -> Vec<f64> {
+                let l = nlp.element_lagrangian_generic::<Dual1>(x, e, &lambda, &mu);
+                let g = gradient(&l);
+                (0..ne).map(|a| g[a]).collect()
+            };
+            let g0 = grad(&z);
+            let scale = h.amax().max(1e-12);
+            for b in 0..ne {
+                let d = 1e-7;
+                let q = |s: f64, k: f64| {
+                    let mut x = z.clone();
+                    x[vars[b]] += s * d / k;
+                    let g = grad(&x);
+                    (0..ne)
+                        .map(|a| (g[a] - g0[a]) / (s * d / k))
+                        .collect::<Vec<f64>>()
+                };
+                let rich = |s: f64| {
+                    let (d1, d2, d4) = (q(s, 1.0), q(s, 2.0), q(s, 4.0));
+                    (0..ne)
+                        .map(|a| {
+                            let (r1, r2) = (2.0 * d2[a] - d1[a], 2.0 * d4[a] - d2[a]);
+                            (4.0 * r2 - r1) / 3.0
+                        })
+                        .collect::<Vec<f64>>()
+                };
+                let (fw, bw) = (rich(1.0), rich(-1.0));
+                for a in 0..ne {
+                    let err = (fw[a] - h[(a, b)]).abs().min((bw[a] - h[(a, b)]).abs()) / scale;
+                    worst = worst.max(err);
+                    assert!(
+                        err < 1e-5,
+                        "element {e}: H[{a},{b}] {} vs {} / {}",
+                        h[(a, b)],
+                        fw[a],
+                        bw[a]
+                    );
+                }
+            }
+        }
+        assert!(checked >= 4, "only {checked} elements away from hover");
+        println!(
+            "element Hessians: {checked} elements, worst error {worst:.2e} of the largest entry"
+        );
+    }
 }

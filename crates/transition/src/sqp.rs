@@ -33,8 +33,8 @@ pub struct SqpSettings {
     pub max_iter: usize,
     /// Wall-time limit, s (default 60).
     pub max_time_s: f64,
-    /// Hessian approximation (default: finite-difference element Hessians where the NLP
-    /// provides element Lagrangians, partitioned BFGS otherwise).
+    /// Hessian approximation (default: element Hessians where the NLP provides element
+    /// Lagrangians, exact when it also gives them, partitioned BFGS otherwise).
     pub hessian: HessianKind,
     /// With element Hessians: recompute them at the first five iterations and then every
     /// n-th, with BFGS updates in between (default 3).
@@ -47,8 +47,10 @@ pub struct SqpSettings {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum HessianKind {
-    /// Element Hessians by second-order finite differences of the element Lagrangians,
-    /// eigenvalues clipped positive ("convexified exact" Hessian); BFGS where unavailable.
+    /// Element Hessians of the element Lagrangians, exact where the NLP gives them
+    /// ([`Nlp::element_hessian`]; the transition NLP does, by second-order dual
+    /// numbers) and by second-order finite differences otherwise, eigenvalues made
+    /// positive ("convexified exact" Hessian); BFGS where unavailable.
     #[default]
     ExactElements,
     /// Partitioned damped BFGS only.
@@ -183,7 +185,7 @@ pub struct SqpResult {
     pub qp_time_s: f64,
     /// Time in NLP function and derivative evaluations, s (Hessians included).
     pub eval_time_s: f64,
-    /// Of which in the finite-difference element Hessians, s.
+    /// Of which in the element Hessians, s.
     pub hessian_time_s: f64,
 }
 
@@ -396,34 +398,10 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
         let new: Vec<Option<nalgebra::DMatrix<f64>>> = (0..n_el.min(blocks.len()))
             .into_par_iter()
             .map(|e| {
-                let mut x = s.x.clone();
-                let vars = &blocks[e];
-                let ne = vars.len();
-                let h: Vec<f64> = vars.iter().map(|&i| 1e-4 * (1.0 + s.x[i].abs())).collect();
-                let l = |x: &[f64]| {
-                    p.element_lagrangian(x, e, &s.lambda, &s.mu)
-                        .unwrap_or(f64::NAN)
+                let hm = match p.element_hessian(&s.x, e, &s.lambda, &s.mu) {
+                    Some(hm) => hm,
+                    None => fd_element_hessian(p, &s.x, &blocks[e], e, &s.lambda, &s.mu),
                 };
-                let l0 = l(&x);
-                let mut li = vec![0.0; ne];
-                for a in 0..ne {
-                    x[vars[a]] += h[a];
-                    li[a] = l(&x);
-                    x[vars[a]] = s.x[vars[a]];
-                }
-                let mut hm = nalgebra::DMatrix::<f64>::zeros(ne, ne);
-                for a in 0..ne {
-                    for b in a..ne {
-                        x[vars[a]] += h[a];
-                        x[vars[b]] += h[b];
-                        let lab = l(&x);
-                        x[vars[a]] = s.x[vars[a]];
-                        x[vars[b]] = s.x[vars[b]];
-                        let v = (lab - li[a] - li[b] + l0) / (h[a] * h[b]);
-                        hm[(a, b)] = v;
-                        hm[(b, a)] = v;
-                    }
-                }
                 if hm.iter().any(|v| !v.is_finite()) {
                     return None;
                 }
@@ -915,4 +893,42 @@ fn most_violated(s: &State) -> (usize, f64) {
         }
     }
     best
+}
+
+/// Element Hessian by second-order finite differences of the element Lagrangian
+/// (for NLPs that do not give [`Nlp::element_hessian`]).
+fn fd_element_hessian<P: Nlp + ?Sized>(
+    p: &P,
+    x0: &[f64],
+    vars: &[usize],
+    e: usize,
+    lambda: &[f64],
+    mu: &[f64],
+) -> nalgebra::DMatrix<f64> {
+    let mut x = x0.to_vec();
+    let ne = vars.len();
+
+    let h: Vec<f64> = vars.iter().map(|&i| 1e-4 * (1.0 + x0[i].abs())).collect();
+    let l = |x: &[f64]| p.element_lagrangian(x, e, lambda, mu).unwrap_or(f64::NAN);
+    let l0 = l(&x);
+    let mut li = vec![0.0; ne];
+    for a in 0..ne {
+        x[vars[a]] += h[a];
+        li[a] = l(&x);
+        x[vars[a]] = x0[vars[a]];
+    }
+    let mut hm = nalgebra::DMatrix::<f64>::zeros(ne, ne);
+    for a in 0..ne {
+        for b in a..ne {
+            x[vars[a]] += h[a];
+            x[vars[b]] += h[b];
+            let lab = l(&x);
+            x[vars[a]] = x0[vars[a]];
+            x[vars[b]] = x0[vars[b]];
+            let v = (lab - li[a] - li[b] + l0) / (h[a] * h[b]);
+            hm[(a, b)] = v;
+            hm[(b, a)] = v;
+        }
+    }
+    hm
 }
