@@ -6,7 +6,8 @@ grid against scipy.optimize.root (MINPACK hybrid) point by point on the wheel's 
 residual, with the same continuation (each point starts from its neighbour's
 solution, rows start from the gamma = 0 spine). Transitions: the same NLP
 (tailsit.TransitionNlp) by tailsit's SQP, IPOPT (cyipopt, exact gradient and sparse
-Jacobian, limited-memory Hessian) and SLSQP, at two node counts. The contenders run
+exact Jacobian; with the limited-memory Hessian and with the NLP's exact Hessian,
+`hessian_structure`/`hessian_values`) and SLSQP, at two node counts. The contenders run
 alternately --reps times; the table gives medians and min..max.
 
     pip install ./crates/py scipy cyipopt-wheels
@@ -81,7 +82,9 @@ def nlp_solvers(nlp):
         r = so.minimize(nlp.objective, nlp.initial_guess(), jac=nlp.gradient, bounds=list(zip(lo, hi)), constraints=cons, method="SLSQP", options={"maxiter": 1000, "ftol": 1e-9})
         return r.x, r.nit, bool(r.success)
 
-    def ipopt():
+    hrows, hcols = nlp.hessian_structure()
+
+    def ipopt(exact_hessian=False):
         import cyipopt
 
         count = {"it": 0}
@@ -95,20 +98,22 @@ def nlp_solvers(nlp):
             def constraints(self, x): return np.concatenate(nlp.constraints(x))
             def jacobian(self, x): return nlp.jacobian_values(x)
             def jacobianstructure(self): return (rows, cols)
+            def hessianstructure(self): return (hrows, hcols)
+            def hessian(self, x, lagrange, obj_factor): return nlp.hessian_values(x, lagrange, obj_factor)
 
         cl = np.concatenate([np.zeros(nlp.m_eq), np.zeros(nlp.m_ineq)])
         cu = np.concatenate([np.zeros(nlp.m_eq), np.full(nlp.m_ineq, 1e20)])
         lb = np.where(np.isfinite(lo), lo, -1e20)
         ub = np.where(np.isfinite(hi), hi, 1e20)
         p = cyipopt.Problem(n=nlp.n, m=nlp.m_eq + nlp.m_ineq, problem_obj=P(), lb=lb, ub=ub, cl=cl, cu=cu)
-        p.add_option("hessian_approximation", "limited-memory")
+        p.add_option("hessian_approximation", "exact" if exact_hessian else "limited-memory")
         p.add_option("tol", 1e-6)
         p.add_option("max_iter", 3000)
         p.add_option("print_level", 0)
         x, info = p.solve(nlp.initial_guess())
         return x, count["it"], info["status"] in (0, 1)
 
-    return {"SLSQP": slsqp, "IPOPT": ipopt}, violation
+    return {"SLSQP": slsqp, "IPOPT": ipopt, "IPOPT exact Hessian": lambda: ipopt(True)}, violation
 
 
 def med(xs):
@@ -141,7 +146,7 @@ def main():
     for nodes in ([] if a.skip_transitions else a.nodes):
         nlp = tailsit.TransitionNlp(v, "outbound", "fastest", nodes=nodes)
         solvers, violation = nlp_solvers(nlp)
-        times = {"tailsit SQP": [], "IPOPT": [], "SLSQP": []}
+        times = {"tailsit SQP": [], "IPOPT": [], "IPOPT exact Hessian": [], "SLSQP": []}
         res = {}
         for _ in range(a.reps):
             r = tailsit.transition(v, "outbound", "fastest", nodes=nodes)
@@ -157,7 +162,7 @@ def main():
                 times[name].append(time.perf_counter() - t0)
         base = med(times["tailsit SQP"])[0]
         j_ts = nlp.objective(res["tailsit SQP"][0])
-        for name in ["tailsit SQP", "IPOPT", "SLSQP"]:
+        for name in ["tailsit SQP", "IPOPT", "IPOPT exact Hessian", "SLSQP"]:
             x, it, ok = res[name]
             m = med(times[name])
             j = nlp.objective(x)

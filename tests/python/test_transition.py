@@ -35,6 +35,40 @@ def test_gradient_and_jacobian_match_finite_differences(nlp):
     assert worst_j < 1e-3
 
 
+def test_hessian_for_ipopt_is_exact_and_on_its_structure(nlp):
+    # IPOPT's convention: obj_factor * grad^2 f + sum lagrange_i grad^2 g_i, checked
+    # against central differences of obj_factor * grad f + J' lagrange (exact Jacobian)
+    x = nlp.initial_guess() + 1e-3
+    n, m = nlp.n, nlp.m_eq + nlp.m_ineq
+    lam = np.sin(np.arange(m) * 1.7) * 0.5
+    sigma = 0.6
+    hr, hc = nlp.hessian_structure()
+    assert np.all(hr >= hc) and len(set(zip(hr, hc))) == len(hr)
+    hv = nlp.hessian_values(x, lam, sigma)
+    h = np.zeros((n, n))
+    h[hr, hc] = hv
+    h[hc, hr] = hv
+    jr, jc = nlp.jacobian_structure()
+
+    def grad_l(z):
+        g = sigma * nlp.gradient(z)
+        np.add.at(g, jc, lam[jr] * nlp.jacobian_values(z))
+        return g
+
+    # a small step: node 0 sits 0.01 m/s from hover, where the free-stream forces
+    # V^2 C(alpha) curve on the scale of V (at 1e-6 the differences are 1.4e-3 off there)
+    d = 1e-7
+    fd = np.empty((n, n))
+    for b in range(n):
+        e = np.zeros(n)
+        e[b] = d
+        fd[:, b] = (grad_l(x + e) - grad_l(x - e)) / (2 * d)
+    err = np.abs(fd - h).max() / np.abs(h).max()
+    assert err < 1e-5, err
+    with pytest.raises(tailsit.InputError, match="lagrange"):
+        nlp.hessian_values(x, lam[:-1], 1.0)
+
+
 def test_slsqp_confirms_the_builtin_sqp_optimum(nlp):
     builtin = tailsit.transition(tailsit.Vehicle.reference("none"), "outbound", "fastest", nodes=10)
     assert builtin["status"] == "optimal"

@@ -212,6 +212,41 @@ impl TransitionNlp {
         py.detach(|| nlp.jacobian_values(&x, &mut v));
         Ok(v.into_pyarray(py))
     }
+    /// Sparsity of the Hessian of the Lagrangian, lower triangle (rows >= cols), as
+    /// IPOPT's `hessianstructure` expects.
+    fn hessian_structure<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> (Bound<'py, PyArray1<i64>>, Bound<'py, PyArray1<i64>>) {
+        let s = self.inner.hessian_structure();
+        let (r, c): (Vec<i64>, Vec<i64>) = s.iter().map(|e| (e.0 as i64, e.1 as i64)).unzip();
+        (r.into_pyarray(py), c.into_pyarray(py))
+    }
+    /// Exact Hessian of `obj_factor f + sum_i lagrange_i g_i` (IPOPT's `hessian`), the
+    /// constraints ordered as `constraints` returns them (equalities, then the
+    /// inequalities g >= 0), in the order of `hessian_structure`.
+    fn hessian_values<'py>(
+        &self,
+        py: Python<'py>,
+        x: Bound<'py, PyAny>,
+        lagrange: Bound<'py, PyAny>,
+        obj_factor: f64,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let x = self.check(&x)?;
+        let m = self.inner.m_eq() + self.inner.m_ineq();
+        let l = vec1(&lagrange, "lagrange")?;
+        if l.len() != m {
+            return Err(input_err(format!(
+                "lagrange has {} values, the NLP has {m} constraints",
+                l.len()
+            )));
+        }
+        let sigma = finite("obj_factor", obj_factor)?;
+        let mut v = vec![0.0; self.inner.hessian_structure().len()];
+        let nlp = &self.inner;
+        py.detach(|| nlp.hessian_values(&x, sigma, &l, &mut v));
+        Ok(v.into_pyarray(py))
+    }
     /// Final time (s) of a solution vector.
     fn t_f(&self, x: Bound<'_, PyAny>) -> PyResult<f64> {
         let x = self.check(&x)?;

@@ -381,6 +381,75 @@ impl TransitionNlp {
         z[self.i_tf()] * ST
     }
 
+    /// Element `e`'s exact Hessian of `sigma f_e + lambda . c_e - mu . g_e` over its
+    /// variables (see [`crate::nlp::Nlp::elements`]).
+    fn element_hessian_scaled(
+        &self,
+        z: &[f64],
+        e: usize,
+        sigma: f64,
+        lambda: &[f64],
+        mu: &[f64],
+    ) -> nalgebra::DMatrix<f64> {
+        let l = self.element_lagrangian_generic::<Dual2>(z, e, sigma, lambda, mu);
+        let (_, h) = gradient_hessian(&l);
+        let ne = if e < self.n_nodes() { NB + 1 } else { NY + 1 };
+        nalgebra::DMatrix::from_fn(ne, ne, |a, b| h[(a, b)])
+    }
+
+    /// The sparsity of the Hessian of the Lagrangian, lower triangle (`row >= col`),
+    /// as IPOPT's interface expects it: the union of the element blocks (each shooting
+    /// interval's variables with `t_f`).
+    pub fn hessian_structure(&self) -> Vec<(usize, usize)> {
+        let mut s: Vec<(usize, usize)> = self
+            .elements()
+            .iter()
+            .flat_map(|(vars, _)| {
+                let v = vars.clone();
+                (0..v.len()).flat_map(move |a| {
+                    let v = v.clone();
+                    (0..=a).map(move |b| (v[a].max(v[b]), v[a].min(v[b])))
+                })
+            })
+            .collect();
+        s.sort_unstable();
+        s.dedup();
+        s
+    }
+
+    /// The exact Hessian of IPOPT's Lagrangian `obj_factor f + sum_i lambda_i g_i`
+    /// at `z`, with the constraints ordered as [`crate::nlp::Nlp::constraints`] gives
+    /// them (the `m_eq` equalities, then the `m_ineq` inequalities `g >= 0`): values on
+    /// [`TransitionNlp::hessian_structure`], written into `out`. From second-order dual
+    /// numbers through the RK4 sub-steps, element by element (in parallel).
+    pub fn hessian_values(&self, z: &[f64], obj_factor: f64, lambda: &[f64], out: &mut [f64]) {
+        use rayon::prelude::*;
+        let me = self.m_eq();
+        let (eq, ineq) = lambda.split_at(me);
+        // the element Lagrangian subtracts mu . g: IPOPT's + lambda_i g_i is mu = -lambda
+        let mu: Vec<f64> = ineq.iter().map(|v| -v).collect();
+        let structure = self.hessian_structure();
+        let index: std::collections::HashMap<(usize, usize), usize> = structure
+            .iter()
+            .enumerate()
+            .map(|(k, &rc)| (rc, k))
+            .collect();
+        let els = self.elements();
+        let blocks: Vec<nalgebra::DMatrix<f64>> = (0..els.len())
+            .into_par_iter()
+            .map(|e| self.element_hessian_scaled(z, e, obj_factor, eq, &mu))
+            .collect();
+        out.iter_mut().for_each(|v| *v = 0.0);
+        for ((vars, _), h) in els.iter().zip(&blocks) {
+            for a in 0..vars.len() {
+                for b in 0..=a {
+                    let (r, c) = (vars[a].max(vars[b]), vars[a].min(vars[b]));
+                    out[index[&(r, c)]] += h[(a, b)];
+                }
+            }
+        }
+    }
+
     /// Node `k`'s augmented state, rates and the final time in the scalar `T`, each
     /// seeded (for dual numbers) with its own direction in the scaled variables:
     /// `y` on directions 0..NY, the rates on NY..NB and `t_f` on NB (on NY at the last
@@ -403,6 +472,7 @@ impl TransitionNlp {
         &self,
         z: &[f64],
         e: usize,
+        sigma: f64,
         lambda: &[f64],
         mu: &[f64],
     ) -> T {
@@ -412,9 +482,15 @@ impl TransitionNlp {
         let w = self.settings.weights.0;
         let dh = y[5] - self.start[5];
         let wt = if e == 0 || e == n { 0.5 } else { 1.0 };
+        // the objective's share, times sigma (1 for the SQP; IPOPT's obj_factor)
         let mut l = tf * w[0] / (n + 1) as f64 + h * w[1] * wt * dh * dh;
         if e < n {
             l += h * (r[0] * w[2] * r[0] + r[1] * w[3] * r[1]);
+        }
+        if sigma != 1.0 {
+            l = l * sigma;
+        }
+        if e < n {
             let yn = self.shoot_generic(&y, &r, h);
             let y1 = self.node(z, e + 1);
             for i in 0..NY {
@@ -736,7 +812,7 @@ impl Nlp for TransitionNlp {
         out
     }
     fn element_lagrangian(&self, z: &[f64], e: usize, lambda: &[f64], mu: &[f64]) -> Option<f64> {
-        Some(self.element_lagrangian_generic::<f64>(z, e, lambda, mu))
+        Some(self.element_lagrangian_generic::<f64>(z, e, 1.0, lambda, mu))
     }
     fn element_hessian(
         &self,
@@ -747,10 +823,7 @@ impl Nlp for TransitionNlp {
     ) -> Option<nalgebra::DMatrix<f64>> {
         // exact: the element Lagrangian in second-order duals over its variables
         // (y_e, r_e, t_f), or (y_N, t_f) for the last element
-        let l = self.element_lagrangian_generic::<Dual2>(z, e, lambda, mu);
-        let (_, h) = gradient_hessian(&l);
-        let ne = if e < self.n_nodes() { NB + 1 } else { NY + 1 };
-        Some(nalgebra::DMatrix::from_fn(ne, ne, |a, b| h[(a, b)]))
+        Some(self.element_hessian_scaled(z, e, 1.0, lambda, mu))
     }
     fn element_objective_gradient(&self, z: &[f64], e: usize, g: &mut [f64]) {
         // element e's objective share: node e's trapezoid and rate terms, plus w1 t_f / (N+1)
@@ -862,7 +935,7 @@ mod hessian_tests {
             assert!((&h - h.transpose()).amax() <= 1e-12 * h.amax());
             let ne = vars.len();
             let grad = |x: &[f64]| -> Vec<f64> {
-                let l = nlp.element_lagrangian_generic::<Dual1>(x, e, &lambda, &mu);
+                let l = nlp.element_lagrangian_generic::<Dual1>(x, e, 1.0, &lambda, &mu);
                 let g = gradient(&l);
                 (0..ne).map(|a| g[a]).collect()
             };

@@ -109,3 +109,72 @@ fn no_nonzero_outside_the_declared_pattern() {
         }
     }
 }
+
+#[test]
+fn lagrangian_hessian_for_ipopt_matches_differences_of_the_exact_gradient() {
+    // H = obj_factor grad^2 f + sum_i lambda_i grad^2 g_i (IPOPT's convention, equalities
+    // then inequalities) against one-sided differences of obj_factor grad f + J' lambda
+    // from the exact Jacobian; lower triangle only, on the declared structure
+    let (nlp, z) = nlp_and_point(5);
+    let (n, me, mi) = (nlp.n(), nlp.m_eq(), nlp.m_ineq());
+    let lambda: Vec<f64> = (0..me + mi)
+        .map(|i| ((i * 37) % 11) as f64 / 11.0 - 0.5)
+        .collect();
+    let sigma = 0.7;
+    let hs = nlp.hessian_structure();
+    assert!(hs.iter().all(|&(r, c)| r >= c && r < n));
+    let mut hv = vec![0.0; hs.len()];
+    nlp.hessian_values(&z, sigma, &lambda, &mut hv);
+    let mut h = nalgebra::DMatrix::<f64>::zeros(n, n);
+    for (k, &(r, c)) in hs.iter().enumerate() {
+        h[(r, c)] = hv[k];
+        h[(c, r)] = hv[k];
+    }
+    let js = nlp.jacobian_structure();
+    let grad_l = |x: &[f64]| {
+        let mut g = vec![0.0; n];
+        nlp.gradient(x, &mut g);
+        g.iter_mut().for_each(|v| *v *= sigma);
+        let mut jv = vec![0.0; js.len()];
+        nlp.jacobian_values(x, &mut jv);
+        for (k, &(r, c)) in js.iter().enumerate() {
+            g[c] += lambda[r] * jv[k];
+        }
+        g
+    };
+    let g0 = grad_l(&z);
+    let scale = h.amax();
+    let mut worst: f64 = 0.0;
+    for b in 0..n {
+        // central differences, Richardson-extrapolated (O(d^4): some entries reach 1.5e8
+        // with third derivatives to match), and the one-sided ones where a kink is near
+        let at = |dd: f64| {
+            let mut x = z.clone();
+            x[b] += dd;
+            grad_l(&x)
+        };
+        let d = 1e-6;
+        let (p1, m1, p2, m2) = (at(d), at(-d), at(d / 2.0), at(-d / 2.0));
+        for a in 0..n {
+            let c1 = (p1[a] - m1[a]) / (2.0 * d);
+            let c2 = (p2[a] - m2[a]) / d;
+            let rich = (4.0 * c2 - c1) / 3.0;
+            let (fw, bw) = ((p2[a] - g0[a]) / (d / 2.0), (g0[a] - m2[a]) / (d / 2.0));
+            let e = [rich, fw, bw]
+                .iter()
+                .map(|v| (v - h[(a, b)]).abs())
+                .fold(f64::INFINITY, f64::min)
+                / scale;
+            worst = worst.max(e);
+            assert!(
+                e < 1e-6,
+                "H[{a},{b}] = {} vs {rich} ({fw} / {bw})",
+                h[(a, b)]
+            );
+        }
+    }
+    println!(
+        "Lagrangian Hessian: {} entries, worst {worst:.2e} of the largest",
+        hs.len()
+    );
+}

@@ -63,7 +63,12 @@ class TransitionNlp:
     def gradient(self, x: Array) -> Array: ...
     def constraints(self, x: Array) -> Tuple[Array, Array]: ...
     def jacobian_structure(self) -> Tuple[npt.NDArray[np.int64], npt.NDArray[np.int64]]: ...
-    def jacobian_values(self, x: Array) -> Array: ...
+    def jacobian_values(self, x: Array) -> Array:
+        """Exact Jacobian values (dual numbers through the RK4 sub-steps)."""
+    def hessian_structure(self) -> Tuple[npt.NDArray[np.int64], npt.NDArray[np.int64]]:
+        """Lower-triangle sparsity of the Lagrangian's Hessian (IPOPT's hessianstructure)."""
+    def hessian_values(self, x: Array, lagrange: Array, obj_factor: float) -> Array:
+        """Exact Hessian of obj_factor f + sum lagrange_i g_i (IPOPT's hessian)."""
     def t_f(self, x: Array) -> float:
         """Final time, s."""
 
