@@ -488,7 +488,7 @@ impl TransitionNlp {
             l += h * (r[0] * w[2] * r[0] + r[1] * w[3] * r[1]);
         }
         if sigma != 1.0 {
-            l = l * sigma;
+            l *= sigma;
         }
         if e < n {
             let yn = self.shoot_generic(&y, &r, h);
