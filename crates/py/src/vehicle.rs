@@ -1,6 +1,11 @@
 //! `tailsit.Vehicle`: a loaded vehicle and its model evaluations.
 use crate::prelude::*;
 
+/// Two stacks of matrices (A and B of `jacobian`).
+type ArrayPair3<'py> = (Bound<'py, PyArray3<f64>>, Bound<'py, PyArray3<f64>>);
+/// A matrix as nested rows.
+type Rows2 = Vec<Vec<f64>>;
+
 /// A tail-sitter vehicle: a loaded vehicle file with a high-lift configuration.
 #[pyclass(module = "tailsit", frozen)]
 pub(crate) struct Vehicle {
@@ -143,10 +148,10 @@ impl Vehicle {
         py: Python<'py>,
         states: Bound<'py, PyAny>,
         controls: Bound<'py, PyAny>,
-    ) -> PyResult<(Bound<'py, PyArray3<f64>>, Bound<'py, PyArray3<f64>>)> {
+    ) -> PyResult<ArrayPair3<'py>> {
         let (xs, us) = rows(&states, &controls)?;
         let v = self.inner.clone();
-        let (a, b): (Vec<Vec<Vec<f64>>>, Vec<Vec<Vec<f64>>>) = py.detach(|| {
+        let (a, b): (Vec<Rows2>, Vec<Rows2>) = py.detach(|| {
             xs.iter()
                 .zip(&us)
                 .map(|(x, u)| {
