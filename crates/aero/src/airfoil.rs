@@ -6,7 +6,7 @@
 //! does not overshoot near stall. For speed that spline is resampled once, at load,
 //! onto a uniform 0.25 deg grid with its exact values and slopes, and evaluated by
 //! cubic Hermite interpolation there: O(1) per lookup and still C1.
-use crate::real::Real;
+use crate::real::{lift, taylor_seed, Real};
 use crate::table::Table;
 use crate::AeroError;
 use num_dual::Dual64;
@@ -167,7 +167,13 @@ impl SectionData {
     /// Coefficients at `alpha_rad` (any real angle; wrapped to -pi..pi).
     #[inline]
     pub fn coeffs<T: Real>(&self, alpha_rad: T) -> SectionCoeffs<T> {
-        let v = self.eval(alpha_rad);
+        let v = if T::NDERIV == 0 {
+            self.eval(alpha_rad)
+        } else {
+            // derivatives by the Taylor lift of the one-variable lookup
+            let a0 = alpha_rad.val();
+            lift(alpha_rad, self.eval(a0), self.eval(taylor_seed(a0)))
+        };
         SectionCoeffs {
             cl: v[0],
             cd: v[1],

@@ -15,7 +15,7 @@
 //! every derivative order (no second implementation to keep in step), and a cost the
 //! benchmarks measure (`crates/dynamics/benches`); the measured figures are in the
 //! `tailsit-dynamics` crate documentation.
-pub use num_dual::{Dual2SVec64, DualNum, DualSVec64};
+pub use num_dual::{Dual2SVec64, Dual2_64, DualNum, DualSVec64};
 
 /// A scalar of the model: `f64`, or a dual number over `f64` (static size, `Copy`).
 pub trait Real: DualNum<Primitive = f64> + Copy + Send + Sync {
@@ -104,6 +104,32 @@ pub trait Real: DualNum<Primitive = f64> + Copy + Send + Sync {
 }
 
 impl<T: DualNum<Primitive = f64> + Copy + Send + Sync> Real for T {}
+
+/// A scalar function `g` of one variable lifted to the caller's scalar by its Taylor
+/// expansion at `x0 = x.val()`: `g(x0) + g'(x0) d + g''(x0) d^2 / 2` with `d = x - x0`
+/// (no real part), exact to the second order. The caller gives `g(x0)` in `f64`
+/// (`value`, so that the real part is bit for bit the plain one) and `g` evaluated
+/// once in a one-direction second-order dual at `(x0, 1, 0)` (`taylor`): far cheaper
+/// than carrying every direction of `x` through `g`'s inside (table lookups, blends).
+#[inline]
+pub fn lift<T: Real, const K: usize>(x: T, value: [f64; K], taylor: [Dual2_64; K]) -> [T; K] {
+    let d = x - x.val();
+    std::array::from_fn(|k| {
+        let v = &taylor[k];
+        let t = if T::NDERIV >= 2 {
+            d * (0.5 * v.v2) + v.v1
+        } else {
+            T::cst(v.v1)
+        };
+        (d * t).with_val(value[k])
+    })
+}
+
+/// The seed of [`lift`]'s one-direction second-order dual at `x0`.
+#[inline]
+pub fn taylor_seed(x0: f64) -> Dual2_64 {
+    Dual2_64::new(x0, 1.0, 0.0)
+}
 
 /// The gradient of a first-order dual number as a vector.
 ///

@@ -29,7 +29,7 @@
 //!
 //! Stall angles for the constraints are data of the configuration (Table 1).
 use crate::airfoil::{SectionCoeffs, SectionData};
-use crate::real::Real;
+use crate::real::{lift, taylor_seed, Real};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 use std::fmt;
@@ -318,8 +318,21 @@ impl WingCurves {
     }
 
     /// Coefficients of the finite wing at angle of attack `alpha_rad` (wrapped to -pi..pi).
+    /// With dual numbers, the curve is differentiated as a function of one variable and
+    /// lifted ([`crate::real::lift`]), exact to the second order.
     #[inline]
     pub fn coeffs<T: Real>(&self, alpha_rad: T) -> SectionCoeffs<T> {
+        if T::NDERIV == 0 {
+            return self.coeffs_direct(alpha_rad);
+        }
+        let a0 = alpha_rad.val();
+        let (c, t) = (self.coeffs_direct(a0), self.coeffs_direct(taylor_seed(a0)));
+        let [cl, cd, cm] = lift(alpha_rad, [c.cl, c.cd, c.cm], [t.cl, t.cd, t.cm]);
+        SectionCoeffs { cl, cd, cm }
+    }
+
+    #[inline]
+    fn coeffs_direct<T: Real>(&self, alpha_rad: T) -> SectionCoeffs<T> {
         let a = wrap_pi(alpha_rad);
         let s = self.section.coeffs(self.phi(a));
         let ca = a.cos();
