@@ -7,7 +7,8 @@ residual, with the same continuation (each point starts from its neighbour's
 solution, rows start from the gamma = 0 spine). Transitions: the same NLP
 (tailsit.TransitionNlp) by tailsit's SQP, IPOPT (cyipopt, exact gradient and sparse
 exact Jacobian; with the limited-memory Hessian and with the NLP's exact Hessian,
-`hessian_structure`/`hessian_values`) and SLSQP, at two node counts. The contenders run
+`hessian_structure`/`hessian_values`) and SLSQP (stopped after 60 s), at the given
+node counts. Run with RAYON_NUM_THREADS=1 for one core each. The contenders run
 alternately --reps times; the table gives medians and min..max.
 
     pip install ./crates/py scipy cyipopt-wheels
@@ -24,6 +25,7 @@ import scipy.optimize as so
 import tailsit
 
 TOL = 1e-9
+SLSQP_LIMIT_S = 60.0  # SLSQP's dense QP grows as n^3: beyond this it is reported as timed out
 
 
 def scipy_grid(vehicle, v_step=0.25, g_step=1.0):
@@ -79,7 +81,13 @@ def nlp_solvers(nlp):
     def slsqp():
         cons = [{"type": "eq", "fun": lambda x: nlp.constraints(x)[0], "jac": lambda x: jac_dense(x)[:me]},
                 {"type": "ineq", "fun": lambda x: nlp.constraints(x)[1], "jac": lambda x: jac_dense(x)[me:]}]
-        r = so.minimize(nlp.objective, nlp.initial_guess(), jac=nlp.gradient, bounds=list(zip(lo, hi)), constraints=cons, method="SLSQP", options={"maxiter": 1000, "ftol": 1e-9})
+        t0 = time.perf_counter()
+
+        def stop_at_limit(_x):
+            if time.perf_counter() - t0 > SLSQP_LIMIT_S:
+                raise TimeoutError(f"SLSQP timed out after {SLSQP_LIMIT_S:.0f} s")
+
+        r = so.minimize(nlp.objective, nlp.initial_guess(), jac=nlp.gradient, bounds=list(zip(lo, hi)), constraints=cons, method="SLSQP", callback=stop_at_limit, options={"maxiter": 1000, "ftol": 1e-9})
         return r.x, r.nit, bool(r.success)
 
     hrows, hcols = nlp.hessian_structure()
@@ -156,9 +164,9 @@ def main():
                 t0 = time.perf_counter()
                 try:
                     res[name] = f()
-                except Exception as e:  # a failed contender is a result too
+                except Exception as e:  # a failed (or timed-out) contender is a result too
                     res[name] = (nlp.initial_guess(), -1, False)
-                    print(f"{name} failed: {e}")
+                    print(f"{name} failed: {e}", flush=True)
                 times[name].append(time.perf_counter() - t0)
         base = med(times["tailsit SQP"])[0]
         j_ts = nlp.objective(res["tailsit SQP"][0])
@@ -167,6 +175,7 @@ def main():
             m = med(times[name])
             j = nlp.objective(x)
             table.append([f"outbound {nodes} nodes", name, f"{m[0]:.3f}", f"{m[1]:.3f}..{m[2]:.3f}", it, f"{j:.5f}" + ("" if ok else " (failed)"), f"{violation(x):.1e}", f"{m[0] / base:.1f}"])
+            print(", ".join(str(c) for c in table[-1]), flush=True)
     head = ["problem", "solver", "median s", "min..max s", "iterations / converged points", "objective", "violation", "time / tailsit"]
     w = [max(len(str(r[i])) for r in table + [head]) for i in range(len(head))]
     for r in [head] + table:

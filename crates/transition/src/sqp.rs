@@ -1,18 +1,27 @@
 //! A sequential-quadratic-programming solver for [`Nlp`]s, with Clarabel as the QP
 //! solver.
 //!
-//! * **Hessian**: partitioned damped BFGS over the elements of a partially separable
-//!   Lagrangian ([`Nlp::elements`]): each element keeps a dense matrix in its own
-//!   variables, updated from its own gradient difference, and the QP's Hessian is
-//!   their sum (Griewank and Toint's partitioned quasi-Newton update). Powell's
-//!   damping keeps every element positive definite, so Clarabel always gets a convex
-//!   QP. For multiple shooting an element is one shooting interval with the final
-//!   time, which keeps the QP sparse (block-arrow structure).
-//! * **Globalisation**: an l1 merit function `f + nu (|c|_1 + |min(g, 0)|_1)` with a
-//!   backtracking Armijo line search; `nu` grows to stay above the multipliers. An
-//!   inconsistent QP is replaced by its elastic version.
-//! * **Termination** on the scaled KKT conditions: `|grad L|_inf <= tol max(1, |grad f|_inf)`,
-//!   constraint violation `<= tol_constraint`, complementarity `<= tol`.
+//! * **Hessian**: per element of a partially separable Lagrangian ([`Nlp::elements`])
+//!   a dense matrix in its own variables; the QP's Hessian is their sum. The elements'
+//!   Hessians ([`Nlp::element_hessian`], or second differences of
+//!   [`Nlp::element_lagrangian`]) made positive definite, at the first five iterations
+//!   and every `hessian_refresh`-th, with partitioned damped BFGS updates (Griewank and
+//!   Toint) in between and for NLPs without element Lagrangians. Powell's damping keeps
+//!   every element positive definite, so Clarabel always gets a convex QP. For
+//!   multiple shooting an element is one shooting interval with the final time, which
+//!   keeps the QP sparse (block-arrow structure).
+//! * **Globalisation**: a filter line search (Fletcher and Leyffer; the switching rule
+//!   and the sufficient-decrease tests of Waechter and Biegler) on the objective and
+//!   the l1 violation `|c|_1 + |min(g, 0)|_1`, with a second-order correction of the
+//!   full step, inside a box trust region on the step; where the line search fails, a
+//!   feasibility-restoration step (the elastic QP), accepted if it reduces the
+//!   violation and the filter accepts it. An inconsistent QP is replaced by its
+//!   elastic version (penalty `nu`, kept above the multipliers).
+//! * **Termination** on the scaled KKT conditions: `|grad L|_inf <= tol max(1, |grad f|_inf)`
+//!   (the bound multipliers of the variables' real bounds only, never the trust
+//!   region's), constraint violation `<= tol_constraint`, complementarity of the
+//!   inequalities and of the bounds `<= tol`, with the multipliers of an accurately
+//!   solved QP.
 //! * Written as init / step / terminate over a state struct, driven by a loop that
 //!   calls an observer after every iteration (progress output, logging).
 use crate::nlp::Nlp;
@@ -379,9 +388,10 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
         g
     }
 
-    /// Replaces every element matrix by its finite-difference Hessian (of the NLP's
-    /// element Lagrangian), with eigenvalues clipped to stay positive definite. Returns
-    /// false when the NLP does not provide element Lagrangians.
+    /// Replaces every element matrix by its Hessian (the NLP's exact element Hessian,
+    /// else second differences of its element Lagrangian), with eigenvalues mirrored
+    /// and floored to stay positive definite. Returns false when the NLP does not
+    /// provide element Lagrangians.
     fn exact_hessians(&mut self, s: &State) -> bool {
         let p = self.nlp;
         let n_el = p.elements().len();
@@ -405,7 +415,11 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
                 if hm.iter().any(|v| !v.is_finite()) {
                     return None;
                 }
-                // convexify: clip eigenvalues at a small positive floor
+                // convexify: eigenvalues mirrored (|lambda|), then floored at a small
+                // positive value. Mirroring rather than clipping keeps the size of a
+                // negative curvature as the step's curvature along that direction, so
+                // the QP does not run to the trust region's edge along it (a clipped,
+                // tiny curvature would); on a convex element both leave it unchanged.
                 let eig = nalgebra::SymmetricEigen::new(hm);
                 let top = eig.eigenvalues.iter().fold(0.0f64, |m, v| m.max(v.abs()));
                 let floor = (1e-6 * top).max(1e-6);
@@ -445,6 +459,10 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
         g
     }
 
+    /// The scaled KKT residual: stationarity of the Lagrangian with the iterate's
+    /// multipliers (bound multipliers only of the variables' real bounds: those of the
+    /// trust region are dropped when the step is taken), and complementarity of the
+    /// inequalities and of the real bounds.
     fn kkt(&self, s: &State) -> f64 {
         let gl = self.grad_lagrangian(s, &s.lambda, &s.mu, &s.mu_lo, &s.mu_hi);
         let stat = inf_norm(&gl) / inf_norm(&s.grad).max(1.0);
@@ -453,7 +471,16 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
             .iter()
             .zip(&s.mu)
             .fold(0.0f64, |m, (g, u)| m.max((g * u).abs()));
-        stat.max(comp)
+        let mut comp_b = 0.0f64;
+        for i in 0..s.x.len() {
+            if s.mu_lo[i] != 0.0 {
+                comp_b = comp_b.max((s.mu_lo[i] * (s.x[i] - self.lo[i])).abs());
+            }
+            if s.mu_hi[i] != 0.0 {
+                comp_b = comp_b.max((s.mu_hi[i] * (self.hi[i] - s.x[i])).abs());
+            }
+        }
+        stat.max(comp).max(comp_b)
     }
 
     fn hess_values(&self) -> Vec<f64> {
@@ -604,12 +631,18 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
             // QP
             let d_lo: Vec<f64> = (0..n).map(|i| (self.lo[i] - s.x[i]).max(-radius)).collect();
             let d_hi: Vec<f64> = (0..n).map(|i| (self.hi[i] - s.x[i]).min(radius)).collect();
+            // which box rows are the trust region's rather than the variable's bounds
+            let trust_lo: Vec<bool> = (0..n).map(|i| self.lo[i] - s.x[i] < -radius).collect();
+            let trust_hi: Vec<bool> = (0..n).map(|i| self.hi[i] - s.x[i] > radius).collect();
             let hv = self.hess_values();
             let mut sol = qp.solve(&hv, &s.grad, &s.jac, &s.ceq, &s.cin, &d_lo, &d_hi);
             let mut elastic = false;
+            let mut qp_accurate = true;
             if sol.status == QpStatus::Inaccurate {
-                // a nearly solved QP still gives a useful direction; the line search judges it
+                // a nearly solved QP still gives a useful direction (the line search
+                // judges it), but not multipliers to trust
                 sol.status = QpStatus::Solved;
+                qp_accurate = false;
             }
             if sol.status == QpStatus::Failed {
                 // a numerical failure of Clarabel: regularise the Hessian (each element
@@ -624,6 +657,7 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
                 sol = qp.solve(&hv2, &s.grad, &s.jac, &s.ceq, &s.cin, &d_lo, &d_hi);
                 if sol.status == QpStatus::Inaccurate {
                     sol.status = QpStatus::Solved;
+                    qp_accurate = false;
                 }
             }
             if sol.status != QpStatus::Solved {
@@ -753,8 +787,12 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
                     let xr: Vec<f64> = (0..n)
                         .map(|i| (s.x[i] + r.d[i]).clamp(self.lo[i], self.hi[i]))
                         .collect();
-                    let (_, vr, fin) = self.merit_parts(&xr);
-                    if fin && vr < (1.0 - 1e-5) * theta0 {
+                    let (fr, vr, fin) = self.merit_parts(&xr);
+                    // accepted only if it reduces theta and the filter accepts it
+                    let in_filter = filter
+                        .iter()
+                        .any(|&(tj, fj)| !(vr < (1.0 - 1e-5) * tj || fr < fj - 1e-5 * tj));
+                    if fin && vr < (1.0 - 1e-5) * theta0 && !in_filter {
                         filter.push((theta0, f0));
                         accepted = Some((xr, true));
                         alpha = 1.0;
@@ -786,11 +824,27 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
                 };
                 break;
             }
-            // multipliers: full QP multipliers (the step's)
-            sn.lambda = sol.lambda.clone();
-            sn.mu = sol.mu.clone();
-            sn.mu_lo = sol.mu_lo.clone();
-            sn.mu_hi = sol.mu_hi.clone();
+            // multipliers: the step's QP multipliers, but of the box rows only those
+            // where the row was a real bound of the variable: where it was the trust
+            // region's limit, its multiplier says nothing about optimality (it would
+            // cancel the gradient at a point that is not stationary). An inaccurate QP
+            // (Clarabel's iteration limit) gives no multipliers: the last ones are kept
+            // and the iteration cannot end the solve.
+            if qp_accurate {
+                sn.lambda = sol.lambda.clone();
+                sn.mu = sol.mu.clone();
+                sn.mu_lo = (0..n)
+                    .map(|i| if trust_lo[i] { 0.0 } else { sol.mu_lo[i] })
+                    .collect();
+                sn.mu_hi = (0..n)
+                    .map(|i| if trust_hi[i] { 0.0 } else { sol.mu_hi[i] })
+                    .collect();
+            } else {
+                sn.lambda = s.lambda.clone();
+                sn.mu = s.mu.clone();
+                sn.mu_lo = s.mu_lo.clone();
+                sn.mu_hi = s.mu_hi.clone();
+            }
             let refresh = self.settings.hessian_refresh.max(1);
             let exact = (it <= 5 || it % refresh == 0) && self.exact_hessians(&sn);
             if !exact {
@@ -850,17 +904,51 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
                 step: alpha,
                 elastic,
             });
-            if kkt <= self.settings.tol && viol <= self.settings.tol_constraint {
+            if qp_accurate && kkt <= self.settings.tol && viol <= self.settings.tol_constraint {
                 status = SqpStatus::Optimal;
                 break;
             }
             if elastic && it > 3 && viol > 1e-3 && alpha < 1e-3 {
-                let (row, v) = most_violated(&s);
-                status = SqpStatus::LocallyInfeasible {
-                    most_violated: p.constraint_name(row),
-                    violation: v,
+                // short elastic steps suggest infeasibility; the verdict needs a
+                // stationary point of the l1 infeasibility: the linearised violation
+                // cannot be reduced within a wide box (the elastic QP with a vanishing
+                // Hessian and no objective, i.e. its linear programme)
+                let w_lo: Vec<f64> = (0..n).map(|i| (self.lo[i] - s.x[i]).max(-1e3)).collect();
+                let w_hi: Vec<f64> = (0..n).map(|i| (self.hi[i] - s.x[i]).min(1e3)).collect();
+                let hv_small: Vec<f64> = self.hess_values().iter().map(|v| 1e-8 * v).collect();
+                let r = qp.solve_elastic(
+                    &self.hess_entries,
+                    &hv_small,
+                    &vec![0.0; n],
+                    &self.structure,
+                    &s.jac,
+                    &s.ceq,
+                    &s.cin,
+                    &w_lo,
+                    &w_hi,
+                    1.0,
+                );
+                let theta_s = s.ceq.iter().map(|c| c.abs()).sum::<f64>()
+                    + s.cin.iter().map(|g| (-g).max(0.0)).sum::<f64>();
+                let stationary = r.status == QpStatus::Solved && {
+                    let mut lin: Vec<f64> = s.ceq.iter().chain(&s.cin).copied().collect();
+                    for (k, &(row, c)) in self.structure.iter().enumerate() {
+                        lin[row] += s.jac[k] * r.d[c];
+                    }
+                    let theta_lin = lin[..me].iter().map(|c| c.abs()).sum::<f64>()
+                        + lin[me..].iter().map(|g| (-g).max(0.0)).sum::<f64>();
+                    theta_lin > (1.0 - 1e-3) * theta_s
                 };
-                break;
+                if stationary {
+                    let (row, v) = most_violated(&s);
+                    status = SqpStatus::LocallyInfeasible {
+                        most_violated: p.constraint_name(row),
+                        violation: v,
+                    };
+                    break;
+                }
+                // not stationary: the trust region was too small to see the way out
+                radius = radius.max(1.0);
             }
         }
         if status == SqpStatus::IterationLimit || status == SqpStatus::TimeLimit {

@@ -326,25 +326,21 @@ pub fn solve_trim(
             } else {
                 TrimStatus::OutOfRange
             };
-            // polish: Newton converges quadratically with the exact Jacobian, so up to
-            // two more full steps take the trim to round-off, wherever the iteration
-            // came from (a trim is then the same point whichever guess found it)
+            // polish: one more Newton step with the Jacobian at hand (this point's),
+            // values only: Newton converges quadratically, so it takes the trim from
+            // the tolerance to round-off, and a trim is then the same point whichever
+            // guess found it (the SQP's boundary trims depend on it)
             let (mut z, mut r, mut d, mut evals) = (z, r, d, evals);
-            let mut jac = jac;
-            for _ in 0..2 {
-                let Some(dz) = jac.lu().solve(&(-nalgebra::Vector4::from(r))) else {
-                    break;
-                };
+            if let Some(dz) = jac.lu().solve(&(-nalgebra::Vector4::from(r))) {
                 let mut zn = z;
                 for k in 0..4 {
                     zn[k] += dz[k] * xs[k];
                 }
-                let (rn, jn, dn) = p.residual_jacobian(&zn, &xs);
+                let (rn, dn) = p.residual(&zn);
                 evals += 1;
-                if !(norm_inf(&rn) < norm_inf(&r)) || dn.in_model_range != d.in_model_range {
-                    break;
+                if norm_inf(&rn) < norm_inf(&r) && dn.in_model_range == d.in_model_range {
+                    (z, r, d) = (zn, rn, dn);
                 }
-                (z, r, jac, d) = (zn, rn, jn, dn);
             }
             return finish(z, st, it, evals, norm_inf(&r), d);
         }
