@@ -79,6 +79,10 @@ impl Dynamics for Vehicle {
         }
     }
 
+    fn shaft_speed_range_rad_s(&self) -> Option<[f64; 2]> {
+        self.metamodel().map(|m| m.settings().omega_rad_s)
+    }
+
     fn no_load_speed_rad_s(&self, throttle_v: f64) -> f64 {
         self.spec.propulsion.motor.no_load_speed_rad_s(throttle_v)
     }

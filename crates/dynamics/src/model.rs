@@ -259,6 +259,10 @@ pub trait Dynamics: Send + Sync + std::fmt::Debug {
     fn limits(&self) -> FlightLimits;
     /// Characteristic sizes solvers scale their equations with.
     fn scales(&self) -> ModelScales;
+    /// The shaft speeds over which the propeller model holds, rad/s: the metamodel's
+    /// training box (outside it the network is held flat), `None` for the direct BEMT
+    /// (valid at every speed). Solvers bound the shaft speed to it.
+    fn shaft_speed_range_rad_s(&self) -> Option<[f64; 2]>;
     /// Shaft speed of the unloaded motor at a throttle (motor voltage), rad/s: the
     /// upper bound of the shaft speed, used by solvers for first guesses.
     fn no_load_speed_rad_s(&self, throttle_v: f64) -> f64;

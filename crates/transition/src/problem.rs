@@ -632,11 +632,21 @@ impl Nlp for TransitionNlp {
         let el = lim.elevator_deg;
         let mut lo = vec![f64::NEG_INFINITY; self.n()];
         let mut hi = vec![f64::INFINITY; self.n()];
+        // shaft speed bounded below by the propeller model's range (the metamodel's
+        // training box; 50 rad/s for a model valid everywhere). The upper edge (1000
+        // rad/s) is not a bound: tried, it made the coarse clean inbound transitions end
+        // in line_search_failure though no optimum comes near it (the paper cases reach
+        // 376..811 rad/s); every node of a solution is checked inside the box instead
+        // (`in_model_range`, asserted by the findings tests)
+        let omega = self
+            .vehicle
+            .shaft_speed_range_rad_s()
+            .unwrap_or([50.0, f64::INFINITY]);
         for k in 0..=n {
             let o = k * NB;
             lo[o + 2] = lim.pitch_deg[0].to_radians() / SY[2];
             hi[o + 2] = lim.pitch_deg[1].to_radians() / SY[2];
-            lo[o + 6] = 50.0 / SY[6];
+            lo[o + 6] = omega[0].max(50.0) / SY[6];
             lo[o + 7] = el[0].to_radians() / SY[7];
             hi[o + 7] = el[1].to_radians() / SY[7];
             lo[o + 8] = lim.throttle_v[0] / SY[8];

@@ -178,3 +178,18 @@ fn lagrangian_hessian_for_ipopt_matches_differences_of_the_exact_gradient() {
         hs.len()
     );
 }
+
+#[test]
+fn shaft_speed_is_bounded_to_the_propeller_models_box() {
+    // the metamodel is trained on 250..1000 rad/s and held flat outside: the NLP's
+    // lower bound is the box's (it was 50 rad/s); the upper edge is checked on the
+    // solutions (see TransitionNlp::bounds)
+    let (nlp, _) = nlp_and_point(4);
+    let (lo, hi) = nlp.bounds();
+    let box_ = tailsit_aero::MetamodelSettings::default().omega_rad_s;
+    for k in 0..=4 {
+        let i = k * 11 + 6;
+        assert_eq!(lo[i] * 500.0, box_[0], "node {k}");
+        assert!(hi[i].is_infinite());
+    }
+}
