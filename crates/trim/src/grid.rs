@@ -279,7 +279,27 @@ fn continue_from_hover(
                 guesses.push(gl);
             }
             guesses.push(default_guess(vehicle, v));
-            solve_with_retries(vehicle, v, g, &guesses, ts)
+            let p = solve_with_retries(vehicle, v, g, &guesses, ts);
+            if p.converged() {
+                p
+            } else {
+                // past a fold of the branch (the clean-stall branch ending, e.g. level
+                // flight with flaps and slats at 19 m/s, where the trim jumps from -8 to
+                // -18 deg): a small multistart in the angle of attack from the last trim's
+                // shaft speed, elevator and throttle; the converged trim nearest to it
+                let base = guesses[0];
+                let near = |t: &TrimPoint| (t.guess().0[0] - base.0[0]).abs();
+                let mut best: Option<TrimPoint> = None;
+                for a_deg in [-20.0f64, -10.0, 0.0, 10.0, 20.0] {
+                    let mut gs = base;
+                    gs.0[0] = a_deg.to_radians();
+                    let q = solve_trim(vehicle, v, g, gs, ts);
+                    if q.converged() && best.as_ref().is_none_or(|b| near(&q) < near(b)) {
+                        best = Some(q);
+                    }
+                }
+                best.unwrap_or(p)
+            }
         };
         if p.converged() {
             last = Some(p);
