@@ -129,3 +129,34 @@ fn finding3_inbound_flat_all_configurations_climb_slats_level_not_reproduced() {
         "now reproduced: update the test, note and report: {climbs:?}"
     );
 }
+
+#[test]
+fn fastest_inbound_with_slats_ends_at_its_best_acceptable_point() {
+    // not a paper case: the SQP passes within the acceptable tolerances (KKT 9.5e-6,
+    // violation 4.4e-7) and later fails its line search; it used to report that failure
+    // (and before, locally_infeasible) with the last iterate, and now returns the best
+    // acceptable iterate as `acceptable`
+    let v = Vehicle::reference(HldConfig::Slats).unwrap();
+    let r = solve_transition(
+        &v,
+        TransitionSettings {
+            direction: Direction::Inbound,
+            weights: Weights::FASTEST,
+            ..Default::default()
+        },
+        SqpSettings::default(),
+        &mut |_| {},
+    )
+    .unwrap();
+    println!(
+        "inbound slats fastest: {} after {} iterations, KKT {:.1e}, violation {:.1e}, t_f {:.3} s",
+        r.status.name(),
+        r.iterations,
+        r.kkt,
+        r.violation,
+        r.t_f_s
+    );
+    assert!(r.status.success(), "{:?}", r.status);
+    assert!(r.kkt <= 1e-4 && r.violation <= 1e-4);
+    assert!(r.nodes.iter().all(|n| n.diag.in_model_range));
+}

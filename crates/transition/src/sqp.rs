@@ -198,6 +198,7 @@ pub struct SqpResult {
     pub hessian_time_s: f64,
 }
 
+#[derive(Clone)]
 struct State {
     x: Vec<f64>,
     f: f64,
@@ -611,6 +612,7 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
             );
         }
         let mut kkt = f64::INFINITY;
+        let mut best_acceptable: Option<(State, f64)> = None;
         // box trust region on the step (scaled variables): doubled after a full step,
         // shrunk to the accepted length after a short one
         let mut radius = self.settings.trust_radius;
@@ -908,6 +910,13 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
                 status = SqpStatus::Optimal;
                 break;
             }
+            if qp_accurate
+                && kkt <= self.settings.tol_acceptable
+                && viol <= self.settings.tol_acceptable
+                && best_acceptable.as_ref().is_none_or(|b| kkt < b.1)
+            {
+                best_acceptable = Some((s.clone(), kkt));
+            }
             if elastic && it > 3 && viol > 1e-3 && alpha < 1e-3 {
                 // short elastic steps suggest infeasibility; the verdict needs a
                 // stationary point of the l1 infeasibility: the linearised violation
@@ -954,6 +963,23 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
         if status == SqpStatus::IterationLimit || status == SqpStatus::TimeLimit {
             let viol = Self::violation(&s);
             if kkt <= self.settings.tol_acceptable && viol <= self.settings.tol_acceptable {
+                status = SqpStatus::Acceptable;
+            }
+        }
+        // a solve that fails after passing through acceptable points (KKT and violation
+        // within tol_acceptable) returns the best of them, as `acceptable`, rather than
+        // the failed last iterate
+        let failed = matches!(
+            status,
+            SqpStatus::IterationLimit
+                | SqpStatus::TimeLimit
+                | SqpStatus::LineSearchFailure
+                | SqpStatus::QpFailure(_)
+        );
+        if failed {
+            if let Some((b, bk)) = best_acceptable.take() {
+                s = b;
+                kkt = bk;
                 status = SqpStatus::Acceptable;
             }
         }
