@@ -19,8 +19,7 @@
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 use tailsit_aero::real::gradient;
-use tailsit_aero::real::DualNum;
-use tailsit_dynamics::{Control, Diagnostics, Dual4, Dynamics, State};
+use tailsit_dynamics::{Control, Diagnostics, Dual4, Dynamics, ModelScalar, State};
 
 /// Solver settings.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -131,37 +130,38 @@ struct Problem<'a> {
 }
 
 impl Problem<'_> {
-    fn state_control(&self, z: &[f64; 4]) -> (State, Control) {
+    /// States and controls of the unknowns `z` (see the module docs), in any scalar.
+    fn state_control_generic<T: ModelScalar>(&self, z: &[T; 4]) -> ([T; 7], [T; 2]) {
+        let zero = T::cst(0.0);
         let (theta, u, w) = if self.hover {
-            (z[0], 0.0, 0.0)
+            (z[0], zero, zero)
         } else {
             (
-                self.gamma + z[0],
-                self.airspeed * z[0].cos(),
-                self.airspeed * z[0].sin(),
+                z[0] + self.gamma,
+                z[0].cos() * self.airspeed,
+                z[0].sin() * self.airspeed,
             )
         };
-        (
-            State::new(u, w, theta, 0.0, 0.0, 0.0, z[1]),
-            Control::new(z[2], z[3]),
-        )
+        ([u, w, theta, zero, zero, zero, z[1]], [z[2], z[3]])
+    }
+
+    fn state_control(&self, z: &[f64; 4]) -> (State, Control) {
+        let (x, u) = self.state_control_generic(z);
+        (State(x.into()), Control(u.into()))
+    }
+
+    /// The scaled residual `(U', W', Q', omega')` and the diagnostics, in any scalar.
+    fn residual_generic<T: ModelScalar>(&self, z: &[T; 4]) -> ([T; 4], Diagnostics<T>) {
+        let (x, u) = self.state_control_generic(z);
+        let (xd, d) = T::evaluate(self.v, &x, &u);
+        let e = [xd[0], xd[1], xd[3], xd[6]]; // U', W', Q', omega'
+        (std::array::from_fn(|i| e[i] * self.scale[i]), d)
     }
 
     fn residual(&self, z: &[f64; 4]) -> ([f64; 4], Diagnostics) {
-        let (x, u) = self.state_control(z);
-        let (xd, d) = self.v.derivative(&x, &u);
-        let e = xd.trim_equations(); // U', W', Q', omega'
-        let r = [
-            e[0] * self.scale[0],
-            e[1] * self.scale[1],
-            e[2] * self.scale[2],
-            e[3] * self.scale[3],
-        ];
-        (r, d)
+        self.residual_generic(z)
     }
-}
 
-impl Problem<'_> {
     /// The scaled residual, its exact Jacobian with respect to the unknowns (the
     /// model in four-direction dual numbers; columns in the solver's scaled variables
     /// `z_k / xs_k`) and the diagnostics. The residual is bit for bit that of
@@ -172,26 +172,15 @@ impl Problem<'_> {
         xs: &[f64; 4],
     ) -> ([f64; 4], nalgebra::Matrix4<f64>, Diagnostics) {
         let zd: [Dual4; 4] = std::array::from_fn(|k| Dual4::from_re(z[k]).derivative(k));
-        let c = |v: f64| Dual4::from_re(v);
-        let (theta, u, w) = if self.hover {
-            (zd[0], c(0.0), c(0.0))
-        } else {
-            let (sa, ca) = zd[0].sin_cos();
-            (zd[0] + self.gamma, ca * self.airspeed, sa * self.airspeed)
-        };
-        let x = [u, w, theta, c(0.0), c(0.0), c(0.0), zd[1]];
-        let (xd, d) = self.v.derivative_dual4(&x, &[zd[2], zd[3]]);
-        let e = [xd[0], xd[1], xd[3], xd[6]]; // U', W', Q', omega'
-        let mut r = [0.0; 4];
+        let (e, d) = self.residual_generic(&zd);
         let mut j = nalgebra::Matrix4::<f64>::zeros();
         for i in 0..4 {
-            r[i] = e[i].re * self.scale[i];
             let g = gradient(&e[i]);
             for k in 0..4 {
-                j[(i, k)] = g[k] * self.scale[i] * xs[k];
+                j[(i, k)] = g[k] * xs[k];
             }
         }
-        (r, j, d.map(|v| v.re))
+        (e.map(|v| v.re), j, d.map(|v| v.re))
     }
 }
 
