@@ -460,6 +460,39 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
         g
     }
 
+    /// Whether `s` is a stationary point of the l1 infeasibility: the linearised
+    /// violation cannot be reduced by 0.1 % within a wide box (the elastic QP with a
+    /// vanishing Hessian and no objective, i.e. its linear programme).
+    fn infeasibility_stationary(&self, qp: &mut QpSubproblem, s: &State) -> bool {
+        let (n, me) = (s.x.len(), s.ceq.len());
+        let w_lo: Vec<f64> = (0..n).map(|i| (self.lo[i] - s.x[i]).max(-1e3)).collect();
+        let w_hi: Vec<f64> = (0..n).map(|i| (self.hi[i] - s.x[i]).min(1e3)).collect();
+        let hv_small: Vec<f64> = self.hess_values().iter().map(|v| 1e-8 * v).collect();
+        let r = qp.solve_elastic(
+            &self.hess_entries,
+            &hv_small,
+            &vec![0.0; n],
+            &self.structure,
+            &s.jac,
+            &s.ceq,
+            &s.cin,
+            &w_lo,
+            &w_hi,
+            1.0,
+        );
+        let theta = s.ceq.iter().map(|c| c.abs()).sum::<f64>()
+            + s.cin.iter().map(|g| (-g).max(0.0)).sum::<f64>();
+        r.status == QpStatus::Solved && {
+            let mut lin: Vec<f64> = s.ceq.iter().chain(&s.cin).copied().collect();
+            for (k, &(row, c)) in self.structure.iter().enumerate() {
+                lin[row] += s.jac[k] * r.d[c];
+            }
+            let theta_lin = lin[..me].iter().map(|c| c.abs()).sum::<f64>()
+                + lin[me..].iter().map(|g| (-g).max(0.0)).sum::<f64>();
+            theta_lin > (1.0 - 1e-3) * theta
+        }
+    }
+
     /// The scaled KKT residual: stationarity of the Lagrangian with the iterate's
     /// multipliers (bound multipliers only of the variables' real bounds: those of the
     /// trust region are dropped when the step is taken), and complementarity of the
@@ -810,10 +843,19 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
             let Some(xn) = accepted else {
                 // no progress possible along d
                 kkt = self.kkt(&s);
+                let viol = Self::violation(&s);
                 status = if kkt <= self.settings.tol_acceptable
-                    && Self::violation(&s) <= self.settings.tol_acceptable
+                    && viol <= self.settings.tol_acceptable
                 {
                     SqpStatus::Acceptable
+                } else if viol > self.settings.tol_acceptable
+                    && self.infeasibility_stationary(&mut qp, &s)
+                {
+                    let (row, v) = most_violated(&s);
+                    SqpStatus::LocallyInfeasible {
+                        most_violated: p.constraint_name(row),
+                        violation: v,
+                    }
                 } else {
                     SqpStatus::LineSearchFailure
                 };
@@ -919,35 +961,8 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
             }
             if elastic && it > 3 && viol > 1e-3 && alpha < 1e-3 {
                 // short elastic steps suggest infeasibility; the verdict needs a
-                // stationary point of the l1 infeasibility: the linearised violation
-                // cannot be reduced within a wide box (the elastic QP with a vanishing
-                // Hessian and no objective, i.e. its linear programme)
-                let w_lo: Vec<f64> = (0..n).map(|i| (self.lo[i] - s.x[i]).max(-1e3)).collect();
-                let w_hi: Vec<f64> = (0..n).map(|i| (self.hi[i] - s.x[i]).min(1e3)).collect();
-                let hv_small: Vec<f64> = self.hess_values().iter().map(|v| 1e-8 * v).collect();
-                let r = qp.solve_elastic(
-                    &self.hess_entries,
-                    &hv_small,
-                    &vec![0.0; n],
-                    &self.structure,
-                    &s.jac,
-                    &s.ceq,
-                    &s.cin,
-                    &w_lo,
-                    &w_hi,
-                    1.0,
-                );
-                let theta_s = s.ceq.iter().map(|c| c.abs()).sum::<f64>()
-                    + s.cin.iter().map(|g| (-g).max(0.0)).sum::<f64>();
-                let stationary = r.status == QpStatus::Solved && {
-                    let mut lin: Vec<f64> = s.ceq.iter().chain(&s.cin).copied().collect();
-                    for (k, &(row, c)) in self.structure.iter().enumerate() {
-                        lin[row] += s.jac[k] * r.d[c];
-                    }
-                    let theta_lin = lin[..me].iter().map(|c| c.abs()).sum::<f64>()
-                        + lin[me..].iter().map(|g| (-g).max(0.0)).sum::<f64>();
-                    theta_lin > (1.0 - 1e-3) * theta_s
-                };
+                // stationary point of the l1 infeasibility
+                let stationary = self.infeasibility_stationary(&mut qp, &s);
                 if stationary {
                     let (row, v) = most_violated(&s);
                     status = SqpStatus::LocallyInfeasible {
@@ -968,13 +983,14 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
         }
         // a solve that fails after passing through acceptable points (KKT and violation
         // within tol_acceptable) returns the best of them, as `acceptable`, rather than
-        // the failed last iterate
+        // the failed last iterate (an acceptable point also refutes infeasibility)
         let failed = matches!(
             status,
             SqpStatus::IterationLimit
                 | SqpStatus::TimeLimit
                 | SqpStatus::LineSearchFailure
                 | SqpStatus::QpFailure(_)
+                | SqpStatus::LocallyInfeasible { .. }
         );
         if failed {
             if let Some((b, bk)) = best_acceptable.take() {

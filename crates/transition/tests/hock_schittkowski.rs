@@ -181,6 +181,13 @@ fn inconsistent_constraints_are_reported_not_panicked() {
     );
     assert!(!r.status.success());
     assert!(r.violation > 0.5);
+    // the verdict: the linearised violation cannot be reduced there (every point between
+    // the two parallel lines is a minimum of the l1 violation, 2)
+    assert!(
+        matches!(r.status, SqpStatus::LocallyInfeasible { .. }),
+        "{:?}",
+        r.status
+    );
 }
 
 #[test]
@@ -236,4 +243,70 @@ fn cancel_flag_stops_the_solve() {
     assert_eq!(r.status, SqpStatus::Interrupted);
     assert_eq!(seen, 1, "stopped after the first iteration");
     assert_eq!(r.iterations, 2);
+}
+
+/// An HS problem that also gives its Lagrangian, so that the SQP's default Hessian
+/// strategy (element Hessians, here one element: second differences of the whole
+/// Lagrangian, made positive definite) runs instead of BFGS only.
+struct WithLagrangian<'a>(&'a Hs);
+
+impl Nlp for WithLagrangian<'_> {
+    fn n(&self) -> usize {
+        self.0.n()
+    }
+    fn m_eq(&self) -> usize {
+        self.0.m_eq()
+    }
+    fn m_ineq(&self) -> usize {
+        self.0.m_ineq()
+    }
+    fn bounds(&self) -> (Vec<f64>, Vec<f64>) {
+        self.0.bounds()
+    }
+    fn initial_guess(&self) -> Vec<f64> {
+        self.0.initial_guess()
+    }
+    fn objective(&self, x: &[f64]) -> f64 {
+        self.0.objective(x)
+    }
+    fn gradient(&self, x: &[f64], g: &mut [f64]) {
+        self.0.gradient(x, g)
+    }
+    fn constraints(&self, x: &[f64], eq: &mut [f64], ineq: &mut [f64]) {
+        self.0.constraints(x, eq, ineq)
+    }
+    fn jacobian_structure(&self) -> Vec<(usize, usize)> {
+        self.0.jacobian_structure()
+    }
+    fn jacobian_values(&self, x: &[f64], v: &mut [f64]) {
+        self.0.jacobian_values(x, v)
+    }
+    fn element_lagrangian(&self, x: &[f64], _: usize, lambda: &[f64], mu: &[f64]) -> Option<f64> {
+        let (mut e, mut i) = (vec![0.0; self.0.me], vec![0.0; self.0.mi]);
+        (self.0.c)(x, &mut e, &mut i);
+        Some(
+            (self.0.f)(x) + e.iter().zip(lambda).map(|(c, l)| c * l).sum::<f64>()
+                - i.iter().zip(mu).map(|(g, m)| g * m).sum::<f64>(),
+        )
+    }
+}
+
+#[test]
+fn sqp_solves_hock_schittkowski_problems_with_the_default_hessian_strategy() {
+    for p in problems() {
+        let q = WithLagrangian(&p);
+        let r = Sqp::new(&q, SqpSettings::default()).solve(&mut |_| {});
+        let dx =
+            r.x.iter()
+                .zip(&p.x_star)
+                .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        println!("{} (element Hessians): {:?} in {} iterations, f = {:.8} (f* = {:.8}), |x - x*| = {:.2e}", p.name, r.status, r.iterations, r.objective, p.f_star, dx);
+        assert_eq!(r.status, SqpStatus::Optimal, "{}", p.name);
+        assert!(
+            (r.objective - p.f_star).abs() < 1e-5 * (1.0 + p.f_star.abs()),
+            "{}: f = {}",
+            p.name,
+            r.objective
+        );
+    }
 }
