@@ -163,35 +163,22 @@ impl ModelScalar for f64 {
     }
 }
 
-impl ModelScalar for Dual1 {
-    fn evaluate(
-        model: &dyn Dynamics,
-        x: &[Self; 7],
-        u: &[Self; 2],
-    ) -> ([Self; 7], Diagnostics<Self>) {
-        model.derivative_dual(x, u)
-    }
+/// The dual scalars, each through its own [`Dynamics`] method.
+macro_rules! model_scalar {
+    ($($t:ty => $method:ident),*) => {$(
+        impl ModelScalar for $t {
+            fn evaluate(
+                model: &dyn Dynamics,
+                x: &[Self; 7],
+                u: &[Self; 2],
+            ) -> ([Self; 7], Diagnostics<Self>) {
+                model.$method(x, u)
+            }
+        }
+    )*};
 }
 
-impl ModelScalar for Dual4 {
-    fn evaluate(
-        model: &dyn Dynamics,
-        x: &[Self; 7],
-        u: &[Self; 2],
-    ) -> ([Self; 7], Diagnostics<Self>) {
-        model.derivative_dual4(x, u)
-    }
-}
-
-impl ModelScalar for Dual2 {
-    fn evaluate(
-        model: &dyn Dynamics,
-        x: &[Self; 7],
-        u: &[Self; 2],
-    ) -> ([Self; 7], Diagnostics<Self>) {
-        model.derivative_dual2(x, u)
-    }
-}
+model_scalar!(Dual1 => derivative_dual, Dual4 => derivative_dual4, Dual2 => derivative_dual2);
 
 /// Exact first derivatives of the model at one state and control.
 #[derive(Debug, Clone, PartialEq)]

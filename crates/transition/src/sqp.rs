@@ -355,8 +355,7 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
         let mut cin = vec![0.0; p.m_ineq()];
         p.constraints(x, &mut ceq, &mut cin);
         self.eval_time += t0.elapsed().as_secs_f64();
-        let v = ceq.iter().map(|c| c.abs()).sum::<f64>()
-            + cin.iter().map(|g| (-g).max(0.0)).sum::<f64>();
+        let v = l1_violation(&ceq, &cin);
         let finite = f.is_finite() && v.is_finite();
         (f, v, finite)
     }
@@ -480,15 +479,13 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
             &w_hi,
             1.0,
         );
-        let theta = s.ceq.iter().map(|c| c.abs()).sum::<f64>()
-            + s.cin.iter().map(|g| (-g).max(0.0)).sum::<f64>();
+        let theta = l1_violation(&s.ceq, &s.cin);
         r.status == QpStatus::Solved && {
             let mut lin: Vec<f64> = s.ceq.iter().chain(&s.cin).copied().collect();
             for (k, &(row, c)) in self.structure.iter().enumerate() {
                 lin[row] += s.jac[k] * r.d[c];
             }
-            let theta_lin = lin[..me].iter().map(|c| c.abs()).sum::<f64>()
-                + lin[me..].iter().map(|g| (-g).max(0.0)).sum::<f64>();
+            let theta_lin = l1_violation(&lin[..me], &lin[me..]);
             theta_lin > (1.0 - 1e-3) * theta
         }
     }
@@ -604,9 +601,7 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
         );
         let mut nu = 1.0f64;
         let mut filter: Vec<(f64, f64)> = Vec::new();
-        let theta_ref = (s.ceq.iter().map(|c| c.abs()).sum::<f64>()
-            + s.cin.iter().map(|g| (-g).max(0.0)).sum::<f64>())
-        .max(1.0);
+        let theta_ref = l1_violation(&s.ceq, &s.cin).max(1.0);
         let mut status = SqpStatus::IterationLimit;
         let mut iterations = 0;
         let finish =
@@ -730,8 +725,7 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
             // filter line search (Fletcher-Leyffer; Waechter-Biegler's switching rule):
             // a trial point is accepted if the filter does not dominate it and it reduces
             // either the violation theta (l1) or, in f-type iterations, the objective (Armijo)
-            let theta0 = s.ceq.iter().map(|c| c.abs()).sum::<f64>()
-                + s.cin.iter().map(|g| (-g).max(0.0)).sum::<f64>();
+            let theta0 = l1_violation(&s.ceq, &s.cin);
             let f0 = s.f;
             let gd: f64 = s.grad.iter().zip(&d).map(|(a, b)| a * b).sum();
             let (theta_min, theta_max) = (1e-4 * theta_ref, 1e4 * theta_ref);
@@ -741,10 +735,7 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
                     if !finite || v > theta_max {
                         return None;
                     }
-                    if filter
-                        .iter()
-                        .any(|&(tj, fj)| !(v < (1.0 - 1e-5) * tj || f < fj - 1e-5 * tj))
-                    {
+                    if filter_rejects(filter, v, f) {
                         return None;
                     }
                     let switching = gd < 0.0 && alpha * (-gd).powf(2.3) > theta0.powf(1.1);
@@ -824,10 +815,7 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
                         .collect();
                     let (fr, vr, fin) = self.merit_parts(&xr);
                     // accepted only if it reduces theta and the filter accepts it
-                    let in_filter = filter
-                        .iter()
-                        .any(|&(tj, fj)| !(vr < (1.0 - 1e-5) * tj || fr < fj - 1e-5 * tj));
-                    if fin && vr < (1.0 - 1e-5) * theta0 && !in_filter {
+                    if fin && vr < (1.0 - 1e-5) * theta0 && !filter_rejects(&filter, vr, fr) {
                         filter.push((theta0, f0));
                         accepted = Some((xr, true));
                         alpha = 1.0;
@@ -1008,6 +996,19 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
             (self.eval_time, self.hess_time),
         )
     }
+}
+
+/// The l1 constraint violation `|c|_1 + |min(g, 0)|_1`.
+fn l1_violation(ceq: &[f64], cin: &[f64]) -> f64 {
+    ceq.iter().map(|c| c.abs()).sum::<f64>() + cin.iter().map(|g| (-g).max(0.0)).sum::<f64>()
+}
+
+/// Whether a point of violation `v` and objective `f` is dominated by (not acceptable
+/// to) the filter's entries, with their envelope margins.
+fn filter_rejects(filter: &[(f64, f64)], v: f64, f: f64) -> bool {
+    filter
+        .iter()
+        .any(|&(tj, fj)| !(v < (1.0 - 1e-5) * tj || f < fj - 1e-5 * tj))
 }
 
 fn most_violated(s: &State) -> (usize, f64) {

@@ -1,6 +1,6 @@
 //! The SQP solver on standard small NLPs with known optima (Hock & Schittkowski).
 use tailsit_transition::nlp::{fd_jacobian_values, Nlp};
-use tailsit_transition::{Sqp, SqpSettings, SqpStatus};
+use tailsit_transition::{Sqp, SqpResult, SqpSettings, SqpStatus};
 
 struct Hs {
     name: &'static str,
@@ -132,20 +132,25 @@ fn problems() -> Vec<Hs> {
 fn sqp_solves_hock_schittkowski_problems() {
     for p in problems() {
         let r = Sqp::new(&p, SqpSettings::default()).solve(&mut |_| {});
-        let dx =
-            r.x.iter()
-                .zip(&p.x_star)
-                .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
-        println!("{}: {:?} in {} iterations, f = {:.8} (f* = {:.8}), |x - x*| = {:.2e}, violation {:.1e}", p.name, r.status, r.iterations, r.objective, p.f_star, dx, r.violation);
-        assert_eq!(r.status, SqpStatus::Optimal, "{}", p.name);
-        assert!(
-            (r.objective - p.f_star).abs() < 1e-5 * (1.0 + p.f_star.abs()),
-            "{}: f = {}",
-            p.name,
-            r.objective
-        );
-        assert!(dx < 1e-4, "{}: x = {:?}", p.name, r.x);
+        assert_solves(&p, &r, "BFGS");
     }
+}
+
+/// The solve ended optimal at the known optimum (objective and point).
+fn assert_solves(p: &Hs, r: &SqpResult, how: &str) {
+    let dx =
+        r.x.iter()
+            .zip(&p.x_star)
+            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+    println!("{} ({how}): {:?} in {} iterations, f = {:.8} (f* = {:.8}), |x - x*| = {:.2e}, violation {:.1e}", p.name, r.status, r.iterations, r.objective, p.f_star, dx, r.violation);
+    assert_eq!(r.status, SqpStatus::Optimal, "{}", p.name);
+    assert!(
+        (r.objective - p.f_star).abs() < 1e-5 * (1.0 + p.f_star.abs()),
+        "{}: f = {}",
+        p.name,
+        r.objective
+    );
+    assert!(dx < 1e-4, "{}: x = {:?}", p.name, r.x);
 }
 
 #[test]
@@ -296,17 +301,6 @@ fn sqp_solves_hock_schittkowski_problems_with_the_default_hessian_strategy() {
     for p in problems() {
         let q = WithLagrangian(&p);
         let r = Sqp::new(&q, SqpSettings::default()).solve(&mut |_| {});
-        let dx =
-            r.x.iter()
-                .zip(&p.x_star)
-                .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
-        println!("{} (element Hessians): {:?} in {} iterations, f = {:.8} (f* = {:.8}), |x - x*| = {:.2e}", p.name, r.status, r.iterations, r.objective, p.f_star, dx);
-        assert_eq!(r.status, SqpStatus::Optimal, "{}", p.name);
-        assert!(
-            (r.objective - p.f_star).abs() < 1e-5 * (1.0 + p.f_star.abs()),
-            "{}: f = {}",
-            p.name,
-            r.objective
-        );
+        assert_solves(&p, &r, "element Hessians");
     }
 }
