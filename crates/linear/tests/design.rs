@@ -1,0 +1,101 @@
+//! The design summary of the reference vehicle against the design checks written in
+//! its file's comments (data/vehicles/reference.toml): geometry, thrust-to-weight,
+//! hover throttle, and the static margin. The file's textbook estimate of the static
+//! margin (16 % c, from V_H, a_t/a_w and d eps/d alpha) does not hold in the model,
+//! and the comment says why and gives the model's values; the summary, which
+//! computes the margin from the model (neutral point where dM/d alpha = 0 with thrust
+//! held), must reproduce those stated values to 1.5 % c.
+use tailsit_aero::HldConfig;
+use tailsit_dynamics::Vehicle;
+use tailsit_linear::design::{design_summary, DesignSettings};
+use tailsit_linear::ModeKind;
+
+#[test]
+fn reference_vehicle_summary_matches_its_design_checks() {
+    let v = Vehicle::reference(HldConfig::None).unwrap();
+    let d = design_summary(&v, &DesignSettings::default()).unwrap();
+    approx::assert_relative_eq!(d.aspect_ratio, 4.0, max_relative = 1e-12);
+    assert!(
+        (d.wing_loading_n_m2 - 78.0).abs() < 0.5,
+        "{}",
+        d.wing_loading_n_m2
+    );
+    assert!((d.tail_volume - 0.62).abs() < 0.005, "{}", d.tail_volume);
+    // comment: T/W 2.3 (direct BEMT); the summary uses the vehicle's metamodel
+    assert!(
+        (d.thrust_to_weight - 2.3).abs() < 0.05,
+        "{}",
+        d.thrust_to_weight
+    );
+    assert!(d.static_thrust_in_model_range);
+    // comment: hover trims at 5.9 V, theta 79 deg
+    assert!(
+        (d.hover_throttle_v - 5.9).abs() < 0.1,
+        "{}",
+        d.hover_throttle_v
+    );
+    assert!(
+        (d.hover_pitch_deg - 79.0).abs() < 1.0,
+        "{}",
+        d.hover_pitch_deg
+    );
+    // comment: the model's margin is 20 % at 16 m/s and 29..30 % at 18..20 m/s
+    let sm = |s: f64| {
+        d.static_margin
+            .iter()
+            .find(|m| (m.airspeed_m_s - s).abs() < 1e-9)
+            .unwrap_or_else(|| panic!("no margin at {s}: {:?}", d.static_margin))
+            .static_margin
+    };
+    assert!((sm(16.0) - 0.20).abs() < 0.015, "{}", sm(16.0));
+    assert!((sm(18.0) - 0.29).abs() < 0.015, "{}", sm(18.0));
+    assert!((sm(20.0) - 0.30).abs() < 0.015, "{}", sm(20.0));
+    let textbook = 0.16;
+    assert!(
+        (sm(20.0) - textbook).abs() > 0.1,
+        "the comment's explanation would be stale"
+    );
+    // Fig. 2's clean stall band (declared constraint of the reconstruction): level
+    // flight infeasible somewhere in 4..8 m/s, and the gap reported
+    assert!(!d.level_range_continuous);
+    assert!(
+        d.level_gaps_m_s.iter().any(|g| g[0] < 8.0 && g[1] > 4.0),
+        "{:?}",
+        d.level_gaps_m_s
+    );
+    // the table starts where the free wing flies
+    assert!(d.static_margin[0].airspeed_m_s >= d.free_wing_stall_speed_m_s);
+    // the modes the summary reports: hover unstable, cruise stable
+    assert!(d
+        .hover_modes
+        .iter()
+        .any(|m| m.kind == ModeKind::HoverPitchDivergence));
+    assert!(d
+        .cruise_modes
+        .iter()
+        .any(|m| m.kind == ModeKind::ShortPeriod));
+    // glide: faster than the free wing's stall, descending
+    assert!(d.best_glide_ratio > 1.0 && d.best_glide_gamma_deg < 0.0);
+    assert!(d.best_glide_speed_m_s >= d.free_wing_stall_speed_m_s);
+    println!("{d:#?}");
+}
+
+#[test]
+fn glide_ratio_is_lift_over_drag_of_the_glide_trim() {
+    // at the best glide the flight-path angle is -atan(D/L): the summary's ratio and
+    // angle are one number
+    let v = Vehicle::reference(HldConfig::Flaps).unwrap();
+    let d = design_summary(&v, &DesignSettings::default()).unwrap();
+    approx::assert_relative_eq!(
+        d.best_glide_ratio,
+        -1.0 / d.best_glide_gamma_deg.to_radians().tan(),
+        max_relative = 1e-12
+    );
+    assert_eq!(d.hld, "flaps");
+    assert!(DesignSettings {
+        airspeed_max_m_s: 0.5,
+        ..Default::default()
+    }
+    .validate()
+    .is_err());
+}
