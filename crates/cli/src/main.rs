@@ -18,12 +18,14 @@ macro_rules! say {
 }
 
 mod common;
+mod linear;
 mod reproduce;
 mod simulate;
 mod transition;
 mod trim;
 mod vehicle;
 
+use linear::{run_design, run_linearize, run_stability, DesignArgs, LinearizeArgs, StabilityArgs};
 use reproduce::{run_reproduce, ReproduceArgs};
 use simulate::{run_sim, SimArgs};
 use transition::{run_transition, TransitionArgs};
@@ -45,6 +47,12 @@ enum Cmd {
     Simulate(SimArgs),
     /// Optimal outbound or inbound transition (Section V of the paper), by SQP.
     Transition(TransitionArgs),
+    /// The state-space model at one trim point: A, B, the modes, controllability, an LQR gain.
+    Linearize(LinearizeArgs),
+    /// The least stable mode over the trim envelope, and the modes along level flight.
+    Stability(StabilityArgs),
+    /// The design summary of a vehicle: geometry, margins, thrust, speeds, glide, modes.
+    Design(DesignArgs),
     /// The paper's whole analysis: figures, data and a findings table in DIR/report.md.
     Reproduce(ReproduceArgs),
     /// Show a vehicle file resolved, or start a new design from the reference vehicle.
@@ -77,6 +85,9 @@ fn main() -> ExitCode {
         Cmd::Trim(a) => run_trim(a),
         Cmd::Simulate(a) => run_sim(a),
         Cmd::Transition(a) => run_transition(a),
+        Cmd::Linearize(a) => run_linearize(a),
+        Cmd::Stability(a) => run_stability(a),
+        Cmd::Design(a) => run_design(a),
         Cmd::Reproduce(a) => run_reproduce(a),
         Cmd::Vehicle(c) => run_vehicle(c),
     };

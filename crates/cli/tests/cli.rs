@@ -665,3 +665,121 @@ fn no_library_source_compiles_a_checkout_path_in() {
         "{text}"
     );
 }
+
+#[test]
+fn linearize_prints_the_model_and_writes_json() {
+    let json = tmp("lin.json");
+    let out = bin()
+        .args(["linearize", "--v", "16", "--gamma", "0", "--json"])
+        .arg(&json)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for needle in [
+        "A:",
+        "B:",
+        "short_period",
+        "phugoid",
+        "motor_lag",
+        "controllable",
+        "K:",
+    ] {
+        assert!(stdout.contains(needle), "'{needle}' not in {stdout}");
+    }
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(doc["a"].as_array().unwrap().len(), 6);
+    assert_eq!(doc["b"][0].as_array().unwrap().len(), 2);
+    assert_eq!(doc["states"][4], "h_m");
+    assert!(doc["modes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .any(|m| m["kind"] == "short_period"));
+    assert_eq!(doc["controllability"]["rank"], 6);
+    assert_eq!(doc["lqr"]["k"].as_array().unwrap().len(), 2);
+    // reduced model: five states
+    let out = bin()
+        .args(["linearize", "--v", "0", "--reduced"])
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success());
+    assert!(
+        stdout.contains("motor residualised") && stdout.contains("hover_pitch_divergence"),
+        "{stdout}"
+    );
+    // bad input: exit 2, one line; no trim: exit 1
+    let out = bin().args(["linearize", "--v", "-2"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let out = bin()
+        .args(["linearize", "--v", "20", "--gamma", "-80"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no trim"));
+}
+
+#[test]
+fn stability_and_design_write_their_files() {
+    let (csv, svg, locus, json) = (tmp("st.csv"), tmp("st.svg"), tmp("loc.svg"), tmp("d.json"));
+    let out = bin()
+        .args(["stability", "--v-step", "2", "--gamma-step", "15", "--csv"])
+        .arg(&csv)
+        .arg("--plot")
+        .arg(&svg)
+        .arg("--locus-plot")
+        .arg(&locus)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(header[3], "max_real_1_s");
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 11 * 13);
+    assert!(rows.iter().all(|r| r.len() == header.len()));
+    // hover rows: unstable wherever feasible
+    assert!(rows
+        .iter()
+        .filter(|r| r[0] == "0" && r[2] == "true")
+        .all(|r| r[3].parse::<f64>().unwrap() > 0.0));
+    for p in [&svg, &locus] {
+        let s = std::fs::read_to_string(p).unwrap();
+        assert!(s.starts_with("<svg") && s.trim_end().ends_with("</svg>"));
+    }
+    let out = bin()
+        .args(["design", "--hld", "slats", "--json"])
+        .arg(&json)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for needle in [
+        "wing loading",
+        "static margin",
+        "thrust/weight",
+        "glide",
+        "hover modes",
+    ] {
+        assert!(stdout.contains(needle), "'{needle}' not in {stdout}");
+    }
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(doc["hld"], "slats");
+    assert!(doc["static_margin"].as_array().unwrap().len() >= 3);
+}

@@ -299,3 +299,134 @@ pub fn write_transition_csv(
     }
     Ok(())
 }
+
+/// Columns of the stability-map CSV (`tailsit stability --csv`).
+pub fn stability_columns() -> [&'static str; 8] {
+    [
+        "airspeed_m_s",
+        "gamma_deg",
+        "feasible",
+        "max_real_1_s",
+        "least_stable_imag_rad_s",
+        "least_stable_mode",
+        "unstable_modes",
+        "regime",
+    ]
+}
+
+/// Writes a stability map as CSV (one row per grid point; empty fields where a point
+/// was not linearised).
+pub fn write_stability_csv(
+    w: &mut impl Write,
+    map: &tailsit_linear::StabilityMap,
+) -> std::io::Result<()> {
+    writeln!(w, "{}", stability_columns().join(","))?;
+    let num = |v: f64| Field::Num(Some(v).filter(|v| v.is_finite())).to_csv();
+    for p in &map.points {
+        writeln!(
+            w,
+            "{},{},{},{},{},{},{},{}",
+            num(p.airspeed_m_s),
+            num(p.gamma_deg),
+            p.feasible,
+            num(p.max_real_1_s),
+            num(p.least_stable_imag_rad_s),
+            p.least_stable.map(|k| k.name()).unwrap_or(""),
+            if p.max_real_1_s.is_finite() {
+                p.unstable_modes.to_string()
+            } else {
+                String::new()
+            },
+            p.regime.map(|r| r.name()).unwrap_or(""),
+        )?;
+    }
+    Ok(())
+}
+
+/// The design summary as the lines `tailsit design` prints (and the report shows).
+pub fn design_lines(d: &tailsit_linear::DesignSummary) -> Vec<String> {
+    let f = |x: f64, p: usize| {
+        if x.is_finite() {
+            format!("{x:.p$}")
+        } else {
+            "-".to_string()
+        }
+    };
+    let mut out = vec![
+        format!("design summary: {} with {}", d.vehicle, d.hld),
+        format!(
+            "mass {} kg, weight {} N; wing span {} m, area {} m^2, aspect ratio {}, wing loading {} N/m^2",
+            f(d.mass_kg, 3), f(d.weight_n, 2), f(d.wing_span_m, 3), f(d.wing_area_m2, 4),
+            f(d.aspect_ratio, 2), f(d.wing_loading_n_m2, 1)
+        ),
+        format!("horizontal-tail volume {}", f(d.tail_volume, 3)),
+        format!(
+            "static thrust at full throttle {} N (thrust/weight {}{})",
+            f(d.static_thrust_n, 2),
+            f(d.thrust_to_weight, 2),
+            if d.static_thrust_in_model_range { "" } else { ", outside the propeller model's range" }
+        ),
+        format!(
+            "hover: throttle {} V, {} A per motor, {} W, pitch {} deg",
+            f(d.hover_throttle_v, 3), f(d.hover_current_a, 2), f(d.hover_power_w, 1), f(d.hover_pitch_deg, 2)
+        ),
+        format!(
+            "level flight feasible from {} to {} m/s{}",
+            f(d.level_speed_range_m_s[0], 2),
+            f(d.level_speed_range_m_s[1], 2),
+            if d.level_gaps_m_s.is_empty() {
+                ", at every step".to_string()
+            } else {
+                format!(
+                    ", not at {}",
+                    d.level_gaps_m_s.iter().map(|g| format!("{}..{} m/s", g[0], g[1])).collect::<Vec<_>>().join(", ")
+                )
+            }
+        ),
+        format!("free-wing stall speed in level flight {} m/s", f(d.free_wing_stall_speed_m_s, 2)),
+        format!(
+            "best power-off glide (propellers folded): L/D {} at {} m/s (gamma {} deg)",
+            f(d.best_glide_ratio, 2), f(d.best_glide_speed_m_s, 2), f(d.best_glide_gamma_deg, 2)
+        ),
+        "static margin along level flight (neutral point where dM/d alpha = 0, thrust held):".to_string(),
+    ];
+    for m in &d.static_margin {
+        out.push(format!(
+            "  {:>6} m/s: {:>7} % c (neutral point {} m behind the CG)",
+            f(m.airspeed_m_s, 2),
+            f(100.0 * m.static_margin, 1),
+            f(m.neutral_point_aft_of_cg_m, 4)
+        ));
+    }
+    let modes = |title: String, ms: &[tailsit_linear::Mode], out: &mut Vec<String>| {
+        out.push(title);
+        for m in ms
+            .iter()
+            .filter(|m| m.kind != tailsit_linear::ModeKind::AltitudeNeutral)
+        {
+            out.push(format!(
+                "  {:<24} lambda {:>9.4} {:+9.4}i  wn {:>7.3} rad/s  zeta {:>6}  {}",
+                m.kind.name(),
+                m.real_1_s,
+                m.imag_rad_s,
+                m.natural_frequency_rad_s,
+                f(m.damping_ratio, 3),
+                if m.unstable() {
+                    format!("doubles in {} s", f(m.time_to_double_s, 2))
+                } else {
+                    format!("halves in {} s", f(m.time_to_half_s, 2))
+                }
+            ));
+        }
+    };
+    modes("hover modes:".into(), &d.hover_modes, &mut out);
+    modes(
+        format!(
+            "modes in fast level flight ({} m/s):",
+            f(d.cruise_airspeed_m_s, 2)
+        ),
+        &d.cruise_modes,
+        &mut out,
+    );
+    out
+}

@@ -1,6 +1,7 @@
 //! The trim-envelope figure of the paper (Fig. 2 and 3): a polar plot with the
 //! airspeed V as the radius and the flight-path angle gamma as the angle, light
 //! contours of the trimmed pitch attitude theta, and the constraint lines.
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use std::path::Path;
 use tailsit_trim::constraints::ConstraintKind;
@@ -16,30 +17,138 @@ fn polar(v: f64, g_deg: f64) -> (f64, f64) {
     (v * g.cos(), v * g.sin())
 }
 
+type Polar<'a, 'b> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+fn de(e: plotters::drawing::DrawingAreaErrorKind<std::io::Error>) -> PlotError {
+    PlotError(e.to_string())
+}
+
+/// The polar axes of Fig. 2/3 on a drawing area: V as radius, gamma as angle.
+fn polar_chart<'a, 'b>(
+    root: &'a DrawingArea<SVGBackend<'b>, plotters::coord::Shift>,
+    title: &str,
+    vmax: f64,
+) -> Result<Polar<'a, 'b>, PlotError> {
+    let pad = 0.08 * vmax;
+    let mut chart = ChartBuilder::on(root)
+        .caption(title, ("sans-serif", 20))
+        .margin(15)
+        .x_label_area_size(35)
+        .y_label_area_size(45)
+        .build_cartesian_2d(-pad..vmax + pad, -(vmax + pad)..vmax + pad)
+        .map_err(de)?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc("V cos(gamma), m/s (horizontal)")
+        .y_desc("V sin(gamma), m/s (vertical)")
+        .draw()
+        .map_err(de)?;
+    Ok(chart)
+}
+
+/// Arcs of constant airspeed and rays of constant flight-path angle.
+fn polar_grid(chart: &mut Polar, vmax: f64) -> Result<(), PlotError> {
+    let pad = 0.08 * vmax;
+    let grey = RGBColor(200, 200, 200);
+    let step = if vmax > 12.0 { 5.0 } else { 2.0 };
+    let mut r = step;
+    while r <= vmax + 1e-9 {
+        let arc: Vec<(f64, f64)> = (0..=180).map(|k| polar(r, -90.0 + k as f64)).collect();
+        chart
+            .draw_series(LineSeries::new(arc, grey.stroke_width(1)))
+            .map_err(de)?;
+        chart
+            .draw_series(std::iter::once(Text::new(
+                format!("{r} m/s"),
+                polar(r, -2.0),
+                ("sans-serif", 11)
+                    .into_font()
+                    .color(&RGBColor(120, 120, 120)),
+            )))
+            .map_err(de)?;
+        r += step;
+    }
+    for g in (-90..=90).step_by(30) {
+        chart
+            .draw_series(LineSeries::new(
+                vec![(0.0, 0.0), polar(vmax, g as f64)],
+                grey.stroke_width(1),
+            ))
+            .map_err(de)?;
+        chart
+            .draw_series(std::iter::once(Text::new(
+                format!("{g} deg"),
+                polar(vmax + 0.4 * pad, g as f64),
+                ("sans-serif", 11),
+            )))
+            .map_err(de)?;
+    }
+    Ok(())
+}
+
+/// The constraint lines of Fig. 2/3, with legend entries.
+fn constraint_lines(chart: &mut Polar, grid: &GridSummary) -> Result<(), PlotError> {
+    let lines = [
+        (
+            ConstraintKind::FullThrottle,
+            RGBColor(180, 30, 30),
+            2,
+            "full throttle",
+        ),
+        (
+            ConstraintKind::ZeroThrust,
+            RGBColor(60, 120, 220),
+            2,
+            "zero thrust",
+        ),
+        (
+            ConstraintKind::ImmersedWingStall,
+            BLACK,
+            3,
+            "immersed-wing stall",
+        ),
+        (
+            ConstraintKind::TailStall,
+            RGBColor(230, 140, 20),
+            1,
+            "tail stall (+-15 deg)",
+        ),
+    ];
+    for (k, col, w, label) in lines {
+        let segs = grid.constraint_line(k);
+        chart
+            .draw_series(segs.iter().map(|s| {
+                PathElement::new(
+                    vec![polar(s[0].0, s[0].1), polar(s[1].0, s[1].1)],
+                    col.stroke_width(w),
+                )
+            }))
+            .map_err(de)?
+            .label(label)
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(w)));
+    }
+    Ok(())
+}
+
+fn legend<'a, 'b: 'a>(chart: &mut Polar<'a, 'b>) -> Result<(), PlotError> {
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperLeft)
+        .background_style(WHITE.mix(0.9))
+        .border_style(BLACK)
+        .draw()
+        .map_err(de)
+}
+
 /// Renders the envelope figure into an SVG string.
 pub fn trim_envelope_svg(grid: &GridSummary, title: &str) -> Result<String, PlotError> {
     let mut buf = String::new();
     {
         let vmax = grid.settings.airspeed_m_s[1].max(1.0);
         let root = SVGBackend::with_string(&mut buf, (760, 900)).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| PlotError(e.to_string()))?;
-        let pad = 0.08 * vmax;
-        let mut chart = ChartBuilder::on(&root)
-            .caption(title, ("sans-serif", 20))
-            .margin(15)
-            .x_label_area_size(35)
-            .y_label_area_size(45)
-            .build_cartesian_2d(-pad..vmax + pad, -(vmax + pad)..vmax + pad)
-            .map_err(|e| PlotError(e.to_string()))?;
-        chart
-            .configure_mesh()
-            .disable_mesh()
-            .x_desc("V cos(gamma), m/s (horizontal)")
-            .y_desc("V sin(gamma), m/s (vertical)")
-            .draw()
-            .map_err(|e| PlotError(e.to_string()))?;
-        let e =
-            |e: plotters::drawing::DrawingAreaErrorKind<std::io::Error>| PlotError(e.to_string());
+        root.fill(&WHITE).map_err(de)?;
+        let mut chart = polar_chart(&root, title, vmax)?;
         // feasible points
         let feas: Vec<(f64, f64)> = grid
             .feasible_sample
@@ -51,42 +160,8 @@ pub fn trim_envelope_svg(grid: &GridSummary, title: &str) -> Result<String, Plot
                 feas.iter()
                     .map(|p| Circle::new(*p, 1, RGBColor(200, 235, 200).filled())),
             )
-            .map_err(e)?;
-        // polar grid
-        let grey = RGBColor(200, 200, 200);
-        let step = if vmax > 12.0 { 5.0 } else { 2.0 };
-        let mut r = step;
-        while r <= vmax + 1e-9 {
-            let arc: Vec<(f64, f64)> = (0..=180).map(|k| polar(r, -90.0 + k as f64)).collect();
-            chart
-                .draw_series(LineSeries::new(arc, grey.stroke_width(1)))
-                .map_err(e)?;
-            chart
-                .draw_series(std::iter::once(Text::new(
-                    format!("{r} m/s"),
-                    polar(r, -2.0),
-                    ("sans-serif", 11)
-                        .into_font()
-                        .color(&RGBColor(120, 120, 120)),
-                )))
-                .map_err(e)?;
-            r += step;
-        }
-        for g in (-90..=90).step_by(30) {
-            chart
-                .draw_series(LineSeries::new(
-                    vec![(0.0, 0.0), polar(vmax, g as f64)],
-                    grey.stroke_width(1),
-                ))
-                .map_err(e)?;
-            chart
-                .draw_series(std::iter::once(Text::new(
-                    format!("{g} deg"),
-                    polar(vmax + 0.4 * pad, g as f64),
-                    ("sans-serif", 11),
-                )))
-                .map_err(e)?;
-        }
+            .map_err(de)?;
+        polar_grid(&mut chart, vmax)?;
         // theta contours
         let light = RGBColor(150, 170, 220);
         for (th, segs) in &grid.theta_contours {
@@ -97,7 +172,7 @@ pub fn trim_envelope_svg(grid: &GridSummary, title: &str) -> Result<String, Plot
                         light.stroke_width(1),
                     )
                 }))
-                .map_err(e)?;
+                .map_err(de)?;
             if let Some(s) = segs.iter().max_by(|a, b| a[0].0.total_cmp(&b[0].0)) {
                 chart
                     .draw_series(std::iter::once(Text::new(
@@ -105,73 +180,172 @@ pub fn trim_envelope_svg(grid: &GridSummary, title: &str) -> Result<String, Plot
                         polar(s[0].0, s[0].1),
                         ("sans-serif", 10).into_font().color(&light),
                     )))
-                    .map_err(e)?;
+                    .map_err(de)?;
             }
         }
-        // constraint lines
-        let lines = [
-            (
-                ConstraintKind::FullThrottle,
-                RGBColor(180, 30, 30),
-                2,
-                "full throttle",
-            ),
-            (
-                ConstraintKind::ZeroThrust,
-                RGBColor(60, 120, 220),
-                2,
-                "zero thrust",
-            ),
-            (
-                ConstraintKind::ImmersedWingStall,
-                BLACK,
-                3,
-                "immersed-wing stall",
-            ),
-            (
-                ConstraintKind::TailStall,
-                RGBColor(230, 140, 20),
-                1,
-                "tail stall (+-15 deg)",
-            ),
-        ];
-        for (k, col, w, label) in lines {
-            let segs = grid.constraint_line(k);
-            chart
-                .draw_series(segs.iter().map(|s| {
-                    PathElement::new(
-                        vec![polar(s[0].0, s[0].1), polar(s[1].0, s[1].1)],
-                        col.stroke_width(w),
-                    )
-                }))
-                .map_err(e)?
-                .label(label)
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(w))
-                });
-        }
+        constraint_lines(&mut chart, grid)?;
         chart
             .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())
-            .map_err(e)?
+            .map_err(de)?
             .label("feasible trim")
             .legend(|(x, y)| Circle::new((x + 10, y), 3, RGBColor(160, 215, 160).filled()));
         chart
             .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())
-            .map_err(e)?
+            .map_err(de)?
             .label("trimmed pitch attitude theta, deg")
             .legend(move |(x, y)| {
                 PathElement::new(vec![(x, y), (x + 20, y)], light.stroke_width(1))
             });
+        legend(&mut chart)?;
+        root.present().map_err(|e| PlotError(e.to_string()))?;
+    }
+    Ok(buf)
+}
+
+/// Colour of a growth rate: blue (stable) through white to red (unstable), saturating
+/// at `+-scale` 1/s.
+fn growth_colour(re: f64, scale: f64) -> RGBColor {
+    let t = (re / scale).clamp(-1.0, 1.0);
+    let mix = |a: u8, b: u8, f: f64| (a as f64 + (b as f64 - a as f64) * f).round() as u8;
+    if t >= 0.0 {
+        RGBColor(mix(245, 200, t), mix(245, 20, t), mix(245, 20, t))
+    } else {
+        RGBColor(mix(245, 30, -t), mix(245, 80, -t), mix(245, 200, -t))
+    }
+}
+
+/// The stability map: per feasible trim point the real part of the least stable
+/// eigenvalue (colour; the neutral altitude mode left out) on the polar axes of
+/// Fig. 2/3, with the envelope's constraint lines.
+pub fn stability_map_svg(
+    grid: &GridSummary,
+    map: &tailsit_linear::StabilityMap,
+    title: &str,
+) -> Result<String, PlotError> {
+    let mut buf = String::new();
+    {
+        let vmax = grid.settings.airspeed_m_s[1].max(1.0);
+        let root = SVGBackend::with_string(&mut buf, (760, 900)).into_drawing_area();
+        root.fill(&WHITE).map_err(de)?;
+        let mut chart = polar_chart(&root, title, vmax)?;
+        let scale = 2.0;
+        let dot =
+            (600.0 / (vmax / grid.settings.airspeed_step_m_s.max(1e-3))).clamp(1.0, 4.0) as i32;
         chart
-            .configure_series_labels()
+            .draw_series(map.linearised().map(|p| {
+                Circle::new(
+                    polar(p.airspeed_m_s, p.gamma_deg),
+                    dot,
+                    growth_colour(p.max_real_1_s, scale).filled(),
+                )
+            }))
+            .map_err(de)?;
+        polar_grid(&mut chart, vmax)?;
+        constraint_lines(&mut chart, grid)?;
+        for (re, label) in [
+            (-scale, "least stable Re(lambda) <= -2 1/s"),
+            (-0.5 * scale, "-1 1/s"),
+            (0.0, "0 (neutral)"),
+            (0.5 * scale, "+1 1/s"),
+            (scale, ">= +2 1/s (unstable)"),
+        ] {
+            let c = growth_colour(re, scale);
+            chart
+                .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())
+                .map_err(de)?
+                .label(label)
+                .legend(move |(x, y)| Circle::new((x + 10, y), 4, c.filled()));
+        }
+        legend(&mut chart)?;
+        root.present().map_err(|e| PlotError(e.to_string()))?;
+    }
+    Ok(buf)
+}
+
+/// The eigenvalues along the level-flight line in the complex plane, coloured by
+/// airspeed (a root-locus style figure), the motor lag and the neutral altitude mode
+/// included; the imaginary axis is drawn.
+pub fn level_locus_svg(
+    locus: &[tailsit_linear::LocusPoint],
+    title: &str,
+) -> Result<String, PlotError> {
+    let mut buf = String::new();
+    {
+        let root = SVGBackend::with_string(&mut buf, (900, 600)).into_drawing_area();
+        root.fill(&WHITE).map_err(de)?;
+        let pts: Vec<(f64, f64, f64)> = locus
+            .iter()
+            .flat_map(|l| {
+                l.modes.iter().flat_map(move |m| {
+                    let a = (l.airspeed_m_s, m.real_1_s, m.imag_rad_s);
+                    let b = (l.airspeed_m_s, m.real_1_s, -m.imag_rad_s);
+                    if m.oscillatory() {
+                        vec![a, b]
+                    } else {
+                        vec![a]
+                    }
+                })
+            })
+            .collect();
+        if pts.is_empty() {
+            return Err(PlotError("level-flight locus: no linearised point".into()));
+        }
+        let vmax = pts.iter().map(|p| p.0).fold(1e-9, f64::max);
+        let x0 = pts.iter().map(|p| p.1).fold(0.0, f64::min) * 1.05 - 0.5;
+        let x1 = pts.iter().map(|p| p.1).fold(0.0, f64::max) * 1.05 + 0.5;
+        let y1 = pts.iter().map(|p| p.2.abs()).fold(1.0, f64::max) * 1.05;
+        let mut c = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 18))
+            .margin(10)
+            .x_label_area_size(35)
+            .y_label_area_size(55)
+            .build_cartesian_2d(x0..x1, -y1..y1)
+            .map_err(de)?;
+        c.configure_mesh()
+            .x_desc("Re(lambda), 1/s")
+            .y_desc("Im(lambda), rad/s")
+            .draw()
+            .map_err(de)?;
+        c.draw_series(LineSeries::new(
+            vec![(0.0, -y1), (0.0, y1)],
+            BLACK.stroke_width(1),
+        ))
+        .map_err(de)?;
+        let col = |v: f64| {
+            let t = v / vmax;
+            RGBColor(
+                (40.0 + 200.0 * t) as u8,
+                (60.0 + 40.0 * (1.0 - t)) as u8,
+                (220.0 - 200.0 * t) as u8,
+            )
+        };
+        c.draw_series(
+            pts.iter()
+                .map(|p| Cross::new((p.1, p.2), 3, col(p.0).stroke_width(1))),
+        )
+        .map_err(de)?;
+        for v in [0.0, 0.5 * vmax, vmax] {
+            let cc = col(v);
+            c.draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())
+                .map_err(de)?
+                .label(format!("V = {v:.0} m/s"))
+                .legend(move |(x, y)| Cross::new((x + 10, y), 4, cc.stroke_width(2)));
+        }
+        c.configure_series_labels()
             .position(SeriesLabelPosition::UpperLeft)
             .background_style(WHITE.mix(0.9))
             .border_style(BLACK)
             .draw()
-            .map_err(e)?;
+            .map_err(de)?;
         root.present().map_err(|e| PlotError(e.to_string()))?;
     }
     Ok(buf)
+}
+
+/// Writes an SVG string atomically.
+pub fn write_svg(path: &Path, svg: &str) -> Result<(), PlotError> {
+    crate::atomic::write_atomic(path, |w| std::io::Write::write_all(w, svg.as_bytes()))
+        .map_err(|e| PlotError(e.to_string()))
 }
 
 /// Writes the envelope figure atomically.
@@ -180,9 +354,7 @@ pub fn write_trim_envelope_svg(
     grid: &GridSummary,
     title: &str,
 ) -> Result<(), PlotError> {
-    let svg = trim_envelope_svg(grid, title)?;
-    crate::atomic::write_atomic(path, |w| std::io::Write::write_all(w, svg.as_bytes()))
-        .map_err(|e| PlotError(e.to_string()))
+    write_svg(path, &trim_envelope_svg(grid, title)?)
 }
 
 type NodeValue = Box<dyn Fn(&tailsit_transition::solve::Node) -> f64>;

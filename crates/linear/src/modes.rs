@@ -374,6 +374,13 @@ fn name_modes(m: &LinearModel, modes: &mut [Mode], a_norm: f64) {
     // neutral altitude, motor lag and the generic names first
     for md in modes.iter_mut() {
         md.kind = if md.natural_frequency_rad_s <= 1e-10 * a_norm && largest(md) == "h_m" {
+            // a structural zero (the model does not depend on H): round-off removed
+            md.real_1_s = 0.0;
+            md.imag_rad_s = 0.0;
+            md.natural_frequency_rad_s = 0.0;
+            md.damping_ratio = f64::NAN;
+            md.time_to_double_s = f64::NAN;
+            md.time_to_half_s = f64::NAN;
             ModeKind::AltitudeNeutral
         } else if !md.oscillatory() && largest(md) == "omega_rad_s" {
             ModeKind::MotorLag
