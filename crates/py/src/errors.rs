@@ -14,6 +14,7 @@ use tailsit_dynamics::DynamicsError;
 use tailsit_io::mcap_log::McapLogError;
 use tailsit_io::plot::PlotError;
 use tailsit_io::vehicle_files::VehicleFilesError;
+use tailsit_linear::LinearError;
 use tailsit_transition::problem::TransitionError;
 use tailsit_trim::GridError;
 
@@ -83,6 +84,21 @@ impl ToPyErr for DynamicsError {
             DynamicsError::Input(_) => InputError::new_err(m),
             DynamicsError::NonFinite { .. } => SolverError::new_err(m),
             DynamicsError::Interrupted { .. } => PyKeyboardInterrupt::new_err(m),
+            _ => TailsitError::new_err(m),
+        }
+    }
+}
+
+impl ToPyErr for LinearError {
+    fn to_py_err(self) -> PyErr {
+        let m = self.to_string();
+        match self {
+            LinearError::Grid(e) => e.to_py_err(),
+            LinearError::Input(_) => InputError::new_err(m),
+            LinearError::NotTrimmed { .. }
+            | LinearError::NonFinite { .. }
+            | LinearError::Eigen
+            | LinearError::Riccati(_) => SolverError::new_err(m),
             _ => TailsitError::new_err(m),
         }
     }

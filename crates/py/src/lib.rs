@@ -4,7 +4,7 @@
 //! (`conv.rs`), maps errors to the `tailsit.TailsitError` hierarchy (`errors.rs`) and
 //! releases the GIL around every call that can take more than a moment
 //! (`interrupt.rs`); the bindings are grouped by what they bind (`vehicle.rs`, `trim.rs`,
-//! `transition.rs`, `simulate.rs`). The physics, the solvers and the file formats live
+//! `transition.rs`, `simulate.rs`, `linear.rs`). The physics, the solvers and the file formats live
 //! in the library crates; this crate depends on no CLI code.
 #![warn(missing_docs)]
 #![allow(clippy::useless_conversion)] // pyo3's PyResult conversions
@@ -12,6 +12,7 @@
 mod conv;
 mod errors;
 mod interrupt;
+mod linear;
 mod prelude;
 mod simulate;
 mod transition;
@@ -38,5 +39,7 @@ fn _tailsit(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(trim::trim_residual, m)?)?;
     m.add_function(wrap_pyfunction!(transition::transition, m)?)?;
     m.add_function(wrap_pyfunction!(simulate::simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(linear::linearize, m)?)?;
+    m.add_function(wrap_pyfunction!(linear::stability_grid, m)?)?;
     Ok(())
 }

@@ -139,6 +139,13 @@ impl Vehicle {
         numpy::PyArray2::from_vec2(py, &out).map_err(input_err)
     }
 
+    /// The design summary (the fields of `tailsit design --json`): geometry, static
+    /// margin along level flight, static thrust, hover throttle, level-flight speed
+    /// range and gaps, free-wing stall speed, best glide, hover and cruise modes.
+    fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        crate::linear::summary(py, &self.inner)
+    }
+
     /// Exact Jacobians of the state derivative for states (n, 7) and controls (n, 2):
     /// returns `(A, B)` with `A[k] = d xdot/dx` (n, 7, 7) and `B[k] = d xdot/du`
     /// (n, 7, 2), from the model in dual numbers (no finite differences). Rows and

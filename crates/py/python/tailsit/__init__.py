@@ -2,7 +2,8 @@
 
 Trim envelopes (``trim_grid``, ``trim_envelope``, ``trim_point``), optimal
 transitions by SQP (``transition``) and the NLP behind them for other solvers
-(``TransitionNlp``), simulation (``simulate``), and the models (``Vehicle.forces``,
+(``TransitionNlp``), simulation (``simulate``), linear models and modes at trim (``linearize``,
+``stability_grid``, ``Vehicle.summary``), and the models (``Vehicle.forces``,
 ``Vehicle.propeller``, ``Vehicle.motor``, ``airfoil_coefficients``), and
 ``write_reference_vehicle`` to start a design of your own from the reference vehicle. SI units;
 angles in radians except where a name ends in ``_deg``.
@@ -19,7 +20,9 @@ from ._tailsit import (  # noqa: F401
     Vehicle,
     VehicleFileError,
     airfoil_coefficients,
+    linearize,
     simulate,
+    stability_grid,
     transition,
     trim_envelope,
     trim_grid,
@@ -30,6 +33,7 @@ from ._tailsit import (  # noqa: F401
 
 __all__ = [
     "TailsitError", "VehicleFileError", "InputError", "SolverError",
-    "Vehicle", "TransitionNlp", "airfoil_coefficients", "simulate", "transition",
+    "Vehicle", "TransitionNlp", "airfoil_coefficients", "linearize", "simulate",
+    "stability_grid", "transition",
     "trim_envelope", "trim_grid", "trim_point", "trim_residual", "write_reference_vehicle",
 ]

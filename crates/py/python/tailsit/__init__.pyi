@@ -43,6 +43,8 @@ class Vehicle:
         """State derivatives (n, 7), equations (1)-(7)."""
     def jacobian(self, states: Array, controls: Array) -> Tuple[Array, Array]:
         """Exact Jacobians (A (n, 7, 7) = d xdot/dx, B (n, 7, 2) = d xdot/du), no finite differences."""
+    def summary(self) -> Dict[str, object]:
+        """Design summary (the fields of `tailsit design --json`; NaN as None)."""
     def propeller(self, omega_rad_s: Array, u_p_m_s: Array, w_p_m_s: Array, model: str = "metamodel") -> Dict[str, Array]:
         """thrust_n, torque_nm, inplane_force_n, induced_velocity_m_s of one propeller."""
     def motor(self, voltage_v: Array, omega_rad_s: Array) -> Dict[str, Array]:
@@ -89,6 +91,12 @@ def transition(vehicle: Vehicle, direction: str = "outbound", weights: Union[str
     """Optimal transition by the built-in SQP: status (and status_detail naming, e.g., the
     non-finite constraint), iterations, t_f_s, timings, time histories. Ctrl-C raises
     KeyboardInterrupt at the next SQP iteration."""
+def linearize(vehicle: Vehicle, airspeed_m_s: float, gamma_deg: float = 0.0, reduced: bool = False) -> Dict[str, object]:
+    """Linear model at a trim: a (n, n), b (n, 2), states, inputs, eigenvalues (complex),
+    modes, controllability, trim_state, trim_control, lqr_k; X left out; reduced=True
+    eliminates the motor state."""
+def stability_grid(vehicle: Vehicle, v_range: Tuple[float, float] = (0.0, 20.0), v_step: float = 0.25, gamma_range: Tuple[float, float] = (-90.0, 90.0), gamma_step: float = 1.0, threads: int = 0) -> Dict[str, Union[Array, List[str]]]:
+    """Least stable mode per trim-grid point (columns of `tailsit stability --csv`)."""
 def simulate(vehicle: Vehicle, state: Array, times_s: Array, controls: Array, duration_s: float = 10.0, step_s: float = 0.001, log_every: int = 10, csv: Optional[Union[str, PathLike]] = None, mcap: Optional[Union[str, PathLike]] = None) -> Dict[str, Array]:
     """RK4 simulation with a control schedule; writes CSV and MCAP like the CLI.
     Ctrl-C raises KeyboardInterrupt within 1000 steps."""
