@@ -20,9 +20,9 @@
 //! well (constant air density, no ground effect), so it contributes one exactly zero
 //! eigenvalue, the neutral altitude mode, which the stability measures leave out.
 //!
-//! - [`linearize`]: the [`LinearModel`] at a trim point, and its motor-residualised
+//! - [`mod@linearize`]: the [`LinearModel`] at a trim point, and its motor-residualised
 //!   form (`omega` eliminated quasi-statically: `A_r = A_11 - a_12 a_21^T / a_22`).
-//! - [`modes`]: eigenvalues and eigenvectors, natural frequency, damping, time to
+//! - [`mod@modes`]: eigenvalues and eigenvectors, natural frequency, damping, time to
 //!   double or halve, dominant states and names where the physics makes the name clear.
 //! - [`control`]: controllability (rank, smallest singular value of the scaled
 //!   controllability matrix, and the Popov-Belevitch-Hautus measure of every mode) and

@@ -44,6 +44,7 @@ pub(crate) fn markdown(
             st.seconds
         );
     }
+    design_section(&mut m, v);
     let _ = writeln!(m, "\n## Figures\n");
     for st in &r.stages {
         for f in st.files.iter().filter(|f| f.ends_with(".svg")) {
@@ -51,6 +52,75 @@ pub(crate) fn markdown(
         }
     }
     m
+}
+
+/// The design summary (`tailsit design`) of the vehicle as loaded, and its key lines
+/// for the four configurations.
+fn design_section(m: &mut String, v: &Vehicle) {
+    use tailsit_aero::HldConfig;
+    let _ = writeln!(m, "\n## Design summary\n");
+    match tailsit_linear::design_summary(v, &Default::default()) {
+        Ok(d) => {
+            let _ = writeln!(m, "```text");
+            for l in tailsit_io::output::design_lines(&d) {
+                let _ = writeln!(m, "{l}");
+            }
+            let _ = writeln!(m, "```\n");
+        }
+        Err(e) => {
+            let _ = writeln!(m, "not computed: {e}\n");
+        }
+    }
+    let _ = writeln!(m, "| configuration | hover throttle, V | level flight infeasible, m/s | free-wing stall, m/s | best glide L/D at m/s | hover: least stable | cruise: short period wn, zeta | phugoid wn, zeta |\n|---|---|---|---|---|---|---|---|");
+    let f = |x: f64, p: usize| {
+        if x.is_finite() {
+            format!("{x:.p$}")
+        } else {
+            "-".into()
+        }
+    };
+    for h in HldConfig::ALL {
+        let vh = v.clone().with_hld(h);
+        let Ok(d) = tailsit_linear::design_summary(&vh, &Default::default()) else {
+            let _ = writeln!(m, "| {h} | not computed | | | | | | |");
+            continue;
+        };
+        let gaps = if d.level_gaps_m_s.is_empty() {
+            "none".to_string()
+        } else {
+            d.level_gaps_m_s
+                .iter()
+                .map(|g| format!("{}..{}", g[0], g[1]))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        let hover = tailsit_linear::map::least_stable(&d.hover_modes)
+            .map(|md| format!("{} ({:+.2} 1/s)", md.kind.name(), md.real_1_s))
+            .unwrap_or_else(|| "-".into());
+        let mode = |k: tailsit_linear::ModeKind| {
+            d.cruise_modes
+                .iter()
+                .find(|md| md.kind == k)
+                .map(|md| {
+                    format!(
+                        "{} rad/s, {}",
+                        f(md.natural_frequency_rad_s, 2),
+                        f(md.damping_ratio, 2)
+                    )
+                })
+                .unwrap_or_else(|| "-".into())
+        };
+        let _ = writeln!(
+            m,
+            "| {h} | {} | {gaps} | {} | {} at {} | {hover} | {} | {} |",
+            f(d.hover_throttle_v, 2),
+            f(d.free_wing_stall_speed_m_s, 2),
+            f(d.best_glide_ratio, 1),
+            f(d.best_glide_speed_m_s, 2),
+            mode(tailsit_linear::ModeKind::ShortPeriod),
+            mode(tailsit_linear::ModeKind::Phugoid)
+        );
+    }
 }
 
 /// Where a run's files go, for messages.
