@@ -5,8 +5,8 @@
 //! the vehicle file), the built vehicle ([`vehicle`]), the force and moment build-up
 //! ([`forces`]), the equations of motion ([`eom`]), the model interface every solver
 //! uses ([`model`]: the [`Dynamics`] trait), state, control and state-derivative
-//! types ([`state`]), Runge-Kutta integration ([`integrate`]) and simulation
-//! ([`sim`]).
+//! types ([`state`]), Runge-Kutta integration ([`integrate`]), simulation
+//! ([`sim`]) and the wind field with the equations of motion in it ([`wind`]).
 //!
 //! This crate owns the model; it must not hold solvers (trim, optimisation), file
 //! formats beyond the vehicle file, or anything of a front end.
@@ -67,6 +67,7 @@ pub mod sim;
 pub mod spec;
 pub mod state;
 pub mod vehicle;
+pub mod wind;
 
 pub use error::DynamicsError;
 pub use model::{
