@@ -49,6 +49,9 @@ impl std::str::FromStr for ControllerKind {
 pub struct BaselineSettings {
     /// Pitch-ramp duration, s (default 4; PX4's VT_F_TRANS_DUR is 5 s by default).
     pub ramp_s: f64,
+    /// Fixed-wing mode from this fraction of the target airspeed on (default 0.7; PX4's
+    /// VT_ARSP_TRANS 10 m/s against a 15 m/s cruise).
+    pub transition_fraction: f64,
     /// Pitch PD: elevator per pitch error, rad/rad (default 1.0).
     pub k_theta: f64,
     /// Pitch PD: elevator per pitch rate, rad/(rad/s) (default 0.12).
@@ -66,6 +69,7 @@ impl Default for BaselineSettings {
     fn default() -> Self {
         BaselineSettings {
             ramp_s: 4.0,
+            transition_fraction: 0.7,
             k_theta: 1.0,
             k_q: 0.12,
             k_h_thr: [0.8, 0.2, 1.0],
@@ -82,6 +86,7 @@ pub struct Baseline {
     pub settings: BaselineSettings,
     int_h: f64,
     int_v: f64,
+    fixed_wing: bool,
 }
 
 impl Baseline {
@@ -91,6 +96,7 @@ impl Baseline {
             settings,
             int_h: 0.0,
             int_v: 0.0,
+            fixed_wing: false,
         }
     }
 }
@@ -147,17 +153,22 @@ impl Controller {
                 let theta_sp_ramp =
                     x_start.theta_rad() + ramp * (x_end.theta_rad() - x_start.theta_rad());
                 let h_err = -x.h_m();
-                let in_ramp = t < s.ramp_s || !forward;
+                if forward && t >= s.ramp_s && x.airspeed_m_s() >= s.transition_fraction * v_end {
+                    b.fixed_wing = true;
+                }
+                let in_ramp = !b.fixed_wing;
                 let (theta_sp, thr) = if in_ramp {
                     b.int_h += h_err * dt;
                     let thr = ur.throttle_v() + s.k_h_thr[0] * h_err + s.k_h_thr[1] * b.int_h
                         - s.k_h_thr[2] * climb_m_s;
                     (theta_sp_ramp, thr)
                 } else {
-                    let v_err = vr - x.airspeed_m_s();
+                    let v_err = v_end - x.airspeed_m_s();
                     b.int_v += v_err * dt;
-                    let thr = ur.throttle_v() + s.k_v_thr[0] * v_err + s.k_v_thr[1] * b.int_v;
-                    let th = xr.theta_rad() + s.k_h_pitch[0] * h_err - s.k_h_pitch[1] * climb_m_s;
+                    let (_, u_end, _) = reference.at(sched, total + 1.0);
+                    let thr = u_end.throttle_v() + s.k_v_thr[0] * v_err + s.k_v_thr[1] * b.int_v;
+                    let th =
+                        x_end.theta_rad() + s.k_h_pitch[0] * h_err - s.k_h_pitch[1] * climb_m_s;
                     (th, thr)
                 };
                 // integrators held when the throttle saturates (anti-windup)
@@ -165,7 +176,7 @@ impl Controller {
                     if in_ramp {
                         b.int_h -= h_err * dt;
                     } else {
-                        b.int_v -= (vr - x.airspeed_m_s()) * dt;
+                        b.int_v -= (v_end - x.airspeed_m_s()) * dt;
                     }
                 }
                 let de = ur.elevator_rad() - s.k_theta * (theta_sp - x.theta_rad())

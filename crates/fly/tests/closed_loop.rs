@@ -231,3 +231,32 @@ fn monte_carlo_is_bit_identical_on_any_thread_count() {
         .windows(2)
         .any(|w| w[0].min_altitude_m != w[1].min_altitude_m));
 }
+
+#[test]
+fn baseline_flies_the_outbound_ramp_without_wind() {
+    let sched = schedule();
+    let (x0, _) = sched.trim(0.0);
+    let res = fly(
+        vehicle(),
+        sched,
+        &mut Controller::Baseline(Baseline::new(BaselineSettings::default())),
+        &Reference::Ramp {
+            from_m_s: 0.0,
+            to_m_s: 16.0,
+            rate_m_s2: 2.0,
+        },
+        &Wind::default(),
+        &x0,
+        &FlySettings {
+            duration_s: 20.0,
+            ..Default::default()
+        },
+        None,
+    )
+    .unwrap();
+    println!(
+        "baseline ramp: {:?}; min H {:.2} m, final H {:.2} m, V {:.2} m/s, peak wing alpha {:.1} deg, settle {:.2} s, saturated {:.2}",
+        res.verdict, res.min_altitude_m, res.final_altitude_m, res.final_airspeed_m_s, res.peak_alpha_wing_deg, res.settle_time_s, res.saturated_fraction
+    );
+    assert!(res.verdict.success, "{:?}", res.verdict);
+}
