@@ -18,6 +18,7 @@ macro_rules! say {
 }
 
 mod common;
+mod fly;
 mod linear;
 mod reproduce;
 mod simulate;
@@ -25,6 +26,7 @@ mod transition;
 mod trim;
 mod vehicle;
 
+use fly::{run_fly, FlyArgs};
 use linear::{run_design, run_linearize, run_stability, DesignArgs, LinearizeArgs, StabilityArgs};
 use reproduce::{run_reproduce, ReproduceArgs};
 use simulate::{run_sim, SimArgs};
@@ -53,6 +55,8 @@ enum Cmd {
     Stability(StabilityArgs),
     /// The design summary of a vehicle: geometry, margins, thrust, speeds, glide, modes.
     Design(DesignArgs),
+    /// A closed-loop transition or hover in wind and turbulence (LQR or baseline), or a Monte Carlo of them.
+    Fly(FlyArgs),
     /// The paper's whole analysis: figures, data and a findings table in DIR/report.md.
     Reproduce(ReproduceArgs),
     /// Show a vehicle file resolved, or start a new design from the reference vehicle.
@@ -88,6 +92,7 @@ fn main() -> ExitCode {
         Cmd::Linearize(a) => run_linearize(a),
         Cmd::Stability(a) => run_stability(a),
         Cmd::Design(a) => run_design(a),
+        Cmd::Fly(a) => run_fly(a),
         Cmd::Reproduce(a) => run_reproduce(a),
         Cmd::Vehicle(c) => run_vehicle(c),
     };

@@ -47,10 +47,23 @@ pub(crate) struct TrimArgs {
     /// Draw the envelope figure (SVG).
     #[arg(long)]
     pub(crate) plot: Option<PathBuf>,
+    /// Also report hover and vertical descent (1 and 2 m/s) over a point in this steady
+    /// headwind, m/s, and the largest headwind for each.
+    #[arg(long)]
+    pub(crate) wind: Option<f64>,
 }
 
 pub(crate) fn run_trim(a: TrimArgs) -> Result<(), Failure> {
     let vehicle = load_vehicle(&a.vehicle)?;
+    if let Some(w) = a.wind {
+        let w = finite("wind", w)?;
+        if !(0.0..=30.0).contains(&w) {
+            return Err(input(anyhow::anyhow!(
+                "--wind {w} m/s must be a headwind in 0..30"
+            )));
+        }
+        wind_report(&vehicle, w);
+    }
     if let Some(v) = a.v {
         let v = finite("v", v)?;
         let g = finite("gamma", a.gamma.unwrap_or(0.0))?;
@@ -194,6 +207,33 @@ pub(crate) fn run_trim(a: TrimArgs) -> Result<(), Failure> {
         say!("peak memory (resident): {:.1} MiB", b as f64 / 1048576.0);
     }
     Ok(())
+}
+
+fn wind_report(vehicle: &Vehicle, w: f64) {
+    let ts = TrimSettings::default();
+    say!(
+        "in a steady {w} m/s headwind ({} with {}), facing the wind:",
+        vehicle.spec.name,
+        vehicle.hld()
+    );
+    let lims = tailsit_trim::wind_limits(vehicle, &[0.0, 1.0, 2.0], 20.0f64.max(w), 0.5, &ts);
+    for l in &lims {
+        let p = tailsit_trim::hover_in_wind(vehicle, w, l.descent_rate_m_s, &ts);
+        let what = if l.descent_rate_m_s == 0.0 {
+            "hover over a point".to_string()
+        } else {
+            format!("vertical descent at {} m/s", l.descent_rate_m_s)
+        };
+        say!(
+            "  {what}: trim at {:.2} m/s, gamma {:.1} deg: {}{}; feasible in every headwind up to {} m/s{}",
+            p.airspeed_m_s,
+            p.gamma_deg,
+            if p.feasible { "feasible" } else { "NOT feasible" },
+            p.limiting.filter(|_| !p.feasible).map(|k| format!(" ({})", k.name())).unwrap_or_default(),
+            l.largest_wind_m_s,
+            l.limited_by.map(|k| format!(" (then {})", k.name())).unwrap_or_default()
+        );
+    }
 }
 
 fn trim_point(vehicle: &Vehicle, v: f64, g: f64) -> Result<(), Failure> {

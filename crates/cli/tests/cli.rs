@@ -783,3 +783,89 @@ fn stability_and_design_write_their_files() {
     assert_eq!(doc["hld"], "slats");
     assert!(doc["static_margin"].as_array().unwrap().len() >= 3);
 }
+
+#[test]
+fn fly_writes_csv_mcap_and_svg_and_runs_a_monte_carlo() {
+    let (csv, mcap_path, svg, json) = (
+        tmp("fly.csv"),
+        tmp("fly.mcap"),
+        tmp("fly.svg"),
+        tmp("mc.json"),
+    );
+    let out = bin()
+        .args(["fly", "--direction", "outbound", "--wind", "2", "--csv"])
+        .arg(&csv)
+        .arg("--mcap")
+        .arg(&mcap_path)
+        .arg("--plot")
+        .arg(&svg)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{stdout}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(stdout.contains("success"), "{stdout}");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    assert!(header.contains(&"airspeed_ref_m_s") && header.contains(&"wind_x_m_s"));
+    assert!(text
+        .lines()
+        .skip(1)
+        .all(|l| l.split(',').count() == header.len()));
+    // the MCAP carries the setpoint and the wind
+    let bytes = std::fs::read(&mcap_path).unwrap();
+    let topics: std::collections::BTreeSet<String> = mcap::MessageStream::new(&bytes)
+        .unwrap()
+        .map(|m| m.unwrap().channel.topic.clone())
+        .collect();
+    for t in ["/state", "/setpoint", "/wind", "/pose"] {
+        assert!(topics.contains(t), "{t} missing: {topics:?}");
+    }
+    assert!(std::fs::read_to_string(&svg)
+        .unwrap()
+        .trim_end()
+        .ends_with("</svg>"));
+    let out = bin()
+        .args([
+            "fly",
+            "--runs",
+            "4",
+            "--turbulence",
+            "light",
+            "--duration",
+            "3",
+            "--json",
+        ])
+        .arg(&json)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(doc["summary"]["per_run"].as_array().unwrap().len(), 4);
+    // bad input: one line, exit 2
+    let out = bin()
+        .args(["fly", "--turbulence", "hurricane"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let out = bin().args(["fly", "--speed", "50"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    // trim --wind reports hover and descent in the wind
+    let out = bin()
+        .args(["trim", "--wind", "6", "--v", "6"])
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        stdout.contains("hover over a point") && stdout.contains("vertical descent at 2 m/s"),
+        "{stdout}"
+    );
+}

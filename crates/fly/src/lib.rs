@@ -14,16 +14,22 @@
 //!   field (RK4, controller at every step), its samples and its verdict; and the
 //!   Monte Carlo over turbulence seeds and gust timings (rayon; bit-identical for a
 //!   seed on any thread count).
+//! - [`plan`]: a flight described by settings ([`FlightPlan`]), the one builder of the
+//!   CLI's `tailsit fly` and the wheel's `tailsit.fly`.
 #![warn(missing_docs)]
 
 pub mod controller;
 pub mod flight;
+pub mod plan;
 pub mod reference;
 pub mod schedule;
 
 pub use controller::{Baseline, BaselineSettings, Controller, ControllerKind};
 pub use flight::{
     fly, monte_carlo, FlightResult, FlySample, FlySettings, MonteCarloSummary, Verdict,
+};
+pub use plan::{
+    fly_plan, monte_carlo_plan, Feedforward, FlightPlan, Manoeuvre, Prepared, WindSettings,
 };
 pub use reference::Reference;
 pub use schedule::GainSchedule;

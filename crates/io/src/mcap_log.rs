@@ -1,7 +1,8 @@
 //! MCAP logging of trajectories for Foxglove.
 //!
 //! Channels (JSON encoding, JSON-schema schemas): `/state`, `/controls`, `/forces`,
-//! `/diagnostics`, and `/pose` as `foxglove.FrameTransform` (parent `world`, child
+//! `/diagnostics`, (closed-loop flights) `/setpoint` and `/wind`, and `/pose` as
+//! `foxglove.FrameTransform` (parent `world`, child
 //! `tailsit`; world frame x east (horizontal flight direction), z up, the vehicle's
 //! pitch about the world y axis) so the flight plays back in the 3D panel. Log time
 //! is simulation time in nanoseconds. The file goes through [`crate::atomic::AtomicFile`];
@@ -49,11 +50,30 @@ const DIAG_FIELDS: [&str; 8] = [
     "q_immersed_pa",
 ];
 
+const SETPOINT_FIELDS: [&str; 10] = [
+    "u_m_s",
+    "w_m_s",
+    "theta_deg",
+    "q_deg_s",
+    "h_m",
+    "omega_rad_s",
+    "airspeed_m_s",
+    "airspeed_error_m_s",
+    "altitude_error_m",
+    "pitch_error_deg",
+];
+const WIND_FIELDS: [&str; 4] = [
+    "wind_x_m_s",
+    "wind_up_m_s",
+    "ground_vx_m_s",
+    "ground_vup_m_s",
+];
+
 /// An MCAP trajectory log.
 pub struct McapLog {
     file: Option<AtomicFile>,
     writer: Option<mcap::Writer<BufWriter<File>>>,
-    channels: [u16; 5],
+    channels: Vec<u16>,
     seq: u32,
 }
 
@@ -77,11 +97,23 @@ pub enum McapLogError {
 impl McapLog {
     /// Opens a log that will appear at `path` when finished.
     pub fn create(path: &Path) -> Result<Self, McapLogError> {
+        Self::create_with(path, false)
+    }
+
+    /// A log with two more channels for closed-loop flights: `/setpoint` (the
+    /// reference state the controller tracks) and `/wind` (earth-axis wind and the
+    /// ground velocity), written by [`McapLog::log_closed_loop`], so Foxglove can plot
+    /// the tracking error.
+    pub fn create_closed_loop(path: &Path) -> Result<Self, McapLogError> {
+        Self::create_with(path, true)
+    }
+
+    fn create_with(path: &Path, closed_loop: bool) -> Result<Self, McapLogError> {
         let mut file = AtomicFile::create(path)?;
         let opts = mcap::WriteOptions::new().compression(None).profile("");
         let mut w = mcap::Writer::with_options(file.take_writer(), opts)?;
-        let mut ch = [0u16; 5];
-        let specs: [(&str, String, &str); 5] = [
+        let mut ch = Vec::new();
+        let mut specs: Vec<(&str, String, &str)> = vec![
             (
                 "tailsit.State",
                 object_schema("tailsit.State", &STATE_FIELDS),
@@ -108,9 +140,21 @@ impl McapLog {
                 "/pose",
             ),
         ];
-        for (i, (name, schema, topic)) in specs.iter().enumerate() {
+        if closed_loop {
+            specs.push((
+                "tailsit.Setpoint",
+                object_schema("tailsit.Setpoint", &SETPOINT_FIELDS),
+                "/setpoint",
+            ));
+            specs.push((
+                "tailsit.Wind",
+                object_schema("tailsit.Wind", &WIND_FIELDS),
+                "/wind",
+            ));
+        }
+        for (name, schema, topic) in specs.iter() {
             let sid = w.add_schema(name, "jsonschema", schema.as_bytes())?;
-            ch[i] = w.add_channel(sid, topic, "json", &BTreeMap::new())?;
+            ch.push(w.add_channel(sid, topic, "json", &BTreeMap::new())?);
         }
         Ok(McapLog {
             file: Some(file),
@@ -154,6 +198,42 @@ impl McapLog {
             )?;
         }
         self.seq += 1;
+        Ok(())
+    }
+
+    /// Logs one closed-loop sample: the five channels of [`McapLog::log`], then the
+    /// setpoint and the wind (a log made by [`McapLog::create_closed_loop`]; on another
+    /// log only the five are written).
+    pub fn log_closed_loop(
+        &mut self,
+        s: &Sample,
+        reference: &tailsit_dynamics::State,
+        wind_m_s: [f64; 2],
+        ground_velocity_m_s: [f64; 2],
+    ) -> Result<(), McapLogError> {
+        let seq = self.seq;
+        self.log(s)?;
+        let (Some(w), true) = (self.writer.as_mut(), self.channels.len() == 7) else {
+            return Ok(());
+        };
+        let t_ns = (s.time_s.max(0.0) * 1e9).round() as u64;
+        let r = reference;
+        let msgs = [
+            json!({"u_m_s": r.u_m_s(), "w_m_s": r.w_m_s(), "theta_deg": r.theta_rad().to_degrees(), "q_deg_s": r.q_rad_s().to_degrees(), "h_m": r.h_m(), "omega_rad_s": r.omega_rad_s(), "airspeed_m_s": r.airspeed_m_s(),
+                   "airspeed_error_m_s": s.state.airspeed_m_s() - r.airspeed_m_s(), "altitude_error_m": s.state.h_m() - r.h_m(), "pitch_error_deg": (s.state.theta_rad() - r.theta_rad()).to_degrees()}),
+            json!({"wind_x_m_s": wind_m_s[0], "wind_up_m_s": wind_m_s[1], "ground_vx_m_s": ground_velocity_m_s[0], "ground_vup_m_s": ground_velocity_m_s[1]}),
+        ];
+        for (c, m) in self.channels[5..].iter().zip(msgs.iter()) {
+            w.write_to_known_channel(
+                &MessageHeader {
+                    channel_id: *c,
+                    sequence: seq,
+                    log_time: t_ns,
+                    publish_time: t_ns,
+                },
+                m.to_string().as_bytes(),
+            )?;
+        }
         Ok(())
     }
 

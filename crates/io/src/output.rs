@@ -430,3 +430,68 @@ pub fn design_lines(d: &tailsit_linear::DesignSummary) -> Vec<String> {
     );
     out
 }
+
+/// Columns of a closed-loop flight CSV (`tailsit fly --csv`).
+pub fn fly_columns() -> Vec<String> {
+    let mut c: Vec<String> = ["time_s"].iter().map(|s| s.to_string()).collect();
+    c.extend(tailsit_dynamics::State::NAMES.iter().map(|s| s.to_string()));
+    c.extend(["elevator_rad", "throttle_v"].iter().map(|s| s.to_string()));
+    c.extend(
+        [
+            "u_ref_m_s",
+            "w_ref_m_s",
+            "theta_ref_rad",
+            "q_ref_rad_s",
+            "h_ref_m",
+            "omega_ref_rad_s",
+            "airspeed_m_s",
+            "airspeed_ref_m_s",
+            "wind_x_m_s",
+            "wind_up_m_s",
+            "ground_vx_m_s",
+            "ground_vup_m_s",
+            "alpha_wing_immersed_deg",
+            "alpha_tail_deg",
+            "thrust_n",
+            "motor_current_a",
+        ]
+        .iter()
+        .map(|s| s.to_string()),
+    );
+    c
+}
+
+/// Writes the samples of a closed-loop flight as CSV.
+pub fn write_fly_csv(
+    w: &mut impl Write,
+    samples: &[tailsit_fly::FlySample],
+) -> std::io::Result<()> {
+    writeln!(w, "{}", fly_columns().join(","))?;
+    for s in samples {
+        let r = &s.reference;
+        let mut v: Vec<f64> = vec![s.time_s];
+        v.extend(s.state.0.iter());
+        v.extend(s.control.0.iter());
+        v.extend([
+            r.u_m_s(),
+            r.w_m_s(),
+            r.theta_rad(),
+            r.q_rad_s(),
+            r.h_m(),
+            r.omega_rad_s(),
+            s.state.airspeed_m_s(),
+            r.airspeed_m_s(),
+            s.wind_m_s[0],
+            s.wind_m_s[1],
+            s.ground_velocity_m_s[0],
+            s.ground_velocity_m_s[1],
+            s.diag.alpha_wing_immersed_rad.to_degrees(),
+            s.diag.alpha_tail_rad.to_degrees(),
+            s.diag.thrust_n,
+            s.diag.motor_current_a,
+        ]);
+        let line: Vec<String> = v.iter().map(|x| format!("{x}")).collect();
+        writeln!(w, "{}", line.join(","))?;
+    }
+    Ok(())
+}

@@ -556,3 +556,76 @@ pub fn line_chart(
     }
     Ok(buf)
 }
+
+/// One panel of [`panels_svg`]: its y label and named series of (x, y).
+pub type Panel = (String, Vec<(String, Vec<(f64, f64)>)>);
+
+/// Panels stacked over a shared x axis, each with its own y range and legend.
+pub fn panels_svg(title: &str, x_desc: &str, panels: &[Panel]) -> Result<String, PlotError> {
+    let mut buf = String::new();
+    {
+        let h = 60 + 230 * panels.len() as u32;
+        let root = SVGBackend::with_string(&mut buf, (900, h)).into_drawing_area();
+        root.fill(&WHITE).map_err(de)?;
+        let root = root.titled(title, ("sans-serif", 20)).map_err(de)?;
+        let areas = root.split_evenly((panels.len().max(1), 1));
+        let all: Vec<f64> = panels
+            .iter()
+            .flat_map(|p| p.1.iter().flat_map(|s| s.1.iter().map(|q| q.0)))
+            .filter(|x| x.is_finite())
+            .collect();
+        let x0 = all.iter().copied().fold(f64::INFINITY, f64::min);
+        let x1 = all.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        if !(x1 > x0) {
+            return Err(PlotError(format!("{title}: nothing to plot")));
+        }
+        for (area, (ydesc, series)) in areas.iter().zip(panels) {
+            let ys: Vec<f64> = series
+                .iter()
+                .flat_map(|s| s.1.iter().map(|q| q.1))
+                .filter(|y| y.is_finite())
+                .collect();
+            let y0 = ys.iter().copied().fold(f64::INFINITY, f64::min);
+            let y1 = ys.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            let (y0, y1) = if y1 > y0 {
+                (y0, y1)
+            } else {
+                (y0 - 1.0, y0 + 1.0)
+            };
+            let pad = 0.08 * (y1 - y0);
+            let mut c = ChartBuilder::on(area)
+                .margin(8)
+                .x_label_area_size(30)
+                .y_label_area_size(60)
+                .build_cartesian_2d(x0..x1, (y0 - pad)..(y1 + pad))
+                .map_err(de)?;
+            c.configure_mesh()
+                .x_desc(x_desc)
+                .y_desc(ydesc.as_str())
+                .draw()
+                .map_err(de)?;
+            for (i, (label, pts)) in series.iter().enumerate() {
+                let col = Palette99::pick(i).to_rgba();
+                let style = if label.contains("reference") {
+                    col.stroke_width(1)
+                } else {
+                    col.stroke_width(2)
+                };
+                c.draw_series(LineSeries::new(pts.iter().copied(), style))
+                    .map_err(de)?
+                    .label(label.as_str())
+                    .legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2))
+                    });
+            }
+            c.configure_series_labels()
+                .position(SeriesLabelPosition::UpperRight)
+                .background_style(WHITE.mix(0.9))
+                .border_style(BLACK)
+                .draw()
+                .map_err(de)?;
+        }
+        root.present().map_err(|e| PlotError(e.to_string()))?;
+    }
+    Ok(buf)
+}

@@ -11,6 +11,7 @@ use pyo3::exceptions::{PyException, PyKeyboardInterrupt, PyOSError};
 use pyo3::PyErr;
 use tailsit_aero::AeroError;
 use tailsit_dynamics::DynamicsError;
+use tailsit_fly::FlyError;
 use tailsit_io::mcap_log::McapLogError;
 use tailsit_io::plot::PlotError;
 use tailsit_io::vehicle_files::VehicleFilesError;
@@ -84,6 +85,20 @@ impl ToPyErr for DynamicsError {
             DynamicsError::Input(_) => InputError::new_err(m),
             DynamicsError::NonFinite { .. } => SolverError::new_err(m),
             DynamicsError::Interrupted { .. } => PyKeyboardInterrupt::new_err(m),
+            _ => TailsitError::new_err(m),
+        }
+    }
+}
+
+impl ToPyErr for FlyError {
+    fn to_py_err(self) -> PyErr {
+        let m = self.to_string();
+        match self {
+            FlyError::Input(_) => InputError::new_err(m),
+            FlyError::Cancelled => PyKeyboardInterrupt::new_err(m),
+            FlyError::Linear(e) => e.to_py_err(),
+            FlyError::Dynamics(e) => e.to_py_err(),
+            FlyError::Schedule(_) => SolverError::new_err(m),
             _ => TailsitError::new_err(m),
         }
     }

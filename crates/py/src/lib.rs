@@ -11,6 +11,7 @@
 
 mod conv;
 mod errors;
+mod fly;
 mod interrupt;
 mod linear;
 mod prelude;
@@ -41,5 +42,7 @@ fn _tailsit(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(simulate::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(linear::linearize, m)?)?;
     m.add_function(wrap_pyfunction!(linear::stability_grid, m)?)?;
+    m.add_function(wrap_pyfunction!(fly::fly, m)?)?;
+    m.add_function(wrap_pyfunction!(fly::wind_limits, m)?)?;
     Ok(())
 }

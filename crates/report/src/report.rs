@@ -45,6 +45,7 @@ pub(crate) fn markdown(
         );
     }
     design_section(&mut m, v);
+    wind_section(&mut m, v);
     let _ = writeln!(m, "\n## Figures\n");
     for st in &r.stages {
         for f in st.files.iter().filter(|f| f.ends_with(".svg")) {
@@ -119,6 +120,55 @@ fn design_section(m: &mut String, v: &Vehicle) {
             f(d.best_glide_speed_m_s, 2),
             mode(tailsit_linear::ModeKind::ShortPeriod),
             mode(tailsit_linear::ModeKind::Phugoid)
+        );
+    }
+}
+
+/// The largest steady headwind for hover and vertical descent at 1 and 2 m/s over a
+/// point, per configuration (`tailsit_trim::wind_limits`).
+fn wind_section(m: &mut String, v: &Vehicle) {
+    use tailsit_aero::HldConfig;
+    let _ = writeln!(
+        m,
+        "\n## Hover and vertical descent over a point in a steady wind\n"
+    );
+    let _ = writeln!(m, "The vehicle faces the wind; a headwind w needs the trim at the air-relative velocity (hover: level flight at w). Largest headwind up to which every 0.5 m/s step is feasible, the constraint that ends it, and the infeasible bands up to 20 m/s (the paper: \"wind speeds greater than 4 m/s are not rare\").\n");
+    let _ = writeln!(
+        m,
+        "| configuration | hover | descent 1 m/s | descent 2 m/s |\n|---|---|---|---|"
+    );
+    let ts = tailsit_trim::TrimSettings::default();
+    for h in HldConfig::ALL {
+        let vh = v.clone().with_hld(h);
+        let lims = tailsit_trim::wind_limits(&vh, &[0.0, 1.0, 2.0], 20.0, 0.5, &ts);
+        let cell = |l: &tailsit_trim::WindLimit| {
+            let bands = if l.infeasible_bands_m_s.is_empty() {
+                String::new()
+            } else {
+                format!(
+                    "; infeasible {}",
+                    l.infeasible_bands_m_s
+                        .iter()
+                        .map(|b| format!("{}..{}", b[0], b[1]))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                )
+            };
+            format!(
+                "{} m/s{}{}",
+                l.largest_wind_m_s,
+                l.limited_by
+                    .map(|k| format!(" ({})", k.name()))
+                    .unwrap_or_else(|| " (every wind to 20 m/s)".into()),
+                bands
+            )
+        };
+        let _ = writeln!(
+            m,
+            "| {h} | {} | {} | {} |",
+            cell(&lims[0]),
+            cell(&lims[1]),
+            cell(&lims[2])
         );
     }
 }

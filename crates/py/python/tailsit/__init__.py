@@ -3,7 +3,8 @@
 Trim envelopes (``trim_grid``, ``trim_envelope``, ``trim_point``), optimal
 transitions by SQP (``transition``) and the NLP behind them for other solvers
 (``TransitionNlp``), simulation (``simulate``), linear models and modes at trim (``linearize``,
-``stability_grid``, ``Vehicle.summary``), and the models (``Vehicle.forces``,
+``stability_grid``, ``Vehicle.summary``), closed-loop flight in wind (``fly``,
+``wind_limits``), and the models (``Vehicle.forces``,
 ``Vehicle.propeller``, ``Vehicle.motor``, ``airfoil_coefficients``), and
 ``write_reference_vehicle`` to start a design of your own from the reference vehicle. SI units;
 angles in radians except where a name ends in ``_deg``.
@@ -20,6 +21,7 @@ from ._tailsit import (  # noqa: F401
     Vehicle,
     VehicleFileError,
     airfoil_coefficients,
+    fly,
     linearize,
     simulate,
     stability_grid,
@@ -28,12 +30,13 @@ from ._tailsit import (  # noqa: F401
     trim_grid,
     trim_point,
     trim_residual,
+    wind_limits,
     write_reference_vehicle,
 )
 
 __all__ = [
     "TailsitError", "VehicleFileError", "InputError", "SolverError",
     "Vehicle", "TransitionNlp", "airfoil_coefficients", "linearize", "simulate",
-    "stability_grid", "transition",
+    "stability_grid", "transition", "fly", "wind_limits",
     "trim_envelope", "trim_grid", "trim_point", "trim_residual", "write_reference_vehicle",
 ]

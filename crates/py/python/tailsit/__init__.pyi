@@ -97,6 +97,11 @@ def linearize(vehicle: Vehicle, airspeed_m_s: float, gamma_deg: float = 0.0, red
     eliminates the motor state."""
 def stability_grid(vehicle: Vehicle, v_range: Tuple[float, float] = (0.0, 20.0), v_step: float = 0.25, gamma_range: Tuple[float, float] = (-90.0, 90.0), gamma_step: float = 1.0, threads: int = 0) -> Dict[str, Union[Array, List[str]]]:
     """Least stable mode per trim-grid point (columns of `tailsit stability --csv`)."""
+def fly(vehicle: Vehicle, direction: str = "outbound", controller: str = "lqr", feedforward: str = "trim", speed_m_s: float = 16.0, headwind_m_s: float = 0.0, up_m_s: float = 0.0, turbulence: Optional[str] = None, seed: int = 1, gust_up_m_s: float = 0.0, gust_start_s: float = 2.0, duration_s: Optional[float] = None, runs: Optional[int] = None) -> Dict[str, object]:
+    """Closed-loop flight in wind (arrays, success, failures, measures), or with runs=N
+    a Monte Carlo summary. Ctrl-C raises KeyboardInterrupt."""
+def wind_limits(vehicle: Vehicle, descent_rates_m_s: List[float] = [0.0, 1.0, 2.0], max_wind_m_s: float = 20.0, step_m_s: float = 0.5) -> List[Dict[str, object]]:
+    """Largest steady headwind for hover and vertical descent over a point."""
 def simulate(vehicle: Vehicle, state: Array, times_s: Array, controls: Array, duration_s: float = 10.0, step_s: float = 0.001, log_every: int = 10, csv: Optional[Union[str, PathLike]] = None, mcap: Optional[Union[str, PathLike]] = None) -> Dict[str, Array]:
     """RK4 simulation with a control schedule; writes CSV and MCAP like the CLI.
     Ctrl-C raises KeyboardInterrupt within 1000 steps."""
