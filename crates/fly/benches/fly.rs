@@ -1,0 +1,28 @@
+//! One closed-loop 10 s outbound flight at a 1 ms step (LQR, light turbulence): the
+//! unit of the Monte Carlo (`tailsit fly --runs`).
+use criterion::{criterion_group, criterion_main, Criterion};
+use tailsit_aero::HldConfig;
+use tailsit_dynamics::wind::Intensity;
+use tailsit_dynamics::Vehicle;
+use tailsit_fly::{fly_plan, FlightPlan, WindSettings};
+
+fn bench(c: &mut Criterion) {
+    let v = Vehicle::reference(HldConfig::None).unwrap();
+    let plan = FlightPlan {
+        duration_s: Some(10.0),
+        wind: WindSettings {
+            turbulence: Some(Intensity::Light),
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let mut g = c.benchmark_group("fly");
+    g.sample_size(10);
+    g.bench_function("outbound_10s_1ms_lqr_light_turbulence", |b| {
+        b.iter(|| fly_plan(&v, &plan, None).unwrap())
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
