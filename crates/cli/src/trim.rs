@@ -48,7 +48,8 @@ pub(crate) struct TrimArgs {
     #[arg(long)]
     pub(crate) plot: Option<PathBuf>,
     /// Also report hover and vertical descent (1 and 2 m/s) over a point in this steady
-    /// headwind, m/s, and the largest headwind for each.
+    /// headwind, m/s, and the largest headwind for each; with --plot the envelope is
+    /// drawn over the ground (ground speed and ground-relative climb rate).
     #[arg(long)]
     pub(crate) wind: Option<f64>,
 }
@@ -199,8 +200,21 @@ pub(crate) fn run_trim(a: TrimArgs) -> Result<(), Failure> {
         say!("wrote {}", p.display());
     }
     if let Some(p) = &a.plot {
-        let title = format!("Trimmed pitch attitude and constraints ({})", vehicle.hld());
-        tailsit_io::plot::write_trim_envelope_svg(p, &summary, &title).map_err(input)?;
+        match a.wind.filter(|w| *w != 0.0) {
+            Some(w) => {
+                let title = format!(
+                    "Trims over the ground in a {w} m/s headwind ({})",
+                    vehicle.hld()
+                );
+                let svg = tailsit_io::plot::trim_envelope_svg_in_wind(&summary, &title, w)
+                    .map_err(input)?;
+                tailsit_io::plot::write_svg(p, &svg).map_err(input)?;
+            }
+            None => {
+                let title = format!("Trimmed pitch attitude and constraints ({})", vehicle.hld());
+                tailsit_io::plot::write_trim_envelope_svg(p, &summary, &title).map_err(input)?;
+            }
+        }
         say!("wrote {}", p.display());
     }
     if let Some(b) = tailsit_cli::interrupt::peak_rss_bytes() {

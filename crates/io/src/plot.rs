@@ -12,6 +12,12 @@ use tailsit_trim::summary::GridSummary;
 #[error("plot: {0}")]
 pub struct PlotError(pub String);
 
+/// Air-relative (V, gamma) to the figure's ground frame in a headwind `w` (m/s).
+fn ground(v: f64, g_deg: f64, w: f64) -> (f64, f64) {
+    let (x, y) = polar(v, g_deg);
+    (x - w, y)
+}
+
 fn polar(v: f64, g_deg: f64) -> (f64, f64) {
     let g = g_deg.to_radians();
     (v * g.cos(), v * g.sin())
@@ -28,6 +34,7 @@ fn polar_chart<'a, 'b>(
     root: &'a DrawingArea<SVGBackend<'b>, plotters::coord::Shift>,
     title: &str,
     vmax: f64,
+    headwind: f64,
 ) -> Result<Polar<'a, 'b>, PlotError> {
     let pad = 0.08 * vmax;
     let mut chart = ChartBuilder::on(root)
@@ -35,13 +42,24 @@ fn polar_chart<'a, 'b>(
         .margin(15)
         .x_label_area_size(35)
         .y_label_area_size(45)
-        .build_cartesian_2d(-pad..vmax + pad, -(vmax + pad)..vmax + pad)
+        .build_cartesian_2d(
+            -pad - headwind.max(0.0)..vmax + pad,
+            -(vmax + pad)..vmax + pad,
+        )
         .map_err(de)?;
     chart
         .configure_mesh()
         .disable_mesh()
-        .x_desc("V cos(gamma), m/s (horizontal)")
-        .y_desc("V sin(gamma), m/s (vertical)")
+        .x_desc(if headwind == 0.0 {
+            "V cos(gamma), m/s (horizontal)"
+        } else {
+            "ground speed, m/s (horizontal; headwind to the left)"
+        })
+        .y_desc(if headwind == 0.0 {
+            "V sin(gamma), m/s (vertical)"
+        } else {
+            "climb rate over the ground, m/s"
+        })
         .draw()
         .map_err(de)?;
     Ok(chart)
@@ -88,7 +106,7 @@ fn polar_grid(chart: &mut Polar, vmax: f64) -> Result<(), PlotError> {
 }
 
 /// The constraint lines of Fig. 2/3, with legend entries.
-fn constraint_lines(chart: &mut Polar, grid: &GridSummary) -> Result<(), PlotError> {
+fn constraint_lines(chart: &mut Polar, grid: &GridSummary, w: f64) -> Result<(), PlotError> {
     let lines = [
         (
             ConstraintKind::FullThrottle,
@@ -115,18 +133,20 @@ fn constraint_lines(chart: &mut Polar, grid: &GridSummary) -> Result<(), PlotErr
             "tail stall (+-15 deg)",
         ),
     ];
-    for (k, col, w, label) in lines {
+    for (k, col, width, label) in lines {
         let segs = grid.constraint_line(k);
         chart
             .draw_series(segs.iter().map(|s| {
                 PathElement::new(
-                    vec![polar(s[0].0, s[0].1), polar(s[1].0, s[1].1)],
-                    col.stroke_width(w),
+                    vec![ground(s[0].0, s[0].1, w), ground(s[1].0, s[1].1, w)],
+                    col.stroke_width(width),
                 )
             }))
             .map_err(de)?
             .label(label)
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(w)));
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(width))
+            });
     }
     Ok(())
 }
@@ -143,17 +163,30 @@ fn legend<'a, 'b: 'a>(chart: &mut Polar<'a, 'b>) -> Result<(), PlotError> {
 
 /// Renders the envelope figure into an SVG string.
 pub fn trim_envelope_svg(grid: &GridSummary, title: &str) -> Result<String, PlotError> {
+    trim_envelope_svg_in_wind(grid, title, 0.0)
+}
+
+/// The envelope figure in a steady headwind `headwind_m_s`, drawn over the ground:
+/// every air-relative trim moved by the wind (hover over a point is where the figure's
+/// origin lies inside the feasible region), the arcs and rays of ground speed and
+/// ground-relative flight path centred on it.
+pub fn trim_envelope_svg_in_wind(
+    grid: &GridSummary,
+    title: &str,
+    headwind_m_s: f64,
+) -> Result<String, PlotError> {
+    let w = headwind_m_s;
     let mut buf = String::new();
     {
         let vmax = grid.settings.airspeed_m_s[1].max(1.0);
         let root = SVGBackend::with_string(&mut buf, (760, 900)).into_drawing_area();
         root.fill(&WHITE).map_err(de)?;
-        let mut chart = polar_chart(&root, title, vmax)?;
+        let mut chart = polar_chart(&root, title, vmax, w)?;
         // feasible points
         let feas: Vec<(f64, f64)> = grid
             .feasible_sample
             .iter()
-            .map(|(v, g)| polar(*v, *g))
+            .map(|(v, g)| ground(*v, *g, w))
             .collect();
         chart
             .draw_series(
@@ -168,7 +201,7 @@ pub fn trim_envelope_svg(grid: &GridSummary, title: &str) -> Result<String, Plot
             chart
                 .draw_series(segs.iter().map(|s| {
                     PathElement::new(
-                        vec![polar(s[0].0, s[0].1), polar(s[1].0, s[1].1)],
+                        vec![ground(s[0].0, s[0].1, w), ground(s[1].0, s[1].1, w)],
                         light.stroke_width(1),
                     )
                 }))
@@ -177,13 +210,24 @@ pub fn trim_envelope_svg(grid: &GridSummary, title: &str) -> Result<String, Plot
                 chart
                     .draw_series(std::iter::once(Text::new(
                         format!("{th}"),
-                        polar(s[0].0, s[0].1),
+                        ground(s[0].0, s[0].1, w),
                         ("sans-serif", 10).into_font().color(&light),
                     )))
                     .map_err(de)?;
             }
         }
-        constraint_lines(&mut chart, grid)?;
+        constraint_lines(&mut chart, grid, w)?;
+        if w != 0.0 {
+            chart
+                .draw_series(std::iter::once(Cross::new(
+                    (0.0, 0.0),
+                    6,
+                    BLACK.stroke_width(2),
+                )))
+                .map_err(de)?
+                .label("hover over a point")
+                .legend(|(x, y)| Cross::new((x + 10, y), 5, BLACK.stroke_width(2)));
+        }
         chart
             .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())
             .map_err(de)?
@@ -227,7 +271,7 @@ pub fn stability_map_svg(
         let vmax = grid.settings.airspeed_m_s[1].max(1.0);
         let root = SVGBackend::with_string(&mut buf, (760, 900)).into_drawing_area();
         root.fill(&WHITE).map_err(de)?;
-        let mut chart = polar_chart(&root, title, vmax)?;
+        let mut chart = polar_chart(&root, title, vmax, 0.0)?;
         let scale = 2.0;
         let dot =
             (600.0 / (vmax / grid.settings.airspeed_step_m_s.max(1e-3))).clamp(1.0, 4.0) as i32;
@@ -241,7 +285,7 @@ pub fn stability_map_svg(
             }))
             .map_err(de)?;
         polar_grid(&mut chart, vmax)?;
-        constraint_lines(&mut chart, grid)?;
+        constraint_lines(&mut chart, grid, 0.0)?;
         for (re, label) in [
             (-scale, "least stable Re(lambda) <= -2 1/s"),
             (-0.5 * scale, "-1 1/s"),
