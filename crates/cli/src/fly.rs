@@ -209,7 +209,7 @@ pub(crate) fn run_fly(a: FlyArgs) -> Result<(), Failure> {
     let (prep, _wind, r) =
         tailsit_fly::fly_plan(&vehicle, &plan, Some(cancel)).map_err(fly_failure)?;
     say!(
-        "{}: {} s flown; final airspeed {:.2} m/s, altitude {:.2} m (lowest {:.2} m); peak wing alpha {:.1} deg, tail {:.1} deg; peak |elevator| {:.1} deg, throttle {:.2} V ({:.1} % of steps saturated); settled on the final airspeed at {:.2} s",
+        "{}: {:.2} s flown; final airspeed {:.2} m/s, altitude {:.2} m (lowest {:.2} m); peak wing alpha {:.1} deg, tail {:.1} deg; peak |elevator| {:.1} deg, throttle {:.2} V ({:.1} % of steps saturated); settled on the final airspeed at {:.2} s",
         if r.verdict.success { "success" } else { "FAILED" },
         prep.settings.duration_s, r.final_airspeed_m_s, r.final_altitude_m, r.min_altitude_m,
         r.peak_alpha_wing_deg, r.peak_tail_alpha_deg, r.peak_elevator_deg, r.peak_throttle_v,
