@@ -673,3 +673,91 @@ pub fn panels_svg(title: &str, x_desc: &str, panels: &[Panel]) -> Result<String,
     }
     Ok(buf)
 }
+
+/// Hover and vertical descent over a point in a steady headwind: one row per
+/// configuration and descent rate, each headwind step green where the trim is feasible
+/// and red where not.
+pub fn wind_limits_svg(
+    rows: &[(String, Vec<tailsit_trim::WindLimit>)],
+    title: &str,
+) -> Result<String, PlotError> {
+    let mut buf = String::new();
+    {
+        let labels: Vec<String> = rows
+            .iter()
+            .flat_map(|(cfg, lims)| {
+                lims.iter().map(move |l| {
+                    if l.descent_rate_m_s == 0.0 {
+                        format!("{cfg}: hover")
+                    } else {
+                        format!("{cfg}: descent {} m/s", l.descent_rate_m_s)
+                    }
+                })
+            })
+            .collect();
+        let n = labels.len().max(1);
+        let wmax = rows
+            .iter()
+            .flat_map(|r| {
+                r.1.iter()
+                    .flat_map(|l| l.points.iter().map(|p| p.headwind_m_s))
+            })
+            .fold(1.0, f64::max);
+        let step = rows
+            .iter()
+            .flat_map(|r| r.1.iter())
+            .find_map(|l| {
+                (l.points.len() > 1).then(|| l.points[1].headwind_m_s - l.points[0].headwind_m_s)
+            })
+            .unwrap_or(1.0);
+        let root =
+            SVGBackend::with_string(&mut buf, (900, 120 + 28 * n as u32)).into_drawing_area();
+        root.fill(&WHITE).map_err(de)?;
+        let mut c = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 18))
+            .margin(10)
+            .x_label_area_size(35)
+            .y_label_area_size(10)
+            .build_cartesian_2d(-0.5 * step..wmax * 1.45 + 0.5 * step, 0.0..n as f64)
+            .map_err(de)?;
+        c.configure_mesh()
+            .disable_y_mesh()
+            .y_labels(0)
+            .x_desc("steady headwind, m/s (green: feasible, red: not)")
+            .draw()
+            .map_err(de)?;
+        c.draw_series(labels.iter().enumerate().map(|(i, l)| {
+            Text::new(
+                l.clone(),
+                (wmax + step, (n - 1 - i) as f64 + 0.65),
+                ("sans-serif", 13),
+            )
+        }))
+        .map_err(de)?;
+        let mut row = 0usize;
+        for (_, lims) in rows {
+            for l in lims {
+                let y0 = (n - 1 - row) as f64 + 0.15;
+                let y1 = y0 + 0.7;
+                c.draw_series(l.points.iter().map(|p| {
+                    let col = if p.feasible {
+                        RGBColor(120, 200, 120)
+                    } else {
+                        RGBColor(220, 90, 80)
+                    };
+                    Rectangle::new(
+                        [
+                            (p.headwind_m_s - 0.45 * step, y0),
+                            (p.headwind_m_s + 0.45 * step, y1),
+                        ],
+                        col.filled(),
+                    )
+                }))
+                .map_err(de)?;
+                row += 1;
+            }
+        }
+        root.present().map_err(|e| PlotError(e.to_string()))?;
+    }
+    Ok(buf)
+}

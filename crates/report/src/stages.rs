@@ -120,6 +120,54 @@ pub fn run_with_cancel(
         Ok(())
     });
 
+    // 1b. stability maps over the envelopes and hover/descent in a steady wind
+    stage("stability maps and wind limits", progress, &mut |files| {
+        let mut rows = Vec::new();
+        for (k, cfg) in HldConfig::ALL.iter().enumerate() {
+            let v = base.clone().with_hld(*cfg);
+            let stem = cfg.name().replace('+', "_");
+            if let Some(g) = &grids[k] {
+                let map = tailsit_linear::stability_map(&v, g);
+                let svg = tailsit_io::plot::stability_map_svg(
+                    &tailsit_trim::GridSummary::from_grid(g),
+                    &map,
+                    &format!("Least stable eigenvalue over the trim envelope ({cfg})"),
+                )
+                .map_err(err)?;
+                tailsit_io::plot::write_svg(&out.join(format!("stability_{stem}.svg")), &svg)
+                    .map_err(err)?;
+                files.push(format!("stability_{stem}.svg"));
+            }
+            let lims = tailsit_trim::wind_limits(
+                &v,
+                &[0.0, 1.0, 2.0],
+                20.0,
+                0.5,
+                &tailsit_trim::TrimSettings::default(),
+            );
+            rows.push((cfg.name().to_string(), lims));
+        }
+        let svg = tailsit_io::plot::wind_limits_svg(
+            &rows,
+            "Hover and vertical descent over a point in a steady headwind",
+        )
+        .map_err(err)?;
+        tailsit_io::plot::write_svg(&out.join("wind_limits.svg"), &svg).map_err(err)?;
+        let doc = serde_json::json!(rows
+            .iter()
+            .map(|(c, l)| serde_json::json!({"hld": c, "limits": l}))
+            .collect::<Vec<_>>());
+        write_atomic(&out.join("wind_limits.json"), |w| {
+            serde_json::to_writer_pretty(&mut *w, &doc).map_err(std::io::Error::other)
+        })
+        .map_err(err)?;
+        files.extend([
+            "wind_limits.svg".to_string(),
+            "wind_limits.json".to_string(),
+        ]);
+        Ok(())
+    });
+
     // 2-4. transitions
     let solve = |cfg: HldConfig,
                  dir: Direction,
