@@ -243,59 +243,13 @@ pub(crate) fn run_fly(a: FlyArgs) -> Result<(), Failure> {
         say!("wrote {}", p.display());
     }
     if let Some(p) = &a.plot {
-        let t = |f: &dyn Fn(&tailsit_fly::FlySample) -> f64| -> Vec<(f64, f64)> {
-            r.samples.iter().map(|s| (s.time_s, f(s))).collect()
-        };
-        let panels: Vec<tailsit_io::plot::Panel> = vec![
-            (
-                "airspeed, m/s".into(),
-                vec![
-                    ("flown".into(), t(&|s| s.state.airspeed_m_s())),
-                    ("reference".into(), t(&|s| s.reference.airspeed_m_s())),
-                ],
-            ),
-            (
-                "altitude, m".into(),
-                vec![
-                    ("flown".into(), t(&|s| s.state.h_m())),
-                    ("reference".into(), t(&|s| s.reference.h_m())),
-                ],
-            ),
-            (
-                "pitch, deg".into(),
-                vec![
-                    ("flown".into(), t(&|s| s.state.theta_rad().to_degrees())),
-                    (
-                        "reference".into(),
-                        t(&|s| s.reference.theta_rad().to_degrees()),
-                    ),
-                ],
-            ),
-            (
-                "controls".into(),
-                vec![
-                    (
-                        "elevator, deg".into(),
-                        t(&|s| s.control.elevator_rad().to_degrees()),
-                    ),
-                    ("throttle, V".into(), t(&|s| s.control.throttle_v())),
-                ],
-            ),
-            (
-                "wind, m/s".into(),
-                vec![
-                    ("along X".into(), t(&|s| s.wind_m_s[0])),
-                    ("up".into(), t(&|s| s.wind_m_s[1])),
-                ],
-            ),
-        ];
         let title = format!(
             "Closed-loop {:?} ({:?} controller, {})",
             a.direction,
             a.controller,
             vehicle.hld()
         );
-        let svg = tailsit_io::plot::panels_svg(&title, "time, s", &panels).map_err(input)?;
+        let svg = tailsit_io::plot::flight_svg(&r.samples, &title).map_err(input)?;
         tailsit_io::plot::write_svg(p, &svg).map_err(input)?;
         say!("wrote {}", p.display());
     }

@@ -761,3 +761,55 @@ pub fn wind_limits_svg(
     }
     Ok(buf)
 }
+
+/// A closed-loop flight: airspeed, altitude and pitch against their references, the
+/// controls and the wind, against time.
+pub fn flight_svg(samples: &[tailsit_fly::FlySample], title: &str) -> Result<String, PlotError> {
+    let t = |f: &dyn Fn(&tailsit_fly::FlySample) -> f64| -> Vec<(f64, f64)> {
+        samples.iter().map(|s| (s.time_s, f(s))).collect()
+    };
+    let panels: Vec<Panel> = vec![
+        (
+            "airspeed, m/s".into(),
+            vec![
+                ("flown".into(), t(&|s| s.state.airspeed_m_s())),
+                ("reference".into(), t(&|s| s.reference.airspeed_m_s())),
+            ],
+        ),
+        (
+            "altitude, m".into(),
+            vec![
+                ("flown".into(), t(&|s| s.state.h_m())),
+                ("reference".into(), t(&|s| s.reference.h_m())),
+            ],
+        ),
+        (
+            "pitch, deg".into(),
+            vec![
+                ("flown".into(), t(&|s| s.state.theta_rad().to_degrees())),
+                (
+                    "reference".into(),
+                    t(&|s| s.reference.theta_rad().to_degrees()),
+                ),
+            ],
+        ),
+        (
+            "controls".into(),
+            vec![
+                (
+                    "elevator, deg".into(),
+                    t(&|s| s.control.elevator_rad().to_degrees()),
+                ),
+                ("throttle, V".into(), t(&|s| s.control.throttle_v())),
+            ],
+        ),
+        (
+            "wind, m/s".into(),
+            vec![
+                ("along X".into(), t(&|s| s.wind_m_s[0])),
+                ("up".into(), t(&|s| s.wind_m_s[1])),
+            ],
+        ),
+    ];
+    panels_svg(title, "time, s", &panels)
+}
