@@ -61,6 +61,84 @@ pub struct PropellerMetamodel {
     pub(crate) net: RbfNetwork<3, 4>,
     pub(crate) settings: MetamodelSettings,
     pub(crate) scale: [f64; 4],
+    /// When set, the network tabulated on a grid and interpolated (see
+    /// [`PropellerMetamodel::tabulated`]); `eval` uses it instead of the network.
+    pub(crate) table: Option<std::sync::Arc<TricubicTable>>,
+}
+
+/// The metamodel's network tabulated on a uniform grid over the unit cube (one node
+/// beyond each face, where the Gaussian sum continues smoothly) and interpolated by
+/// tensor-product Catmull-Rom cubics: C1, exact on cubics, and written in the model's
+/// scalar so that its derivatives are those of the interpolant exactly.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TricubicTable {
+    /// Intervals per unit-cube axis.
+    pub intervals: [usize; 3],
+    /// Node values (scaled outputs), x fastest, with the extra node at each end.
+    values: Vec<[f64; 4]>,
+}
+
+/// Catmull-Rom weights at fractional position t in [0, 1).
+#[inline]
+fn catmull_rom<T: Real>(t: T) -> [T; 4] {
+    let t2 = t * t;
+    let t3 = t2 * t;
+    [
+        (t2 * 2.0 - t3 - t) * 0.5,
+        (t3 * 3.0 - t2 * 5.0 + 2.0) * 0.5,
+        (t2 * 4.0 - t3 * 3.0 + t) * 0.5,
+        (t3 - t2) * 0.5,
+    ]
+}
+
+impl TricubicTable {
+    fn build(net: &RbfNetwork<3, 4>, intervals: [usize; 3]) -> Self {
+        let n = intervals.map(|k| k + 3);
+        let mut values = Vec::with_capacity(n[0] * n[1] * n[2]);
+        for k in 0..n[2] {
+            for j in 0..n[1] {
+                for i in 0..n[0] {
+                    let x = [
+                        (i as f64 - 1.0) / intervals[0] as f64,
+                        (j as f64 - 1.0) / intervals[1] as f64,
+                        (k as f64 - 1.0) / intervals[2] as f64,
+                    ];
+                    values.push(net.eval::<f64>(&x));
+                }
+            }
+        }
+        TricubicTable { intervals, values }
+    }
+
+    /// Interpolates at a unit-cube point (clamped to the cube).
+    #[inline]
+    pub fn eval<T: Real>(&self, x: &[T; 3]) -> [T; 4] {
+        let n = self.intervals.map(|k| k + 3);
+        let mut w = [[T::cst(0.0); 4]; 3];
+        let mut base = [0usize; 3];
+        for d in 0..3 {
+            let m = self.intervals[d];
+            let u = x[d].clamp_r(0.0, 1.0) * m as f64;
+            let cell = (u.val().floor().max(0.0) as usize).min(m - 1);
+            w[d] = catmull_rom(u - cell as f64);
+            base[d] = cell; // node cell-1 has index cell (one extra node before 0)
+        }
+        let mut out = [T::cst(0.0); 4];
+        for c in 0..4 {
+            for b in 0..4 {
+                let wbc = w[1][b] * w[2][c];
+                let row = ((base[2] + c) * n[1] + base[1] + b) * n[0] + base[0];
+                for a in 0..4 {
+                    let v = &self.values[row + a];
+                    let wt = w[0][a] * wbc;
+                    for o in 0..4 {
+                        out[o] += wt * v[o];
+                    }
+                }
+            }
+        }
+        out
+    }
 }
 
 impl PropellerMetamodel {
@@ -95,6 +173,7 @@ impl PropellerMetamodel {
             net: RbfNetwork::train(&[[0.0; 3]], &[[0.0; 4]], &RbfSettings::default())?,
             settings: *s,
             scale: [1.0; 4],
+            table: None,
         };
         let raw: Vec<[f64; 4]> = x
             .iter()
@@ -158,6 +237,30 @@ impl PropellerMetamodel {
         self.net.n_centres()
     }
 
+    /// The same metamodel evaluated through a [`TricubicTable`] of its network with
+    /// `intervals` per axis (omega, U_p, (W_p/W_max)^2): several times cheaper, and
+    /// within the interpolation error of the network (measured in the tests).
+    pub fn tabulated(&self, intervals: [usize; 3]) -> Result<Self, AeroError> {
+        if intervals.iter().any(|k| !(2..=200).contains(k)) {
+            return Err(AeroError::param(
+                "table intervals",
+                intervals[0] as f64,
+                "need 2..200 per axis",
+            ));
+        }
+        Ok(PropellerMetamodel {
+            table: Some(std::sync::Arc::new(TricubicTable::build(
+                &self.net, intervals,
+            ))),
+            ..self.clone()
+        })
+    }
+
+    /// Whether evaluations go through the table.
+    pub fn is_tabulated(&self) -> bool {
+        self.table.is_some()
+    }
+
     /// Evaluates thrust, torque, induced velocity and H force.
     #[inline]
     pub fn eval<T: Real>(&self, omega_rad_s: T, u_p_m_s: T, w_p_m_s: T) -> PropellerOutput<T> {
@@ -168,7 +271,10 @@ impl PropellerMetamodel {
             ((u_p_m_s - s.u_p_m_s[0]) / (s.u_p_m_s[1] - s.u_p_m_s[0])).clamp_r(0.0, 1.0),
             (w_p_m_s / s.w_p_max_m_s).powi(2).min_r(T::cst(1.0)),
         ];
-        let y = self.net.eval(&x);
+        let y = match &self.table {
+            Some(t) => t.eval(&x),
+            None => self.net.eval(&x),
+        };
         PropellerOutput {
             thrust_n: y[0] * self.scale[0],
             torque_nm: y[1] * self.scale[1],

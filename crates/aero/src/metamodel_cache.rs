@@ -201,6 +201,7 @@ fn decode(
         net,
         settings: *s,
         scale,
+        table: None,
     })
 }
 

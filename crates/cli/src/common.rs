@@ -16,6 +16,10 @@ pub(crate) struct VehicleArgs {
     /// Use the direct BEMT instead of the RBF metamodel for the propellers.
     #[arg(long)]
     pub(crate) bemt: bool,
+    /// Propeller model: metamodel (the paper's RBF network), bemt (direct), or table
+    /// (the metamodel tabulated: ~14 x cheaper, for long simulations and Monte Carlo).
+    #[arg(long, conflicts_with = "bemt")]
+    pub(crate) propeller: Option<PropellerModelKind>,
 }
 
 pub(crate) fn parse_hld(s: &str) -> Result<HldConfig, String> {
@@ -50,10 +54,13 @@ pub(crate) fn load_vehicle(a: &VehicleArgs) -> Result<Vehicle, Failure> {
     if let Some(h) = a.hld {
         v = v.with_hld(h);
     }
-    if a.bemt {
-        v = v
-            .with_propeller_model(PropellerModelKind::Bemt)
-            .map_err(input)?;
+    let kind = if a.bemt {
+        Some(PropellerModelKind::Bemt)
+    } else {
+        a.propeller
+    };
+    if let Some(k) = kind.filter(|k| *k != v.spec.propulsion.model) {
+        v = v.with_propeller_model(k).map_err(input)?;
     }
     Ok(v)
 }

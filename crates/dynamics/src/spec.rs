@@ -256,7 +256,40 @@ pub enum PropellerModelKind {
     Metamodel,
     /// Direct blade-element / momentum theory.
     Bemt,
+    /// The RBF metamodel tabulated on a 32 x 32 x 16 grid of its unit cube and
+    /// interpolated by tricubic Catmull-Rom splines (`PropellerMetamodel::tabulated`):
+    /// within 2.4e-4 of the network's largest output, about 14 times cheaper; for long
+    /// simulations and Monte Carlo runs.
+    Table,
 }
+
+impl PropellerModelKind {
+    /// Name as written in vehicle files and on command lines.
+    pub fn name(self) -> &'static str {
+        match self {
+            PropellerModelKind::Metamodel => "metamodel",
+            PropellerModelKind::Bemt => "bemt",
+            PropellerModelKind::Table => "table",
+        }
+    }
+}
+
+impl std::str::FromStr for PropellerModelKind {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "metamodel" => Ok(PropellerModelKind::Metamodel),
+            "bemt" => Ok(PropellerModelKind::Bemt),
+            "table" => Ok(PropellerModelKind::Table),
+            _ => Err(format!(
+                "unknown propeller model '{s}' (metamodel, bemt or table)"
+            )),
+        }
+    }
+}
+
+/// Intervals per axis of the tabulated metamodel ([`PropellerModelKind::Table`]).
+pub const PROPELLER_TABLE_INTERVALS: [usize; 3] = [32, 32, 16];
 
 /// One propeller's mounting.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

@@ -87,6 +87,12 @@ impl Vehicle {
                     .train(&propeller, &spec.propulsion.metamodel)?
                     .0,
             )),
+            PropellerModelKind::Table => Some(Arc::new(
+                MetamodelCache::from_env()
+                    .train(&propeller, &spec.propulsion.metamodel)?
+                    .0
+                    .tabulated(crate::spec::PROPELLER_TABLE_INTERVALS)?,
+            )),
             PropellerModelKind::Bemt => None,
         };
         let w = &spec.wing;
@@ -154,15 +160,21 @@ impl Vehicle {
     /// The same vehicle with another propeller model (trains the metamodel if needed).
     pub fn with_propeller_model(mut self, kind: PropellerModelKind) -> Result<Self, DynamicsError> {
         self.spec.propulsion.model = kind;
-        self.metamodel = match kind {
-            PropellerModelKind::Metamodel => match &self.metamodel {
-                Some(m) => Some(m.clone()),
-                None => Some(Arc::new(
+        let network = |v: &Self| -> Result<PropellerMetamodel, DynamicsError> {
+            Ok(match &v.metamodel {
+                Some(m) if !m.is_tabulated() => (**m).clone(),
+                _ => {
                     MetamodelCache::from_env()
-                        .train(&self.propeller, &self.spec.propulsion.metamodel)?
-                        .0,
-                )),
-            },
+                        .train(&v.propeller, &v.spec.propulsion.metamodel)?
+                        .0
+                }
+            })
+        };
+        self.metamodel = match kind {
+            PropellerModelKind::Metamodel => Some(Arc::new(network(&self)?)),
+            PropellerModelKind::Table => Some(Arc::new(
+                network(&self)?.tabulated(crate::spec::PROPELLER_TABLE_INTERVALS)?,
+            )),
             PropellerModelKind::Bemt => None,
         };
         Ok(self)

@@ -226,3 +226,56 @@ fn tailsit_trim_free_level(v: &Vehicle, speed: f64) -> (State, Control) {
     assert!(r.iter().all(|x| x.abs() < 1e-9), "no trim: {r:?}");
     (x, u)
 }
+
+/// The tabulated propeller model (`PropellerModelKind::Table`) against the metamodel it
+/// tabulates, through the whole model: state derivatives at hover, in the transition
+/// and in fast flight agree to 1e-3 of their scale, and a 2 s simulation from a trim
+/// stays within 1 cm and 1e-3 rad of the metamodel's.
+#[test]
+fn table_propeller_model_agrees_with_the_metamodel() {
+    use tailsit_dynamics::spec::PropellerModelKind;
+    let m = Vehicle::reference(HldConfig::None).unwrap();
+    let t = m
+        .clone()
+        .with_propeller_model(PropellerModelKind::Table)
+        .unwrap();
+    assert_eq!(t.spec.propulsion.model, PropellerModelKind::Table);
+    for x in [
+        State::new(0.0, 0.0, 1.38, 0.0, 0.0, 0.0, 580.0),
+        State::new(6.0, 3.0, 0.6, 0.1, 0.0, 0.0, 500.0),
+        State::new(16.0, 0.8, 0.05, 0.0, 0.0, 0.0, 450.0),
+    ] {
+        let u = Control::new(0.02, 5.5);
+        let (a, _) = m.derivative(&x, &u);
+        let (b, _) = t.derivative(&x, &u);
+        let scale = [10.0, 10.0, 1.0, 10.0, 10.0, 10.0, 100.0];
+        for i in 0..7 {
+            assert!(
+                (a.0[i] - b.0[i]).abs() < 1e-3 * scale[i],
+                "{i}: {} vs {}",
+                a.0[i],
+                b.0[i]
+            );
+        }
+    }
+    let x0 = tailsit_trim_free_level(&m, 6.0);
+    let run = |v: &Vehicle| {
+        let mut last = x0.0;
+        tailsit_dynamics::sim::simulate(
+            v,
+            &x0.0,
+            &tailsit_dynamics::sim::ControlSchedule::constant(x0.1),
+            &tailsit_dynamics::sim::SimSettings {
+                duration_s: 2.0,
+                ..Default::default()
+            },
+            &mut |s| last = s.state,
+        )
+        .unwrap();
+        last
+    };
+    let (a, b) = (run(&m), run(&t));
+    println!("2 s from the 6 m/s trim: metamodel {a}, table {b}");
+    assert!((a.h_m() - b.h_m()).abs() < 0.01 && (a.x_m() - b.x_m()).abs() < 0.01);
+    assert!((a.theta_rad() - b.theta_rad()).abs() < 1e-3);
+}

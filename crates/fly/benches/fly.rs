@@ -21,6 +21,14 @@ fn bench(c: &mut Criterion) {
     g.bench_function("outbound_10s_1ms_lqr_light_turbulence", |b| {
         b.iter(|| fly_plan(&v, &plan, None).unwrap())
     });
+    let vt = v
+        .clone()
+        .with_propeller_model(tailsit_dynamics::spec::PropellerModelKind::Table)
+        .unwrap();
+    g.bench_function(
+        "outbound_10s_1ms_lqr_light_turbulence_table_propeller",
+        |b| b.iter(|| fly_plan(&vt, &plan, None).unwrap()),
+    );
     g.finish();
 }
 

@@ -49,17 +49,10 @@ impl Vehicle {
         })
     }
 
-    /// The same vehicle with the direct BEMT ("bemt") or the metamodel ("metamodel").
+    /// The same vehicle with the direct BEMT ("bemt"), the metamodel ("metamodel") or
+    /// the tabulated metamodel ("table", ~14 x cheaper, for long simulations).
     fn with_propeller_model(&self, py: Python<'_>, model: &str) -> PyResult<Self> {
-        let k = match model {
-            "bemt" => PropellerModelKind::Bemt,
-            "metamodel" => PropellerModelKind::Metamodel,
-            o => {
-                return Err(input_err(format!(
-                    "propeller model '{o}': expected 'bemt' or 'metamodel'"
-                )))
-            }
-        };
+        let k: PropellerModelKind = model.parse().map_err(input_err)?;
         let v = (*self.inner).clone();
         let v = py.detach(|| v.with_propeller_model(k)).map_err(py_err)?;
         Ok(Vehicle { inner: Arc::new(v) })
