@@ -5,7 +5,7 @@
 //!
 //! - [`schedule`]: the gain schedule, LQR gains of the linear models
 //!   (`tailsit-linear`) along the level trim family from hover to the forward speed.
-//! - [`reference`]: what the controller tracks: a hover, a ramp along the trim family
+//! - [`mod@reference`]: what the controller tracks: a hover, a ramp along the trim family
 //!   (feed-forward from trims), or an optimal transition (feed-forward from the SQP).
 //! - [`controller`]: the gain-scheduled LQR `u = u_ref - K(V_ref) (x - x_ref)` with
 //!   the limits of Table 2, and a PX4-style baseline (pitch ramp, then airspeed and
