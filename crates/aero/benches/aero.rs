@@ -1,4 +1,4 @@
-//! Benchmarks: one airfoil lookup, one direct BEMT evaluation, one metamodel evaluation.
+//! Benchmarks: one airfoil lookup, one direct BEMT evaluation, one metamodel evaluation, through the network and through its table.
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 use std::path::PathBuf;
@@ -29,6 +29,10 @@ fn benches(c: &mut Criterion) {
     let m = PropellerMetamodel::train(&p, &MetamodelSettings::default()).unwrap();
     c.bench_function("metamodel_eval", |b| {
         b.iter(|| black_box(m.eval(black_box(650.0), black_box(8.0), black_box(4.0))))
+    });
+    let t = m.tabulated([32, 32, 16]).unwrap();
+    c.bench_function("metamodel_table_eval", |b| {
+        b.iter(|| black_box(t.eval(black_box(650.0), black_box(8.0), black_box(4.0))))
     });
     c.bench_function("metamodel_train", |b| {
         b.iter(|| {
