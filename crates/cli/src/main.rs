@@ -22,6 +22,7 @@ mod fly;
 mod linear;
 mod reproduce;
 mod simulate;
+mod study;
 mod transition;
 mod trim;
 mod vehicle;
@@ -30,6 +31,7 @@ use fly::{run_fly, FlyArgs};
 use linear::{run_design, run_linearize, run_stability, DesignArgs, LinearizeArgs, StabilityArgs};
 use reproduce::{run_reproduce, ReproduceArgs};
 use simulate::{run_sim, SimArgs};
+use study::{run_study_cmd, StudyArgs};
 use transition::{run_transition, TransitionArgs};
 use trim::{run_trim, TrimArgs};
 use vehicle::{run_vehicle, VehicleCmd};
@@ -57,6 +59,8 @@ enum Cmd {
     Design(DesignArgs),
     /// A closed-loop transition or hover in wind and turbulence (LQR or baseline), or a Monte Carlo of them.
     Fly(FlyArgs),
+    /// A design study: vary vehicle parameters, analyse every variant (parallel, resumable), write Parquet or CSV.
+    Study(StudyArgs),
     /// The paper's whole analysis: figures, data and a findings table in DIR/report.md.
     Reproduce(ReproduceArgs),
     /// Show a vehicle file resolved, or start a new design from the reference vehicle.
@@ -93,6 +97,7 @@ fn main() -> ExitCode {
         Cmd::Stability(a) => run_stability(a),
         Cmd::Design(a) => run_design(a),
         Cmd::Fly(a) => run_fly(a),
+        Cmd::Study(a) => run_study_cmd(a),
         Cmd::Reproduce(a) => run_reproduce(a),
         Cmd::Vehicle(c) => run_vehicle(c),
     };

@@ -381,8 +381,9 @@ fn reproduce_coarse_writes_every_file_well_formed() {
             other => panic!("unexpected file {name} ({other})"),
         }
     }
-    // 4 trim figures, 6 transition figures, the comparison, 3 maps
-    assert_eq!(svgs, 14);
+    // 4 trim figures, 4 stability maps, the wind limits, 6 transition figures, the
+    // comparison, 3 maps
+    assert_eq!(svgs, 19);
 }
 
 #[test]
@@ -868,4 +869,31 @@ fn fly_writes_csv_mcap_and_svg_and_runs_a_monte_carlo() {
         stdout.contains("hover over a point") && stdout.contains("vertical descent at 2 m/s"),
         "{stdout}"
     );
+}
+
+#[test]
+fn study_runs_resumes_and_names_the_line_of_a_bad_file() {
+    let dir = tmp("study");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("s.toml");
+    std::fs::write(
+        &file,
+        "name = \"cli\"\nsamples = 3\nconfigurations = [\"none\"]\nanalyses = [\"design\"]\n[[parameter]]\nname = \"wing.chord_m\"\nrange = [0.22, 0.28]\n",
+    )
+    .unwrap();
+    let out = dir.join("r.csv");
+    let run = || bin().arg("study").arg(&file).arg("--out").arg(&out).output().unwrap();
+    let first = run();
+    let stdout = String::from_utf8_lossy(&first.stdout);
+    assert!(first.status.success(), "{stdout}{}", String::from_utf8_lossy(&first.stderr));
+    assert!(stdout.contains("3 computed"), "{stdout}");
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert_eq!(text.lines().count(), 4);
+    let second = run();
+    assert!(String::from_utf8_lossy(&second.stdout).contains("0 computed, 3 from the journal"));
+    std::fs::write(&file, "name = \"bad\"\n[[parameter]]\nname = \"wing.cord_m\"\nrange = [0.2, 0.3]\n").unwrap();
+    let bad = run();
+    let err = String::from_utf8_lossy(&bad.stderr);
+    assert_eq!(bad.status.code(), Some(2), "{err}");
+    assert!(err.contains("line 3") && err.contains("wing.cord_m"), "{err}");
 }

@@ -21,13 +21,23 @@ pub struct Row {
     pub message: String,
     /// Parameter values by name.
     pub parameters: BTreeMap<String, f64>,
-    /// Metrics by name (`<configuration>.<metric>`; NaN where undefined).
+    /// Metrics by name (`<configuration>.<metric>`; NaN where undefined, written as
+    /// `null` in JSON and read back as NaN).
+    #[serde(deserialize_with = "nan_map")]
     pub metrics: BTreeMap<String, f64>,
     /// Verdicts of the paper's findings by name (`finding1` ..), and their measures
     /// (`finding1.measured`).
     pub verdicts: BTreeMap<String, String>,
     /// Wall time of the variant's analyses, s (not part of a result's identity).
     pub seconds: f64,
+}
+
+/// A map of numbers whose NaN entries JSON wrote as `null`.
+fn nan_map<'de, D: serde::Deserializer<'de>>(d: D) -> Result<BTreeMap<String, f64>, D::Error> {
+    let m: BTreeMap<String, Option<f64>> = Deserialize::deserialize(d)?;
+    Ok(m.into_iter()
+        .map(|(k, v)| (k, v.unwrap_or(f64::NAN)))
+        .collect())
 }
 
 fn grid_settings(g: GridChoice) -> GridSettings {

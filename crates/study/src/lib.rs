@@ -18,11 +18,13 @@
 pub mod analyse;
 pub mod file;
 pub mod run;
+pub mod sensitivity;
 pub mod variant;
 
 pub use analyse::{analyse_variant, Row};
 pub use file::{Analysis, Parameter, Sampling, StudyFile};
 pub use run::{run_study, write_rows, RunOptions, StudyOutcome};
+pub use sensitivity::{sensitivity, FindingSensitivity};
 pub use variant::{variants, Variant};
 
 /// Errors of a study.

@@ -8,7 +8,7 @@ name = "small"
 sampling = "latin_hypercube"
 samples = 4
 seed = 3
-configurations = ["none"]
+configurations = ["none", "flaps"]
 analyses = ["design", "envelope", "stability"]
 
 [[parameter]]
@@ -122,6 +122,14 @@ fn rows_invalid_variants_and_resuming_after_a_kill() {
     )
     .unwrap();
     assert_eq!(read_journal(&j).unwrap().len(), 2);
+    // every journal row reads back, NaN metrics (written as null) included
+    assert!(
+        first
+            .rows
+            .iter()
+            .any(|r| r.metrics.values().any(|x| x.is_nan())),
+        "no NaN metric to test with"
+    );
     let second = run_study(&s, o).unwrap();
     assert_eq!((second.computed, second.reused), (2, 2));
     let strip = |rows: &[Row]| {
