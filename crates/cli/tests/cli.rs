@@ -882,18 +882,37 @@ fn study_runs_resumes_and_names_the_line_of_a_bad_file() {
     )
     .unwrap();
     let out = dir.join("r.csv");
-    let run = || bin().arg("study").arg(&file).arg("--out").arg(&out).output().unwrap();
+    let run = || {
+        bin()
+            .arg("study")
+            .arg(&file)
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .unwrap()
+    };
     let first = run();
     let stdout = String::from_utf8_lossy(&first.stdout);
-    assert!(first.status.success(), "{stdout}{}", String::from_utf8_lossy(&first.stderr));
+    assert!(
+        first.status.success(),
+        "{stdout}{}",
+        String::from_utf8_lossy(&first.stderr)
+    );
     assert!(stdout.contains("3 computed"), "{stdout}");
     let text = std::fs::read_to_string(&out).unwrap();
     assert_eq!(text.lines().count(), 4);
     let second = run();
     assert!(String::from_utf8_lossy(&second.stdout).contains("0 computed, 3 from the journal"));
-    std::fs::write(&file, "name = \"bad\"\n[[parameter]]\nname = \"wing.cord_m\"\nrange = [0.2, 0.3]\n").unwrap();
+    std::fs::write(
+        &file,
+        "name = \"bad\"\n[[parameter]]\nname = \"wing.cord_m\"\nrange = [0.2, 0.3]\n",
+    )
+    .unwrap();
     let bad = run();
     let err = String::from_utf8_lossy(&bad.stderr);
     assert_eq!(bad.status.code(), Some(2), "{err}");
-    assert!(err.contains("line 3") && err.contains("wing.cord_m"), "{err}");
+    assert!(
+        err.contains("line 3") && err.contains("wing.cord_m"),
+        "{err}"
+    );
 }

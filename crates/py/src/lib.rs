@@ -16,6 +16,7 @@ mod interrupt;
 mod linear;
 mod prelude;
 mod simulate;
+mod study;
 mod transition;
 mod trim;
 mod vehicle;
@@ -44,5 +45,7 @@ fn _tailsit(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(linear::stability_grid, m)?)?;
     m.add_function(wrap_pyfunction!(fly::fly, m)?)?;
     m.add_function(wrap_pyfunction!(fly::wind_limits, m)?)?;
+    m.add_function(wrap_pyfunction!(study::study_size, m)?)?;
+    m.add_function(wrap_pyfunction!(study::study_rows, m)?)?;
     Ok(())
 }

@@ -34,9 +34,11 @@ from ._tailsit import (  # noqa: F401
     write_reference_vehicle,
 )
 
+from . import study  # noqa: E402,F401  (tailsit.study.run: design studies, Dask)
+
 __all__ = [
     "TailsitError", "VehicleFileError", "InputError", "SolverError",
     "Vehicle", "TransitionNlp", "airfoil_coefficients", "linearize", "simulate",
-    "stability_grid", "transition", "fly", "wind_limits",
+    "stability_grid", "transition", "fly", "wind_limits", "study",
     "trim_envelope", "trim_grid", "trim_point", "trim_residual", "write_reference_vehicle",
 ]
