@@ -1,12 +1,12 @@
 //! # tailsit-study
 //!
-//! Design studies: a study file ([`file`]) names a base vehicle, the parameters to vary
+//! Design studies: a study file ([`mod@file`]) names a base vehicle, the parameters to vary
 //! (any numeric field of the vehicle file by its dotted name, or a CG shift), their
 //! sampling (grid, Latin hypercube with a seed, or lists), the configurations and the
-//! analyses. [`variant`] turns it into resolved vehicle files, each keyed by a SHA-256
-//! of its resolved description and the analysis settings; [`analyse`] computes one
+//! analyses. [`mod@variant`] turns it into resolved vehicle files, each keyed by a SHA-256
+//! of its resolved description and the analysis settings; [`mod@analyse`] computes one
 //! variant's row of metrics (design summary, envelope measures and the trim findings'
-//! verdicts, stability); [`run`] runs a study in parallel, appending every finished
+//! verdicts, stability); [`mod@run`] runs a study in parallel, appending every finished
 //! row to a journal so that an interrupted or killed study restarts where it stopped,
 //! and writes CSV or Parquet.
 //!
