@@ -916,3 +916,59 @@ fn study_runs_resumes_and_names_the_line_of_a_bad_file() {
         "{err}"
     );
 }
+
+#[test]
+fn a_killed_study_resumes_without_recomputing_finished_variants() {
+    let dir = tmp("study_kill");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("s.toml");
+    std::fs::write(
+        &file,
+        "name = \"kill\"\nsamples = 24\nconfigurations = [\"none\", \"slats\"]\nanalyses = [\"design\", \"envelope\"]\n[[parameter]]\nname = \"wing.chord_m\"\nrange = [0.22, 0.28]\n",
+    )
+    .unwrap();
+    let out = dir.join("r.parquet");
+    let journal = dir.join("r.parquet.journal.jsonl");
+    let mut child = bin()
+        .arg("study")
+        .arg(&file)
+        .arg("--out")
+        .arg(&out)
+        .arg("--threads")
+        .arg("1")
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    // wait for some rows, then SIGKILL
+    let t0 = std::time::Instant::now();
+    while std::fs::read_to_string(&journal).map_or(0, |s| s.lines().count()) < 3 {
+        assert!(t0.elapsed().as_secs() < 60, "no rows written");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert!(!out.exists(), "a killed study wrote its result file");
+    let kept = std::fs::read_to_string(&journal).unwrap().lines().count();
+    assert!(kept < 24, "the study finished before the kill");
+    let again = bin()
+        .arg("study")
+        .arg(&file)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&again.stdout);
+    assert!(again.status.success(), "{stdout}");
+    let reused: usize = stdout
+        .split(" from the journal")
+        .next()
+        .and_then(|s| s.rsplit(", ").next())
+        .and_then(|s| s.trim().parse().ok())
+        .unwrap_or_else(|| panic!("{stdout}"));
+    assert!(
+        reused >= kept.saturating_sub(1) && reused > 0,
+        "{stdout} (journal had {kept})"
+    );
+    assert!(out.exists());
+}
