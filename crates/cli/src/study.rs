@@ -124,6 +124,37 @@ pub(crate) fn run_study_cmd(a: StudyArgs) -> Result<(), Failure> {
         ));
     }
     if let Some(p) = &a.report {
+        // one scatter per finding whose verdict varies: the most sensitive parameter
+        let stem = p.with_extension("");
+        let mut figures = String::new();
+        for f in &sens {
+            let Some((param, rho)) = f.ranked.iter().find(|(_, r)| r.is_finite()) else {
+                continue;
+            };
+            let name = format!(
+                "{}_finding{}.svg",
+                stem.file_name()
+                    .map(|n| n.to_string_lossy().to_string())
+                    .unwrap_or_default(),
+                f.finding
+            );
+            let svg = tailsit_io::plot::study_scatter_svg(
+                &out.rows,
+                f.finding,
+                param,
+                &format!(
+                    "Finding {} against {param} (Spearman rho {rho:+.2})",
+                    f.finding
+                ),
+            )
+            .map_err(input)?;
+            tailsit_io::plot::write_svg(&p.with_file_name(&name), &svg).map_err(input)?;
+            figures.push_str(&format!(
+                "\n![finding {} against {param}]({name})\n",
+                f.finding
+            ));
+        }
+        md.push_str(&figures);
         tailsit_io::atomic::write_atomic(p, |w| std::io::Write::write_all(w, md.as_bytes()))
             .map_err(input)?;
         say!("wrote {}", p.display());

@@ -813,3 +813,71 @@ pub fn flight_svg(samples: &[tailsit_fly::FlySample], title: &str) -> Result<Str
     ];
     panels_svg(title, "time, s", &panels)
 }
+
+/// A study's scatter figure for one finding: each valid variant at its value of one
+/// parameter (x) and its verdict (y: not reproduced 0, partly 0.5, reproduced 1, spread
+/// a little by the variant's index so that equal points stay visible).
+pub fn study_scatter_svg(
+    rows: &[tailsit_study::Row],
+    finding: usize,
+    parameter: &str,
+    title: &str,
+) -> Result<String, PlotError> {
+    let key = format!("finding{finding}");
+    let pts: Vec<(f64, f64)> = rows
+        .iter()
+        .filter(|r| r.status == "ok")
+        .filter_map(|r| {
+            let x = *r.parameters.get(parameter)?;
+            let y = match r.verdicts.get(&key)?.as_str() {
+                "reproduced" => 1.0,
+                "partly" => 0.5,
+                _ => 0.0,
+            };
+            // a deterministic spread of +-0.12 from the index
+            let j = ((r.index as f64 * 0.618_033_988_749_895).fract() - 0.5) * 0.24;
+            Some((x, y + j))
+        })
+        .collect();
+    if pts.is_empty() {
+        return Err(PlotError(format!("{title}: no variant judged")));
+    }
+    let x0 = pts.iter().map(|p| p.0).fold(f64::INFINITY, f64::min);
+    let x1 = pts.iter().map(|p| p.0).fold(f64::NEG_INFINITY, f64::max);
+    let pad = 0.03 * (x1 - x0).max(1e-9);
+    let mut buf = String::new();
+    {
+        let root = SVGBackend::with_string(&mut buf, (700, 420)).into_drawing_area();
+        root.fill(&WHITE).map_err(de)?;
+        let mut c = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 16))
+            .margin(10)
+            .x_label_area_size(35)
+            .y_label_area_size(110)
+            .build_cartesian_2d((x0 - pad)..(x1 + pad), -0.2..1.2)
+            .map_err(de)?;
+        c.configure_mesh()
+            .x_desc(parameter)
+            .y_labels(3)
+            .y_label_formatter(&|y: &f64| {
+                if (*y - 1.0).abs() < 0.01 {
+                    "reproduced".into()
+                } else if (*y - 0.5).abs() < 0.01 {
+                    "partly".into()
+                } else if y.abs() < 0.01 {
+                    "not reproduced".into()
+                } else {
+                    String::new()
+                }
+            })
+            .draw()
+            .map_err(de)?;
+        c.draw_series(
+            pts.iter()
+                .map(|p| Circle::new(*p, 3, RGBColor(40, 90, 180).filled())),
+        )
+        .map_err(de)?;
+        root.present().map_err(|e| PlotError(e.to_string()))?;
+    }
+    Ok(buf)
+}
