@@ -74,3 +74,39 @@ pub(crate) fn finite(name: &str, v: f64) -> Result<f64, Failure> {
         )))
     }
 }
+
+/// The trim grid's arguments, shared by `tailsit trim` and `tailsit stability`.
+#[derive(Args, Debug)]
+pub(crate) struct GridArgs {
+    /// Airspeed range of the grid, m/s.
+    #[arg(long, num_args = 2, value_names = ["MIN", "MAX"], default_values_t = [0.0, 20.0])]
+    pub(crate) v_range: Vec<f64>,
+    /// Airspeed step, m/s.
+    #[arg(long, default_value_t = 0.25)]
+    pub(crate) v_step: f64,
+    /// Flight-path-angle range, deg.
+    #[arg(long, num_args = 2, value_names = ["MIN", "MAX"], default_values_t = [-90.0, 90.0], allow_hyphen_values = true)]
+    pub(crate) gamma_range: Vec<f64>,
+    /// Flight-path-angle step, deg.
+    #[arg(long, default_value_t = 1.0)]
+    pub(crate) gamma_step: f64,
+    /// Worker threads (0 = all cores).
+    #[arg(long, default_value_t = 0)]
+    pub(crate) threads: usize,
+}
+
+impl GridArgs {
+    /// The grid settings, validated.
+    pub(crate) fn settings(&self) -> Result<tailsit_trim::GridSettings, Failure> {
+        let s = tailsit_trim::GridSettings {
+            airspeed_m_s: [self.v_range[0], self.v_range[1]],
+            airspeed_step_m_s: self.v_step,
+            gamma_deg: [self.gamma_range[0], self.gamma_range[1]],
+            gamma_step_deg: self.gamma_step,
+            threads: self.threads,
+            trim: tailsit_trim::TrimSettings::default(),
+        };
+        s.validate().map_err(input)?;
+        Ok(s)
+    }
+}

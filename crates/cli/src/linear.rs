@@ -1,12 +1,12 @@
 //! `tailsit linearize`, `tailsit stability` and `tailsit design`.
-use crate::common::{finite, input, load_vehicle, solver, Failure, VehicleArgs};
+use crate::common::{finite, input, load_vehicle, solver, Failure, GridArgs, VehicleArgs};
 use anyhow::Context;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
 use tailsit_io::atomic::write_atomic;
 use tailsit_linear::{LinearModel, LqrWeights, Mode};
-use tailsit_trim::grid::{GridError, GridSettings, RunControl, TrimGrid};
+use tailsit_trim::grid::{GridError, RunControl, TrimGrid};
 use tailsit_trim::solver::TrimSettings;
 
 #[derive(Args, Debug)]
@@ -199,21 +199,8 @@ pub(crate) fn run_linearize(a: LinearizeArgs) -> Result<(), Failure> {
 pub(crate) struct StabilityArgs {
     #[command(flatten)]
     pub(crate) vehicle: VehicleArgs,
-    /// Airspeed range of the grid, m/s.
-    #[arg(long, num_args = 2, value_names = ["MIN", "MAX"], default_values_t = [0.0, 20.0])]
-    pub(crate) v_range: Vec<f64>,
-    /// Airspeed step, m/s.
-    #[arg(long, default_value_t = 0.25)]
-    pub(crate) v_step: f64,
-    /// Flight-path-angle range, deg.
-    #[arg(long, num_args = 2, value_names = ["MIN", "MAX"], default_values_t = [-90.0, 90.0], allow_hyphen_values = true)]
-    pub(crate) gamma_range: Vec<f64>,
-    /// Flight-path-angle step, deg.
-    #[arg(long, default_value_t = 1.0)]
-    pub(crate) gamma_step: f64,
-    /// Worker threads (0 = all cores).
-    #[arg(long, default_value_t = 0)]
-    pub(crate) threads: usize,
+    #[command(flatten)]
+    pub(crate) grid: GridArgs,
     /// Write one row per grid point to this CSV file.
     #[arg(long)]
     pub(crate) csv: Option<PathBuf>,
@@ -227,15 +214,7 @@ pub(crate) struct StabilityArgs {
 
 pub(crate) fn run_stability(a: StabilityArgs) -> Result<(), Failure> {
     let vehicle = load_vehicle(&a.vehicle)?;
-    let s = GridSettings {
-        airspeed_m_s: [a.v_range[0], a.v_range[1]],
-        airspeed_step_m_s: a.v_step,
-        gamma_deg: [a.gamma_range[0], a.gamma_range[1]],
-        gamma_step_deg: a.gamma_step,
-        threads: a.threads,
-        trim: TrimSettings::default(),
-    };
-    s.validate().map_err(input)?;
+    let s = a.grid.settings()?;
     let bar = ProgressBar::new(s.n_airspeed() as u64);
     bar.set_style(
         ProgressStyle::with_template("trim {bar:40} {pos}/{len} airspeeds {elapsed}")
@@ -260,7 +239,7 @@ pub(crate) fn run_stability(a: StabilityArgs) -> Result<(), Failure> {
         Err(e) => return Err(solver(e)),
     };
     let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(a.threads)
+        .num_threads(a.grid.threads)
         .build()
         .map_err(solver)?;
     let map = pool.install(|| tailsit_linear::stability_map(&vehicle, &grid));

@@ -1,5 +1,5 @@
 //! `tailsit trim`: one trim point in full, or the envelope grid streamed to files.
-use crate::common::{finite, input, load_vehicle, solver, Failure, VehicleArgs};
+use crate::common::{finite, input, load_vehicle, solver, Failure, GridArgs, VehicleArgs};
 use anyhow::Context;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -8,7 +8,7 @@ use tailsit_dynamics::Vehicle;
 use tailsit_io::atomic::write_atomic;
 use tailsit_io::atomic::AtomicFile;
 use tailsit_io::output;
-use tailsit_trim::grid::{GridError, GridSettings, RunControl, TrimGrid, STREAM_BATCH_ROWS};
+use tailsit_trim::grid::{GridError, RunControl, TrimGrid, STREAM_BATCH_ROWS};
 use tailsit_trim::solver::TrimSettings;
 use tailsit_trim::GridSummary;
 
@@ -23,21 +23,8 @@ pub(crate) struct TrimArgs {
     /// Flight-path angle of the single point, deg (default 0).
     #[arg(long, allow_hyphen_values = true)]
     pub(crate) gamma: Option<f64>,
-    /// Airspeed range of the grid, m/s.
-    #[arg(long, num_args = 2, value_names = ["MIN", "MAX"], default_values_t = [0.0, 20.0])]
-    pub(crate) v_range: Vec<f64>,
-    /// Airspeed step, m/s.
-    #[arg(long, default_value_t = 0.25)]
-    pub(crate) v_step: f64,
-    /// Flight-path-angle range, deg.
-    #[arg(long, num_args = 2, value_names = ["MIN", "MAX"], default_values_t = [-90.0, 90.0], allow_hyphen_values = true)]
-    pub(crate) gamma_range: Vec<f64>,
-    /// Flight-path-angle step, deg.
-    #[arg(long, default_value_t = 1.0)]
-    pub(crate) gamma_step: f64,
-    /// Worker threads (0 = all cores).
-    #[arg(long, default_value_t = 0)]
-    pub(crate) threads: usize,
+    #[command(flatten)]
+    pub(crate) grid: GridArgs,
     /// Write every grid point to this CSV file.
     #[arg(long)]
     pub(crate) csv: Option<PathBuf>,
@@ -71,15 +58,7 @@ pub(crate) fn run_trim(a: TrimArgs) -> Result<(), Failure> {
         tailsit_trim::validate_point(v, g).map_err(input)?;
         return trim_point(&vehicle, v, g);
     }
-    let s = GridSettings {
-        airspeed_m_s: [a.v_range[0], a.v_range[1]],
-        airspeed_step_m_s: a.v_step,
-        gamma_deg: [a.gamma_range[0], a.gamma_range[1]],
-        gamma_step_deg: a.gamma_step,
-        threads: a.threads,
-        trim: TrimSettings::default(),
-    };
-    s.validate().map_err(input)?;
+    let s = a.grid.settings()?;
     let nv = s.n_airspeed();
     let bar = ProgressBar::new(nv as u64);
     bar.set_style(
