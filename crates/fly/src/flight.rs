@@ -157,6 +157,10 @@ pub fn fly(
         }
     };
     let (lo, hi) = lim.wing_stall_rad;
+    let el = [
+        lim.elevator_deg[0].to_radians(),
+        lim.elevator_deg[1].to_radians(),
+    ];
     let (_, _, v_final) = reference.at(sched, reference.duration_s() + s.duration_s);
     let mut settle = f64::NAN;
     for k in 0..=n {
@@ -178,10 +182,6 @@ pub fn fly(
                 },
             ));
         }
-        let el = [
-            lim.elevator_deg[0].to_radians(),
-            lim.elevator_deg[1].to_radians(),
-        ];
         if u.elevator_rad() <= el[0]
             || u.elevator_rad() >= el[1]
             || u.throttle_v() <= lim.throttle_v[0]

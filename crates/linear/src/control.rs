@@ -42,17 +42,9 @@ impl Controllability {
     }
 }
 
-fn scaled(m: &LinearModel) -> (DMatrix<f64>, DMatrix<f64>) {
-    let n = m.n();
-    let s = &m.scales;
-    let a = DMatrix::from_fn(n, n, |i, j| m.a[(i, j)] * s[j] / s[i]);
-    let b = DMatrix::from_fn(n, m.b.ncols(), |i, j| m.b[(i, j)] * INPUT_SCALES[j] / s[i]);
-    (a, b)
-}
-
 /// Rank and smallest relative singular value of the scaled controllability matrix.
 pub fn controllability(m: &LinearModel) -> Controllability {
-    let (a, b) = scaled(m);
+    let (a, b) = m.scaled();
     let n = m.n();
     let k = b.ncols();
     let rho = a.clone().svd(false, false).singular_values.max().max(1e-12);
@@ -309,7 +301,7 @@ pub fn lqr_model(m: &LinearModel, w: &LqrWeights) -> Result<Lqr, LinearError> {
     w.validate(m)?;
     let n = m.n();
     let k_in = m.b.ncols();
-    let (a, b) = scaled(m);
+    let (a, b) = m.scaled();
     let s = &m.scales;
     // in scaled states x = D x~: Q~ = D Q D = diag((s_i / x_max_i)^2)
     let q = DMatrix::from_fn(n, n, |i, j| {

@@ -117,6 +117,19 @@ impl LinearModel {
     pub fn index(&self, name: &str) -> Option<usize> {
         self.states.iter().position(|s| *s == name)
     }
+    /// `A~ = D^-1 A D` and `B~ = D^-1 B D_u` in the unit perturbations of the states
+    /// ([`LinearModel::scales`]) and inputs ([`INPUT_SCALES`]): the balanced form the
+    /// eigen-decomposition, the controllability measures and the LQR work in.
+    pub fn scaled(&self) -> (DMatrix<f64>, DMatrix<f64>) {
+        let n = self.n();
+        let s = &self.scales;
+        let a = DMatrix::from_fn(n, n, |i, j| self.a[(i, j)] * s[j] / s[i]);
+        let b = DMatrix::from_fn(n, self.b.ncols(), |i, j| {
+            self.b[(i, j)] * INPUT_SCALES[j] / s[i]
+        });
+        (a, b)
+    }
+
     /// The reduced model with the shaft speed eliminated: the motor and propeller are
     /// taken to settle instantly (`d(omega)/dt = 0`, so
     /// `d omega = -(a_21^T dx + b_2^T du) / a_22`), which is accurate when the motor

@@ -28,7 +28,7 @@
 //!   period if `W` or `Q` participate at least as much as `U`, the slowest the phugoid
 //!   if `U` participates at least as much as `W`; a single pair is the phugoid when `U`
 //!   dominates `W`, else the short period.
-use crate::linearize::{LinearModel, INPUT_SCALES};
+use crate::linearize::LinearModel;
 use crate::LinearError;
 use nalgebra::{Complex, DMatrix, DVector};
 use serde::{Deserialize, Serialize};
@@ -200,9 +200,7 @@ fn smallest(s: &DVector<f64>) -> (usize, f64) {
 
 pub(crate) fn eigen(m: &LinearModel) -> Result<Eigen, LinearError> {
     let n = m.n();
-    let s = &m.scales;
-    let a_scaled = DMatrix::from_fn(n, n, |i, j| m.a[(i, j)] * s[j] / s[i]);
-    let b_scaled = DMatrix::from_fn(n, m.b.ncols(), |i, j| m.b[(i, j)] * INPUT_SCALES[j] / s[i]);
+    let (a_scaled, b_scaled) = m.scaled();
     if !a_scaled.iter().all(|v| v.is_finite()) {
         return Err(LinearError::Eigen);
     }
