@@ -23,10 +23,12 @@ fn grids() -> &'static Vec<TrimGrid> {
 }
 
 /// The library's verdicts (the ones `tailsit reproduce` prints; rules written from the
-/// paper's words), pinned as they come out so that any change shows: 1 and 5
-/// reproduced; 2 partly (the band is 6..10 m/s, not within 1 m/s of 4..8); 3 partly
-/// (flaps move the stall line 11.4 deg, more than half the slats' 13.2 deg); 4 not
-/// (a 2 m/s descent is not feasible at 6.5..10 m/s).
+/// paper's words), pinned as they come out so that any change shows. With the
+/// effective-angle finite wing and the elevator as a lift increment: 1 reproduced;
+/// 2 partly (the band is 5.75..6.75 m/s, its lower end not within 1 m/s of 4); 3 partly
+/// (flaps move the stall line 6.4 deg, more than half the slats' 8.6 deg); 4 not (the
+/// largest descent rate falls to 0.52 m/s with slats at 7.5 m/s); 5 not (flaps+slats'
+/// lowest gamma is 2.0 deg above the slats', outside -2..+0.5 deg).
 #[test]
 fn library_verdicts_of_the_trim_findings() {
     use tailsit::trim::findings::*;
@@ -54,7 +56,7 @@ fn library_verdicts_of_the_trim_findings() {
             Verdict::Partly,
             Verdict::Partly,
             Verdict::NotReproduced,
-            Verdict::Reproduced
+            Verdict::NotReproduced
         ]
     );
 }

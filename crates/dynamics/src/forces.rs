@@ -11,8 +11,10 @@
 //!    immersed width is `d_s` (clipped to the span, overlaps shared). Free portions
 //!    see the free stream, immersed portions `(U + Q z + k_s v0, W - Q x)`. Angles of
 //!    attack add the incidence; on the tail the incidence is reduced by the downwash
-//!    and the elevator acts as a plain flap, `alpha_eff = alpha + tau_e delta_e` with
-//!    thin-airfoil `tau_e`.
+//!    and the elevator adds a plain-flap lift, drag and moment increment
+//!    ([`tailsit_aero::wing::control_increment`]: thin-airfoil effectiveness with a
+//!    deflection-dependent efficiency); the tail's angle of attack, the one Table 2
+//!    limits, is the geometric one.
 //! 3. Downwash on the tail, equation (9): `eps = sum(S q C_L/(pi AR)) / sum(S q)`
 //!    over the immersed and free wing portions.
 //! 5. Fins (one behind each propeller, immersed): drag `q S_f c_d0`.
@@ -38,8 +40,9 @@ struct SurfaceGeometry<T> {
     chord_m: f64,
     area_m2: f64,
     incidence_rad: T,
-    /// Added to the section angle (the elevator's `tau_e delta_e`; zero on the wing).
-    elevator_rad: T,
+    /// A plain control surface: (chord ratio, deflection in rad); the elevator on the
+    /// tail, `None` on the wing.
+    control: Option<(f64, T)>,
 }
 
 /// What one lifting surface returns besides its forces.
@@ -139,7 +142,7 @@ impl Vehicle {
                 chord_m: wg.chord_m,
                 area_m2: self.wing_area_m2,
                 incidence_rad: T::cst(wg.incidence_deg.to_radians()),
-                elevator_rad: zero,
+                control: None,
             },
             (u, w, q),
             &props,
@@ -176,9 +179,9 @@ impl Vehicle {
         };
         d.downwash_rad = eps;
 
-        // 4. horizontal tail, split the same way; the elevator acts as a plain flap
+        // 4. horizontal tail, split the same way; the elevator adds a plain-flap lift,
+        // drag and moment increment (the tail's angle of attack is the geometric one)
         let tl = &s.tail;
-        let de = ctl[0] * self.elevator_tau;
         let tail = self.lifting_surface(
             &self.tail,
             &SurfaceGeometry {
@@ -188,20 +191,20 @@ impl Vehicle {
                 chord_m: tl.chord_m,
                 area_m2: self.tail_area_m2,
                 incidence_rad: -eps + tl.incidence_deg.to_radians(),
-                elevator_rad: de,
+                control: Some((tl.elevator_chord_ratio, ctl[0])),
             },
             (u, w, q),
             &props,
             (&mut fx, &mut fz, &mut m),
         );
         let (st_im, atf) = (tail.immersed_area_m2, tail.alpha_free_rad);
-        d.alpha_tail_free_rad = atf + de;
+        d.alpha_tail_free_rad = atf;
         d.alpha_tail_geometric_rad = if st_im.val() > 0.0 {
             tail.alpha_area_sum.div_r(st_im)
         } else {
             atf
         };
-        d.alpha_tail_rad = d.alpha_tail_geometric_rad + de;
+        d.alpha_tail_rad = d.alpha_tail_geometric_rad;
 
         // 5. fins, one behind each propeller when counts match (else in the free stream)
         let fins = &s.fins;
@@ -368,7 +371,10 @@ impl Vehicle {
             };
         }
         let v = v2.sqrt();
-        let c = curves.coeffs(a + g.elevator_rad);
+        let c = match g.control {
+            Some((chord_ratio, delta)) => curves.coeffs_with_control(a, chord_ratio, delta),
+            None => curves.coeffs(a),
+        };
         let (l, dr) = (qd * area * c.cl, qd * area * c.cd);
         // lift perpendicular to the local velocity, drag along it
         Portion {

@@ -21,13 +21,15 @@ pub struct Diagnostics<T = f64> {
     pub alpha_wing_free_rad: T,
     /// Immersed main-wing angle of attack incl. incidence (area-weighted over propellers), rad.
     pub alpha_wing_immersed_rad: T,
-    /// Immersed horizontal-tail effective angle of attack, rad: local flow angle plus
-    /// incidence, minus downwash, plus the elevator's `tau_e delta_e` (the angle at which
-    /// the tail's section curves are evaluated, so the one at which the tail stalls).
+    /// Immersed horizontal-tail angle of attack, rad: local flow angle plus incidence,
+    /// minus downwash (area-weighted over the immersed portions): the angle Table 2
+    /// limits. The elevator acts as a lift increment, not through this angle.
     pub alpha_tail_rad: T,
-    /// Immersed horizontal-tail geometric angle of attack (without the elevator term), rad.
+    /// Immersed horizontal-tail geometric angle of attack, rad (the same as
+    /// `alpha_tail_rad` since the elevator is a lift increment; kept for the files that
+    /// name it).
     pub alpha_tail_geometric_rad: T,
-    /// Free horizontal-tail effective angle of attack, rad.
+    /// Free (non-immersed) horizontal-tail angle of attack, rad.
     pub alpha_tail_free_rad: T,
     /// Downwash at the tail, rad.
     pub downwash_rad: T,

@@ -9,7 +9,7 @@ use std::sync::Arc;
 use tailsit_aero::metamodel::PropellerMetamodel;
 use tailsit_aero::motor::MotorOutput;
 use tailsit_aero::propeller::{Propeller, PropellerOutput};
-use tailsit_aero::wing::{flap_tau, HldConfig, WingCurves};
+use tailsit_aero::wing::{HldConfig, WingCurves};
 use tailsit_aero::{MetamodelCache, Real, SectionData};
 
 /// A loaded, ready-to-evaluate vehicle.
@@ -31,7 +31,6 @@ pub struct Vehicle {
     pub(crate) wing_area_m2: f64,
     pub(crate) tail_area_m2: f64,
     pub(crate) virtual_mass_kg: f64,
-    pub(crate) elevator_tau: f64,
     pub(crate) fus_cd0: f64,
     pub(crate) fus_cd90: f64,
 }
@@ -119,7 +118,6 @@ impl Vehicle {
             HldConfig::None,
             &Default::default(),
         );
-        let (elevator_tau, _) = flap_tau(t.elevator_chord_ratio);
         let fus_cd0 = tail_section.coeffs(0.0).cd;
         let fus_cd90 = tail_section.coeffs(FRAC_PI_2).cd;
         Ok(Vehicle {
@@ -136,7 +134,6 @@ impl Vehicle {
             wing_area_m2,
             tail_area_m2,
             virtual_mass_kg,
-            elevator_tau,
             fus_cd0,
             fus_cd90,
         })
@@ -211,10 +208,6 @@ impl Vehicle {
     /// Main-wing curves of the current configuration.
     pub fn wing_curves(&self) -> &WingCurves {
         &self.wing
-    }
-    /// Elevator effectiveness tau_e.
-    pub fn elevator_tau(&self) -> f64 {
-        self.elevator_tau
     }
 
     /// Propeller forces at one operating point with the selected model.

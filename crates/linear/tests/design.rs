@@ -28,18 +28,19 @@ fn reference_vehicle_summary_matches_its_design_checks() {
         d.thrust_to_weight
     );
     assert!(d.static_thrust_in_model_range);
-    // comment: hover trims at 5.9 V, theta 79 deg
+    // comment: hover trims at 5.9 V, theta 77 deg
     assert!(
         (d.hover_throttle_v - 5.9).abs() < 0.1,
         "{}",
         d.hover_throttle_v
     );
     assert!(
-        (d.hover_pitch_deg - 79.0).abs() < 1.0,
+        (d.hover_pitch_deg - 77.0).abs() < 1.0,
         "{}",
         d.hover_pitch_deg
     );
-    // comment: the model's margin is 20 % at 16 m/s and 29..30 % at 18..20 m/s
+    // comment: the model's margin is -5.7 % at 10 m/s, 6.1 % at 12, 17.4 % at 14, 10.2 %
+    // at 16 and 14..15 % at 18..20 m/s
     let sm = |s: f64| {
         d.static_margin
             .iter()
@@ -47,14 +48,20 @@ fn reference_vehicle_summary_matches_its_design_checks() {
             .unwrap_or_else(|| panic!("no margin at {s}: {:?}", d.static_margin))
             .static_margin
     };
-    assert!((sm(16.0) - 0.20).abs() < 0.015, "{}", sm(16.0));
-    assert!((sm(18.0) - 0.29).abs() < 0.015, "{}", sm(18.0));
-    assert!((sm(20.0) - 0.30).abs() < 0.015, "{}", sm(20.0));
+    for (v, m) in [
+        (10.0, -0.057),
+        (12.0, 0.061),
+        (14.0, 0.174),
+        (16.0, 0.102),
+        (18.0, 0.153),
+        (20.0, 0.139),
+    ] {
+        assert!((sm(v) - m).abs() < 0.005, "{v} m/s: {}", sm(v));
+    }
+    // the comment's explanation: near the textbook 16 % at 14..20 m/s, unstable below
+    // 12 m/s where the slipstream carries much of the lift
     let textbook = 0.16;
-    assert!(
-        (sm(20.0) - textbook).abs() > 0.1,
-        "the comment's explanation would be stale"
-    );
+    assert!((sm(20.0) - textbook).abs() < 0.05 && sm(10.0) < 0.0);
     // Fig. 2's clean stall band (declared constraint of the reconstruction): level
     // flight infeasible somewhere in 4..8 m/s, and the gap reported
     assert!(!d.level_range_continuous);

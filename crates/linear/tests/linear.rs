@@ -28,7 +28,9 @@ fn lin(v: f64, gamma_deg: f64) -> LinearModel {
 
 const FULL: [usize; 6] = [0, 1, 2, 3, 5, 6];
 
-/// Hover, the clean stall band (6 m/s, Fig. 2's 4..8 m/s) and fast level flight.
+/// Hover, the clean stall band (6 m/s, Fig. 2's 4..8 m/s), fast level flight and a
+/// descent (10 m/s at -5 deg: with the corrected wing and elevator there is no trim at
+/// 10 m/s at -8 deg or steeper, beyond the zero-thrust glide line).
 /// Steps of 1e-4 unit perturbations. At rest the flow angle turns through 180 deg
 /// across V = 0, so the free-stream terms (V^2 C(alpha)) are only once differentiable
 /// and central differences converge at first order: there they are extrapolated
@@ -37,7 +39,7 @@ const FULL: [usize; 6] = [0, 1, 2, 3, 5, 6];
 #[test]
 fn a_and_b_match_central_differences_of_the_simulator() {
     let model = vehicle();
-    for (v, g) in [(0.0, 0.0), (6.0, 0.0), (18.0, 0.0), (10.0, -20.0)] {
+    for (v, g) in [(0.0, 0.0), (6.0, 0.0), (18.0, 0.0), (10.0, -5.0)] {
         let m = lin(v, g);
         let f = |x: &State, u: &Control| model.derivative(x, u).0 .0;
         let mut worst = 0.0f64;
@@ -307,8 +309,14 @@ fn textbook_approximations_in_fast_level_flight() {
                 "NOT met"
             }
         );
-        assert!((qs[0].norm() / ph.natural_frequency_rad_s - 1.0).abs() < 0.05);
-        assert!((-qs[0].re / qs[0].norm() - ph.damping_ratio).abs() < 0.05);
+        // the quasi-static pair's natural frequency and damping from its characteristic
+        // polynomial (valid for a real pair too: at 20 m/s the phugoid is nearly
+        // critically damped and the approximation's roots are real)
+        let qs_wn = a_slow.determinant().sqrt();
+        let qs_z = -a_slow.trace() / (2.0 * qs_wn);
+        println!("V {v}: quasi-static pair wn {qs_wn:.4}, zeta {qs_z:.4}");
+        assert!((qs_wn / ph.natural_frequency_rad_s - 1.0).abs() < 0.05);
+        assert!((qs_z - ph.damping_ratio).abs() < 0.05);
     }
 }
 

@@ -60,6 +60,11 @@ fn jacobian_and_gradient_match_central_differences() {
 }
 
 fn nlp_and_point(nodes: usize) -> (TransitionNlp, Vec<f64>) {
+    nlp_and_point_perturbed(nodes, 1e-3)
+}
+
+/// The NLP and its initial guess perturbed by up to `size` (scaled units) per variable.
+fn nlp_and_point_perturbed(nodes: usize, size: f64) -> (TransitionNlp, Vec<f64>) {
     let v = Vehicle::reference(HldConfig::Slats).unwrap();
     let nlp = TransitionNlp::new(
         &v,
@@ -71,7 +76,7 @@ fn nlp_and_point(nodes: usize) -> (TransitionNlp, Vec<f64>) {
     .unwrap();
     let mut z = nlp.initial_guess();
     for (i, x) in z.iter_mut().enumerate() {
-        *x += 1e-3 * ((i * 7919) % 13) as f64 / 13.0;
+        *x += size * ((i * 7919) % 13) as f64 / 13.0;
     }
     (nlp, z)
 }
@@ -110,12 +115,24 @@ fn no_nonzero_outside_the_declared_pattern() {
     }
 }
 
+/// Shooting intervals of the Hessian check: 1 s intervals (5 nodes) made the
+/// slatted vehicle's shooting map so sensitive (second derivatives of 2.6e10 in the
+/// scaled variables with the elevator as a lift increment) that no difference
+/// quotient resolves it; 0.5 s intervals keep the check meaningful. The hover node is
+/// moved to about 1 m/s: within centimetres per second of rest the free-stream angle
+/// turns across the tables' knots within one difference step (dalpha/dU = 1/V), and the
+/// differences see the interpolants' jumps in curvature instead of the curvature.
+const NODES_HESSIAN: usize = 10;
+
 #[test]
 fn lagrangian_hessian_for_ipopt_matches_differences_of_the_exact_gradient() {
     // H = obj_factor grad^2 f + sum_i lambda_i grad^2 g_i (IPOPT's convention, equalities
     // then inequalities) against one-sided differences of obj_factor grad f + J' lambda
     // from the exact Jacobian; lower triangle only, on the declared structure
-    let (nlp, z) = nlp_and_point(5);
+    let (nlp, mut z) = nlp_and_point_perturbed(NODES_HESSIAN, 1e-3);
+    // the hover node (outbound: node 0) moved to about 1 m/s
+    z[0] += 0.1;
+    z[1] += 0.05;
     let (n, me, mi) = (nlp.n(), nlp.m_eq(), nlp.m_ineq());
     let lambda: Vec<f64> = (0..me + mi)
         .map(|i| ((i * 37) % 11) as f64 / 11.0 - 0.5)
