@@ -8,12 +8,21 @@ use tailsit::dynamics::Vehicle;
 use tailsit::transition::findings::{
     finding6_outbound_level, finding7_inbound_climbs, finding8_flat_inbound, Verdict,
 };
+use tailsit::transition::problem::TransitionError;
 use tailsit::transition::solve::replay_end_difference;
 use tailsit::transition::{
     solve_transition, Direction, SqpSettings, TransitionResult, TransitionSettings, Weights,
 };
 
 fn solve(hld: HldConfig, direction: Direction, weights: Weights) -> (Vehicle, TransitionResult) {
+    try_solve(hld, direction, weights).unwrap()
+}
+
+fn try_solve(
+    hld: HldConfig,
+    direction: Direction,
+    weights: Weights,
+) -> Result<(Vehicle, TransitionResult), TransitionError> {
     let v = Vehicle::reference(hld).unwrap();
     let r = solve_transition(
         &v,
@@ -24,8 +33,17 @@ fn solve(hld: HldConfig, direction: Direction, weights: Weights) -> (Vehicle, Tr
         },
         SqpSettings::default(),
         &mut |_| {},
-    )
-    .unwrap();
+    )?;
+    for st in &r.starts {
+        println!(
+            "  start {}: {} objective {:.5} t_f {:.3} s, {} iterations",
+            st.name,
+            st.status.name(),
+            st.objective,
+            st.t_f_s,
+            st.iterations
+        );
+    }
     let replay = replay_end_difference(&v, &r, 10).unwrap();
     println!(
         "{direction:?} {hld} {:?}: {} in {} iterations, {:.2} s; t_f {:.3} s, largest altitude change {:.3} m, highest climb {:.3} m, smallest climb rate {:.4} m/s, mean throttle {:.2} V, max pitch {:.1} deg; replay end difference {:.2e}",
@@ -38,7 +56,7 @@ fn solve(hld: HldConfig, direction: Direction, weights: Weights) -> (Vehicle, Tr
         .filter(|&k| !r.nodes[k].diag.in_model_range)
         .collect();
     assert!(out.is_empty(), "nodes outside the metamodel's box: {out:?}");
-    (v, r)
+    Ok((v, r))
 }
 
 #[test]
@@ -92,42 +110,76 @@ fn finding2_inbound_clean_fastest_pitches_up_and_climbs() {
 }
 
 #[test]
-fn finding3_inbound_flat_all_configurations_climb_slats_level_not_reproduced() {
-    let mut climbs = Vec::new();
-    let mut results = Vec::new();
+fn finding8_inbound_flat_clean_climbs_flaps_cannot_start_slats_climb_not_reproduced() {
+    let mut cases: Vec<Result<TransitionResult, String>> = Vec::new();
     for hld in HldConfig::ALL {
-        let (_, r) = solve(hld, Direction::Inbound, Weights::FLAT);
-        climbs.push((hld, r.max_climb_m()));
-        results.push(r);
+        match try_solve(hld, Direction::Inbound, Weights::FLAT) {
+            Ok((_, r)) => cases.push(Ok(r)),
+            Err(e @ TransitionError::InfeasibleBoundary { .. }) => {
+                println!("Inbound {hld} flat: {e}");
+                cases.push(Err(e.to_string()));
+            }
+            Err(e) => panic!("{hld}: {e}"),
+        }
     }
     // the library's verdict (the one `tailsit reproduce` prints), pinned as it comes out
     let (_, fastest) = solve(HldConfig::None, Direction::Inbound, Weights::FASTEST);
-    let j = finding8_flat_inbound(
-        [&results[0], &results[1], &results[2], &results[3]],
-        &fastest,
-    );
+    let case = |k: usize| cases[k].as_ref().map_err(|e| e.as_str());
+    let j = finding8_flat_inbound([case(0), case(1), case(2), case(3)], &fastest);
     println!("finding 8 verdict: {} ({})", j.verdict.text(), j.measured);
-    assert_eq!(j.verdict, Verdict::Partly, "{}", j.measured);
+    assert_eq!(j.verdict, Verdict::NotReproduced, "{}", j.measured);
+    let climb = |k: usize| {
+        cases[k]
+            .as_ref()
+            .map(|r| r.max_climb_m())
+            .unwrap_or(f64::NAN)
+    };
+    // reproduced half of the first half: without devices the vehicle cannot avoid
+    // climbing, and climbs less than in the fastest inbound
+    assert!(
+        climb(0) > 0.5 && climb(0) < fastest.max_climb_m(),
+        "clean: {}",
+        climb(0)
+    );
+    // flaps: the start, level flight at 16 m/s, violates the tail's angle-of-attack limit
+    // of Table 2 (the flapped wing trims at -17 deg, its tail at -15.1 deg): no transition
+    assert!(
+        cases[1]
+            .as_ref()
+            .is_err_and(|e| e.contains("tail_stall") && e.contains("16 m/s")),
+        "flaps now start: update the test, note and report"
+    );
+    // NOT reproduced: with slats the reconstructed vehicle climbs too: the tail's angle
+    // of attack reaches its +15 deg limit (Table 2) in the pitch-up to hover, and the
+    // elevator, now a lift increment, cannot lower it
     println!(
-        "finding 3: highest climb with the flat weights: {:?}",
-        climbs
-            .iter()
-            .map(|(h, c)| format!("{h} {c:.2} m"))
-            .collect::<Vec<_>>()
+        "finding 8: 'slats and flaps+slats transition without climbing' NOT reproduced (slats {:.2} m, flaps+slats {:.2} m)",
+        climb(2),
+        climb(3)
     );
-    // reproduced: without slats the vehicle cannot avoid climbing
     assert!(
-        climbs[0].1 > 0.5 && climbs[1].1 > 0.5,
-        "clean/flaps do not climb: {climbs:?}"
+        climb(2) > 0.5 && climb(3) > 0.5,
+        "now reproduced: update the test, note and report"
     );
-    // NOT reproduced: with slats the reconstructed vehicle climbs too. Its level trims at
-    // about 10.5..12 m/s need less than the 4 V minimum throttle of Table 2 (the glide ratio
-    // is about 11), so it cannot shed speed in level flight and trades it for height.
-    println!("finding 3: 'slats and flaps+slats transition without climbing' NOT reproduced (slats {:.2} m, flaps+slats {:.2} m)", climbs[2].1, climbs[3].1);
-    assert!(
-        climbs[2].1 > 0.5 && climbs[3].1 > 0.5,
-        "now reproduced: update the test, note and report: {climbs:?}"
-    );
+    // the slatted optima have the tail at its limit (the clean one does not: 1.7 deg)
+    for k in [0, 2, 3] {
+        let r = cases[k].as_ref().unwrap();
+        let v = Vehicle::reference(HldConfig::ALL[k]).unwrap();
+        let w = r.margins(&v).worst;
+        println!(
+            "{}: worst margins: immersed wing {:.3} deg, tail {:.3} deg",
+            HldConfig::ALL[k],
+            w.wing_stall_deg,
+            w.tail_stall_deg
+        );
+        if k >= 2 {
+            assert!(
+                w.tail_stall_deg.abs() < 1e-3,
+                "tail margin {}",
+                w.tail_stall_deg
+            );
+        }
+    }
 }
 
 #[test]

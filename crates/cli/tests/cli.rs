@@ -134,8 +134,9 @@ fn trim_grid_outputs_are_well_formed() {
 
 #[test]
 fn single_point_prints_everything() {
+    // level flight inside the clean stall band (5.75..6.75 m/s): converged, infeasible
     let out = bin()
-        .args(["trim", "--v", "8", "--gamma", "0"])
+        .args(["trim", "--v", "6", "--gamma", "0"])
         .output()
         .unwrap();
     assert!(out.status.success());
@@ -381,9 +382,10 @@ fn reproduce_coarse_writes_every_file_well_formed() {
             other => panic!("unexpected file {name} ({other})"),
         }
     }
-    // 4 trim figures, 4 stability maps, the wind limits, 6 transition figures, the
+    // 4 trim figures, 4 stability maps, the wind limits, 5 transition figures (the
+    // flapped flat inbound has none: its start violates the tail limit of Table 2), the
     // comparison, 3 maps
-    assert_eq!(svgs, 19);
+    assert_eq!(svgs, 18);
 }
 
 #[test]

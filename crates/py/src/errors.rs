@@ -137,7 +137,9 @@ impl ToPyErr for TransitionError {
         let m = self.to_string();
         match self {
             TransitionError::Settings(_) => InputError::new_err(m),
-            TransitionError::NoTrim { .. } => SolverError::new_err(m),
+            TransitionError::NoTrim { .. } | TransitionError::InfeasibleBoundary { .. } => {
+                SolverError::new_err(m)
+            }
             _ => TailsitError::new_err(m),
         }
     }

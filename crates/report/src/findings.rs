@@ -42,7 +42,7 @@ pub(crate) fn evaluate(
     grids: &[Option<TrimGrid>],
     outbound: Option<&TransitionResult>,
     inbound: Option<&TransitionResult>,
-    flat: &[Option<TransitionResult>],
+    flat: &[Option<Result<TransitionResult, String>>],
 ) -> Vec<Finding> {
     let row = |n: usize, j: Option<Judged>| match j {
         Some(j) => Finding {
@@ -62,8 +62,11 @@ pub(crate) fn evaluate(
         [Some(c), Some(fl), Some(sl), Some(fs)] => Some((c, fl, sl, fs)),
         _ => None,
     };
+    fn case(r: &Result<TransitionResult, String>) -> Result<&TransitionResult, &str> {
+        r.as_ref().map_err(|e| e.as_str())
+    }
     let flat4 = match flat {
-        [Some(a), Some(b), Some(c), Some(d)] => Some([a, b, c, d]),
+        [Some(a), Some(b), Some(c), Some(d)] => Some([case(a), case(b), case(c), case(d)]),
         _ => None,
     };
     vec![

@@ -12,11 +12,29 @@ use tailsit_io::atomic::write_atomic;
 use tailsit_io::mcap_log::McapLog;
 use tailsit_io::output;
 use tailsit_io::plot::line_chart;
+use tailsit_transition::problem::TransitionError;
 use tailsit_transition::{
     solve_transition_with_cancel, Direction, SqpSettings, TransitionResult, TransitionSettings,
     Weights,
 };
 use tailsit_trim::grid::{GridSettings, TrimGrid};
+
+/// Why a transition of the report has no optimum.
+enum SolveFailure {
+    /// No feasible transition exists there (a boundary trim violates Table 2): a
+    /// measured result for the findings, not a failed stage.
+    NoTransition(String),
+    /// The solve failed.
+    Failed(String),
+}
+
+impl From<SolveFailure> for String {
+    fn from(f: SolveFailure) -> String {
+        match f {
+            SolveFailure::NoTransition(e) | SolveFailure::Failed(e) => e,
+        }
+    }
+}
 
 /// Runs every stage on the vehicle file `vehicle` (None: the reference vehicle), writing
 /// into `out`; `progress` gets one line per stage.
@@ -172,7 +190,7 @@ pub fn run_with_cancel(
     let solve = |cfg: HldConfig,
                  dir: Direction,
                  w: Weights|
-     -> Result<(Vehicle, TransitionResult), String> {
+     -> Result<(Vehicle, TransitionResult), SolveFailure> {
         let v = base.clone().with_hld(cfg);
         let r = solve_transition_with_cancel(
             &v,
@@ -186,9 +204,16 @@ pub fn run_with_cancel(
             &mut |_| {},
             cancel,
         )
-        .map_err(err)?;
+        .map_err(|e| match e {
+            // a result, not a failure: no feasible transition starts or ends there
+            e @ TransitionError::InfeasibleBoundary { .. } => SolveFailure::NoTransition(err(e)),
+            e => SolveFailure::Failed(err(e)),
+        })?;
         if !r.status.success() {
-            return Err(format!("{dir:?} {cfg}: SQP {}", r.status.name()));
+            return Err(SolveFailure::Failed(format!(
+                "{dir:?} {cfg}: SQP {}",
+                r.status.name()
+            )));
         }
         Ok((v, r))
     };
@@ -253,13 +278,15 @@ pub fn run_with_cancel(
             Ok(())
         },
     );
-    let mut flat: Vec<Option<TransitionResult>> = vec![None, None, None, None];
+    // per configuration: None while its solve failed, Err where no feasible transition
+    // exists (a measured result), Ok with the optimum
+    let mut flat: Vec<Option<Result<TransitionResult, String>>> = vec![None, None, None, None];
     stage(
         "flat inbound transitions, four configurations (Fig. 6)",
         progress,
         &mut |files| {
             // the four solves are independent: run them on two threads
-            let results: Vec<Result<(Vehicle, TransitionResult), String>> =
+            let results: Vec<Result<(Vehicle, TransitionResult), SolveFailure>> =
                 std::thread::scope(|sc| {
                     let hs: Vec<_> = HldConfig::ALL
                         .chunks(2)
@@ -275,8 +302,8 @@ pub fn run_with_cancel(
                         .flat_map(|h| {
                             h.join().unwrap_or_else(|_| {
                                 vec![
-                                    Err("solver thread panicked".into()),
-                                    Err("solver thread panicked".into()),
+                                    Err(SolveFailure::Failed("solver thread panicked".into())),
+                                    Err(SolveFailure::Failed("solver thread panicked".into())),
                                 ]
                             })
                         })
@@ -293,9 +320,10 @@ pub fn run_with_cancel(
                             &format!("Flat inbound transition ({cfg})"),
                             files,
                         )?;
-                        flat[k] = Some(r);
+                        flat[k] = Some(Ok(r));
                     }
-                    Err(e) => {
+                    Err(SolveFailure::NoTransition(e)) => flat[k] = Some(Err(e)),
+                    Err(SolveFailure::Failed(e)) => {
                         first_err.get_or_insert(e);
                     }
                 }
@@ -304,7 +332,7 @@ pub fn run_with_cancel(
                 .iter()
                 .zip(&flat)
                 .filter_map(|(cfg, r)| {
-                    let r = r.as_ref()?;
+                    let r = r.as_ref()?.as_ref().ok()?;
                     let xh = r.nodes.iter().map(|n| (n.state.x_m(), n.state.h_m()));
                     Some((cfg.name().to_string(), xh.collect()))
                 })

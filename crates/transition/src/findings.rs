@@ -76,11 +76,25 @@ pub fn finding7_inbound_climbs(r: &TransitionResult) -> Judged {
 /// vehicle can transition without climbing". First half: clean and flaps climb more
 /// than 0.5 m but less than the fastest clean inbound (`fastest`, Fig. 5); second half:
 /// slats and flaps+slats climb less than 0.5 m. Both: reproduced; one: partly.
-pub fn finding8_flat_inbound(flat: [&TransitionResult; 4], fastest: &TransitionResult) -> Judged {
-    let c: Vec<f64> = flat.iter().map(|r| r.max_climb_m()).collect();
+///
+/// A case given as `Err(reason)` has no transition to judge (for instance its start,
+/// level flight at the forward speed, violates a limit of Table 2): the half it
+/// belongs to is then not shown, and the reason is part of the measured text.
+pub fn finding8_flat_inbound(
+    flat: [Result<&TransitionResult, &str>; 4],
+    fastest: &TransitionResult,
+) -> Judged {
+    let c: Vec<Option<f64>> = flat
+        .iter()
+        .map(|r| r.as_ref().ok().map(|r| r.max_climb_m()))
+        .collect();
     let top = fastest.max_climb_m();
-    let no_hld_climb = (0..2).all(|k| c[k] > 0.5 && c[k] < top);
-    let slats_level = c[2] < 0.5 && c[3] < 0.5;
+    let no_hld_climb = (0..2).all(|k| c[k].is_some_and(|c| c > 0.5 && c < top));
+    let slats_level = (2..4).all(|k| c[k].is_some_and(|c| c < 0.5));
+    let show = |k: usize| match &flat[k] {
+        Ok(r) => format!("{:.2} m", r.max_climb_m()),
+        Err(e) => format!("no transition ({e})"),
+    };
     Judged {
         verdict: match (no_hld_climb, slats_level) {
             (true, true) => Verdict::Reproduced,
@@ -88,8 +102,11 @@ pub fn finding8_flat_inbound(flat: [&TransitionResult; 4], fastest: &TransitionR
             _ => Verdict::NotReproduced,
         },
         measured: format!(
-            "highest climb: clean {:.2} m, flaps {:.2} m, slats {:.2} m, flaps+slats {:.2} m (fastest clean {top:.2} m)",
-            c[0], c[1], c[2], c[3]
+            "highest climb: clean {}, flaps {}, slats {}, flaps+slats {} (fastest clean {top:.2} m)",
+            show(0),
+            show(1),
+            show(2),
+            show(3)
         ),
     }
 }

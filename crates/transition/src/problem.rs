@@ -45,7 +45,7 @@ use tailsit_dynamics::Dynamics;
 use tailsit_dynamics::{Dual1, Dual2, ModelScalar};
 use tailsit_trim::grid::trim_family;
 use tailsit_trim::solver::TrimSettings;
-use tailsit_trim::TrimPoint;
+use tailsit_trim::{ConstraintKind, Margins, TrimPoint};
 
 /// Transition direction.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -185,6 +185,20 @@ pub enum TransitionError {
         /// The trim solver's status there.
         status: tailsit_trim::TrimStatus,
     },
+    /// A boundary trim violates a path constraint of Table 2: the transition cannot
+    /// start (or end) there, whatever the solver does in between.
+    #[error(
+        "{what} violates the {constraint} limit by {:.3} deg (Table 2): no feasible transition starts or ends there",
+        -margin_deg
+    )]
+    InfeasibleBoundary {
+        /// Which trim (hover, or level flight at the forward speed).
+        what: String,
+        /// The violated constraint (`immersed_wing_stall` or `tail_stall`).
+        constraint: &'static str,
+        /// Its margin, deg (negative).
+        margin_deg: f64,
+    },
 }
 
 #[cfg(test)]
@@ -244,6 +258,18 @@ impl TransitionNlp {
                     what,
                     status: p.status,
                 });
+            }
+            // the angle-of-attack path constraints the NLP imposes at every node
+            let m = Margins::at(vehicle, &p);
+            for k in [ConstraintKind::ImmersedWingStall, ConstraintKind::TailStall] {
+                let margin_deg = m.get(k);
+                if margin_deg < 0.0 {
+                    return Err(TransitionError::InfeasibleBoundary {
+                        what,
+                        constraint: k.name(),
+                        margin_deg,
+                    });
+                }
             }
         }
         let (start_trim, end_trim) = match s.direction {
