@@ -2,8 +2,9 @@
 //!
 //! In the step `d`: `min 1/2 d'Bd + grad'd` subject to `J_e d = -c` (zero cone),
 //! `-J_i d <= g` and the box `lo - x <= d <= hi - x` (nonnegative cone). The
-//! matrices' sparsity patterns are fixed at construction; each iteration only
-//! overwrites their values (Clarabel's data updating, presolve off). An elastic
+//! matrices' sparsity patterns are fixed at construction; each QP builds Clarabel's
+//! solver on its own values (presolve off), so that Clarabel's equilibration follows
+//! the Hessian and the Jacobian as they change. An elastic
 //! variant (slacks on every constraint row, penalised linearly) is built on first
 //! need, for iterations at which the QP is inconsistent.
 use clarabel::algebra::CscMatrix;
@@ -112,7 +113,7 @@ pub struct QpSubproblem {
     lo_idx: Vec<usize>,
     hi_idx: Vec<usize>,
     solver: Option<DefaultSolver<f64>>,
-    elastic: Option<(Pattern, Pattern, DefaultSolver<f64>)>,
+    elastic: Option<(Pattern, Pattern)>,
     cones: Vec<SupportedConeT<f64>>,
     /// accumulated Clarabel time, s
     pub time_s: f64,
@@ -205,18 +206,12 @@ impl QpSubproblem {
         b.extend(self.lo_idx.iter().map(|&i| -d_lo[i]));
         b.extend(self.hi_idx.iter().map(|&i| d_hi[i]));
         let q = grad.to_vec();
-        let ok = match self.solver.as_mut() {
-            Some(s) => {
-                s.update_P(&p).is_ok()
-                    && s.update_A(&a).is_ok()
-                    && s.update_q(&q).is_ok()
-                    && s.update_b(&b).is_ok()
-            }
-            None => false,
-        };
-        if !ok {
-            self.solver = DefaultSolver::new(&p, &q, &a, &b, &self.cones, settings()).ok();
-        }
+        // a solver built on this QP's own values, so equilibrated on them: updating the
+        // values of a solver keeps the first QP's equilibration, and on the flat inbound
+        // transitions the QPs then hit Clarabel's iteration limit or came back almost
+        // solved (measured: with slats, 2 QPs in 3 inaccurate; rebuilt, all solved in
+        // 23..25 interior-point iterations on average, at the same time per QP)
+        self.solver = DefaultSolver::new(&p, &q, &a, &b, &self.cones, settings()).ok();
         let out = match self.solver.as_mut() {
             None => QpSolution {
                 status: QpStatus::Failed,
@@ -310,30 +305,9 @@ impl QpSubproblem {
             }
             let pp = Pattern::new(ne, ne, &hp);
             let ap = Pattern::new(me + mi + 2 * n + 2 * me + mi, ne, &a);
-            let cones = vec![
-                SupportedConeT::ZeroConeT(me),
-                SupportedConeT::NonnegativeConeT(mi + 2 * n + 2 * me + mi),
-            ];
-            let pm = pp.matrix(&vec![1.0; hp.len()]);
-            let am = ap.matrix(&vec![1.0; a.len()]);
-            let b = vec![0.0; me + mi + 2 * n + 2 * me + mi];
-            let q = vec![0.0; ne];
-            match DefaultSolver::new(&pm, &q, &am, &b, &cones, settings()) {
-                Ok(s) => self.elastic = Some((pp, ap, s)),
-                Err(_) => {
-                    return QpSolution {
-                        status: QpStatus::Failed,
-                        d: vec![0.0; n],
-                        lambda: vec![0.0; me],
-                        mu: vec![0.0; mi],
-                        mu_lo: vec![0.0; n],
-                        mu_hi: vec![0.0; n],
-                        iterations: 0,
-                    };
-                }
-            }
+            self.elastic = Some((pp, ap));
         }
-        let (pp, ap, s) = self.elastic.as_mut().expect("built above");
+        let (pp, ap) = self.elastic.as_ref().expect("built above");
         let mut hv = hess_vals.to_vec();
         hv.extend(std::iter::repeat_n(1e-8, ne - n));
         // values in the order the pattern was given: J, equality slacks (p, q), inequality
@@ -367,21 +341,41 @@ impl QpSubproblem {
         b.extend(std::iter::repeat_n(0.0, 2 * me + mi));
         let mut q = grad.to_vec();
         q.extend(std::iter::repeat_n(nu, 2 * me + mi));
-        let ok = s.update_P(&pm).is_ok()
-            && s.update_A(&am).is_ok()
-            && s.update_q(&q).is_ok()
-            && s.update_b(&b).is_ok();
-        let status = if ok {
-            s.solve();
-            match s.solution.status {
-                SolverStatus::Solved | SolverStatus::AlmostSolved => QpStatus::Solved,
-                SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
-                    QpStatus::Infeasible
-                }
-                _ => QpStatus::Failed,
+        // a solver of its own each time, equilibrated on this QP's data (the elastic QP
+        // is rare, and a solver built once on placeholder values and updated keeps the
+        // placeholder's equilibration: measured, it reported the bounded elastic QP
+        // dual infeasible after one iteration)
+        let cones = vec![
+            SupportedConeT::ZeroConeT(me),
+            SupportedConeT::NonnegativeConeT(mi + 2 * n + 2 * me + mi),
+        ];
+        let mut s = match DefaultSolver::new(&pm, &q, &am, &b, &cones, settings()) {
+            Ok(s) => s,
+            Err(_) => {
+                self.time_s += t0.elapsed().as_secs_f64();
+                return QpSolution {
+                    status: QpStatus::Failed,
+                    d: vec![0.0; n],
+                    lambda: vec![0.0; me],
+                    mu: vec![0.0; mi],
+                    mu_lo: vec![0.0; n],
+                    mu_hi: vec![0.0; n],
+                    iterations: 0,
+                };
             }
-        } else {
-            QpStatus::Failed
+        };
+        s.solve();
+        let status = match s.solution.status {
+            SolverStatus::Solved | SolverStatus::AlmostSolved => QpStatus::Solved,
+            SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
+                QpStatus::Infeasible
+            }
+            SolverStatus::MaxIterations | SolverStatus::InsufficientProgress
+                if s.solution.x.iter().all(|v| v.is_finite()) =>
+            {
+                QpStatus::Inaccurate
+            }
+            _ => QpStatus::Failed,
         };
         let sol = &s.solution;
         let z = &sol.z;

@@ -212,6 +212,20 @@ struct State {
     mu_hi: Vec<f64>,
 }
 
+/// The identity split among the elements: each element's share of a variable held by
+/// `share[i]` elements is `1/share[i]`.
+fn initial_elements(blocks: &[Vec<usize>], share: &[usize]) -> Vec<nalgebra::DMatrix<f64>> {
+    blocks
+        .iter()
+        .map(|bl| {
+            nalgebra::DMatrix::from_diagonal(&nalgebra::DVector::from_iterator(
+                bl.len(),
+                bl.iter().map(|&i| 1.0 / share[i] as f64),
+            ))
+        })
+        .collect()
+}
+
 /// The solver.
 #[derive(Debug)]
 pub struct Sqp<'a, P: Nlp + ?Sized> {
@@ -294,15 +308,7 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
                 share[i] += 1;
             }
         }
-        let b = blocks
-            .iter()
-            .map(|bl| {
-                nalgebra::DMatrix::from_diagonal(&nalgebra::DVector::from_iterator(
-                    bl.len(),
-                    bl.iter().map(|&i| 1.0 / share[i] as f64),
-                ))
-            })
-            .collect();
+        let b = initial_elements(&blocks, &share);
         let (lo, hi) = nlp.bounds();
         Sqp {
             nlp,
@@ -514,6 +520,17 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
         stat.max(comp).max(comp_b)
     }
 
+    /// Resets every element matrix to its share of the identity (the start).
+    fn reset_hessian(&mut self) {
+        let mut share = vec![0usize; self.lo.len()];
+        for b in &self.blocks {
+            for &i in b {
+                share[i] += 1;
+            }
+        }
+        self.b = initial_elements(&self.blocks, &share);
+    }
+
     fn hess_values(&self) -> Vec<f64> {
         let mut v = Vec::with_capacity(self.hess_entries.len());
         for (bi, b) in self.blocks.iter().enumerate() {
@@ -664,7 +681,7 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
             // which box rows are the trust region's rather than the variable's bounds
             let trust_lo: Vec<bool> = (0..n).map(|i| self.lo[i] - s.x[i] < -radius).collect();
             let trust_hi: Vec<bool> = (0..n).map(|i| self.hi[i] - s.x[i] > radius).collect();
-            let hv = self.hess_values();
+            let mut hv = self.hess_values();
             let mut sol = qp.solve(&hv, &s.grad, &s.jac, &s.ceq, &s.cin, &d_lo, &d_hi);
             let mut elastic = false;
             let mut qp_accurate = true;
@@ -683,8 +700,21 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
                         bm[(k, k)] += delta;
                     }
                 }
-                let hv2 = self.hess_values();
-                sol = qp.solve(&hv2, &s.grad, &s.jac, &s.ceq, &s.cin, &d_lo, &d_hi);
+                hv = self.hess_values();
+                sol = qp.solve(&hv, &s.grad, &s.jac, &s.ceq, &s.cin, &d_lo, &d_hi);
+                if sol.status == QpStatus::Inaccurate {
+                    sol.status = QpStatus::Solved;
+                    qp_accurate = false;
+                }
+            }
+            if sol.status == QpStatus::Failed {
+                // still failing: restart the Hessian approximation from the scaled
+                // identity of the start (the elements' curvature is rebuilt by the next
+                // exact Hessians or BFGS updates)
+                self.reset_hessian();
+                scaled.iter_mut().for_each(|v| *v = false);
+                hv = self.hess_values();
+                sol = qp.solve(&hv, &s.grad, &s.jac, &s.ceq, &s.cin, &d_lo, &d_hi);
                 if sol.status == QpStatus::Inaccurate {
                     sol.status = QpStatus::Solved;
                     qp_accurate = false;
@@ -705,6 +735,10 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
                     &d_hi,
                     nu_e,
                 );
+                if sol.status == QpStatus::Inaccurate {
+                    sol.status = QpStatus::Solved;
+                    qp_accurate = false;
+                }
                 if sol.status != QpStatus::Solved {
                     status = SqpStatus::QpFailure(format!("{:?}", sol.status));
                     break;
@@ -809,7 +843,7 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
                     &d_hi,
                     1.0,
                 );
-                if r.status == QpStatus::Solved {
+                if matches!(r.status, QpStatus::Solved | QpStatus::Inaccurate) {
                     let xr: Vec<f64> = (0..n)
                         .map(|i| (s.x[i] + r.d[i]).clamp(self.lo[i], self.hi[i]))
                         .collect();
