@@ -111,6 +111,22 @@ pub(crate) fn run_transition(a: TransitionArgs) -> Result<(), Failure> {
         r.kkt,
         r.violation
     );
+    if !r.starts.is_empty() {
+        say!(
+            "best of {} starts (SQP iterations are summed over them):",
+            r.starts.len()
+        );
+        for st in &r.starts {
+            say!(
+                "  {:<24} {:<20} objective {:>10.5}  t_f {:6.3} s  {:4} iterations",
+                st.name,
+                st.status.name(),
+                st.objective,
+                st.t_f_s,
+                st.iterations
+            );
+        }
+    }
     say!("t_f {:.3} s, objective {:.5}, largest altitude change {:.3} m, smallest rate of climb {:.3} m/s, mean throttle {:.2} V", r.t_f_s, r.objective, r.max_altitude_change_m(), r.min_climb_rate_m_s(), r.mean_throttle_v());
     let worst = r.margins(&vehicle).worst;
     say!(

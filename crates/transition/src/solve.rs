@@ -70,6 +70,8 @@ pub struct TransitionResult {
     pub settings: TransitionSettings,
     /// The NLP solution vector (scaled variables of [`TransitionNlp`]).
     pub x: Vec<f64>,
+    /// The starts of a multi-start solve and their outcomes (empty for one start).
+    pub starts: Vec<StartOutcome>,
 }
 
 impl TransitionResult {
@@ -142,12 +144,38 @@ impl TransitionResult {
     }
 }
 
+/// One start of a multi-start solve and how it ended.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StartOutcome {
+    /// Which start (`trim family, t_f 5 s`, `trim family, t_f 8 s`, `fastest`).
+    pub name: String,
+    /// SQP status.
+    pub status: SqpStatus,
+    /// Objective (11) at its end.
+    pub objective: f64,
+    /// Final time at its end, s.
+    pub t_f_s: f64,
+    /// SQP iterations.
+    pub iterations: usize,
+}
+
+/// The final-time factor of the second trim-family start of a multi-start solve
+/// (`t_f_guess` times this): the flat inbound optima of the paper's cases lie at
+/// 3.5..7 s, on both sides of the 5 s default guess.
+pub const LONG_START_FACTOR: f64 = 1.6;
+
 /// Solves a transition, calling `observe` after every SQP iteration.
 ///
-/// The initial guess comes from the trim manifold. When the weights are not the
-/// fastest set, the fastest transition is solved first and used as a warm start
-/// (a homotopy in the weights); the better of the two solves' results (by status,
-/// then objective) is returned, and the reported iterations and times cover both.
+/// The initial guess comes from the trim manifold. For the fastest weights that is
+/// the one start. For other weights the reported optimum is the best of a documented
+/// set of starts, since these NLPs have several local optima (measured with slats:
+/// objectives 57.40, 36.98 and 34.94 from the three starts): the trim-family guess
+/// at `t_f_guess_s` (observed), the trim-family guess at [`LONG_START_FACTOR`] times
+/// it, and the fastest transition's solution (a homotopy in the weights; the fastest
+/// solve runs first). The starts run on two threads; the best result (a usable
+/// status first, then the lowest objective) is returned with every start's outcome
+/// in [`TransitionResult::starts`], and the reported iterations and times are the
+/// sums over all solves (CPU time, not wall time, when they overlap).
 pub fn solve_transition<M: Dynamics + Clone + 'static>(
     vehicle: &M,
     settings: TransitionSettings,
@@ -167,74 +195,135 @@ pub fn solve_transition_with_cancel<M: Dynamics + Clone + 'static>(
     cancel: Option<&AtomicBool>,
 ) -> Result<TransitionResult, TransitionError> {
     let nlp = TransitionNlp::new(vehicle, settings)?;
-    let direct = Sqp::new(&nlp, sqp).with_cancel(cancel).solve(observe);
-    let interrupted = direct.status == SqpStatus::Interrupted;
-    if settings.weights == crate::problem::Weights::FASTEST || interrupted {
-        let mut r = result_from(
-            &nlp,
-            vehicle,
-            &direct.x,
-            direct.status,
-            direct.iterations,
-            direct.objective,
-            direct.violation,
-            direct.kkt,
-            direct.time_s,
-            direct.qp_time_s,
-            direct.eval_time_s,
-        );
-        r.hessian_time_s = direct.hessian_time_s;
-        return Ok(r);
+    let fastest = settings.weights == crate::problem::Weights::FASTEST;
+    if fastest {
+        let direct = Sqp::new(&nlp, sqp).with_cancel(cancel).solve(observe);
+        return Ok(finish(&nlp, vehicle, direct, Vec::new(), None));
     }
-    let fast_settings = TransitionSettings {
-        weights: crate::problem::Weights::FASTEST,
+    let long_settings = TransitionSettings {
+        t_f_guess_s: settings.t_f_guess_s * LONG_START_FACTOR,
         ..settings
     };
-    let fast_nlp = TransitionNlp::new(vehicle, fast_settings)?;
-    let fast = Sqp::new(&fast_nlp, sqp)
-        .with_cancel(cancel)
-        .solve(&mut |_| {});
+    let long_nlp = TransitionNlp::new(vehicle, long_settings)?;
+    // the observed start on this thread, the other two on a second one
+    let (direct, (long, fast, warm)) = std::thread::scope(|sc| {
+        let others = sc.spawn(|| {
+            let long = Sqp::new(&long_nlp, sqp)
+                .with_cancel(cancel)
+                .solve(&mut |_| {});
+            let fast_nlp = TransitionNlp::new(
+                vehicle,
+                TransitionSettings {
+                    weights: crate::problem::Weights::FASTEST,
+                    ..settings
+                },
+            );
+            let (fast, warm) = match fast_nlp {
+                Ok(fast_nlp) => {
+                    let fast = Sqp::new(&fast_nlp, sqp)
+                        .with_cancel(cancel)
+                        .solve(&mut |_| {});
+                    let warm = if fast.status.success() {
+                        TransitionNlp::new(vehicle, settings)
+                            .and_then(|w| w.with_initial_guess(fast.x.clone()))
+                            .ok()
+                            .map(|w| Sqp::new(&w, sqp).with_cancel(cancel).solve(&mut |_| {}))
+                    } else {
+                        None
+                    };
+                    (Some(fast), warm)
+                }
+                Err(_) => (None, None),
+            };
+            (long, fast, warm)
+        });
+        let direct = Sqp::new(&nlp, sqp).with_cancel(cancel).solve(observe);
+        (direct, others.join().expect("a start's solve panicked"))
+    });
+    let t_f = |r: &crate::sqp::SqpResult, p: &TransitionNlp| p.t_f(&r.x);
+    let mut outcomes = vec![
+        StartOutcome {
+            name: format!("trim family, t_f {} s", settings.t_f_guess_s),
+            status: direct.status.clone(),
+            objective: direct.objective,
+            t_f_s: t_f(&direct, &nlp),
+            iterations: direct.iterations,
+        },
+        StartOutcome {
+            name: format!("trim family, t_f {} s", long_settings.t_f_guess_s),
+            status: long.status.clone(),
+            objective: long.objective,
+            t_f_s: t_f(&long, &long_nlp),
+            iterations: long.iterations,
+        },
+    ];
+    if let Some(w) = &warm {
+        outcomes.push(StartOutcome {
+            name: "fastest transition".into(),
+            status: w.status.clone(),
+            objective: w.objective,
+            t_f_s: t_f(w, &nlp),
+            iterations: w.iterations,
+        });
+    }
+    let interrupted = [Some(&direct), Some(&long), fast.as_ref(), warm.as_ref()]
+        .iter()
+        .flatten()
+        .any(|r| r.status == SqpStatus::Interrupted);
+    let mut extra = vec![&long];
+    extra.extend(fast.iter());
+    extra.extend(warm.iter());
+    let totals = extra.iter().fold((0, 0.0, 0.0, 0.0, 0.0), |t, r| {
+        (
+            t.0 + r.iterations,
+            t.1 + r.time_s,
+            t.2 + r.qp_time_s,
+            t.3 + r.eval_time_s,
+            t.4 + r.hessian_time_s,
+        )
+    });
+    let better = |a: &crate::sqp::SqpResult, b: &crate::sqp::SqpResult| {
+        (a.status.success() && !b.status.success())
+            || (a.status.success() == b.status.success() && a.objective < b.objective)
+    };
     let mut best = direct;
-    let (mut it, mut t, mut tq, mut te, mut th) = (
-        best.iterations + fast.iterations,
-        best.time_s + fast.time_s,
-        best.qp_time_s + fast.qp_time_s,
-        best.eval_time_s + fast.eval_time_s,
-        best.hessian_time_s + fast.hessian_time_s,
-    );
-    if fast.status.success() {
-        let warm = TransitionNlp::new(vehicle, settings)?.with_initial_guess(fast.x.clone())?;
-        let w = Sqp::new(&warm, sqp).with_cancel(cancel).solve(observe);
-        it += w.iterations;
-        t += w.time_s;
-        tq += w.qp_time_s;
-        te += w.eval_time_s;
-        th += w.hessian_time_s;
-        let better = w.status == SqpStatus::Interrupted
-            || (w.status.success() && !best.status.success())
-            || (w.status.success() == best.status.success() && w.objective < best.objective);
-        if better {
-            best = w;
+    for r in [Some(long), warm].into_iter().flatten() {
+        if better(&r, &best) {
+            best = r;
         }
     }
-    if fast.status == SqpStatus::Interrupted {
+    if interrupted {
         best.status = SqpStatus::Interrupted;
     }
+    Ok(finish(&nlp, vehicle, best, outcomes, Some(totals)))
+}
+
+/// The result of the chosen solve, with the starts' outcomes and the other solves'
+/// iterations and times added.
+fn finish(
+    nlp: &TransitionNlp,
+    vehicle: &dyn Dynamics,
+    best: crate::sqp::SqpResult,
+    starts: Vec<StartOutcome>,
+    others: Option<(usize, f64, f64, f64, f64)>,
+) -> TransitionResult {
+    let (it, t, tq, te, th) = others.unwrap_or_default();
     let mut r = result_from(
-        &nlp,
+        nlp,
         vehicle,
         &best.x,
         best.status,
-        it,
+        best.iterations + it,
         best.objective,
         best.violation,
         best.kkt,
-        t,
-        tq,
-        te,
+        best.time_s + t,
+        best.qp_time_s + tq,
+        best.eval_time_s + te,
     );
-    r.hessian_time_s = th;
-    Ok(r)
+    r.hessian_time_s = best.hessian_time_s + th;
+    r.starts = starts;
+    r
 }
 
 /// Builds the result from a solution vector.
@@ -282,6 +371,7 @@ pub fn result_from(
         hessian_time_s: 0.0,
         settings: nlp.settings,
         x: z.to_vec(),
+        starts: Vec::new(),
     }
 }
 
