@@ -22,6 +22,13 @@
 //!
 //! The H force is along the in-plane relative wind: it opposes the in-plane
 //! motion of the propeller (`H` has the sign of `W_p`).
+//!
+//! **Inflow models** ([`Inflow`]): the above is the paper's uniform inflow. The
+//! alternative [`Inflow::AnnularPrandtl`] balances blade element and momentum per
+//! annulus (`dT = 4 pi r dr rho F v sqrt((U_p + v)^2 + W_p^2)`, one `v` per station,
+//! the same root choice), with Prandtl's tip- and hub-loss factor `F`: the usual
+//! means of bringing a BEMT to measured static thrust (the uniform model has no tip
+//! loss and over-predicts it).
 use crate::airfoil::SectionData;
 use crate::real::Real;
 use crate::table::Table;
@@ -47,6 +54,22 @@ pub struct PropellerOutput<T = f64> {
     pub induced_velocity_m_s: T,
 }
 
+/// How the BEMT finds the induced velocity.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Inflow {
+    /// The paper's model: one induced velocity over the whole disk, from Glauert's
+    /// momentum balance of the whole thrust (no tip loss).
+    #[default]
+    Uniform,
+    /// Blade-element momentum theory per annulus (one induced velocity per radial
+    /// station, from the momentum balance of the annulus with Glauert's total velocity
+    /// `sqrt((U_p + v)^2 + W_p^2)`), with Prandtl's tip- and hub-loss factor
+    /// `F = (2/pi) acos(exp(-B (R - r) / (2 r sin(phi))))` (and the same with the hub
+    /// radius) on the momentum side.
+    AnnularPrandtl,
+}
+
 /// A propeller: blade stations, section data, air density.
 #[derive(Debug, Clone)]
 pub struct Propeller {
@@ -59,7 +82,13 @@ pub struct Propeller {
     r: [f64; N_RADIAL],
     c_dr: [f64; N_RADIAL],
     beta: [f64; N_RADIAL],
+    /// Annulus width of each station, m.
+    dr: f64,
+    /// Hub radius (the first station's inner edge), m.
+    r_hub: f64,
     section: Arc<SectionData>,
+    /// The induced-velocity model (default: the paper's uniform inflow).
+    pub inflow: Inflow,
 }
 
 impl Propeller {
@@ -113,7 +142,10 @@ impl Propeller {
             r,
             c_dr,
             beta,
+            dr: radius * dx,
+            r_hub: radius * x0,
             section,
+            inflow: Inflow::Uniform,
         })
     }
 
@@ -177,10 +209,21 @@ impl Propeller {
         )
     }
 
+    /// The same propeller with another induced-velocity model.
+    pub fn with_inflow(mut self, inflow: Inflow) -> Self {
+        self.inflow = inflow;
+        self
+    }
+
     /// Bytes that identify everything the propeller's forces depend on (diameter,
-    /// blade count, stations and the section table), e.g. as a cache key.
+    /// blade count, stations, the section table and the inflow model), e.g. as a cache
+    /// key.
     pub fn fingerprint(&self) -> Vec<u8> {
         let mut out = Vec::with_capacity(4096);
+        if self.inflow != Inflow::Uniform {
+            // (the uniform model's fingerprint is unchanged, so its caches stay valid)
+            out.extend_from_slice(b"inflow:annular-prandtl;");
+        }
         out.extend_from_slice(&self.diameter_m.to_le_bytes());
         out.extend_from_slice(&(self.blades as u64).to_le_bytes());
         for v in self.r.iter().chain(&self.c_dr).chain(&self.beta) {
@@ -245,6 +288,72 @@ impl Propeller {
         (t * k, q * k, h * k)
     }
 
+    /// Blade-element thrust, torque and H force of station `i` for its induced
+    /// velocity `v` (azimuth-averaged like [`Self::blade_element`]).
+    #[inline]
+    fn station<T: Real>(&self, i: usize, rho: f64, omega: T, u_p: T, w_p: T, v: T) -> (T, T, T) {
+        const SIN_PSI: [f64; 3] = [0.0, 1.0, -1.0];
+        const WEIGHT: [f64; 3] = [2.0, 1.0, 1.0];
+        let n_psi = if w_p.val() == 0.0 && T::NDERIV == 0 {
+            1
+        } else {
+            3
+        };
+        let u_a = u_p + v;
+        let zero = T::cst(0.0);
+        let (mut t, mut q, mut h) = (zero, zero, zero);
+        for j in 0..n_psi {
+            let sp = SIN_PSI[j];
+            let u_t = omega * self.r[i] + w_p * sp;
+            let w2 = u_t * u_t + u_a * u_a;
+            if w2.val() < 1e-12 {
+                continue;
+            }
+            let w = w2.sqrt();
+            let phi = u_a.atan2_r(u_t);
+            let s = self.section.coeffs(-phi + self.beta[i]);
+            let qc = w2 * (0.5 * rho) * self.c_dr[i];
+            let (cphi, sphi) = (u_t.div_r(w), u_a.div_r(w));
+            let wj = if n_psi == 1 { 1.0 } else { WEIGHT[j] };
+            t += qc * (s.cl * cphi - s.cd * sphi) * wj;
+            let dft = qc * (s.cl * sphi + s.cd * cphi);
+            q += dft * self.r[i] * wj;
+            h += dft * sp * wj;
+        }
+        let k = self.blades as f64 / if n_psi == 1 { 1.0 } else { N_AZIMUTH as f64 };
+        (t * k, q * k, h * k)
+    }
+
+    /// Momentum thrust of annulus `i` with Prandtl's tip and hub loss, for its induced
+    /// velocity `v`: `4 pi r dr rho F v sqrt((U_p + v)^2 + W_p^2)`, with `F` from the
+    /// inflow angle `atan2(U_p + v, omega r)`.
+    #[inline]
+    fn annulus_momentum<T: Real>(&self, i: usize, rho: f64, omega: T, u_p: T, w_p: T, v: T) -> T {
+        let r = self.r[i];
+        let radius = self.radius_m();
+        let u_a = u_p + v;
+        let ut = omega * r;
+        let w2 = ut * ut + u_a * u_a;
+        let f = if w2.val() < 1e-12 {
+            T::cst(1.0)
+        } else {
+            // |sin phi|, floored so that F stays defined at zero inflow
+            let sphi = (u_a.abs().div_r(w2.sqrt())).max_r(T::cst(1e-3));
+            let b = self.blades as f64 / 2.0;
+            let ft = ((sphi * r).recip() * (-(b * (radius - r)))).exp().acos() * (2.0 / PI);
+            let fh = if self.r_hub > 0.0 {
+                ((sphi * self.r_hub).recip() * (-(b * (r - self.r_hub))))
+                    .exp()
+                    .acos()
+                    * (2.0 / PI)
+            } else {
+                T::cst(1.0)
+            };
+            ft * fh
+        };
+        v * f * (4.0 * PI * r * self.dr * rho) * (u_a * u_a + w_p * w_p).sqrt()
+    }
+
     /// Momentum-theory thrust for an induced velocity (Glauert).
     #[inline]
     pub fn momentum_thrust<T: Real>(&self, rho: f64, u_p: T, w_p: T, v0: T) -> T {
@@ -261,6 +370,9 @@ impl Propeller {
         w_p_m_s: T,
     ) -> PropellerOutput<T> {
         let om = omega_rad_s.max_r(T::cst(0.0));
+        if self.inflow == Inflow::AnnularPrandtl {
+            return self.solve_annular(rho_kg_m3, om, u_p_m_s, w_p_m_s);
+        }
         let (v0, root) = self.induced_root(rho_kg_m3, om.val(), u_p_m_s.val(), w_p_m_s.val());
         let v = match root {
             Root::Solved if T::NDERIV > 0 => {
@@ -302,36 +414,94 @@ impl Propeller {
         }
     }
 
+    /// [`Inflow::AnnularPrandtl`]: one induced velocity per station, each the root of
+    /// its annulus' balance (chosen like the uniform one), derivatives by the
+    /// implicit-function theorem per station; the returned induced velocity (for the
+    /// slipstream) is the area-weighted mean over the disk.
+    fn solve_annular<T: Real>(&self, rho: f64, om: T, u: T, w: T) -> PropellerOutput<T> {
+        let zero = T::cst(0.0);
+        let (mut thrust, mut torque, mut h) = (zero, zero, zero);
+        let (mut v_area, mut area) = (zero, 0.0);
+        let (omr, ur, wr) = (om.val(), u.val(), w.val());
+        for i in 0..N_RADIAL {
+            let f = |v: f64| {
+                self.station(i, rho, omr, ur, wr, v).0
+                    - self.annulus_momentum(i, rho, omr, ur, wr, v)
+            };
+            let scale = (omr * self.r[i]).max(ur.abs()).max(wr.abs()).max(1.0);
+            let (v0, root) = induced_root(&f, ur, scale);
+            let v = match root {
+                Root::Solved if T::NDERIV > 0 => {
+                    let d = Dual64::from_re(v0).derivative();
+                    let (omd, ud, wd) = (Dual64::from(omr), Dual64::from(ur), Dual64::from(wr));
+                    let r_v = (self.station(i, rho, omd, ud, wd, d).0
+                        - self.annulus_momentum(i, rho, omd, ud, wd, d))
+                    .eps;
+                    let mut v = T::cst(v0);
+                    if r_v != 0.0 && r_v.is_finite() {
+                        for _ in 0..T::NDERIV {
+                            let res = self.station(i, rho, om, u, w, v).0
+                                - self.annulus_momentum(i, rho, om, u, w, v);
+                            v = (v - res / r_v).with_val(v0);
+                        }
+                    }
+                    v
+                }
+                Root::Solved => T::cst(v0),
+                Root::Held => (u.max_r(T::cst(0.0)) * -0.5).with_val(v0),
+            };
+            let (ti, qi, hi) = self.station(i, rho, om, u, w, v);
+            thrust += ti;
+            torque += qi;
+            h += hi;
+            let a = 2.0 * PI * self.r[i] * self.dr;
+            v_area += v * a;
+            area += a;
+        }
+        PropellerOutput {
+            thrust_n: thrust,
+            torque_nm: torque,
+            inplane_force_n: h,
+            induced_velocity_m_s: v_area / area,
+        }
+    }
+
     /// The induced velocity at one operating point (real values): the root of
     /// `T_BE(v0) = T_mom(v0)` chosen as the module documentation says.
     fn induced_root(&self, rho: f64, om: f64, u: f64, w: f64) -> (f64, Root) {
         let f =
             |v: f64| self.blade_element(rho, om, u, w, v).0 - self.momentum_thrust(rho, u, w, v);
-        let v_b = (-u).max(0.0);
-        let f_b = f(v_b);
         let scale = (om * self.radius_m()).max(u.abs()).max(w.abs()).max(1.0);
-        if f_b == 0.0 {
-            (v_b, Root::Solved)
-        } else if f_b > 0.0 {
-            // root above v_b: f decreases there; expand until it changes sign
-            let mut hi = v_b + 0.05 * scale;
-            let mut f_hi = f(hi);
-            let mut n = 0;
-            while f_hi > 0.0 && n < 40 {
-                hi = v_b + 2.0 * (hi - v_b);
-                f_hi = f(hi);
-                n += 1;
-            }
-            (illinois(&f, v_b, f_b, hi, f_hi), Root::Solved)
+        induced_root(&f, u, scale)
+    }
+}
+
+/// The root of a blade-element minus momentum residual `f` at axial inflow `u`
+/// (`scale` a typical speed), chosen as the module documentation says.
+fn induced_root(f: &impl Fn(f64) -> f64, u: f64, scale: f64) -> (f64, Root) {
+    let v_b = (-u).max(0.0);
+    let f_b = f(v_b);
+    if f_b == 0.0 {
+        (v_b, Root::Solved)
+    } else if f_b > 0.0 {
+        // root above v_b: f decreases there; expand until it changes sign
+        let mut hi = v_b + 0.05 * scale;
+        let mut f_hi = f(hi);
+        let mut n = 0;
+        while f_hi > 0.0 && n < 40 {
+            hi = v_b + 2.0 * (hi - v_b);
+            f_hi = f(hi);
+            n += 1;
+        }
+        (illinois(f, v_b, f_b, hi, f_hi), Root::Solved)
+    } else {
+        // windmilling: root in [-u/2, 0]
+        let lo = -0.5 * u.max(0.0);
+        let f_lo = f(lo);
+        if f_lo < 0.0 {
+            (lo, Root::Held)
         } else {
-            // windmilling: root in [-u/2, 0]
-            let lo = -0.5 * u.max(0.0);
-            let f_lo = f(lo);
-            if f_lo < 0.0 {
-                (lo, Root::Held)
-            } else {
-                (illinois(&f, lo, f_lo, v_b, f_b), Root::Solved)
-            }
+            (illinois(f, lo, f_lo, v_b, f_b), Root::Solved)
         }
     }
 }
