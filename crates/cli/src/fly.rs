@@ -16,7 +16,7 @@ pub(crate) struct FlyArgs {
     /// outbound (hover to forward flight), inbound, or hover.
     #[arg(long, default_value = "outbound")]
     pub(crate) direction: Manoeuvre,
-    /// lqr (gain-scheduled, feed-forward) or baseline (PX4-style pitch ramp).
+    /// lqr (gain-scheduled, feed-forward), lqi (lqr with integral action on altitude and airspeed) or baseline (PX4-style pitch ramp).
     #[arg(long, default_value = "lqr")]
     pub(crate) controller: ControllerKind,
     /// Feed-forward: trim (the level trim family, ramped) or optimal (the fastest SQP transition).

@@ -5,7 +5,17 @@
 //! `(U, W, theta, Q, H, omega)`, with `K` the LQR gain of the level trim at the
 //! reference's airspeed ([`crate::GainSchedule`], interpolated), `x_ref, u_ref` the
 //! reference's feed-forward. The commands are clamped to Table 2's throttle range
-//! (4..9.5 V) and the elevator limits; there is no integral state, so no wind-up.
+//! (4..9.5 V) and the elevator limits; there is no integral state, so no wind-up, and
+//! a steady disturbance (an updraft) leaves a steady offset.
+//!
+//! # LQI
+//! The same with integral action on the altitude and airspeed deviations:
+//! `u = u_ref - K_x (x - x_ref) - K_z z`, `z' = (H - H_ref, V - V_ref)`, the gains from
+//! the level trims' models augmented with the integrals
+//! ([`tailsit_linear::lqi_model`], [`crate::schedule::INTEGRAL_MAX`]; no airspeed
+//! integral below 1 m/s). Anti-windup by conditional integration: the integrals stand
+//! still while a command is at its limit, and are bounded to 10 times their Bryson
+//! bounds.
 //!
 //! # Baseline (PX4-style tailsitter transition)
 //! As PX4's tailsitter front transition does it: the pitch setpoint ramps linearly from
@@ -19,7 +29,7 @@
 //! not tuned per flight; inbound runs the ramp backwards and holds altitude with
 //! the throttle throughout.
 use crate::reference::Reference;
-use crate::schedule::GainSchedule;
+use crate::schedule::{GainSchedule, INTEGRAL_MAX};
 use serde::{Deserialize, Serialize};
 use tailsit_dynamics::{Control, FlightLimits, State};
 
@@ -29,6 +39,8 @@ use tailsit_dynamics::{Control, FlightLimits, State};
 pub enum ControllerKind {
     /// Gain-scheduled LQR with feed-forward.
     Lqr,
+    /// Gain-scheduled LQR with integral action on altitude and airspeed.
+    Lqi,
     /// PX4-style pitch ramp with PI airspeed and altitude hold.
     Baseline,
 }
@@ -38,8 +50,9 @@ impl std::str::FromStr for ControllerKind {
     fn from_str(s: &str) -> Result<Self, String> {
         match s {
             "lqr" => Ok(ControllerKind::Lqr),
+            "lqi" => Ok(ControllerKind::Lqi),
             "baseline" => Ok(ControllerKind::Baseline),
-            _ => Err(format!("unknown controller '{s}' (lqr or baseline)")),
+            _ => Err(format!("unknown controller '{s}' (lqr, lqi or baseline)")),
         }
     }
 }
@@ -106,6 +119,13 @@ impl Baseline {
 pub enum Controller {
     /// Gain-scheduled LQR.
     Lqr,
+    /// Gain-scheduled LQI with its integrals (altitude m s, airspeed m).
+    Lqi {
+        /// Integral of the altitude deviation, m s.
+        int_h: f64,
+        /// Integral of the airspeed deviation, m.
+        int_v: f64,
+    },
     /// The baseline.
     Baseline(Baseline),
 }
@@ -142,6 +162,28 @@ impl Controller {
                 let dx = nalgebra::SVector::<f64, 6>::from_fn(|i, _| x.0[idx[i]] - xr.0[idx[i]]);
                 let du = k * dx;
                 clamp_control([ur.0[0] - du[0], ur.0[1] - du[1]], lim)
+            }
+            Controller::Lqi { int_h, int_v } => {
+                let k = sched.gain_i(vr);
+                let idx = [0usize, 1, 2, 3, 5, 6];
+                let z = nalgebra::SVector::<f64, 8>::from_fn(|i, _| match i {
+                    0..=5 => x.0[idx[i]] - xr.0[idx[i]],
+                    6 => *int_h,
+                    _ => *int_v,
+                });
+                let du = k * z;
+                let raw = [ur.0[0] - du[0], ur.0[1] - du[1]];
+                let u = clamp_control(raw, lim);
+                // conditional integration: only while no command is at its limit
+                if u.0[0] == raw[0] && u.0[1] == raw[1] {
+                    let bound = |v: f64, m: f64| v.clamp(-10.0 * m, 10.0 * m);
+                    *int_h = bound(*int_h + (x.h_m() - xr.h_m()) * dt, INTEGRAL_MAX[0]);
+                    *int_v = bound(
+                        *int_v + (x.airspeed_m_s() - xr.airspeed_m_s()) * dt,
+                        INTEGRAL_MAX[1],
+                    );
+                }
+                u
             }
             Controller::Baseline(b) => {
                 let s = b.settings;

@@ -262,6 +262,10 @@ impl FlightPlan {
         settings.validate()?;
         let controller = match self.controller {
             ControllerKind::Lqr => Controller::Lqr,
+            ControllerKind::Lqi => Controller::Lqi {
+                int_h: 0.0,
+                int_v: 0.0,
+            },
             ControllerKind::Baseline => {
                 Controller::Baseline(Baseline::new(BaselineSettings::default()))
             }

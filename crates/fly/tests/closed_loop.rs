@@ -260,3 +260,80 @@ fn baseline_flies_the_outbound_ramp_without_wind() {
     );
     assert!(res.verdict.success, "{:?}", res.verdict);
 }
+
+#[test]
+fn lqi_removes_the_altitude_offset_of_a_steady_updraft_that_lqr_leaves() {
+    // hover over a point in a steady 1 m/s updraft for 40 s: the LQR (no integral
+    // state) settles at an altitude offset, the LQI's altitude integral removes it
+    let sched = schedule();
+    let (x0, _) = sched.trim(0.0);
+    let settle = |c: &mut Controller| {
+        let r = fly(
+            vehicle(),
+            sched,
+            c,
+            &Reference::Hold { airspeed_m_s: 0.0 },
+            &Wind::steady(0.0, 1.0),
+            &x0,
+            &FlySettings {
+                duration_s: 40.0,
+                ..Default::default()
+            },
+            None,
+        )
+        .unwrap();
+        // (the verdict's airspeed rule does not apply: holding a point in a 1 m/s
+        // updraft is flying at 1 m/s airspeed) the flight lasts and stays upright
+        let last = r.samples.last().unwrap();
+        assert!(last.time_s > 39.9, "ended at {}", last.time_s);
+        assert!((last.state.theta_rad() - x0.theta_rad()).abs() < 0.2);
+        let h: Vec<f64> = r.samples.iter().map(|s| s.state.h_m()).collect();
+        // mean altitude over the last 5 s
+        let tail = &h[h.len() - h.len() / 8..];
+        tail.iter().sum::<f64>() / tail.len() as f64
+    };
+    let h_lqr = settle(&mut Controller::Lqr);
+    let h_lqi = settle(&mut Controller::Lqi {
+        int_h: 0.0,
+        int_v: 0.0,
+    });
+    println!("1 m/s updraft, altitude offset after 40 s: LQR {h_lqr:.3} m, LQI {h_lqi:.3} m");
+    assert!(h_lqr.abs() > 0.5, "LQR offset {h_lqr}");
+    assert!(h_lqi.abs() < 0.1, "LQI offset {h_lqi}");
+}
+
+#[test]
+fn lqi_flies_the_outbound_ramp_without_wind() {
+    let sched = schedule();
+    let (x0, _) = sched.trim(0.0);
+    let r = fly(
+        vehicle(),
+        sched,
+        &mut Controller::Lqi {
+            int_h: 0.0,
+            int_v: 0.0,
+        },
+        &Reference::Ramp {
+            from_m_s: 0.0,
+            to_m_s: 16.0,
+            rate_m_s2: 2.0,
+        },
+        &Wind::default(),
+        &x0,
+        &FlySettings {
+            duration_s: 14.0,
+            ..Default::default()
+        },
+        None,
+    )
+    .unwrap();
+    let end = r.samples.last().unwrap().state;
+    println!(
+        "LQI outbound ramp: success {}, end airspeed {:.2} m/s, altitude {:.3} m",
+        r.verdict.success,
+        end.airspeed_m_s(),
+        end.h_m()
+    );
+    assert!(r.verdict.success, "{:?}", r.verdict);
+    assert!((end.airspeed_m_s() - 16.0).abs() < 0.5 && end.h_m().abs() < 0.5);
+}

@@ -330,6 +330,75 @@ pub fn lqr_model(m: &LinearModel, w: &LqrWeights) -> Result<Lqr, LinearError> {
     })
 }
 
+/// LQR with integral action (LQI): the model augmented with the integrals `z' = C x`
+/// of chosen outputs (rows of `c`, one per integrated output; e.g. the altitude
+/// deviation, or the airspeed deviation `(U0 dU + W0 dW)/V0`), designed with Bryson's
+/// rule on the states and inputs (`w`) and on the integrals (`integral_max`, the largest
+/// acceptable integral of each output), in the balanced scaling of [`lqr_model`]. The
+/// gain `K = [K_x K_z]` (inputs x (states + integrals)) feeds back
+/// `u = -K_x x - K_z z`. An integrated output the inputs cannot steer (an airspeed
+/// integral in hover) makes the design fail as unstabilisable: leave it out there.
+pub fn lqi_model(
+    m: &LinearModel,
+    w: &LqrWeights,
+    c: &DMatrix<f64>,
+    integral_max: &[f64],
+) -> Result<Lqr, LinearError> {
+    w.validate(m)?;
+    let n = m.n();
+    let k_in = m.b.ncols();
+    let ni = c.nrows();
+    if c.ncols() != n || integral_max.len() != ni {
+        return Err(LinearError::Input(format!(
+            "LQI: C is {}x{} with {} integral bounds, the model has {n} states",
+            c.nrows(),
+            c.ncols(),
+            integral_max.len()
+        )));
+    }
+    if integral_max.iter().any(|v| !(v.is_finite() && *v > 0.0)) {
+        return Err(LinearError::Input(
+            "LQI: every integral bound must be positive and finite".into(),
+        ));
+    }
+    let (a, b) = m.scaled();
+    let s = &m.scales;
+    let na = n + ni;
+    // scaled integrals z = Z z~: z~' = Z^-1 C D x~
+    let aa = DMatrix::from_fn(na, na, |i, j| {
+        if i < n && j < n {
+            a[(i, j)]
+        } else if i >= n && j < n {
+            c[(i - n, j)] * s[j] / integral_max[i - n]
+        } else {
+            0.0
+        }
+    });
+    let ba = DMatrix::from_fn(na, k_in, |i, j| if i < n { b[(i, j)] } else { 0.0 });
+    let q = DMatrix::from_fn(na, na, |i, j| match (i == j, i < n) {
+        (true, true) => (s[i] / w.state_max[i]).powi(2),
+        (true, false) => 1.0,
+        _ => 0.0,
+    });
+    let r = DMatrix::from_fn(k_in, k_in, |i, j| {
+        if i == j {
+            (INPUT_SCALES[i] / w.input_max[i]).powi(2)
+        } else {
+            0.0
+        }
+    });
+    let l = lqr(&aa, &ba, &q, &r)?;
+    let scale = |j: usize| if j < n { s[j] } else { integral_max[j - n] };
+    let k = DMatrix::from_fn(k_in, na, |i, j| INPUT_SCALES[i] * l.k[(i, j)] / scale(j));
+    let p = DMatrix::from_fn(na, na, |i, j| l.p[(i, j)] / (scale(i) * scale(j)));
+    Ok(Lqr {
+        k,
+        p,
+        closed_loop_eigenvalues: l.closed_loop_eigenvalues,
+        relative_residual: l.relative_residual,
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -42,7 +42,7 @@ pub mod linearize;
 pub mod map;
 pub mod modes;
 
-pub use control::{controllability, lqr, lqr_model, Controllability, Lqr, LqrWeights};
+pub use control::{controllability, lqi_model, lqr, lqr_model, Controllability, Lqr, LqrWeights};
 pub use design::{design_summary, DesignSettings, DesignSummary, MarginAt};
 pub use linearize::{linearize, linearize_at, LinearModel, INPUT_NAMES, STATE_NAMES};
 pub use map::{level_locus, stability_map, LocusPoint, StabilityMap, StabilityPoint};

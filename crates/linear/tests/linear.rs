@@ -455,3 +455,53 @@ fn bad_input_is_an_error_not_a_panic() {
     assert!(matches!(lqr_model(&m, &w), Err(LinearError::Input(_))));
     assert!(level_locus(model, -1.0, &TrimSettings::default()).is_err());
 }
+
+/// LQI: the gain of the balanced augmented design equals an independent LQR of the
+/// unscaled augmented matrices with the same weights (the LQR solution is unique), and
+/// the augmented closed loop is stable, in hover (altitude integral only) and at
+/// 16 m/s (altitude and airspeed integrals).
+#[test]
+fn lqi_gain_matches_an_unscaled_design_of_the_augmented_model() {
+    for (v, rows) in [
+        (0.0, vec![[0.0, 0.0, 0.0, 0.0, 1.0, 0.0]]),
+        (16.0, vec![[0.0, 0.0, 0.0, 0.0, 1.0, 0.0], [0.0; 6]]),
+    ] {
+        let m = lin(v, 0.0);
+        let mut rows = rows;
+        if v > 0.0 {
+            let (u0, w0) = (m.state.u_m_s(), m.state.w_m_s());
+            rows[1] = [u0 / v, w0 / v, 0.0, 0.0, 0.0, 0.0];
+        }
+        let ni = rows.len();
+        let c = DMatrix::from_fn(ni, 6, |i, j| rows[i][j]);
+        let w = LqrWeights::default_for(&m);
+        let int_max = [2.0, 2.0];
+        let ours = lqi_model(&m, &w, &c, &int_max[..ni]).unwrap();
+        let n = 6 + ni;
+        let aa = DMatrix::from_fn(n, n, |i, j| match (i < 6, j < 6) {
+            (true, true) => m.a[(i, j)],
+            (false, true) => c[(i - 6, j)],
+            _ => 0.0,
+        });
+        let ba = DMatrix::from_fn(n, 2, |i, j| if i < 6 { m.b[(i, j)] } else { 0.0 });
+        let q = DMatrix::from_fn(n, n, |i, j| {
+            if i != j {
+                0.0
+            } else if i < 6 {
+                w.state_max[i].powi(-2)
+            } else {
+                int_max[i - 6].powi(-2)
+            }
+        });
+        let r = DMatrix::from_fn(
+            2,
+            2,
+            |i, j| if i == j { w.input_max[i].powi(-2) } else { 0.0 },
+        );
+        let plain = lqr(&aa, &ba, &q, &r).unwrap();
+        let rel = (&ours.k - &plain.k).norm() / plain.k.norm();
+        println!("V {v}: LQI gain vs unscaled design: relative difference {rel:.2e}");
+        assert!(rel < 1e-6, "V {v}: {rel}");
+        assert!(ours.closed_loop_eigenvalues.iter().all(|l| l.re < 0.0));
+    }
+}
