@@ -1,4 +1,7 @@
-//! The SQP solver on standard small NLPs with known optima (Hock & Schittkowski).
+//! The SQP solver on standard small NLPs with known optima (Hock & Schittkowski): 20
+//! problems, with active bounds, constraints active at the optimum, infeasible starts
+//! and curved equality constraints, each solved with BFGS and with the element
+//! Hessians (the default), iteration counts pinned within a band.
 use tailsit_transition::nlp::{fd_jacobian_values, Nlp};
 use tailsit_transition::{Sqp, SqpResult, SqpSettings, SqpStatus};
 
@@ -125,6 +128,250 @@ fn problems() -> Vec<Hs> {
             f_star: 17.014_017_3,
             x_star: vec![1.0, 4.742_999_6, 3.821_149_9, 1.379_408_3],
         },
+        // more of the collection (Hock & Schittkowski 1981, problem numbers as there):
+        // active bounds (HS2, 3, 4, 5, 15, 18, 76), constraints active at the optimum,
+        // infeasible starts (HS10, 15, 18, 71), curved equality constraints (HS7, 14)
+        Hs {
+            name: "HS1",
+            n: 2,
+            me: 0,
+            mi: 0,
+            x0: vec![-2.0, 1.0],
+            lo: vec![-INF, -1.5],
+            hi: vec![INF; 2],
+            f: |x| 100.0 * (x[1] - x[0] * x[0]).powi(2) + (1.0 - x[0]).powi(2),
+            c: |_, _, _| {},
+            f_star: 0.0,
+            x_star: vec![1.0, 1.0],
+        },
+        Hs {
+            name: "HS2",
+            n: 2,
+            me: 0,
+            mi: 0,
+            x0: vec![-2.0, 1.0],
+            lo: vec![-INF, 1.5],
+            hi: vec![INF; 2],
+            f: |x| 100.0 * (x[1] - x[0] * x[0]).powi(2) + (1.0 - x[0]).powi(2),
+            c: |_, _, _| {},
+            f_star: 0.050_426_188,
+            x_star: vec![1.224_370_749, 1.5],
+        },
+        Hs {
+            name: "HS3",
+            n: 2,
+            me: 0,
+            mi: 0,
+            x0: vec![10.0, 1.0],
+            lo: vec![-INF, 0.0],
+            hi: vec![INF; 2],
+            f: |x| x[1] + 1e-5 * (x[1] - x[0]).powi(2),
+            c: |_, _, _| {},
+            f_star: 0.0,
+            x_star: vec![0.0, 0.0],
+        },
+        Hs {
+            name: "HS4",
+            n: 2,
+            me: 0,
+            mi: 0,
+            x0: vec![1.125, 0.125],
+            lo: vec![1.0, 0.0],
+            hi: vec![INF; 2],
+            f: |x| (x[0] + 1.0).powi(3) / 3.0 + x[1],
+            c: |_, _, _| {},
+            f_star: 8.0 / 3.0,
+            x_star: vec![1.0, 0.0],
+        },
+        Hs {
+            name: "HS5",
+            n: 2,
+            me: 0,
+            mi: 0,
+            x0: vec![0.0, 0.0],
+            lo: vec![-1.5, -3.0],
+            hi: vec![4.0, 3.0],
+            f: |x| (x[0] + x[1]).sin() + (x[0] - x[1]).powi(2) - 1.5 * x[0] + 2.5 * x[1] + 1.0,
+            c: |_, _, _| {},
+            f_star: -0.5 * 1.732_050_807_568_877 - std::f64::consts::PI / 3.0,
+            x_star: vec![
+                -std::f64::consts::PI / 3.0 + 0.5,
+                -std::f64::consts::PI / 3.0 - 0.5,
+            ],
+        },
+        Hs {
+            name: "HS7",
+            n: 2,
+            me: 1,
+            mi: 0,
+            x0: vec![2.0, 2.0],
+            lo: vec![-INF; 2],
+            hi: vec![INF; 2],
+            f: |x| (1.0 + x[0] * x[0]).ln() - x[1],
+            c: |x, e, _| e[0] = (1.0 + x[0] * x[0]).powi(2) + x[1] * x[1] - 4.0,
+            f_star: -1.732_050_807_568_877,
+            x_star: vec![0.0, 1.732_050_807_568_877],
+        },
+        Hs {
+            name: "HS10",
+            n: 2,
+            me: 0,
+            mi: 1,
+            x0: vec![-10.0, 10.0],
+            lo: vec![-INF; 2],
+            hi: vec![INF; 2],
+            f: |x| x[0] - x[1],
+            c: |x, _, i| i[0] = -3.0 * x[0] * x[0] + 2.0 * x[0] * x[1] - x[1] * x[1] + 1.0,
+            f_star: -1.0,
+            x_star: vec![0.0, 1.0],
+        },
+        Hs {
+            name: "HS11",
+            n: 2,
+            me: 0,
+            mi: 1,
+            x0: vec![4.9, 0.1],
+            lo: vec![-INF; 2],
+            hi: vec![INF; 2],
+            f: |x| (x[0] - 5.0).powi(2) + x[1] * x[1] - 25.0,
+            c: |x, _, i| i[0] = -x[0] * x[0] + x[1],
+            // on x2 = x1^2: 2 x1^3 + x1 - 5 = 0
+            f_star: -8.498_464_223,
+            x_star: vec![1.234_772_822, 1.524_663_922],
+        },
+        Hs {
+            name: "HS12",
+            n: 2,
+            me: 0,
+            mi: 1,
+            x0: vec![0.0, 0.0],
+            lo: vec![-INF; 2],
+            hi: vec![INF; 2],
+            f: |x| 0.5 * x[0] * x[0] + x[1] * x[1] - x[0] * x[1] - 7.0 * x[0] - 7.0 * x[1],
+            c: |x, _, i| i[0] = 25.0 - 4.0 * x[0] * x[0] - x[1] * x[1],
+            f_star: -30.0,
+            x_star: vec![2.0, 3.0],
+        },
+        Hs {
+            name: "HS14",
+            n: 2,
+            me: 1,
+            mi: 1,
+            x0: vec![2.0, 2.0],
+            lo: vec![-INF; 2],
+            hi: vec![INF; 2],
+            f: |x| (x[0] - 2.0).powi(2) + (x[1] - 1.0).powi(2),
+            c: |x, e, i| {
+                e[0] = x[0] - 2.0 * x[1] + 1.0;
+                i[0] = -0.25 * x[0] * x[0] - x[1] * x[1] + 1.0;
+            },
+            f_star: 9.0 - 23.0 * 2.645_751_311_064_590_6 / 8.0,
+            x_star: vec![
+                0.5 * (2.645_751_311_064_590_6 - 1.0),
+                0.25 * (2.645_751_311_064_590_6 + 1.0),
+            ],
+        },
+        Hs {
+            name: "HS15",
+            n: 2,
+            me: 0,
+            mi: 2,
+            x0: vec![-2.0, 1.0],
+            lo: vec![-INF; 2],
+            hi: vec![0.5, INF],
+            f: |x| 100.0 * (x[1] - x[0] * x[0]).powi(2) + (1.0 - x[0]).powi(2),
+            c: |x, _, i| {
+                i[0] = x[0] * x[1] - 1.0;
+                i[1] = x[0] + x[1] * x[1];
+            },
+            f_star: 306.5,
+            x_star: vec![0.5, 2.0],
+        },
+        Hs {
+            name: "HS18",
+            n: 2,
+            me: 0,
+            mi: 2,
+            x0: vec![2.0, 2.0],
+            lo: vec![2.0, 0.0],
+            hi: vec![50.0, 50.0],
+            f: |x| 0.01 * x[0] * x[0] + x[1] * x[1],
+            c: |x, _, i| {
+                i[0] = x[0] * x[1] - 25.0;
+                i[1] = x[0] * x[0] + x[1] * x[1] - 25.0;
+            },
+            f_star: 5.0,
+            x_star: vec![250f64.sqrt(), 2.5f64.sqrt()],
+        },
+        Hs {
+            name: "HS22",
+            n: 2,
+            me: 0,
+            mi: 2,
+            x0: vec![2.0, 2.0],
+            lo: vec![-INF; 2],
+            hi: vec![INF; 2],
+            f: |x| (x[0] - 2.0).powi(2) + (x[1] - 1.0).powi(2),
+            c: |x, _, i| {
+                i[0] = -x[0] - x[1] + 2.0;
+                i[1] = -x[0] * x[0] + x[1];
+            },
+            f_star: 1.0,
+            x_star: vec![1.0, 1.0],
+        },
+        Hs {
+            name: "HS28",
+            n: 3,
+            me: 1,
+            mi: 0,
+            x0: vec![-4.0, 1.0, 1.0],
+            lo: vec![-INF; 3],
+            hi: vec![INF; 3],
+            f: |x| (x[0] + x[1]).powi(2) + (x[1] + x[2]).powi(2),
+            c: |x, e, _| e[0] = x[0] + 2.0 * x[1] + 3.0 * x[2] - 1.0,
+            f_star: 0.0,
+            x_star: vec![0.5, -0.5, 0.5],
+        },
+        Hs {
+            name: "HS48",
+            n: 5,
+            me: 2,
+            mi: 0,
+            x0: vec![3.0, 5.0, -3.0, 2.0, -2.0],
+            lo: vec![-INF; 5],
+            hi: vec![INF; 5],
+            f: |x| (x[0] - 1.0).powi(2) + (x[1] - x[2]).powi(2) + (x[3] - x[4]).powi(2),
+            c: |x, e, _| {
+                e[0] = x.iter().sum::<f64>() - 5.0;
+                e[1] = x[2] - 2.0 * (x[3] + x[4]) + 3.0;
+            },
+            f_star: 0.0,
+            x_star: vec![1.0; 5],
+        },
+        Hs {
+            name: "HS76",
+            n: 4,
+            me: 0,
+            mi: 3,
+            x0: vec![0.5; 4],
+            lo: vec![0.0; 4],
+            hi: vec![INF; 4],
+            f: |x| {
+                x[0] * x[0] + 0.5 * x[1] * x[1] + x[2] * x[2] + 0.5 * x[3] * x[3] - x[0] * x[2]
+                    + x[2] * x[3]
+                    - x[0]
+                    - 3.0 * x[1]
+                    + x[2]
+                    - x[3]
+            },
+            c: |x, _, i| {
+                i[0] = -x[0] - 2.0 * x[1] - x[2] - x[3] + 5.0;
+                i[1] = -3.0 * x[0] - x[1] - 2.0 * x[2] + x[3] + 4.0;
+                i[2] = x[1] + 4.0 * x[2] - 1.5;
+            },
+            f_star: -4.681_818_181,
+            x_star: vec![3.0 / 11.0, 23.0 / 11.0, 0.0, 6.0 / 11.0],
+        },
     ]
 }
 
@@ -136,8 +383,44 @@ fn sqp_solves_hock_schittkowski_problems() {
     }
 }
 
-/// The solve ended optimal at the known optimum (objective and point).
+/// SQP iterations as measured when the set was extended (BFGS, element Hessians): a
+/// solve may take at most a quarter more (at least 2 more) before a regression shows.
+const PINNED_ITERATIONS: [(&str, usize, usize); 20] = [
+    ("HS6", 12, 5),
+    ("HS21", 1, 1),
+    ("HS35", 10, 2),
+    ("HS71", 6, 6),
+    ("HS1", 37, 30),
+    ("HS2", 32, 25),
+    ("HS3", 4, 3),
+    ("HS4", 2, 2),
+    ("HS5", 6, 4),
+    ("HS7", 11, 13),
+    ("HS10", 11, 10),
+    ("HS11", 7, 5),
+    ("HS12", 9, 6),
+    ("HS14", 5, 5),
+    ("HS15", 3, 3),
+    ("HS18", 10, 6),
+    ("HS22", 4, 4),
+    ("HS28", 10, 3),
+    ("HS48", 6, 3),
+    ("HS76", 6, 2),
+];
+
+/// The solve ended optimal at the known optimum (objective and point), within its
+/// pinned iteration band.
 fn assert_solves(p: &Hs, r: &SqpResult, how: &str) {
+    if let Some(&(_, bfgs, el)) = PINNED_ITERATIONS.iter().find(|(n, _, _)| *n == p.name) {
+        let pinned = if how == "BFGS" { bfgs } else { el };
+        let band = pinned + (pinned / 4).max(2);
+        assert!(
+            r.iterations <= band,
+            "{} ({how}): {} iterations, pinned {pinned} (band {band})",
+            p.name,
+            r.iterations
+        );
+    }
     let dx =
         r.x.iter()
             .zip(&p.x_star)
@@ -150,7 +433,10 @@ fn assert_solves(p: &Hs, r: &SqpResult, how: &str) {
         p.name,
         r.objective
     );
-    assert!(dx < 1e-4, "{}: x = {:?}", p.name, r.x);
+    // HS3's objective is flat in x1 (curvature 2e-5): the KKT tolerance 1e-6 on the
+    // gradient leaves x1 free within 0.05
+    let x_tol = if p.name == "HS3" { 5e-2 } else { 1e-4 };
+    assert!(dx < x_tol, "{}: x = {:?}", p.name, r.x);
 }
 
 #[test]
