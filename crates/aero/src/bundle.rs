@@ -23,6 +23,10 @@ pub const FILES: &[(&str, &str)] = &[
         include_str!("../../../data/vehicles/variant_larger_wing_slat.toml"),
     ),
     (
+        "vehicles/variant_apcsf11x4.7_tiploss.toml",
+        include_str!("../../../data/vehicles/variant_apcsf11x4.7_tiploss.toml"),
+    ),
+    (
         "airfoils/naca0012_re150k.csv",
         include_str!("../../../data/airfoils/naca0012_re150k.csv"),
     ),
@@ -41,6 +45,10 @@ pub const FILES: &[(&str, &str)] = &[
     (
         "propellers/ts11x7.csv",
         include_str!("../../../data/propellers/ts11x7.csv"),
+    ),
+    (
+        "propellers/apcsf_11x4.7.csv",
+        include_str!("../../../data/propellers/apcsf_11x4.7.csv"),
     ),
 ];
 

@@ -313,6 +313,9 @@ pub struct PropulsionSpec {
     pub blade: PathBuf,
     /// Propeller model (default metamodel).
     pub model: PropellerModelKind,
+    /// The BEMT's induced-velocity model (default `uniform`, the paper's;
+    /// `annular_prandtl`: per annulus with Prandtl's tip and hub loss).
+    pub inflow: tailsit_aero::propeller::Inflow,
     /// Mountings; all propellers share the blade, motor and throttle.
     pub mounts: Vec<PropellerMount>,
     /// Motor constants.
@@ -326,6 +329,7 @@ impl Default for PropulsionSpec {
         PropulsionSpec {
             blade: PathBuf::from("../propellers/ts11x7.csv"),
             model: PropellerModelKind::Metamodel,
+            inflow: tailsit_aero::propeller::Inflow::Uniform,
             mounts: vec![
                 PropellerMount {
                     x_m: 0.30,

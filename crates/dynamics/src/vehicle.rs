@@ -78,7 +78,8 @@ impl Vehicle {
         );
         let propeller = Arc::new(
             Propeller::from_file(dir.join(&spec.propulsion.blade))
-                .map_err(referenced("propulsion.blade"))?,
+                .map_err(referenced("propulsion.blade"))?
+                .with_inflow(spec.propulsion.inflow),
         );
         let metamodel = match spec.propulsion.model {
             PropellerModelKind::Metamodel => Some(Arc::new(

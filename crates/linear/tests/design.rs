@@ -106,3 +106,47 @@ fn glide_ratio_is_lift_over_drag_of_the_glide_trim() {
     .validate()
     .is_err());
 }
+
+/// Issue 16's propeller question, measured: with the validated BEMT (annular momentum,
+/// Prandtl tip and hub loss) the measured APC Slow Flyer 11x4.7 of the variant file
+/// hovers at 6.86 V (T/W 1.79) and level flight is feasible at every airspeed: Fig. 2's
+/// clean stall band, a declared constraint of the reconstruction, is gone; so it is
+/// for the reference's synthetic 11x7 with the same BEMT (with the paper's uniform
+/// inflow it has the band). Pinned so that a change of either shows.
+#[test]
+fn the_tip_loss_bemt_removes_the_clean_stall_band_of_the_reconstruction() {
+    use tailsit_aero::propeller::Inflow;
+    use tailsit_dynamics::spec::VehicleSpec;
+    let variant = Vehicle::from_file(tailsit_aero::bundle::path(
+        "vehicles/variant_apcsf11x4.7_tiploss.toml",
+    ))
+    .unwrap();
+    let d = design_summary(&variant, &DesignSettings::default()).unwrap();
+    println!(
+        "APC SF 11x4.7, tip-loss BEMT: hover {:.3} V, T/W {:.3}, level gaps {:?}",
+        d.hover_throttle_v, d.thrust_to_weight, d.level_gaps_m_s
+    );
+    assert!(
+        (d.hover_throttle_v - 6.86).abs() < 0.03,
+        "{}",
+        d.hover_throttle_v
+    );
+    assert!(
+        (d.thrust_to_weight - 1.79).abs() < 0.02,
+        "{}",
+        d.thrust_to_weight
+    );
+    assert!(d.level_range_continuous && d.level_gaps_m_s.is_empty());
+    let path = tailsit_dynamics::model::reference_vehicle_path();
+    for (inflow, band) in [(Inflow::Uniform, true), (Inflow::AnnularPrandtl, false)] {
+        let mut spec = VehicleSpec::from_file(&path).unwrap();
+        spec.propulsion.inflow = inflow;
+        let v = Vehicle::build(spec, &path).unwrap();
+        let d = design_summary(&v, &DesignSettings::default()).unwrap();
+        println!(
+            "synthetic 11x7, {inflow:?}: level gaps {:?}",
+            d.level_gaps_m_s
+        );
+        assert_eq!(!d.level_gaps_m_s.is_empty(), band, "{inflow:?}");
+    }
+}
