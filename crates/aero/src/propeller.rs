@@ -243,53 +243,26 @@ impl Propeller {
         PI * self.radius_m().powi(2)
     }
 
-    /// Blade-element thrust, torque and H force for a given induced velocity.
+    /// Blade-element thrust, torque and H force for a given induced velocity (the sum
+    /// of [`Self::station`] over the stations, all at the same `v0`).
     #[inline]
     pub fn blade_element<T: Real>(&self, rho: f64, omega: T, u_p: T, w_p: T, v0: T) -> (T, T, T) {
-        // four azimuths 0, 90, 180, 270 deg: sin psi = 0, 1, 0, -1; the two with
-        // sin psi = 0 are identical, so three distinct ones with weights 2, 1, 1
-        const SIN_PSI: [f64; 3] = [0.0, 1.0, -1.0];
-        const WEIGHT: [f64; 3] = [2.0, 1.0, 1.0];
-        // (with derivatives, always the three: at W_p = 0 they carry d/dW_p)
-        let n_psi = if w_p.val() == 0.0 && T::NDERIV == 0 {
-            1
-        } else {
-            3
-        };
-        let u_a = u_p + v0;
         let zero = T::cst(0.0);
         let (mut t, mut q, mut h) = (zero, zero, zero);
-        for j in 0..n_psi {
-            let sp = SIN_PSI[j];
-            let (mut tj, mut qj, mut hj) = (zero, zero, zero);
-            for i in 0..N_RADIAL {
-                let u_t = omega * self.r[i] + w_p * sp;
-                let w2 = u_t * u_t + u_a * u_a;
-                if w2.val() < 1e-12 {
-                    continue;
-                }
-                let w = w2.sqrt();
-                let phi = u_a.atan2_r(u_t);
-                let s = self.section.coeffs(-phi + self.beta[i]);
-                let qc = w2 * (0.5 * rho) * self.c_dr[i];
-                let (cphi, sphi) = (u_t.div_r(w), u_a.div_r(w));
-                let dt = qc * (s.cl * cphi - s.cd * sphi);
-                let dft = qc * (s.cl * sphi + s.cd * cphi);
-                tj += dt;
-                qj += dft * self.r[i];
-                hj += dft * sp;
-            }
-            let wj = if n_psi == 1 { 1.0 } else { WEIGHT[j] };
-            t += tj * wj;
-            q += qj * wj;
-            h += hj * wj;
+        for i in 0..N_RADIAL {
+            let (ti, qi, hi) = self.station(i, rho, omega, u_p, w_p, v0);
+            t += ti;
+            q += qi;
+            h += hi;
         }
-        let k = self.blades as f64 / if n_psi == 1 { 1.0 } else { N_AZIMUTH as f64 };
-        (t * k, q * k, h * k)
+        (t, q, h)
     }
 
     /// Blade-element thrust, torque and H force of station `i` for its induced
-    /// velocity `v` (azimuth-averaged like [`Self::blade_element`]).
+    /// velocity `v`, averaged over four azimuths 0, 90, 180, 270 deg (`sin psi` = 0, 1,
+    /// 0, -1: the two with `sin psi = 0` are identical, so three distinct ones with
+    /// weights 2, 1, 1; one when `W_p = 0` and no derivatives are carried, where all
+    /// four coincide).
     #[inline]
     fn station<T: Real>(&self, i: usize, rho: f64, omega: T, u_p: T, w_p: T, v: T) -> (T, T, T) {
         const SIN_PSI: [f64; 3] = [0.0, 1.0, -1.0];
