@@ -244,7 +244,7 @@ impl Propeller {
     }
 
     /// Blade-element thrust, torque and H force for a given induced velocity (the sum
-    /// of [`Self::station`] over the stations, all at the same `v0`).
+    /// of the per-station forces over the stations, all at the same `v0`).
     #[inline]
     pub fn blade_element<T: Real>(&self, rho: f64, omega: T, u_p: T, w_p: T, v0: T) -> (T, T, T) {
         let zero = T::cst(0.0);
