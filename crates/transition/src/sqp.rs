@@ -242,6 +242,8 @@ pub struct Sqp<'a, P: Nlp + ?Sized> {
     eval_time: f64,
     hess_time: f64,
     cancel: Option<&'a std::sync::atomic::AtomicBool>,
+    /// The element matrices of the start (shares of the identity).
+    b_start: Vec<nalgebra::DMatrix<f64>>,
 }
 
 impl std::fmt::Debug for State {
@@ -309,6 +311,7 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
             }
         }
         let b = initial_elements(&blocks, &share);
+        let b_start = b.clone();
         let (lo, hi) = nlp.bounds();
         Sqp {
             nlp,
@@ -323,6 +326,7 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
             eval_time: 0.0,
             hess_time: 0.0,
             cancel: None,
+            b_start,
         }
     }
 
@@ -522,13 +526,7 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
 
     /// Resets every element matrix to its share of the identity (the start).
     fn reset_hessian(&mut self) {
-        let mut share = vec![0usize; self.lo.len()];
-        for b in &self.blocks {
-            for &i in b {
-                share[i] += 1;
-            }
-        }
-        self.b = initial_elements(&self.blocks, &share);
+        self.b.clone_from(&self.b_start);
     }
 
     fn hess_values(&self) -> Vec<f64> {
