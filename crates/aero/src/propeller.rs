@@ -310,8 +310,10 @@ impl Propeller {
         let f = if w2.val() < 1e-12 {
             T::cst(1.0)
         } else {
-            // |sin phi|, floored so that F stays defined at zero inflow
-            let sphi = (u_a.abs().div_r(w2.sqrt())).max_r(T::cst(1e-3));
+            // |sin phi| made smooth and kept above 1e-3, sqrt(sin^2 phi + 1e-6), so that F
+            // stays defined and differentiable where the axial flow through the annulus
+            // vanishes (descent near the vortex-ring state, where the root sits)
+            let sphi = (u_a * u_a + w2 * 1e-6).sqrt().div_r(w2.sqrt());
             let b = self.blades as f64 / 2.0;
             let ft = ((sphi * r).recip() * (-(b * (radius - r)))).exp().acos() * (2.0 / PI);
             let fh = if self.r_hub > 0.0 {
@@ -402,14 +404,29 @@ impl Propeller {
                     - self.annulus_momentum(i, rho, omr, ur, wr, v)
             };
             let scale = (omr * self.r[i]).max(ur.abs()).max(wr.abs()).max(1.0);
-            let (v0, root) = induced_root(&f, ur, scale);
+            let (mut v0, root) = induced_root(&f, ur, scale);
+            let (omd, ud, wd) = (Dual64::from(omr), Dual64::from(ur), Dual64::from(wr));
+            let slope = |v: f64| {
+                let d = Dual64::from_re(v).derivative();
+                (self.station(i, rho, omd, ud, wd, d).0
+                    - self.annulus_momentum(i, rho, omd, ud, wd, d))
+                .eps
+            };
+            if root == Root::Solved {
+                // two Newton steps polish the bracketed root to round-off (an annulus'
+                // residual is small, and the bracket's tolerance showed as noise in
+                // difference quotients of the forces)
+                for _ in 0..2 {
+                    let r_v = slope(v0);
+                    let step = f(v0) / r_v;
+                    if r_v != 0.0 && step.is_finite() && step.abs() < 0.1 * scale {
+                        v0 -= step;
+                    }
+                }
+            }
             let v = match root {
                 Root::Solved if T::NDERIV > 0 => {
-                    let d = Dual64::from_re(v0).derivative();
-                    let (omd, ud, wd) = (Dual64::from(omr), Dual64::from(ur), Dual64::from(wr));
-                    let r_v = (self.station(i, rho, omd, ud, wd, d).0
-                        - self.annulus_momentum(i, rho, omd, ud, wd, d))
-                    .eps;
+                    let r_v = slope(v0);
                     let mut v = T::cst(v0);
                     if r_v != 0.0 && r_v.is_finite() {
                         for _ in 0..T::NDERIV {

@@ -5,6 +5,10 @@
 //!
 //! 1. Each propeller gets `U_p = U + Q z_p`, `W_p = W - Q x_p` and returns thrust,
 //!    torque, in-plane force H and induced velocity `v0` (direct BEMT or metamodel).
+//!    With `propulsion.slipstream = "skewed"` the tube is carried by the crossflow
+//!    ([`tailsit_aero::slipstream::crossflow_offset_m`]) and the immersed width is the
+//!    chord of the tube's circle at the surface's height; the paper's tube (the
+//!    default) goes straight aft along the shaft.
 //! 2. Main wing and 4. horizontal tail: one lifting-surface function
 //!    ([`Vehicle::forces`] calls it twice): behind each propeller the slipstream at
 //!    the quarter chord, `s = x_p - x`, has growth factor `k_s` and diameter `d_s`; the
@@ -28,7 +32,9 @@ use crate::vehicle::Vehicle;
 use std::f64::consts::PI;
 use tailsit_aero::motor::MotorOutput;
 use tailsit_aero::propeller::PropellerOutput;
-use tailsit_aero::slipstream::slipstream;
+use tailsit_aero::slipstream::{
+    crossflow_offset_m, immersed_span_fraction, slipstream, SlipstreamPath,
+};
 use tailsit_aero::wing::WingCurves;
 use tailsit_aero::Real;
 
@@ -295,14 +301,21 @@ impl Vehicle {
         let (ul, wl) = (u + q * g.z_m, w - q * g.x_m);
         let mut widths = [zero; MAX_PROPELLERS];
         let mut induced = [zero; MAX_PROPELLERS];
+        let skewed = s.propulsion.slipstream == SlipstreamPath::Skewed;
         for (i, mt) in s.propulsion.mounts.iter().enumerate().take(MAX_PROPELLERS) {
-            let st = slipstream(
-                radius,
+            let (dist, u_p, v0) = (
                 mt.x_m - g.x_m,
                 u + q * mt.z_m,
                 props[i].induced_velocity_m_s,
             );
+            let st = slipstream(radius, dist, u_p, v0);
             widths[i] = st.diameter_m;
+            if skewed {
+                // the crossflow carries the tube off the surface's plane
+                let w_mid = w - q * (0.5 * (mt.x_m + g.x_m));
+                let centre = crossflow_offset_m(radius, dist, u_p, w_mid, v0) + mt.z_m;
+                widths[i] *= immersed_span_fraction(-centre + g.z_m, st.diameter_m);
+            }
             induced[i] = st.induced_m_s;
         }
         immersed_widths(&s.propulsion.mounts, g.span_m, &mut widths);

@@ -316,6 +316,9 @@ pub struct PropulsionSpec {
     /// The BEMT's induced-velocity model (default `uniform`, the paper's;
     /// `annular_prandtl`: per annulus with Prandtl's tip and hub loss).
     pub inflow: tailsit_aero::propeller::Inflow,
+    /// The slipstream's path (default `straight`, the paper's; `skewed`: carried by the
+    /// crossflow, so the wing and tail leave it at high incidence).
+    pub slipstream: tailsit_aero::slipstream::SlipstreamPath,
     /// Mountings; all propellers share the blade, motor and throttle.
     pub mounts: Vec<PropellerMount>,
     /// Motor constants.
@@ -330,6 +333,7 @@ impl Default for PropulsionSpec {
             blade: PathBuf::from("../propellers/ts11x7.csv"),
             model: PropellerModelKind::Metamodel,
             inflow: tailsit_aero::propeller::Inflow::Uniform,
+            slipstream: tailsit_aero::slipstream::SlipstreamPath::Straight,
             mounts: vec![
                 PropellerMount {
                     x_m: 0.30,

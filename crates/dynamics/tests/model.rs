@@ -200,3 +200,41 @@ fn metamodel_and_bemt_agree_on_the_vehicle() {
     assert!((dm.thrust_n - db.thrust_n).abs() < 0.15);
     assert!((dm.z_force_n - db.z_force_n).abs() < 0.3);
 }
+
+#[test]
+fn skewed_slipstream_leaves_the_wing_at_high_incidence_and_not_at_zero() {
+    use tailsit_aero::slipstream::SlipstreamPath;
+    use tailsit_dynamics::spec::VehicleSpec;
+    let path = reference_vehicle_path();
+    let mut spec = VehicleSpec::from_file(&path).unwrap();
+    spec.propulsion.slipstream = SlipstreamPath::Skewed;
+    let skewed = Vehicle::build(spec, &path).unwrap();
+    let straight = vehicle();
+    let u = Control::new(0.0, 7.0);
+    let frac = |v: &Vehicle, speed: f64, alpha_deg: f64| {
+        let a = alpha_deg.to_radians();
+        v.forces(
+            &State::new(speed * a.cos(), speed * a.sin(), a, 0.0, 0.0, 0.0, 650.0),
+            &u,
+        )
+        .immersed_fraction
+    };
+    // no crossflow: the same immersion
+    let (s0, k0) = (frac(straight, 10.0, 0.0), frac(&skewed, 10.0, 0.0));
+    assert!((s0 - k0).abs() < 1e-12, "{s0} vs {k0}");
+    // with crossflow the stream is carried off the wing: less of it is immersed (the
+    // wing is 0.21 m behind the disks, so the effect is small there; the tail, 0.71 m
+    // behind, leaves the stream first)
+    for ad in [20.0, 45.0, 70.0] {
+        let (s, k) = (frac(straight, 4.0, ad), frac(&skewed, 4.0, ad));
+        println!("wing immersed fraction at 4 m/s, {ad} deg: straight {s:.3}, skewed {k:.3}");
+        assert!(k < s, "{ad} deg: {k} vs {s}");
+    }
+    // and the immersion falls monotonically with incidence at low speed
+    let mut prev = 2.0;
+    for ad in [0.0, 10.0, 20.0, 30.0, 45.0, 60.0] {
+        let f = frac(&skewed, 4.0, ad);
+        assert!(f <= prev + 1e-9, "{ad} deg: {f} after {prev}");
+        prev = f;
+    }
+}
