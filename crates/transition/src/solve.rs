@@ -147,7 +147,7 @@ impl TransitionResult {
 /// One start of a multi-start solve and how it ended.
 #[derive(Debug, Clone, PartialEq)]
 pub struct StartOutcome {
-    /// Which start (`trim family, t_f 5 s`, `trim family, t_f 8 s`, `fastest`).
+    /// Which start (`trim family, t_f 5 s` or `trim family, t_f 8 s`).
     pub name: String,
     /// SQP status.
     pub status: SqpStatus,
@@ -167,15 +167,16 @@ pub const LONG_START_FACTOR: f64 = 1.6;
 /// Solves a transition, calling `observe` after every SQP iteration.
 ///
 /// The initial guess comes from the trim manifold. For the fastest weights that is
-/// the one start. For other weights the reported optimum is the best of a documented
-/// set of starts, since these NLPs have several local optima (measured with slats:
-/// objectives 57.40, 36.98 and 34.94 from the three starts): the trim-family guess
-/// at `t_f_guess_s` (observed), the trim-family guess at [`LONG_START_FACTOR`] times
-/// it, and the fastest transition's solution (a homotopy in the weights; the fastest
-/// solve runs first). The starts run on two threads; the best result (a usable
-/// status first, then the lowest objective) is returned with every start's outcome
-/// in [`TransitionResult::starts`], and the reported iterations and times are the
-/// sums over all solves (CPU time, not wall time, when they overlap).
+/// the one start. For other weights the reported optimum is the better of two starts,
+/// since these NLPs have several local optima: the trim-family guess at `t_f_guess_s`
+/// (observed) and at [`LONG_START_FACTOR`] times it, solved on two threads; the best
+/// result (a usable status first, then the lowest objective) is returned with both
+/// starts' outcomes in [`TransitionResult::starts`], and the reported iterations and
+/// times are the sums over both solves (CPU time, not wall time). Measured on the flat
+/// inbound cases: clean 43.398 from both, slats 33.061 from both, flaps+slats 21.749
+/// (5 s) and 11.096 (8 s). A third start from the fastest transition's solution (a
+/// homotopy in the weights) was in the set and never won: 43.398, 34.748 and 47.013,
+/// the last two at the 300-iteration limit, while it doubled the slower thread's work.
 pub fn solve_transition<M: Dynamics + Clone + 'static>(
     vehicle: &M,
     settings: TransitionSettings,
@@ -205,43 +206,18 @@ pub fn solve_transition_with_cancel<M: Dynamics + Clone + 'static>(
         ..settings
     };
     let long_nlp = TransitionNlp::new(vehicle, long_settings)?;
-    // the observed start on this thread, the other two on a second one
-    let (direct, (long, fast, warm)) = std::thread::scope(|sc| {
-        let others = sc.spawn(|| {
-            let long = Sqp::new(&long_nlp, sqp)
+    // the observed start on this thread, the other on a second one
+    let (direct, long) = std::thread::scope(|sc| {
+        let other = sc.spawn(|| {
+            Sqp::new(&long_nlp, sqp)
                 .with_cancel(cancel)
-                .solve(&mut |_| {});
-            let fast_nlp = TransitionNlp::new(
-                vehicle,
-                TransitionSettings {
-                    weights: crate::problem::Weights::FASTEST,
-                    ..settings
-                },
-            );
-            let (fast, warm) = match fast_nlp {
-                Ok(fast_nlp) => {
-                    let fast = Sqp::new(&fast_nlp, sqp)
-                        .with_cancel(cancel)
-                        .solve(&mut |_| {});
-                    let warm = if fast.status.success() {
-                        TransitionNlp::new(vehicle, settings)
-                            .and_then(|w| w.with_initial_guess(fast.x.clone()))
-                            .ok()
-                            .map(|w| Sqp::new(&w, sqp).with_cancel(cancel).solve(&mut |_| {}))
-                    } else {
-                        None
-                    };
-                    (Some(fast), warm)
-                }
-                Err(_) => (None, None),
-            };
-            (long, fast, warm)
+                .solve(&mut |_| {})
         });
         let direct = Sqp::new(&nlp, sqp).with_cancel(cancel).solve(observe);
-        (direct, others.join().expect("a start's solve panicked"))
+        (direct, other.join().expect("a start's solve panicked"))
     });
     let t_f = |r: &crate::sqp::SqpResult, p: &TransitionNlp| p.t_f(&r.x);
-    let mut outcomes = vec![
+    let outcomes = vec![
         StartOutcome {
             name: format!("trim family, t_f {} s", settings.t_f_guess_s),
             status: direct.status.clone(),
@@ -257,41 +233,25 @@ pub fn solve_transition_with_cancel<M: Dynamics + Clone + 'static>(
             iterations: long.iterations,
         },
     ];
-    if let Some(w) = &warm {
-        outcomes.push(StartOutcome {
-            name: "fastest transition".into(),
-            status: w.status.clone(),
-            objective: w.objective,
-            t_f_s: t_f(w, &nlp),
-            iterations: w.iterations,
-        });
-    }
-    let interrupted = [Some(&direct), Some(&long), fast.as_ref(), warm.as_ref()]
+    let interrupted = [&direct, &long]
         .iter()
-        .flatten()
         .any(|r| r.status == SqpStatus::Interrupted);
-    let mut extra = vec![&long];
-    extra.extend(fast.iter());
-    extra.extend(warm.iter());
-    let totals = extra.iter().fold((0, 0.0, 0.0, 0.0, 0.0), |t, r| {
-        (
-            t.0 + r.iterations,
-            t.1 + r.time_s,
-            t.2 + r.qp_time_s,
-            t.3 + r.eval_time_s,
-            t.4 + r.hessian_time_s,
-        )
-    });
     let better = |a: &crate::sqp::SqpResult, b: &crate::sqp::SqpResult| {
         (a.status.success() && !b.status.success())
             || (a.status.success() == b.status.success() && a.objective < b.objective)
     };
-    let mut best = direct;
-    for r in [Some(long), warm].into_iter().flatten() {
-        if better(&r, &best) {
-            best = r;
-        }
-    }
+    let (mut best, other) = if better(&long, &direct) {
+        (long, direct)
+    } else {
+        (direct, long)
+    };
+    let totals = (
+        other.iterations,
+        other.time_s,
+        other.qp_time_s,
+        other.eval_time_s,
+        other.hessian_time_s,
+    );
     if interrupted {
         best.status = SqpStatus::Interrupted;
     }
