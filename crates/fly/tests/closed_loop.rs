@@ -95,14 +95,14 @@ fn lqr_stabilises_every_feasible_trim_of_the_grid() {
     }
 }
 
-#[test]
-fn lqr_flies_the_outbound_ramp_without_wind() {
+/// The trim-family ramp 0 -> 16 m/s at 2 m/s^2, no wind, 14 s.
+fn fly_ramp(controller: &mut Controller) -> FlightResult {
     let sched = schedule();
     let (x0, _) = sched.trim(0.0);
-    let res = fly(
+    fly(
         vehicle(),
         sched,
-        &mut Controller::Lqr,
+        controller,
         &Reference::Ramp {
             from_m_s: 0.0,
             to_m_s: 16.0,
@@ -116,7 +116,12 @@ fn lqr_flies_the_outbound_ramp_without_wind() {
         },
         None,
     )
-    .unwrap();
+    .unwrap()
+}
+
+#[test]
+fn lqr_flies_the_outbound_ramp_without_wind() {
+    let res = fly_ramp(&mut Controller::Lqr);
     println!(
         "ramp: {:?}; min H {:.2} m, final H {:.2} m, V {:.2} m/s, peak wing alpha {:.1} deg, settle {:.2} s",
         res.verdict, res.min_altitude_m, res.final_altitude_m, res.final_airspeed_m_s, res.peak_alpha_wing_deg, res.settle_time_s
@@ -304,29 +309,10 @@ fn lqi_removes_the_altitude_offset_of_a_steady_updraft_that_lqr_leaves() {
 
 #[test]
 fn lqi_flies_the_outbound_ramp_without_wind() {
-    let sched = schedule();
-    let (x0, _) = sched.trim(0.0);
-    let r = fly(
-        vehicle(),
-        sched,
-        &mut Controller::Lqi {
-            int_h: 0.0,
-            int_v: 0.0,
-        },
-        &Reference::Ramp {
-            from_m_s: 0.0,
-            to_m_s: 16.0,
-            rate_m_s2: 2.0,
-        },
-        &Wind::default(),
-        &x0,
-        &FlySettings {
-            duration_s: 14.0,
-            ..Default::default()
-        },
-        None,
-    )
-    .unwrap();
+    let r = fly_ramp(&mut Controller::Lqi {
+        int_h: 0.0,
+        int_v: 0.0,
+    });
     let end = r.samples.last().unwrap().state;
     println!(
         "LQI outbound ramp: success {}, end airspeed {:.2} m/s, altitude {:.3} m",

@@ -216,22 +216,16 @@ pub fn solve_transition_with_cancel<M: Dynamics + Clone + 'static>(
         let direct = Sqp::new(&nlp, sqp).with_cancel(cancel).solve(observe);
         (direct, other.join().expect("a start's solve panicked"))
     });
-    let t_f = |r: &crate::sqp::SqpResult, p: &TransitionNlp| p.t_f(&r.x);
+    let outcome = |guess_s: f64, r: &crate::sqp::SqpResult, p: &TransitionNlp| StartOutcome {
+        name: format!("trim family, t_f {guess_s} s"),
+        status: r.status.clone(),
+        objective: r.objective,
+        t_f_s: p.t_f(&r.x),
+        iterations: r.iterations,
+    };
     let outcomes = vec![
-        StartOutcome {
-            name: format!("trim family, t_f {} s", settings.t_f_guess_s),
-            status: direct.status.clone(),
-            objective: direct.objective,
-            t_f_s: t_f(&direct, &nlp),
-            iterations: direct.iterations,
-        },
-        StartOutcome {
-            name: format!("trim family, t_f {} s", long_settings.t_f_guess_s),
-            status: long.status.clone(),
-            objective: long.objective,
-            t_f_s: t_f(&long, &long_nlp),
-            iterations: long.iterations,
-        },
+        outcome(settings.t_f_guess_s, &direct, &nlp),
+        outcome(long_settings.t_f_guess_s, &long, &long_nlp),
     ];
     let interrupted = [&direct, &long]
         .iter()
