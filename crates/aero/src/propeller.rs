@@ -87,6 +87,9 @@ pub struct Propeller {
     /// Hub radius (the first station's inner edge), m.
     r_hub: f64,
     section: Arc<SectionData>,
+    /// The blade table's `beta_offset_deg`, rad (part of every `beta`; left out of
+    /// [`Propeller::pitch_m`]).
+    beta_offset: f64,
     /// The induced-velocity model (default: the paper's uniform inflow).
     pub inflow: Inflow,
 }
@@ -145,8 +148,65 @@ impl Propeller {
             dr: radius * dx,
             r_hub: radius * x0,
             section,
+            beta_offset: beta_offset_deg.to_radians(),
             inflow: Inflow::Uniform,
         })
+    }
+
+    /// The blade's geometric pitch at 0.75 R, m: `2 pi r tan(beta)` of the blade
+    /// table (without its `beta_offset_deg`), as propellers are named (an 11x7 has
+    /// 0.1778 m).
+    pub fn pitch_m(&self) -> f64 {
+        // (interpolated in the stations' pitch, which the pitch scaling scales exactly)
+        let pitch: Vec<f64> = (self.r.iter().zip(&self.beta))
+            .map(|(r, b)| 2.0 * PI * r * (b - self.beta_offset).tan())
+            .collect();
+        lerp(&self.r, &pitch, 0.75 * self.radius_m())
+    }
+
+    /// The same blade at another diameter and/or pitch (a design study's propeller
+    /// dimensions). Diameter: the blade scaled geometrically (c/R and the blade angles
+    /// kept, so the pitch grows with the diameter, pitch/diameter kept). Pitch: applied
+    /// after the diameter, it scales the geometric pitch `2 pi r tan(beta)` of every
+    /// station by one factor, so that the pitch at 0.75 R is `pitch_m` (the pitch
+    /// distribution's shape kept). The section table and blade count are unchanged.
+    pub fn resized(
+        mut self,
+        diameter_m: Option<f64>,
+        pitch_m: Option<f64>,
+    ) -> Result<Self, AeroError> {
+        if let Some(d) = diameter_m {
+            if !(d.is_finite() && d > 0.0 && d < 5.0) {
+                return Err(AeroError::param(
+                    "diameter_m",
+                    d,
+                    "must be a propeller diameter in metres (0..5)",
+                ));
+            }
+            let s = d / self.diameter_m;
+            for i in 0..N_RADIAL {
+                self.r[i] *= s;
+                self.c_dr[i] *= s * s;
+            }
+            self.dr *= s;
+            self.r_hub *= s;
+            self.diameter_m = d;
+        }
+        if let Some(p) = pitch_m {
+            if !(p.is_finite() && p > 0.0 && p < 5.0 * self.diameter_m) {
+                return Err(AeroError::param(
+                    "pitch_m",
+                    p,
+                    "must be positive and below five diameters (m)",
+                ));
+            }
+            let k = p / self.pitch_m();
+            for b in &mut self.beta {
+                let table = *b - self.beta_offset;
+                *b = (table.tan() * k).atan() + self.beta_offset;
+            }
+        }
+        Ok(self)
     }
 
     /// Loads a blade file (`r_over_R,c_over_R,beta_deg` with `# diameter_m:`,

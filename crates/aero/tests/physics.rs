@@ -192,3 +192,67 @@ fn metamodel_second_order_taylor_remainder_shrinks_as_h_cubed() {
         }
     }
 }
+
+#[test]
+fn resized_blade_keeps_its_named_pitch_and_scales_by_similarity() {
+    let p = prop();
+    // the 11x7 blade (tools/propellers/make_blade.py --pitch-in 7): 7 in at 0.75 R
+    assert!((p.pitch_m() - 7.0 * 0.0254).abs() < 2e-4, "{}", p.pitch_m());
+    // geometric similarity: a blade scaled by s at the same tip speed and inflow has
+    // the same C_T and C_P (one section polar, no Reynolds number), so the thrust
+    // grows as s^2 and the torque as s^3
+    let s = 12.0 / 11.0;
+    let big = p.clone().resized(Some(p.diameter_m * s), None).unwrap();
+    assert!(
+        (big.pitch_m() / p.pitch_m() - s).abs() < 1e-12,
+        "pitch/diameter kept"
+    );
+    for (om, u, w) in [(700.0, 0.0, 0.0), (600.0, 8.0, 0.0), (500.0, 4.0, 3.0)] {
+        let a = p.solve(1.225, om, u, w);
+        let b = big.solve(1.225, om / s, u, w);
+        let rel = |x: f64, y: f64| (x - y).abs() / y.abs().max(1e-9);
+        assert!(
+            rel(b.thrust_n, a.thrust_n * s * s) < 1e-6,
+            "{} vs {}",
+            b.thrust_n,
+            a.thrust_n * s * s
+        );
+        assert!(rel(b.torque_nm, a.torque_nm * s.powi(3)) < 1e-6);
+    }
+    // pitch: the requested value is met; more pitch, more static thrust at the same
+    // shaft speed (below stall) and a higher zero-thrust speed
+    let same = p.clone().resized(None, Some(p.pitch_m())).unwrap();
+    assert_eq!(
+        same.solve(1.225, 700.0, 5.0, 1.0).thrust_n,
+        p.solve(1.225, 700.0, 5.0, 1.0).thrust_n
+    );
+    let coarse = p.clone().resized(None, Some(0.2032)).unwrap();
+    assert!((coarse.pitch_m() - 0.2032).abs() < 1e-12);
+    assert!(
+        coarse.solve(1.225, 700.0, 0.0, 0.0).thrust_n > p.solve(1.225, 700.0, 0.0, 0.0).thrust_n
+    );
+    let zero_thrust_speed = |q: &Propeller| {
+        let (mut lo, mut hi) = (0.0, 60.0);
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            if q.solve(1.225, 500.0, mid, 0.0).thrust_n > 0.0 {
+                lo = mid
+            } else {
+                hi = mid
+            }
+        }
+        lo
+    };
+    let (v7, v8) = (zero_thrust_speed(p), zero_thrust_speed(&coarse));
+    // about in proportion to the pitch (8/7 = 1.143)
+    assert!(v8 / v7 > 1.08 && v8 / v7 < 1.2, "{v7} -> {v8}");
+    // bad dimensions are refused, naming the field
+    let e = p.clone().resized(Some(-0.2), None).unwrap_err().to_string();
+    assert!(e.contains("diameter_m"), "{e}");
+    let e = p
+        .clone()
+        .resized(None, Some(f64::NAN))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("pitch_m"), "{e}");
+}

@@ -974,3 +974,34 @@ fn a_killed_study_resumes_without_recomputing_finished_variants() {
     );
     assert!(out.exists());
 }
+
+#[test]
+fn ctrl_c_stops_a_transitions_study_within_a_variant() {
+    // one variant of the paper's transitions at 80 nodes (about a minute): SIGINT after
+    // 3 s stops its SQP (exit 130), journals no half-analysed variant, writes no result
+    let dir = tmp("sigint_study");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("t.toml");
+    std::fs::write(
+        &file,
+        "name = \"t\"\nsampling = \"list\"\nanalyses = [\"transitions\"]\n[[parameter]]\nname = \"cg_forward_m\"\nvalues = [0.0]\n",
+    )
+    .unwrap();
+    let out = dir.join("r.csv");
+    let journal = dir.join("r.csv.journal.jsonl");
+    let _ = std::fs::remove_file(&journal);
+    let t0 = std::time::Instant::now();
+    let (code, err) = run_interrupted(
+        bin().arg("study").arg(&file).arg("--out").arg(&out),
+        3000,
+    );
+    let waited = t0.elapsed().as_secs_f64();
+    assert_eq!(code, Some(130), "{err}");
+    assert!(err.contains("interrupted"), "{err}");
+    assert!(waited < 20.0, "took {waited:.1} s to stop");
+    assert!(!out.exists());
+    assert_eq!(
+        std::fs::read_to_string(&journal).map_or(0, |s| s.lines().count()),
+        0
+    );
+}

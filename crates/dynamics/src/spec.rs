@@ -311,6 +311,14 @@ pub struct PropellerMount {
 pub struct PropulsionSpec {
     /// Blade table, relative to the vehicle file.
     pub blade: PathBuf,
+    /// Propeller diameter, m, overriding the blade table's (the blade scaled
+    /// geometrically, pitch/diameter kept; default: the table's).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub diameter_m: Option<f64>,
+    /// Geometric pitch at 0.75 R, m, overriding the blade's (every station's pitch
+    /// scaled by one factor, applied after `diameter_m`; default: the table's).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pitch_m: Option<f64>,
     /// Propeller model (default metamodel).
     pub model: PropellerModelKind,
     /// The BEMT's induced-velocity model (default `uniform`, the paper's;
@@ -331,6 +339,8 @@ impl Default for PropulsionSpec {
     fn default() -> Self {
         PropulsionSpec {
             blade: PathBuf::from("../propellers/ts11x7.csv"),
+            diameter_m: None,
+            pitch_m: None,
             model: PropellerModelKind::Metamodel,
             inflow: tailsit_aero::propeller::Inflow::Uniform,
             slipstream: tailsit_aero::slipstream::SlipstreamPath::Straight,
@@ -579,6 +589,12 @@ impl VehicleSpec {
                 mm.max_centres as f64,
                 "need 1..1000 centres and no more than the samples",
             ));
+        }
+        if let Some(d) = self.propulsion.diameter_m {
+            pos("propulsion.diameter_m", d, 5.0, "m")?;
+        }
+        if let Some(p) = self.propulsion.pitch_m {
+            pos("propulsion.pitch_m", p, 5.0, "m")?;
         }
         for (i, m) in self.propulsion.mounts.iter().enumerate() {
             fin(&format!("propulsion.mounts[{i}].x_m"), m.x_m, 10.0)?;

@@ -79,6 +79,8 @@ impl Vehicle {
         let propeller = Arc::new(
             Propeller::from_file(dir.join(&spec.propulsion.blade))
                 .map_err(referenced("propulsion.blade"))?
+                .resized(spec.propulsion.diameter_m, spec.propulsion.pitch_m)
+                .map_err(referenced("propulsion.diameter_m / pitch_m"))?
                 .with_inflow(spec.propulsion.inflow),
         );
         let metamodel = match spec.propulsion.model {

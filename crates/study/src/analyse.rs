@@ -3,9 +3,15 @@ use crate::file::{Analysis, GridChoice, StudyFile};
 use crate::variant::Variant;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
+use std::sync::atomic::{AtomicBool, Ordering};
 use tailsit_aero::HldConfig;
 use tailsit_dynamics::{Vehicle, VehicleSpec};
-use tailsit_trim::findings;
+use tailsit_transition::findings as tf;
+use tailsit_transition::problem::TransitionError;
+use tailsit_transition::{
+    solve_transition_with_cancel, SqpSettings, TransitionResult, TransitionSettings,
+};
+use tailsit_trim::findings::{self, Judged};
 use tailsit_trim::grid::{GridSettings, TrimGrid};
 
 /// One variant's results.
@@ -25,8 +31,9 @@ pub struct Row {
     /// `null` in JSON and read back as NaN).
     #[serde(deserialize_with = "nan_map")]
     pub metrics: BTreeMap<String, f64>,
-    /// Verdicts of the paper's findings by name (`finding1` ..), and their measures
-    /// (`finding1.measured`).
+    /// Text results: the verdicts of the paper's findings by name (`finding1` ..) and
+    /// their measures (`finding1.measured`); the transitions' solver statuses
+    /// (`<configuration>.<transition>.status`) and messages.
     pub verdicts: BTreeMap<String, String>,
     /// Wall time of the variant's analyses, s (not part of a result's identity).
     pub seconds: f64,
@@ -67,6 +74,36 @@ fn verdict_name(v: findings::Verdict) -> String {
 /// Runs the study's analyses on one variant (never panics: a failure is the row's
 /// status).
 pub fn analyse_variant(study: &StudyFile, v: &Variant) -> Row {
+    match analyse_variant_with_cancel(study, v, None) {
+        Some(r) => r,
+        None => unreachable_row(v),
+    }
+}
+
+/// (analyse_variant without a cancel flag is never interrupted)
+fn unreachable_row(v: &Variant) -> Row {
+    Row {
+        index: v.index,
+        key: v.key.clone(),
+        status: "failed".into(),
+        message: "interrupted".into(),
+        parameters: BTreeMap::new(),
+        metrics: BTreeMap::new(),
+        verdicts: BTreeMap::new(),
+        seconds: 0.0,
+    }
+}
+
+/// The analysis was stopped by the cancel flag.
+struct Interrupted;
+
+/// [`analyse_variant`], stopping a long analysis (a transition's SQP) when `cancel` is
+/// set: `None` then, and the variant is not finished (a resumed study computes it).
+pub fn analyse_variant_with_cancel(
+    study: &StudyFile,
+    v: &Variant,
+    cancel: Option<&AtomicBool>,
+) -> Option<Row> {
     let t0 = std::time::Instant::now();
     let mut row = Row {
         index: v.index,
@@ -95,14 +132,15 @@ pub fn analyse_variant(study: &StudyFile, v: &Variant) -> Row {
             row.status = "invalid".into();
             row.message = e;
             row.seconds = t0.elapsed().as_secs_f64();
-            return row;
+            return Some(row);
         }
     };
     let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        analyses(study, &vehicle, &mut row.metrics, &mut row.verdicts)
+        analyses(study, &vehicle, &mut row.metrics, &mut row.verdicts, cancel)
     }));
     match r {
-        Ok(Ok(())) => {}
+        Ok(Ok(Ok(()))) => {}
+        Ok(Ok(Err(Interrupted))) => return None,
         Ok(Err(e)) => {
             row.status = "failed".into();
             row.message = e;
@@ -113,7 +151,134 @@ pub fn analyse_variant(study: &StudyFile, v: &Variant) -> Row {
         }
     }
     row.seconds = t0.elapsed().as_secs_f64();
-    row
+    Some(row)
+}
+
+/// How one transition of the analysis came out.
+enum Case {
+    /// A usable optimum.
+    Solved(Box<TransitionResult>),
+    /// No feasible transition exists (a boundary trim violates Table 2): a result.
+    NoTransition(String),
+    /// The solve failed (its status is in the row).
+    Failed,
+}
+
+/// Solves one transition and puts its metrics (`<c>.<label>.t_f_s`, ...) and its
+/// status (`<c>.<label>.status`: the SQP's status name, `no_transition` or `error`,
+/// with `<c>.<label>.message` for the last two) in the row.
+fn transition(
+    v: &Vehicle,
+    settings: TransitionSettings,
+    sqp: SqpSettings,
+    label: &str,
+    m: &mut BTreeMap<String, f64>,
+    texts: &mut BTreeMap<String, String>,
+    cancel: Option<&AtomicBool>,
+) -> Result<Case, Interrupted> {
+    let c = v.hld().name();
+    let r = solve_transition_with_cancel(v, settings, sqp, &mut |_| {}, cancel);
+    if cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
+        return Err(Interrupted);
+    }
+    let (status, case) = match r {
+        Ok(r) => {
+            for (k, x) in [
+                ("t_f_s", r.t_f_s),
+                ("objective", r.objective),
+                ("max_altitude_change_m", r.max_altitude_change_m()),
+                ("max_climb_m", r.max_climb_m()),
+                ("mean_throttle_v", r.mean_throttle_v()),
+                ("iterations", r.iterations as f64),
+                ("seconds", r.time_s),
+            ] {
+                m.insert(format!("{c}.{label}.{k}"), x);
+            }
+            let name = r.status.name().to_string();
+            if r.status.success() {
+                (name, Case::Solved(Box::new(r)))
+            } else {
+                (name, Case::Failed)
+            }
+        }
+        Err(e @ TransitionError::InfeasibleBoundary { .. }) => {
+            texts.insert(format!("{c}.{label}.message"), e.to_string());
+            (
+                "no_transition".to_string(),
+                Case::NoTransition(e.to_string()),
+            )
+        }
+        Err(e) => {
+            texts.insert(format!("{c}.{label}.message"), e.to_string());
+            ("error".to_string(), Case::Failed)
+        }
+    };
+    texts.insert(format!("{c}.{label}.status"), status);
+    Ok(case)
+}
+
+/// The transitions analysis: every case of [`StudyFile::resolve_transitions`] (the
+/// paper's fastest transitions without HLDs and the flat inbound per configuration by
+/// default), and the verdicts of findings 6-8 where their cases came out (a failed
+/// solve leaves its finding unjudged, as in `tailsit reproduce`).
+fn transitions(
+    study: &StudyFile,
+    base: &Vehicle,
+    m: &mut BTreeMap<String, f64>,
+    texts: &mut BTreeMap<String, String>,
+    cancel: Option<&AtomicBool>,
+) -> Result<(), Interrupted> {
+    let sqp = SqpSettings {
+        max_time_s: study.transition_max_time_s,
+        ..Default::default()
+    };
+    // (checked when the file was read)
+    let cases = study.resolve_transitions().unwrap_or_default();
+    let mut solved: BTreeMap<String, Case> = BTreeMap::new();
+    for t in &cases {
+        for h in &t.configurations {
+            let v = base.clone().with_hld(*h);
+            let settings = TransitionSettings {
+                direction: t.direction,
+                weights: t.weights,
+                nodes: study.transition_nodes,
+                ..Default::default()
+            };
+            let case = transition(&v, settings, sqp, &t.label, m, texts, cancel)?;
+            solved.insert(format!("{}.{}", h.name(), t.label), case);
+        }
+    }
+    let ok = |k: &str| match solved.get(k) {
+        Some(Case::Solved(r)) => Some(&**r),
+        _ => None,
+    };
+    let put = |texts: &mut BTreeMap<String, String>, k: usize, j: Judged| {
+        texts.insert(format!("finding{k}"), verdict_name(j.verdict));
+        texts.insert(format!("finding{k}.measured"), j.measured);
+    };
+    if let Some(r) = ok("none.outbound_fastest") {
+        put(texts, 6, tf::finding6_outbound_level(r));
+    }
+    if let Some(r) = ok("none.inbound_fastest") {
+        put(texts, 7, tf::finding7_inbound_climbs(r));
+    }
+    let flat = |h: HldConfig| -> Option<Result<&TransitionResult, &str>> {
+        match solved.get(&format!("{}.inbound_flat", h.name()))? {
+            Case::Solved(r) => Some(Ok(r)),
+            Case::NoTransition(e) => Some(Err(e.as_str())),
+            Case::Failed => None,
+        }
+    };
+    if let (Some(fast), Some(a), Some(b), Some(c), Some(d)) = (
+        ok("none.inbound_fastest"),
+        flat(HldConfig::None),
+        flat(HldConfig::Flaps),
+        flat(HldConfig::Slats),
+        flat(HldConfig::FlapsSlats),
+    ) {
+        put(texts, 8, tf::finding8_flat_inbound([a, b, c, d], fast));
+    }
+    Ok(())
 }
 
 fn analyses(
@@ -121,7 +286,8 @@ fn analyses(
     base: &Vehicle,
     m: &mut BTreeMap<String, f64>,
     verdicts: &mut BTreeMap<String, String>,
-) -> Result<(), String> {
+    cancel: Option<&AtomicBool>,
+) -> Result<Result<(), Interrupted>, String> {
     let want = |a: Analysis| study.analyses.contains(&a);
     let mut grids: BTreeMap<&'static str, TrimGrid> = BTreeMap::new();
     for h in study.hld() {
@@ -185,6 +351,27 @@ fn analyses(
                     .filter(|x| x.is_finite())
                     .fold(f64::NAN, f64::max);
                 m.insert(format!("{c}.max_descent_rate_m_s"), descent);
+                // finding 4's measure: the descent rate feasible at every airspeed
+                // from 2 m/s to the top level speed, and where it is smallest
+                let (everywhere, at) = findings::descent_over_speed_range(&g);
+                m.insert(format!("{c}.descent_everywhere_m_s"), everywhere);
+                m.insert(format!("{c}.descent_everywhere_at_m_s"), at);
+                // the lowest feasible flight-path angle per 5 m/s airspeed band
+                for lo in [0, 5, 10, 15] {
+                    let low = g
+                        .envelope()
+                        .iter()
+                        .filter(|r| {
+                            let (a, b) = (lo as f64, lo as f64 + 5.0);
+                            // [0, 5), [5, 10), [10, 15), [15, 20]
+                            r.airspeed_m_s >= a
+                                && (r.airspeed_m_s < b || (lo == 15 && r.airspeed_m_s <= b))
+                        })
+                        .map(|r| r.gamma_min_deg)
+                        .filter(|x| x.is_finite())
+                        .fold(f64::NAN, f64::min);
+                    m.insert(format!("{c}.min_gamma_deg_{lo}_to_{}_m_s", lo + 5), low);
+                }
             }
             if want(Analysis::Stability) {
                 let map = tailsit_linear::stability_map(&v, &g);
@@ -243,5 +430,8 @@ fn analyses(
             },
         );
     }
-    Ok(())
+    if want(Analysis::Transitions) {
+        return Ok(transitions(study, base, m, verdicts, cancel));
+    }
+    Ok(Ok(()))
 }

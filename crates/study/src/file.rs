@@ -9,6 +9,12 @@
 //! configurations = ["none", "flaps", "slats", "flaps+slats"]
 //! analyses = ["design", "envelope", "stability"]
 //! grid = "coarse"               # trim grid of the envelope analysis: coarse (1 m/s x 5 deg) or default
+//! transition_nodes = 80         # nodes of the transitions analysis (analyses = [..., "transitions"])
+//!
+//! [[transition]]                # optional: without any, the paper's transitions (findings 6-8)
+//! direction = "inbound"
+//! weights = [0.1, 1.0, 0.1, 1e-5]   # or "fastest" / "flat"
+//! configurations = ["slats"]    # default: the study's
 //!
 //! [[parameter]]
 //! name = "wing.chord_m"         # a numeric field of the vehicle file, dotted
@@ -22,6 +28,13 @@ use crate::StudyError;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use tailsit_aero::HldConfig;
+
+fn direction_name(d: tailsit_transition::Direction) -> &'static str {
+    match d {
+        tailsit_transition::Direction::Outbound => "outbound",
+        tailsit_transition::Direction::Inbound => "inbound",
+    }
+}
 
 /// How the parameters are sampled.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -49,6 +62,13 @@ pub enum Analysis {
     /// The least stable mode in hover, in fast level flight and over the feasible
     /// envelope.
     Stability,
+    /// The paper's optimal transitions and the verdicts of findings 6-8: the fastest
+    /// outbound and inbound transitions without HLDs (when `none` is in the study) and
+    /// the flat inbound transition of every configuration, each the library's solve
+    /// (`tailsit_transition::solve_transition`, its multi-start included) at
+    /// `transition_nodes` nodes. About 10..60 s of one core per configuration: a
+    /// cluster job for large studies.
+    Transitions,
 }
 
 /// One parameter.
@@ -56,7 +76,9 @@ pub enum Analysis {
 #[serde(deny_unknown_fields)]
 pub struct Parameter {
     /// Dotted name of a numeric field of the vehicle file (`wing.chord_m`,
-    /// `propulsion.mounts.0.x_m`), or `cg_forward_m`.
+    /// `propulsion.mounts.0.x_m`), `cg_forward_m`, or one of the propeller's
+    /// dimensions `propulsion.diameter_m` / `propulsion.pitch_m` (which the vehicle
+    /// file may leave to its blade table).
     pub name: String,
     /// Range (grid and Latin hypercube).
     pub range: Option<[f64; 2]>,
@@ -64,6 +86,48 @@ pub struct Parameter {
     pub steps: Option<usize>,
     /// Values (list).
     pub values: Option<Vec<f64>>,
+}
+
+/// A transition's weights in a study file: `"fastest"`, `"flat"` or four numbers.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum WeightsSpec {
+    /// `fastest` or `flat` (the paper's sets).
+    Name(String),
+    /// (w1, w2, w3, w4) of objective (11).
+    Values([f64; 4]),
+}
+
+/// One transition of the transitions analysis (`[[transition]]`; without any, the
+/// paper's: outbound and inbound fastest without HLDs, inbound flat per
+/// configuration).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TransitionCase {
+    /// `outbound` or `inbound`.
+    pub direction: String,
+    /// Weights of objective (11).
+    pub weights: WeightsSpec,
+    /// Configurations (default: the study's).
+    #[serde(default)]
+    pub configurations: Option<Vec<String>>,
+    /// Column label (default `<direction>_<fastest|flat>`, or `<direction>_weights<k>`
+    /// for numbers, k the entry's index).
+    #[serde(default)]
+    pub label: Option<String>,
+}
+
+/// A transition case resolved: what the analysis solves, and its column label.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ResolvedTransition {
+    /// Direction.
+    pub direction: tailsit_transition::Direction,
+    /// Weights.
+    pub weights: tailsit_transition::Weights,
+    /// Configurations.
+    pub configurations: Vec<HldConfig>,
+    /// Column label (`<configuration>.<label>.<metric>`).
+    pub label: String,
 }
 
 /// Which trim grid the envelope analysis uses.
@@ -77,6 +141,12 @@ pub enum GridChoice {
     Default,
 }
 
+fn default_transition_nodes() -> usize {
+    80
+}
+fn default_transition_max_time_s() -> f64 {
+    60.0
+}
 fn default_samples() -> usize {
     50
 }
@@ -117,6 +187,17 @@ pub struct StudyFile {
     /// Trim grid of the envelope analysis (default coarse).
     #[serde(default)]
     pub grid: GridChoice,
+    /// Collocation nodes of the transitions analysis (default 80, the paper's
+    /// figures; 4..400).
+    #[serde(default = "default_transition_nodes")]
+    pub transition_nodes: usize,
+    /// Wall-time limit of each transition's SQP, s (default 60, the solver's; a solve
+    /// stopped by it is a row with status `time_limit`).
+    #[serde(default = "default_transition_max_time_s")]
+    pub transition_max_time_s: f64,
+    /// The transitions (default: the paper's; see [`TransitionCase`]).
+    #[serde(default, rename = "transition")]
+    pub transitions: Vec<TransitionCase>,
     /// The parameters.
     #[serde(default, rename = "parameter")]
     pub parameters: Vec<Parameter>,
@@ -199,6 +280,34 @@ impl StudyFile {
                 s.samples
             )));
         }
+        if !(4..=400).contains(&s.transition_nodes) {
+            let l = line_of(text, "transition_nodes", 0).unwrap_or(0);
+            return Err(bad(format!(
+                "line {l}: transition_nodes = {} must be in 4..400",
+                s.transition_nodes
+            )));
+        }
+        if !(s.transition_max_time_s.is_finite() && s.transition_max_time_s > 0.0) {
+            let l = line_of(text, "transition_max_time_s", 0).unwrap_or(0);
+            return Err(bad(format!(
+                "line {l}: transition_max_time_s = {} must be a positive number of seconds",
+                s.transition_max_time_s
+            )));
+        }
+        if let Err((k, e)) = s.resolve_transitions() {
+            let mut from = 0;
+            let mut l = 0;
+            for _ in 0..=k {
+                match line_of(text, "[[transition]]", from) {
+                    Some(x) => {
+                        l = x;
+                        from = x;
+                    }
+                    None => break,
+                }
+            }
+            return Err(bad(format!("line {l}: transition {}: {e}", k + 1)));
+        }
         let mut list_len = None;
         for (k, p) in s.parameters.iter().enumerate() {
             let h = header(k);
@@ -270,18 +379,93 @@ impl StudyFile {
         let table: toml::Table =
             toml::from_str(&base.0).map_err(|e| StudyError::Base(e.to_string()))?;
         for (k, p) in s.parameters.iter().enumerate() {
-            if p.name == crate::variant::CG_FORWARD {
+            if p.name == crate::variant::CG_FORWARD
+                || crate::variant::OPTIONAL_NUMBERS.contains(&p.name.as_str())
+            {
                 continue;
             }
             if crate::variant::lookup_number(&table, &p.name).is_none() {
                 let l = line_of(text, &p.name, header(k).saturating_sub(1)).unwrap_or(header(k));
                 return Err(bad(format!(
-                    "line {l}: unknown parameter '{}': not a numeric field of the base vehicle (dotted, e.g. wing.chord_m, propulsion.mounts.0.x_m) nor cg_forward_m",
+                    "line {l}: unknown parameter '{}': not a numeric field of the base vehicle (dotted, e.g. wing.chord_m, propulsion.mounts.0.x_m) nor cg_forward_m, propulsion.diameter_m or propulsion.pitch_m",
                     p.name
                 )));
             }
         }
         Ok(s)
+    }
+
+    /// The transitions analysis' cases (the paper's when the file gives none), or the
+    /// index of the first bad entry and why.
+    pub fn resolve_transitions(&self) -> Result<Vec<ResolvedTransition>, (usize, String)> {
+        use tailsit_transition::{Direction, Weights};
+        if self.transitions.is_empty() {
+            let mut out = Vec::new();
+            if self.hld().contains(&HldConfig::None) {
+                for d in [Direction::Outbound, Direction::Inbound] {
+                    out.push(ResolvedTransition {
+                        direction: d,
+                        weights: Weights::FASTEST,
+                        configurations: vec![HldConfig::None],
+                        label: format!("{}_fastest", direction_name(d)),
+                    });
+                }
+            }
+            out.push(ResolvedTransition {
+                direction: Direction::Inbound,
+                weights: Weights::FLAT,
+                configurations: self.hld(),
+                label: "inbound_flat".into(),
+            });
+            return Ok(out);
+        }
+        let mut labels = std::collections::BTreeSet::new();
+        self.transitions
+            .iter()
+            .enumerate()
+            .map(|(k, t)| {
+                let direction: Direction = t.direction.parse().map_err(|e| (k, e))?;
+                let (weights, name) = match &t.weights {
+                    WeightsSpec::Name(n) if n == "fastest" || n == "flat" => {
+                        (n.parse::<Weights>().map_err(|e| (k, e))?, n.clone())
+                    }
+                    WeightsSpec::Name(n) => {
+                        return Err((k, format!("weights '{n}': expected \"fastest\", \"flat\" or [w1, w2, w3, w4]")))
+                    }
+                    WeightsSpec::Values(v) => {
+                        let text = v.map(|x| x.to_string()).join(",");
+                        (text.parse::<Weights>().map_err(|e| (k, e))?, format!("weights{k}"))
+                    }
+                };
+                let configurations = match &t.configurations {
+                    None => self.hld(),
+                    Some(c) => c
+                        .iter()
+                        .map(|c| {
+                            c.parse::<HldConfig>().map_err(|_| {
+                                (k, format!("unknown configuration '{c}' (none, flaps, slats or flaps+slats)"))
+                            })
+                        })
+                        .collect::<Result<_, _>>()?,
+                };
+                let label = t
+                    .label
+                    .clone()
+                    .unwrap_or_else(|| format!("{}_{name}", direction_name(direction)));
+                if label.is_empty() || label.contains(['.', ',', '"']) {
+                    return Err((k, format!("label '{label}' must be non-empty, without '.', ',' or '\"'")));
+                }
+                if !labels.insert(label.clone()) {
+                    return Err((k, format!("label '{label}' used twice")));
+                }
+                Ok(ResolvedTransition {
+                    direction,
+                    weights,
+                    configurations,
+                    label,
+                })
+            })
+            .collect()
     }
 
     /// The configurations, parsed.

@@ -6,7 +6,7 @@
 //! analyses. [`mod@variant`] turns it into resolved vehicle files, each keyed by a SHA-256
 //! of its resolved description and the analysis settings; [`mod@analyse`] computes one
 //! variant's row of metrics (design summary, envelope measures and the trim findings'
-//! verdicts, stability); [`mod@run`] runs a study in parallel, appending every finished
+//! verdicts, stability, the transitions and findings 6-8); [`mod@run`] runs a study in parallel, appending every finished
 //! row to a journal so that an interrupted or killed study restarts where it stopped,
 //! and writes CSV or Parquet.
 //!
@@ -21,8 +21,10 @@ pub mod run;
 pub mod sensitivity;
 pub mod variant;
 
-pub use analyse::{analyse_variant, Row};
-pub use file::{Analysis, Parameter, Sampling, StudyFile};
+pub use analyse::{analyse_variant, analyse_variant_with_cancel, Row};
+pub use file::{
+    Analysis, Parameter, ResolvedTransition, Sampling, StudyFile, TransitionCase, WeightsSpec,
+};
 pub use run::{run_study, write_rows, RunOptions, StudyOutcome};
 pub use sensitivity::{sensitivity, FindingSensitivity};
 pub use variant::{variants, Variant};

@@ -5,7 +5,7 @@
 //! key it already holds, so a study stopped by Ctrl-C or killed restarts where it
 //! stopped and never recomputes a finished variant (a torn last line is ignored).
 //! The result file is written atomically from the rows, in variant order.
-use crate::analyse::{analyse_variant, Row};
+use crate::analyse::{analyse_variant_with_cancel, Row};
 use crate::file::StudyFile;
 use crate::variant::variants;
 use crate::StudyError;
@@ -111,7 +111,7 @@ pub fn run_study(study: &StudyFile, o: RunOptions<'_>) -> Result<StudyOutcome, S
             if o.cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
                 return None;
             }
-            let row = analyse_variant(study, &vs[i]);
+            let row = analyse_variant_with_cancel(study, &vs[i], o.cancel)?;
             if let (Some(j), Some(path)) = (&journal, o.journal) {
                 let line = match serde_json::to_string(&row) {
                     Ok(l) => l,

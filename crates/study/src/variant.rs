@@ -8,6 +8,10 @@ use std::path::PathBuf;
 /// by it.
 pub const CG_FORWARD: &str = "cg_forward_m";
 
+/// Numeric fields a vehicle file may leave out (their default comes from elsewhere:
+/// the propeller's dimensions from its blade table); a study may still vary them.
+pub const OPTIONAL_NUMBERS: [&str; 2] = ["propulsion.diameter_m", "propulsion.pitch_m"];
+
 /// The base vehicle file's text and path.
 pub fn base_text(s: &StudyFile) -> Result<(String, PathBuf), String> {
     let path = match s.base.as_deref() {
@@ -54,8 +58,23 @@ pub fn lookup_number(t: &toml::Table, name: &str) -> Option<f64> {
     }
 }
 
-/// Sets the number at a dotted name (an integer field takes only integral values).
+/// Sets the number at a dotted name (an integer field takes only integral values); one
+/// of [`OPTIONAL_NUMBERS`] that the file leaves out is added.
 fn set_number(t: &mut toml::Table, name: &str, v: f64) -> Result<(), String> {
+    if walk(t, name).is_none() && OPTIONAL_NUMBERS.contains(&name) {
+        if let Some((parent, leaf)) = name.rsplit_once('.') {
+            if let Some(toml::Value::Table(p)) = walk_mut(t, parent) {
+                p.insert(leaf.to_string(), toml::Value::Float(v));
+                return Ok(());
+            }
+            if walk(t, parent).is_none() && !parent.contains('.') {
+                let mut p = toml::Table::new();
+                p.insert(leaf.to_string(), toml::Value::Float(v));
+                t.insert(parent.to_string(), toml::Value::Table(p));
+                return Ok(());
+            }
+        }
+    }
     let slot = walk_mut(t, name).ok_or_else(|| format!("{name}: no such field"))?;
     *slot = match slot {
         toml::Value::Integer(_) => {
@@ -180,10 +199,19 @@ fn lhs(n: usize, d: usize, seed: u64) -> Vec<Vec<f64>> {
 pub fn variants(s: &StudyFile) -> Result<Vec<Variant>, String> {
     let (text, base_path) = base_text(s)?;
     let base: toml::Table = toml::from_str(&text).map_err(|e| e.to_string())?;
-    let settings = format!(
+    let mut settings = format!(
         "tailsit-study 1\nanalyses {:?}\nconfigurations {:?}\ngrid {:?}\n",
         s.analyses, s.configurations, s.grid
     );
+    if s.analyses.contains(&crate::file::Analysis::Transitions) {
+        // (only then: the keys of studies without transitions stay as they were)
+        settings.push_str(&format!(
+            "transition_nodes {}\ntransition_max_time_s {}\ntransitions {:?}\n",
+            s.transition_nodes,
+            s.transition_max_time_s,
+            s.resolve_transitions()
+        ));
+    }
     Ok(samples(s)
         .into_iter()
         .enumerate()

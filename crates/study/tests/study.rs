@@ -2,6 +2,7 @@
 use std::path::Path;
 use tailsit_study::run::{journal_path, read_journal};
 use tailsit_study::*;
+use tailsit_transition::{Direction, TransitionSettings, Weights};
 
 const SMALL: &str = r#"
 name = "small"
@@ -43,6 +44,27 @@ fn malformed_study_files_name_the_line() {
         ("name = \"x\"\nsamples = 0\n[[parameter]]\nname = \"wing.chord_m\"\nrange = [0.2, 0.3]\n", "line 2: samples = 0"),
         ("name = \"x\"\nfrobnicate = 1\n", "frobnicate"),
         ("name = \"x\"\n", "no [[parameter]]"),
+        ("name = \"x\"\ntransition_nodes = 2\n[[parameter]]\nname = \"wing.chord_m\"\nrange = [0.2, 0.3]\n", "line 2: transition_nodes = 2"),
+        (
+            "name = \"x\"\n[[parameter]]\nname = \"wing.chord_m\"\nrange = [0.2, 0.3]\n[[transition]]\ndirection = \"inbound\"\nweights = \"flat\"\n[[transition]]\ndirection = \"sideways\"\nweights = \"flat\"\n",
+            "line 8: transition 2: unknown direction 'sideways'",
+        ),
+        (
+            "name = \"x\"\n[[parameter]]\nname = \"wing.chord_m\"\nrange = [0.2, 0.3]\n[[transition]]\ndirection = \"inbound\"\nweights = \"slow\"\n",
+            "line 5: transition 1: weights 'slow'",
+        ),
+        (
+            "name = \"x\"\n[[parameter]]\nname = \"wing.chord_m\"\nrange = [0.2, 0.3]\n[[transition]]\ndirection = \"inbound\"\nweights = [0.0, 1.0, 0.1, 1e-5]\n",
+            "W1 > 0",
+        ),
+        (
+            "name = \"x\"\n[[parameter]]\nname = \"wing.chord_m\"\nrange = [0.2, 0.3]\n[[transition]]\ndirection = \"inbound\"\nweights = \"flat\"\nconfigurations = [\"wet\"]\n",
+            "unknown configuration 'wet'",
+        ),
+        (
+            "name = \"x\"\n[[parameter]]\nname = \"wing.chord_m\"\nrange = [0.2, 0.3]\n[[transition]]\ndirection = \"inbound\"\nweights = \"flat\"\n[[transition]]\ndirection = \"inbound\"\nweights = \"flat\"\n",
+            "line 8: transition 2: label 'inbound_flat' used twice",
+        ),
     ];
     for (text, needle) in cases {
         let e = parse(text).unwrap_err().to_string();
@@ -188,4 +210,185 @@ fn rows_invalid_variants_and_resuming_after_a_kill() {
         "{:?}",
         bad.rows[0]
     );
+}
+
+#[test]
+fn propeller_diameter_and_pitch_are_study_parameters() {
+    // the reference vehicle file leaves both to its blade table; a study may vary them
+    let s = parse(
+        "name = \"p\"\nsampling = \"list\"\nconfigurations = [\"none\"]\nanalyses = [\"design\"]\n\
+         [[parameter]]\nname = \"propulsion.diameter_m\"\nvalues = [0.254, 0.3048, -0.1]\n\
+         [[parameter]]\nname = \"propulsion.pitch_m\"\nvalues = [0.1778, 0.1778, 0.1778]\n",
+    )
+    .unwrap();
+    let vs = variants(&s).unwrap();
+    assert!(vs[0]
+        .vehicle_toml
+        .as_ref()
+        .unwrap()
+        .contains("diameter_m = 0.254"));
+    let rows: Vec<Row> = vs.iter().map(|v| analyse_variant(&s, v)).collect();
+    let hover = |r: &Row| r.metrics["none.hover_throttle_v"];
+    let tw = |r: &Row| r.metrics["none.thrust_to_weight"];
+    assert_eq!(
+        (rows[0].status.as_str(), rows[1].status.as_str()),
+        ("ok", "ok")
+    );
+    // a bigger propeller of the same pitch hovers at less voltage and has more static
+    // thrust: the metamodel is retrained per variant, not shared
+    assert!(
+        hover(&rows[1]) < hover(&rows[0]) - 0.2,
+        "{} {}",
+        hover(&rows[0]),
+        hover(&rows[1])
+    );
+    assert!(
+        tw(&rows[1]) > tw(&rows[0]),
+        "{} {}",
+        tw(&rows[0]),
+        tw(&rows[1])
+    );
+    // a negative diameter is the loader's refusal, naming the field
+    assert_eq!(rows[2].status, "invalid");
+    assert!(
+        rows[2].message.contains("propulsion.diameter_m"),
+        "{}",
+        rows[2].message
+    );
+}
+
+#[test]
+fn transitions_analysis_gives_findings_6_and_7_as_the_library_judges_them() {
+    // coarse transitions (24 nodes) to keep the test short; the clean configuration
+    // only, so finding 8 (four configurations) is not judged
+    let s = parse(
+        "name = \"t\"\nsampling = \"list\"\nconfigurations = [\"none\"]\nanalyses = [\"transitions\"]\n\
+         transition_nodes = 24\n[[parameter]]\nname = \"cg_forward_m\"\nvalues = [0.0]\n",
+    )
+    .unwrap();
+    let v = &variants(&s).unwrap()[0];
+    let row = analyse_variant(&s, v);
+    assert_eq!(row.status, "ok", "{}", row.message);
+    let vehicle = tailsit_dynamics::Vehicle::reference(tailsit_aero::HldConfig::None).unwrap();
+    for (label, dir, w, k) in [
+        ("outbound_fastest", Direction::Outbound, Weights::FASTEST, 6),
+        ("inbound_fastest", Direction::Inbound, Weights::FASTEST, 7),
+    ] {
+        let r = tailsit_transition::solve_transition(
+            &vehicle,
+            TransitionSettings {
+                direction: dir,
+                weights: w,
+                nodes: 24,
+                ..Default::default()
+            },
+            Default::default(),
+            &mut |_| {},
+        )
+        .unwrap();
+        assert_eq!(
+            row.verdicts[&format!("none.{label}.status")],
+            r.status.name()
+        );
+        assert!((row.metrics[&format!("none.{label}.t_f_s")] - r.t_f_s).abs() < 1e-9);
+        let j = if k == 6 {
+            tailsit_transition::findings::finding6_outbound_level(&r)
+        } else {
+            tailsit_transition::findings::finding7_inbound_climbs(&r)
+        };
+        assert_eq!(row.verdicts[&format!("finding{k}.measured")], j.measured);
+    }
+    assert!(row.verdicts.contains_key("none.inbound_flat.status"));
+    assert!(
+        !row.verdicts.contains_key("finding8"),
+        "needs all four configurations"
+    );
+    // the transitions' settings are part of the variant's key
+    let s80 = parse(
+        "name = \"t\"\nsampling = \"list\"\nconfigurations = [\"none\"]\nanalyses = [\"transitions\"]\n\
+         [[parameter]]\nname = \"cg_forward_m\"\nvalues = [0.0]\n",
+    )
+    .unwrap();
+    assert_ne!(variants(&s80).unwrap()[0].key, v.key);
+}
+
+#[test]
+fn custom_transitions_and_a_case_without_a_transition_are_statuses_in_the_row() {
+    // flaps: level flight at 16 m/s violates the tail's Table 2 limit, so no transition
+    // exists (a measured result, not a failure); slats with numeric weights at 24 nodes
+    let s = parse(
+        "name = \"c\"\nsampling = \"list\"\nconfigurations = [\"flaps\", \"slats\"]\nanalyses = [\"transitions\"]\n\
+         transition_nodes = 24\n[[parameter]]\nname = \"cg_forward_m\"\nvalues = [0.0]\n\
+         [[transition]]\ndirection = \"inbound\"\nweights = \"flat\"\nconfigurations = [\"flaps\"]\n\
+         [[transition]]\ndirection = \"inbound\"\nweights = [0.1, 1.0, 0.1, 1e-5]\nconfigurations = [\"slats\"]\n",
+    )
+    .unwrap();
+    let row = analyse_variant(&s, &variants(&s).unwrap()[0]);
+    assert_eq!(row.status, "ok", "{}", row.message);
+    assert_eq!(row.verdicts["flaps.inbound_flat.status"], "no_transition");
+    assert!(row.verdicts["flaps.inbound_flat.message"].contains("tail"));
+    assert!(!row.metrics.contains_key("flaps.inbound_flat.t_f_s"));
+    // the numeric weights equal the paper's flat set: the same optimum as the library's
+    let st = &row.verdicts["slats.inbound_weights1.status"];
+    let r = tailsit_transition::solve_transition(
+        &tailsit_dynamics::Vehicle::reference(tailsit_aero::HldConfig::Slats).unwrap(),
+        TransitionSettings {
+            direction: Direction::Inbound,
+            weights: Weights::FLAT,
+            nodes: 24,
+            ..Default::default()
+        },
+        Default::default(),
+        &mut |_| {},
+    )
+    .unwrap();
+    assert_eq!(st, r.status.name());
+    assert!(
+        (row.metrics["slats.inbound_weights1.objective"] - r.objective).abs()
+            < 1e-9 * r.objective.abs()
+    );
+    // no case for findings 6-8
+    assert!((6..=8).all(|k| !row.verdicts.contains_key(&format!("finding{k}"))));
+}
+
+#[test]
+fn envelope_metrics_are_the_findings_measures() {
+    let s = parse(
+        "name = \"e\"\nsampling = \"list\"\nconfigurations = [\"slats\"]\nanalyses = [\"envelope\"]\n\
+         [[parameter]]\nname = \"cg_forward_m\"\nvalues = [0.0]\n",
+    )
+    .unwrap();
+    let row = analyse_variant(&s, &variants(&s).unwrap()[0]);
+    assert_eq!(row.status, "ok", "{}", row.message);
+    let v = tailsit_dynamics::Vehicle::reference(tailsit_aero::HldConfig::Slats).unwrap();
+    let g = tailsit_trim::grid::TrimGrid::solve(
+        &v,
+        &tailsit_trim::grid::GridSettings {
+            airspeed_step_m_s: 1.0,
+            gamma_step_deg: 5.0,
+            threads: 1,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let (d, at) = tailsit_trim::findings::descent_over_speed_range(&g);
+    assert_eq!(row.metrics["slats.descent_everywhere_m_s"], d);
+    assert_eq!(row.metrics["slats.descent_everywhere_at_m_s"], at);
+    // the band minima cover the grid: their smallest is the grid's lowest feasible gamma
+    let bands: Vec<f64> = ["0_to_5", "5_to_10", "10_to_15", "15_to_20"]
+        .iter()
+        .map(|b| row.metrics[&format!("slats.min_gamma_deg_{b}_m_s")])
+        .collect();
+    let lowest = g
+        .points
+        .iter()
+        .filter(|p| p.feasible())
+        .map(|p| p.trim.gamma_rad.to_degrees())
+        .fold(f64::INFINITY, f64::min);
+    let b = bands.iter().copied().fold(f64::INFINITY, f64::min);
+    assert!((b - lowest).abs() < 1e-9, "{b} vs {lowest}");
+    // with slats a slow vertical descent is feasible (Fig. 3b), fast flight descends
+    // only at shallow angles (the throttle's 4 V floor)
+    assert_eq!(bands[0], -90.0, "{bands:?}");
+    assert!(bands[3] > -30.0, "{bands:?}");
 }

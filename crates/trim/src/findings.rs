@@ -237,7 +237,7 @@ pub fn finding3_flaps_small(clean: &TrimGrid, flaps: &TrimGrid, slats: &TrimGrid
 /// Largest feasible descent rate (m/s) over airspeeds from 2 m/s up to the fastest
 /// feasible level flight: its smallest value and where (an airspeed with no feasible
 /// trim counts as minus infinity).
-fn descent_over_speed_range(g: &TrimGrid) -> (f64, f64) {
+pub fn descent_over_speed_range(g: &TrimGrid) -> (f64, f64) {
     let top = g
         .envelope()
         .iter()
