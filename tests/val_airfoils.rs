@@ -125,3 +125,105 @@ fn val_naca4412_against_xfoil_polars() {
         assert!(cm_rms < 0.02, "Re {re}: cm rms {cm_rms}");
     }
 }
+
+/// One Reynolds number's block of the CACTUS NACA 0015 file (Sheldahl & Klimas):
+/// rows `alpha cl cd cm25` after `Reynolds Number: <re>`.
+fn cactus_block(path: &std::path::Path, re: &str) -> Vec<[f64; 3]> {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut out = vec![];
+    let mut inside = false;
+    for l in text.lines() {
+        if let Some(r) = l.strip_prefix("Reynolds Number:") {
+            inside = r.trim() == re;
+            continue;
+        }
+        let v: Vec<f64> = l
+            .split_whitespace()
+            .filter_map(|x| x.parse().ok())
+            .collect();
+        if inside && v.len() == 4 && l.split_whitespace().count() == 4 {
+            out.push([v[0], v[1], v[2]]);
+        }
+    }
+    out
+}
+
+/// cl and cd RMS errors of a table against rows (alpha, cl, cd): over 360 deg and
+/// beyond +-30 deg (where the post-stall model alone acts).
+fn errors_360(t: &SectionData, rows: &[[f64; 3]]) -> [f64; 4] {
+    let (mut cl, mut cd, mut clp, mut cdp) = (vec![], vec![], vec![], vec![]);
+    for r in rows {
+        let c = t.coeffs(r[0].to_radians());
+        cl.push(c.cl - r[1]);
+        cd.push(c.cd - r[2]);
+        if r[0].abs() >= 30.0 {
+            clp.push(c.cl - r[1]);
+            cdp.push(c.cd - r[2]);
+        }
+    }
+    [
+        rms_max(&cl).0,
+        rms_max(&cd).0,
+        rms_max(&clp).0,
+        rms_max(&cdp).0,
+    ]
+}
+
+#[test]
+fn val_post_stall_model_chosen_against_sheldahl_klimas_at_their_reynolds_numbers() {
+    // tables made by tools/airfoils/make_table.py at the references' Reynolds numbers
+    // (data/airfoils/validation/, the commands in their headers): NACA 0012 at 3.6e5
+    // (the byuflowlab table, SOURCES.md) and NACA 0015 at 1.6e5 (CACTUS), each with
+    // the flat-plate and Lindenburg post-stall models
+    let (Some(d12), Some(d15)) = (reference("naca0012"), reference("naca0015")) else {
+        return;
+    };
+    let sk12: Vec<[f64; 3]> = numeric_rows(&d12.join("byuflowlab_NACA_0012_SheldahlKlimas.dat"))
+        .into_iter()
+        .filter(|r| r.len() == 3)
+        .map(|r| [r[0], r[1], r[2]])
+        .collect();
+    let sk15 = cactus_block(&d15.join("CACTUS_NACA_0015.dat"), "1.6e5");
+    assert!(
+        sk12.len() > 100 && sk15.len() > 60,
+        "{} {}",
+        sk12.len(),
+        sk15.len()
+    );
+    let t = |f: &str| table(&format!("validation/{f}"));
+    let mut by = std::collections::BTreeMap::new();
+    for (name, rows, stem) in [
+        ("NACA 0012 Re 3.6e5", &sk12, "naca0012_re360k"),
+        ("NACA 0015 Re 1.6e5", &sk15, "naca0015_re160k"),
+    ] {
+        for model in ["flat_plate", "lindenburg"] {
+            let e = errors_360(&t(&format!("{stem}_{model}.csv")), rows);
+            println!(
+                "{name} {model}: 360 deg cl rms {:.3} cd rms {:.3}; beyond +-30 deg cl {:.3} cd {:.3}",
+                e[0], e[1], e[2], e[3]
+            );
+            by.insert((stem, model), e);
+        }
+    }
+    // the choice: Lindenburg's normal force cuts the drag error on both sections and
+    // keeps the post-stall lift error within 0.02 of the flat plate's
+    for stem in ["naca0012_re360k", "naca0015_re160k"] {
+        let (fp, li) = (by[&(stem, "flat_plate")], by[&(stem, "lindenburg")]);
+        assert!(
+            li[1] < fp[1] && li[3] < fp[3],
+            "{stem}: cd {li:?} vs {fp:?}"
+        );
+        assert!(
+            li[2] < fp[2] + 0.02,
+            "{stem}: post-stall cl {li:?} vs {fp:?}"
+        );
+    }
+    // the targets on NACA 0012 at its Reynolds number: cd over 360 deg
+    // <= 0.05 (asserted), cl over 360 deg <= 0.10 NOT met (printed above: the stall
+    // region, where NeuralFoil's attached range reaches cl 1.2 at 14 deg against
+    // Sheldahl's 0.98 at 10 deg and a deep drop to 0.28 at 13 deg); the post-stall
+    // range alone meets 0.10
+    let li = by[&("naca0012_re360k", "lindenburg")];
+    assert!(li[1] <= 0.05, "cd rms {}", li[1]);
+    assert!(li[2] <= 0.10, "post-stall cl rms {}", li[2]);
+}

@@ -6,7 +6,11 @@ trained on XFOIL, PyPI package ``neuralfoil``) at the given Reynolds number.
 Outside it the table is blended into a post-stall model of a thin section
 (the "modified NACA 0012" data of the paper's Section III.D, Step 1):
 
-* flat plate:  cn = cd90 sin(a), cl = cn cos(a), cd = cd0 + cn sin(a),
+* post-stall (``--post-stall``): flat plate (default), cn = cd90 sin(a),
+  cl = cn cos(a), cd = cd0 + cn sin(a); Lindenburg's stalled-section normal force,
+  cn = cd90 sin(a) / (0.56 + 0.44 |sin a|) with a chordwise ct = cd0/2 cos(a);
+  or Viterna & Corrigan from the attached range's ends. Chosen against Sheldahl &
+  Klimas (NACA 0012, 0015) in tests/val_airfoils.rs,
 * reverse flow near +-180 deg: the attached curve of the symmetric section
   at b = a -+ 180 deg, scaled by ``--reverse-scale`` (the sharp trailing edge
   now leads, so it stalls early), with its drag multiplied by 2.5
@@ -80,10 +84,50 @@ def make(args):
         cl_rev[rev_mask] = args.reverse_scale * c_l
         cd_rev[rev_mask] = 2.5 * c_d
 
-    # Flat plate.
-    cn_fp = args.cd90 * np.sin(a)
-    cl_fp = cn_fp * np.cos(a)
-    cd_fp = args.cd0_fp + cn_fp * np.sin(a)
+    # Post-stall model (the name keeps "fp" for the flat plate, the default).
+    if args.post_stall == "flat_plate":
+        cn_fp = args.cd90 * np.sin(a)
+        cl_fp = cn_fp * np.cos(a)
+        cd_fp = args.cd0_fp + cn_fp * np.sin(a)
+    elif args.post_stall == "lindenburg":
+        # Lindenburg (ECN-C--03-025, 2003), after Hoerner: the normal force of a stalled
+        # section, cn = cd90 sin(a) / (0.56 + 0.44 |sin(a)|), and a small chordwise force
+        # ct = 0.5 cd0 cos(a) (skin friction along the chord)
+        sa = np.sin(a)
+        cn = args.cd90 * sa / (0.56 + 0.44 * np.abs(sa))
+        ct = 0.5 * args.cd0_fp * np.cos(a)
+        cl_fp = cn * np.cos(a) - ct * sa
+        cd_fp = cn * sa + ct * np.cos(a)
+    elif args.post_stall == "viterna":
+        # Viterna & Corrigan (1982): continuous with the attached data at the stall
+        # angle a_s (the attached range's end), cd_max = cd90 at 90 deg; applied on
+        # each side by the angle folded into [0, 90] deg, odd in cl
+        def side(edge_deg):
+            s_ = np.radians(edge_deg)
+            cl_s, cd_s, _ = neuralfoil_polar(args.airfoil, np.array([edge_deg]), args.re, args.model_size)
+            cl_s, cd_s = float(cl_s[0]), float(cd_s[0])
+            b1 = args.cd90
+            a1 = b1 / 2.0
+            a2 = (cl_s - b1 * np.sin(s_) * np.cos(s_)) * np.sin(s_) / np.cos(s_) ** 2
+            b2 = (cd_s - b1 * np.sin(s_) ** 2) / np.cos(s_)
+            return a1, a2, b1, b2
+        cl_fp = np.zeros_like(alpha)
+        cd_fp = np.zeros_like(alpha)
+        for sign, edge in ((1.0, hi), (-1.0, lo)):
+            a1, a2, b1, b2 = side(abs(edge) * (1 if edge > 0 else -1))
+            # fold: the angle off the chord line, 0..90 deg, for this side's quadrants
+            f = np.abs(np.arcsin(np.clip(np.sin(a), -1, 1)))
+            f = np.maximum(f, np.radians(1.0))
+            cl_side = a1 * np.sin(2 * f) + a2 * np.cos(f) ** 2 / np.sin(f)
+            cd_side = b1 * np.sin(f) ** 2 + b2 * np.cos(f)
+            # sign of lift: that of sin(2a) (positive in the first and third quadrants)
+            sgn = np.sign(np.sin(2 * a))
+            use = (np.sin(a) >= 0) if sign > 0 else (np.sin(a) < 0)
+            cl_fp = np.where(use, sgn * np.abs(cl_side) * (1 if sign > 0 else 1), cl_fp)
+            cd_fp = np.where(use, cd_side, cd_fp)
+        cd_fp = np.maximum(cd_fp, args.cd0_fp)
+    else:
+        raise SystemExit(f"unknown --post-stall {args.post_stall}")
 
     # Blend weights.
     w_att = np.where(
@@ -122,6 +166,8 @@ def main(argv=None):
     p.add_argument("--blend", type=float, default=6.0, help="blend width, deg")
     p.add_argument("--cd90", type=float, default=1.8, help="flat-plate drag at 90 deg")
     p.add_argument("--cd0-fp", type=float, default=0.02, help="flat-plate skin friction")
+    p.add_argument("--post-stall", default="flat_plate", choices=["flat_plate", "lindenburg", "viterna"],
+                   help="post-stall model beyond the attached range")
     p.add_argument("--reverse-stall", type=float, default=8.0, help="reverse-flow stall, deg off 180")
     p.add_argument("--reverse-scale", type=float, default=0.8, help="reverse-flow lift factor")
     p.add_argument("--symmetric", action="store_true", help="symmetrise (symmetric sections)")
@@ -140,7 +186,7 @@ def main(argv=None):
         f"# reynolds: {args.re:.0f}",
         f"# attached_deg: {args.attached[0]:g} {args.attached[1]:g}",
         f"# source: NeuralFoil {getattr(neuralfoil, '__version__', '?')} ({args.model_size}) "
-        f"attached; flat plate cd90={args.cd90:g} post-stall; reverse flow from {args.base}",
+        f"attached; {args.post_stall.replace('_', ' ')} cd90={args.cd90:g} post-stall; reverse flow from {args.base}",
         "# made by: python tools/airfoils/make_table.py " + " ".join(sys.argv[1:] if argv is None else argv),
         "alpha_deg,cl,cd,cm",
     ]
