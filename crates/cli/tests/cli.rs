@@ -991,10 +991,7 @@ fn ctrl_c_stops_a_transitions_study_within_a_variant() {
     let journal = dir.join("r.csv.journal.jsonl");
     let _ = std::fs::remove_file(&journal);
     let t0 = std::time::Instant::now();
-    let (code, err) = run_interrupted(
-        bin().arg("study").arg(&file).arg("--out").arg(&out),
-        3000,
-    );
+    let (code, err) = run_interrupted(bin().arg("study").arg(&file).arg("--out").arg(&out), 3000);
     let waited = t0.elapsed().as_secs_f64();
     assert_eq!(code, Some(130), "{err}");
     assert!(err.contains("interrupted"), "{err}");

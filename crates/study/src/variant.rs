@@ -5,7 +5,8 @@ use std::path::PathBuf;
 
 /// The special parameter that moves the CG forward (m): every x position of the
 /// vehicle file (wing, tail, fins, propeller mounts), measured from the CG, decreases
-/// by it.
+/// by it. It is applied after every other parameter, so x positions that a study
+/// sets move with the CG too.
 pub const CG_FORWARD: &str = "cg_forward_m";
 
 /// Numeric fields a vehicle file may leave out (their default comes from elsewhere:
@@ -98,7 +99,8 @@ pub struct Variant {
     pub values: Vec<f64>,
     /// The resolved vehicle file (TOML), or why it could not be made.
     pub vehicle_toml: Result<String, String>,
-    /// SHA-256 (hex) of the resolved vehicle file and the analysis settings.
+    /// SHA-256 (hex) of the resolved vehicle file, the contents of the files it refers
+    /// to, the analysis settings and [`ANALYSIS_VERSION`].
     pub key: String,
     /// The base vehicle file's path (relative tables resolve against its folder).
     pub base_path: PathBuf,
@@ -195,13 +197,59 @@ fn lhs(n: usize, d: usize, seed: u64) -> Vec<Vec<f64>> {
     out
 }
 
+/// The version of the analyses' results: part of every variant's key, so that a
+/// journal written before a change of what the analyses compute is not reused. Bump
+/// it whenever a metric is added, removed or computed differently (3: the CG shift
+/// applied after the other parameters).
+pub const ANALYSIS_VERSION: u32 = 3;
+
+/// SHA-256 input of the files the base vehicle refers to (airfoil tables, the blade
+/// and its airfoil): a changed table changes every key, though the vehicle file's
+/// text is the same.
+fn referenced_files(base: &toml::Table, base_path: &std::path::Path) -> Vec<u8> {
+    let dir = base_path.parent().unwrap_or(std::path::Path::new("."));
+    let mut out = Vec::new();
+    let mut add = |p: std::path::PathBuf| {
+        out.extend_from_slice(p.to_string_lossy().as_bytes());
+        // (the loaders' one reader: built-in files included)
+        match tailsit_aero::table::read_text(&p) {
+            Ok(b) => out.extend_from_slice(b.as_bytes()),
+            // (the loader reports a missing file as the variant's error)
+            Err(e) => out.extend_from_slice(e.to_string().as_bytes()),
+        }
+    };
+    for field in ["wing.airfoil", "tail.airfoil"] {
+        if let Some(toml::Value::String(f)) = walk(base, field) {
+            add(dir.join(f));
+        }
+    }
+    if let Some(toml::Value::String(f)) = walk(base, "propulsion.blade") {
+        let blade = dir.join(f);
+        add(blade.clone());
+        let foil = tailsit_aero::table::read_text(&blade).ok().and_then(|t| {
+            t.lines()
+                .find_map(|l| l.strip_prefix("# airfoil:").map(|x| x.trim().to_string()))
+        });
+        if let Some(foil) = foil {
+            add(blade
+                .parent()
+                .unwrap_or(std::path::Path::new("."))
+                .join(foil));
+        }
+    }
+    out
+}
+
 /// The variants of a study.
 pub fn variants(s: &StudyFile) -> Result<Vec<Variant>, String> {
     let (text, base_path) = base_text(s)?;
     let base: toml::Table = toml::from_str(&text).map_err(|e| e.to_string())?;
     let mut settings = format!(
-        "tailsit-study 1\nanalyses {:?}\nconfigurations {:?}\ngrid {:?}\n",
-        s.analyses, s.configurations, s.grid
+        "tailsit-study {ANALYSIS_VERSION} (tailsit {})\nanalyses {:?}\nconfigurations {:?}\ngrid {:?}\n",
+        env!("CARGO_PKG_VERSION"),
+        s.analyses,
+        s.configurations,
+        s.grid
     );
     if s.analyses.contains(&crate::file::Analysis::Transitions) {
         // (only then: the keys of studies without transitions stay as they were)
@@ -212,13 +260,24 @@ pub fn variants(s: &StudyFile) -> Result<Vec<Variant>, String> {
             s.resolve_transitions()
         ));
     }
+    let files: String = Sha256::digest(referenced_files(&base, &base_path))
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect();
+    settings.push_str(&format!("referenced files {files}\n"));
     Ok(samples(s)
         .into_iter()
         .enumerate()
         .map(|(index, values)| {
             let mut t = base.clone();
             let mut r: Result<(), String> = Ok(());
-            for (p, v) in s.parameters.iter().zip(&values) {
+            // the CG shift last, so that it moves every x position, those set by
+            // other parameters (a propeller mount's x_m, the tail's) included, whatever
+            // the parameters' order in the file
+            let mut order: Vec<(&crate::file::Parameter, &f64)> =
+                s.parameters.iter().zip(&values).collect();
+            order.sort_by_key(|(p, _)| p.name == CG_FORWARD);
+            for (p, v) in order {
                 if r.is_err() {
                     break;
                 }

@@ -392,3 +392,60 @@ fn envelope_metrics_are_the_findings_measures() {
     assert_eq!(bands[0], -90.0, "{bands:?}");
     assert!(bands[3] > -30.0, "{bands:?}");
 }
+
+#[test]
+fn a_changed_table_or_analysis_version_changes_the_keys() {
+    // a base vehicle in a folder of its own, its tables beside it
+    let d = tempfile::tempdir().unwrap();
+    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data");
+    for sub in ["vehicles", "airfoils", "propellers"] {
+        std::fs::create_dir_all(d.path().join(sub)).unwrap();
+        for e in std::fs::read_dir(data.join(sub)).unwrap() {
+            let e = e.unwrap();
+            if e.path().is_file() {
+                std::fs::copy(e.path(), d.path().join(sub).join(e.file_name())).unwrap();
+            }
+        }
+    }
+    let text = "name = \"k\"\nbase = \"vehicles/reference.toml\"\nsampling = \"list\"\n[[parameter]]\nname = \"wing.chord_m\"\nvalues = [0.25]\n";
+    let s = StudyFile::from_toml_str(text, "k.toml", d.path()).unwrap();
+    let key = || variants(&s).unwrap()[0].key.clone();
+    let k0 = key();
+    assert_eq!(key(), k0, "deterministic");
+    // the tail's table changes (one comment line): the vehicle file's text does not
+    let tail = d.path().join("airfoils/naca0012_re150k.csv");
+    let mut t = std::fs::read_to_string(&tail).unwrap();
+    t.insert_str(0, "# edited\n");
+    std::fs::write(&tail, t).unwrap();
+    assert_ne!(
+        key(),
+        k0,
+        "a changed airfoil table must not reuse journal rows"
+    );
+    // the blade's own airfoil table, referenced from the blade file
+    let k1 = key();
+    let foil = d.path().join("airfoils/naca4412_re100k.csv");
+    let mut t = std::fs::read_to_string(&foil).unwrap();
+    t.insert_str(0, "# edited\n");
+    std::fs::write(&foil, t).unwrap();
+    assert_ne!(key(), k1);
+    assert!(tailsit_study::variant::ANALYSIS_VERSION >= 2);
+}
+
+#[test]
+fn the_cg_shift_moves_x_positions_set_by_other_parameters_in_any_order() {
+    let mount_x = |text: &str| -> f64 {
+        let s = parse(text).unwrap();
+        let v = &variants(&s).unwrap()[0];
+        let t: toml::Table = toml::from_str(v.vehicle_toml.as_ref().unwrap()).unwrap();
+        t["propulsion"]["mounts"][0]["x_m"].as_float().unwrap()
+    };
+    let cg = "[[parameter]]\nname = \"cg_forward_m\"\nvalues = [0.02]\n";
+    let mx = "[[parameter]]\nname = \"propulsion.mounts.0.x_m\"\nvalues = [0.31]\n";
+    let head = "name = \"o\"\nsampling = \"list\"\n";
+    let before = mount_x(&format!("{head}{cg}{mx}"));
+    let after = mount_x(&format!("{head}{mx}{cg}"));
+    // 0.31 m from the old CG is 0.29 m from a CG 0.02 m further forward
+    assert!((before - 0.29).abs() < 1e-12, "{before}");
+    assert_eq!(before, after);
+}
