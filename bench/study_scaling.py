@@ -1,6 +1,7 @@
 """Scaling of `tailsit study`: variants per second on 1 and 2 local cores (the CLI)
 and on a Dask LocalCluster of 2 single-threaded workers (tailsit.study.run), on the
-first N variants of studies/reconstruction.toml (four configurations, coarse grids).
+reconstruction study with N Latin-hypercube samples (four configurations, coarse grids),
+each contender from an empty metamodel cache.
 Usage: python bench/study_scaling.py [N]"""
 import os
 import re
@@ -22,7 +23,13 @@ def main():
         f = os.path.join(d, "s.toml")
         open(f, "w").write(text)
         walls = {}
+        # every contender starts with an empty metamodel cache of its own, so each
+        # trains the variants' resized propellers (about 0.4 s each) as a first run would
+        def fresh_cache(name):
+            os.environ["TAILSIT_CACHE_DIR"] = os.path.join(d, f"cache-{name}")
+
         for threads in (1, 2):
+            fresh_cache(f"cli{threads}")
             out = os.path.join(d, f"r{threads}.csv")
             t0 = time.perf_counter()
             subprocess.run([exe, "study", f, "--out", out, "--threads", str(threads)], check=True, capture_output=True)
@@ -30,6 +37,8 @@ def main():
             walls[threads] = dt
             print(f"CLI, {threads} thread(s): {N} variants in {dt:.2f} s = {N / dt:.2f} variants/s")
         import distributed
+
+        fresh_cache("dask")  # (the worker processes inherit it)
 
         with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as c:
             with distributed.Client(c) as client:

@@ -113,17 +113,16 @@ def make(args):
             return a1, a2, b1, b2
         cl_fp = np.zeros_like(alpha)
         cd_fp = np.zeros_like(alpha)
-        for sign, edge in ((1.0, hi), (-1.0, lo)):
-            a1, a2, b1, b2 = side(abs(edge) * (1 if edge > 0 else -1))
-            # fold: the angle off the chord line, 0..90 deg, for this side's quadrants
-            f = np.abs(np.arcsin(np.clip(np.sin(a), -1, 1)))
-            f = np.maximum(f, np.radians(1.0))
+        # the angle off the chord line folded into 0..90 deg (kept off 0 for 1/sin)
+        f = np.maximum(np.abs(np.arcsin(np.clip(np.sin(a), -1, 1))), np.radians(1.0))
+        # lift has the sign of sin(2a) (positive in the first and third quadrants)
+        sgn = np.sign(np.sin(2 * a))
+        for upper, edge in ((True, hi), (False, lo)):
+            a1, a2, b1, b2 = side(edge)
             cl_side = a1 * np.sin(2 * f) + a2 * np.cos(f) ** 2 / np.sin(f)
             cd_side = b1 * np.sin(f) ** 2 + b2 * np.cos(f)
-            # sign of lift: that of sin(2a) (positive in the first and third quadrants)
-            sgn = np.sign(np.sin(2 * a))
-            use = (np.sin(a) >= 0) if sign > 0 else (np.sin(a) < 0)
-            cl_fp = np.where(use, sgn * np.abs(cl_side) * (1 if sign > 0 else 1), cl_fp)
+            use = (np.sin(a) >= 0) if upper else (np.sin(a) < 0)
+            cl_fp = np.where(use, sgn * np.abs(cl_side), cl_fp)
             cd_fp = np.where(use, cd_side, cd_fp)
         cd_fp = np.maximum(cd_fp, args.cd0_fp)
     else:

@@ -74,15 +74,8 @@ fn verdict_name(v: findings::Verdict) -> String {
 /// Runs the study's analyses on one variant (never panics: a failure is the row's
 /// status).
 pub fn analyse_variant(study: &StudyFile, v: &Variant) -> Row {
-    match analyse_variant_with_cancel(study, v, None) {
-        Some(r) => r,
-        None => unreachable_row(v),
-    }
-}
-
-/// (analyse_variant without a cancel flag is never interrupted)
-fn unreachable_row(v: &Variant) -> Row {
-    Row {
+    // without a cancel flag nothing interrupts it; the fallback is never taken
+    analyse_variant_with_cancel(study, v, None).unwrap_or_else(|| Row {
         index: v.index,
         key: v.key.clone(),
         status: "failed".into(),
@@ -91,7 +84,7 @@ fn unreachable_row(v: &Variant) -> Row {
         metrics: BTreeMap::new(),
         verdicts: BTreeMap::new(),
         seconds: 0.0,
-    }
+    })
 }
 
 /// The analysis was stopped by the cancel flag.
@@ -164,8 +157,9 @@ enum Case {
     Failed,
 }
 
-/// Solves one transition and puts its metrics (`<c>.<label>.t_f_s`, ...) and its
-/// status (`<c>.<label>.status`: the SQP's status name, `no_transition` or `error`,
+/// Solves one transition and puts its metrics (`<c>.<label>.t_f_s`, `objective`,
+/// `max_altitude_change_m`, `max_climb_m`, `mean_throttle_v`, `iterations` and
+/// `seconds`, the last two summed over the multi-start's starts) and its status (`<c>.<label>.status`: the SQP's status name, `no_transition` or `error`,
 /// with `<c>.<label>.message` for the last two) in the row.
 fn transition(
     v: &Vehicle,

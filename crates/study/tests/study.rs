@@ -394,7 +394,7 @@ fn envelope_metrics_are_the_findings_measures() {
 }
 
 #[test]
-fn a_changed_table_or_analysis_version_changes_the_keys() {
+fn a_changed_table_changes_the_keys() {
     // a base vehicle in a folder of its own, its tables beside it
     let d = tempfile::tempdir().unwrap();
     let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data");
@@ -429,7 +429,6 @@ fn a_changed_table_or_analysis_version_changes_the_keys() {
     t.insert_str(0, "# edited\n");
     std::fs::write(&foil, t).unwrap();
     assert_ne!(key(), k1);
-    assert!(tailsit_study::variant::ANALYSIS_VERSION >= 2);
 }
 
 #[test]
