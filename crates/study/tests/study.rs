@@ -448,3 +448,24 @@ fn the_cg_shift_moves_x_positions_set_by_other_parameters_in_any_order() {
     assert!((before - 0.29).abs() < 1e-12, "{before}");
     assert_eq!(before, after);
 }
+
+#[test]
+fn a_solve_that_fails_is_a_status_in_its_row_and_leaves_its_finding_unjudged() {
+    // a 1 ms wall-time limit stops the SQP on its first iteration on any machine
+    let s = parse(
+        "name = \"f\"\nsampling = \"list\"\nconfigurations = [\"none\"]\nanalyses = [\"transitions\"]\n\
+         transition_nodes = 24\ntransition_max_time_s = 0.001\n[[parameter]]\nname = \"cg_forward_m\"\nvalues = [0.0]\n\
+         [[transition]]\ndirection = \"outbound\"\nweights = \"fastest\"\n",
+    )
+    .unwrap();
+    let row = analyse_variant(&s, &variants(&s).unwrap()[0]);
+    assert_eq!(row.status, "ok", "{}", row.message);
+    assert_eq!(row.verdicts["none.outbound_fastest.status"], "time_limit");
+    assert!(row.metrics["none.outbound_fastest.iterations"] >= 1.0);
+    assert!(!row.verdicts.contains_key("finding6"));
+    // and a bad limit is the file's error, naming the line
+    let e = parse("name = \"f\"\ntransition_max_time_s = -1\n[[parameter]]\nname = \"cg_forward_m\"\nvalues = [0.0]\n")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("line 2: transition_max_time_s"), "{e}");
+}
