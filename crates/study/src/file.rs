@@ -216,6 +216,19 @@ fn line_of(text: &str, needle: &str, from: usize) -> Option<usize> {
         .map(|(i, _)| i + 1)
 }
 
+/// The line (1-based) of the `k`-th (0-based) table header `header` (e.g.
+/// `[[parameter]]`), or of the last one if there are fewer; 0 if none.
+fn nth_header(text: &str, header: &str, k: usize) -> usize {
+    let mut line = 0;
+    for _ in 0..=k {
+        match line_of(text, header, line) {
+            Some(l) => line = l,
+            None => break,
+        }
+    }
+    line
+}
+
 impl StudyFile {
     /// Reads and checks a study file.
     pub fn from_file(path: &Path) -> Result<Self, StudyError> {
@@ -245,20 +258,7 @@ impl StudyFile {
         })?;
         s.dir = dir.to_path_buf();
         // the header line of parameter k
-        let header = |k: usize| {
-            let mut from = 0;
-            let mut line = 0;
-            for _ in 0..=k {
-                match line_of(text, "[[parameter]]", from) {
-                    Some(l) => {
-                        line = l;
-                        from = l;
-                    }
-                    None => break,
-                }
-            }
-            line
-        };
+        let header = |k: usize| nth_header(text, "[[parameter]]", k);
         if s.parameters.is_empty() {
             return Err(bad("no [[parameter]]: nothing to vary".into()));
         }
@@ -295,17 +295,7 @@ impl StudyFile {
             )));
         }
         if let Err((k, e)) = s.resolve_transitions() {
-            let mut from = 0;
-            let mut l = 0;
-            for _ in 0..=k {
-                match line_of(text, "[[transition]]", from) {
-                    Some(x) => {
-                        l = x;
-                        from = x;
-                    }
-                    None => break,
-                }
-            }
+            let l = nth_header(text, "[[transition]]", k);
             return Err(bad(format!("line {l}: transition {}: {e}", k + 1)));
         }
         let mut list_len = None;
