@@ -64,14 +64,9 @@ pub fn lookup_number(t: &toml::Table, name: &str) -> Option<f64> {
 fn set_number(t: &mut toml::Table, name: &str, v: f64) -> Result<(), String> {
     if walk(t, name).is_none() && OPTIONAL_NUMBERS.contains(&name) {
         if let Some((parent, leaf)) = name.rsplit_once('.') {
+            // (its table, `propulsion`, is required in every vehicle file)
             if let Some(toml::Value::Table(p)) = walk_mut(t, parent) {
                 p.insert(leaf.to_string(), toml::Value::Float(v));
-                return Ok(());
-            }
-            if walk(t, parent).is_none() && !parent.contains('.') {
-                let mut p = toml::Table::new();
-                p.insert(leaf.to_string(), toml::Value::Float(v));
-                t.insert(parent.to_string(), toml::Value::Table(p));
                 return Ok(());
             }
         }
@@ -209,14 +204,17 @@ pub const ANALYSIS_VERSION: u32 = 3;
 fn referenced_files(base: &toml::Table, base_path: &std::path::Path) -> Vec<u8> {
     let dir = base_path.parent().unwrap_or(std::path::Path::new("."));
     let mut out = Vec::new();
+    // adds a file's path and contents, and returns the contents
     let mut add = |p: std::path::PathBuf| {
         out.extend_from_slice(p.to_string_lossy().as_bytes());
         // (the loaders' one reader: built-in files included)
-        match tailsit_aero::table::read_text(&p) {
+        let text = tailsit_aero::table::read_text(&p);
+        match &text {
             Ok(b) => out.extend_from_slice(b.as_bytes()),
             // (the loader reports a missing file as the variant's error)
             Err(e) => out.extend_from_slice(e.to_string().as_bytes()),
         }
+        text.ok()
     };
     for field in ["wing.airfoil", "tail.airfoil"] {
         if let Some(toml::Value::String(f)) = walk(base, field) {
@@ -225,8 +223,7 @@ fn referenced_files(base: &toml::Table, base_path: &std::path::Path) -> Vec<u8> 
     }
     if let Some(toml::Value::String(f)) = walk(base, "propulsion.blade") {
         let blade = dir.join(f);
-        add(blade.clone());
-        let foil = tailsit_aero::table::read_text(&blade).ok().and_then(|t| {
+        let foil = add(blade.clone()).and_then(|t| {
             t.lines()
                 .find_map(|l| l.strip_prefix("# airfoil:").map(|x| x.trim().to_string()))
         });
