@@ -4,9 +4,12 @@
 //! solves the row nearest `gamma = 0` for every airspeed, from hover upwards, each
 //! point warm-started from the previous one. The rows are then solved in parallel
 //! (rayon), each marching outwards from its spine point in both directions with
-//! warm starts from its neighbour; a failed point is retried from the spine point
-//! and from the default guess. Every row depends only on the spine, never on the
-//! scheduling of other rows, so the output is bit-identical on 1 and N threads.
+//! warm starts from its neighbour (a secant predictor from the last two); a failed
+//! point is retried from the spine point and from the default guess, and past two
+//! failures in a row the march probes for trims on branches continuation cannot
+//! reach (see [`PROBES_DEG`]), whose finds fill passes spread along the row. Every
+//! row depends only on the spine, never on the scheduling of other rows, so the
+//! output is bit-identical on 1 and N threads.
 use crate::constraints::{ConstraintKind, Margins};
 use crate::solver::{default_guess, solve_trim, TrimGuess, TrimPoint, TrimSettings};
 use rayon::prelude::*;
@@ -386,6 +389,20 @@ pub fn trim_from_hover(
     best.unwrap_or(p)
 }
 
+/// Guesses (angle of attack, elevator) in deg that probe for trims on branches the
+/// march cannot reach by continuation: the stalled high-incidence branch of steep
+/// descents, and the negative-incidence branch of the flapped wings at speed (where
+/// the flaps' lift is trimmed at -8..-32 deg; without the two negative probes the
+/// default grids with flaps and with flaps and slats converged 96.9 % and 93.2 % of
+/// their trimmable points, with them 99.7 % and 99.6 %: `tests/coverage.rs`).
+const PROBES_DEG: [(f64, f64); 5] = [
+    (20.0, -15.0),
+    (45.0, -15.0),
+    (-20.0, -15.0),
+    (30.0, 10.0),
+    (-20.0, 10.0),
+];
+
 /// Solves row `i` (one airspeed) from its spine point.
 fn solve_row(
     vehicle: &dyn Dynamics,
@@ -427,11 +444,15 @@ fn solve_row(
                     guesses.push(prev.guess());
                 }
                 // past two failures in a row the march has left the trimmable
-                // region: keep trying from the last trim, and from one guess on the
-                // stalled high-incidence branch (steep descents with the wing stalled,
-                // not connected to the attached branch), cycling through four
-                // (alpha, elevator) pairs; the fill passes below spread what it finds
-                if failures < 2 || guesses.is_empty() {
+                // region: climbing, keep trying from the last trim (from the spine point
+                // and the default guess when there is none); descending (where the last
+                // trim did not come back on the four default grids) only probe.
+                // Each point tries one probe of [`PROBES_DEG`], cycled along the row;
+                // the fill passes below spread what a probe finds
+                let probe_only = failures >= 2 && dir < 0;
+                if probe_only {
+                    guesses.clear();
+                } else if failures < 2 || guesses.is_empty() {
                     if spine_i.converged() {
                         guesses.push(spine_i.guess());
                     }
@@ -442,12 +463,7 @@ fn solve_row(
                 } else {
                     default_guess(vehicle, v)
                 };
-                let (a_deg, de_deg) = [
-                    (20.0f64, -15.0f64),
-                    (45.0, -15.0),
-                    (20.0, 10.0),
-                    (30.0, 10.0),
-                ][(j as usize) % 4];
+                let (a_deg, de_deg) = PROBES_DEG[(j as usize) % PROBES_DEG.len()];
                 high.0[0] = a_deg.to_radians();
                 high.0[2] = de_deg.to_radians();
                 guesses.push(high);

@@ -304,9 +304,11 @@ pub fn solve_trim(
         if !res.is_finite() || z[1] <= 0.0 || z[3] <= 0.0 {
             return finish(z, TrimStatus::Diverged, it, evals, res, d);
         }
-        // the iterate keeps leaving the metamodel's box: the trim (if any) is outside the model
+        // the iterate keeps leaving the metamodel's box (two iterations in a row): the
+        // trim (if any) is outside the model (four in a row found no more trims on the
+        // four default grids than two, at 8 % more evaluations)
         outside = if d.in_model_range { 0 } else { outside + 1 };
-        if outside >= 4 && res > s.tol {
+        if outside >= 2 && res > s.tol {
             return finish(z, TrimStatus::OutOfRange, it, evals, res, d);
         }
         if res <= s.tol {

@@ -1,12 +1,13 @@
 //! The grid's continuation finds (nearly) every trim that an independent multistart
 //! finds: the share of "physically trimmable" points (a trim exists within the
-//! model's range, found from any of 24 starting guesses) that the grid converges.
+//! model's range, found from any of 24 starting guesses) that the grid converges, for
+//! each of the four configurations.
 //!
-//! The target is 99 %. With the exact-Jacobian Newton and retries that go on past a
-//! guess whose iterate left the metamodel's box, the clean default grid converges
-//! 99.55 % (11 832 of 11 886; it was 98.6 % with the quasi-Newton solver, which stopped
-//! at the first guess that left the box). The rest are isolated trims on the stalled,
-//! high-incidence branch of steep descents that the continuation does not reach.
+//! The target is 99 %. Measured on the default grids: clean 100 %, flaps 99.7 %,
+//! slats 99.2 %, flaps and slats 99.6 %. Until the march probed at negative
+//! incidence, the flapped grids missed most of the negative-incidence branch at
+//! speed (flaps 96.9 %, flaps and slats 93.2 %; this test checked the clean grid
+//! only). The rest are isolated trims that neither continuation nor the probes reach.
 use tailsit_aero::HldConfig;
 use tailsit_dynamics::Vehicle;
 use tailsit_trim::grid::{GridSettings, TrimGrid};
@@ -16,7 +17,7 @@ use tailsit_trim::solver::{solve_trim, TrimGuess, TrimSettings};
 fn grid_converges_at_least_99_percent_of_trimmable_points() {
     let base = Vehicle::reference(HldConfig::None).unwrap();
     let s = GridSettings::default();
-    for cfg in [HldConfig::None] {
+    for cfg in HldConfig::ALL {
         let v = base.clone().with_hld(cfg);
         let g = TrimGrid::solve(&v, &s).unwrap();
         let (mut trimmable, mut found, mut extra) = (0, 0, 0);
