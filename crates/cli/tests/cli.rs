@@ -384,8 +384,8 @@ fn reproduce_coarse_writes_every_file_well_formed() {
     }
     // 4 trim figures, 4 stability maps, the wind limits, 5 transition figures (the
     // flapped flat inbound has none: its start violates the tail limit of Table 2), the
-    // comparison, 3 maps
-    assert_eq!(svgs, 18);
+    // comparison, 4 maps (propeller, motor, wing curves, tail immersion)
+    assert_eq!(svgs, 19);
 }
 
 #[test]

@@ -204,6 +204,7 @@ impl Vehicle {
             (&mut fx, &mut fz, &mut m),
         );
         let (st_im, atf) = (tail.immersed_area_m2, tail.alpha_free_rad);
+        d.tail_immersed_fraction = st_im / self.tail_area_m2;
         d.alpha_tail_free_rad = atf;
         d.alpha_tail_geometric_rad = if st_im.val() > 0.0 {
             tail.alpha_area_sum.div_r(st_im)

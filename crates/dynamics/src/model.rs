@@ -55,6 +55,9 @@ pub struct Diagnostics<T = f64> {
     pub q_immersed_pa: T,
     /// Immersed fraction of the main-wing area.
     pub immersed_fraction: T,
+    /// Immersed fraction of the horizontal-tail area (with the `skewed` slipstream path
+    /// it falls as the crossflow carries the stream off the tail).
+    pub tail_immersed_fraction: T,
     /// Body-axis aerodynamic + propulsive force X_a, N.
     pub x_force_n: T,
     /// Body-axis force Z_a, N.
@@ -91,6 +94,7 @@ impl<T: Real> Diagnostics<T> {
             q_free_pa: z,
             q_immersed_pa: z,
             immersed_fraction: z,
+            tail_immersed_fraction: z,
             x_force_n: z,
             z_force_n: z,
             pitch_moment_nm: z,
@@ -123,6 +127,7 @@ impl<T> Diagnostics<T> {
             q_free_pa: f(&self.q_free_pa),
             q_immersed_pa: f(&self.q_immersed_pa),
             immersed_fraction: f(&self.immersed_fraction),
+            tail_immersed_fraction: f(&self.tail_immersed_fraction),
             x_force_n: f(&self.x_force_n),
             z_force_n: f(&self.z_force_n),
             pitch_moment_nm: f(&self.pitch_moment_nm),

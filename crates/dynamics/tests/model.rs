@@ -238,3 +238,52 @@ fn skewed_slipstream_leaves_the_wing_at_high_incidence_and_not_at_zero() {
         prev = f;
     }
 }
+
+#[test]
+fn skewed_slipstream_leaves_the_tail_before_the_wing() {
+    use tailsit_aero::slipstream::SlipstreamPath;
+    use tailsit_dynamics::spec::VehicleSpec;
+    let path = reference_vehicle_path();
+    let mut spec = VehicleSpec::from_file(&path).unwrap();
+    spec.propulsion.slipstream = SlipstreamPath::Skewed;
+    let skewed = Vehicle::build(spec, &path).unwrap();
+    let straight = vehicle();
+    let u = Control::new(0.0, 7.0);
+    let fracs = |v: &Vehicle, speed: f64, alpha_deg: f64| {
+        let a = alpha_deg.to_radians();
+        let d = v.forces(
+            &State::new(speed * a.cos(), speed * a.sin(), a, 0.0, 0.0, 0.0, 650.0),
+            &u,
+        );
+        (d.immersed_fraction, d.tail_immersed_fraction)
+    };
+    // the straight stream (the paper's) keeps the tail immersed at every incidence (its
+    // share changes only with the tube's contraction); at zero incidence both paths
+    // immerse the same share, and it is a share (0..1)
+    let (_, t0) = fracs(straight, 8.0, 0.0);
+    assert!(t0 > 0.1 && t0 <= 1.0, "{t0}");
+    for k in 0..=18 {
+        let ad = 5.0 * k as f64;
+        let (t, ts) = (fracs(straight, 8.0, ad).1, fracs(&skewed, 8.0, ad).1);
+        println!("tail at 8 m/s, {ad} deg: straight {t:.3}, skewed {ts:.3}");
+        assert!(t > 0.5 * t0 && t <= 1.0, "straight, {ad} deg: {t} vs {t0}");
+        assert!(ts <= t + 1e-12, "{ad} deg: skewed {ts}, straight {t}");
+    }
+    assert!((fracs(&skewed, 8.0, 0.0).1 - t0).abs() < 1e-12);
+    // carried by the crossflow: the tail's share falls monotonically with incidence,
+    // is gone by 45 deg at 8 m/s, and falls faster than the wing's (0.71 m behind the
+    // disks against 0.21 m)
+    let mut prev = 2.0;
+    for k in 0..=18 {
+        let ad = 5.0 * k as f64;
+        let (w, t) = fracs(&skewed, 8.0, ad);
+        println!("8 m/s, {ad} deg: wing {w:.3}, tail {t:.3}");
+        assert!(t <= prev + 1e-9, "{ad} deg: {t} after {prev}");
+        prev = t;
+        let (w0, _) = fracs(&skewed, 8.0, 0.0);
+        if ad > 0.0 && w > 0.0 {
+            assert!(t / t0 < w / w0, "{ad} deg: tail {t} wing {w}");
+        }
+    }
+    assert!(fracs(&skewed, 8.0, 45.0).1 < 1e-9);
+}

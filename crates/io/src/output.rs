@@ -37,7 +37,7 @@ pub fn trim_columns() -> Vec<String> {
 }
 
 /// Diagnostic columns (degrees for angles).
-pub fn diag_columns() -> [&'static str; 17] {
+pub fn diag_columns() -> [&'static str; 18] {
     [
         "alpha_wing_free_deg",
         "alpha_wing_immersed_deg",
@@ -54,12 +54,13 @@ pub fn diag_columns() -> [&'static str; 17] {
         "q_free_pa",
         "q_immersed_pa",
         "immersed_fraction",
+        "tail_immersed_fraction",
         "pitch_moment_nm",
         "in_model_range",
     ]
 }
 
-fn diag_values(d: &Diagnostics) -> [f64; 17] {
+fn diag_values(d: &Diagnostics) -> [f64; 18] {
     [
         d.alpha_wing_free_rad.to_degrees(),
         d.alpha_wing_immersed_rad.to_degrees(),
@@ -76,6 +77,7 @@ fn diag_values(d: &Diagnostics) -> [f64; 17] {
         d.q_free_pa,
         d.q_immersed_pa,
         d.immersed_fraction,
+        d.tail_immersed_fraction,
         d.pitch_moment_nm,
         d.in_model_range as u8 as f64,
     ]

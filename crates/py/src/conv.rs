@@ -161,6 +161,7 @@ pub(crate) fn diag_dict<'py>(
         q_free_pa,
         q_immersed_pa,
         immersed_fraction,
+        tail_immersed_fraction,
         x_force_n,
         z_force_n,
         pitch_moment_nm

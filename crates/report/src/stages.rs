@@ -505,5 +505,59 @@ fn maps(v: &Vehicle, out: &Path, files: &mut Files) -> Result<(), String> {
         )?,
         files,
     )?;
-    Ok(())
+    tail_immersion(v, &save, files)
+}
+
+/// The immersed shares of the tail and the wing against the angle of attack: the
+/// paper's straight slipstream and the one carried by the crossflow (`skewed`), at
+/// 4, 8 and 12 m/s, shaft speed 650 rad/s (near the hover trim's), no pitch rate.
+fn tail_immersion(
+    v: &Vehicle,
+    save: &dyn Fn(&str, &str, &mut Files) -> Result<(), String>,
+    files: &mut Files,
+) -> Result<(), String> {
+    use tailsit_aero::slipstream::SlipstreamPath;
+    use tailsit_dynamics::{Control, State};
+    let mut skewed = v.clone();
+    skewed.spec.propulsion.slipstream = SlipstreamPath::Skewed;
+    let mut straight = v.clone();
+    straight.spec.propulsion.slipstream = SlipstreamPath::Straight;
+    let omega = 650.0;
+    let u = Control::new(0.0, 7.0);
+    let mut csv =
+        String::from("path,airspeed_m_s,alpha_deg,tail_immersed_fraction,wing_immersed_fraction\n");
+    let mut series = Vec::new();
+    for (name, veh, speeds) in [
+        ("skewed", &skewed, &[4.0, 8.0, 12.0][..]),
+        ("straight", &straight, &[8.0][..]),
+    ] {
+        for &speed in speeds {
+            let mut tail = Vec::new();
+            for k in 0..=90 {
+                let ad = k as f64;
+                let a = ad.to_radians();
+                let x = State::new(speed * a.cos(), speed * a.sin(), a, 0.0, 0.0, 0.0, omega);
+                let d = veh.forces(&x, &u);
+                let _ = writeln!(
+                    csv,
+                    "{name},{speed},{ad},{},{}",
+                    d.tail_immersed_fraction, d.immersed_fraction
+                );
+                tail.push((ad, d.tail_immersed_fraction));
+            }
+            series.push((format!("tail, {name} stream, {speed} m/s"), tail));
+        }
+    }
+    save("tail_immersion.csv", &csv, files)?;
+    save(
+        "tail_immersion.svg",
+        &line_chart(
+            "Immersed share of the horizontal tail (650 rad/s)",
+            "angle of attack, deg",
+            "immersed fraction of the tail area",
+            &series,
+            SeriesLabelPosition::UpperRight,
+        )?,
+        files,
+    )
 }
