@@ -92,3 +92,24 @@ def test_jacobian_is_exact_vectorised_and_matches_differences():
     # empty input gives empty arrays of the right shape
     a0, b0 = v.jacobian(np.zeros((0, 7)), np.zeros((0, 2)))
     assert a0.shape == (0, 7, 7) and b0.shape == (0, 7, 2)
+
+
+def test_model_sets_move_the_tail_out_of_the_skewed_slipstream(vehicle):
+    assert vehicle.models == "paper"
+    val = vehicle.with_models("validated")
+    assert val.models == "validated" and val.hld == vehicle.hld
+    a = np.radians([0.0, 45.0])
+    states = np.column_stack(
+        [8 * np.cos(a), 8 * np.sin(a), a, 0 * a, 0 * a, 0 * a, 650 + 0 * a]
+    )
+    controls = np.tile([0.0, 7.0], (2, 1))
+    fp = vehicle.forces(states, controls)
+    fv = val.forces(states, controls)
+    # immersed at zero incidence in both (the share differs by the tube's contraction:
+    # tip loss changes the induced velocity); at 45 deg the skewed stream has left it
+    assert fv["tail_immersed_fraction"][0] > 0.5 and fp["tail_immersed_fraction"][0] > 0.5
+    assert fv["tail_immersed_fraction"][0] == pytest.approx(fp["tail_immersed_fraction"][0], rel=0.05)
+    assert fp["tail_immersed_fraction"][1] > 0.5
+    assert fv["tail_immersed_fraction"][1] < 1e-9
+    with pytest.raises(tailsit.InputError, match="paper or validated"):
+        vehicle.with_models("exact")

@@ -20,6 +20,10 @@ pub(crate) struct VehicleArgs {
     /// (the metamodel tabulated: ~14 x cheaper, for long simulations and Monte Carlo).
     #[arg(long, conflicts_with = "bemt")]
     pub(crate) propeller: Option<PropellerModelKind>,
+    /// Model set: paper (uniform inflow, straight slipstream) or validated (Prandtl tip
+    /// and hub loss, slipstream carried by the crossflow); default: the file's fields.
+    #[arg(long, value_name = "SET")]
+    pub(crate) models: Option<tailsit_dynamics::spec::ModelSet>,
 }
 
 pub(crate) fn parse_hld(s: &str) -> Result<HldConfig, String> {
@@ -53,6 +57,9 @@ pub(crate) fn load_vehicle(a: &VehicleArgs) -> Result<Vehicle, Failure> {
     let mut v = Vehicle::from_file(&path).map_err(input)?;
     if let Some(h) = a.hld {
         v = v.with_hld(h);
+    }
+    if let Some(m) = a.models {
+        v = v.with_models(m).map_err(input)?;
     }
     let kind = if a.bemt {
         Some(PropellerModelKind::Bemt)

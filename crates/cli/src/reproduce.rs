@@ -17,6 +17,15 @@ pub(crate) struct ReproduceArgs {
     /// Shooting intervals of the transitions.
     #[arg(long, default_value_t = 80)]
     pub(crate) nodes: usize,
+    /// Model set to judge with, overriding the vehicle file's `propulsion.inflow` and
+    /// `propulsion.slipstream`: paper (uniform inflow, straight slipstream) or
+    /// validated (Prandtl tip and hub loss, slipstream carried by the crossflow).
+    #[arg(long, value_name = "SET")]
+    pub(crate) models: Option<tailsit_report::ModelSet>,
+    /// Judge the findings with this model set as well: a second verdict column in the
+    /// report (runs the findings' grids and transitions again).
+    #[arg(long, value_name = "SET")]
+    pub(crate) compare_models: Option<tailsit_report::ModelSet>,
 }
 
 pub(crate) fn run_reproduce(a: ReproduceArgs) -> Result<(), Failure> {
@@ -26,6 +35,8 @@ pub(crate) fn run_reproduce(a: ReproduceArgs) -> Result<(), Failure> {
     let s = tailsit_report::ReproduceSettings {
         coarse: a.coarse,
         nodes: a.nodes,
+        models: a.models,
+        compare_models: a.compare_models,
     };
     let t0 = std::time::Instant::now();
     let cancel = tailsit_cli::interrupt::install();
@@ -50,8 +61,28 @@ pub(crate) fn run_reproduce(a: ReproduceArgs) -> Result<(), Failure> {
         t0.elapsed().as_secs_f64(),
         tailsit_report::describe(&a.out).display()
     );
-    for f in &r.findings {
-        say!("  {}. {:<95} {}", f.number, f.paper, f.verdict.text());
+    match &r.compared {
+        None => {
+            for f in &r.findings {
+                say!("  {}. {:<95} {}", f.number, f.paper, f.verdict.text());
+            }
+        }
+        Some((set, cf)) => {
+            let main = r.models.map_or("file's", |m| m.name());
+            say!(
+                "  {:<98} {main:<18} {set}",
+                "finding (verdict with the models:)"
+            );
+            for (f, g) in r.findings.iter().zip(cf) {
+                say!(
+                    "  {}. {:<95} {:<18} {}",
+                    f.number,
+                    f.paper,
+                    f.verdict.text(),
+                    g.verdict.text()
+                );
+            }
+        }
     }
     if !r.ok() {
         let failed: Vec<_> = r

@@ -389,6 +389,75 @@ fn reproduce_coarse_writes_every_file_well_formed() {
 }
 
 #[test]
+fn reproduce_compare_models_judges_every_finding_with_both_sets() {
+    let dir = tmp("repro_models");
+    let out = bin()
+        .args([
+            "reproduce",
+            "--coarse",
+            "--nodes",
+            "24",
+            "--models",
+            "paper",
+        ])
+        .args(["--compare-models", "validated", "--out"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let report = std::fs::read_to_string(dir.join("report.md")).unwrap();
+    assert!(
+        report.contains("| # | paper | measured, paper models | verdict, paper models | measured, validated models | verdict, validated models |"),
+        "{report}"
+    );
+    assert!(report.contains("--models paper --compare-models validated"));
+    assert!(
+        report.contains("| findings with the validated model set | ok |"),
+        "{report}"
+    );
+    let verdicts = [
+        "reproduced",
+        "partly reproduced",
+        "not reproduced",
+        "failed",
+    ];
+    let rows: Vec<Vec<&str>> = report
+        .lines()
+        .filter(|l| l.starts_with("| ") && l.chars().nth(2).is_some_and(|c| c.is_ascii_digit()))
+        .map(|l| l.split('|').map(str::trim).collect())
+        .collect();
+    assert_eq!(rows.len(), 8, "{report}");
+    for (k, c) in rows.iter().enumerate() {
+        assert!(
+            c.len() >= 8 && c[2..7].iter().all(|x| !x.is_empty()),
+            "{c:?}"
+        );
+        assert!(
+            verdicts.contains(&c[4]) && verdicts.contains(&c[6]),
+            "{c:?}"
+        );
+        // the trim findings are judged with both sets; a transition finding left
+        // unjudged says why
+        if k < 5 {
+            assert!(c[4] != "failed" && c[6] != "failed", "{c:?}");
+        }
+        if c[6] == "failed" {
+            assert!(c[5].starts_with("not judged: "), "{c:?}");
+        }
+    }
+    // the summary on stdout has both columns
+    assert!(
+        stdout.contains("paper") && stdout.contains("validated"),
+        "{stdout}"
+    );
+    let first = stdout
+        .lines()
+        .find(|l| l.trim_start().starts_with("1. "))
+        .unwrap();
+    assert_eq!(first.matches("reproduced").count(), 2, "{first}");
+}
+
+#[test]
 fn killed_run_leaves_no_partial_output() {
     // a large grid written to CSV, killed while solving: no file appears, and an existing
     // good file survives a killed rewrite

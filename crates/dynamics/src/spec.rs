@@ -288,6 +288,77 @@ impl std::str::FromStr for PropellerModelKind {
     }
 }
 
+/// A set of model choices that the findings can be judged with, so that a reader sees
+/// which conclusions depend on them. Both sets carry every fix of the force build-up;
+/// they differ in the two simplifications the paper makes:
+///
+/// | | `paper` | `validated` |
+/// |---|---|---|
+/// | BEMT induced velocity (`propulsion.inflow`) | uniform over the disk, no tip loss | per annulus with Prandtl's tip and hub loss (closer to the UIUC measurements: `val_apc_slow_flyers_static_and_advance_ratio_sweeps`) |
+/// | slipstream path (`propulsion.slipstream`) | straight aft along the shaft | carried by the crossflow (skewed wake), so the tail leaves it at incidence |
+///
+/// The airfoil tables' post-stall model is the same in both (flat plate): the validated
+/// Lindenburg model is not adopted yet, for the measured reason in
+/// `data/airfoils/README.md`. A vehicle file selects a set field by field; `--models`
+/// sets both fields at once ([`crate::Vehicle::with_models`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ModelSet {
+    /// The paper's simplifications.
+    Paper,
+    /// The choices made by validation against measured data.
+    Validated,
+}
+
+impl ModelSet {
+    /// Both sets.
+    pub const ALL: [ModelSet; 2] = [ModelSet::Paper, ModelSet::Validated];
+
+    /// Name as written on command lines and in reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            ModelSet::Paper => "paper",
+            ModelSet::Validated => "validated",
+        }
+    }
+
+    /// Sets the set's fields of a propulsion description.
+    pub fn apply(self, p: &mut PropulsionSpec) {
+        use tailsit_aero::propeller::Inflow;
+        use tailsit_aero::slipstream::SlipstreamPath;
+        (p.inflow, p.slipstream) = match self {
+            ModelSet::Paper => (Inflow::Uniform, SlipstreamPath::Straight),
+            ModelSet::Validated => (Inflow::AnnularPrandtl, SlipstreamPath::Skewed),
+        };
+    }
+
+    /// The set a propulsion description's fields make up, if they make up one.
+    pub fn of(p: &PropulsionSpec) -> Option<ModelSet> {
+        ModelSet::ALL.into_iter().find(|m| {
+            let mut q = p.clone();
+            m.apply(&mut q);
+            (q.inflow, q.slipstream) == (p.inflow, p.slipstream)
+        })
+    }
+}
+
+impl std::fmt::Display for ModelSet {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for ModelSet {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "paper" => Ok(ModelSet::Paper),
+            "validated" => Ok(ModelSet::Validated),
+            _ => Err(format!("unknown model set '{s}' (paper or validated)")),
+        }
+    }
+}
+
 /// Intervals per axis of the tabulated metamodel ([`PropellerModelKind::Table`]).
 pub const PROPELLER_TABLE_INTERVALS: [usize; 3] = [32, 32, 16];
 

@@ -180,6 +180,25 @@ impl Vehicle {
         Ok(self)
     }
 
+    /// The same vehicle with a model set's choices ([`crate::spec::ModelSet`]): rebuilt
+    /// from its description (the metamodel retrains on the set's BEMT, from the cache
+    /// when it has been trained before), keeping its configuration and switches.
+    pub fn with_models(self, set: crate::spec::ModelSet) -> Result<Self, DynamicsError> {
+        let mut spec = self.spec.clone();
+        set.apply(&mut spec.propulsion);
+        if spec == self.spec {
+            return Ok(self);
+        }
+        let mut v = Vehicle::build(spec, &self.source)?.with_hld(self.hld);
+        v.switches = self.switches;
+        Ok(v)
+    }
+
+    /// The model set the vehicle's description makes up, if it makes up one.
+    pub fn models(&self) -> Option<crate::spec::ModelSet> {
+        crate::spec::ModelSet::of(&self.spec.propulsion)
+    }
+
     /// High-lift configuration.
     pub fn hld(&self) -> HldConfig {
         self.hld

@@ -287,3 +287,53 @@ fn skewed_slipstream_leaves_the_tail_before_the_wing() {
     }
     assert!(fracs(&skewed, 8.0, 45.0).1 < 1e-9);
 }
+
+#[test]
+fn model_sets_set_the_inflow_and_the_slipstream_path_and_nothing_else() {
+    use tailsit_aero::propeller::Inflow;
+    use tailsit_aero::slipstream::SlipstreamPath;
+    use tailsit_dynamics::spec::ModelSet;
+    let paper = vehicle().clone();
+    // the reference vehicle is the paper's set; asking for it changes nothing
+    assert_eq!(paper.models(), Some(ModelSet::Paper));
+    let same = paper.clone().with_models(ModelSet::Paper).unwrap();
+    assert_eq!(same.spec, paper.spec);
+    let val = paper
+        .clone()
+        .with_hld(tailsit_aero::HldConfig::Slats)
+        .with_models(ModelSet::Validated)
+        .unwrap();
+    assert_eq!(val.models(), Some(ModelSet::Validated));
+    assert_eq!(
+        val.hld(),
+        tailsit_aero::HldConfig::Slats,
+        "configuration kept"
+    );
+    assert_eq!(val.spec.propulsion.inflow, Inflow::AnnularPrandtl);
+    assert_eq!(val.spec.propulsion.slipstream, SlipstreamPath::Skewed);
+    let mut back = val.spec.clone();
+    ModelSet::Paper.apply(&mut back.propulsion);
+    back.wing.hld = paper.spec.wing.hld;
+    assert_eq!(back, paper.spec, "only the set's two fields differ");
+    // the physics moves: tip loss lowers the static thrust at a shaft speed, and at
+    // 45 deg the skewed stream has left the tail
+    let u = Control::new(0.0, 7.0);
+    let hover = State::new(0.0, 0.0, 1.57, 0.0, 0.0, 0.0, 650.0);
+    let (tp, tv) = (
+        paper.forces(&hover, &u).thrust_n,
+        val.forces(&hover, &u).thrust_n,
+    );
+    println!("static thrust at 650 rad/s: paper {tp:.3} N, validated {tv:.3} N");
+    assert!(tv < tp, "{tv} vs {tp}");
+    let a = 45f64.to_radians();
+    let x = State::new(8.0 * a.cos(), 8.0 * a.sin(), a, 0.0, 0.0, 0.0, 650.0);
+    assert!(paper.forces(&x, &u).tail_immersed_fraction > 0.5);
+    assert!(val.forces(&x, &u).tail_immersed_fraction < 1e-9);
+    assert!("exact"
+        .parse::<ModelSet>()
+        .unwrap_err()
+        .contains("paper or validated"));
+    for m in ModelSet::ALL {
+        assert_eq!(m.name().parse::<ModelSet>().unwrap(), m);
+    }
+}

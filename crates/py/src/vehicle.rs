@@ -58,6 +58,22 @@ impl Vehicle {
         Ok(Vehicle { inner: Arc::new(v) })
     }
 
+    /// The same vehicle with a model set: "paper" (uniform inflow, straight slipstream)
+    /// or "validated" (Prandtl tip and hub loss, slipstream carried by the crossflow).
+    fn with_models(&self, py: Python<'_>, models: &str) -> PyResult<Self> {
+        let m: tailsit_dynamics::spec::ModelSet = models.parse().map_err(input_err)?;
+        let v = (*self.inner).clone();
+        let v = py.detach(|| v.with_models(m)).map_err(py_err)?;
+        Ok(Vehicle { inner: Arc::new(v) })
+    }
+
+    /// The model set of the vehicle's description ("paper", "validated"), None when its
+    /// fields make up neither.
+    #[getter]
+    fn models(&self) -> Option<&'static str> {
+        self.inner.models().map(|m| m.name())
+    }
+
     /// High-lift configuration name.
     #[getter]
     fn hld(&self) -> &'static str {

@@ -19,6 +19,7 @@
 #![warn(missing_docs)]
 
 use std::path::PathBuf;
+pub use tailsit_dynamics::spec::ModelSet;
 
 pub mod findings;
 pub mod report;
@@ -36,6 +37,12 @@ pub struct ReproduceSettings {
     pub coarse: bool,
     /// Shooting intervals of the transitions (default 80; coarse 20).
     pub nodes: usize,
+    /// Judge with this model set instead of the vehicle file's choices (`--models`).
+    pub models: Option<ModelSet>,
+    /// Judge the findings with this model set as well (`--compare-models`): the trim
+    /// grids and the transitions of the findings again, the verdicts in a second
+    /// column of the report's findings table.
+    pub compare_models: Option<ModelSet>,
 }
 
 impl ReproduceSettings {
@@ -53,6 +60,8 @@ impl Default for ReproduceSettings {
         ReproduceSettings {
             coarse: false,
             nodes: 80,
+            models: None,
+            compare_models: None,
         }
     }
 }
@@ -106,6 +115,11 @@ pub struct Report {
     pub stages: Vec<Stage>,
     /// The eight findings.
     pub findings: Vec<Finding>,
+    /// The model set the findings were judged with (`None`: the vehicle file's fields
+    /// make up no set).
+    pub models: Option<ModelSet>,
+    /// The findings judged with a second model set (`--compare-models`).
+    pub compared: Option<(ModelSet, Vec<Finding>)>,
 }
 
 impl Report {

@@ -4,6 +4,9 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use tailsit_dynamics::Vehicle;
 
+/// What the two model sets are, in the report's words.
+const MODEL_SETS: &str = "paper: uniform induced velocity without tip loss, slipstream straight aft; validated: per-annulus induced velocity with Prandtl's tip and hub loss, slipstream carried by the crossflow";
+
 pub(crate) fn markdown(
     r: &Report,
     v: &Vehicle,
@@ -13,20 +16,60 @@ pub(crate) fn markdown(
 ) -> String {
     let mut m = String::new();
     let _ = writeln!(m, "# tailsit reproduce: {}\n", v.spec.name);
-    let _ = writeln!(m, "Vehicle file: `{}`. Trim grid {}; transitions at {} nodes. Made by `tailsit reproduce{}`.\n", path.file_name().map(|f| f.to_string_lossy().to_string()).unwrap_or_default(), if s.coarse { "1 m/s x 5 deg (coarse)" } else { "0.25 m/s x 1 deg" }, nodes, if s.coarse { " --coarse" } else { "" });
-    let _ = writeln!(
-        m,
-        "## Findings\n\n| # | paper | measured | verdict |\n|---|---|---|---|"
+    let flags = format!(
+        "{}{}{}",
+        if s.coarse { " --coarse" } else { "" },
+        s.models
+            .map(|m| format!(" --models {m}"))
+            .unwrap_or_default(),
+        s.compare_models
+            .map(|m| format!(" --compare-models {m}"))
+            .unwrap_or_default()
     );
-    for f in &r.findings {
-        let _ = writeln!(
-            m,
-            "| {} | {} | {} | {} |",
-            f.number,
-            f.paper,
-            f.measured,
-            f.verdict.text()
-        );
+    let _ = writeln!(m, "Vehicle file: `{}`. Trim grid {}; transitions at {} nodes. Made by `tailsit reproduce{flags}`.\n", path.file_name().map(|f| f.to_string_lossy().to_string()).unwrap_or_default(), if s.coarse { "1 m/s x 5 deg (coarse)" } else { "0.25 m/s x 1 deg" }, nodes);
+    let set = |m: Option<crate::ModelSet>| {
+        m.map(|m| format!("{m} models"))
+            .unwrap_or_else(|| "the vehicle file's models".into())
+    };
+    let main = set(r.models);
+    match &r.compared {
+        None => {
+            let _ = writeln!(
+                m,
+                "## Findings\n\nJudged with {main} ({}).\n\n| # | paper | measured | verdict |\n|---|---|---|---|",
+                MODEL_SETS
+            );
+            for f in &r.findings {
+                let _ = writeln!(
+                    m,
+                    "| {} | {} | {} | {} |",
+                    f.number,
+                    f.paper,
+                    f.measured,
+                    f.verdict.text()
+                );
+            }
+        }
+        Some((other, cf)) => {
+            let other = set(Some(*other));
+            let _ = writeln!(
+                m,
+                "## Findings\n\nJudged with {main} and with {other} ({}); a finding whose verdicts differ depends on those modelling choices.\n\n| # | paper | measured, {main} | verdict, {main} | measured, {other} | verdict, {other} |\n|---|---|---|---|---|---|",
+                MODEL_SETS
+            );
+            for (f, g) in r.findings.iter().zip(cf) {
+                let _ = writeln!(
+                    m,
+                    "| {} | {} | {} | {} | {} | {} |",
+                    f.number,
+                    f.paper,
+                    f.measured,
+                    f.verdict.text(),
+                    g.measured,
+                    g.verdict.text()
+                );
+            }
+        }
     }
     let _ = writeln!(
         m,

@@ -1,6 +1,7 @@
 //! The stages of a run and the maps of the model.
 use crate::findings::evaluate;
 use crate::report::markdown;
+use crate::ModelSet;
 use crate::{err, Files, Report, ReportError, ReproduceSettings, Stage};
 use plotters::prelude::SeriesLabelPosition;
 use std::fmt::Write as _;
@@ -66,7 +67,10 @@ pub fn run_with_cancel(
     let path = vehicle
         .map(Path::to_path_buf)
         .unwrap_or_else(tailsit_dynamics::model::reference_vehicle_path);
-    let base = Vehicle::from_file(&path)?;
+    let base = match s.models {
+        Some(m) => Vehicle::from_file(&path)?.with_models(m)?,
+        None => Vehicle::from_file(&path)?,
+    };
     let nodes = if s.coarse { s.nodes.min(40) } else { s.nodes };
     let mut stages = Vec::new();
     let mut stage = |name: &'static str,
@@ -187,36 +191,8 @@ pub fn run_with_cancel(
     });
 
     // 2-4. transitions
-    let solve = |cfg: HldConfig,
-                 dir: Direction,
-                 w: Weights|
-     -> Result<(Vehicle, TransitionResult), SolveFailure> {
-        let v = base.clone().with_hld(cfg);
-        let r = solve_transition_with_cancel(
-            &v,
-            TransitionSettings {
-                direction: dir,
-                weights: w,
-                nodes,
-                ..Default::default()
-            },
-            SqpSettings::default(),
-            &mut |_| {},
-            cancel,
-        )
-        .map_err(|e| match e {
-            // a result, not a failure: no feasible transition starts or ends there
-            e @ TransitionError::InfeasibleBoundary { .. } => SolveFailure::NoTransition(err(e)),
-            e => SolveFailure::Failed(err(e)),
-        })?;
-        if !r.status.success() {
-            return Err(SolveFailure::Failed(format!(
-                "{dir:?} {cfg}: SQP {}",
-                r.status.name()
-            )));
-        }
-        Ok((v, r))
-    };
+    let solve =
+        |cfg: HldConfig, dir: Direction, w: Weights| solve_case(&base, cfg, dir, w, nodes, cancel);
     let write_transition = |v: &Vehicle,
                             r: &TransitionResult,
                             stem: &str,
@@ -285,30 +261,7 @@ pub fn run_with_cancel(
         "flat inbound transitions, four configurations (Fig. 6)",
         progress,
         &mut |files| {
-            // the four solves are independent: run them on two threads
-            let results: Vec<Result<(Vehicle, TransitionResult), SolveFailure>> =
-                std::thread::scope(|sc| {
-                    let hs: Vec<_> = HldConfig::ALL
-                        .chunks(2)
-                        .map(|ch| {
-                            sc.spawn(move || {
-                                ch.iter()
-                                    .map(|c| solve(*c, Direction::Inbound, Weights::FLAT))
-                                    .collect::<Vec<_>>()
-                            })
-                        })
-                        .collect();
-                    hs.into_iter()
-                        .flat_map(|h| {
-                            h.join().unwrap_or_else(|_| {
-                                vec![
-                                    Err(SolveFailure::Failed("solver thread panicked".into())),
-                                    Err(SolveFailure::Failed("solver thread panicked".into())),
-                                ]
-                            })
-                        })
-                        .collect()
-                });
+            let results = solve_flat_four(&base, nodes, cancel);
             let mut first_err = None;
             for (k, (cfg, r)) in HldConfig::ALL.iter().zip(results).enumerate() {
                 match r {
@@ -365,6 +318,20 @@ pub fn run_with_cancel(
         },
     );
 
+    // the findings with a second model set
+    let mut compared = None;
+    if let Some(set) = s.compare_models {
+        let name = match set {
+            ModelSet::Paper => "findings with the paper model set",
+            ModelSet::Validated => "findings with the validated model set",
+        };
+        stage(name, progress, &mut |_| {
+            let other = base.clone().with_models(set).map_err(err)?;
+            compared = Some((set, findings_with(&other, &gs, nodes, cancel)?));
+            Ok(())
+        });
+    }
+
     // findings
     let findings = evaluate(&grids, outbound.as_ref(), inbound.as_ref(), &flat);
     if cancelled() {
@@ -378,7 +345,12 @@ pub fn run_with_cancel(
             out: out.to_path_buf(),
         });
     }
-    let report = Report { stages, findings };
+    let report = Report {
+        stages,
+        findings,
+        models: base.models(),
+        compared,
+    };
     let md = markdown(&report, &base, &path, s, nodes);
     let report_md = out.join("report.md");
     write_atomic(&report_md, |w| std::io::Write::write_all(w, md.as_bytes())).map_err(|cause| {
@@ -388,6 +360,152 @@ pub fn run_with_cancel(
         }
     })?;
     Ok(report)
+}
+
+/// One transition of the paper's cases on `base` with configuration `cfg`: a failed
+/// solve is an error, a boundary trim outside Table 2 a measured "no transition".
+fn solve_case(
+    base: &Vehicle,
+    cfg: HldConfig,
+    dir: Direction,
+    w: Weights,
+    nodes: usize,
+    cancel: Option<&AtomicBool>,
+) -> Result<(Vehicle, TransitionResult), SolveFailure> {
+    let v = base.clone().with_hld(cfg);
+    let r = solve_transition_with_cancel(
+        &v,
+        TransitionSettings {
+            direction: dir,
+            weights: w,
+            nodes,
+            ..Default::default()
+        },
+        SqpSettings::default(),
+        &mut |_| {},
+        cancel,
+    )
+    .map_err(|e| match e {
+        // a result, not a failure: no feasible transition starts or ends there
+        e @ TransitionError::InfeasibleBoundary { .. } => SolveFailure::NoTransition(err(e)),
+        e => SolveFailure::Failed(err(e)),
+    })?;
+    if !r.status.success() {
+        return Err(SolveFailure::Failed(format!(
+            "{dir:?} {cfg}: SQP {}",
+            r.status.name()
+        )));
+    }
+    Ok((v, r))
+}
+
+/// The flat inbound of each configuration (Fig. 6), in [`HldConfig::ALL`]'s order: the
+/// four solves are independent, so they run on two threads.
+fn solve_flat_four(
+    base: &Vehicle,
+    nodes: usize,
+    cancel: Option<&AtomicBool>,
+) -> Vec<Result<(Vehicle, TransitionResult), SolveFailure>> {
+    std::thread::scope(|sc| {
+        let hs: Vec<_> = HldConfig::ALL
+            .chunks(2)
+            .map(|ch| {
+                sc.spawn(move || {
+                    ch.iter()
+                        .map(|c| {
+                            solve_case(base, *c, Direction::Inbound, Weights::FLAT, nodes, cancel)
+                        })
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        hs.into_iter()
+            .flat_map(|h| {
+                h.join().unwrap_or_else(|_| {
+                    vec![
+                        Err(SolveFailure::Failed("solver thread panicked".into())),
+                        Err(SolveFailure::Failed("solver thread panicked".into())),
+                    ]
+                })
+            })
+            .collect()
+    })
+}
+
+/// The eight findings judged on `base` (another model set of the run's vehicle): the
+/// four trim grids and the transitions they need, with the run's grid and node
+/// count, no files written. A failed solve leaves its finding `failed`; the first
+/// grid error stops the comparison.
+fn findings_with(
+    base: &Vehicle,
+    gs: &GridSettings,
+    nodes: usize,
+    cancel: Option<&AtomicBool>,
+) -> Result<Vec<crate::Finding>, String> {
+    let mut grids = Vec::new();
+    for cfg in HldConfig::ALL {
+        let ctl = tailsit_trim::RunControl {
+            progress: &|_| {},
+            cancel,
+        };
+        let g = TrimGrid::solve_with_control(&base.clone().with_hld(cfg), gs, ctl).map_err(err)?;
+        grids.push(Some(g));
+    }
+    // a failed solve's message goes to the findings it leaves unjudged
+    let mut failed: [Vec<String>; 3] = Default::default();
+    let mut ok =
+        |r: Result<(Vehicle, TransitionResult), SolveFailure>, what: &str, to: &[usize]| match r {
+            Ok((_, r)) => Some(r),
+            Err(SolveFailure::Failed(e) | SolveFailure::NoTransition(e)) => {
+                for &k in to {
+                    failed[k].push(format!("{what}: {e}"));
+                }
+                None
+            }
+        };
+    let outbound = ok(
+        solve_case(
+            base,
+            HldConfig::None,
+            Direction::Outbound,
+            Weights::FASTEST,
+            nodes,
+            cancel,
+        ),
+        "fastest outbound",
+        &[0],
+    );
+    let inbound = ok(
+        solve_case(
+            base,
+            HldConfig::None,
+            Direction::Inbound,
+            Weights::FASTEST,
+            nodes,
+            cancel,
+        ),
+        "fastest inbound",
+        &[1, 2],
+    );
+    let flat: Vec<Option<Result<TransitionResult, String>>> = solve_flat_four(base, nodes, cancel)
+        .into_iter()
+        .zip(HldConfig::ALL)
+        .map(|(r, cfg)| match r {
+            Ok((_, r)) => Some(Ok(r)),
+            Err(SolveFailure::NoTransition(e)) => Some(Err(e)),
+            Err(SolveFailure::Failed(e)) => {
+                failed[2].push(format!("flat inbound {cfg}: {e}"));
+                None
+            }
+        })
+        .collect();
+    let mut f = evaluate(&grids, outbound.as_ref(), inbound.as_ref(), &flat);
+    for (row, why) in f.iter_mut().skip(5).zip(&failed) {
+        if row.verdict == crate::Verdict::Failed {
+            row.measured = format!("not judged: {}", why.join("; "));
+        }
+    }
+    Ok(f)
 }
 
 fn maps(v: &Vehicle, out: &Path, files: &mut Files) -> Result<(), String> {
