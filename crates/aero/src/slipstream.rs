@@ -48,17 +48,22 @@ pub fn crossflow_offset_m<T: Real>(radius_m: f64, s_m: f64, u_p_m_s: T, w_m_s: T
 
 /// Fraction of a stream tube's diameter that a flat surface crosses when the tube's
 /// centre is `offset_m` above or below it: the chord of the circle at that height,
-/// `sqrt(1 - (2 offset/d)^2)`, rounded off at the edge (width 0.05 d) so that it falls
-/// smoothly to zero.
+/// `sqrt(x)` with `x = 1 - (2 offset/d)^2`, rounded off at the edge so that it falls to
+/// zero with zero slope: `x^2 / (x + c)^1.5`, normalised to 1 at the centre, `c = 0.03`
+/// (within 0.013 of the exact chord at half the radius; the rounding acts over the
+/// outer ~1.5 % of the radius). The slope is continuous where the surface leaves the
+/// tube (the earlier `sqrt(x + e^2) - e` had a jump of the slope there, a kink the SQP's
+/// Newton steps see as the tail leaves the stream).
 #[inline]
 pub fn immersed_span_fraction<T: Real>(offset_m: T, diameter_m: T) -> T {
     if !(diameter_m.val() > 0.0) {
         return T::cst(0.0);
     }
+    const C: f64 = 0.03;
     let r = (offset_m * 2.0).div_r(diameter_m);
-    let e = 0.05;
     let x = (-(r * r) + 1.0).max_r(T::cst(0.0));
-    (((x + e * e).sqrt() - e) / ((1.0f64 + e * e).sqrt() - e)).clamp_r(0.0, 1.0)
+    let norm = (1.0f64 + C).powf(1.5);
+    ((x * x) / ((x + C) * (x + C).sqrt()) * norm).clamp_r(0.0, 1.0)
 }
 
 /// Slipstream state at one station behind a propeller.
@@ -121,7 +126,7 @@ mod tests {
         assert!(up(1.0) < 0.0 && up(3.0) < up(1.0));
         // an exact circle chord away from the edge, zero beyond it, monotone
         let f: f64 = immersed_span_fraction(0.07, 0.28);
-        assert!((f - (1.0f64 - 0.25).sqrt()).abs() < 0.03, "{f}");
+        assert!((f - (1.0f64 - 0.25).sqrt()).abs() < 0.013, "{f}");
         assert_eq!(immersed_span_fraction(0.2f64, 0.28), 0.0);
         let mut prev = 2.0;
         for i in 0..=100 {
@@ -129,6 +134,17 @@ mod tests {
             assert!(v <= prev + 1e-12);
             prev = v;
         }
+        // the slope is continuous where the surface leaves the tube: it falls to zero
+        // from inside (a dual number's slope at the edge)
+        use crate::real::{gradient, DualSVec64};
+        let slope = |off: f64| {
+            let v =
+                immersed_span_fraction(DualSVec64::<1>::from_re(off).derivative(0), 0.28.into());
+            gradient(&v)[0]
+        };
+        assert!(slope(0.1399).abs() < 10.0, "{}", slope(0.1399));
+        assert!(slope(0.13999999).abs() < 1e-3, "{}", slope(0.13999999));
+        assert_eq!(slope(0.1401), 0.0);
         // high incidence at low speed: the tail (0.7 m behind) is out of the stream
         let off: f64 = crossflow_offset_m(r, s, 2.0, 6.0, 5.0);
         assert!(immersed_span_fraction(off, 0.25) < 0.05, "{off}");
