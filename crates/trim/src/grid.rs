@@ -7,7 +7,7 @@
 //! warm starts from its neighbour (a secant predictor from the last two); a failed
 //! point is retried from the spine point and from the default guess, and past two
 //! failures in a row the march probes for trims on branches continuation cannot
-//! reach (see [`PROBES_DEG`]), whose finds fill passes spread along the row. Every
+//! reach (the `PROBES_DEG` guesses), whose finds fill passes spread along the row. Every
 //! row depends only on the spine, never on the scheduling of other rows, so the
 //! output is bit-identical on 1 and N threads.
 use crate::constraints::{ConstraintKind, Margins};
