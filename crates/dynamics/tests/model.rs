@@ -201,14 +201,20 @@ fn metamodel_and_bemt_agree_on_the_vehicle() {
     assert!((dm.z_force_n - db.z_force_n).abs() < 0.3);
 }
 
-#[test]
-fn skewed_slipstream_leaves_the_wing_at_high_incidence_and_not_at_zero() {
+/// The reference vehicle with the slipstream carried by the crossflow (and nothing
+/// else changed).
+fn skewed_vehicle() -> Vehicle {
     use tailsit_aero::slipstream::SlipstreamPath;
     use tailsit_dynamics::spec::VehicleSpec;
     let path = reference_vehicle_path();
     let mut spec = VehicleSpec::from_file(&path).unwrap();
     spec.propulsion.slipstream = SlipstreamPath::Skewed;
-    let skewed = Vehicle::build(spec, &path).unwrap();
+    Vehicle::build(spec, &path).unwrap()
+}
+
+#[test]
+fn skewed_slipstream_leaves_the_wing_at_high_incidence_and_not_at_zero() {
+    let skewed = skewed_vehicle();
     let straight = vehicle();
     let u = Control::new(0.0, 7.0);
     let frac = |v: &Vehicle, speed: f64, alpha_deg: f64| {
@@ -241,12 +247,7 @@ fn skewed_slipstream_leaves_the_wing_at_high_incidence_and_not_at_zero() {
 
 #[test]
 fn skewed_slipstream_leaves_the_tail_before_the_wing() {
-    use tailsit_aero::slipstream::SlipstreamPath;
-    use tailsit_dynamics::spec::VehicleSpec;
-    let path = reference_vehicle_path();
-    let mut spec = VehicleSpec::from_file(&path).unwrap();
-    spec.propulsion.slipstream = SlipstreamPath::Skewed;
-    let skewed = Vehicle::build(spec, &path).unwrap();
+    let skewed = skewed_vehicle();
     let straight = vehicle();
     let u = Control::new(0.0, 7.0);
     let fracs = |v: &Vehicle, speed: f64, alpha_deg: f64| {
