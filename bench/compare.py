@@ -64,6 +64,37 @@ def scipy_grid(vehicle, v_step=0.25, g_step=1.0):
     return converged, len(vs) * len(gs)
 
 
+def ipopt_problem(nlp, on_iteration=None):
+    """A cyipopt problem of a `tailsit.TransitionNlp`: exact gradient, sparse Jacobian
+    and Hessian of the Lagrangian, equalities `c = 0` and inequalities `g >= 0` as
+    constraint bounds, infinite variable bounds as +-1e20. Options are the caller's."""
+    import cyipopt
+
+    rows, cols = nlp.jacobian_structure()
+    hrows, hcols = nlp.hessian_structure()
+    lo, hi = nlp.bounds()
+
+    class P:
+        def intermediate(self, *args):
+            if on_iteration is not None:
+                on_iteration()
+
+        def objective(self, x): return nlp.objective(x)
+        def gradient(self, x): return nlp.gradient(x)
+        def constraints(self, x): return np.concatenate(nlp.constraints(x))
+        def jacobian(self, x): return nlp.jacobian_values(x)
+        def jacobianstructure(self): return (rows, cols)
+        def hessianstructure(self): return (hrows, hcols)
+        def hessian(self, x, lagrange, obj_factor): return nlp.hessian_values(x, lagrange, obj_factor)
+
+    m = nlp.m_eq + nlp.m_ineq
+    cl = np.zeros(m)
+    cu = np.concatenate([np.zeros(nlp.m_eq), np.full(nlp.m_ineq, 1e20)])
+    lb = np.where(np.isfinite(lo), lo, -1e20)
+    ub = np.where(np.isfinite(hi), hi, 1e20)
+    return cyipopt.Problem(n=nlp.n, m=m, problem_obj=P(), lb=lb, ub=ub, cl=cl, cu=cu)
+
+
 def nlp_solvers(nlp):
     rows, cols = nlp.jacobian_structure()
     me = nlp.m_eq
@@ -90,30 +121,14 @@ def nlp_solvers(nlp):
         r = so.minimize(nlp.objective, nlp.initial_guess(), jac=nlp.gradient, bounds=list(zip(lo, hi)), constraints=cons, method="SLSQP", callback=stop_at_limit, options={"maxiter": 1000, "ftol": 1e-9})
         return r.x, r.nit, bool(r.success)
 
-    hrows, hcols = nlp.hessian_structure()
 
     def ipopt(exact_hessian=False):
-        import cyipopt
-
         count = {"it": 0}
 
-        class P:
-            def intermediate(self, *args):
-                count["it"] += 1
+        def on_iteration():
+            count["it"] += 1
 
-            def objective(self, x): return nlp.objective(x)
-            def gradient(self, x): return nlp.gradient(x)
-            def constraints(self, x): return np.concatenate(nlp.constraints(x))
-            def jacobian(self, x): return nlp.jacobian_values(x)
-            def jacobianstructure(self): return (rows, cols)
-            def hessianstructure(self): return (hrows, hcols)
-            def hessian(self, x, lagrange, obj_factor): return nlp.hessian_values(x, lagrange, obj_factor)
-
-        cl = np.concatenate([np.zeros(nlp.m_eq), np.zeros(nlp.m_ineq)])
-        cu = np.concatenate([np.zeros(nlp.m_eq), np.full(nlp.m_ineq, 1e20)])
-        lb = np.where(np.isfinite(lo), lo, -1e20)
-        ub = np.where(np.isfinite(hi), hi, 1e20)
-        p = cyipopt.Problem(n=nlp.n, m=nlp.m_eq + nlp.m_ineq, problem_obj=P(), lb=lb, ub=ub, cl=cl, cu=cu)
+        p = ipopt_problem(nlp, on_iteration)
         p.add_option("hessian_approximation", "exact" if exact_hessian else "limited-memory")
         p.add_option("tol", 1e-6)
         p.add_option("max_iter", 3000)

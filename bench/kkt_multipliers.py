@@ -16,6 +16,7 @@ import argparse
 import numpy as np
 
 import tailsit
+from compare import ipopt_problem  # the one IPOPT set-up of the benches
 
 CASES = [("none", "outbound", "fastest"), ("none", "inbound", "fastest"),
          ("none", "inbound", "flat"), ("slats", "inbound", "flat"),
@@ -49,31 +50,12 @@ def ls_multipliers(nlp, x, tol=1e-6):
 
 
 def ipopt_from(nlp, x0):
-    import cyipopt
-    rows, cols = nlp.jacobian_structure()
-    hrows, hcols = nlp.hessian_structure()
-    lo, hi = nlp.bounds()
-
-    class P:
-        def objective(self, x): return nlp.objective(x)
-        def gradient(self, x): return nlp.gradient(x)
-        def constraints(self, x): return np.concatenate(nlp.constraints(x))
-        def jacobian(self, x): return nlp.jacobian_values(x)
-        def jacobianstructure(self): return (rows, cols)
-        def hessianstructure(self): return (hrows, hcols)
-        def hessian(self, x, lagrange, obj_factor): return nlp.hessian_values(x, lagrange, obj_factor)
-
-    m = nlp.m_eq + nlp.m_ineq
-    cl = np.zeros(m)
-    cu = np.concatenate([np.zeros(nlp.m_eq), np.full(nlp.m_ineq, 1e20)])
-    p = cyipopt.Problem(n=nlp.n, m=m, problem_obj=P(), lb=np.where(np.isfinite(lo), lo, -1e20),
-                        ub=np.where(np.isfinite(hi), hi, 1e20), cl=cl, cu=cu)
+    p = ipopt_problem(nlp)
     for k, v in [("tol", 1e-8), ("max_iter", 500), ("print_level", 0), ("bound_push", 1e-10),
                  ("bound_frac", 1e-10), ("mu_init", 1e-9)]:
         p.add_option(k, v)
-    x, info = p.solve(np.asarray(x0))
     # cyipopt's constraint multipliers carry the sign of L = f + g' lambda
-    return x, info
+    return p.solve(np.asarray(x0))
 
 
 def main():
