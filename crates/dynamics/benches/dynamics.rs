@@ -57,6 +57,24 @@ fn benches(c: &mut Criterion) {
     c.bench_function("derivative_hessians_metamodel", |b| {
         b.iter(|| black_box(meta.derivative_dual2(black_box(&xs), black_box(&us))))
     });
+    // the same without the six-direction chain-rule lift (the build-up in twelve)
+    c.bench_function("derivative_hessians_direct_metamodel", |b| {
+        b.iter(|| black_box(meta.derivative_generic(black_box(&xs), black_box(&us))))
+    });
+    // inputs with Hessians of their own, as at RK4's second to fourth stages
+    let p: [Dual2; 12] = std::array::from_fn(|k| Dual2::from_re(0.0).derivative(k));
+    let curve = |v: f64, i: usize| {
+        let mut d = Dual2::from_re(v);
+        for k in 0..12 {
+            d += p[k] * (0.1 * (i + k) as f64) + p[k] * p[(k + i) % 12] * 0.01;
+        }
+        d
+    };
+    let xc: [Dual2; 7] = std::array::from_fn(|i| curve(x.0[i], i));
+    let uc: [Dual2; 2] = std::array::from_fn(|i| curve(u.0[i], 7 + i));
+    c.bench_function("derivative_hessians_stage_metamodel", |b| {
+        b.iter(|| black_box(meta.derivative_dual2(black_box(&xc), black_box(&uc))))
+    });
     let hover = State::new(0.0, 0.0, 1.37, 0.0, 0.0, 0.0, 534.0);
     let sched = ControlSchedule::constant(Control::new(0.0277, 5.877));
     c.bench_function("simulate_10s_1ms_metamodel", |b| {

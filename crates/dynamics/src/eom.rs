@@ -22,11 +22,16 @@ impl Vehicle {
     /// [`State`] and [`Control`]).
     pub fn derivative_generic<T: Real>(&self, x: &[T; 7], u: &[T; 2]) -> ([T; 7], Diagnostics<T>) {
         let d = self.forces_generic(x, u);
+        (self.eom(x, &d), d)
+    }
+
+    /// Equations (1)-(7) given the forces and moments of the build-up.
+    fn eom<T: Real>(&self, x: &[T; 7], d: &Diagnostics<T>) -> [T; 7] {
         let s = &self.spec;
         let (m, g) = (s.mass.mass_kg, s.environment.g_m_s2);
         let (uu, ww, th, q) = (x[0], x[1], x[2], x[3]);
         let (st, ct) = th.sin_cos();
-        let xd = [
+        [
             -(q * ww) - st * g + d.x_force_n / m,
             q * uu + ct * g + d.z_force_n / (m + self.virtual_mass_kg),
             q,
@@ -34,8 +39,81 @@ impl Vehicle {
             uu * ct + ww * st,
             uu * st - ww * ct,
             (d.motor_torque_nm - d.prop_torque_nm) / s.propulsion.motor.inertia_kg_m2,
+        ]
+    }
+
+    /// [`Vehicle::derivative_generic`] in [`Dual2`], by the chain rule through the
+    /// force build-up's own inputs.
+    ///
+    /// The forces and moments depend on six of the nine inputs only, `(U, W, Q, omega,
+    /// delta_e, delta_thr)` (pitch attitude and position enter the equations of motion,
+    /// not the build-up). The build-up is therefore evaluated once in a second-order
+    /// dual over those six directions, and each result `f(z)` is carried to the
+    /// caller's [`NDIR`](crate::model::NDIR) directions by the exact second-order chain
+    /// rule, `grad f = G g`, `hess f = G H G' + sum_j g_j hess z_j`, with `G` the
+    /// inputs' gradients, `g` and `H` the six-direction gradient and Hessian. Same
+    /// numbers as evaluating the build-up in [`Dual2`] directly (to round-off: the
+    /// test `lifted_hessians_equal_direct_ones`), at about a third of the cost, since
+    /// a six-direction dual carries 43 numbers against 157.
+    fn derivative_dual2_lifted(
+        &self,
+        x: &[Dual2; 7],
+        u: &[Dual2; 2],
+    ) -> ([Dual2; 7], Diagnostics<Dual2>) {
+        use tailsit_aero::real::gradient_hessian;
+        type D6 = num_dual::Dual2SVec64<6>;
+        const N: usize = crate::model::NDIR;
+        let z = [&x[0], &x[1], &x[3], &x[6], &u[0], &u[1]];
+        let seed = |v: &Dual2, dir: usize| D6::from_re(v.re).derivative(dir);
+        let c = |v: &Dual2| D6::from_re(v.re);
+        let x6 = [
+            seed(&x[0], 0),
+            seed(&x[1], 1),
+            c(&x[2]),
+            seed(&x[3], 2),
+            c(&x[4]),
+            c(&x[5]),
+            seed(&x[6], 3),
         ];
-        (xd, d)
+        let u6 = [seed(&u[0], 4), seed(&u[1], 5)];
+        let d6 = self.forces_generic(&x6, &u6);
+        // the inputs' gradients (columns of G) and Hessians
+        let mut gz = nalgebra::SMatrix::<f64, N, 6>::zeros();
+        let mut hz: [Option<nalgebra::SMatrix<f64, N, N>>; 6] = [None; 6];
+        for (j, v) in z.iter().enumerate() {
+            if let Some(m) = &v.v1.0 {
+                gz.set_column(
+                    j,
+                    &nalgebra::SVector::<f64, N>::from_column_slice(m.as_slice()),
+                );
+            }
+            if let Some(m) = &v.v2.0 {
+                hz[j] = Some(nalgebra::SMatrix::from_column_slice(m.as_slice()));
+            }
+        }
+        let lift = |f: &D6| -> Dual2 {
+            if f.v1.0.is_none() && f.v2.0.is_none() {
+                return Dual2::from_re(f.re);
+            }
+            let (g, h) = gradient_hessian(f);
+            let v1 = gz * g;
+            let gh = gz * h;
+            let mut v2 = gh * gz.transpose();
+            for (j, hj) in hz.iter().enumerate() {
+                if let Some(hj) = hj {
+                    if g[j] != 0.0 {
+                        v2 += hj * g[j];
+                    }
+                }
+            }
+            Dual2::new(
+                f.re,
+                num_dual::Derivative::some(num_dual_na::SMatrix::from_column_slice(v1.as_slice())),
+                num_dual::Derivative::some(num_dual_na::SMatrix::from_column_slice(v2.as_slice())),
+            )
+        };
+        let d = d6.map(lift);
+        (self.eom(x, &d), d)
     }
 }
 
@@ -54,7 +132,7 @@ impl Dynamics for Vehicle {
     }
 
     fn derivative_dual2(&self, x: &[Dual2; 7], u: &[Dual2; 2]) -> ([Dual2; 7], Diagnostics<Dual2>) {
-        self.derivative_generic(x, u)
+        self.derivative_dual2_lifted(x, u)
     }
 
     fn limits(&self) -> FlightLimits {

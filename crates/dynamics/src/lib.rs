@@ -42,7 +42,11 @@
 //! value alone 1.2 us; first derivatives along four directions (the trim's unknowns)
 //! 3.2 us; the full 7 x 7 and 7 x 2 Jacobians with every diagnostic's gradient (12
 //! directions carried) 6.8 us, against 10.4 us for the nine extra evaluations of
-//! forward differences; gradients and Hessians over 12 directions 145 us. The values
+//! forward differences; gradients and Hessians over 12 directions 145 us in that
+//! session, and, measured alternately in a later (slower) phase of the machine, 323 us
+//! evaluated directly in twelve directions against 80 us (92 us with curved inputs, as
+//! at RK4's later stages) through the force build-up's six inputs and the
+//! second-order chain rule ([`Dynamics::derivative_dual2`]'s method). The values
 //! of a first-order dual evaluation are those of the plain one bit for bit with the
 //! metamodel propeller (the helpers of [`tailsit_aero::real`] keep division, `atan2`
 //! and `hypot` correctly rounded; the direct BEMT evaluates all azimuths when carrying

@@ -347,3 +347,76 @@ fn hessians_match_differences_of_the_exact_gradient_and_are_symmetric() {
         eprintln!("{label}: Hessians, worst relative error {worst_all:.2e}");
     }
 }
+
+/// Inputs that are nonlinear functions of twelve parameters, as inside an RK4 stage
+/// (each input with a gradient over every direction and a nonzero Hessian).
+fn curved_inputs(z: &[f64; 9], s: u64) -> ([Dual2; 7], [Dual2; 2]) {
+    let mut seed = s;
+    let mut rnd = move || {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5
+    };
+    let p: [Dual2; 12] = std::array::from_fn(|k| Dual2::from_re(0.0).derivative(k));
+    let mut input = |i: usize| {
+        let mut v = Dual2::from_re(z[i]);
+        for k in 0..12 {
+            v += p[k] * rnd() + p[k] * p[(k + i) % 12] * (0.3 * rnd());
+        }
+        v
+    };
+    let x: [Dual2; 7] = std::array::from_fn(&mut input);
+    let u: [Dual2; 2] = [input(7), input(8)];
+    (x, u)
+}
+
+#[test]
+fn lifted_hessians_equal_direct_ones() {
+    // `derivative_dual2` evaluates the force build-up in six directions and carries it
+    // to the caller's twelve by the chain rule; the direct evaluation in twelve
+    // directions (`derivative_generic::<Dual2>`) is the independent reference
+    for (label, v) in [
+        (
+            "metamodel, flaps+slats",
+            Vehicle::reference(HldConfig::FlapsSlats).unwrap(),
+        ),
+        (
+            "bemt, clean",
+            Vehicle::reference(HldConfig::None)
+                .unwrap()
+                .with_propeller_model(PropellerModelKind::Bemt)
+                .unwrap(),
+        ),
+    ] {
+        let mut worst: f64 = 0.0;
+        for (k, (name, x, u)) in cases().into_iter().enumerate() {
+            let z: [f64; 9] = std::array::from_fn(|i| if i < 7 { x[i] } else { u[i - 7] });
+            let (xs, us) = curved_inputs(&z, 7 + k as u64);
+            let (fl, dl) = v.derivative_dual2(&xs, &us);
+            let (fd, dd) = v.derivative_generic::<Dual2>(&xs, &us);
+            let mut pairs: Vec<(Dual2, Dual2)> = fl.iter().copied().zip(fd).collect();
+            pairs.push((dl.alpha_wing_immersed_rad, dd.alpha_wing_immersed_rad));
+            pairs.push((dl.alpha_tail_rad, dd.alpha_tail_rad));
+            pairs.push((dl.thrust_n, dd.thrust_n));
+            pairs.push((dl.tail_immersed_fraction, dd.tail_immersed_fraction));
+            for (i, (a, b)) in pairs.iter().enumerate() {
+                let (ga, ha) = gradient_hessian(a);
+                let (gb, hb) = gradient_hessian(b);
+                let scale_g = gb.amax().max(1e-12);
+                let scale_h = hb.amax().max(1e-12);
+                let e = ((ga - gb).amax() / scale_g).max((ha - hb).amax() / scale_h);
+                assert!(
+                    (a.val() - b.val()).abs() <= 1e-14 * b.val().abs().max(1.0),
+                    "{label} {name}: value {i} differs"
+                );
+                assert!(
+                    e <= 1e-11,
+                    "{label} {name}: output {i}, lifted and direct derivatives differ by {e:.2e}"
+                );
+                worst = worst.max(e);
+            }
+        }
+        println!("{label}: lifted against direct second-order duals, worst {worst:.1e}");
+    }
+}
