@@ -392,3 +392,147 @@ impl QpSubproblem {
         out
     }
 }
+
+/// `(n, m_eq, m_ineq, Hessian pattern, Jacobian pattern)`.
+type FullQpParts = (
+    usize,
+    usize,
+    usize,
+    Vec<(usize, usize)>,
+    Vec<(usize, usize)>,
+);
+
+/// The SQP's QP with its box trust region, built so that the trust region costs rows
+/// only where it binds.
+///
+/// Every variable's step is limited to the trust radius, but most of the transition's
+/// variables (speeds, pitch rate, position, control rates) have no bounds of their own,
+/// and a trust-region row for each doubles the QP's inequality rows (at 80 nodes 1 120
+/// of 2 921) and, measured, more than doubles Clarabel's time per QP. So the QP is
+/// first solved with box rows only for the variables with a finite bound (the
+/// *reduced* QP, where those rows carry the trust region too); if its step stays
+/// within the trust region in every other variable, it is the solution of the full QP
+/// as well (the QP is convex, and the omitted rows are inactive there), and is
+/// returned. Otherwise the full QP, with a box row for every variable, is solved.
+/// An infeasible reduced QP means an infeasible full one (it has fewer constraints).
+pub struct TrustRegionQp {
+    reduced: QpSubproblem,
+    full: Option<QpSubproblem>,
+    /// what the full QP is built from, on first need
+    parts: FullQpParts,
+    /// variables without a finite lower / upper bound (no row in the reduced QP)
+    free_lo: Vec<usize>,
+    free_hi: Vec<usize>,
+    /// how many QPs were solved, and how many of them needed the full QP
+    pub counts: (usize, usize),
+}
+
+impl std::fmt::Debug for TrustRegionQp {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "TrustRegionQp({:?}, {} free variables)",
+            self.reduced,
+            self.free_lo.len()
+        )
+    }
+}
+
+impl TrustRegionQp {
+    /// `lo` and `hi` are the variables' own bounds (infinite where there is none).
+    pub fn new(
+        n: usize,
+        me: usize,
+        mi: usize,
+        hess: &[(usize, usize)],
+        jac: &[(usize, usize)],
+        lo: &[f64],
+        hi: &[f64],
+    ) -> Self {
+        let lo_idx: Vec<usize> = (0..n).filter(|&i| lo[i].is_finite()).collect();
+        let hi_idx: Vec<usize> = (0..n).filter(|&i| hi[i].is_finite()).collect();
+        let free_lo = (0..n).filter(|&i| !lo[i].is_finite()).collect();
+        let free_hi = (0..n).filter(|&i| !hi[i].is_finite()).collect();
+        TrustRegionQp {
+            reduced: QpSubproblem::new(n, me, mi, hess, jac, lo_idx, hi_idx),
+            full: None,
+            parts: (n, me, mi, hess.to_vec(), jac.to_vec()),
+            free_lo,
+            free_hi,
+            counts: (0, 0),
+        }
+    }
+
+    /// Time in Clarabel, s (both QPs).
+    pub fn time_s(&self) -> f64 {
+        self.reduced.time_s + self.full.as_ref().map_or(0.0, |f| f.time_s)
+    }
+
+    /// Solves the QP with the box `d_lo <= d <= d_hi` on every variable (the bounds and
+    /// the trust region): see the type's docs.
+    #[allow(clippy::too_many_arguments)]
+    pub fn solve(
+        &mut self,
+        hess_vals: &[f64],
+        grad: &[f64],
+        jac_vals: &[f64],
+        c_eq: &[f64],
+        g_ineq: &[f64],
+        d_lo: &[f64],
+        d_hi: &[f64],
+    ) -> QpSolution {
+        self.counts.0 += 1;
+        let sol = self
+            .reduced
+            .solve(hess_vals, grad, jac_vals, c_eq, g_ineq, d_lo, d_hi);
+        // a step within the box to the QP's own tolerance
+        let slack = |w: f64| 1e-7 * w.abs().max(1.0);
+        let inside = self
+            .free_lo
+            .iter()
+            .all(|&i| sol.d[i] >= d_lo[i] - slack(d_lo[i]))
+            && self
+                .free_hi
+                .iter()
+                .all(|&i| sol.d[i] <= d_hi[i] + slack(d_hi[i]));
+        match sol.status {
+            QpStatus::Infeasible => return sol,
+            QpStatus::Solved | QpStatus::Inaccurate if inside => return sol,
+            _ => {}
+        }
+        self.counts.1 += 1;
+        let full = self.full.get_or_insert_with(|| {
+            let (n, me, mi, hess, jac) = &self.parts;
+            QpSubproblem::new(
+                *n,
+                *me,
+                *mi,
+                hess,
+                jac,
+                (0..*n).collect(),
+                (0..*n).collect(),
+            )
+        });
+        full.solve(hess_vals, grad, jac_vals, c_eq, g_ineq, d_lo, d_hi)
+    }
+
+    /// [`QpSubproblem::solve_elastic`] (its own rows for every variable's box).
+    #[allow(clippy::too_many_arguments)]
+    pub fn solve_elastic(
+        &mut self,
+        hess: &[(usize, usize)],
+        hess_vals: &[f64],
+        grad: &[f64],
+        jac: &[(usize, usize)],
+        jac_vals: &[f64],
+        c_eq: &[f64],
+        g_ineq: &[f64],
+        d_lo: &[f64],
+        d_hi: &[f64],
+        nu: f64,
+    ) -> QpSolution {
+        self.reduced.solve_elastic(
+            hess, hess_vals, grad, jac, jac_vals, c_eq, g_ineq, d_lo, d_hi, nu,
+        )
+    }
+}

@@ -25,7 +25,7 @@
 //! * Written as init / step / terminate over a state struct, driven by a loop that
 //!   calls an observer after every iteration (progress output, logging).
 use crate::nlp::Nlp;
-use crate::qp::{QpStatus, QpSubproblem};
+use crate::qp::{QpStatus, TrustRegionQp};
 use serde::{Deserialize, Serialize};
 
 /// SQP settings.
@@ -472,7 +472,7 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
     /// Whether `s` is a stationary point of the l1 infeasibility: the linearised
     /// violation cannot be reduced by 0.1 % within a wide box (the elastic QP with a
     /// vanishing Hessian and no objective, i.e. its linear programme).
-    fn infeasibility_stationary(&self, qp: &mut QpSubproblem, s: &State) -> bool {
+    fn infeasibility_stationary(&self, qp: &mut TrustRegionQp, s: &State) -> bool {
         let (n, me) = (s.x.len(), s.ceq.len());
         let w_lo: Vec<f64> = (0..n).map(|i| (self.lo[i] - s.x[i]).max(-1e3)).collect();
         let w_hi: Vec<f64> = (0..n).map(|i| (self.hi[i] - s.x[i]).min(1e3)).collect();
@@ -603,16 +603,14 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
             x0[i] = x0[i].clamp(self.lo[i], self.hi[i]);
         }
         let mut s = self.evaluate(x0);
-        let lo_idx: Vec<usize> = (0..n).collect();
-        let hi_idx: Vec<usize> = (0..n).collect();
-        let mut qp = QpSubproblem::new(
+        let mut qp = TrustRegionQp::new(
             n,
             me,
             mi,
             &self.hess_entries,
             &self.structure,
-            lo_idx,
-            hi_idx,
+            &self.lo,
+            &self.hi,
         );
         let mut nu = 1.0f64;
         let mut filter: Vec<(f64, f64)> = Vec::new();
@@ -1024,7 +1022,7 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
             status,
             iterations,
             kkt,
-            qp.time_s,
+            qp.time_s(),
             (self.eval_time, self.hess_time),
         )
     }
