@@ -38,6 +38,18 @@ fn benches(c: &mut Criterion) {
         b.iter(|| black_box(meta.jacobians(black_box(&x), black_box(&u))))
     });
     {
+        // the same first derivatives without the six-direction chain-rule lift
+        use tailsit_dynamics::Dual1;
+        let x1: [Dual1; 7] = std::array::from_fn(|i| Dual1::from_re(x.0[i]).derivative(i));
+        let u1: [Dual1; 2] = std::array::from_fn(|i| Dual1::from_re(u.0[i]).derivative(7 + i));
+        c.bench_function("derivative_dual_direct_metamodel", |b| {
+            b.iter(|| black_box(meta.derivative_generic(black_box(&x1), black_box(&u1))))
+        });
+        c.bench_function("derivative_dual_metamodel", |b| {
+            b.iter(|| black_box(meta.derivative_dual(black_box(&x1), black_box(&u1))))
+        });
+    }
+    {
         use tailsit_aero::real::DualSVec64;
         let x4: [DualSVec64<4>; 7] = std::array::from_fn(|i| {
             let d = DualSVec64::<4>::from_re(x.0[i]);

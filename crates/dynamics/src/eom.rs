@@ -42,6 +42,49 @@ impl Vehicle {
         ]
     }
 
+    /// [`Vehicle::derivative_generic`] in [`Dual1`], by the chain rule through the
+    /// force build-up's six inputs (as [`Vehicle::derivative_dual2_lifted`], first
+    /// order: `grad f = G g`).
+    fn derivative_dual_lifted(
+        &self,
+        x: &[Dual1; 7],
+        u: &[Dual1; 2],
+    ) -> ([Dual1; 7], Diagnostics<Dual1>) {
+        use tailsit_aero::real::gradient;
+        type D6 = num_dual::DualSVec64<6>;
+        const N: usize = crate::model::NDIR;
+        let z = [&x[0], &x[1], &x[3], &x[6], &u[0], &u[1]];
+        let seed = |v: &Dual1, dir: usize| D6::from_re(v.re).derivative(dir);
+        let c = |v: &Dual1| D6::from_re(v.re);
+        let x6 = [
+            seed(&x[0], 0),
+            seed(&x[1], 1),
+            c(&x[2]),
+            seed(&x[3], 2),
+            c(&x[4]),
+            c(&x[5]),
+            seed(&x[6], 3),
+        ];
+        let u6 = [seed(&u[0], 4), seed(&u[1], 5)];
+        let d6 = self.forces_generic(&x6, &u6);
+        let mut gz = nalgebra::SMatrix::<f64, N, 6>::zeros();
+        for (j, v) in z.iter().enumerate() {
+            gz.set_column(j, &gradient(v));
+        }
+        let lift = |f: &D6| -> Dual1 {
+            if f.eps.0.is_none() {
+                return Dual1::from_re(f.re);
+            }
+            let v = gz * gradient(f);
+            Dual1::new(
+                f.re,
+                num_dual::Derivative::some(num_dual_na::SVector::from_column_slice(v.as_slice())),
+            )
+        };
+        let d = d6.map(lift);
+        (self.eom(x, &d), d)
+    }
+
     /// [`Vehicle::derivative_generic`] in [`Dual2`], by the chain rule through the
     /// force build-up's own inputs.
     ///
@@ -124,7 +167,7 @@ impl Dynamics for Vehicle {
     }
 
     fn derivative_dual(&self, x: &[Dual1; 7], u: &[Dual1; 2]) -> ([Dual1; 7], Diagnostics<Dual1>) {
-        self.derivative_generic(x, u)
+        self.derivative_dual_lifted(x, u)
     }
 
     fn derivative_dual4(&self, x: &[Dual4; 7], u: &[Dual4; 2]) -> ([Dual4; 7], Diagnostics<Dual4>) {

@@ -19,7 +19,7 @@ use nalgebra::SVector;
 use tailsit_aero::real::gradient_hessian;
 use tailsit_aero::{HldConfig, Real};
 use tailsit_dynamics::spec::PropellerModelKind;
-use tailsit_dynamics::{Control, Dual2, Dynamics, State, Vehicle};
+use tailsit_dynamics::{Control, Dual1, Dual2, Dynamics, State, Vehicle};
 
 /// States `(U, W, theta, Q, X, H, omega)` and controls `(delta_e, throttle)` where the
 /// derivatives are checked: named regimes, then deterministic pseudo-random ones.
@@ -372,8 +372,8 @@ fn curved_inputs(z: &[f64; 9], s: u64) -> ([Dual2; 7], [Dual2; 2]) {
 }
 
 #[test]
-fn lifted_hessians_equal_direct_ones() {
-    // `derivative_dual2` evaluates the force build-up in six directions and carries it
+fn lifted_derivatives_equal_direct_ones() {
+    // `derivative_dual` and `derivative_dual2` evaluate the force build-up in six directions and carries it
     // to the caller's twelve by the chain rule; the direct evaluation in twelve
     // directions (`derivative_generic::<Dual2>`) is the independent reference
     for (label, v) in [
@@ -393,6 +393,36 @@ fn lifted_hessians_equal_direct_ones() {
         for (k, (name, x, u)) in cases().into_iter().enumerate() {
             let z: [f64; 9] = std::array::from_fn(|i| if i < 7 { x[i] } else { u[i - 7] });
             let (xs, us) = curved_inputs(&z, 7 + k as u64);
+            // first order: the same inputs' gradients in first-order duals
+            let to1 = |d: &Dual2| {
+                let (g, _) = gradient_hessian(d);
+                let mut o = Dual1::from_re(d.val());
+                for k in 0..12 {
+                    o += Dual1::from_re(0.0).derivative(k) * g[k];
+                }
+                o
+            };
+            let (x1, u1): ([Dual1; 7], [Dual1; 2]) = (xs.map(|d| to1(&d)), us.map(|d| to1(&d)));
+            let (f1l, d1l) = v.derivative_dual(&x1, &u1);
+            let (f1d, d1d) = v.derivative_generic::<Dual1>(&x1, &u1);
+            let mut pairs1: Vec<(Dual1, Dual1)> = f1l.iter().copied().zip(f1d).collect();
+            pairs1.push((d1l.alpha_wing_immersed_rad, d1d.alpha_wing_immersed_rad));
+            pairs1.push((d1l.alpha_tail_rad, d1d.alpha_tail_rad));
+            pairs1.push((d1l.thrust_n, d1d.thrust_n));
+            for (i, (a, b)) in pairs1.iter().enumerate() {
+                let (ga, gb) = (
+                    tailsit_aero::real::gradient(a),
+                    tailsit_aero::real::gradient(b),
+                );
+                let e = (ga - gb).amax() / gb.amax().max(1e-12);
+                // first-order duals give the plain values bit for bit
+                assert_eq!(a.val(), b.val(), "{label} {name}: first-order value {i}");
+                assert!(
+                    e <= 1e-12,
+                    "{label} {name}: first-order output {i} differs by {e:.2e}"
+                );
+                worst = worst.max(e);
+            }
             let (fl, dl) = v.derivative_dual2(&xs, &us);
             let (fd, dd) = v.derivative_generic::<Dual2>(&xs, &us);
             let mut pairs: Vec<(Dual2, Dual2)> = fl.iter().copied().zip(fd).collect();
@@ -417,6 +447,6 @@ fn lifted_hessians_equal_direct_ones() {
                 worst = worst.max(e);
             }
         }
-        println!("{label}: lifted against direct second-order duals, worst {worst:.1e}");
+        println!("{label}: lifted against direct first- and second-order duals, worst {worst:.1e}");
     }
 }
