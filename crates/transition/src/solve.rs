@@ -159,24 +159,37 @@ pub struct StartOutcome {
     pub iterations: usize,
 }
 
-/// The final-time factor of the second trim-family start of a multi-start solve
-/// (`t_f_guess` times this): the flat inbound optima of the paper's cases lie at
-/// 3.5..7 s, on both sides of the 5 s default guess.
+/// The final-time factor of the long trim-family start (`t_f_guess` times this): the
+/// flat inbound optima of the paper's cases lie at 3.5..8.5 s, on both sides of the
+/// 5 s default guess.
 pub const LONG_START_FACTOR: f64 = 1.6;
+
+/// The final-time factor of the short trim-family start: the fastest inbound
+/// transition's optima lie at 2.3..2.5 s, below the default guess.
+pub const SHORT_START_FACTOR: f64 = 0.7;
+
+/// The starts of every solve, as factors of `t_f_guess_s` (the trim-family guess at
+/// each final time): the guess itself, then [`SHORT_START_FACTOR`] and
+/// [`LONG_START_FACTOR`] times it.
+pub const START_FACTORS: [f64; 3] = [1.0, SHORT_START_FACTOR, LONG_START_FACTOR];
 
 /// Solves a transition, calling `observe` after every SQP iteration.
 ///
-/// The initial guess comes from the trim manifold. For the fastest weights that is
-/// the one start. For other weights the reported optimum is the better of two starts,
-/// since these NLPs have several local optima: the trim-family guess at `t_f_guess_s`
-/// (observed) and at [`LONG_START_FACTOR`] times it, solved on two threads; the best
-/// result (a usable status first, then the lowest objective) is returned with both
-/// starts' outcomes in [`TransitionResult::starts`], and the reported iterations and
-/// times are the sums over both solves (CPU time, not wall time). Measured on the flat
-/// inbound cases: clean 43.398 from both, slats 33.061 from both, flaps+slats 21.749
-/// (5 s) and 11.096 (8 s). A third start from the fastest transition's solution (a
-/// homotopy in the weights) was in the set and never won: 43.398, 34.748 and 47.013,
-/// the last two at the 300-iteration limit, while it doubled the slower thread's work.
+/// The transition NLPs have several local optima, so the reported optimum is the
+/// best of a fixed set of starts, the same for every case: the trim-family guess at
+/// the final times of [`START_FACTORS`] (5, 3.5 and 8 s by default), solved in
+/// parallel (the first observed, on this thread); the best result (a usable status
+/// first, then the lowest objective) is returned with every start's outcome in
+/// [`TransitionResult::starts`], and the reported iterations and times are the sums
+/// over the starts (CPU time, not wall time). Measured on the paper's cases at 80
+/// nodes: the fastest outbound reaches 1.408014 from each start; the fastest inbound
+/// 2.4669 (5 s), 2.3961 (3.5 s) and 2.4098 (8 s); flat inbound clean 43.398 from
+/// each; slats 33.061 (5 and 8 s; the 3.5 s start at the iteration limit);
+/// flaps+slats 22.887 (5 s), 11.096 (8 s) and a QP failure (3.5 s). A start from the
+/// fastest transition's solution (a homotopy in the weights) was tried for the flat
+/// weights and never won: 43.398, 34.748 and 47.013, the last two at the
+/// 300-iteration limit. With one start (`START_FACTORS` cut to its first entry by
+/// [`solve_transition_from`]) only the guess is solved.
 pub fn solve_transition<M: Dynamics + Clone + 'static>(
     vehicle: &M,
     settings: TransitionSettings,
@@ -195,26 +208,47 @@ pub fn solve_transition_with_cancel<M: Dynamics + Clone + 'static>(
     observe: &mut dyn FnMut(&IterationInfo),
     cancel: Option<&AtomicBool>,
 ) -> Result<TransitionResult, TransitionError> {
+    solve_transition_from(vehicle, settings, sqp, &START_FACTORS, observe, cancel)
+}
+
+/// [`solve_transition_with_cancel`] over the given start factors (final-time guesses
+/// `t_f_guess_s` times each; the first start is the observed one). One factor gives a
+/// single solve with no start outcomes.
+pub fn solve_transition_from<M: Dynamics + Clone + 'static>(
+    vehicle: &M,
+    settings: TransitionSettings,
+    sqp: SqpSettings,
+    factors: &[f64],
+    observe: &mut dyn FnMut(&IterationInfo),
+    cancel: Option<&AtomicBool>,
+) -> Result<TransitionResult, TransitionError> {
     let nlp = TransitionNlp::new(vehicle, settings)?;
-    let fastest = settings.weights == crate::problem::Weights::FASTEST;
-    if fastest {
+    if factors.len() <= 1 {
         let direct = Sqp::new(&nlp, sqp).with_cancel(cancel).solve(observe);
         return Ok(finish(&nlp, vehicle, direct, Vec::new(), None));
     }
-    let long_settings = TransitionSettings {
-        t_f_guess_s: settings.t_f_guess_s * LONG_START_FACTOR,
-        ..settings
-    };
-    let long_nlp = TransitionNlp::new(vehicle, long_settings)?;
-    // the observed start on this thread, the other on a second one
-    let (direct, long) = std::thread::scope(|sc| {
-        let other = sc.spawn(|| {
-            Sqp::new(&long_nlp, sqp)
-                .with_cancel(cancel)
-                .solve(&mut |_| {})
-        });
+    let others: Vec<(TransitionSettings, TransitionNlp)> = factors[1..]
+        .iter()
+        .map(|f| {
+            let st = TransitionSettings {
+                t_f_guess_s: settings.t_f_guess_s * f,
+                ..settings
+            };
+            TransitionNlp::new(vehicle, st).map(|p| (st, p))
+        })
+        .collect::<Result<_, _>>()?;
+    // the observed start on this thread, each other on a thread of its own
+    let (direct, rest) = std::thread::scope(|sc| {
+        let handles: Vec<_> = others
+            .iter()
+            .map(|(_, p)| sc.spawn(move || Sqp::new(p, sqp).with_cancel(cancel).solve(&mut |_| {})))
+            .collect();
         let direct = Sqp::new(&nlp, sqp).with_cancel(cancel).solve(observe);
-        (direct, other.join().expect("a start's solve panicked"))
+        let rest: Vec<crate::sqp::SqpResult> = handles
+            .into_iter()
+            .map(|h| h.join().expect("a start's solve panicked"))
+            .collect();
+        (direct, rest)
     });
     let outcome = |guess_s: f64, r: &crate::sqp::SqpResult, p: &TransitionNlp| StartOutcome {
         name: format!("trim family, t_f {guess_s} s"),
@@ -223,29 +257,34 @@ pub fn solve_transition_with_cancel<M: Dynamics + Clone + 'static>(
         t_f_s: p.t_f(&r.x),
         iterations: r.iterations,
     };
-    let outcomes = vec![
-        outcome(settings.t_f_guess_s, &direct, &nlp),
-        outcome(long_settings.t_f_guess_s, &long, &long_nlp),
-    ];
-    let interrupted = [&direct, &long]
-        .iter()
+    let mut outcomes = vec![outcome(settings.t_f_guess_s, &direct, &nlp)];
+    for ((st, p), r) in others.iter().zip(&rest) {
+        outcomes.push(outcome(st.t_f_guess_s, r, p));
+    }
+    let interrupted = std::iter::once(&direct)
+        .chain(&rest)
         .any(|r| r.status == SqpStatus::Interrupted);
     let better = |a: &crate::sqp::SqpResult, b: &crate::sqp::SqpResult| {
         (a.status.success() && !b.status.success())
             || (a.status.success() == b.status.success() && a.objective < b.objective)
     };
-    let (mut best, other) = if better(&long, &direct) {
-        (long, direct)
-    } else {
-        (direct, long)
-    };
-    let totals = (
-        other.iterations,
-        other.time_s,
-        other.qp_time_s,
-        other.eval_time_s,
-        other.hessian_time_s,
-    );
+    let mut all: Vec<crate::sqp::SqpResult> = std::iter::once(direct).chain(rest).collect();
+    let mut k_best = 0;
+    for k in 1..all.len() {
+        if better(&all[k], &all[k_best]) {
+            k_best = k;
+        }
+    }
+    let mut best = all.swap_remove(k_best);
+    let totals = all.iter().fold((0, 0.0, 0.0, 0.0, 0.0), |t, o| {
+        (
+            t.0 + o.iterations,
+            t.1 + o.time_s,
+            t.2 + o.qp_time_s,
+            t.3 + o.eval_time_s,
+            t.4 + o.hessian_time_s,
+        )
+    });
     if interrupted {
         best.status = SqpStatus::Interrupted;
     }
