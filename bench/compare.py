@@ -64,35 +64,7 @@ def scipy_grid(vehicle, v_step=0.25, g_step=1.0):
     return converged, len(vs) * len(gs)
 
 
-def ipopt_problem(nlp, on_iteration=None):
-    """A cyipopt problem of a `tailsit.TransitionNlp`: exact gradient, sparse Jacobian
-    and Hessian of the Lagrangian, equalities `c = 0` and inequalities `g >= 0` as
-    constraint bounds, infinite variable bounds as +-1e20. Options are the caller's."""
-    import cyipopt
-
-    rows, cols = nlp.jacobian_structure()
-    hrows, hcols = nlp.hessian_structure()
-    lo, hi = nlp.bounds()
-
-    class P:
-        def intermediate(self, *args):
-            if on_iteration is not None:
-                on_iteration()
-
-        def objective(self, x): return nlp.objective(x)
-        def gradient(self, x): return nlp.gradient(x)
-        def constraints(self, x): return np.concatenate(nlp.constraints(x))
-        def jacobian(self, x): return nlp.jacobian_values(x)
-        def jacobianstructure(self): return (rows, cols)
-        def hessianstructure(self): return (hrows, hcols)
-        def hessian(self, x, lagrange, obj_factor): return nlp.hessian_values(x, lagrange, obj_factor)
-
-    m = nlp.m_eq + nlp.m_ineq
-    cl = np.zeros(m)
-    cu = np.concatenate([np.zeros(nlp.m_eq), np.full(nlp.m_ineq, 1e20)])
-    lb = np.where(np.isfinite(lo), lo, -1e20)
-    ub = np.where(np.isfinite(hi), hi, 1e20)
-    return cyipopt.Problem(n=nlp.n, m=m, problem_obj=P(), lb=lb, ub=ub, cl=cl, cu=cu)
+ipopt_problem = tailsit.ipopt_problem  # the wheel's cyipopt set-up of a TransitionNlp
 
 
 def nlp_solvers(nlp):

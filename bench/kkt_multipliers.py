@@ -16,7 +16,7 @@ import argparse
 import numpy as np
 
 import tailsit
-from compare import ipopt_problem  # the one IPOPT set-up of the benches
+ipopt_problem = tailsit.ipopt_problem  # the wheel's IPOPT set-up of a TransitionNlp
 
 CASES = [("none", "outbound", "fastest"), ("none", "inbound", "fastest"),
          ("none", "inbound", "flat"), ("slats", "inbound", "flat"),

@@ -15,7 +15,7 @@ cargo test --workspace --all-targets --exclude tailsit-py
 python3 -m venv .venv-test
 . .venv-test/bin/activate
 python -m pip install -q --upgrade pip
-python -m pip install -q pytest numpy scipy mcap control pandas pyarrow "dask[distributed]"
+python -m pip install -q pytest numpy scipy mcap control pandas pyarrow "dask[distributed]" cyipopt-wheels
 python -m pip install -q ./crates/py
 # from an empty folder, so that `import tailsit` can only find the installed wheel
 WORK="$(mktemp -d)"

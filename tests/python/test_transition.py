@@ -112,3 +112,19 @@ def test_wheel_transition_matches_cli_csv(cli, tmp_path):
     for k_cli, k_py, scale in [("time_s", "time_s", 1.0), ("h_m", "h_m", 1.0), ("x_m", "x_m", 1.0), ("throttle_v", "throttle_v", 1.0), ("theta_deg", "theta_rad", np.pi / 180)]:
         a = np.array([float(x[k_cli]) for x in rows]) * scale
         assert np.allclose(a, r[k_py], rtol=1e-9, atol=1e-9), k_cli
+
+
+def test_nlp_trajectory_decodes_a_solution_vector_as_the_solve_reports_it():
+    v = tailsit.Vehicle.reference("none")
+    r = tailsit.transition(v, "outbound", "fastest", nodes=10)
+    nlp = tailsit.TransitionNlp(v, "outbound", "fastest", nodes=10)
+    tr = nlp.trajectory(r["x"])
+    for k in ["time_s", "u_m_s", "w_m_s", "theta_rad", "h_m", "x_m", "omega_rad_s", "elevator_rad", "throttle_v"]:
+        assert np.allclose(tr[k], r[k], rtol=1e-12, atol=1e-12), k
+    assert abs(nlp.t_f(r["x"]) - r["t_f_s"]) < 1e-12
+    # a shorter final-time guess moves the start, not the NLP
+    short = tailsit.TransitionNlp(v, "outbound", "fastest", nodes=10, t_f_guess_s=3.5)
+    assert abs(short.t_f(short.initial_guess()) - 3.5) < 1e-9
+    assert short.n == nlp.n and short.m_eq == nlp.m_eq
+    with pytest.raises(tailsit.InputError):
+        tailsit.TransitionNlp(v, "outbound", "fastest", nodes=10, t_f_guess_s=float("nan"))

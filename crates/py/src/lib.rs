@@ -33,6 +33,11 @@ fn _tailsit(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("SolverError", m.py().get_type::<SolverError>())?;
     m.add_class::<vehicle::Vehicle>()?;
     m.add_class::<transition::TransitionNlp>()?;
+    // the final-time factors of a transition solve's starts (times t_f_guess_s)
+    m.add(
+        "START_FACTORS",
+        tailsit_transition::solve::START_FACTORS.to_vec(),
+    )?;
     m.add_function(wrap_pyfunction!(vehicle::airfoil_coefficients, m)?)?;
     m.add_function(wrap_pyfunction!(vehicle::write_reference_vehicle, m)?)?;
     m.add_function(wrap_pyfunction!(trim::trim_point, m)?)?;

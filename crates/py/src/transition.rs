@@ -10,6 +10,7 @@ pub(crate) fn parse_transition(
     weights: &Bound<'_, PyAny>,
     speed_m_s: f64,
     nodes: usize,
+    t_f_guess_s: f64,
 ) -> PyResult<tailsit_transition::TransitionSettings> {
     let dir: tailsit_transition::Direction = direction.parse().map_err(input_err)?;
     let w: tailsit_transition::Weights = if let Ok(s) = weights.extract::<String>() {
@@ -30,16 +31,20 @@ pub(crate) fn parse_transition(
         weights: w,
         speed_m_s: finite("speed_m_s", speed_m_s)?,
         nodes,
+        t_f_guess_s: finite("t_f_guess_s", t_f_guess_s)?,
         ..Default::default()
     })
 }
 
 /// Solves an optimal transition with the built-in SQP. `direction`: "outbound" or
-/// "inbound"; `weights`: "fastest", "flat" or (w1, w2, w3, w4). Returns time
-/// histories (arrays, SI) and status, iterations, timings. Raises SolverError only on
-/// bad problems; a non-converged SQP is reported in "status" with the best iterate.
+/// "inbound"; `weights`: "fastest", "flat" or (w1, w2, w3, w4); `t_f_guess_s`: the
+/// final time of the first start (the others at `START_FACTORS` times it). Returns
+/// time histories (arrays, SI), status, iterations, timings and "starts" (each start's
+/// name, status, objective, t_f_s and iterations; the result is the best of them).
+/// Raises SolverError only on bad problems; a non-converged SQP is reported in
+/// "status" with the best iterate.
 #[pyfunction]
-#[pyo3(signature = (vehicle, direction = "outbound", weights = None, speed_m_s = 16.0, nodes = 80))]
+#[pyo3(signature = (vehicle, direction = "outbound", weights = None, speed_m_s = 16.0, nodes = 80, t_f_guess_s = 5.0))]
 pub(crate) fn transition<'py>(
     py: Python<'py>,
     vehicle: &Vehicle,
@@ -47,9 +52,10 @@ pub(crate) fn transition<'py>(
     weights: Option<Bound<'py, PyAny>>,
     speed_m_s: f64,
     nodes: usize,
+    t_f_guess_s: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
     let w = weights.unwrap_or_else(|| pyo3::types::PyString::new(py, "fastest").into_any());
-    let s = parse_transition(direction, &w, speed_m_s, nodes)?;
+    let s = parse_transition(direction, &w, speed_m_s, nodes, t_f_guess_s)?;
     let veh = vehicle.inner.clone();
     let r = interruptible(py, |cancel| {
         tailsit_transition::solve_transition_with_cancel(
@@ -73,6 +79,17 @@ pub(crate) fn transition<'py>(
     d.set_item("qp_time_s", r.qp_time_s)?;
     d.set_item("eval_time_s", r.eval_time_s)?;
     d.set_item("x", r.x.clone().into_pyarray(py))?;
+    let starts = pyo3::types::PyList::empty(py);
+    for st in &r.starts {
+        let e = PyDict::new(py);
+        e.set_item("name", &st.name)?;
+        e.set_item("status", st.status.name())?;
+        e.set_item("objective", st.objective)?;
+        e.set_item("t_f_s", st.t_f_s)?;
+        e.set_item("iterations", st.iterations)?;
+        starts.append(e)?;
+    }
+    d.set_item("starts", starts)?;
     let col = |f: &dyn Fn(&tailsit_transition::solve::Node) -> f64| {
         r.nodes.iter().map(f).collect::<Vec<f64>>()
     };
@@ -114,7 +131,7 @@ pub(crate) struct TransitionNlp {
 #[pymethods]
 impl TransitionNlp {
     #[new]
-    #[pyo3(signature = (vehicle, direction = "outbound", weights = None, speed_m_s = 16.0, nodes = 80))]
+    #[pyo3(signature = (vehicle, direction = "outbound", weights = None, speed_m_s = 16.0, nodes = 80, t_f_guess_s = 5.0))]
     fn new(
         py: Python<'_>,
         vehicle: &Vehicle,
@@ -122,9 +139,10 @@ impl TransitionNlp {
         weights: Option<Bound<'_, PyAny>>,
         speed_m_s: f64,
         nodes: usize,
+        t_f_guess_s: f64,
     ) -> PyResult<Self> {
         let w = weights.unwrap_or_else(|| pyo3::types::PyString::new(py, "fastest").into_any());
-        let s = parse_transition(direction, &w, speed_m_s, nodes)?;
+        let s = parse_transition(direction, &w, speed_m_s, nodes, t_f_guess_s)?;
         let veh = vehicle.inner.clone();
         let inner = py
             .detach(|| tailsit_transition::TransitionNlp::new(&*veh, s))
@@ -251,6 +269,29 @@ impl TransitionNlp {
     fn t_f(&self, x: Bound<'_, PyAny>) -> PyResult<f64> {
         let x = self.check(&x)?;
         Ok(self.inner.t_f(&x))
+    }
+    /// The trajectory of a solution vector (e.g. another solver's), in SI units: a dict
+    /// of arrays over the nodes, "time_s", the states (as `tailsit.transition` names
+    /// them) and the controls.
+    fn trajectory<'py>(
+        &self,
+        py: Python<'py>,
+        x: Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let x = self.check(&x)?;
+        let nlp = &self.inner;
+        let n = nlp.settings.nodes;
+        let tf = nlp.t_f(&x);
+        let nodes: Vec<[f64; 9]> = (0..=n).map(|k| nlp.node(&x, k)).collect();
+        let d = PyDict::new(py);
+        let times: Vec<f64> = (0..=n).map(|k| tf * k as f64 / n as f64).collect();
+        d.set_item("time_s", times.into_pyarray(py))?;
+        let names = State::NAMES.iter().chain(Control::NAMES.iter());
+        for (i, name) in names.enumerate() {
+            let col: Vec<f64> = nodes.iter().map(|y| y[i]).collect();
+            d.set_item(*name, col.into_pyarray(py))?;
+        }
+        Ok(d)
     }
 }
 

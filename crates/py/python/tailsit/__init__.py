@@ -2,7 +2,7 @@
 
 Trim envelopes (``trim_grid``, ``trim_envelope``, ``trim_point``), optimal
 transitions by SQP (``transition``) and the NLP behind them for other solvers
-(``TransitionNlp``), simulation (``simulate``), linear models and modes at trim (``linearize``,
+(``TransitionNlp``; ``ipopt_problem`` hands it to IPOPT), simulation (``simulate``), linear models and modes at trim (``linearize``,
 ``stability_grid``, ``Vehicle.summary``), closed-loop flight in wind (``fly``,
 ``wind_limits``), and the models (``Vehicle.forces``,
 ``Vehicle.propeller``, ``Vehicle.motor``, ``airfoil_coefficients``), and
@@ -14,6 +14,7 @@ files and tables, ``InputError`` for bad arguments, ``SolverError`` for failed
 solves and simulations.
 """
 from ._tailsit import (  # noqa: F401
+    START_FACTORS,
     InputError,
     SolverError,
     TailsitError,
@@ -35,10 +36,12 @@ from ._tailsit import (  # noqa: F401
 )
 
 from . import study  # noqa: E402,F401  (tailsit.study.run: design studies, Dask)
+from .ipopt import ipopt_problem  # noqa: E402,F401  (IPOPT on a TransitionNlp, needs cyipopt)
 
 __all__ = [
     "TailsitError", "VehicleFileError", "InputError", "SolverError",
     "Vehicle", "TransitionNlp", "airfoil_coefficients", "linearize", "simulate",
     "stability_grid", "transition", "fly", "wind_limits", "study",
     "trim_envelope", "trim_grid", "trim_point", "trim_residual", "write_reference_vehicle",
+    "START_FACTORS", "ipopt_problem",
 ]

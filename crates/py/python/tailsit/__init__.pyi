@@ -1,5 +1,5 @@
 from os import PathLike
-from typing import Dict, List, Optional, Sequence, Tuple, Union
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -52,7 +52,7 @@ class Vehicle:
 
 class TransitionNlp:
     """The NLP of a transition: min f(x) s.t. c(x) = 0, g(x) >= 0, lo <= x <= hi."""
-    def __init__(self, vehicle: Vehicle, direction: str = "outbound", weights: Union[str, Sequence[float], None] = None, speed_m_s: float = 16.0, nodes: int = 80) -> None: ...
+    def __init__(self, vehicle: Vehicle, direction: str = "outbound", weights: Union[str, Sequence[float], None] = None, speed_m_s: float = 16.0, nodes: int = 80, t_f_guess_s: float = 5.0) -> None: ...
     @property
     def n(self) -> int: ...
     @property
@@ -73,6 +73,9 @@ class TransitionNlp:
         """Exact Hessian of obj_factor f + sum lagrange_i g_i (IPOPT's hessian)."""
     def t_f(self, x: Array) -> float:
         """Final time, s."""
+    def trajectory(self, x: Array) -> Dict[str, Array]:
+        """The trajectory of a solution vector (e.g. another solver's), SI: time_s, the
+        states and the controls over the nodes."""
 
 def write_reference_vehicle(dir: Union[str, PathLike]) -> List[str]:
     """Writes the reference vehicle and its tables into dir as editable files."""
@@ -87,10 +90,18 @@ def trim_residual(vehicle: Vehicle, airspeed_m_s: float, gamma_deg: float, z: Ar
     """Scaled trim residual (4,) at unknowns z = (alpha rad, omega rad/s, elevator rad, throttle V)."""
 def trim_envelope(vehicle: Vehicle, v_range: Tuple[float, float] = (0.0, 20.0), v_step: float = 0.25, gamma_range: Tuple[float, float] = (-90.0, 90.0), gamma_step: float = 1.0) -> Dict[str, object]:
     """Per airspeed: gamma_min_deg, gamma_max_deg, max_descent_rate_m_s, level_feasible; and line_* segments."""
-def transition(vehicle: Vehicle, direction: str = "outbound", weights: Union[str, Sequence[float], None] = None, speed_m_s: float = 16.0, nodes: int = 80) -> Dict[str, object]:
-    """Optimal transition by the built-in SQP: status (and status_detail naming, e.g., the
-    non-finite constraint), iterations, t_f_s, timings, time histories. Ctrl-C raises
-    KeyboardInterrupt at the next SQP iteration."""
+START_FACTORS: List[float]
+"""Final-time factors (times t_f_guess_s) of the starts a transition solve is the best of."""
+def transition(vehicle: Vehicle, direction: str = "outbound", weights: Union[str, Sequence[float], None] = None, speed_m_s: float = 16.0, nodes: int = 80, t_f_guess_s: float = 5.0) -> Dict[str, object]:
+    """Optimal transition by the built-in SQP, the best of the starts at t_f_guess_s
+    times START_FACTORS: status (and status_detail naming, e.g., the non-finite
+    constraint), iterations, t_f_s, timings, time histories, starts (each start's name,
+    status, objective, t_f_s, iterations). Ctrl-C raises KeyboardInterrupt at the next
+    SQP iteration."""
+def ipopt_problem(nlp: TransitionNlp, on_iteration: Optional[Callable[[], None]] = None) -> Any:
+    """A cyipopt.Problem of `nlp` (needs cyipopt): exact gradient, sparse Jacobian and
+    exact Hessian of the Lagrangian; equalities and inequalities as constraint bounds,
+    infinite variable bounds as +-1e20. Options are the caller's (add_option)."""
 def linearize(vehicle: Vehicle, airspeed_m_s: float, gamma_deg: float = 0.0, reduced: bool = False) -> Dict[str, object]:
     """Linear model at a trim: a (n, n), b (n, 2), states, inputs, eigenvalues (complex),
     modes, controllability, trim_state, trim_control, lqr_k; X left out; reduced=True

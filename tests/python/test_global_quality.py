@@ -1,0 +1,68 @@
+"""Global quality of the reported transition optima: IPOPT, with the same exact
+derivatives (exact Hessian) and run from each start of the solve's start set, finds no
+lower objective than the one tailsit reports (issue 15). At 24 nodes, to keep the suite
+short.
+
+Not met on the flat inbound cases, which are marked as expected failures (strict: the
+mark fails the suite once the gap closes, so that it is taken off). Measured: at 24
+nodes IPOPT reaches clean 62.240 against tailsit's 69.763, slats 32.178 against 55.338,
+flaps+slats 6.890 against 12.233; at 80 nodes clean 42.249 against 43.398, slats 31.547
+against 33.061, flaps+slats 10.393 against 11.096. Each is a KKT point of the NLP
+(`bench/kkt_multipliers.py` starts IPOPT at tailsit's optimum and it does not move): the
+flat NLPs have many local optima, and the SQP's path from the same start ends in a worse
+one than IPOPT's barrier path."""
+import numpy as np
+import pytest
+
+import tailsit
+
+cyipopt = pytest.importorskip("cyipopt")
+
+NODES = 24
+# the paper's cases: Fig. 4 and 5 (fastest, clean) and Fig. 6 (flat inbound)
+WORSE_THAN_IPOPT = pytest.mark.xfail(
+    strict=True,
+    raises=AssertionError,
+    reason="issue 15: IPOPT from the same starts finds a lower flat-inbound optimum",
+)
+CASES = [
+    ("none", "outbound", "fastest"),
+    ("none", "inbound", "fastest"),
+    pytest.param("none", "inbound", "flat", marks=WORSE_THAN_IPOPT),
+    pytest.param("slats", "inbound", "flat", marks=WORSE_THAN_IPOPT),
+    pytest.param("flaps+slats", "inbound", "flat", marks=WORSE_THAN_IPOPT),
+]
+
+
+def ipopt_from(vehicle, direction, weights, t_f_guess_s):
+    nlp = tailsit.TransitionNlp(vehicle, direction, weights, nodes=NODES, t_f_guess_s=t_f_guess_s)
+    p = tailsit.ipopt_problem(nlp)
+    p.add_option("print_level", 0)
+    p.add_option("tol", 1e-8)
+    p.add_option("max_iter", 3000)
+    p.add_option("max_cpu_time", 120.0)
+    x, info = p.solve(nlp.initial_guess())
+    eq, ineq = nlp.constraints(x)
+    violation = float(max(np.max(np.abs(eq)), np.max(np.maximum(-ineq, 0.0))))
+    return info["status"], float(info["obj_val"]), violation
+
+
+@pytest.mark.parametrize("hld,direction,weights", CASES)
+def test_no_ipopt_start_beats_the_reported_optimum(hld, direction, weights):
+    v = tailsit.Vehicle.reference(hld)
+    r = tailsit.transition(v, direction, weights, nodes=NODES)
+    assert r["status"] in ("optimal", "acceptable"), r["status_detail"]
+    # the reported optimum is the best of its own starts
+    assert len(r["starts"]) == len(tailsit.START_FACTORS)
+    ok = [s["objective"] for s in r["starts"] if s["status"] in ("optimal", "acceptable")]
+    assert r["objective"] == min(ok)
+    lines = [f"{hld} {direction} {weights}: tailsit {r['objective']:.6f}"]
+    converged = 0
+    for f in tailsit.START_FACTORS:
+        status, obj, viol = ipopt_from(v, direction, weights, 5.0 * f)
+        lines.append(f"  IPOPT from t_f {5.0 * f:g} s: status {status}, objective {obj:.6f}, violation {viol:.1e}")
+        if status in (0, 1) and viol <= 1e-6:
+            converged += 1
+            assert obj >= r["objective"] * (1.0 - 1e-4), "\n".join(lines)
+    print("\n".join(lines))
+    assert converged >= 1, "no IPOPT run converged:\n" + "\n".join(lines)
