@@ -144,7 +144,9 @@ def main():
         times = {"tailsit SQP": [], "IPOPT": [], "IPOPT exact Hessian": [], "SLSQP": []}
         res = {}
         for _ in range(a.reps):
-            r = tailsit.transition(v, "outbound", "fastest", nodes=nodes)
+            # one start, the same as every contender's (the default solve is the best of
+            # len(tailsit.START_FACTORS) starts)
+            r = tailsit.transition(v, "outbound", "fastest", nodes=nodes, start_factors=[1.0])
             times["tailsit SQP"].append(r["solve_time_s"])
             res["tailsit SQP"] = (r["x"], r["iterations"], r["status"] == "optimal")
             for name, f in solvers.items():

@@ -128,3 +128,10 @@ def test_nlp_trajectory_decodes_a_solution_vector_as_the_solve_reports_it():
     assert short.n == nlp.n and short.m_eq == nlp.m_eq
     with pytest.raises(tailsit.InputError):
         tailsit.TransitionNlp(v, "outbound", "fastest", nodes=10, t_f_guess_s=float("nan"))
+    # the default solve is the best of its starts; one factor is one start
+    assert len(r["starts"]) == len(tailsit.START_FACTORS)
+    one = tailsit.transition(v, "outbound", "fastest", nodes=10, start_factors=[1.0])
+    assert one["starts"] == [] and one["iterations"] < r["iterations"]
+    for bad in ([], [0.0], [1.0, float("inf")]):
+        with pytest.raises(tailsit.InputError, match="start_factors"):
+            tailsit.transition(v, "outbound", "fastest", nodes=10, start_factors=bad)

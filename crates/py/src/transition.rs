@@ -37,14 +37,15 @@ pub(crate) fn parse_transition(
 }
 
 /// Solves an optimal transition with the built-in SQP. `direction`: "outbound" or
-/// "inbound"; `weights`: "fastest", "flat" or (w1, w2, w3, w4); `t_f_guess_s`: the
-/// final time of the first start (the others at `START_FACTORS` times it). Returns
+/// "inbound"; `weights`: "fastest", "flat" or (w1, w2, w3, w4); `t_f_guess_s` and
+/// `start_factors` (default `START_FACTORS`): the starts' final-time guesses,
+/// `t_f_guess_s` times each factor (`[1.0]`: one start). Returns
 /// time histories (arrays, SI), status, iterations, timings and "starts" (each start's
 /// name, status, objective, t_f_s and iterations; the result is the best of them).
 /// Raises SolverError only on bad problems; a non-converged SQP is reported in
 /// "status" with the best iterate.
 #[pyfunction]
-#[pyo3(signature = (vehicle, direction = "outbound", weights = None, speed_m_s = 16.0, nodes = 80, t_f_guess_s = 5.0))]
+#[pyo3(signature = (vehicle, direction = "outbound", weights = None, speed_m_s = 16.0, nodes = 80, t_f_guess_s = 5.0, start_factors = None))]
 pub(crate) fn transition<'py>(
     py: Python<'py>,
     vehicle: &Vehicle,
@@ -53,15 +54,24 @@ pub(crate) fn transition<'py>(
     speed_m_s: f64,
     nodes: usize,
     t_f_guess_s: f64,
+    start_factors: Option<Vec<f64>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let w = weights.unwrap_or_else(|| pyo3::types::PyString::new(py, "fastest").into_any());
     let s = parse_transition(direction, &w, speed_m_s, nodes, t_f_guess_s)?;
+    let factors =
+        start_factors.unwrap_or_else(|| tailsit_transition::solve::START_FACTORS.to_vec());
+    if factors.is_empty() || factors.iter().any(|f| !(f.is_finite() && *f > 0.0)) {
+        return Err(input_err(format!(
+            "start_factors: one or more positive numbers, got {factors:?}"
+        )));
+    }
     let veh = vehicle.inner.clone();
     let r = interruptible(py, |cancel| {
-        tailsit_transition::solve_transition_with_cancel(
+        tailsit_transition::solve_transition_from(
             &*veh,
             s,
             tailsit_transition::SqpSettings::default(),
+            &factors,
             &mut |_| {},
             Some(cancel),
         )

@@ -92,9 +92,9 @@ def trim_envelope(vehicle: Vehicle, v_range: Tuple[float, float] = (0.0, 20.0), 
     """Per airspeed: gamma_min_deg, gamma_max_deg, max_descent_rate_m_s, level_feasible; and line_* segments."""
 START_FACTORS: List[float]
 """Final-time factors (times t_f_guess_s) of the starts a transition solve is the best of."""
-def transition(vehicle: Vehicle, direction: str = "outbound", weights: Union[str, Sequence[float], None] = None, speed_m_s: float = 16.0, nodes: int = 80, t_f_guess_s: float = 5.0) -> Dict[str, object]:
+def transition(vehicle: Vehicle, direction: str = "outbound", weights: Union[str, Sequence[float], None] = None, speed_m_s: float = 16.0, nodes: int = 80, t_f_guess_s: float = 5.0, start_factors: Optional[Sequence[float]] = None) -> Dict[str, object]:
     """Optimal transition by the built-in SQP, the best of the starts at t_f_guess_s
-    times START_FACTORS: status (and status_detail naming, e.g., the non-finite
+    times start_factors (default START_FACTORS; [1.0] for one start): status (and status_detail naming, e.g., the non-finite
     constraint), iterations, t_f_s, timings, time histories, starts (each start's name,
     status, objective, t_f_s, iterations). Ctrl-C raises KeyboardInterrupt at the next
     SQP iteration."""
