@@ -13,7 +13,8 @@
 //! * **Globalisation**: a filter line search (Fletcher and Leyffer; the switching rule
 //!   and the sufficient-decrease tests of Waechter and Biegler) on the objective and
 //!   the l1 violation `|c|_1 + |min(g, 0)|_1`, with a second-order correction of the
-//!   full step, inside a box trust region on the step; where the line search fails, a
+//!   full step, inside a box trust region on the step (its rows in the QP only where
+//!   they bind: [`crate::qp::TrustRegionQp`]); where the line search fails, a
 //!   feasibility-restoration step (the elastic QP), accepted if it reduces the
 //!   violation and the filter accepts it. An inconsistent QP is replaced by its
 //!   elastic version (penalty `nu`, kept above the multipliers).
