@@ -516,23 +516,9 @@ impl TrustRegionQp {
         full.solve(hess_vals, grad, jac_vals, c_eq, g_ineq, d_lo, d_hi)
     }
 
-    /// [`QpSubproblem::solve_elastic`] (its own rows for every variable's box).
-    #[allow(clippy::too_many_arguments)]
-    pub fn solve_elastic(
-        &mut self,
-        hess: &[(usize, usize)],
-        hess_vals: &[f64],
-        grad: &[f64],
-        jac: &[(usize, usize)],
-        jac_vals: &[f64],
-        c_eq: &[f64],
-        g_ineq: &[f64],
-        d_lo: &[f64],
-        d_hi: &[f64],
-        nu: f64,
-    ) -> QpSolution {
-        self.reduced.solve_elastic(
-            hess, hess_vals, grad, jac, jac_vals, c_eq, g_ineq, d_lo, d_hi, nu,
-        )
+    /// The QP whose [`QpSubproblem::solve_elastic`] gives the elastic steps (the
+    /// elastic QP has rows of its own for every variable's box).
+    pub fn elastic(&mut self) -> &mut QpSubproblem {
+        &mut self.reduced
     }
 }

@@ -478,7 +478,7 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
         let w_lo: Vec<f64> = (0..n).map(|i| (self.lo[i] - s.x[i]).max(-1e3)).collect();
         let w_hi: Vec<f64> = (0..n).map(|i| (self.hi[i] - s.x[i]).min(1e3)).collect();
         let hv_small: Vec<f64> = self.hess_values().iter().map(|v| 1e-8 * v).collect();
-        let r = qp.solve_elastic(
+        let r = qp.elastic().solve_elastic(
             &self.hess_entries,
             &hv_small,
             &vec![0.0; n],
@@ -720,7 +720,7 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
             if sol.status != QpStatus::Solved {
                 elastic = true;
                 let nu_e = (10.0 * nu).max(100.0);
-                sol = qp.solve_elastic(
+                sol = qp.elastic().solve_elastic(
                     &self.hess_entries,
                     &hv,
                     &s.grad,
@@ -828,7 +828,7 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
             }
             if accepted.is_none() && theta0 > 0.0 {
                 // feasibility restoration: the elastic QP's step, accepted if it reduces theta
-                let r = qp.solve_elastic(
+                let r = qp.elastic().solve_elastic(
                     &self.hess_entries,
                     &hv,
                     &vec![0.0; n],
