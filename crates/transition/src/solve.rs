@@ -183,7 +183,9 @@ pub const START_FACTORS: [f64; 3] = [1.0, SHORT_START_FACTOR, LONG_START_FACTOR]
 /// [`TransitionResult::starts`], and the reported iterations and times are the sums
 /// over the starts (CPU time, not wall time). Measured on the paper's cases at 80
 /// nodes: the fastest outbound reaches 1.408014 from each start; the fastest inbound
-/// 2.4669 (5 s), 2.3961 (3.5 s) and 2.4098 (8 s); flat inbound clean 43.398 from
+/// 2.4669 (5 s), 2.4095 (3.5 s) and 2.4615 (8 s) (2.3961 and 2.4098 from the last two
+/// before a change of the derivatives' rounding: the SQP's path is chaotic there, one
+/// more reason for several starts); flat inbound clean 43.398 from
 /// each; slats 33.061 (5 and 8 s; the 3.5 s start at the iteration limit);
 /// flaps+slats 22.887 (5 s), 11.096 (8 s) and a QP failure (3.5 s). A start from the
 /// fastest transition's solution (a homotopy in the weights) was tried for the flat
