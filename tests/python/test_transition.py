@@ -133,5 +133,5 @@ def test_nlp_trajectory_decodes_a_solution_vector_as_the_solve_reports_it():
     one = tailsit.transition(v, "outbound", "fastest", nodes=10, start_factors=[1.0])
     assert one["starts"] == [] and one["iterations"] < r["iterations"]
     for bad in ([], [0.0], [1.0, float("inf")]):
-        with pytest.raises(tailsit.InputError, match="start_factors"):
+        with pytest.raises(tailsit.InputError, match="start factors"):
             tailsit.transition(v, "outbound", "fastest", nodes=10, start_factors=bad)

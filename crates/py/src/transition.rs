@@ -60,11 +60,6 @@ pub(crate) fn transition<'py>(
     let s = parse_transition(direction, &w, speed_m_s, nodes, t_f_guess_s)?;
     let factors =
         start_factors.unwrap_or_else(|| tailsit_transition::solve::START_FACTORS.to_vec());
-    if factors.is_empty() || factors.iter().any(|f| !(f.is_finite() && *f > 0.0)) {
-        return Err(input_err(format!(
-            "start_factors: one or more positive numbers, got {factors:?}"
-        )));
-    }
     let veh = vehicle.inner.clone();
     let r = interruptible(py, |cancel| {
         tailsit_transition::solve_transition_from(

@@ -215,7 +215,8 @@ pub fn solve_transition_with_cancel<M: Dynamics + Clone + 'static>(
 
 /// [`solve_transition_with_cancel`] over the given start factors (final-time guesses
 /// `t_f_guess_s` times each; the first start is the observed one). One factor gives a
-/// single solve with no start outcomes.
+/// single solve with no start outcomes; an empty list, or a factor that is not a
+/// positive number, is a [`TransitionError::Settings`].
 pub fn solve_transition_from<M: Dynamics + Clone + 'static>(
     vehicle: &M,
     settings: TransitionSettings,
@@ -224,6 +225,11 @@ pub fn solve_transition_from<M: Dynamics + Clone + 'static>(
     observe: &mut dyn FnMut(&IterationInfo),
     cancel: Option<&AtomicBool>,
 ) -> Result<TransitionResult, TransitionError> {
+    if factors.is_empty() || factors.iter().any(|f| !(f.is_finite() && *f > 0.0)) {
+        return Err(TransitionError::Settings(format!(
+            "start factors: one or more positive numbers, got {factors:?}"
+        )));
+    }
     let nlp = TransitionNlp::new(vehicle, settings)?;
     if factors.len() <= 1 {
         let direct = Sqp::new(&nlp, sqp).with_cancel(cancel).solve(observe);

@@ -55,3 +55,27 @@ fn an_infeasible_boundary_trim_is_refused_with_its_constraint() {
     );
     assert!(ok.is_ok(), "{:?}", ok.err());
 }
+
+#[test]
+fn bad_start_factors_are_refused_before_any_solve() {
+    let v = Vehicle::reference(HldConfig::None).unwrap();
+    let s = TransitionSettings {
+        nodes: 8,
+        ..Default::default()
+    };
+    for bad in [vec![], vec![0.0], vec![1.0, -0.5], vec![1.0, f64::NAN]] {
+        let r = tailsit_transition::solve_transition_from(
+            &v,
+            s,
+            tailsit_transition::SqpSettings::default(),
+            &bad,
+            &mut |_| panic!("no SQP iteration may run"),
+            None,
+        );
+        assert!(
+            matches!(&r, Err(TransitionError::Settings(m)) if m.contains("start factors")),
+            "{bad:?}: {:?}",
+            r.map(|r| r.status)
+        );
+    }
+}
