@@ -719,22 +719,30 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
             }
             if sol.status != QpStatus::Solved {
                 elastic = true;
-                let nu_e = (10.0 * nu).max(100.0);
-                sol = qp.elastic().solve_elastic(
-                    &self.hess_entries,
-                    &hv,
-                    &s.grad,
-                    &self.structure,
-                    &s.jac,
-                    &s.ceq,
-                    &s.cin,
-                    &d_lo,
-                    &d_hi,
-                    nu_e,
-                );
-                if sol.status == QpStatus::Inaccurate {
-                    sol.status = QpStatus::Solved;
-                    qp_accurate = false;
+                // the penalty above the QP multipliers; where those have grown so large
+                // that Clarabel cannot solve the elastic QP (measured: nu 2.4e10 reported
+                // dual infeasible on the flat flaps+slats inbound from t_f 3.5 s), once
+                // more with the penalty's floor, whose step the line search still judges
+                for nu_e in [(10.0 * nu).max(100.0), 100.0] {
+                    sol = qp.elastic().solve_elastic(
+                        &self.hess_entries,
+                        &hv,
+                        &s.grad,
+                        &self.structure,
+                        &s.jac,
+                        &s.ceq,
+                        &s.cin,
+                        &d_lo,
+                        &d_hi,
+                        nu_e,
+                    );
+                    if sol.status == QpStatus::Inaccurate {
+                        sol.status = QpStatus::Solved;
+                        qp_accurate = false;
+                    }
+                    if sol.status == QpStatus::Solved {
+                        break;
+                    }
                 }
                 if sol.status != QpStatus::Solved {
                     status = SqpStatus::QpFailure(format!("{:?}", sol.status));

@@ -58,3 +58,39 @@ fn a_trust_region_multiplier_does_not_make_a_point_optimal() {
         r.x[0]
     );
 }
+
+/// The flat flaps+slats inbound from the 3.5 s start: at its fifth iteration the QP is
+/// inconsistent, and the elastic QP with a penalty above the grown multipliers (2.4e10)
+/// was reported dual infeasible by Clarabel, which ended the solve as `qp_failure`
+/// (objective 73.2). The elastic QP is now retried at the penalty's floor.
+#[test]
+fn an_elastic_qp_with_a_huge_penalty_does_not_end_the_solve() {
+    use tailsit_aero::HldConfig;
+    use tailsit_dynamics::Vehicle;
+    use tailsit_transition::{Direction, TransitionSettings, Weights};
+    let v = Vehicle::reference(HldConfig::FlapsSlats).unwrap();
+    let s = TransitionSettings {
+        direction: Direction::Inbound,
+        weights: Weights::FLAT,
+        t_f_guess_s: 3.5,
+        ..Default::default()
+    };
+    let mut elastic = 0;
+    let r = tailsit_transition::solve_transition_from(
+        &v,
+        s,
+        SqpSettings::default(),
+        &[1.0],
+        &mut |i| elastic += usize::from(i.elastic),
+        None,
+    )
+    .unwrap();
+    println!(
+        "{}: objective {:.6} in {} iterations ({elastic} elastic)",
+        r.status.name(),
+        r.objective,
+        r.iterations
+    );
+    assert!(elastic >= 1, "the elastic QP was needed");
+    assert!(r.status.success(), "{}", r.status);
+}
