@@ -187,7 +187,7 @@ pub const START_FACTORS: [f64; 3] = [1.0, SHORT_START_FACTOR, LONG_START_FACTOR]
 /// before a change of the derivatives' rounding: the SQP's path is chaotic there, one
 /// more reason for several starts); flat inbound clean 43.398 from
 /// each; slats 33.061 (5 and 8 s; the 3.5 s start at the iteration limit);
-/// flaps+slats 22.887 (5 s), 11.096 (8 s) and a QP failure (3.5 s). A start from the
+/// flaps+slats 22.887 (5 s), 11.096 (8 s) and 14.303 (3.5 s). A start from the
 /// fastest transition's solution (a homotopy in the weights) was tried for the flat
 /// weights and never won: 43.398, 34.748 and 47.013, the last two at the
 /// 300-iteration limit. With one start (`START_FACTORS` cut to its first entry by
