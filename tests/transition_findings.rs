@@ -141,12 +141,13 @@ fn finding8_inbound_flat_clean_climbs_flaps_cannot_start_slats_climb_not_reprodu
         "clean: {}",
         climb(0)
     );
-    // flaps: the start, level flight at 16 m/s, violates the tail's angle-of-attack limit
-    // of Table 2 (the flapped wing trims at -17 deg, its tail at -15.1 deg): no transition
+    // flaps: the start, level flight at 16 m/s, violates Table 2's pitch limit (the
+    // flapped wing trims at -16.3 deg pitch, below -10 deg; its tail at -14.7 deg is
+    // within its limit since the CG rule): no transition
     assert!(
         cases[1]
             .as_ref()
-            .is_err_and(|e| e.contains("tail_stall") && e.contains("16 m/s")),
+            .is_err_and(|e| e.contains("pitch") && e.contains("16 m/s")),
         "flaps now start: update the test, note and report"
     );
     // NOT reproduced: with slats the reconstructed vehicle climbs too: the tail's angle

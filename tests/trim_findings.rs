@@ -24,11 +24,12 @@ fn grids() -> &'static Vec<TrimGrid> {
 
 /// The library's verdicts (the ones `tailsit reproduce` prints; rules written from the
 /// paper's words), pinned as they come out so that any change shows. With the
-/// effective-angle finite wing and the elevator as a lift increment: 1 reproduced;
-/// 2 partly (the band is 5.75..6.75 m/s, its lower end not within 1 m/s of 4); 3 partly
-/// (flaps move the stall line 6.4 deg, more than half the slats' 8.6 deg); 4 not (the
-/// largest descent rate falls to 0.52 m/s with slats at 7.5 m/s); 5 not (flaps+slats'
-/// lowest gamma is 2.0 deg above the slats', outside -2..+0.5 deg).
+/// effective-angle finite wing, the elevator as a lift increment, the gear drag built
+/// up from components and the CG placed by its margin rule: 1 reproduced; 2 partly
+/// (the band is 5.5..7.25 m/s, its lower end not within 1 m/s of 4); 3 partly (flaps
+/// move the stall line 7.4 deg, more than half the slats' 9.5 deg); 4 not (the largest
+/// descent rate falls to 0.68 m/s with slats at 7.75 m/s); 5 not (flaps+slats' lowest
+/// gamma is 1.3 deg above the slats', outside -2..+0.5 deg).
 #[test]
 fn library_verdicts_of_the_trim_findings() {
     use tailsit::trim::findings::*;
@@ -115,5 +116,54 @@ fn non_converged_points_are_never_reported_as_trims() {
             .filter(|p| p.trim.status == TrimStatus::OutOfRange)
             .count();
         println!("{conv} converged, {out} out of the model range, {} no trim (singular, limit, diverged) of {}", g.points.len() - conv - out, g.points.len());
+    }
+}
+
+/// A declared constraint of the reconstruction (data/vehicles/README.md), from the
+/// paper's words about its own vehicle: "a horizontal-tail stall constraint is not
+/// critical in trimming flights" (Fig. 2, the clean configuration). Asserted on the
+/// clean grid: no converged trim is infeasible by the tail's limit alone (every other
+/// feasibility constraint holding). The other configurations are printed, not judged
+/// (the paper says nothing of them).
+#[test]
+fn tail_stall_is_not_critical_in_clean_trims() {
+    use tailsit::trim::ConstraintKind;
+    for (c, g) in HldConfig::ALL.iter().zip(grids()) {
+        let conv: Vec<_> = g.points.iter().filter(|p| p.trim.converged()).collect();
+        let tail_only = conv
+            .iter()
+            .filter(|p| {
+                let m = &p.margins;
+                m.get(ConstraintKind::TailStall) < 0.0
+                    && ConstraintKind::ALL.iter().all(|k| {
+                        *k == ConstraintKind::TailStall
+                            || !k.bounds_feasibility()
+                            || m.get(*k) >= 0.0
+                    })
+            })
+            .collect::<Vec<_>>();
+        let (lo, hi) = conv
+            .iter()
+            .filter(|p| p.feasible())
+            .map(|p| p.trim.diag.alpha_tail_rad.to_degrees())
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), t| {
+                (a.min(t), b.max(t))
+            });
+        let speeds = tail_only
+            .iter()
+            .map(|p| p.trim.airspeed_m_s)
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                (a.min(v), b.max(v))
+            });
+        println!(
+            "{c}: tail angle over the feasible trims {lo:.1}..{hi:.1} deg; {} of {} converged trims infeasible by the tail alone (airspeeds {:.2}..{:.2} m/s)",
+            tail_only.len(),
+            conv.len(),
+            speeds.0,
+            speeds.1
+        );
+        if *c == HldConfig::None {
+            assert!(tail_only.is_empty(), "clean: the tail limit is critical");
+        }
     }
 }

@@ -26,6 +26,15 @@ pub(crate) fn run_vehicle(cmd: VehicleCmd) -> Result<(), Failure> {
             let text =
                 tailsit_io::vehicle_files::resolved_toml(&v.spec, &v.source).map_err(input)?;
             say!("# {} (resolved from {})", v.spec.name, v.source.display());
+            say!(
+                "# gear and other components: C_D {:.4} on the wing area{}",
+                v.spec.gear.cd_on_wing_area(v.wing_area_m2()),
+                if v.spec.gear.components.is_empty() {
+                    ""
+                } else {
+                    " (built up from [[gear.components]])"
+                }
+            );
             say!("{}", text.trim_end());
         }
         VehicleCmd::New { dir } => {

@@ -134,7 +134,7 @@ fn trim_grid_outputs_are_well_formed() {
 
 #[test]
 fn single_point_prints_everything() {
-    // level flight inside the clean stall band (5.75..6.75 m/s): converged, infeasible
+    // level flight inside the clean stall band (5.5..7.25 m/s): converged, infeasible
     let out = bin()
         .args(["trim", "--v", "6", "--gamma", "0"])
         .output()
@@ -734,6 +734,11 @@ fn no_library_source_compiles_a_checkout_path_in() {
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(
         text.contains("<built-in>/airfoils/naca4412_re200k.csv"),
+        "{text}"
+    );
+    // the gear drag built up from the file's components, as a number
+    assert!(
+        text.contains("# gear and other components: C_D 0.0143 on the wing area (built up"),
         "{text}"
     );
 }

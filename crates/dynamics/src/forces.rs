@@ -241,8 +241,7 @@ impl Vehicle {
         let v = d.airspeed_m_s;
         if v.val() > 1e-9 {
             let dd = qbar
-                * (self.fuselage_cd(alpha) * s.fuselage.frontal_area_m2
-                    + self.wing_area_m2 * s.gear.cd_on_wing_area);
+                * (self.fuselage_cd(alpha) * s.fuselage.frontal_area_m2 + self.gear_drag_area_m2);
             fx -= (dd * u).div_r(v);
             fz -= (dd * w).div_r(v);
             m += qbar * s.fuselage.volume_m3 * (alpha * 2.0).sin();

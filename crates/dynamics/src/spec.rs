@@ -231,18 +231,81 @@ impl Default for FuselageSpec {
     }
 }
 
-/// Gear and other drag acting through the CG.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+/// Gear and other drag acting through the CG, independent of alpha: the paper's
+/// `C_Dg` on the wing area (Section III.G, "other components such as a landing gear",
+/// 0.01), given directly or built up from components.
+///
+/// With `components` the coefficient is
+/// `C_Dg = (1 + leakage_protuberance) * sum(count * cd * area_m2) / S_w`
+/// ([`GearSpec::cd_on_wing_area`]); a file gives either `cd_on_wing_area` or
+/// `components`, not both. With neither, the paper's 0.01.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 #[serde(default, deny_unknown_fields)]
 pub struct GearSpec {
-    /// Drag coefficient on the wing area, independent of alpha (default 0.01).
-    pub cd_on_wing_area: f64,
+    /// Drag coefficient on the wing area, given directly (the paper's 0.01 when
+    /// neither this nor `components` is given).
+    #[serde(rename = "cd_on_wing_area", skip_serializing_if = "Option::is_none")]
+    pub cd_on_wing_area_given: Option<f64>,
+    /// Components whose drag is built up into the coefficient.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub components: Vec<DragComponent>,
+    /// Leakage and protuberance drag as a fraction of the components' sum (0 by default).
+    pub leakage_protuberance: f64,
 }
 
-impl Default for GearSpec {
-    fn default() -> Self {
+/// The paper's `C_Dg` (Section III.G).
+pub const PAPER_GEAR_CD_ON_WING_AREA: f64 = 0.01;
+
+/// One component of the parasite-drag build-up ([`GearSpec`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DragComponent {
+    /// What it is (reported by `tailsit vehicle show` and `tailsit design`).
+    pub name: String,
+    /// How many (default 1).
+    #[serde(default = "one")]
+    pub count: u32,
+    /// The reference area of one, m^2, on which `cd` is based.
+    pub area_m2: f64,
+    /// Drag coefficient on `area_m2`.
+    pub cd: f64,
+}
+
+fn one() -> u32 {
+    1
+}
+
+impl DragComponent {
+    /// Drag area `count * cd * area`, m^2.
+    pub fn drag_area_m2(&self) -> f64 {
+        self.count as f64 * self.cd * self.area_m2
+    }
+}
+
+impl GearSpec {
+    /// The paper's form: one coefficient, no components.
+    pub fn coefficient(cd_on_wing_area: f64) -> Self {
         GearSpec {
-            cd_on_wing_area: 0.01,
+            cd_on_wing_area_given: Some(cd_on_wing_area),
+            ..Default::default()
+        }
+    }
+
+    /// The drag coefficient on the wing area `wing_area_m2`: given, built up from the
+    /// components, or the paper's 0.01.
+    pub fn cd_on_wing_area(&self, wing_area_m2: f64) -> f64 {
+        match self.cd_on_wing_area_given {
+            Some(cd) => cd,
+            None if self.components.is_empty() => PAPER_GEAR_CD_ON_WING_AREA,
+            None => {
+                (1.0 + self.leakage_protuberance)
+                    * self
+                        .components
+                        .iter()
+                        .map(DragComponent::drag_area_m2)
+                        .sum::<f64>()
+                    / wing_area_m2
+            }
         }
     }
 }
@@ -524,6 +587,17 @@ impl VehicleSpec {
         Ok(spec)
     }
 
+    /// Moves the CG forward by `dx_m` (negative = aft): every component's x position
+    /// (wing, tail, fins, propeller mounts), measured from the CG, decreases by it.
+    pub fn move_cg_forward(&mut self, dx_m: f64) {
+        self.wing.x_m -= dx_m;
+        self.tail.x_m -= dx_m;
+        self.fins.x_m -= dx_m;
+        for m in &mut self.propulsion.mounts {
+            m.x_m -= dx_m;
+        }
+    }
+
     /// The description as TOML text (every field, units in the names).
     pub fn to_toml_string(&self) -> Result<String, DynamicsError> {
         toml::to_string(self)
@@ -628,7 +702,32 @@ impl VehicleSpec {
         fin("fuselage.volume_m3", self.fuselage.volume_m3, 10.0)?;
         pos("fuselage.cd_axial", self.fuselage.cd_axial, 5.0, "-")?;
         pos("fuselage.cd_normal", self.fuselage.cd_normal, 5.0, "-")?;
-        fin("gear.cd_on_wing_area", self.gear.cd_on_wing_area, 1.0)?;
+        let g = &self.gear;
+        if let Some(cd) = g.cd_on_wing_area_given {
+            fin("gear.cd_on_wing_area", cd, 1.0)?;
+            if !g.components.is_empty() {
+                return Err(bad(
+                    "gear.cd_on_wing_area",
+                    cd,
+                    "give either cd_on_wing_area or components, not both",
+                ));
+            }
+        }
+        if !(g.leakage_protuberance.is_finite() && (0.0..=1.0).contains(&g.leakage_protuberance)) {
+            return Err(bad(
+                "gear.leakage_protuberance",
+                g.leakage_protuberance,
+                "need a fraction 0..1 of the components' drag",
+            ));
+        }
+        for (k, c) in g.components.iter().enumerate() {
+            let field = |f: &str| format!("gear.components[{k}] ({}).{f}", c.name);
+            pos(&field("area_m2"), c.area_m2, 1.0, "m^2")?;
+            pos(&field("cd"), c.cd, 5.0, "-")?;
+            if c.count == 0 || c.count > 64 {
+                return Err(bad(&field("count"), c.count as f64, "need 1..64"));
+            }
+        }
         if self.propulsion.mounts.is_empty() {
             return Err(bad("propulsion.mounts", 0.0, "need at least one propeller"));
         }

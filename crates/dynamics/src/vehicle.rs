@@ -30,6 +30,8 @@ pub struct Vehicle {
     pub(crate) metamodel: Option<Arc<PropellerMetamodel>>,
     pub(crate) wing_area_m2: f64,
     pub(crate) tail_area_m2: f64,
+    /// `C_Dg S_w` of the gear and other components, m^2.
+    pub(crate) gear_drag_area_m2: f64,
     pub(crate) virtual_mass_kg: f64,
     pub(crate) fus_cd0: f64,
     pub(crate) fus_cd90: f64,
@@ -121,6 +123,7 @@ impl Vehicle {
             HldConfig::None,
             &Default::default(),
         );
+        let gear_drag_area_m2 = spec.gear.cd_on_wing_area(wing_area_m2) * wing_area_m2;
         let fus_cd0 = tail_section.coeffs(0.0).cd;
         let fus_cd90 = tail_section.coeffs(FRAC_PI_2).cd;
         Ok(Vehicle {
@@ -136,6 +139,7 @@ impl Vehicle {
             metamodel,
             wing_area_m2,
             tail_area_m2,
+            gear_drag_area_m2,
             virtual_mass_kg,
             fus_cd0,
             fus_cd90,

@@ -109,13 +109,28 @@ fn eval(v: &Vehicle, z: &[f64; 9]) -> SVector<f64, 7> {
     v.derivative(&x, &u).0 .0
 }
 
-/// Forward and backward Richardson-extrapolated quotients of `f` along `j`.
+/// Forward and backward Richardson-extrapolated quotients of `f` along `j`, each at
+/// the step [`STEP`] and at 1/10 and 1/100 of it: where the model varies on a short
+/// scale (the free wing in hover sees a local flow of only `Q x_w` = 0.018 m/s, so its
+/// angle of attack sweeps degrees over 1e-3 m/s of `U`) the longer steps' quotients
+/// are not converged, and the shorter ones are still above the rounding noise.
 fn one_sided<const N: usize>(
     f: impl Fn(&[f64; 9]) -> SVector<f64, N>,
     z: &[f64; 9],
     j: usize,
+) -> [SVector<f64, N>; 6] {
+    let q = |step: f64| one_sided_at(&f, z, j, step);
+    let ([a, b], [c, d], [e, g]) = (q(STEP), q(STEP / 10.0), q(STEP / 100.0));
+    [a, b, c, d, e, g]
+}
+
+fn one_sided_at<const N: usize>(
+    f: &impl Fn(&[f64; 9]) -> SVector<f64, N>,
+    z: &[f64; 9],
+    j: usize,
+    step: f64,
 ) -> [SVector<f64, N>; 2] {
-    let h = STEP * z[j].abs().max(1.0);
+    let h = step * z[j].abs().max(1.0);
     let f0 = f(z);
     let at = |dh: f64| {
         let mut p = *z;
@@ -141,7 +156,7 @@ fn worst<const N: usize>(
     z: &[f64; 9],
     floor: f64,
 ) -> (f64, usize, usize) {
-    let fd: Vec<[SVector<f64, N>; 2]> = (0..9).map(|j| one_sided(&f, z, j)).collect();
+    let fd: Vec<[SVector<f64, N>; 6]> = (0..9).map(|j| one_sided(&f, z, j)).collect();
     let mut w = (0.0, 0, 0);
     for i in 0..N {
         let scale = (0..9).map(|j| exact[(i, j)].abs()).fold(floor, f64::max);

@@ -338,3 +338,72 @@ fn model_sets_set_the_inflow_and_the_slipstream_path_and_nothing_else() {
         assert_eq!(m.name().parse::<ModelSet>().unwrap(), m);
     }
 }
+
+/// The gear and other components' drag (the paper's `C_Dg`, Section III.G): built up
+/// from the vehicle file's components, given directly, or the paper's 0.01; it acts
+/// through the CG against the airflow, so two vehicles that differ only in it differ
+/// at any state by `q S_w dC_Dg` along the air velocity and not at all in moment.
+#[test]
+fn gear_drag_is_built_up_from_its_components_and_acts_through_the_cg() {
+    use tailsit_dynamics::spec::{GearSpec, VehicleSpec, PAPER_GEAR_CD_ON_WING_AREA};
+    let v = vehicle();
+    let s_w = v.wing_area_m2();
+    // the reference's build-up, by hand from its file's table
+    let sum = 4.0 * 6.0e-4 * 1.0 + 2.0 * 6.16e-4 * 0.5 + 2.0 * 1.44e-4 * 0.8;
+    let built = v.spec.gear.cd_on_wing_area(s_w);
+    approx::assert_relative_eq!(built, 1.1 * sum / s_w, max_relative = 1e-12);
+    assert_eq!(
+        GearSpec::default().cd_on_wing_area(s_w),
+        PAPER_GEAR_CD_ON_WING_AREA
+    );
+    assert_eq!(GearSpec::coefficient(0.02).cd_on_wing_area(s_w), 0.02);
+
+    let path = reference_vehicle_path();
+    let mut spec = v.spec.clone();
+    spec.gear = GearSpec::coefficient(built + 0.01);
+    let draggier = Vehicle::build(spec, &path).unwrap();
+    let rho = v.spec.environment.rho_kg_m3;
+    for (u, w, q) in [(12.0, 1.5, 0.2), (3.0, -4.0, -0.5), (-2.0, 6.0, 0.0)] {
+        let x = State::new(u, w, 0.3, q, 0.0, 0.0, 600.0);
+        let c = Control::new(0.05, 7.0);
+        let (a, b) = (v.forces(&x, &c), draggier.forces(&x, &c));
+        let qbar = 0.5 * rho * (u * u + w * w);
+        let dd = qbar * s_w * 0.01;
+        let speed = (u * u + w * w).sqrt();
+        approx::assert_relative_eq!(
+            a.x_force_n - b.x_force_n,
+            dd * u / speed,
+            max_relative = 1e-9
+        );
+        approx::assert_relative_eq!(
+            a.z_force_n - b.z_force_n,
+            dd * w / speed,
+            max_relative = 1e-9
+        );
+        assert_eq!(a.pitch_moment_nm, b.pitch_moment_nm);
+    }
+
+    // a file with both forms, and bad components, are refused naming the field
+    let text = tailsit_aero::table::read_text(&path).unwrap();
+    let both = text.replace("[gear]\n", "[gear]\ncd_on_wing_area = 0.01\n");
+    let e = VehicleSpec::from_toml_str(&both, &path)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("gear.cd_on_wing_area") && e.contains("not both"),
+        "{e}"
+    );
+    let negative = text.replace("area_m2 = 6.0e-4, cd = 1.0", "area_m2 = -6.0e-4, cd = 1.0");
+    let e = VehicleSpec::from_toml_str(&negative, &path)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("gear.components[0] (support gear legs).area_m2"),
+        "{e}"
+    );
+    let lp = text.replace("leakage_protuberance = 0.10", "leakage_protuberance = 1.5");
+    let e = VehicleSpec::from_toml_str(&lp, &path)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("gear.leakage_protuberance"), "{e}");
+}

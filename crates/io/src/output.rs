@@ -363,6 +363,22 @@ pub fn design_lines(d: &tailsit_linear::DesignSummary) -> Vec<String> {
         ),
         format!("horizontal-tail volume {}", f(d.tail_volume, 3)),
         format!(
+            "gear and other components: C_D {} on the wing area{}",
+            f(d.gear_cd_on_wing_area, 4),
+            if d.gear_components.is_empty() {
+                String::new()
+            } else {
+                format!(
+                    " (built up: {}; leakage and protuberances on top)",
+                    d.gear_components
+                        .iter()
+                        .map(|(n, a)| format!("{n} {} cm^2", f(a * 1e4, 2)))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                )
+            }
+        ),
+        format!(
             "static thrust at full throttle {} N (thrust/weight {}{})",
             f(d.static_thrust_n, 2),
             f(d.thrust_to_weight, 2),

@@ -262,8 +262,13 @@ pub fn lqr(
         let res = &at_p + at_p.transpose() - p * &g * p + q;
         res.norm() / q.norm().max(at_p.norm()).max(1e-300)
     };
-    // Newton-Kleinman refinement from the sign-function solution
-    for _ in 0..2 {
+    // Newton-Kleinman refinement from the sign-function solution (quadratic: a few
+    // steps; two were not enough for a badly scaled plant, the clean climb at 20 m/s
+    // and 40 deg, whose sign-function start had a residual of 1e-7)
+    for _ in 0..8 {
+        if residual(&p) <= 1e-13 {
+            break;
+        }
         let k = &rinv * b.transpose() * &p;
         let ak = a - b * &k;
         let c = q + k.transpose() * r * &k;

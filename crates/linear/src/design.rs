@@ -99,6 +99,12 @@ pub struct DesignSummary {
     /// Horizontal-tail volume S_h l_h / (S c), l_h from the wing's to the tail's
     /// reference point.
     pub tail_volume: f64,
+    /// Drag coefficient of the gear and other components on the wing area (the paper's
+    /// `C_Dg`, given or built up: `tailsit_dynamics::spec::GearSpec`).
+    pub gear_cd_on_wing_area: f64,
+    /// The build-up's components: name and drag area `count * cd * area`, m^2 (empty
+    /// when the coefficient is given directly).
+    pub gear_components: Vec<(String, f64)>,
     /// Static margin along level flight.
     pub static_margin: Vec<MarginAt>,
     /// Static thrust of all propellers at full throttle, N.
@@ -250,6 +256,187 @@ fn best_glide(v: &Vehicle) -> (f64, f64, f64) {
     best
 }
 
+/// The free wing's stall speed in level flight along a level trim family: the lowest
+/// airspeed from which on the free (non-immersed) wing's angle of attack stays within
+/// its stall angles (NaN if it never does).
+fn free_wing_stall_speed(v: &Vehicle, family: &[tailsit_trim::TrimPoint]) -> f64 {
+    let (lo, hi) = v.limits().wing_stall_rad;
+    let free_ok: Vec<bool> = family
+        .iter()
+        .map(|p| {
+            !p.hover
+                && p.converged()
+                && p.diag.alpha_wing_free_rad >= lo
+                && p.diag.alpha_wing_free_rad <= hi
+        })
+        .collect();
+    match free_ok.iter().rposition(|ok| !ok) {
+        Some(i) if i + 1 < family.len() => family[i + 1].airspeed_m_s,
+        Some(_) => f64::NAN,
+        None => family.get(1).map(|p| p.airspeed_m_s).unwrap_or(f64::NAN),
+    }
+}
+
+/// The static margin at the family's trim nearest to `airspeed_m_s`.
+fn margin_at(v: &Vehicle, family: &[tailsit_trim::TrimPoint], airspeed_m_s: f64) -> MarginAt {
+    let p = family
+        .iter()
+        .min_by(|a, b| {
+            (a.airspeed_m_s - airspeed_m_s)
+                .abs()
+                .total_cmp(&(b.airspeed_m_s - airspeed_m_s).abs())
+        })
+        .copied();
+    let sm = p.map(|p| static_margin(v, &p)).unwrap_or(f64::NAN);
+    MarginAt {
+        airspeed_m_s,
+        static_margin: sm,
+        neutral_point_aft_of_cg_m: sm * v.spec.wing.chord_m,
+    }
+}
+
+/// A CG rule: the static margin in clean level flight is at least `min_static_margin`
+/// at every airspeed of a `step_m_s` grid from `stall_speed_factor` times the free
+/// wing's level-flight stall speed to `top_speed_m_s`. The reference vehicle's CG is
+/// placed by the default (data/vehicles/README.md, "Design rules for the parasite drag
+/// and the CG"): 5 % c (the low end of Raymer's 5..15 %), from 1.2 V_s to 20 m/s,
+/// every 0.5 m/s.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct MarginRule {
+    /// Smallest static margin allowed, fraction of the wing chord.
+    pub min_static_margin: f64,
+    /// The grid starts at this multiple of the free wing's stall speed.
+    pub stall_speed_factor: f64,
+    /// The grid's top, m/s.
+    pub top_speed_m_s: f64,
+    /// The grid's step, m/s.
+    pub step_m_s: f64,
+}
+
+impl Default for MarginRule {
+    fn default() -> Self {
+        MarginRule {
+            min_static_margin: 0.05,
+            stall_speed_factor: 1.2,
+            top_speed_m_s: 20.0,
+            step_m_s: 0.5,
+        }
+    }
+}
+
+/// A vehicle's static margins on a [`MarginRule`]'s grid.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MarginCheck {
+    /// Free wing's stall speed in level flight, m/s.
+    pub free_wing_stall_speed_m_s: f64,
+    /// The margins on the grid (from the first grid speed at or above
+    /// `stall_speed_factor * free_wing_stall_speed_m_s`).
+    pub margins: Vec<MarginAt>,
+    /// The smallest of them (NaN where a level trim failed: the rule is then not met).
+    pub min_static_margin: f64,
+    /// Whether the rule is met.
+    pub met: bool,
+}
+
+/// The static margins of `v` (clean, as loaded: the caller picks the configuration) on
+/// the rule's grid.
+pub fn margin_check(v: &Vehicle, rule: &MarginRule) -> Result<MarginCheck, LinearError> {
+    if !(rule.step_m_s >= 0.1
+        && rule.stall_speed_factor >= 1.0
+        && rule.top_speed_m_s.is_finite()
+        && rule.top_speed_m_s <= 100.0
+        && rule.min_static_margin.is_finite())
+    {
+        return Err(LinearError::Input(format!(
+            "margin rule {rule:?}: need step_m_s >= 0.1, stall_speed_factor >= 1, top_speed_m_s <= 100"
+        )));
+    }
+    let family = trim_family(v, rule.top_speed_m_s, 0.0, &TrimSettings::default());
+    let vs = free_wing_stall_speed(v, &family);
+    if !vs.is_finite() {
+        return Ok(MarginCheck {
+            free_wing_stall_speed_m_s: vs,
+            margins: Vec::new(),
+            min_static_margin: f64::NAN,
+            met: false,
+        });
+    }
+    let first = (rule.stall_speed_factor * vs / rule.step_m_s - 1e-9).ceil() * rule.step_m_s;
+    let n = ((rule.top_speed_m_s - first) / rule.step_m_s + 1e-9)
+        .floor()
+        .max(-1.0) as i64
+        + 1;
+    let margins: Vec<MarginAt> = (0..n)
+        .map(|k| margin_at(v, &family, first + k as f64 * rule.step_m_s))
+        .collect();
+    let min = margins
+        .iter()
+        .map(|m| m.static_margin)
+        .fold(f64::INFINITY, |a, b| {
+            if b.is_nan() || a.is_nan() {
+                f64::NAN
+            } else {
+                a.min(b)
+            }
+        });
+    Ok(MarginCheck {
+        free_wing_stall_speed_m_s: vs,
+        met: !margins.is_empty() && min >= rule.min_static_margin,
+        margins,
+        min_static_margin: min,
+    })
+}
+
+/// The most aft CG meeting `rule`: the forward shift of the CG, m (negative = aft),
+/// on a grid of `round_m` (the first grid shift, searched from the file's CG, at which
+/// the rule is met while one step further aft it is not), with the margins there.
+/// Searches at most `max_shift_m` either way.
+pub fn most_aft_cg(
+    v: &Vehicle,
+    rule: &MarginRule,
+    round_m: f64,
+    max_shift_m: f64,
+) -> Result<(f64, MarginCheck), LinearError> {
+    if !(round_m > 0.0 && max_shift_m >= round_m && max_shift_m <= 1.0) {
+        return Err(LinearError::Input(format!(
+            "CG search: need 0 < round_m ({round_m}) <= max_shift_m ({max_shift_m}) <= 1 m"
+        )));
+    }
+    let at = |shift: f64| -> Result<MarginCheck, LinearError> {
+        let mut spec = v.spec.clone();
+        spec.move_cg_forward(shift);
+        let mut moved = Vehicle::build(spec, &v.source)
+            .map_err(|e| LinearError::Input(format!("CG moved forward by {shift} m: {e}")))?;
+        moved.switches = v.switches;
+        margin_check(&moved, rule)
+    };
+    let steps = (max_shift_m / round_m).round() as i64;
+    let here = at(0.0)?;
+    if here.met {
+        // move aft while the rule holds
+        let mut best = (0.0, here);
+        for k in 1..=steps {
+            let c = at(-(k as f64) * round_m)?;
+            if !c.met {
+                return Ok(best);
+            }
+            best = (-(k as f64) * round_m, c);
+        }
+        Ok(best)
+    } else {
+        for k in 1..=steps {
+            let c = at(k as f64 * round_m)?;
+            if c.met {
+                return Ok((k as f64 * round_m, c));
+            }
+        }
+        Err(LinearError::Input(format!(
+            "no CG within {max_shift_m} m forward of the file's meets the margin rule"
+        )))
+    }
+}
+
 /// The design summary of a vehicle (its configuration as loaded).
 pub fn design_summary(v: &Vehicle, s: &DesignSettings) -> Result<DesignSummary, LinearError> {
     s.validate()?;
@@ -297,21 +484,7 @@ pub fn design_summary(v: &Vehicle, s: &DesignSettings) -> Result<DesignSummary, 
             (true, None) => {}
         }
     }
-    let (lo, hi) = v.limits().wing_stall_rad;
-    let free_ok: Vec<bool> = family
-        .iter()
-        .map(|p| {
-            !p.hover
-                && p.converged()
-                && p.diag.alpha_wing_free_rad >= lo
-                && p.diag.alpha_wing_free_rad <= hi
-        })
-        .collect();
-    let free_wing_stall_speed_m_s = match free_ok.iter().rposition(|ok| !ok) {
-        Some(i) if i + 1 < family.len() => family[i + 1].airspeed_m_s,
-        Some(_) => f64::NAN,
-        None => family.get(1).map(|p| p.airspeed_m_s).unwrap_or(f64::NAN),
-    };
+    let free_wing_stall_speed_m_s = free_wing_stall_speed(v, &family);
     let mut static_margins = Vec::new();
     // along wing-borne level flight: from the free wing's stall speed up (below it the
     // wing's lift slope is small and the neutral point meaningless)
@@ -322,20 +495,7 @@ pub fn design_summary(v: &Vehicle, s: &DesignSettings) -> Result<DesignSummary, 
     };
     let mut sp = start.min(s.airspeed_max_m_s);
     while sp <= s.airspeed_max_m_s + 1e-9 {
-        let p = family
-            .iter()
-            .min_by(|a, b| {
-                (a.airspeed_m_s - sp)
-                    .abs()
-                    .total_cmp(&(b.airspeed_m_s - sp).abs())
-            })
-            .copied();
-        let sm = p.map(|p| static_margin(v, &p)).unwrap_or(f64::NAN);
-        static_margins.push(MarginAt {
-            airspeed_m_s: sp,
-            static_margin: sm,
-            neutral_point_aft_of_cg_m: sm * c,
-        });
+        static_margins.push(margin_at(v, &family, sp));
         sp += s.margin_step_m_s;
     }
     let (static_thrust_n, static_in_range) = static_thrust(v);
@@ -366,6 +526,13 @@ pub fn design_summary(v: &Vehicle, s: &DesignSettings) -> Result<DesignSummary, 
         aspect_ratio: spec.wing.span_m.powi(2) / area,
         wing_loading_n_m2: weight / area,
         tail_volume: v.tail_area_m2() * l_h / (area * c),
+        gear_cd_on_wing_area: spec.gear.cd_on_wing_area(area),
+        gear_components: spec
+            .gear
+            .components
+            .iter()
+            .map(|c| (c.name.clone(), c.drag_area_m2()))
+            .collect(),
         static_margin: static_margins,
         static_thrust_n,
         thrust_to_weight: static_thrust_n / weight,

@@ -43,7 +43,10 @@ pub mod map;
 pub mod modes;
 
 pub use control::{controllability, lqi_model, lqr, lqr_model, Controllability, Lqr, LqrWeights};
-pub use design::{design_summary, DesignSettings, DesignSummary, MarginAt};
+pub use design::{
+    design_summary, margin_check, most_aft_cg, DesignSettings, DesignSummary, MarginAt,
+    MarginCheck, MarginRule,
+};
 pub use linearize::{linearize, linearize_at, LinearModel, INPUT_NAMES, STATE_NAMES};
 pub use map::{level_locus, stability_map, LocusPoint, StabilityMap, StabilityPoint};
 pub use modes::{

@@ -1,10 +1,11 @@
 //! The design summary of the reference vehicle against the design checks written in
 //! its file's comments (data/vehicles/reference.toml): geometry, thrust-to-weight,
 //! hover throttle, and the static margin. The file's textbook estimate of the static
-//! margin (16 % c, from V_H, a_t/a_w and d eps/d alpha) does not hold in the model,
-//! and the comment says why and gives the model's values; the summary, which
+//! margin (28 % c, from V_H, a_t/a_w and d eps/d alpha) holds in the model at speed
+//! only, and the comment says why and gives the model's values; the summary, which
 //! computes the margin from the model (neutral point where dM/d alpha = 0 with thrust
-//! held), must reproduce those stated values to 1.5 % c.
+//! held), must reproduce those stated values to 0.5 % c. The CG is the one the file's
+//! design rule places (`reference_cg_is_the_most_aft_meeting_its_margin_rule`).
 use tailsit_aero::HldConfig;
 use tailsit_dynamics::Vehicle;
 use tailsit_linear::design::{design_summary, DesignSettings};
@@ -28,19 +29,19 @@ fn reference_vehicle_summary_matches_its_design_checks() {
         d.thrust_to_weight
     );
     assert!(d.static_thrust_in_model_range);
-    // comment: hover trims at 5.9 V, theta 77 deg
+    // comment: hover trims at 5.85 V, theta 78 deg
     assert!(
-        (d.hover_throttle_v - 5.9).abs() < 0.1,
+        (d.hover_throttle_v - 5.85).abs() < 0.05,
         "{}",
         d.hover_throttle_v
     );
     assert!(
-        (d.hover_pitch_deg - 77.0).abs() < 1.0,
+        (d.hover_pitch_deg - 78.0).abs() < 1.0,
         "{}",
         d.hover_pitch_deg
     );
-    // comment: the model's margin is -5.7 % at 10 m/s, 6.1 % at 12, 17.4 % at 14, 10.2 %
-    // at 16 and 14..15 % at 18..20 m/s
+    // comment: the model's margin is 5.1 % at 10 m/s, 14.7 % at 12, 28.9 % at 14, 22.6 %
+    // at 16, 25.1 % at 18 and 27.5 % at 20 m/s
     let sm = |s: f64| {
         d.static_margin
             .iter()
@@ -49,19 +50,26 @@ fn reference_vehicle_summary_matches_its_design_checks() {
             .static_margin
     };
     for (v, m) in [
-        (10.0, -0.057),
-        (12.0, 0.061),
-        (14.0, 0.174),
-        (16.0, 0.102),
-        (18.0, 0.153),
-        (20.0, 0.139),
+        (10.0, 0.051),
+        (12.0, 0.147),
+        (14.0, 0.289),
+        (16.0, 0.226),
+        (18.0, 0.251),
+        (20.0, 0.275),
     ] {
         assert!((sm(v) - m).abs() < 0.005, "{v} m/s: {}", sm(v));
     }
-    // the comment's explanation: near the textbook 16 % at 14..20 m/s, unstable below
-    // 12 m/s where the slipstream carries much of the lift
-    let textbook = 0.16;
-    assert!((sm(20.0) - textbook).abs() < 0.05 && sm(10.0) < 0.0);
+    // the comment's explanation: near the textbook 28 % at 14..20 m/s, smaller at low
+    // speed where the slipstream carries much of the lift
+    let textbook = 0.28;
+    assert!((sm(20.0) - textbook).abs() < 0.05 && sm(10.0) < textbook / 2.0);
+    // comment: the gear and other components built up to C_Dg = 0.0143
+    assert!(
+        (d.gear_cd_on_wing_area - 0.0143).abs() < 5e-5,
+        "{}",
+        d.gear_cd_on_wing_area
+    );
+    assert_eq!(d.gear_components.len(), 3);
     // Fig. 2's clean stall band (declared constraint of the reconstruction): level
     // flight infeasible somewhere in 4..8 m/s, and the gap reported
     assert!(!d.level_range_continuous);
@@ -85,6 +93,50 @@ fn reference_vehicle_summary_matches_its_design_checks() {
     assert!(d.best_glide_ratio > 1.0 && d.best_glide_gamma_deg < 0.0);
     assert!(d.best_glide_speed_m_s >= d.free_wing_stall_speed_m_s);
     println!("{d:#?}");
+}
+
+/// The reference's CG is where its design rule puts it (data/vehicles/README.md): the
+/// static margin in clean level flight is at least 5 % c from 1.2 V_s to 20 m/s every
+/// 0.5 m/s, and 5 mm further aft it is not (the most aft CG on the rule's 5 mm grid).
+#[test]
+fn reference_cg_is_the_most_aft_meeting_its_margin_rule() {
+    use tailsit_linear::{margin_check, MarginRule};
+    let v = Vehicle::reference(HldConfig::None).unwrap();
+    let rule = MarginRule::default();
+    let here = margin_check(&v, &rule).unwrap();
+    let mut spec = v.spec.clone();
+    spec.move_cg_forward(-0.005);
+    let aft = margin_check(&Vehicle::build(spec, &v.source).unwrap(), &rule).unwrap();
+    println!(
+        "file's CG: V_s {} m/s, smallest margin {:.4} from {} m/s; 5 mm aft: V_s {} m/s, smallest {:.4}",
+        here.free_wing_stall_speed_m_s,
+        here.min_static_margin,
+        here.margins[0].airspeed_m_s,
+        aft.free_wing_stall_speed_m_s,
+        aft.min_static_margin
+    );
+    assert!(here.met && here.min_static_margin >= 0.05);
+    assert!(here.margins[0].airspeed_m_s >= 1.2 * here.free_wing_stall_speed_m_s - 1e-9);
+    assert_eq!(here.margins.last().unwrap().airspeed_m_s, 20.0);
+    assert!(
+        !aft.met && aft.min_static_margin < 0.05,
+        "{}",
+        aft.min_static_margin
+    );
+    // a rule nobody can meet is reported as not met, not as an error
+    let strict = MarginRule {
+        min_static_margin: 2.0,
+        ..rule
+    };
+    assert!(!margin_check(&v, &strict).unwrap().met);
+    assert!(margin_check(
+        &v,
+        &MarginRule {
+            step_m_s: 0.0,
+            ..rule
+        }
+    )
+    .is_err());
 }
 
 #[test]

@@ -101,7 +101,12 @@ fn sampling_grid_list_and_latin_hypercube() {
     let text = v[0].vehicle_toml.as_ref().unwrap();
     let t: toml::Table = toml::from_str(text).unwrap();
     let wing_x = t["wing"]["x_m"].as_float().unwrap();
-    approx_eq(wing_x, 0.09 - v[0].values[1]);
+    let base = tailsit_dynamics::Vehicle::reference(tailsit_aero::HldConfig::None)
+        .unwrap()
+        .spec
+        .wing
+        .x_m;
+    approx_eq(wing_x, base - v[0].values[1]);
 }
 
 fn approx_eq(a: f64, b: f64) {
@@ -314,7 +319,7 @@ fn transitions_analysis_gives_findings_6_and_7_as_the_library_judges_them() {
 
 #[test]
 fn custom_transitions_and_a_case_without_a_transition_are_statuses_in_the_row() {
-    // flaps: level flight at 16 m/s violates the tail's Table 2 limit, so no transition
+    // flaps: level flight at 16 m/s violates Table 2's pitch limit, so no transition
     // exists (a measured result, not a failure); slats with numeric weights at 24 nodes
     let s = parse(
         "name = \"c\"\nsampling = \"list\"\nconfigurations = [\"flaps\", \"slats\"]\nanalyses = [\"transitions\"]\n\
@@ -326,7 +331,7 @@ fn custom_transitions_and_a_case_without_a_transition_are_statuses_in_the_row() 
     let row = analyse_variant(&s, &variants(&s).unwrap()[0]);
     assert_eq!(row.status, "ok", "{}", row.message);
     assert_eq!(row.verdicts["flaps.inbound_flat.status"], "no_transition");
-    assert!(row.verdicts["flaps.inbound_flat.message"].contains("tail"));
+    assert!(row.verdicts["flaps.inbound_flat.message"].contains("pitch"));
     assert!(!row.metrics.contains_key("flaps.inbound_flat.t_f_s"));
     // the numeric weights equal the paper's flat set: the same optimum as the library's
     let st = &row.verdicts["slats.inbound_weights1.status"];

@@ -185,19 +185,24 @@ pub enum TransitionError {
         /// The trim solver's status there.
         status: tailsit_trim::TrimStatus,
     },
-    /// A boundary trim violates a path constraint of Table 2: the transition cannot
-    /// start (or end) there, whatever the solver does in between.
+    /// A boundary trim violates a constraint of Table 2 that the NLP imposes (a path
+    /// constraint or a variable bound): the transition cannot start (or end) there,
+    /// whatever the solver does in between.
     #[error(
-        "{what} violates the {constraint} limit by {:.3} deg (Table 2): no feasible transition starts or ends there",
-        -margin_deg
+        "{what} violates the {constraint} limit by {:.3} {unit} (Table 2): no feasible transition starts or ends there",
+        -margin
     )]
     InfeasibleBoundary {
         /// Which trim (hover, or level flight at the forward speed).
         what: String,
-        /// The violated constraint (`immersed_wing_stall` or `tail_stall`).
+        /// The violated constraint (`tailsit_trim::ConstraintKind::name`:
+        /// `immersed_wing_stall`, `tail_stall`, `pitch`, `elevator`, `full_throttle` or
+        /// `min_throttle`).
         constraint: &'static str,
-        /// Its margin, deg (negative).
-        margin_deg: f64,
+        /// Its margin (negative), in `unit`.
+        margin: f64,
+        /// The margin's unit (`deg` or `v`).
+        unit: &'static str,
     },
 }
 
@@ -259,15 +264,26 @@ impl TransitionNlp {
                     status: p.status,
                 });
             }
-            // the angle-of-attack path constraints the NLP imposes at every node
+            // every limit the NLP imposes at the nodes: the angle-of-attack path
+            // constraints, and the pitch, elevator and throttle bounds (a start
+            // outside a bound cannot be node 0: the SQP would only find its violation
+            // stuck, as it did at 0.11 rad for the flapped level trim at -16 deg pitch)
             let m = Margins::at(vehicle, &p);
-            for k in [ConstraintKind::ImmersedWingStall, ConstraintKind::TailStall] {
-                let margin_deg = m.get(k);
-                if margin_deg < 0.0 {
+            for k in [
+                ConstraintKind::ImmersedWingStall,
+                ConstraintKind::TailStall,
+                ConstraintKind::Pitch,
+                ConstraintKind::Elevator,
+                ConstraintKind::FullThrottle,
+                ConstraintKind::MinThrottle,
+            ] {
+                let margin = m.get(k);
+                if margin < 0.0 {
                     return Err(TransitionError::InfeasibleBoundary {
                         what,
                         constraint: k.name(),
-                        margin_deg,
+                        margin,
+                        unit: if k.unit() == "v" { "V" } else { k.unit() },
                     });
                 }
             }

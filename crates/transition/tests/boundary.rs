@@ -1,7 +1,8 @@
-//! A transition whose start or end trim violates an angle-of-attack limit of Table 2
-//! is refused before any SQP iteration, with the constraint and its margin named
-//! (before, the SQP spent 457 iterations and 42 s on it and ended at its iteration
-//! limit with the violation stuck at 0.12).
+//! A transition whose start or end trim violates a limit of Table 2 that the NLP
+//! imposes (an angle-of-attack path constraint, or the pitch, elevator or throttle
+//! bound) is refused before any SQP iteration, with the constraint and its margin
+//! named (before, the SQP spent 457 iterations and 42 s on a tail-stalled start and
+//! 3 x 60 s on a start at -16 deg pitch, each ending with the violation stuck at 0.11).
 use tailsit_aero::HldConfig;
 use tailsit_dynamics::{Dynamics, Vehicle};
 use tailsit_transition::problem::TransitionError;
@@ -12,48 +13,81 @@ use tailsit_trim::{ConstraintKind, Margins};
 
 #[test]
 fn an_infeasible_boundary_trim_is_refused_with_its_constraint() {
+    // the flapped level trims: at speed the flapped wing flies at a negative angle of
+    // attack, the pitch falls below Table 2's -10 deg and, faster still, the tail
+    // reaches its limit; the NLP must refuse each such start with the first limit it
+    // violates (in the NLP's order) and its margin, and accept the others
     let v = Vehicle::reference(HldConfig::Flaps).unwrap();
-    // the flapped level trim at 16 m/s has its tail beyond the -15 deg limit
-    // (the level trim the NLP starts from: the end of the level family)
-    let p = *trim_family(&v, 16.0, 0.0, &TrimSettings::default())
-        .last()
-        .unwrap();
-    assert!(p.converged());
-    let tail = Margins::at(&v as &dyn Dynamics, &p).get(ConstraintKind::TailStall);
-    assert!(tail < 0.0, "tail margin {tail}");
-    for direction in [Direction::Inbound, Direction::Outbound] {
-        let e = TransitionNlp::new(
-            &v,
-            TransitionSettings {
-                direction,
-                ..Default::default()
-            },
-        )
-        .unwrap_err();
-        match &e {
-            TransitionError::InfeasibleBoundary {
-                what,
-                constraint,
-                margin_deg,
-            } => {
-                assert_eq!(*constraint, "tail_stall");
-                assert!(what.contains("16 m/s"), "{what}");
-                assert!((margin_deg - tail).abs() < 1e-9, "{margin_deg} vs {tail}");
-            }
-            other => panic!("{other}"),
+    let order = [
+        ConstraintKind::ImmersedWingStall,
+        ConstraintKind::TailStall,
+        ConstraintKind::Pitch,
+        ConstraintKind::Elevator,
+        ConstraintKind::FullThrottle,
+        ConstraintKind::MinThrottle,
+    ];
+    let mut seen = std::collections::BTreeSet::new();
+    for speed in [10.0, 12.0, 14.0, 16.0, 18.0, 20.0] {
+        // the level trim the NLP starts from: the end of the level family
+        let p = *trim_family(&v, speed, 0.0, &TrimSettings::default())
+            .last()
+            .unwrap();
+        if !p.converged() {
+            continue;
         }
-        assert!(e.to_string().contains("tail_stall"), "{e}");
+        let m = Margins::at(&v as &dyn Dynamics, &p);
+        let expected = order.iter().find(|k| m.get(**k) < 0.0);
+        for direction in [Direction::Inbound, Direction::Outbound] {
+            let r = TransitionNlp::new(
+                &v,
+                TransitionSettings {
+                    direction,
+                    speed_m_s: speed,
+                    ..Default::default()
+                },
+            );
+            println!(
+                "flaps, level at {speed} m/s, pitch {:.2} deg, tail {:.2} deg: {:?}",
+                p.state.theta_rad().to_degrees(),
+                p.diag.alpha_tail_rad.to_degrees(),
+                r.as_ref().err().map(|e| e.to_string())
+            );
+            match (expected, r) {
+                (None, Ok(_)) => {
+                    seen.insert("accepted");
+                }
+                (Some(k), Err(e)) => {
+                    match &e {
+                        TransitionError::InfeasibleBoundary {
+                            what,
+                            constraint,
+                            margin,
+                            unit,
+                        } => {
+                            assert_eq!(*constraint, k.name());
+                            assert_eq!(*unit, if k.unit() == "v" { "V" } else { "deg" });
+                            assert!(what.contains(&format!("{speed} m/s")), "{what}");
+                            assert!(
+                                (margin - m.get(*k)).abs() < 1e-9,
+                                "{margin} vs {}",
+                                m.get(*k)
+                            );
+                        }
+                        other => panic!("{other}"),
+                    }
+                    assert!(e.to_string().contains(k.name()), "{e}");
+                    seen.insert(k.name());
+                }
+                (x, r) => panic!("{speed} m/s: expected {x:?}, got {:?}", r.err()),
+            }
+        }
     }
-    // at 15 m/s the same configuration starts
-    let ok = TransitionNlp::new(
-        &v,
-        TransitionSettings {
-            direction: Direction::Inbound,
-            speed_m_s: 15.0,
-            ..Default::default()
-        },
+    // the pitch bound (a variable bound, not a path constraint) is among the refusals,
+    // and some start is accepted
+    assert!(
+        seen.contains("pitch") && seen.contains("accepted"),
+        "{seen:?}"
     );
-    assert!(ok.is_ok(), "{:?}", ok.err());
 }
 
 #[test]

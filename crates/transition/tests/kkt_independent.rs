@@ -102,14 +102,18 @@ fn check(hld: HldConfig, direction: Direction, weights: Weights) {
     assert!(r.status.success(), "{:?}", r.status);
     let nlp = TransitionNlp::new(&v, settings).unwrap();
     // the check tells: the initial guess (feasible or not) is far from stationary
-    let k0 = independent_kkt(&nlp, &nlp.initial_guess(), 1e-6);
+    let k0 = independent_kkt(&nlp, &nlp.initial_guess(), 10.0 * sqp.tol);
     assert!(
         k0.stationarity > 1e3 * sqp.tol || k0.violation > 1e3 * sqp.tol_constraint,
         "the check passes the initial guess: {:e} {:e}",
         k0.stationarity,
         k0.violation
     );
-    let k = independent_kkt(&nlp, &r.x, 1e-6);
+    // a bound or inequality counts as active within 10 x the solver's tolerance: an SQP
+    // stopped at tol leaves an active bound up to (complementarity / multiplier) from
+    // it (the clean fastest inbound at 24 nodes: a bound 5e-6 away with a multiplier
+    // of the right sign; with 1e-6 it was left out and stationarity read 3.8e-6)
+    let k = independent_kkt(&nlp, &r.x, 10.0 * sqp.tol);
     println!(
         "{hld} {direction:?} {weights:?}, 24 nodes: solver kkt {:.1e}; independent: stationarity {:.1e}, worst multiplier sign {:.1e}, violation {:.1e}, {} active inequalities, {} active bounds",
         r.kkt, k.stationarity, k.worst_sign, k.violation, k.active_ineq, k.active_bounds
@@ -142,7 +146,7 @@ fn inbound_fastest_is_a_kkt_point_by_an_independent_check() {
 }
 
 /// The flat inbounds of Fig. 6 (with flaps alone there is none: its start violates
-/// the tail limit of Table 2).
+/// the pitch limit of Table 2).
 #[test]
 fn flat_inbounds_are_kkt_points_by_an_independent_check() {
     for hld in [HldConfig::None, HldConfig::Slats, HldConfig::FlapsSlats] {

@@ -59,16 +59,24 @@ fn a_trust_region_multiplier_does_not_make_a_point_optimal() {
     );
 }
 
-/// The flat flaps+slats inbound from the 3.5 s start: at its fifth iteration the QP is
-/// inconsistent, and the elastic QP with a penalty above the grown multipliers (2.4e10)
-/// was reported dual infeasible by Clarabel, which ended the solve as `qp_failure`
-/// (objective 73.2). The elastic QP is now retried at the penalty's floor.
+/// The flat flaps+slats inbound from the 3.5 s start on the earlier reconstruction (the
+/// reference with its CG 0.030 m further aft and the paper's gear drag `C_Dg` = 0.01,
+/// before the design rules of data/vehicles/README.md placed them): at its fifth
+/// iteration the QP is inconsistent, and the elastic QP with a penalty above the grown
+/// multipliers (2.4e10) was reported dual infeasible by Clarabel, which ended the solve
+/// as `qp_failure` (objective 73.2). The elastic QP is now retried at the penalty's
+/// floor. (On the current reference that start needs no elastic QP.)
 #[test]
 fn an_elastic_qp_with_a_huge_penalty_does_not_end_the_solve() {
     use tailsit_aero::HldConfig;
+    use tailsit_dynamics::spec::GearSpec;
     use tailsit_dynamics::Vehicle;
     use tailsit_transition::{Direction, TransitionSettings, Weights};
-    let v = Vehicle::reference(HldConfig::FlapsSlats).unwrap();
+    let reference = Vehicle::reference(HldConfig::FlapsSlats).unwrap();
+    let mut spec = reference.spec.clone();
+    spec.move_cg_forward(-0.030);
+    spec.gear = GearSpec::coefficient(0.01);
+    let v = Vehicle::build(spec, &reference.source).unwrap();
     let s = TransitionSettings {
         direction: Direction::Inbound,
         weights: Weights::FLAT,

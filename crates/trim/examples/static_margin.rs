@@ -16,12 +16,7 @@ fn main() {
     for dx in shifts {
         // moving the CG forward by dx moves every component aft by dx relative to it
         let mut spec = v.spec.clone();
-        spec.wing.x_m -= dx;
-        spec.tail.x_m -= dx;
-        spec.fins.x_m -= dx;
-        for m in &mut spec.propulsion.mounts {
-            m.x_m -= dx;
-        }
+        spec.move_cg_forward(dx);
         let veh = Vehicle::build(spec, &v.source).unwrap();
         let mut line = format!("CG shift {dx:+.3} m:");
         for speed in [8.0, 9.0, 10.0, 11.0, 12.0, 14.0, 16.0, 18.0, 20.0] {
