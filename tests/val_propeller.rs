@@ -2,8 +2,10 @@
 //! Flyer propellers (Brandt & Selig 2011) in `../shared/reference/uiuc_apcsf_*/`:
 //! the 10x7, 10x4.7 and 11x4.7 (two pitches at one diameter, two diameters at one
 //! pitch). Static CT and CP against RPM, and CT, CP against advance ratio J at fixed
-//! RPM, for both inflow models: the paper's uniform induced velocity and the annular
-//! momentum balance with Prandtl's tip and hub loss.
+//! RPM, for three models: the paper's uniform induced velocity, the annular momentum
+//! balance with Prandtl's tip and hub loss, and that with the sections looked up at
+//! each station's own Reynolds number (NeuralFoil tables at Ncrit 6,
+//! `data/airfoils/validation/naca4412_re*_n6.csv`; rule in data/airfoils/README.md).
 //!
 //! The UIUC `beta` is about 2.1 deg below APC's own pitch angle at 0.75 R (SOURCES.md):
 //! the blade-element model uses a chord-line-referenced NACA 4412 polar, so the test
@@ -25,13 +27,43 @@ const PROPS: [(&str, &str, f64); 3] = [
     ("uiuc_apcsf_11x4.7", "apcsf_11x4.7", 0.2794),
 ];
 
-fn apc(dir: &Path, stem: &str, d: f64, inflow: Inflow) -> Propeller {
+/// The section models compared: the vehicle's single NACA 4412 table at Re 1e5
+/// (Ncrit 9), and the tables at each station's own Reynolds number (Ncrit 6; rule in
+/// data/airfoils/README.md, "Propeller sections at their own Reynolds number").
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Sections {
+    Single,
+    ByReynolds,
+}
+
+/// The Reynolds numbers of the `validation/naca4412_re*_n6.csv` tables, in thousands.
+const RE_TABLES_K: [u32; 7] = [20, 30, 45, 65, 100, 140, 200];
+
+fn apc(dir: &Path, stem: &str, d: f64, inflow: Inflow, sections: Sections) -> Propeller {
     let g = numeric_rows(&dir.join(format!("{stem}_geom.txt")));
     let col = |k: usize| g.iter().map(|r| r[k]).collect::<Vec<_>>();
     let section = Arc::new(SectionData::from_file(data("airfoils/naca4412_re100k.csv")).unwrap());
-    Propeller::from_stations(stem, d, 2, &col(0), &col(1), &col(2), 2.1, section)
+    let p = Propeller::from_stations(stem, d, 2, &col(0), &col(1), &col(2), 2.1, section)
         .unwrap()
-        .with_inflow(inflow)
+        .with_inflow(inflow);
+    match sections {
+        Sections::Single => p,
+        Sections::ByReynolds => p
+            .with_reynolds_sections(
+                RE_TABLES_K
+                    .iter()
+                    .map(|k| {
+                        Arc::new(
+                            SectionData::from_file(data(&format!(
+                                "airfoils/validation/naca4412_re{k}k_n6.csv"
+                            )))
+                            .unwrap(),
+                        )
+                    })
+                    .collect(),
+            )
+            .unwrap(),
+    }
 }
 
 fn coeffs(p: &Propeller, rpm: f64, j: f64) -> (f64, f64) {
@@ -112,30 +144,45 @@ fn val_apc_slow_flyers_static_and_advance_ratio_sweeps() {
         let Some(dir) = reference(folder) else {
             return;
         };
-        for inflow in [Inflow::Uniform, Inflow::AnnularPrandtl] {
-            let p = apc(&dir, stem, d, inflow);
+        for (inflow, sections) in [
+            (Inflow::Uniform, Sections::Single),
+            (Inflow::AnnularPrandtl, Sections::Single),
+            (Inflow::AnnularPrandtl, Sections::ByReynolds),
+        ] {
+            let p = apc(&dir, stem, d, inflow, sections);
             let e = errors(&dir, stem, &p);
             println!(
-                "{stem} {inflow:?}: static ({} points) CT rms {:.1} %, CP rms {:.1} %; sweeps ({} points with CT >= 0.03) CT rms {:.1} %, CP rms {:.1} %",
+                "{stem} {inflow:?} {sections:?}: static ({} points) CT rms {:.1} %, CP rms {:.1} %; sweeps ({} points with CT >= 0.03) CT rms {:.1} %, CP rms {:.1} %",
                 e.n_static, 100.0 * e.st_ct, 100.0 * e.st_cp, e.n_sweep, 100.0 * e.sw_ct, 100.0 * e.sw_cp
             );
-            all.push((stem, inflow, e));
+            all.push((stem, inflow, sections, e));
         }
     }
     // the targets on the 10x7 (QPROP on the same data: 3.9 / 3.6 % static,
     // 8.4 / 9.0 % on the sweeps), printed as met or not; asserted: the paper's model
     // stays within its measured envelope, and the tip-loss model is better than it on
     // static thrust for every propeller (no tip loss over-predicts static thrust)
-    for (stem, inflow, e) in &all {
+    for (stem, inflow, sections, e) in &all {
         let met = e.st_ct <= 0.03 && e.st_cp <= 0.03 && e.sw_ct <= 0.06 && e.sw_cp <= 0.07;
         println!(
-            "{stem} {inflow:?}: targets (static 3 % / 3 %, sweeps 6 % / 7 %) {}",
+            "{stem} {inflow:?} {sections:?}: targets (static 3 % / 3 %, sweeps 6 % / 7 %) {}",
             if met { "met" } else { "NOT met" }
         );
     }
-    for k in (0..all.len()).step_by(2) {
-        let (stem, _, u) = &all[k];
-        let (_, _, a) = &all[k + 1];
+    for k in (0..all.len()).step_by(3) {
+        let (stem, _, _, u) = &all[k];
+        let (_, _, _, a) = &all[k + 1];
+        let (_, _, _, re) = &all[k + 2];
+        // the measured static CT rises with RPM (10x4.7: 0.106 at 2 377 RPM, 0.130 at
+        // 6 528): sections at their own Reynolds number (20k..90k here) follow it, a
+        // single table at 1e5 cannot (measured: 10x7 6.7 -> 2.6 %, 10x4.7 15.0 -> 4.9 %,
+        // 11x4.7 15.5 -> 4.8 %)
+        assert!(
+            re.st_ct < a.st_ct,
+            "{stem}: Reynolds-dependent sections do not improve static CT ({} vs {})",
+            re.st_ct,
+            a.st_ct
+        );
         assert!(u.st_ct < 0.25 && u.st_cp < 0.25, "{stem} uniform static");
         assert!(
             a.st_ct < u.st_ct,

@@ -44,12 +44,13 @@ def smoothstep(t):
     return t * t * (3.0 - 2.0 * t)
 
 
-def neuralfoil_polar(airfoil, alpha_deg, re, model_size):
+def neuralfoil_polar(airfoil, alpha_deg, re, model_size, n_crit=9.0):
     import aerosandbox as asb
     import neuralfoil as nf
 
     r = nf.get_aero_from_airfoil(
-        airfoil=asb.Airfoil(airfoil), alpha=alpha_deg, Re=re, model_size=model_size
+        airfoil=asb.Airfoil(airfoil), alpha=alpha_deg, Re=re, model_size=model_size,
+        n_crit=n_crit,
     )
     return np.asarray(r["CL"]), np.asarray(r["CD"]), np.asarray(r["CM"])
 
@@ -69,7 +70,7 @@ def make(args):
     cd_att = np.zeros_like(alpha)
     cm_att = np.zeros_like(alpha)
     cl_att[att_mask], cd_att[att_mask], cm_att[att_mask] = neuralfoil_polar(
-        args.airfoil, alpha[att_mask], args.re, args.model_size
+        args.airfoil, alpha[att_mask], args.re, args.model_size, args.ncrit
     )
 
     # Reverse-flow attached data of the symmetric base section.
@@ -80,7 +81,7 @@ def make(args):
     cl_rev = np.zeros_like(alpha)
     cd_rev = np.zeros_like(alpha)
     if rev_mask.any():
-        c_l, c_d, _ = neuralfoil_polar(args.base, beta[rev_mask], args.re, args.model_size)
+        c_l, c_d, _ = neuralfoil_polar(args.base, beta[rev_mask], args.re, args.model_size, args.ncrit)
         cl_rev[rev_mask] = args.reverse_scale * c_l
         cd_rev[rev_mask] = 2.5 * c_d
 
@@ -104,7 +105,7 @@ def make(args):
         # each side by the angle folded into [0, 90] deg, odd in cl
         def side(edge_deg):
             s_ = np.radians(edge_deg)
-            cl_s, cd_s, _ = neuralfoil_polar(args.airfoil, np.array([edge_deg]), args.re, args.model_size)
+            cl_s, cd_s, _ = neuralfoil_polar(args.airfoil, np.array([edge_deg]), args.re, args.model_size, args.ncrit)
             cl_s, cd_s = float(cl_s[0]), float(cd_s[0])
             b1 = args.cd90
             a1 = b1 / 2.0
@@ -171,6 +172,8 @@ def main(argv=None):
     p.add_argument("--reverse-scale", type=float, default=0.8, help="reverse-flow lift factor")
     p.add_argument("--symmetric", action="store_true", help="symmetrise (symmetric sections)")
     p.add_argument("--model-size", default="large", help="NeuralFoil model size")
+    p.add_argument("--ncrit", type=float, default=9.0,
+                   help="transition criterion (e^N); 9 = XFOIL's average wind tunnel")
     p.add_argument("--out", required=True, help="output CSV file")
     args = p.parse_args(argv)
     if not args.attached[0] < 0.0 < args.attached[1]:
@@ -183,6 +186,7 @@ def main(argv=None):
         "# tailsit airfoil table v1",
         f"# airfoil: {args.airfoil}",
         f"# reynolds: {args.re:.0f}",
+    ] + ([f"# ncrit: {args.ncrit:g}"] if args.ncrit != 9.0 else []) + [
         f"# attached_deg: {args.attached[0]:g} {args.attached[1]:g}",
         f"# source: NeuralFoil {getattr(neuralfoil, '__version__', '?')} ({args.model_size}) "
         f"attached; {args.post_stall.replace('_', ' ')} cd90={args.cd90:g} post-stall; reverse flow from {args.base}",

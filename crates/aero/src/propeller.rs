@@ -29,7 +29,7 @@
 //! the same root choice), with Prandtl's tip- and hub-loss factor `F`: the usual
 //! means of bringing a BEMT to measured static thrust (the uniform model has no tip
 //! loss and over-predicts it).
-use crate::airfoil::SectionData;
+use crate::airfoil::{SectionCoeffs, SectionData};
 use crate::real::Real;
 use crate::table::Table;
 use crate::AeroError;
@@ -39,6 +39,10 @@ use std::path::Path;
 use std::sync::Arc;
 
 const N_RADIAL: usize = 12;
+
+/// Dynamic viscosity of air, Pa s (ISA sea level), for the stations' Reynolds numbers
+/// ([`Propeller::with_reynolds_sections`]).
+pub const AIR_VISCOSITY_PA_S: f64 = 1.789e-5;
 const N_AZIMUTH: usize = 4;
 
 /// Propeller forces at one operating point.
@@ -87,6 +91,14 @@ pub struct Propeller {
     /// Hub radius (the first station's inner edge), m.
     r_hub: f64,
     section: Arc<SectionData>,
+    /// Section tables at several Reynolds numbers (ascending), looked up at each
+    /// station's own Reynolds number ([`Propeller::with_reynolds_sections`]); empty:
+    /// `section` everywhere.
+    sections_by_re: Vec<Arc<SectionData>>,
+    /// `ln` of their Reynolds numbers.
+    ln_re: Vec<f64>,
+    /// Chord of each station, m.
+    chord: [f64; N_RADIAL],
     /// The blade table's `beta_offset_deg`, rad (part of every `beta`; left out of
     /// [`Propeller::pitch_m`]).
     beta_offset: f64,
@@ -132,10 +144,12 @@ impl Propeller {
         let mut r = [0.0; N_RADIAL];
         let mut c_dr = [0.0; N_RADIAL];
         let mut beta = [0.0; N_RADIAL];
+        let mut chord = [0.0; N_RADIAL];
         for i in 0..N_RADIAL {
             let x = x0 + (i as f64 + 0.5) * dx;
             r[i] = x * radius;
-            c_dr[i] = lerp(r_over_r, c_over_r, x) * radius * dx * radius;
+            chord[i] = lerp(r_over_r, c_over_r, x) * radius;
+            c_dr[i] = chord[i] * dx * radius;
             beta[i] = (lerp(r_over_r, beta_deg, x) + beta_offset_deg).to_radians();
         }
         Ok(Propeller {
@@ -148,9 +162,74 @@ impl Propeller {
             dr: radius * dx,
             r_hub: radius * x0,
             section,
+            sections_by_re: Vec::new(),
+            ln_re: Vec::new(),
+            chord,
             beta_offset: beta_offset_deg.to_radians(),
             inflow: Inflow::Uniform,
         })
+    }
+
+    /// The same propeller with its sections looked up at each station's own Reynolds
+    /// number `Re = rho W c / mu` (W the section's relative speed, c its chord,
+    /// [`AIR_VISCOSITY_PA_S`]) in `tables` (two or more, each with its `reynolds`),
+    /// interpolated linearly in `ln Re` between the two nearest and held at the ends.
+    /// Without it the single table of the blade file is used at every station (the
+    /// paper's model).
+    pub fn with_reynolds_sections(
+        mut self,
+        mut tables: Vec<Arc<SectionData>>,
+    ) -> Result<Self, AeroError> {
+        if tables.len() < 2 {
+            return Err(AeroError::param(
+                "reynolds sections",
+                tables.len() as f64,
+                "need two or more tables",
+            ));
+        }
+        tables.sort_by(|a, b| a.reynolds.total_cmp(&b.reynolds));
+        for w in tables.windows(2) {
+            if !(w[0].reynolds > 0.0 && w[1].reynolds > w[0].reynolds) {
+                return Err(AeroError::param(
+                    "reynolds sections",
+                    w[1].reynolds,
+                    "need distinct positive Reynolds numbers",
+                ));
+            }
+        }
+        self.ln_re = tables.iter().map(|t| t.reynolds.ln()).collect();
+        self.sections_by_re = tables;
+        Ok(self)
+    }
+
+    /// Section coefficients of station `i` at angle of attack `alpha` and relative
+    /// speed `w`.
+    #[inline]
+    fn section_coeffs<T: Real>(&self, i: usize, rho: f64, alpha: T, w: T) -> SectionCoeffs<T> {
+        if self.sections_by_re.is_empty() {
+            return self.section.coeffs(alpha);
+        }
+        let x = (w * (rho * self.chord[i] / AIR_VISCOSITY_PA_S)).ln();
+        let n = self.ln_re.len();
+        let xv = x.val();
+        if xv <= self.ln_re[0] {
+            return self.sections_by_re[0].coeffs(alpha);
+        }
+        if xv >= self.ln_re[n - 1] {
+            return self.sections_by_re[n - 1].coeffs(alpha);
+        }
+        let k = self.ln_re.partition_point(|v| *v <= xv).clamp(1, n - 1) - 1;
+        let t = (x - self.ln_re[k]) / (self.ln_re[k + 1] - self.ln_re[k]);
+        let (a, b) = (
+            self.sections_by_re[k].coeffs(alpha),
+            self.sections_by_re[k + 1].coeffs(alpha),
+        );
+        let one = T::cst(1.0);
+        SectionCoeffs {
+            cl: a.cl * (one - t) + b.cl * t,
+            cd: a.cd * (one - t) + b.cd * t,
+            cm: a.cm * (one - t) + b.cm * t,
+        }
     }
 
     /// The blade's geometric pitch at 0.75 R, m: `2 pi r tan(beta)` of the blade
@@ -187,6 +266,7 @@ impl Propeller {
             for i in 0..N_RADIAL {
                 self.r[i] *= s;
                 self.c_dr[i] *= s * s;
+                self.chord[i] *= s;
             }
             self.dr *= s;
             self.r_hub *= s;
@@ -290,6 +370,13 @@ impl Propeller {
             out.extend_from_slice(&v.to_le_bytes());
         }
         self.section.fingerprint_into(&mut out);
+        if !self.sections_by_re.is_empty() {
+            out.extend_from_slice(b"sections-by-reynolds;");
+            for t in &self.sections_by_re {
+                out.extend_from_slice(&t.reynolds.to_le_bytes());
+                t.fingerprint_into(&mut out);
+            }
+        }
         out
     }
 
@@ -344,7 +431,7 @@ impl Propeller {
             }
             let w = w2.sqrt();
             let phi = u_a.atan2_r(u_t);
-            let s = self.section.coeffs(-phi + self.beta[i]);
+            let s = self.section_coeffs(i, rho, -phi + self.beta[i], w);
             let qc = w2 * (0.5 * rho) * self.c_dr[i];
             let (cphi, sphi) = (u_t.div_r(w), u_a.div_r(w));
             let wj = if n_psi == 1 { 1.0 } else { WEIGHT[j] };

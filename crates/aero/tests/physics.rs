@@ -256,3 +256,80 @@ fn resized_blade_keeps_its_named_pitch_and_scales_by_similarity() {
         .to_string();
     assert!(e.contains("pitch_m"), "{e}");
 }
+
+/// Sections at each station's own Reynolds number (`Propeller::with_reynolds_sections`):
+/// two copies of one table give the single-table propeller (the interpolation adds
+/// nothing), a station below the lowest table is held at it, the thrust of a sweep
+/// lies between those of the sweep's end tables used alone, and the dual-number
+/// derivatives through `ln Re` equal central differences.
+#[test]
+fn reynolds_dependent_sections_interpolate_and_differentiate() {
+    use num_dual::Dual64;
+    use std::sync::Arc;
+    let table = |re_k: u32| {
+        Arc::new(
+            SectionData::from_file(data(&format!(
+                "airfoils/validation/naca4412_re{re_k}k_n6.csv"
+            )))
+            .unwrap(),
+        )
+    };
+    let single = |re_k: u32| {
+        let mut p = prop().clone();
+        // the single-table propeller with that table: one "sweep" of a single Re,
+        // written as two copies at Re and 2 Re (both the same table)
+        let t = table(re_k);
+        let mut t2 = (*t).clone();
+        t2.reynolds *= 2.0;
+        p = p.with_reynolds_sections(vec![t, Arc::new(t2)]).unwrap();
+        p
+    };
+    let sweep = prop()
+        .clone()
+        .with_reynolds_sections([20, 45, 100, 200].map(table).to_vec())
+        .unwrap();
+    for (om, u, w) in [
+        (300.0f64, 0.0f64, 0.0f64),
+        (600.0, 5.0, 2.0),
+        (900.0, 12.0, -3.0),
+    ] {
+        let t = |p: &Propeller| p.solve(1.225, om, u, w).thrust_n;
+        let (lo, hi) = (t(&single(20)), t(&single(200)));
+        let mid = t(&sweep);
+        println!("omega {om}: thrust Re 20k {lo:.4} N, by Reynolds {mid:.4} N, Re 200k {hi:.4} N");
+        assert!(mid > lo.min(hi) - 1e-9 && mid < lo.max(hi) + 1e-9);
+    }
+    // held at the ends: a tiny propeller turning slowly sits below 20k everywhere
+    let slow = |p: &Propeller| p.solve(1.225, 20.0f64, 0.0, 0.0).thrust_n;
+    approx::assert_relative_eq!(slow(&sweep), slow(&single(20)), max_relative = 1e-12);
+    // too few tables, or two at one Reynolds number, are refused
+    assert!(prop()
+        .clone()
+        .with_reynolds_sections(vec![table(20)])
+        .is_err());
+    assert!(prop()
+        .clone()
+        .with_reynolds_sections(vec![table(20), table(20)])
+        .is_err());
+    // derivatives through ln Re: d thrust / d omega against central differences
+    for (om, u, w) in [(450.0, 3.0, 1.0), (800.0, 10.0, 0.0)] {
+        let d = sweep
+            .solve(
+                1.225,
+                Dual64::from_re(om).derivative(),
+                Dual64::from(u),
+                Dual64::from(w),
+            )
+            .thrust_n;
+        let h = 1e-4;
+        let fd = (sweep.solve(1.225, om + h, u, w).thrust_n
+            - sweep.solve(1.225, om - h, u, w).thrust_n)
+            / (2.0 * h);
+        println!(
+            "omega {om}: dT/domega exact {:.9e}, central {fd:.9e}",
+            d.eps
+        );
+        assert!((d.eps - fd).abs() <= 1e-6 * fd.abs(), "{} vs {fd}", d.eps);
+        assert_eq!(d.re, sweep.solve(1.225, om, u, w).thrust_n);
+    }
+}
