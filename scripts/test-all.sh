@@ -10,8 +10,10 @@ cd "$(dirname "$0")/.."
 ROOT="$PWD"
 cargo install --locked --quiet --force --path crates/cli --root "$ROOT/target/install" --target-dir "$ROOT/target"
 export TAILSIT_BIN="$ROOT/target/install/bin/tailsit"
-# the binding crate is tested through Python (its test harness would need libpython)
-cargo test --workspace --all-targets --exclude tailsit-py
+# the binding crate is tested through Python (its test harness would need libpython);
+# in the release profile, so that the dependencies `cargo install` just compiled into
+# the same target folder are reused (CI on two cores: one full build fewer)
+cargo test --release --workspace --all-targets --exclude tailsit-py
 python3 -m venv .venv-test
 . .venv-test/bin/activate
 python -m pip install -q --upgrade pip
