@@ -225,6 +225,19 @@ const SY: [f64; NY] = [10.0, 10.0, 1.0, 1.0, 50.0, 10.0, 500.0, 0.3, 5.0];
 const SR: [f64; NR] = [1.0, 10.0];
 const ST: f64 = 5.0;
 
+/// The limits of Table 2 the NLP imposes at every node (path constraints and variable
+/// bounds), in the order [`TransitionNlp::new`] checks them at the boundary trims: the
+/// first one a boundary trim violates is reported as
+/// [`TransitionError::InfeasibleBoundary`].
+pub const BOUNDARY_LIMITS: [ConstraintKind; 6] = [
+    ConstraintKind::ImmersedWingStall,
+    ConstraintKind::TailStall,
+    ConstraintKind::Pitch,
+    ConstraintKind::Elevator,
+    ConstraintKind::FullThrottle,
+    ConstraintKind::MinThrottle,
+];
+
 /// The transcribed transition NLP (see the module docs).
 #[derive(Debug, Clone)]
 pub struct TransitionNlp {
@@ -269,14 +282,7 @@ impl TransitionNlp {
             // outside a bound cannot be node 0: the SQP would only find its violation
             // stuck, as it did at 0.11 rad for the flapped level trim at -16 deg pitch)
             let m = Margins::at(vehicle, &p);
-            for k in [
-                ConstraintKind::ImmersedWingStall,
-                ConstraintKind::TailStall,
-                ConstraintKind::Pitch,
-                ConstraintKind::Elevator,
-                ConstraintKind::FullThrottle,
-                ConstraintKind::MinThrottle,
-            ] {
+            for k in BOUNDARY_LIMITS {
                 let margin = m.get(k);
                 if margin < 0.0 {
                     return Err(TransitionError::InfeasibleBoundary {

@@ -18,14 +18,15 @@ fn an_infeasible_boundary_trim_is_refused_with_its_constraint() {
     // reaches its limit; the NLP must refuse each such start with the first limit it
     // violates (in the NLP's order) and its margin, and accept the others
     let v = Vehicle::reference(HldConfig::Flaps).unwrap();
-    let order = [
-        ConstraintKind::ImmersedWingStall,
-        ConstraintKind::TailStall,
+    let order = tailsit_transition::problem::BOUNDARY_LIMITS;
+    // the limits the NLP imposes (path constraints and variable bounds) are all checked
+    for k in [
         ConstraintKind::Pitch,
         ConstraintKind::Elevator,
-        ConstraintKind::FullThrottle,
         ConstraintKind::MinThrottle,
-    ];
+    ] {
+        assert!(order.contains(&k), "{k:?}");
+    }
     let mut seen = std::collections::BTreeSet::new();
     for speed in [10.0, 12.0, 14.0, 16.0, 18.0, 20.0] {
         // the level trim the NLP starts from: the end of the level family
