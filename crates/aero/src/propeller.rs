@@ -39,11 +39,11 @@ use std::path::Path;
 use std::sync::Arc;
 
 const N_RADIAL: usize = 12;
+const N_AZIMUTH: usize = 4;
 
 /// Dynamic viscosity of air, Pa s (ISA sea level), for the stations' Reynolds numbers
 /// ([`Propeller::with_reynolds_sections`]).
 pub const AIR_VISCOSITY_PA_S: f64 = 1.789e-5;
-const N_AZIMUTH: usize = 4;
 
 /// Propeller forces at one operating point.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

@@ -201,7 +201,7 @@ pub enum TransitionError {
         constraint: &'static str,
         /// Its margin (negative), in `unit`.
         margin: f64,
-        /// The margin's unit (`deg` or `v`).
+        /// The margin's unit (`deg` or `V`).
         unit: &'static str,
     },
 }
