@@ -5,7 +5,7 @@
 //! RPM, for three models: the paper's uniform induced velocity, the annular momentum
 //! balance with Prandtl's tip and hub loss, and that with the sections looked up at
 //! each station's own Reynolds number (NeuralFoil tables at Ncrit 6,
-//! `data/airfoils/validation/naca4412_re*_n6.csv`; rule in data/airfoils/README.md).
+//! `data/airfoils/naca4412_re*_n6.csv`; rule in data/airfoils/README.md).
 //!
 //! The UIUC `beta` is about 2.1 deg below APC's own pitch angle at 0.75 R (SOURCES.md):
 //! the blade-element model uses a chord-line-referenced NACA 4412 polar, so the test
@@ -36,7 +36,7 @@ enum Sections {
     ByReynolds,
 }
 
-/// The Reynolds numbers of the `validation/naca4412_re*_n6.csv` tables, in thousands.
+/// The Reynolds numbers of the `naca4412_re*_n6.csv` tables, in thousands.
 const RE_TABLES_K: [u32; 7] = [20, 30, 45, 65, 100, 140, 200];
 
 fn apc(dir: &Path, stem: &str, d: f64, inflow: Inflow, sections: Sections) -> Propeller {
@@ -55,7 +55,7 @@ fn apc(dir: &Path, stem: &str, d: f64, inflow: Inflow, sections: Sections) -> Pr
                     .map(|k| {
                         Arc::new(
                             SectionData::from_file(data(&format!(
-                                "airfoils/validation/naca4412_re{k}k_n6.csv"
+                                "airfoils/naca4412_re{k}k_n6.csv"
                             )))
                             .unwrap(),
                         )

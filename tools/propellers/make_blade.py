@@ -18,6 +18,15 @@ p.add_argument("--c-tip", type=float, default=0.06, help="c/R at the tip")
 p.add_argument("--k", type=float, default=0.62, help="planform factor")
 p.add_argument("--hub", type=float, default=0.15, help="r/R of the first station")
 p.add_argument("--airfoil", default="../airfoils/naca4412_re100k.csv")
+RE_TABLES = ",".join(
+    f"../airfoils/naca4412_re{k}k_n6.csv" for k in (20, 30, 45, 65, 100, 140, 200)
+)
+p.add_argument(
+    "--reynolds-airfoils",
+    default=RE_TABLES,
+    help="comma-separated tables of the section at several Reynolds numbers "
+    "(sections = \"reynolds\"); empty: none",
+)
 p.add_argument("--out", required=True)
 a = p.parse_args()
 R = 0.5 * a.diameter_in * 0.0254
@@ -29,6 +38,7 @@ lines = [
     f"# diameter_m: {2 * R:.4f}",
     f"# blades: {a.blades}",
     f"# airfoil: {a.airfoil}",
+    *([f"# reynolds_airfoils: {a.reynolds_airfoils}"] if a.reynolds_airfoils else []),
     "# beta_offset_deg: 0",
     f"# made by: python tools/propellers/make_blade.py --diameter-in {a.diameter_in:g} --pitch-in {a.pitch_in:g}",
     "r_over_R,c_over_R,beta_deg",

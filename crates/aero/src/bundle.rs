@@ -43,6 +43,34 @@ pub const FILES: &[(&str, &str)] = &[
         include_str!("../../../data/airfoils/naca4412_re300k.csv"),
     ),
     (
+        "airfoils/naca4412_re20k_n6.csv",
+        include_str!("../../../data/airfoils/naca4412_re20k_n6.csv"),
+    ),
+    (
+        "airfoils/naca4412_re30k_n6.csv",
+        include_str!("../../../data/airfoils/naca4412_re30k_n6.csv"),
+    ),
+    (
+        "airfoils/naca4412_re45k_n6.csv",
+        include_str!("../../../data/airfoils/naca4412_re45k_n6.csv"),
+    ),
+    (
+        "airfoils/naca4412_re65k_n6.csv",
+        include_str!("../../../data/airfoils/naca4412_re65k_n6.csv"),
+    ),
+    (
+        "airfoils/naca4412_re100k_n6.csv",
+        include_str!("../../../data/airfoils/naca4412_re100k_n6.csv"),
+    ),
+    (
+        "airfoils/naca4412_re140k_n6.csv",
+        include_str!("../../../data/airfoils/naca4412_re140k_n6.csv"),
+    ),
+    (
+        "airfoils/naca4412_re200k_n6.csv",
+        include_str!("../../../data/airfoils/naca4412_re200k_n6.csv"),
+    ),
+    (
         "propellers/ts11x7.csv",
         include_str!("../../../data/propellers/ts11x7.csv"),
     ),

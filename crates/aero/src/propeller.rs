@@ -74,6 +74,18 @@ pub enum Inflow {
     AnnularPrandtl,
 }
 
+/// Which section tables the blade elements read.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Sections {
+    /// The paper's model: the blade file's one `# airfoil:` table at every station.
+    #[default]
+    Single,
+    /// The blade file's `# reynolds_airfoils:` tables, looked up at each station's own
+    /// Reynolds number ([`Propeller::with_reynolds_sections`]).
+    Reynolds,
+}
+
 /// A propeller: blade stations, section data, air density.
 #[derive(Debug, Clone)]
 pub struct Propeller {
@@ -97,6 +109,9 @@ pub struct Propeller {
     sections_by_re: Vec<Arc<SectionData>>,
     /// `ln` of their Reynolds numbers.
     ln_re: Vec<f64>,
+    /// The blade file's `# reynolds_airfoils:` tables (not in use until
+    /// [`Propeller::with_sections`] selects [`Sections::Reynolds`]).
+    reynolds_airfoils: Vec<Arc<SectionData>>,
     /// Chord of each station, m.
     chord: [f64; N_RADIAL],
     /// The blade table's `beta_offset_deg`, rad (part of every `beta`; left out of
@@ -164,6 +179,7 @@ impl Propeller {
             section,
             sections_by_re: Vec::new(),
             ln_re: Vec::new(),
+            reynolds_airfoils: Vec::new(),
             chord,
             beta_offset: beta_offset_deg.to_radians(),
             inflow: Inflow::Uniform,
@@ -200,6 +216,40 @@ impl Propeller {
         self.ln_re = tables.iter().map(|t| t.reynolds.ln()).collect();
         self.sections_by_re = tables;
         Ok(self)
+    }
+
+    /// The same propeller with the section model `sections`: [`Sections::Single`], the
+    /// blade file's `# airfoil:` table everywhere, or [`Sections::Reynolds`], its
+    /// `# reynolds_airfoils:` tables at each station's Reynolds number (an error naming
+    /// the header when the blade file gives none).
+    pub fn with_sections(self, sections: Sections) -> Result<Self, AeroError> {
+        match sections {
+            Sections::Single => {
+                let mut p = self;
+                p.sections_by_re.clear();
+                p.ln_re.clear();
+                Ok(p)
+            }
+            Sections::Reynolds if self.reynolds_airfoils.is_empty() => Err(AeroError::param(
+                "reynolds_airfoils",
+                0.0,
+                "the blade file gives no '# reynolds_airfoils: FILE, FILE, ...' tables \
+                 (needed by sections = \"reynolds\")",
+            )),
+            Sections::Reynolds => {
+                let t = self.reynolds_airfoils.clone();
+                self.with_reynolds_sections(t)
+            }
+        }
+    }
+
+    /// The section model in use.
+    pub fn sections(&self) -> Sections {
+        if self.sections_by_re.is_empty() {
+            Sections::Single
+        } else {
+            Sections::Reynolds
+        }
     }
 
     /// Section coefficients of station `i` at angle of attack `alpha` and relative
@@ -290,7 +340,10 @@ impl Propeller {
     }
 
     /// Loads a blade file (`r_over_R,c_over_R,beta_deg` with `# diameter_m:`,
-    /// `# blades:`, `# airfoil:` (relative to the file) and optional `# beta_offset_deg:`).
+    /// `# blades:`, `# airfoil:` (relative to the file) and optional `# beta_offset_deg:`
+    /// and `# reynolds_airfoils:`, a comma-separated list of tables of the same section
+    /// at several Reynolds numbers, each giving its `# reynolds:`, for
+    /// [`Sections::Reynolds`]).
     pub fn from_file(path: impl AsRef<Path>) -> Result<Self, AeroError> {
         let path = path.as_ref();
         let t = Table::read(path, &["r_over_R", "c_over_R", "beta_deg"])?;
@@ -331,6 +384,37 @@ impl Propeller {
             .ok_or_else(|| t.error(0, "airfoil", "missing '# airfoil: FILE'".into()))?;
         let foil_path = path.parent().unwrap_or(Path::new(".")).join(foil);
         let section = Arc::new(SectionData::from_file(&foil_path)?);
+        let mut reynolds_airfoils = Vec::new();
+        if let Some(list) = t.meta.get("reynolds_airfoils") {
+            for f in list.split(',').map(str::trim).filter(|f| !f.is_empty()) {
+                let table =
+                    SectionData::from_file(path.parent().unwrap_or(Path::new(".")).join(f))?;
+                if !(table.reynolds.is_finite() && table.reynolds > 0.0) {
+                    return Err(t.error(
+                        0,
+                        "reynolds_airfoils",
+                        format!("{f} gives no positive '# reynolds:'"),
+                    ));
+                }
+                reynolds_airfoils.push(Arc::new(table));
+            }
+            if reynolds_airfoils.len() < 2 {
+                return Err(t.error(
+                    0,
+                    "reynolds_airfoils",
+                    format!("{} table(s): need two or more", reynolds_airfoils.len()),
+                ));
+            }
+            let mut re: Vec<f64> = reynolds_airfoils.iter().map(|a| a.reynolds).collect();
+            re.sort_by(f64::total_cmp);
+            if re.windows(2).any(|w| w[1] <= w[0]) {
+                return Err(t.error(
+                    0,
+                    "reynolds_airfoils",
+                    "two tables at the same Reynolds number".into(),
+                ));
+            }
+        }
         let col = |k: usize| t.rows.iter().map(|r| r.1[k]).collect::<Vec<_>>();
         let name = t
             .meta
@@ -347,6 +431,10 @@ impl Propeller {
             off,
             section,
         )
+        .map(|mut p| {
+            p.reynolds_airfoils = reynolds_airfoils;
+            p
+        })
     }
 
     /// The same propeller with another induced-velocity model.

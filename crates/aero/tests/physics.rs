@@ -144,6 +144,94 @@ fn blade_file_errors_name_file_and_field() {
     assert!(e.contains("bad.csv:6") && e.contains("r_over_R"), "{e}");
 }
 
+/// The blade file's `# reynolds_airfoils:` tables: `Sections::Reynolds` is the same
+/// propeller as `with_reynolds_sections` of those tables, `Single` is the blade file's
+/// one table, and a list of fewer than two tables, two at one Reynolds number, or a
+/// propeller without the list asked for Reynolds sections is refused naming the header.
+#[test]
+fn blade_file_reynolds_tables_select_the_reynolds_sections() {
+    use std::sync::Arc;
+    use tailsit_aero::propeller::Sections;
+    let p = prop();
+    assert_eq!(p.sections(), Sections::Single);
+    let by_re = p.clone().with_sections(Sections::Reynolds).unwrap();
+    assert_eq!(by_re.sections(), Sections::Reynolds);
+    let tables = [20, 30, 45, 65, 100, 140, 200]
+        .map(|k| {
+            Arc::new(
+                SectionData::from_file(data(&format!("airfoils/naca4412_re{k}k_n6.csv"))).unwrap(),
+            )
+        })
+        .to_vec();
+    let by_hand = p.clone().with_reynolds_sections(tables).unwrap();
+    let back = by_re.clone().with_sections(Sections::Single).unwrap();
+    for (om, u, w) in [
+        (300.0f64, 0.0f64, 0.0f64),
+        (650.0, 6.0, 3.0),
+        (950.0, 15.0, -8.0),
+    ] {
+        let t = |q: &Propeller| q.solve(1.225, om, u, w).thrust_n;
+        assert_eq!(t(&by_re), t(&by_hand));
+        assert_eq!(t(&back), t(p));
+        println!(
+            "omega {om}, U_p {u}, W_p {w}: thrust single table {:.4} N, by Reynolds {:.4} N",
+            t(p),
+            t(&by_re)
+        );
+        assert!((t(&by_re) - t(p)).abs() > 1e-6, "the sections must matter");
+    }
+    assert_ne!(by_re.fingerprint(), p.fingerprint());
+    assert_eq!(back.fingerprint(), p.fingerprint());
+    let dir = std::env::temp_dir().join("tailsit_blade_reynolds_test");
+    std::fs::create_dir_all(&dir).unwrap();
+    let foil = data("airfoils/naca4412_re100k_n6.csv");
+    let foil20 = data("airfoils/naca4412_re20k_n6.csv");
+    let blade = |list: &str| {
+        format!(
+            "# diameter_m: 0.28\n# blades: 2\n# airfoil: {}\n{list}r_over_R,c_over_R,beta_deg\n0.2,0.1,30\n0.9,0.1,10\n",
+            foil.display()
+        )
+    };
+    let f = dir.join("blade.csv");
+    for (list, what) in [
+        (
+            format!("# reynolds_airfoils: {}\n", foil.display()),
+            "need two",
+        ),
+        (
+            format!("# reynolds_airfoils: {0}, {0}\n", foil.display()),
+            "same Reynolds",
+        ),
+    ] {
+        std::fs::write(&f, blade(&list)).unwrap();
+        let e = Propeller::from_file(&f).unwrap_err().to_string();
+        assert!(
+            e.contains("blade.csv") && e.contains("reynolds_airfoils") && e.contains(what),
+            "{e}"
+        );
+    }
+    std::fs::write(
+        &f,
+        blade(&format!(
+            "# reynolds_airfoils: {}, {}\n",
+            foil20.display(),
+            foil.display()
+        )),
+    )
+    .unwrap();
+    assert!(Propeller::from_file(&f)
+        .unwrap()
+        .with_sections(Sections::Reynolds)
+        .is_ok());
+    std::fs::write(&f, blade("")).unwrap();
+    let e = Propeller::from_file(&f)
+        .unwrap()
+        .with_sections(Sections::Reynolds)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("reynolds_airfoils"), "{e}");
+}
+
 #[test]
 fn metamodel_second_order_taylor_remainder_shrinks_as_h_cubed() {
     // the Gaussian sum is smooth: r(h) = y(p + h d) - y - h g.d - h^2/2 d'Hd falls by 8
@@ -268,10 +356,7 @@ fn reynolds_dependent_sections_interpolate_and_differentiate() {
     use std::sync::Arc;
     let table = |re_k: u32| {
         Arc::new(
-            SectionData::from_file(data(&format!(
-                "airfoils/validation/naca4412_re{re_k}k_n6.csv"
-            )))
-            .unwrap(),
+            SectionData::from_file(data(&format!("airfoils/naca4412_re{re_k}k_n6.csv"))).unwrap(),
         )
     };
     let single = |re_k: u32| {

@@ -353,17 +353,18 @@ impl std::str::FromStr for PropellerModelKind {
 
 /// A set of model choices that the findings can be judged with, so that a reader sees
 /// which conclusions depend on them. Both sets carry every fix of the force build-up;
-/// they differ in the two simplifications the paper makes:
+/// they differ in the three simplifications the paper makes:
 ///
 /// | | `paper` | `validated` |
 /// |---|---|---|
 /// | BEMT induced velocity (`propulsion.inflow`) | uniform over the disk, no tip loss | per annulus with Prandtl's tip and hub loss (closer to the UIUC measurements: `val_apc_slow_flyers_static_and_advance_ratio_sweeps`) |
+/// | blade sections (`propulsion.sections`) | the blade file's one table (Re 1e5, Ncrit 9) at every station | NACA 4412 tables at each station's own Reynolds number, Ncrit 6 (UIUC static C_T: 10x7 6.7 -> 2.6 %, 10x4.7 15.0 -> 4.9 %, 11x4.7 15.5 -> 4.8 % rms with the annular inflow; rule in `data/airfoils/README.md`) |
 /// | slipstream path (`propulsion.slipstream`) | straight aft along the shaft | carried by the crossflow (skewed wake), so the tail leaves it at incidence |
 ///
 /// The airfoil tables' post-stall model is the same in both (flat plate): the validated
 /// Lindenburg model is not adopted yet, for the measured reason in
 /// `data/airfoils/README.md`. A vehicle file selects a set field by field; `--models`
-/// sets both fields at once ([`crate::Vehicle::with_models`]).
+/// sets the three fields at once ([`crate::Vehicle::with_models`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum ModelSet {
@@ -388,10 +389,15 @@ impl ModelSet {
     /// Sets the set's fields of a propulsion description.
     pub fn apply(self, p: &mut PropulsionSpec) {
         use tailsit_aero::propeller::Inflow;
+        use tailsit_aero::propeller::Sections;
         use tailsit_aero::slipstream::SlipstreamPath;
-        (p.inflow, p.slipstream) = match self {
-            ModelSet::Paper => (Inflow::Uniform, SlipstreamPath::Straight),
-            ModelSet::Validated => (Inflow::AnnularPrandtl, SlipstreamPath::Skewed),
+        (p.inflow, p.sections, p.slipstream) = match self {
+            ModelSet::Paper => (Inflow::Uniform, Sections::Single, SlipstreamPath::Straight),
+            ModelSet::Validated => (
+                Inflow::AnnularPrandtl,
+                Sections::Reynolds,
+                SlipstreamPath::Skewed,
+            ),
         };
     }
 
@@ -400,7 +406,7 @@ impl ModelSet {
         ModelSet::ALL.into_iter().find(|m| {
             let mut q = p.clone();
             m.apply(&mut q);
-            (q.inflow, q.slipstream) == (p.inflow, p.slipstream)
+            (q.inflow, q.sections, q.slipstream) == (p.inflow, p.sections, p.slipstream)
         })
     }
 }
@@ -458,6 +464,10 @@ pub struct PropulsionSpec {
     /// The BEMT's induced-velocity model (default `uniform`, the paper's;
     /// `annular_prandtl`: per annulus with Prandtl's tip and hub loss).
     pub inflow: tailsit_aero::propeller::Inflow,
+    /// The blade sections (default `single`, the paper's: the blade file's one
+    /// `# airfoil:` table; `reynolds`: its `# reynolds_airfoils:` tables at each
+    /// station's own Reynolds number).
+    pub sections: tailsit_aero::propeller::Sections,
     /// The slipstream's path (default `straight`, the paper's; `skewed`: carried by the
     /// crossflow, so the wing and tail leave it at high incidence).
     pub slipstream: tailsit_aero::slipstream::SlipstreamPath,
@@ -477,6 +487,7 @@ impl Default for PropulsionSpec {
             pitch_m: None,
             model: PropellerModelKind::Metamodel,
             inflow: tailsit_aero::propeller::Inflow::Uniform,
+            sections: tailsit_aero::propeller::Sections::Single,
             slipstream: tailsit_aero::slipstream::SlipstreamPath::Straight,
             mounts: vec![
                 PropellerMount {

@@ -83,7 +83,9 @@ impl Vehicle {
                 .map_err(referenced("propulsion.blade"))?
                 .resized(spec.propulsion.diameter_m, spec.propulsion.pitch_m)
                 .map_err(referenced("propulsion.diameter_m / pitch_m"))?
-                .with_inflow(spec.propulsion.inflow),
+                .with_inflow(spec.propulsion.inflow)
+                .with_sections(spec.propulsion.sections)
+                .map_err(referenced("propulsion.sections"))?,
         );
         let metamodel = match spec.propulsion.model {
             PropellerModelKind::Metamodel => Some(Arc::new(

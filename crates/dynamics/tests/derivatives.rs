@@ -263,17 +263,34 @@ fn jacobians_match_one_sided_differences_with_the_validated_options() {
     // W_p = 2 m/s, omega 260 rad/s: 7.4e-8, unchanged by polishing its roots to
     // round-off or smoothing Prandtl's factor, so a non-smooth point of the annuli's
     // root choice near the vortex-ring state), checked there at 1e-7: not met, stated
-    for (inflow, slip, label, tol) in [
-        (Inflow::Uniform, SlipstreamPath::Skewed, "skewed", 1e-8),
+    // (the sections at their own Reynolds number, with the uniform inflow: 1e-8)
+    use tailsit_aero::propeller::Sections;
+    for (inflow, sections, slip, label, tol) in [
+        (
+            Inflow::Uniform,
+            Sections::Single,
+            SlipstreamPath::Skewed,
+            "skewed",
+            1e-8,
+        ),
         (
             Inflow::AnnularPrandtl,
+            Sections::Single,
             SlipstreamPath::Straight,
             "annular",
             1e-7,
         ),
+        (
+            Inflow::Uniform,
+            Sections::Reynolds,
+            SlipstreamPath::Straight,
+            "reynolds sections",
+            1e-8,
+        ),
     ] {
         let mut spec = VehicleSpec::from_file(&path).unwrap();
         spec.propulsion.inflow = inflow;
+        spec.propulsion.sections = sections;
         spec.propulsion.slipstream = slip;
         spec.propulsion.model = PropellerModelKind::Bemt;
         let v = Vehicle::build(spec, &path)

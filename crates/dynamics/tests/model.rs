@@ -312,10 +312,15 @@ fn model_sets_set_the_inflow_and_the_slipstream_path_and_nothing_else() {
     );
     assert_eq!(val.spec.propulsion.inflow, Inflow::AnnularPrandtl);
     assert_eq!(val.spec.propulsion.slipstream, SlipstreamPath::Skewed);
+    assert_eq!(
+        val.spec.propulsion.sections,
+        tailsit_aero::propeller::Sections::Reynolds
+    );
+    assert_eq!(val.propeller().sections(), val.spec.propulsion.sections);
     let mut back = val.spec.clone();
     ModelSet::Paper.apply(&mut back.propulsion);
     back.wing.hld = paper.spec.wing.hld;
-    assert_eq!(back, paper.spec, "only the set's two fields differ");
+    assert_eq!(back, paper.spec, "only the set's three fields differ");
     // the physics moves: tip loss lowers the static thrust at a shaft speed, and at
     // 45 deg the skewed stream has left the tail
     let u = Control::new(0.0, 7.0);

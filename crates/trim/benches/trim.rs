@@ -20,6 +20,21 @@ fn benches(c: &mut Criterion) {
             ))
         })
     });
+    let table = base
+        .clone()
+        .with_propeller_model(tailsit_dynamics::spec::PropellerModelKind::Table)
+        .unwrap();
+    c.bench_function("trim_point_v12_level_table", |b| {
+        b.iter(|| {
+            black_box(solve_trim(
+                &table,
+                12.0,
+                0.0,
+                black_box(warm),
+                &TrimSettings::default(),
+            ))
+        })
+    });
     let p = solve_trim(&base, 12.0, 0.0, warm, &TrimSettings::default());
     println!(
         "trim point at 12 m/s level: {} iterations, {} model evaluations",
