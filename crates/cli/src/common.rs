@@ -20,8 +20,9 @@ pub(crate) struct VehicleArgs {
     /// (the metamodel tabulated: ~14 x cheaper, for long simulations and Monte Carlo).
     #[arg(long, conflicts_with = "bemt")]
     pub(crate) propeller: Option<PropellerModelKind>,
-    /// Model set: paper (uniform inflow, straight slipstream) or validated (Prandtl tip
-    /// and hub loss, slipstream carried by the crossflow); default: the file's fields.
+    /// Model set: paper (uniform inflow, one blade-section table, straight slipstream)
+    /// or validated (Prandtl tip and hub loss, blade sections at their own Reynolds
+    /// number, slipstream carried by the crossflow); default: the file's fields.
     #[arg(long, value_name = "SET")]
     pub(crate) models: Option<tailsit_dynamics::spec::ModelSet>,
 }

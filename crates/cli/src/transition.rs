@@ -64,10 +64,11 @@ pub(crate) fn run_transition(a: TransitionArgs) -> Result<(), Failure> {
     let mut observe = |i: &sqp::IterationInfo| {
         if verbose {
             say!(
-                "iter {:4}  J {:.6}  violation {:.2e}  kkt {:.2e}  step {:.3}{}",
+                "iter {:4}  J {:.6}  violation {:.2e} ({})  kkt {:.2e}  step {:.3}{}",
                 i.iteration,
                 i.objective,
                 i.violation,
+                i.most_violated,
                 i.kkt,
                 i.step,
                 if i.elastic { "  (elastic)" } else { "" }

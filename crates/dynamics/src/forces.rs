@@ -160,7 +160,11 @@ impl Vehicle {
         let (sq_eps, sq) = (wing.sq_eps, wing.sq);
         d.alpha_wing_free_rad = af;
         d.alpha_wing_immersed_rad = if has_im {
-            wing.alpha_area_sum.div_r(s_im_total)
+            immersed_angle(
+                wing.alpha_area_sum.div_r(s_im_total),
+                af,
+                s_im_total / self.wing_area_m2,
+            )
         } else {
             af
         };
@@ -207,7 +211,11 @@ impl Vehicle {
         d.tail_immersed_fraction = st_im / self.tail_area_m2;
         d.alpha_tail_free_rad = atf;
         d.alpha_tail_geometric_rad = if st_im.val() > 0.0 {
-            tail.alpha_area_sum.div_r(st_im)
+            immersed_angle(
+                tail.alpha_area_sum.div_r(st_im),
+                atf,
+                st_im / self.tail_area_m2,
+            )
         } else {
             atf
         };
@@ -399,6 +407,37 @@ impl Vehicle {
             cl: c.cl,
         }
     }
+}
+
+/// Immersed fraction of a surface below which its immersed angle of attack (the angle
+/// the stall limits of Table 2 constrain) blends into the free part's: see
+/// [`immersed_angle`].
+pub const IMMERSED_BLEND_FRACTION: f64 = 0.10;
+
+/// The angle of attack the stall constraints see on a surface split by the
+/// slipstream: the immersed portions' area-weighted mean `a_im` while at least
+/// [`IMMERSED_BLEND_FRACTION`] of the surface is immersed; below, blended into the free
+/// part's angle `a_free` by the smooth step `w = 3 t^2 - 2 t^3`, `t = fraction / 0.10`,
+/// so that it reaches `a_free` (the angle of a surface with no immersed part)
+/// continuously, with a continuous slope, as the slipstream leaves the surface (the
+/// skewed path at high incidence). Without the blend the angle jumps from the
+/// immersed mean to the free angle where the last immersed area vanishes (measured:
+/// the tail's from -10 to -30 deg between two nodes of an inbound transition), a
+/// discontinuous constraint that stopped the SQP. The straight slipstream never
+/// immerses less than 10 % of the reference wing or tail, so the paper set is unchanged.
+#[inline]
+fn immersed_angle<T: Real>(a_im: T, a_free: T, fraction: T) -> T {
+    let t = fraction.val() / IMMERSED_BLEND_FRACTION;
+    if t >= 1.0 {
+        return a_im;
+    }
+    let t = fraction * (1.0 / IMMERSED_BLEND_FRACTION);
+    let w = if t.val() <= 0.0 {
+        T::cst(0.0)
+    } else {
+        t * t * (-(t * 2.0) + 3.0)
+    };
+    a_im * w + a_free * (-w + 1.0)
 }
 
 /// Speed and flow angle `atan2(w, u)` of a velocity `(u, w)` with `v2 = u^2 + w^2`.

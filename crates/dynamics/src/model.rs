@@ -19,11 +19,15 @@ pub struct Diagnostics<T = f64> {
     pub alpha_rad: T,
     /// Free-stream (non-immersed) main-wing angle of attack incl. incidence, rad.
     pub alpha_wing_free_rad: T,
-    /// Immersed main-wing angle of attack incl. incidence (area-weighted over propellers), rad.
+    /// Immersed main-wing angle of attack incl. incidence (area-weighted over
+    /// propellers), rad; blended into the free wing's below 10 % immersion
+    /// ([`crate::forces::IMMERSED_BLEND_FRACTION`]), the free wing's with none.
     pub alpha_wing_immersed_rad: T,
     /// Immersed horizontal-tail angle of attack, rad: local flow angle plus incidence,
-    /// minus downwash (area-weighted over the immersed portions): the angle Table 2
-    /// limits. The elevator acts as a lift increment, not through this angle.
+    /// minus downwash (area-weighted over the immersed portions; blended into the free
+    /// tail's below 10 % immersion, [`crate::forces::IMMERSED_BLEND_FRACTION`], the free
+    /// tail's with none): the angle Table 2 limits. The elevator acts as a lift
+    /// increment, not through this angle.
     pub alpha_tail_rad: T,
     /// Immersed horizontal-tail geometric angle of attack, rad (the same as
     /// `alpha_tail_rad` since the elevator is a lift increment; kept for the files that

@@ -412,3 +412,80 @@ fn gear_drag_is_built_up_from_its_components_and_acts_through_the_cg() {
         .to_string();
     assert!(e.contains("gear.leakage_protuberance"), "{e}");
 }
+
+/// The angles the stall limits constrain stay continuous as the skewed slipstream
+/// leaves the tail: over incidence at 4, 8 and 12 m/s (650 rad/s), the largest change of
+/// the tail's constrained angle between neighbouring samples halves when the sampling
+/// step halves (a jump would stay: before the blend the angle jumped from the immersed
+/// mean to the free angle, by ~20 deg, where the last immersed area vanished); the angle
+/// equals the free angle with no immersed area; and the straight slipstream (the paper
+/// set) keeps more than the blend's 10 % of the tail and wing immersed over the whole
+/// incidence range, so the blend never acts there.
+#[test]
+fn constrained_angles_are_continuous_where_the_slipstream_leaves_the_surface() {
+    use tailsit_dynamics::forces::IMMERSED_BLEND_FRACTION;
+    let skewed = skewed_vehicle();
+    let u = Control::new(0.0, 7.0);
+    for speed in [4.0, 8.0, 12.0] {
+        let at = |v: &Vehicle, ad: f64| {
+            let a = ad.to_radians();
+            v.forces(
+                &State::new(speed * a.cos(), speed * a.sin(), a, 0.0, 0.0, 0.0, 650.0),
+                &u,
+            )
+        };
+        // largest change between neighbours over -90..90 deg at a step (deg), for the
+        // tail's and the immersed wing's constrained angles
+        let sweep = |step: f64| {
+            let (mut tail, mut wing, mut left, mut blended) = (0.0f64, 0.0f64, false, 0usize);
+            let mut prev = at(&skewed, -90.0);
+            let n = (180.0 / step).round() as usize;
+            for k in 1..=n {
+                let ad = -90.0 + step * k as f64;
+                let d = at(&skewed, ad);
+                tail = tail.max((d.alpha_tail_rad - prev.alpha_tail_rad).to_degrees().abs());
+                wing = wing.max(
+                    (d.alpha_wing_immersed_rad - prev.alpha_wing_immersed_rad)
+                        .to_degrees()
+                        .abs(),
+                );
+                let f = d.tail_immersed_fraction;
+                if f == 0.0 {
+                    left = true;
+                    assert_eq!(d.alpha_tail_rad, d.alpha_tail_free_rad, "{ad} deg");
+                } else if f < IMMERSED_BLEND_FRACTION {
+                    blended += 1;
+                }
+                prev = d;
+            }
+            (tail, wing, left, blended)
+        };
+        let (t1, w1, left, blended) = sweep(0.01);
+        let (t2, w2, _, _) = sweep(0.005);
+        println!(
+            "{speed} m/s: tail leaves the skewed stream: {left}; {blended} samples blended; largest step of the tail's angle {t1:.4} deg per 0.01 deg, {t2:.4} per 0.005 deg; wing {w1:.4}, {w2:.4}"
+        );
+        assert!(
+            left && blended > 0,
+            "{speed} m/s: the case is not exercised"
+        );
+        assert!(
+            t2 < 0.6 * t1 && t1 < 1.0,
+            "{speed} m/s: tail {t1} -> {t2} deg"
+        );
+        assert!(
+            w2 < 0.6 * w1 && w1 < 1.0,
+            "{speed} m/s: wing {w1} -> {w2} deg"
+        );
+        // the paper's straight stream: never below the blend's fraction
+        for k in 0..=180 {
+            let d = at(vehicle(), -90.0 + k as f64);
+            assert!(
+                d.tail_immersed_fraction > IMMERSED_BLEND_FRACTION
+                    && d.immersed_fraction > IMMERSED_BLEND_FRACTION,
+                "{speed} m/s: straight stream immerses {} of the tail",
+                d.tail_immersed_fraction
+            );
+        }
+    }
+}

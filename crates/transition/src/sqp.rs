@@ -154,7 +154,7 @@ impl std::fmt::Display for SqpStatus {
 }
 
 /// What the observer sees after each iteration.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct IterationInfo {
     /// Iteration number (1-based).
     pub iteration: usize,
@@ -168,6 +168,9 @@ pub struct IterationInfo {
     pub step: f64,
     /// Whether the elastic QP was used.
     pub elastic: bool,
+    /// The constraint with the largest violation (its name, as in
+    /// [`SqpStatus::LocallyInfeasible`]).
+    pub most_violated: String,
 }
 
 /// Result of a solve: always the best iterate, with its status.
@@ -974,6 +977,7 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
                 kkt,
                 step: alpha,
                 elastic,
+                most_violated: p.constraint_name(most_violated(&s).0),
             });
             if qp_accurate && kkt <= self.settings.tol && viol <= self.settings.tol_constraint {
                 status = SqpStatus::Optimal;
