@@ -16,7 +16,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .transpose()?
         .unwrap_or(Weights::FASTEST);
     let nodes: usize = a.get(4).map(|s| s.parse()).transpose()?.unwrap_or(40);
-    let v = Vehicle::reference(hld)?;
+    // MODELS=paper|validated: the model set (default: the vehicle file's)
+    let v = match std::env::var("MODELS") {
+        Ok(m) => Vehicle::reference(hld)?.with_models(m.parse()?)?,
+        Err(_) => Vehicle::reference(hld)?,
+    };
     let tfg: f64 = a.get(5).map(|s| s.parse()).transpose()?.unwrap_or(5.0);
     let s = TransitionSettings {
         direction: dir,
@@ -35,21 +39,36 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .ok()
             .and_then(|v| v.parse().ok())
             .unwrap_or(3),
+        max_iter: std::env::var("MAXIT")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(300),
+        max_time_s: 600.0,
         ..Default::default()
     };
-    let r = solve_transition(&v, s, sq, &mut |i| {
-        if std::env::var("V").is_ok() {
-            println!(
-                "{:3} f {:.6} viol {:.2e} kkt {:.2e} step {:.3} {}",
-                i.iteration,
-                i.objective,
-                i.violation,
-                i.kkt,
-                i.step,
-                if i.elastic { "elastic" } else { "" }
-            )
-        }
-    })?;
+    // STARTS=1: one start (the default three: solve::START_FACTORS)
+    let one = std::env::var("STARTS").is_ok_and(|v| v == "1");
+    let factors: &[f64] = if one { &[1.0] } else { &solve::START_FACTORS };
+    let r = solve::solve_transition_from(
+        &v,
+        s,
+        sq,
+        factors,
+        &mut |i| {
+            if std::env::var("V").is_ok() {
+                println!(
+                    "{:3} f {:.6} viol {:.2e} kkt {:.2e} step {:.3} {}",
+                    i.iteration,
+                    i.objective,
+                    i.violation,
+                    i.kkt,
+                    i.step,
+                    if i.elastic { "elastic" } else { "" }
+                )
+            }
+        },
+        None,
+    )?;
     println!("{:?} in {} iterations, {:.3} s (QP {:.3} s, evals {:.3} s of which Hessians {:.3} s); t_f {:.3} s, J {:.5}, viol {:.1e}, kkt {:.1e}", r.status, r.iterations, r.time_s, r.qp_time_s, r.eval_time_s, r.hessian_time_s, r.t_f_s, r.objective, r.violation, r.kkt);
     println!(
         "max dH {:.3} m, max climb {:.3} m, min climb rate {:.3} m/s, mean throttle {:.2} V",

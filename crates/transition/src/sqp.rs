@@ -39,7 +39,7 @@ pub struct SqpSettings {
     pub tol_constraint: f64,
     /// Looser tolerance for the "acceptable" status (default 1e-4).
     pub tol_acceptable: f64,
-    /// Iteration limit (default 300).
+    /// Iteration limit (default 1000).
     pub max_iter: usize,
     /// Wall-time limit, s (default 60).
     pub max_time_s: f64,
@@ -73,7 +73,7 @@ impl Default for SqpSettings {
             tol: 1e-6,
             tol_constraint: 1e-6,
             tol_acceptable: 1e-4,
-            max_iter: 300,
+            max_iter: 1000,
             max_time_s: 60.0,
             hessian: HessianKind::ExactElements,
             hessian_refresh: 3,
@@ -434,6 +434,15 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
                 // negative curvature as the step's curvature along that direction, so
                 // the QP does not run to the trust region's edge along it (a clipped,
                 // tiny curvature would); on a convex element both leave it unchanged.
+                // Clipping measured (issue 15), single start at 80 nodes: fewer SQP
+                // iterations on the flat inbounds (slats 239 -> 175, the validated
+                // set's flaps+slats 525 -> 375) and a lower inbound clean fastest
+                // optimum from three starts (2.43060 against 2.46), but that solve 3.5 x
+                // slower (8.6 -> 30.5 s, two starts at "acceptable") and, at 24 nodes, a
+                // worse clean flat inbound optimum (59.116 against 35.458; IPOPT 56.975):
+                // no uniform gain, not adopted. Both leave the iteration at a linear rate
+                // in these NLPs' flat valleys (a Hessian that keeps the curvature on the
+                // constraints' null space is what would close it).
                 let eig = nalgebra::SymmetricEigen::new(hm);
                 let top = eig.eigenvalues.iter().fold(0.0f64, |m, v| m.max(v.abs()));
                 let floor = (1e-6 * top).max(1e-6);
