@@ -62,6 +62,52 @@ fn library_verdicts_of_the_trim_findings() {
     );
 }
 
+/// The same verdicts with the `validated` model set (Prandtl tip and hub loss, blade
+/// sections at their own Reynolds number, slipstream carried by the crossflow), pinned
+/// as they came out when those sections joined the set: 1 reproduced; 2 not (a positive
+/// gamma is needed at 3.5..7 m/s, but the immersed-wing stall limits none of those
+/// airspeeds); 3 partly (flaps 14.5 deg, slats 2.2 deg); 4 not (with slats no descent at
+/// 5.5 m/s); 5 not (slats 7.3 deg, flaps+slats -5.9 deg).
+#[test]
+fn library_verdicts_of_the_trim_findings_with_the_validated_models() {
+    use tailsit::dynamics::spec::ModelSet;
+    use tailsit::trim::findings::*;
+    let base = Vehicle::reference(HldConfig::None)
+        .unwrap()
+        .with_models(ModelSet::Validated)
+        .unwrap();
+    let g: Vec<TrimGrid> = HldConfig::ALL
+        .iter()
+        .map(|c| TrimGrid::solve(&base.clone().with_hld(*c), &GridSettings::default()).unwrap())
+        .collect();
+    let judged = [
+        finding1_continuous_from_hover(&g[0]),
+        finding2_stall_band(&g[0]),
+        finding3_flaps_small(&g[0], &g[1], &g[2]),
+        finding4_slats_descent(&g[2], &g[3]),
+        finding5_flaps_slats_like_slats(&g[0], &g[2], &g[3]),
+    ];
+    for (n, j) in judged.iter().enumerate() {
+        println!(
+            "validated models, finding {} verdict: {} ({})",
+            n + 1,
+            j.verdict.text(),
+            j.measured
+        );
+    }
+    let v: Vec<Verdict> = judged.iter().map(|j| j.verdict).collect();
+    assert_eq!(
+        v,
+        [
+            Verdict::Reproduced,
+            Verdict::NotReproduced,
+            Verdict::Partly,
+            Verdict::NotReproduced,
+            Verdict::NotReproduced
+        ]
+    );
+}
+
 #[test]
 fn grid_is_bit_identical_on_1_and_2_threads() {
     let v = Vehicle::reference(HldConfig::Slats).unwrap();

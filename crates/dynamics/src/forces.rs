@@ -410,8 +410,9 @@ impl Vehicle {
 }
 
 /// Immersed fraction of a surface below which its immersed angle of attack (the angle
-/// the stall limits of Table 2 constrain) blends into the free part's: see
-/// [`immersed_angle`].
+/// the stall limits of Table 2 constrain) blends into the free part's, so that the
+/// constrained angle stays continuous (with a continuous slope) as the slipstream
+/// leaves the surface (the private `immersed_angle` of this module).
 pub const IMMERSED_BLEND_FRACTION: f64 = 0.10;
 
 /// The angle of attack the stall constraints see on a surface split by the

@@ -58,8 +58,9 @@ impl Vehicle {
         Ok(Vehicle { inner: Arc::new(v) })
     }
 
-    /// The same vehicle with a model set: "paper" (uniform inflow, straight slipstream)
-    /// or "validated" (Prandtl tip and hub loss, slipstream carried by the crossflow).
+    /// The same vehicle with a model set: "paper" (uniform inflow, one blade-section
+    /// table, straight slipstream) or "validated" (Prandtl tip and hub loss, blade
+    /// sections at their own Reynolds number, slipstream carried by the crossflow).
     fn with_models(&self, py: Python<'_>, models: &str) -> PyResult<Self> {
         let m: tailsit_dynamics::spec::ModelSet = models.parse().map_err(input_err)?;
         let v = (*self.inner).clone();
