@@ -212,9 +212,10 @@ impl HldParams {
     }
 }
 
-/// The smooth step `3 t^2 - 2 t^3` on [0, 1] (0 below, 1 above).
+/// The smooth step `3 t^2 - 2 t^3` on [0, 1] (0 below, 1 above): C1, with zero slope
+/// at both ends.
 #[inline]
-fn smoothstep<T: Real>(t: T) -> T {
+pub fn smoothstep<T: Real>(t: T) -> T {
     if t.val() <= 0.0 {
         T::cst(0.0)
     } else if t.val() >= 1.0 {

@@ -432,12 +432,7 @@ fn immersed_angle<T: Real>(a_im: T, a_free: T, fraction: T) -> T {
     if t >= 1.0 {
         return a_im;
     }
-    let t = fraction * (1.0 / IMMERSED_BLEND_FRACTION);
-    let w = if t.val() <= 0.0 {
-        T::cst(0.0)
-    } else {
-        t * t * (-(t * 2.0) + 3.0)
-    };
+    let w = tailsit_aero::wing::smoothstep(fraction * (1.0 / IMMERSED_BLEND_FRACTION));
     a_im * w + a_free * (-w + 1.0)
 }
 

@@ -39,7 +39,7 @@ pub struct SqpSettings {
     pub tol_constraint: f64,
     /// Looser tolerance for the "acceptable" status (default 1e-4).
     pub tol_acceptable: f64,
-    /// Iteration limit (default 1000).
+    /// Iteration limit (default 300).
     pub max_iter: usize,
     /// Wall-time limit, s (default 60).
     pub max_time_s: f64,
@@ -73,7 +73,7 @@ impl Default for SqpSettings {
             tol: 1e-6,
             tol_constraint: 1e-6,
             tol_acceptable: 1e-4,
-            max_iter: 1000,
+            max_iter: 300,
             max_time_s: 60.0,
             hessian: HessianKind::ExactElements,
             hessian_refresh: 3,
