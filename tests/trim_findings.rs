@@ -22,6 +22,28 @@ fn grids() -> &'static Vec<TrimGrid> {
     })
 }
 
+/// The library's verdicts of findings 1..5 on the grids of the four configurations
+/// (none, flaps, slats, flaps+slats), each printed with its measured figure.
+fn verdicts(g: &[TrimGrid], label: &str) -> Vec<tailsit::trim::findings::Verdict> {
+    use tailsit::trim::findings::*;
+    let judged = [
+        finding1_continuous_from_hover(&g[0]),
+        finding2_stall_band(&g[0]),
+        finding3_flaps_small(&g[0], &g[1], &g[2]),
+        finding4_slats_descent(&g[2], &g[3]),
+        finding5_flaps_slats_like_slats(&g[0], &g[2], &g[3]),
+    ];
+    for (n, j) in judged.iter().enumerate() {
+        println!(
+            "{label}, finding {} verdict: {} ({})",
+            n + 1,
+            j.verdict.text(),
+            j.measured
+        );
+    }
+    judged.iter().map(|j| j.verdict).collect()
+}
+
 /// The library's verdicts (the ones `tailsit reproduce` prints; rules written from the
 /// paper's words), pinned as they come out so that any change shows. With the
 /// effective-angle finite wing, the elevator as a lift increment, the gear drag built
@@ -33,23 +55,7 @@ fn grids() -> &'static Vec<TrimGrid> {
 #[test]
 fn library_verdicts_of_the_trim_findings() {
     use tailsit::trim::findings::*;
-    let g = grids();
-    let judged = [
-        finding1_continuous_from_hover(&g[0]),
-        finding2_stall_band(&g[0]),
-        finding3_flaps_small(&g[0], &g[1], &g[2]),
-        finding4_slats_descent(&g[2], &g[3]),
-        finding5_flaps_slats_like_slats(&g[0], &g[2], &g[3]),
-    ];
-    for (n, j) in judged.iter().enumerate() {
-        println!(
-            "finding {} verdict: {} ({})",
-            n + 1,
-            j.verdict.text(),
-            j.measured
-        );
-    }
-    let v: Vec<Verdict> = judged.iter().map(|j| j.verdict).collect();
+    let v = verdicts(grids(), "paper models");
     assert_eq!(
         v,
         [
@@ -80,22 +86,7 @@ fn library_verdicts_of_the_trim_findings_with_the_validated_models() {
         .iter()
         .map(|c| TrimGrid::solve(&base.clone().with_hld(*c), &GridSettings::default()).unwrap())
         .collect();
-    let judged = [
-        finding1_continuous_from_hover(&g[0]),
-        finding2_stall_band(&g[0]),
-        finding3_flaps_small(&g[0], &g[1], &g[2]),
-        finding4_slats_descent(&g[2], &g[3]),
-        finding5_flaps_slats_like_slats(&g[0], &g[2], &g[3]),
-    ];
-    for (n, j) in judged.iter().enumerate() {
-        println!(
-            "validated models, finding {} verdict: {} ({})",
-            n + 1,
-            j.verdict.text(),
-            j.measured
-        );
-    }
-    let v: Vec<Verdict> = judged.iter().map(|j| j.verdict).collect();
+    let v = verdicts(&g, "validated models");
     assert_eq!(
         v,
         [
