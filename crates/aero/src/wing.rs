@@ -358,6 +358,47 @@ pub fn plain_flap_efficiency<T: Real>(delta_rad: T) -> T {
     (x * x + 1.0).sqrt().recip()
 }
 
+/// The deflection-independent constants of a plain control surface (the elevator) of
+/// chord ratio `chord_ratio`: thin-airfoil effectiveness `tau`, the moment factor
+/// `sin(theta_f)(1 - cos(theta_f))/2` and the profile-drag factor `0.9 (c_f/c)^1.38`.
+/// Built once per surface (they cost an `acos`, a `powf` and three trigonometric calls,
+/// which [`control_increment`] would otherwise repeat at every evaluation).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ControlSurface {
+    /// Chord ratio `c_f/c`.
+    pub chord_ratio: f64,
+    tau: f64,
+    moment_factor: f64,
+    drag_factor: f64,
+}
+
+impl ControlSurface {
+    /// The constants of a control surface of chord ratio `chord_ratio`.
+    pub fn new(chord_ratio: f64) -> Self {
+        let (tau, thf) = flap_tau(chord_ratio);
+        ControlSurface {
+            chord_ratio,
+            tau,
+            moment_factor: thf.sin() * (1.0 - thf.cos()) / 2.0,
+            drag_factor: 0.9 * chord_ratio.powf(1.38),
+        }
+    }
+
+    /// The increments at deflection `delta_rad` and angle of attack with cosine
+    /// `cos_alpha`, on a surface of thin-section slope `a_thin` (see
+    /// [`control_increment`]).
+    #[inline]
+    fn increment<T: Real>(&self, a_thin: f64, delta_rad: T, cos_alpha: T) -> SectionCoeffs<T> {
+        let eta = plain_flap_efficiency(delta_rad);
+        let sd = delta_rad.sin();
+        SectionCoeffs {
+            cl: eta * delta_rad * cos_alpha * cos_alpha * (a_thin * self.tau),
+            cd: sd * sd * self.drag_factor,
+            cm: -(eta * delta_rad) * self.moment_factor,
+        }
+    }
+}
+
 /// Lift, drag and moment increments of a plain control surface (the elevator) of
 /// chord ratio `chord_ratio` deflected by `delta_rad` on a surface whose thin-section
 /// slope is `a_thin` (per rad), at angle of attack `alpha_rad`: thin-airfoil
@@ -371,15 +412,7 @@ pub fn control_increment<T: Real>(
     delta_rad: T,
     alpha_rad: T,
 ) -> SectionCoeffs<T> {
-    let (tau, thf) = flap_tau(chord_ratio);
-    let eta = plain_flap_efficiency(delta_rad);
-    let ca = alpha_rad.cos();
-    let sd = delta_rad.sin();
-    SectionCoeffs {
-        cl: eta * delta_rad * ca * ca * (a_thin * tau),
-        cd: sd * sd * (0.9 * chord_ratio.powf(1.38)),
-        cm: -(eta * delta_rad) * (thf.sin() * (1.0 - thf.cos()) / 2.0),
-    }
+    ControlSurface::new(chord_ratio).increment(a_thin, delta_rad, alpha_rad.cos())
 }
 
 impl WingCurves {
@@ -526,15 +559,21 @@ impl WingCurves {
         chord_ratio: f64,
         delta_rad: T,
     ) -> SectionCoeffs<T> {
+        self.coeffs_with_control_surface(alpha_rad, &ControlSurface::new(chord_ratio), delta_rad)
+    }
+
+    /// [`Self::coeffs_with_control`] with the control surface's constants built once.
+    #[inline]
+    pub fn coeffs_with_control_surface<T: Real>(
+        &self,
+        alpha_rad: T,
+        control: &ControlSurface,
+        delta_rad: T,
+    ) -> SectionCoeffs<T> {
         let c = self.coeffs(alpha_rad);
-        let inc = control_increment(
-            self.thin_lift_slope_per_rad,
-            chord_ratio,
-            delta_rad,
-            alpha_rad,
-        );
-        let cl = c.cl + inc.cl;
         let ca = alpha_rad.cos();
+        let inc = control.increment(self.thin_lift_slope_per_rad, delta_rad, ca);
+        let cl = c.cl + inc.cl;
         SectionCoeffs {
             cl,
             cd: c.cd

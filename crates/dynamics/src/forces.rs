@@ -35,7 +35,7 @@ use tailsit_aero::propeller::PropellerOutput;
 use tailsit_aero::slipstream::{
     crossflow_offset_m, immersed_span_fraction, slipstream, SlipstreamPath,
 };
-use tailsit_aero::wing::WingCurves;
+use tailsit_aero::wing::{ControlSurface, WingCurves};
 use tailsit_aero::Real;
 
 /// Where a lifting surface sits and how it is set (body axes from the CG).
@@ -46,9 +46,9 @@ struct SurfaceGeometry<T> {
     chord_m: f64,
     area_m2: f64,
     incidence_rad: T,
-    /// A plain control surface: (chord ratio, deflection in rad); the elevator on the
-    /// tail, `None` on the wing.
-    control: Option<(f64, T)>,
+    /// A plain control surface: (its constants, deflection in rad); the elevator on
+    /// the tail, `None` on the wing.
+    control: Option<(ControlSurface, T)>,
 }
 
 /// What one lifting surface returns besides its forces.
@@ -192,6 +192,12 @@ impl Vehicle {
         // 4. horizontal tail, split the same way; the elevator adds a plain-flap lift,
         // drag and moment increment (the tail's angle of attack is the geometric one)
         let tl = &s.tail;
+        // the constants built with the vehicle, unless the description was edited since
+        let elevator = if self.elevator.chord_ratio == tl.elevator_chord_ratio {
+            self.elevator
+        } else {
+            ControlSurface::new(tl.elevator_chord_ratio)
+        };
         let tail = self.lifting_surface(
             &self.tail,
             &SurfaceGeometry {
@@ -201,7 +207,7 @@ impl Vehicle {
                 chord_m: tl.chord_m,
                 area_m2: self.tail_area_m2,
                 incidence_rad: -eps + tl.incidence_deg.to_radians(),
-                control: Some((tl.elevator_chord_ratio, ctl[0])),
+                control: Some((elevator, ctl[0])),
             },
             (u, w, q),
             &props,
@@ -223,11 +229,21 @@ impl Vehicle {
 
         // 5. fins, one behind each propeller when counts match (else in the free stream)
         let fins = &s.fins;
+        let mounts = &s.propulsion.mounts;
+        let behind = fins.count == n_p;
         for k in 0..fins.count {
-            let ind = if fins.count == n_p {
+            // fins behind mounts at one position see the same flow: one drag, counted
+            let same = |j: usize| {
+                !behind || (mounts[j].x_m == mounts[k].x_m && mounts[j].z_m == mounts[k].z_m)
+            };
+            if (0..k).any(same) {
+                continue;
+            }
+            let count = (k..fins.count).filter(|&j| same(j)).count() as f64;
+            let ind = if behind {
                 slipstream(
                     radius,
-                    s.propulsion.mounts[k].x_m - fins.x_m,
+                    mounts[k].x_m - fins.x_m,
                     u,
                     props[k].induced_velocity_m_s,
                 )
@@ -238,7 +254,7 @@ impl Vehicle {
             let (uf, wf) = (u + ind, w - q * fins.x_m);
             let vf = uf.hypot_r(wf);
             if vf.val() > 1e-9 {
-                let dr = vf * (0.5 * rho) * fins.area_m2 * fins.cd0; // D / V
+                let dr = vf * (0.5 * rho * count) * fins.area_m2 * fins.cd0; // D / V
                 fx -= dr * uf;
                 fz -= dr * wf;
                 m += dr * fins.x_m * wf;
@@ -307,10 +323,22 @@ impl Vehicle {
         let n_p = s.propulsion.mounts.len().min(MAX_PROPELLERS);
         let zero = T::cst(0.0);
         let (ul, wl) = (u + q * g.z_m, w - q * g.x_m);
+        let mounts = &s.propulsion.mounts;
+        // mounts at one position (x, z) (the reference's pair, side by side) put the same
+        // slipstream on the surface: it is computed once, and their immersed portions,
+        // which see the same flow, are one portion of their summed area
+        let mut first = [0usize; MAX_PROPELLERS];
         let mut widths = [zero; MAX_PROPELLERS];
         let mut induced = [zero; MAX_PROPELLERS];
         let skewed = s.propulsion.slipstream == SlipstreamPath::Skewed;
-        for (i, mt) in s.propulsion.mounts.iter().enumerate().take(MAX_PROPELLERS) {
+        for (i, mt) in mounts.iter().enumerate().take(MAX_PROPELLERS) {
+            first[i] = (0..i)
+                .find(|&j| mounts[j].x_m == mt.x_m && mounts[j].z_m == mt.z_m)
+                .unwrap_or(i);
+            if first[i] < i {
+                (widths[i], induced[i]) = (widths[first[i]], induced[first[i]]);
+                continue;
+            }
             let (dist, u_p, v0) = (
                 mt.x_m - g.x_m,
                 u + q * mt.z_m,
@@ -326,7 +354,14 @@ impl Vehicle {
             }
             induced[i] = st.induced_m_s;
         }
-        immersed_widths(&s.propulsion.mounts, g.span_m, &mut widths);
+        immersed_widths(mounts, g.span_m, &mut widths);
+        let mut areas = [zero; MAX_PROPELLERS];
+        for i in 0..n_p {
+            let area = widths[i] * g.chord_m;
+            if area.val() > 0.0 {
+                areas[first[i]] += area;
+            }
+        }
         let mut out = SurfaceLoads {
             immersed_area_m2: zero,
             alpha_area_sum: zero,
@@ -338,7 +373,7 @@ impl Vehicle {
             q_free_pa: zero,
         };
         for i in 0..n_p {
-            let area = widths[i] * g.chord_m;
+            let area = areas[i];
             if area.val() <= 0.0 {
                 continue;
             }
@@ -393,7 +428,7 @@ impl Vehicle {
         }
         let v = v2.sqrt();
         let c = match g.control {
-            Some((chord_ratio, delta)) => curves.coeffs_with_control(a, chord_ratio, delta),
+            Some((ref elevator, delta)) => curves.coeffs_with_control_surface(a, elevator, delta),
             None => curves.coeffs(a),
         };
         let (l, dr) = (qd * area * c.cl, qd * area * c.cd);

@@ -9,7 +9,7 @@ use std::sync::Arc;
 use tailsit_aero::metamodel::PropellerMetamodel;
 use tailsit_aero::motor::MotorOutput;
 use tailsit_aero::propeller::{Propeller, PropellerOutput};
-use tailsit_aero::wing::{HldConfig, WingCurves};
+use tailsit_aero::wing::{ControlSurface, HldConfig, WingCurves};
 use tailsit_aero::{MetamodelCache, Real, SectionData};
 
 /// A loaded, ready-to-evaluate vehicle.
@@ -35,6 +35,8 @@ pub struct Vehicle {
     pub(crate) virtual_mass_kg: f64,
     pub(crate) fus_cd0: f64,
     pub(crate) fus_cd90: f64,
+    /// The elevator's deflection-independent constants (of `spec.tail`'s chord ratio).
+    pub(crate) elevator: ControlSurface,
 }
 
 /// The reference vehicle file: built into the library (`<built-in>/vehicles/reference.toml`,
@@ -128,6 +130,7 @@ impl Vehicle {
         let gear_drag_area_m2 = spec.gear.cd_on_wing_area(wing_area_m2) * wing_area_m2;
         let fus_cd0 = tail_section.coeffs(0.0).cd;
         let fus_cd90 = tail_section.coeffs(FRAC_PI_2).cd;
+        let elevator = ControlSurface::new(t.elevator_chord_ratio);
         Ok(Vehicle {
             switches: ModelSwitches::default(),
             hld: w.hld,
@@ -145,6 +148,7 @@ impl Vehicle {
             virtual_mass_kg,
             fus_cd0,
             fus_cd90,
+            elevator,
         })
     }
 

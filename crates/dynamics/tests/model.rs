@@ -489,3 +489,49 @@ fn constrained_angles_are_continuous_where_the_slipstream_leaves_the_surface() {
         }
     }
 }
+
+/// Mounts at one position share one slipstream computation and one immersed portion
+/// per surface (and one fin drag): the same forces, to round-off, as when every
+/// mount is evaluated on its own (the mounts 1 nm apart in x, which the grouping
+/// treats as distinct), on both slipstream paths and at states across the circle.
+#[test]
+fn mounts_at_one_position_give_the_forces_of_separate_mounts() {
+    use tailsit_aero::slipstream::SlipstreamPath;
+    let base = Vehicle::reference(HldConfig::Slats).unwrap();
+    for path in [SlipstreamPath::Straight, SlipstreamPath::Skewed] {
+        let mut spec = base.spec.clone();
+        spec.propulsion.slipstream = path;
+        let grouped = Vehicle::build(spec.clone(), &base.source).unwrap();
+        spec.propulsion.mounts[1].x_m += 1e-9;
+        let separate = Vehicle::build(spec, &base.source).unwrap();
+        let u = Control::new(0.1, 7.0);
+        for (a_deg, speed, q) in [
+            (0.0, 12.0, 0.0),
+            (8.0, 6.0, 0.3),
+            (35.0, 4.0, -0.5),
+            (80.0, 9.0, 0.1),
+            (-120.0, 5.0, 0.0),
+            (170.0, 3.0, 0.2),
+        ] {
+            let a = f64::to_radians(a_deg);
+            let x = State::new(speed * a.cos(), speed * a.sin(), 0.4, q, 0.0, 0.0, 650.0);
+            let (dg, ds) = (grouped.forces(&x, &u), separate.forces(&x, &u));
+            for (name, g, s) in [
+                ("X", dg.x_force_n, ds.x_force_n),
+                ("Z", dg.z_force_n, ds.z_force_n),
+                ("M", dg.pitch_moment_nm, ds.pitch_moment_nm),
+                ("tail alpha", dg.alpha_tail_rad, ds.alpha_tail_rad),
+                (
+                    "immersed fraction",
+                    dg.immersed_fraction,
+                    ds.immersed_fraction,
+                ),
+            ] {
+                assert!(
+                    (g - s).abs() <= 1e-7 * s.abs().max(1e-2),
+                    "{path:?} at {a_deg} deg, {speed} m/s: {name} {g} grouped vs {s} separate"
+                );
+            }
+        }
+    }
+}
