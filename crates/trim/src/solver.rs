@@ -13,8 +13,8 @@
 //! imbalance per 0.05 N m). Newton with the exact 4 x 4 Jacobian (the model in
 //! four-direction dual numbers, [`Dynamics::derivative_dual4`]; each trial point
 //! carries it, so an accepted full step costs one evaluation), a backtracking
-//! (Armijo) line search on `|r|^2`, and a Levenberg-Marquardt step when the Newton
-//! direction does not descend.
+//! (Armijo) line search on `|r|^2`, and a Levenberg-Marquardt step when the Jacobian
+//! is singular (no Newton direction).
 //! Converged means `max |r_i| <= tol` (default 1e-9).
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
@@ -292,7 +292,9 @@ pub fn solve_trim(
         // singular): no trim nearby; less than 1 % decrease over the last two iterations
         history.rotate_left(1);
         history[3] = f;
-        if it >= 3 && history[3] > (1.0 - 1e-2) * history[1] && norm_inf(&r) > 1e3 * s.tol {
+        // (from the third iterate on: from the fourth, as before, the default grids spent
+        // 1.0 % more evaluations for the same converged points)
+        if it >= 2 && history[3] > (1.0 - 1e-2) * history[1] && norm_inf(&r) > 1e3 * s.tol {
             let st = if d.in_model_range {
                 TrimStatus::SingularJacobian
             } else {
@@ -345,6 +347,12 @@ pub fn solve_trim(
             let dir = match (attempt, &newton) {
                 (0, Some(dz)) if dz.iter().all(|v| v.is_finite()) => *dz,
                 (0, _) => continue,
+                // the Newton direction descends |r|^2 wherever it exists (its slope is
+                // -2 |r|^2), so a failed search along it is a kink or the model's edge,
+                // not a direction problem: the Levenberg-Marquardt step is kept for a
+                // singular Jacobian (after a failed Newton search it rescued no point
+                // of the four default grids and cost 9 % of their evaluations)
+                (_, Some(dz)) if dz.iter().all(|v| v.is_finite()) => break,
                 _ => {
                     // Levenberg-Marquardt step
                     let jt = jac.transpose();
@@ -436,3 +444,4 @@ pub fn solve_trim(
 fn wrap(a: f64) -> f64 {
     (a + PI).rem_euclid(2.0 * PI) - PI
 }
+
