@@ -444,4 +444,3 @@ pub fn solve_trim(
 fn wrap(a: f64) -> f64 {
     (a + PI).rem_euclid(2.0 * PI) - PI
 }
-
