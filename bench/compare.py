@@ -8,11 +8,14 @@ solution, rows start from the gamma = 0 spine). Transitions: the same NLP
 (tailsit.TransitionNlp) by tailsit's SQP, IPOPT (cyipopt, exact gradient and sparse
 exact Jacobian; with the limited-memory Hessian and with the NLP's exact Hessian,
 `hessian_structure`/`hessian_values`) and SLSQP (stopped after 60 s), at the given
-node counts. Run with RAYON_NUM_THREADS=1 for one core each. The contenders run
-alternately --reps times; the table gives medians and min..max.
+node counts, for the cases given by --cases (direction:configuration:weights, default
+the fastest clean outbound). Run with RAYON_NUM_THREADS=1 for one core each. The
+contenders run alternately --reps times; the table gives medians and min..max.
 
     pip install ./crates/py scipy cyipopt-wheels
     python bench/compare.py --reps 3 --csv bench/results.csv
+    python bench/compare.py --reps 3 --nodes 80 --skip-trim --no-slsqp \
+        --cases inbound:none:fastest inbound:none:flat inbound:slats:flat
 """
 import argparse
 import csv
@@ -122,7 +125,17 @@ def main():
     ap.add_argument("--skip-trim", action="store_true")
     ap.add_argument("--skip-transitions", action="store_true")
     ap.add_argument("--csv", default="bench/results.csv")
+    ap.add_argument("--cases", nargs="+", default=["outbound:none:fastest"],
+                    help="transitions as direction:configuration:weights")
+    ap.add_argument("--no-slsqp", action="store_true",
+                    help="leave SLSQP out (it times out at 80 nodes)")
     a = ap.parse_args()
+    cases = []
+    for c in a.cases:
+        parts = c.split(":")
+        if len(parts) != 3:
+            ap.error(f"case {c!r}: expected direction:configuration:weights, e.g. inbound:slats:flat")
+        cases.append(tuple(parts))
     table = []
     if not a.skip_trim:
         vs = {h: tailsit.Vehicle.reference(h) for h in ["none", "flaps", "slats", "flaps+slats"]}
@@ -137,34 +150,36 @@ def main():
         m_ts, m_sp = med(t_ts), med(t_sp)
         table.append(["trim grid x4", "tailsit", f"{m_ts[0]:.2f}", f"{m_ts[1]:.2f}..{m_ts[2]:.2f}", n_ts, "", "", "1.0"])
         table.append(["trim grid x4", "scipy root (hybr)", f"{m_sp[0]:.2f}", f"{m_sp[1]:.2f}..{m_sp[2]:.2f}", n_sp, "", "", f"{m_sp[0] / m_ts[0]:.1f}"])
-    v = tailsit.Vehicle.reference("none")
-    for nodes in ([] if a.skip_transitions else a.nodes):
-        nlp = tailsit.TransitionNlp(v, "outbound", "fastest", nodes=nodes)
-        solvers, violation = nlp_solvers(nlp)
-        times = {"tailsit SQP": [], "IPOPT": [], "IPOPT exact Hessian": [], "SLSQP": []}
-        res = {}
-        for _ in range(a.reps):
-            # one start, the same as every contender's (the default solve is the best of
-            # len(tailsit.START_FACTORS) starts)
-            r = tailsit.transition(v, "outbound", "fastest", nodes=nodes, start_factors=[1.0])
-            times["tailsit SQP"].append(r["solve_time_s"])
-            res["tailsit SQP"] = (r["x"], r["iterations"], r["status"] == "optimal")
-            for name, f in solvers.items():
-                t0 = time.perf_counter()
-                try:
-                    res[name] = f()
-                except Exception as e:  # a failed (or timed-out) contender is a result too
-                    res[name] = (nlp.initial_guess(), -1, False)
-                    print(f"{name} failed: {e}", flush=True)
-                times[name].append(time.perf_counter() - t0)
-        base = med(times["tailsit SQP"])[0]
-        j_ts = nlp.objective(res["tailsit SQP"][0])
-        for name in ["tailsit SQP", "IPOPT", "IPOPT exact Hessian", "SLSQP"]:
-            x, it, ok = res[name]
-            m = med(times[name])
-            j = nlp.objective(x)
-            table.append([f"outbound {nodes} nodes", name, f"{m[0]:.3f}", f"{m[1]:.3f}..{m[2]:.3f}", it, f"{j:.5f}" + ("" if ok else " (failed)"), f"{violation(x):.1e}", f"{m[0] / base:.1f}"])
-            print(", ".join(str(c) for c in table[-1]), flush=True)
+    names = ["tailsit SQP", "IPOPT", "IPOPT exact Hessian"] + ([] if a.no_slsqp else ["SLSQP"])
+    for (direction, hld, weights) in ([] if a.skip_transitions else cases):
+        v = tailsit.Vehicle.reference(hld)
+        for nodes in a.nodes:
+            nlp = tailsit.TransitionNlp(v, direction, weights, nodes=nodes)
+            solvers, violation = nlp_solvers(nlp)
+            times = {name: [] for name in names}
+            res = {}
+            label = f"{direction} {hld} {weights} {nodes} nodes"
+            for _ in range(a.reps):
+                # one start, the same as every contender's (the default solve is the best of
+                # len(tailsit.START_FACTORS) starts)
+                r = tailsit.transition(v, direction, weights, nodes=nodes, start_factors=[1.0])
+                times["tailsit SQP"].append(r["solve_time_s"])
+                res["tailsit SQP"] = (r["x"], r["iterations"], r["status"] == "optimal")
+                for name in names[1:]:
+                    t0 = time.perf_counter()
+                    try:
+                        res[name] = solvers[name]()
+                    except Exception as e:  # a failed (or timed-out) contender is a result too
+                        res[name] = (nlp.initial_guess(), -1, False)
+                        print(f"{name} failed: {e}", flush=True)
+                    times[name].append(time.perf_counter() - t0)
+            base = med(times["tailsit SQP"])[0]
+            for name in names:
+                x, it, ok = res[name]
+                m = med(times[name])
+                j = nlp.objective(x)
+                table.append([label, name, f"{m[0]:.3f}", f"{m[1]:.3f}..{m[2]:.3f}", it, f"{j:.5f}" + ("" if ok else " (failed)"), f"{violation(x):.1e}", f"{m[0] / base:.1f}"])
+                print(", ".join(str(c) for c in table[-1]), flush=True)
     head = ["problem", "solver", "median s", "min..max s", "iterations / converged points", "objective", "violation", "time / tailsit"]
     w = [max(len(str(r[i])) for r in table + [head]) for i in range(len(head))]
     for r in [head] + table:
