@@ -47,7 +47,14 @@ pub struct SqpSettings {
     /// Lagrangians, exact when it also gives them, partitioned BFGS otherwise).
     pub hessian: HessianKind,
     /// With element Hessians: recompute them at the first five iterations and then every
-    /// n-th, with BFGS updates in between (default 3).
+    /// n-th, with BFGS updates in between (default 3). Measured (issue 15, 80 nodes, one
+    /// core, three alternated runs): the median total single-start time of five paper
+    /// cases (outbound clean fastest, inbound clean fastest, flat inbound clean, slats,
+    /// flaps and slats) every 3rd 47.7 s (41.8..48.2), 5th 35.9 s (34.1..39.1), 8th
+    /// 36.8 s (27.2..37.1), 12th 38.0 s (33.0..38.5); but with the three starts of a
+    /// solve the clean fastest inbound takes 16.1 s (optimal, J 2.48557) every 3rd
+    /// against 55.7 s every 5th and 49.0 s every 8th (acceptable, a lower optimum,
+    /// J 2.43060): no uniform gain, 3 kept.
     pub hessian_refresh: usize,
     /// Initial box trust region on the step, scaled variables (default 10).
     pub trust_radius: f64,
