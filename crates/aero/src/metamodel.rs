@@ -93,20 +93,25 @@ fn catmull_rom<T: Real>(t: T) -> [T; 4] {
 
 impl TricubicTable {
     fn build(net: &RbfNetwork<3, 4>, intervals: [usize; 3]) -> Self {
+        Self::from_fn(intervals, |x| net.eval::<f64>(x))
+    }
+
+    /// The table of `f` at the nodes (unit-cube coordinates, one node beyond each face),
+    /// evaluated in parallel (each node on its own: the same table on any thread count).
+    fn from_fn(intervals: [usize; 3], f: impl Fn(&[f64; 3]) -> [f64; 4] + Sync) -> Self {
+        use rayon::prelude::*;
         let n = intervals.map(|k| k + 3);
-        let mut values = Vec::with_capacity(n[0] * n[1] * n[2]);
-        for k in 0..n[2] {
-            for j in 0..n[1] {
-                for i in 0..n[0] {
-                    let x = [
-                        (i as f64 - 1.0) / intervals[0] as f64,
-                        (j as f64 - 1.0) / intervals[1] as f64,
-                        (k as f64 - 1.0) / intervals[2] as f64,
-                    ];
-                    values.push(net.eval::<f64>(&x));
-                }
-            }
-        }
+        let values = (0..n[0] * n[1] * n[2])
+            .into_par_iter()
+            .map(|idx| {
+                let (i, j, k) = (idx % n[0], (idx / n[0]) % n[1], idx / (n[0] * n[1]));
+                f(&[
+                    (i as f64 - 1.0) / intervals[0] as f64,
+                    (j as f64 - 1.0) / intervals[1] as f64,
+                    (k as f64 - 1.0) / intervals[2] as f64,
+                ])
+            })
+            .collect();
         TricubicTable { intervals, values }
     }
 
@@ -252,6 +257,54 @@ impl PropellerMetamodel {
             table: Some(std::sync::Arc::new(TricubicTable::build(
                 &self.net, intervals,
             ))),
+            ..self.clone()
+        })
+    }
+
+    /// The direct BEMT of `prop` tabulated on the grid of [`Self::tabulated`] (this
+    /// metamodel's box, input map and output scales; thrust, torque, induced velocity and
+    /// `H / W_p` at every node, `W_p` at least 0.05 m/s as in training): as cheap to
+    /// evaluate as the tabulated network, and closer to the BEMT than the network is
+    /// (measured in `tests/metamodel_operating_points.rs`). Below the `(W_p/W_max)^2 = 0`
+    /// face, where the BEMT has no meaning, the node is the quadratic extrapolation of
+    /// the first three, so the first cell's cubic reproduces a quadratic there. Costs
+    /// one BEMT solve per node (about 27 000 at 32 x 32 x 16 intervals).
+    pub fn tabulated_bemt(
+        &self,
+        prop: &Propeller,
+        intervals: [usize; 3],
+    ) -> Result<Self, AeroError> {
+        if intervals.iter().any(|k| !(2..=200).contains(k)) {
+            return Err(AeroError::param(
+                "table intervals",
+                intervals[0] as f64,
+                "need 2..200 per axis",
+            ));
+        }
+        let s = self.settings;
+        let scale = self.scale;
+        let bemt = |p: &[f64; 3]| -> [f64; 4] {
+            let (om, u, w) = self.unit_to_inputs(p);
+            let o = prop.solve(s.rho_kg_m3, om, u, w.max(0.05));
+            [
+                o.thrust_n / scale[0],
+                o.torque_nm / scale[1],
+                o.induced_velocity_m_s / scale[2],
+                o.inplane_force_n / w.max(0.05) / scale[3],
+            ]
+        };
+        let h = 1.0 / intervals[2] as f64;
+        let table = TricubicTable::from_fn(intervals, |x| {
+            if x[2] >= 0.0 {
+                bemt(x)
+            } else {
+                let at = |t: f64| bemt(&[x[0], x[1], t]);
+                let (f0, f1, f2) = (at(0.0), at(h), at(2.0 * h));
+                std::array::from_fn(|o| 3.0 * f0[o] - 3.0 * f1[o] + f2[o])
+            }
+        });
+        Ok(PropellerMetamodel {
+            table: Some(std::sync::Arc::new(table)),
             ..self.clone()
         })
     }

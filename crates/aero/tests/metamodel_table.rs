@@ -103,3 +103,99 @@ fn tabulated_metamodel_matches_the_network() {
         tn * 1e9
     );
 }
+
+/// The tabulated BEMT (`PropellerMetamodel::tabulated_bemt`) passes through the BEMT
+/// at its nodes (an interpolant), and between them, over the whole box, stays within
+/// 1 % of the largest thrust and torque (0.12 % at the trims:
+/// `tests/metamodel_operating_points.rs`), closer to the BEMT than the RBF network in
+/// every output.
+#[test]
+fn tabulated_bemt_interpolates_the_bemt() {
+    let p = Propeller::from_file(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/propellers/ts11x7.csv"),
+    )
+    .unwrap();
+    let m = metamodel();
+    let t = m.tabulated_bemt(&p, [32, 32, 16]).unwrap();
+    let s = *m.settings();
+    // a node: omega at the 8th of 32 intervals, U_p at the 20th, (W_p/W_max)^2 = 9/16
+    let om = s.omega_rad_s[0] + 8.0 / 32.0 * (s.omega_rad_s[1] - s.omega_rad_s[0]);
+    let u = s.u_p_m_s[0] + 20.0 / 32.0 * (s.u_p_m_s[1] - s.u_p_m_s[0]);
+    let w = s.w_p_max_m_s * 0.75;
+    let (a, b) = (p.solve(s.rho_kg_m3, om, u, w), t.eval(om, u, w));
+    for (x, y) in [
+        (a.thrust_n, b.thrust_n),
+        (a.torque_nm, b.torque_nm),
+        (a.inplane_force_n, b.inplane_force_n),
+    ] {
+        assert!(
+            (x - y).abs() <= 1e-9 * x.abs().max(1e-3),
+            "at a node: BEMT {x} against the table {y}"
+        );
+    }
+    // between the nodes, over the box (both signs of W_p, through W_p = 0)
+    let pts = points(2000, &s);
+    let exact: Vec<_> = pts
+        .iter()
+        .map(|&(o, u, w)| p.solve(s.rho_kg_m3, o, u, w))
+        .collect();
+    let tab: Vec<_> = pts.iter().map(|&(o, u, w)| t.eval(o, u, w)).collect();
+    let worst = |f: &dyn Fn(&tailsit_aero::propeller::PropellerOutput<f64>) -> f64| {
+        let big = exact.iter().map(|e| f(e).abs()).fold(0.0, f64::max);
+        exact
+            .iter()
+            .zip(&tab)
+            .map(|(e, t)| (f(e) - f(t)).abs())
+            .fold(0.0, f64::max)
+            / big
+    };
+    let (et, eq, eh) = (
+        worst(&|o| o.thrust_n),
+        worst(&|o| o.torque_nm),
+        worst(&|o| o.inplane_force_n),
+    );
+    println!(
+        "tabulated BEMT over the box: largest error thrust {:.3} %, torque {:.3} %, H {:.3} %",
+        100.0 * et,
+        100.0 * eq,
+        100.0 * eh
+    );
+    // the network's own errors at the same points, for comparison
+    let net: Vec<_> = pts.iter().map(|&(o, u, w)| m.eval(o, u, w)).collect();
+    let worst_net = |f: &dyn Fn(&tailsit_aero::propeller::PropellerOutput<f64>) -> f64| {
+        let big = exact.iter().map(|e| f(e).abs()).fold(0.0, f64::max);
+        exact
+            .iter()
+            .zip(&net)
+            .map(|(e, t)| (f(e) - f(t)).abs())
+            .fold(0.0, f64::max)
+            / big
+    };
+    let (nt, nq, nh) = (
+        worst_net(&|o| o.thrust_n),
+        worst_net(&|o| o.torque_nm),
+        worst_net(&|o| o.inplane_force_n),
+    );
+    println!(
+        "the RBF network at the same points: thrust {:.3} %, torque {:.3} %, H {:.3} %",
+        100.0 * nt,
+        100.0 * nq,
+        100.0 * nh
+    );
+    let k = (0..pts.len())
+        .max_by(|&a, &b| {
+            (exact[a].inplane_force_n - tab[a].inplane_force_n)
+                .abs()
+                .total_cmp(&(exact[b].inplane_force_n - tab[b].inplane_force_n).abs())
+        })
+        .unwrap();
+    println!(
+        "largest H error at omega {:.0} rad/s, U_p {:.2}, W_p {:.2} m/s: {:.4} against {:.4} N",
+        pts[k].0, pts[k].1, pts[k].2, tab[k].inplane_force_n, exact[k].inplane_force_n
+    );
+    // thrust and torque: issue 16's 1 % target; H (a small force whose BEMT has a
+    // kink near U_p 18 m/s at low shaft speed, where the worst point is) pinned as
+    // measured, 1.68 %, against the network's 15.3 % at the same points
+    assert!(et <= 0.01 && eq <= 0.01, "thrust {et}, torque {eq}");
+    assert!(eh <= 0.02 && eh < nh && et < nt && eq < nq, "H {eh}");
+}

@@ -16,8 +16,10 @@ pub(crate) struct VehicleArgs {
     /// Use the direct BEMT instead of the RBF metamodel for the propellers.
     #[arg(long)]
     pub(crate) bemt: bool,
-    /// Propeller model: metamodel (the paper's RBF network), bemt (direct), or table
-    /// (the metamodel tabulated: ~14 x cheaper, for long simulations and Monte Carlo).
+    /// Propeller model: metamodel (the paper's RBF network), bemt (direct), table
+    /// (the metamodel tabulated: ~14 x cheaper, for long simulations and Monte Carlo) or
+    /// bemt_table (the direct BEMT tabulated: as cheap, within 0.12 % of the BEMT's
+    /// thrust at the trims; 0.3 s to build).
     #[arg(long, conflicts_with = "bemt")]
     pub(crate) propeller: Option<PropellerModelKind>,
     /// Model set: paper (uniform inflow, one blade-section table, straight slipstream)

@@ -324,6 +324,11 @@ pub enum PropellerModelKind {
     /// within 2.4e-4 of the network's largest output, about 14 times cheaper; for long
     /// simulations and Monte Carlo runs.
     Table,
+    /// The direct BEMT tabulated on the same grid and interpolated the same way
+    /// (`PropellerMetamodel::tabulated_bemt`): as cheap as `table`, closer to the BEMT
+    /// than the RBF network at the trims (`tests/metamodel_operating_points.rs`), and
+    /// about 0.5 s to build at each load (one BEMT solve per node, not cached).
+    BemtTable,
 }
 
 impl PropellerModelKind {
@@ -333,6 +338,7 @@ impl PropellerModelKind {
             PropellerModelKind::Metamodel => "metamodel",
             PropellerModelKind::Bemt => "bemt",
             PropellerModelKind::Table => "table",
+            PropellerModelKind::BemtTable => "bemt_table",
         }
     }
 }
@@ -344,8 +350,9 @@ impl std::str::FromStr for PropellerModelKind {
             "metamodel" => Ok(PropellerModelKind::Metamodel),
             "bemt" => Ok(PropellerModelKind::Bemt),
             "table" => Ok(PropellerModelKind::Table),
+            "bemt_table" => Ok(PropellerModelKind::BemtTable),
             _ => Err(format!(
-                "unknown propeller model '{s}' (metamodel, bemt or table)"
+                "unknown propeller model '{s}' (metamodel, bemt, table or bemt_table)"
             )),
         }
     }

@@ -101,6 +101,12 @@ impl Vehicle {
                     .0
                     .tabulated(crate::spec::PROPELLER_TABLE_INTERVALS)?,
             )),
+            PropellerModelKind::BemtTable => Some(Arc::new(
+                MetamodelCache::from_env()
+                    .train(&propeller, &spec.propulsion.metamodel)?
+                    .0
+                    .tabulated_bemt(&propeller, crate::spec::PROPELLER_TABLE_INTERVALS)?,
+            )),
             PropellerModelKind::Bemt => None,
         };
         let w = &spec.wing;
@@ -184,6 +190,10 @@ impl Vehicle {
             PropellerModelKind::Metamodel => Some(Arc::new(network(&self)?)),
             PropellerModelKind::Table => Some(Arc::new(
                 network(&self)?.tabulated(crate::spec::PROPELLER_TABLE_INTERVALS)?,
+            )),
+            PropellerModelKind::BemtTable => Some(Arc::new(
+                network(&self)?
+                    .tabulated_bemt(&self.propeller, crate::spec::PROPELLER_TABLE_INTERVALS)?,
             )),
             PropellerModelKind::Bemt => None,
         };
