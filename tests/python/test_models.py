@@ -113,3 +113,20 @@ def test_model_sets_move_the_tail_out_of_the_skewed_slipstream(vehicle):
     assert fv["tail_immersed_fraction"][1] < 1e-9
     with pytest.raises(tailsit.InputError, match="paper or validated"):
         vehicle.with_models("exact")
+
+
+def test_tabulated_bemt_is_closer_to_the_bemt_than_the_network(vehicle):
+    # "metamodel" evaluates the vehicle's surrogate: the RBF network, or with
+    # with_propeller_model("bemt_table") the tabulated BEMT
+    table = vehicle.with_propeller_model("bemt_table")
+    om = np.linspace(300, 950, 41)
+    up = np.linspace(-3, 20, 41)
+    wp = np.linspace(-10, 10, 41)
+    bemt = vehicle.propeller(om, up, wp, model="bemt")["thrust_n"]
+    net = vehicle.propeller(om, up, wp, model="metamodel")["thrust_n"]
+    tab = table.propeller(om, up, wp, model="metamodel")["thrust_n"]
+    scale = np.max(np.abs(bemt))
+    assert np.max(np.abs(tab - bemt)) <= 0.01 * scale
+    assert np.max(np.abs(tab - bemt)) < np.max(np.abs(net - bemt))
+    with pytest.raises(tailsit.InputError, match="bemt_table"):
+        vehicle.with_propeller_model("bemt_tabel")
