@@ -2,6 +2,7 @@
 //! tabulates, over the whole training box: the interpolation error of each output as
 //! a fraction of that output's largest magnitude, the agreement of its exact
 //! derivatives with differences of itself, and its cost.
+use tailsit_aero::propeller::PropellerOutput;
 use tailsit_aero::real::{gradient, DualSVec64};
 use tailsit_aero::{MetamodelSettings, Propeller, PropellerMetamodel};
 
@@ -140,20 +141,21 @@ fn tabulated_bemt_interpolates_the_bemt() {
         .map(|&(o, u, w)| p.solve(s.rho_kg_m3, o, u, w))
         .collect();
     let tab: Vec<_> = pts.iter().map(|&(o, u, w)| t.eval(o, u, w)).collect();
-    let worst = |f: &dyn Fn(&tailsit_aero::propeller::PropellerOutput<f64>) -> f64| {
-        let big = exact.iter().map(|e| f(e).abs()).fold(0.0, f64::max);
-        exact
-            .iter()
-            .zip(&tab)
-            .map(|(e, t)| (f(e) - f(t)).abs())
-            .fold(0.0, f64::max)
-            / big
+    let net: Vec<_> = pts.iter().map(|&(o, u, w)| m.eval(o, u, w)).collect();
+    // the largest error of each output (thrust, torque, H) over the points, as a
+    // fraction of the output's largest magnitude
+    let worst = |approx: &[PropellerOutput<f64>]| -> [f64; 3] {
+        let parts = |o: &PropellerOutput<f64>| [o.thrust_n, o.torque_nm, o.inplane_force_n];
+        std::array::from_fn(|k| {
+            let big = exact.iter().map(|e| parts(e)[k].abs()).fold(0.0, f64::max);
+            let err = exact
+                .iter()
+                .zip(approx)
+                .map(|(e, a)| (parts(e)[k] - parts(a)[k]).abs());
+            err.fold(0.0, f64::max) / big
+        })
     };
-    let (et, eq, eh) = (
-        worst(&|o| o.thrust_n),
-        worst(&|o| o.torque_nm),
-        worst(&|o| o.inplane_force_n),
-    );
+    let [et, eq, eh] = worst(&tab);
     println!(
         "tabulated BEMT over the box: largest error thrust {:.3} %, torque {:.3} %, H {:.3} %",
         100.0 * et,
@@ -161,21 +163,7 @@ fn tabulated_bemt_interpolates_the_bemt() {
         100.0 * eh
     );
     // the network's own errors at the same points, for comparison
-    let net: Vec<_> = pts.iter().map(|&(o, u, w)| m.eval(o, u, w)).collect();
-    let worst_net = |f: &dyn Fn(&tailsit_aero::propeller::PropellerOutput<f64>) -> f64| {
-        let big = exact.iter().map(|e| f(e).abs()).fold(0.0, f64::max);
-        exact
-            .iter()
-            .zip(&net)
-            .map(|(e, t)| (f(e) - f(t)).abs())
-            .fold(0.0, f64::max)
-            / big
-    };
-    let (nt, nq, nh) = (
-        worst_net(&|o| o.thrust_n),
-        worst_net(&|o| o.torque_nm),
-        worst_net(&|o| o.inplane_force_n),
-    );
+    let [nt, nq, nh] = worst(&net);
     println!(
         "the RBF network at the same points: thrust {:.3} %, torque {:.3} %, H {:.3} %",
         100.0 * nt,
