@@ -327,7 +327,8 @@ pub enum PropellerModelKind {
     /// The direct BEMT tabulated on the same grid and interpolated the same way
     /// (`PropellerMetamodel::tabulated_bemt`): as cheap as `table`, closer to the BEMT
     /// than the RBF network at the trims (`tests/metamodel_operating_points.rs`), and
-    /// about 0.5 s to build at each load (one BEMT solve per node, not cached).
+    /// about 0.3 s to build at each load on two cores (one BEMT solve per node, in
+    /// parallel; not cached).
     BemtTable,
 }
 
