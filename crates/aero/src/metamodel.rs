@@ -146,6 +146,18 @@ impl TricubicTable {
     }
 }
 
+/// Refuses table intervals outside 2..200 per axis.
+fn check_intervals(intervals: [usize; 3]) -> Result<(), AeroError> {
+    match intervals.iter().find(|k| !(2..=200).contains(*k)) {
+        Some(&k) => Err(AeroError::param(
+            "table intervals",
+            k as f64,
+            "need 2..200 per axis",
+        )),
+        None => Ok(()),
+    }
+}
+
 impl PropellerMetamodel {
     /// Trains the metamodel on the direct BEMT of `prop` (deterministic for a seed).
     pub fn train(prop: &Propeller, s: &MetamodelSettings) -> Result<Self, AeroError> {
@@ -180,19 +192,7 @@ impl PropellerMetamodel {
             scale: [1.0; 4],
             table: None,
         };
-        let raw: Vec<[f64; 4]> = x
-            .iter()
-            .map(|p| {
-                let (om, u, w) = m.unit_to_inputs(p);
-                let o = prop.solve(s.rho_kg_m3, om, u, w.max(0.05));
-                [
-                    o.thrust_n,
-                    o.torque_nm,
-                    o.induced_velocity_m_s,
-                    o.inplane_force_n / w.max(0.05),
-                ]
-            })
-            .collect();
+        let raw: Vec<[f64; 4]> = x.iter().map(|p| m.bemt_outputs(prop, p)).collect();
         let scale: [f64; 4] =
             std::array::from_fn(|k| raw.iter().map(|v| v[k].abs()).fold(1e-12, f64::max));
         let y: Vec<[f64; 4]> = raw
@@ -208,6 +208,20 @@ impl PropellerMetamodel {
         m.net = RbfNetwork::train(&x, &y, &rs)?;
         m.scale = scale;
         Ok(m)
+    }
+
+    /// The BEMT's outputs at a unit-cube point, as the network models them: thrust,
+    /// torque, induced velocity and `H / W_p` (`W_p` at least 0.05 m/s), unscaled.
+    fn bemt_outputs(&self, prop: &Propeller, p: &[f64; 3]) -> [f64; 4] {
+        let (om, u, w) = self.unit_to_inputs(p);
+        let w = w.max(0.05);
+        let o = prop.solve(self.settings.rho_kg_m3, om, u, w);
+        [
+            o.thrust_n,
+            o.torque_nm,
+            o.induced_velocity_m_s,
+            o.inplane_force_n / w,
+        ]
     }
 
     fn unit_to_inputs(&self, p: &[f64; 3]) -> (f64, f64, f64) {
@@ -246,13 +260,7 @@ impl PropellerMetamodel {
     /// `intervals` per axis (omega, U_p, (W_p/W_max)^2): several times cheaper, and
     /// within the interpolation error of the network (measured in the tests).
     pub fn tabulated(&self, intervals: [usize; 3]) -> Result<Self, AeroError> {
-        if intervals.iter().any(|k| !(2..=200).contains(k)) {
-            return Err(AeroError::param(
-                "table intervals",
-                intervals[0] as f64,
-                "need 2..200 per axis",
-            ));
-        }
+        check_intervals(intervals)?;
         Ok(PropellerMetamodel {
             table: Some(std::sync::Arc::new(TricubicTable::build(
                 &self.net, intervals,
@@ -274,24 +282,10 @@ impl PropellerMetamodel {
         prop: &Propeller,
         intervals: [usize; 3],
     ) -> Result<Self, AeroError> {
-        if intervals.iter().any(|k| !(2..=200).contains(k)) {
-            return Err(AeroError::param(
-                "table intervals",
-                intervals[0] as f64,
-                "need 2..200 per axis",
-            ));
-        }
-        let s = self.settings;
-        let scale = self.scale;
+        check_intervals(intervals)?;
         let bemt = |p: &[f64; 3]| -> [f64; 4] {
-            let (om, u, w) = self.unit_to_inputs(p);
-            let o = prop.solve(s.rho_kg_m3, om, u, w.max(0.05));
-            [
-                o.thrust_n / scale[0],
-                o.torque_nm / scale[1],
-                o.induced_velocity_m_s / scale[2],
-                o.inplane_force_n / w.max(0.05) / scale[3],
-            ]
+            let y = self.bemt_outputs(prop, p);
+            std::array::from_fn(|k| y[k] / self.scale[k])
         };
         let h = 1.0 / intervals[2] as f64;
         let table = TricubicTable::from_fn(intervals, |x| {
