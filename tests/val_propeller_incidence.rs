@@ -6,10 +6,27 @@
 //! The paper's transitions run the propellers through 0..90 deg of inflow angle; the
 //! UIUC data validate axial inflow only. This measurement covers 0..20 deg.
 //!
-//! What is compared: the rise of thrust with incidence, `CT(alpha) / CT(0)`. The
-//! Beaver's own blade sections are not in the project, so the blade is modelled with
-//! the project's NACA 4412 tables (the same stand-in as for the APC propellers); the
-//! absolute CT(0) then carries the section error and is printed, not asserted.
+//! What is compared: the rise of thrust with incidence, `CT(alpha) / CT(0)`; the
+//! absolute CT(0) is printed, not asserted. The blade sections are the Beaver's own:
+//! NeuralFoil tables of its published section at r/R = 0.80 (made by
+//! `tools/airfoils/make_table.py --coordinates`, Ncrit 6, at Re 45k..300k, commands in
+//! the tables' headers), the one shape at every station (the published blade has
+//! slightly different sections inboard).
+//!
+//! History: the first run of this rule used the project's NACA 4412 tables as a
+//! stand-in section (as for the APC propellers). It failed: CT(0) 0.1150 against
+//! 0.0541 (+113 %; NACA 4412's zero-lift angle is ~-4 deg, the Beaver section's
+//! ~-1.5 deg), ratio rms error 0.059 (paper's model 0.055). The section was then
+//! replaced by the Beaver's own (an input that was wrong, not a tuned one); the rule
+//! below was not changed.
+//!
+//! Measured with the Beaver section (this test prints them): validated set, ratio rms
+//! error 0.0275 (max 0.045; rule met), paper's model 0.0297; but the absolute thrust is
+//! high at this J, CT(0) 0.0760 against 0.0541 (+40 %; paper's model +63 %), and so is
+//! the rise of CT from 0 to 19.8 deg (0.0272 against 0.0190): near zero thrust (J 0.9)
+//! CT moves ~0.018 per degree of blade angle, so +40 % is ~1.2 deg of pitch or of the
+//! section's zero-lift angle. The in-plane (normal) force is printed; the data have
+//! none, so it is not validated here.
 //!
 //! **Rule, fixed before the model was run on these data**: the RMS over the 21 measured
 //! incidences of `CT_model(alpha)/CT_model(alpha_0) - CT_meas(alpha)/CT_meas(alpha_0)`
@@ -30,17 +47,34 @@ const BLADES: usize = 4;
 const J: f64 = 0.9;
 const V_M_S: f64 = 40.0;
 
+/// The Reynolds numbers of the Beaver section's tables, in thousands (the stations run
+/// at about 0.5e5 near the hub to 1.8e5 at 0.9 R; 1.4e5 at 0.75 R).
+const BEAVER_RE_K: [u32; 6] = [45, 65, 100, 140, 200, 300];
+
 /// The Beaver blade: the chord stations with the pitch angle interpolated onto them
-/// (the two published distributions are on slightly different r/R grids).
+/// (the two published distributions are on slightly different r/R grids); one table
+/// (Re 1.4e5, the 0.75 R station's) or the tables by Reynolds number.
 fn beaver(inflow: Inflow, sections: PropellerSections) -> Propeller {
     let dir = data("validation/beaver_sinnige2019");
+    let table = |k: u32| dir.join(format!("beaver_r080_re{k}k_n6.csv"));
+    let by_re: Vec<_> = BEAVER_RE_K.iter().map(|&k| table(k)).collect();
     let chord = numeric_rows(&dir.join("chord.txt"));
     let twist = numeric_rows(&dir.join("twist.txt"));
     let r: Vec<f64> = chord.iter().map(|c| c[0]).collect();
     let c: Vec<f64> = chord.iter().map(|c| c[1]).collect();
     let (tr, tb): (Vec<f64>, Vec<f64>) = twist.iter().map(|t| (t[0], t[1])).unzip();
     let beta: Vec<f64> = r.iter().map(|&x| interp(&tr, &tb, x)).collect();
-    naca4412_propeller("beaver", 2.0 * RADIUS_M, BLADES, &r, &c, &beta, 0.0, inflow, sections)
+    let stations = (r.as_slice(), c.as_slice(), beta.as_slice(), 0.0);
+    let tables = (table(140), by_re.as_slice());
+    table_propeller(
+        "beaver",
+        2.0 * RADIUS_M,
+        BLADES,
+        stations,
+        inflow,
+        sections,
+        tables,
+    )
 }
 
 /// Linear interpolation in increasing `xs`, held at the ends.
@@ -74,7 +108,11 @@ fn val_beaver_propeller_thrust_against_incidence() {
     let (a0, ct0_meas) = (meas[0][0], meas[0][1]);
     let mut rms_by = Vec::new();
     for (label, inflow, sections) in [
-        ("paper (uniform, one table)", Inflow::Uniform, PropellerSections::Single),
+        (
+            "paper (uniform, one table)",
+            Inflow::Uniform,
+            PropellerSections::Single,
+        ),
         (
             "validated (tip loss, Re sections)",
             Inflow::AnnularPrandtl,
@@ -84,9 +122,11 @@ fn val_beaver_propeller_thrust_against_incidence() {
         let p = beaver(inflow, sections);
         let (ct0, _) = coeffs_at(&p, a0);
         let mut err = Vec::new();
+        let mut rise = (0.0, 0.0);
         for r in &meas {
             let (ct, cn) = coeffs_at(&p, r[0]);
             err.push(ct / ct0 - r[1] / ct0_meas);
+            rise = (ct - ct0, r[1] - ct0_meas);
             if (r[0] - 9.81).abs() < 1e-9 || (r[0] - 19.8).abs() < 1e-9 {
                 println!(
                     "  {label}: alpha {:5.2} deg: CT {ct:.4} (measured {:.4}), ratio {:.3} (measured {:.3}); normal force coefficient {cn:.4} (no measurement)",
@@ -99,8 +139,10 @@ fn val_beaver_propeller_thrust_against_incidence() {
         }
         let (rms, max) = rms_max(&err);
         println!(
-            "Beaver at J 0.9, {label}: CT(0) {ct0:.4} against {ct0_meas:.4} ({:+.1} %); CT(alpha)/CT(0) over 0..20 deg: rms error {rms:.4}, max {max:.4}",
-            100.0 * (ct0 / ct0_meas - 1.0)
+            "Beaver at J 0.9, {label}: CT(0) {ct0:.4} against {ct0_meas:.4} ({:+.1} %); CT(alpha)/CT(0) over 0..20 deg: rms error {rms:.4}, max {max:.4}; rise of CT to 19.8 deg {:.4} against {:.4}",
+            100.0 * (ct0 / ct0_meas - 1.0),
+            rise.0,
+            rise.1
         );
         rms_by.push(rms);
     }

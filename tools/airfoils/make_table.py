@@ -44,18 +44,44 @@ def smoothstep(t):
     return t * t * (3.0 - 2.0 * t)
 
 
+def read_coordinates(path):
+    """Section coordinates (x/c, y/c) from a text file: comma- or whitespace-separated
+    rows, non-numeric lines (headers, comments) skipped, in the usual order (trailing
+    edge over the upper surface to the leading edge and back along the lower one)."""
+    rows = []
+    with open(path) as f:
+        for line in f:
+            parts = line.replace(",", " ").split()
+            try:
+                v = [float(x) for x in parts]
+            except ValueError:
+                continue
+            if len(v) == 2:
+                rows.append(v)
+    if len(rows) < 20:
+        raise SystemExit(f"{path}: expected at least 20 coordinate rows (x/c y/c), got {len(rows)}")
+    return np.asarray(rows)
+
+
 def neuralfoil_polar(airfoil, alpha_deg, re, model_size, n_crit=9.0):
+    """NeuralFoil polar of a named section (NACA 4-digit) or of an `asb.Airfoil`."""
     import aerosandbox as asb
     import neuralfoil as nf
 
+    foil = airfoil if isinstance(airfoil, asb.Airfoil) else asb.Airfoil(airfoil)
     r = nf.get_aero_from_airfoil(
-        airfoil=asb.Airfoil(airfoil), alpha=alpha_deg, Re=re, model_size=model_size,
+        airfoil=foil, alpha=alpha_deg, Re=re, model_size=model_size,
         n_crit=n_crit,
     )
     return np.asarray(r["CL"]), np.asarray(r["CD"]), np.asarray(r["CM"])
 
 
 def make(args):
+    section = args.airfoil
+    if args.coordinates:
+        import aerosandbox as asb
+
+        section = asb.Airfoil(name=args.airfoil, coordinates=read_coordinates(args.coordinates))
     # Output grid: fine in and near the attached range, coarser beyond.
     lo, hi = args.attached
     fine = np.arange(-40.0, 40.0 + 1e-9, 0.5)
@@ -70,7 +96,7 @@ def make(args):
     cd_att = np.zeros_like(alpha)
     cm_att = np.zeros_like(alpha)
     cl_att[att_mask], cd_att[att_mask], cm_att[att_mask] = neuralfoil_polar(
-        args.airfoil, alpha[att_mask], args.re, args.model_size, args.ncrit
+        section, alpha[att_mask], args.re, args.model_size, args.ncrit
     )
 
     # Reverse-flow attached data of the symmetric base section.
@@ -105,7 +131,7 @@ def make(args):
         # each side by the angle folded into [0, 90] deg, odd in cl
         def side(edge_deg):
             s_ = np.radians(edge_deg)
-            cl_s, cd_s, _ = neuralfoil_polar(args.airfoil, np.array([edge_deg]), args.re, args.model_size, args.ncrit)
+            cl_s, cd_s, _ = neuralfoil_polar(section, np.array([edge_deg]), args.re, args.model_size, args.ncrit)
             cl_s, cd_s = float(cl_s[0]), float(cd_s[0])
             b1 = args.cd90
             a1 = b1 / 2.0
@@ -158,7 +184,10 @@ def make(args):
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    p.add_argument("--airfoil", required=True, help="NACA 4-digit name, e.g. naca4412")
+    p.add_argument("--airfoil", required=True,
+                   help="NACA 4-digit name, e.g. naca4412 (with --coordinates: the section's name)")
+    p.add_argument("--coordinates", default=None,
+                   help="section coordinates file (x/c y/c rows) instead of a NACA name")
     p.add_argument("--re", type=float, required=True, help="Reynolds number")
     p.add_argument("--attached", type=float, nargs=2, required=True, metavar=("LO", "HI"),
                    help="attached range from NeuralFoil, deg")
