@@ -1,0 +1,150 @@
+//! Validation of the wing-in-slipstream strip model (issue 16): the PROWIM wing with
+//! two propellers (Veldhuis 2005) against its pressure-tap loading with propellers on
+//! and off (`data/validation/prowim_veldhuis2005/`, sources in data/validation/README.md).
+//!
+//! The model (crates/dynamics/src/forces.rs) splits the wing into the parts immersed in
+//! each slipstream (width `d_s` of the stream tube at the quarter chord) and the free
+//! rest; an immersed part sees `(U + k_s v0, W)`, a free part the free stream. The
+//! vehicle file `prowim.toml` describes the PROWIM model (wing, two Beaver propellers at
+//! 2y/b = 0.469, 0.26 m ahead of the quarter chord; every other part negligible). The
+//! propellers run at the experiment's thrust setting: the shaft speed is the one that
+//! gives C_T = T / (rho n^2 D^4) = 0.121 (J 0.85, V 50 m/s: T = 28.6 N each) at 0 deg,
+//! held at 4 and 10 deg (the experiment holds J).
+//!
+//! **What is compared, and the rule, fixed before the model was run on these data.**
+//! The slipstream's mean lift increment: the measured one is the mean, over the tap
+//! stations inside the propeller's span (|2y/b - 0.469| <= R / (b/2) = 0.184), of the
+//! section normal-force coefficient with propellers on minus that with them off (the
+//! props-off loading interpolated to the station); the model's is the immersed part's
+//! normal-force coefficient (on the free-stream dynamic pressure) minus the free part's.
+//! Both at 4 and 10 deg (at 0 deg the symmetric section gives the model no increment;
+//! the measured one there is the swirl's, which the model does not have, and is
+//! printed). The strip model **reproduces** the increment when
+//! `|model - measured| <= 0.25 |measured| + 0.01` at both angles: 0.01 is the
+//! resolution of the digitised figure (the props-off loading at 0 deg scatters +-0.005
+//! about zero), 25 % an engineering model's band. Printed beside it: the props-off wing
+//! lift against the balance (the finite-wing lift curve at Re 8e5).
+mod common;
+use common::*;
+use tailsit::aero::Real;
+use tailsit::dynamics::spec::ModelSet;
+use tailsit::dynamics::Vehicle;
+
+const V_M_S: f64 = 50.0;
+const J: f64 = 0.85;
+const CT: f64 = 0.121;
+const D_EXP_M: f64 = 0.236;
+const RHO: f64 = 1.225;
+/// Propeller centre and radius in 2y/b.
+const Y_PROP: f64 = 0.469;
+const R_OVER_SEMISPAN: f64 = 0.118 / 0.64;
+
+fn dir() -> std::path::PathBuf {
+    data("validation/prowim_veldhuis2005")
+}
+
+/// `(alpha_deg, 2y/b, cn)` rows of one loading file at one angle, in span order.
+fn loading(file: &str, alpha_deg: f64) -> Vec<(f64, f64)> {
+    numeric_rows(&dir().join(file))
+        .into_iter()
+        .filter(|r| r.len() == 3 && r[0] == alpha_deg)
+        .map(|r| (r[1], r[2]))
+        .collect()
+}
+
+/// Linear interpolation in `pts` (increasing x), held at the ends.
+fn interp(pts: &[(f64, f64)], x: f64) -> f64 {
+    if x <= pts[0].0 {
+        return pts[0].1;
+    }
+    for k in 1..pts.len() {
+        if x <= pts[k].0 {
+            let t = (x - pts[k - 1].0) / (pts[k].0 - pts[k - 1].0);
+            return pts[k - 1].1 + t * (pts[k].1 - pts[k - 1].1);
+        }
+    }
+    pts[pts.len() - 1].1
+}
+
+/// The measured mean increment inside the propeller's span at `alpha_deg`.
+fn measured_increment(alpha_deg: f64) -> f64 {
+    let off = loading("cn_props_off.txt", alpha_deg);
+    let on = loading("cn_props_on.txt", alpha_deg);
+    let inside: Vec<f64> = on
+        .iter()
+        .filter(|(y, _)| (y - Y_PROP).abs() <= R_OVER_SEMISPAN)
+        .map(|&(y, cn)| cn - interp(&off, y))
+        .collect();
+    assert!(inside.len() >= 6, "{} stations inside", inside.len());
+    inside.iter().sum::<f64>() / inside.len() as f64
+}
+
+/// Section normal-force coefficient of the wing curves at `alpha`.
+fn cn(v: &Vehicle, alpha: f64) -> f64 {
+    let c = v.wing_curves().coeffs(alpha);
+    c.cl * alpha.cos() + c.cd * alpha.sin()
+}
+
+/// The model at `alpha_deg` and shaft speed `omega`: (immersed-minus-free normal-force
+/// increment, thrust per propeller N, immersed fraction of the wing, free-part cn).
+fn model(v: &Vehicle, alpha_deg: f64, omega: f64) -> (f64, f64, f64, f64) {
+    let a = alpha_deg.to_radians();
+    let x = [V_M_S * a.cos(), V_M_S * a.sin(), 0.0, 0.0, 0.0, 0.0, omega];
+    let d = v.forces_generic(&x, &[0.0, 10.0]);
+    let q_ratio = d.q_immersed_pa.val() / d.q_free_pa.val();
+    let free = cn(v, d.alpha_wing_free_rad);
+    let immersed = cn(v, d.alpha_wing_immersed_rad) * q_ratio;
+    (immersed - free, d.thrust_n, d.immersed_fraction, free)
+}
+
+/// The shaft speed that gives the experiment's thrust setting at 0 deg (bisection).
+fn omega_for_thrust(v: &Vehicle) -> f64 {
+    let n = V_M_S / (J * D_EXP_M);
+    let target = CT * RHO * n * n * D_EXP_M.powi(4);
+    let (mut lo, mut hi) = (500.0, 5000.0);
+    assert!(model(v, 0.0, lo).1 < target && model(v, 0.0, hi).1 > target);
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if model(v, 0.0, mid).1 < target {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+#[test]
+fn val_prowim_wing_lift_increment_in_the_slipstream() {
+    let base = Vehicle::from_file(dir().join("prowim.toml")).unwrap();
+    // props off: the finite wing against the balance
+    let balance = numeric_rows(&dir().join("cl_props_off_balance.txt"));
+    let e: Vec<f64> = balance
+        .iter()
+        .map(|r| base.wing_curves().coeffs(r[0].to_radians()).cl - r[1])
+        .collect();
+    let (rms, max) = rms_max(&e);
+    println!(
+        "PROWIM props off, wing CL against the balance (0..9.5 deg, {} points): rms {rms:.4}, max {max:.4}",
+        e.len()
+    );
+    println!(
+        "measured slipstream increment (props on - off, mean inside the propeller's span) at 0 deg: {:.4} (swirl; the model has none)",
+        measured_increment(0.0)
+    );
+    for set in ModelSet::ALL {
+        let v = base.clone().with_models(set).unwrap();
+        let omega = omega_for_thrust(&v);
+        for alpha in [4.0, 10.0] {
+            let (inc, thrust, frac, free) = model(&v, alpha, omega);
+            let meas = measured_increment(alpha);
+            let ok = (inc - meas).abs() <= 0.25 * meas.abs() + 0.01;
+            println!(
+                "PROWIM {} set, alpha {alpha:4.1} deg (omega {omega:.0} rad/s, thrust {thrust:.2} N, immersed fraction {frac:.3}): increment model {inc:.4} against measured {meas:.4} ({:+.0} %), free-part cn {free:.4}: {}",
+                set.name(),
+                100.0 * (inc / meas - 1.0),
+                if ok { "reproduced" } else { "NOT reproduced" }
+            );
+        }
+    }
+}
