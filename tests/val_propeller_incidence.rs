@@ -38,57 +38,22 @@
 mod common;
 use common::*;
 use std::f64::consts::PI;
-use tailsit::aero::propeller::Inflow;
+use tailsit::aero::propeller::{Inflow, Sections};
 use tailsit::aero::Propeller;
 
 const RHO: f64 = 1.225;
-const RADIUS_M: f64 = 0.1185;
-const BLADES: usize = 4;
 const J: f64 = 0.9;
 const V_M_S: f64 = 40.0;
 
-/// The Reynolds numbers of the Beaver section's tables, in thousands (the stations run
-/// at about 0.5e5 near the hub to 1.8e5 at 0.9 R; 1.4e5 at 0.75 R).
-const BEAVER_RE_K: [u32; 6] = [45, 65, 100, 140, 200, 300];
-
-/// The Beaver blade: the chord stations with the pitch angle interpolated onto them
-/// (the two published distributions are on slightly different r/R grids); one table
-/// (Re 1.4e5, the 0.75 R station's) or the tables by Reynolds number.
-fn beaver(inflow: Inflow, sections: PropellerSections) -> Propeller {
-    let dir = data("validation/beaver_sinnige2019");
-    let table = |k: u32| dir.join(format!("beaver_r080_re{k}k_n6.csv"));
-    let by_re: Vec<_> = BEAVER_RE_K.iter().map(|&k| table(k)).collect();
-    let chord = numeric_rows(&dir.join("chord.txt"));
-    let twist = numeric_rows(&dir.join("twist.txt"));
-    let r: Vec<f64> = chord.iter().map(|c| c[0]).collect();
-    let c: Vec<f64> = chord.iter().map(|c| c[1]).collect();
-    let (tr, tb): (Vec<f64>, Vec<f64>) = twist.iter().map(|t| (t[0], t[1])).unzip();
-    let beta: Vec<f64> = r.iter().map(|&x| interp(&tr, &tb, x)).collect();
-    let stations = (r.as_slice(), c.as_slice(), beta.as_slice(), 0.0);
-    let tables = (table(140), by_re.as_slice());
-    table_propeller(
-        "beaver",
-        2.0 * RADIUS_M,
-        BLADES,
-        stations,
-        inflow,
-        sections,
-        tables,
-    )
-}
-
-/// Linear interpolation in increasing `xs`, held at the ends.
-fn interp(xs: &[f64], ys: &[f64], x: f64) -> f64 {
-    if x <= xs[0] {
-        return ys[0];
-    }
-    for k in 1..xs.len() {
-        if x <= xs[k] {
-            let t = (x - xs[k - 1]) / (xs[k] - xs[k - 1]);
-            return ys[k - 1] + t * (ys[k] - ys[k - 1]);
-        }
-    }
-    ys[ys.len() - 1]
+/// The Beaver blade file (`beaver.csv`: the published chord and pitch distributions,
+/// the section at r/R = 0.80, its tables at Re 45k..300k and the single one at 1.4e5,
+/// the 0.75 R station's Reynolds number).
+fn beaver(inflow: Inflow, sections: Sections) -> Propeller {
+    Propeller::from_file(data("validation/beaver_sinnige2019/beaver.csv"))
+        .unwrap()
+        .with_inflow(inflow)
+        .with_sections(sections)
+        .unwrap()
 }
 
 /// Thrust and normal-force coefficients (`/ (rho n^2 D^4)`) at incidence `alpha_deg`.
@@ -111,12 +76,12 @@ fn val_beaver_propeller_thrust_against_incidence() {
         (
             "paper (uniform, one table)",
             Inflow::Uniform,
-            PropellerSections::Single,
+            Sections::Single,
         ),
         (
             "validated (tip loss, Re sections)",
             Inflow::AnnularPrandtl,
-            PropellerSections::ByReynolds,
+            Sections::Reynolds,
         ),
     ] {
         let p = beaver(inflow, sections);

@@ -24,6 +24,19 @@
 //! resolution of the digitised figure (the props-off loading at 0 deg scatters +-0.005
 //! about zero), 25 % an engineering model's band. Printed beside it: the props-off wing
 //! lift against the balance (the finite-wing lift curve at Re 8e5).
+//!
+//! **Measured (first run; pinned below): not reproduced.** Mean increment in the
+//! slipstream, model against measured: paper set 0.060 / 0.0185 at 4 deg (+222 %),
+//! 0.138 / 0.079 at 10 deg (+76 %); validated set (skewed tube, annular inflow) 0.078
+//! (+321 %) and 0.180 (+129 %). The measured reason: the strip model gives the immersed
+//! part the stream tube's full dynamic pressure (q_s/q = 1.41 at the wing) and a 2-D
+//! lift at the reduced slipstream angle; the taps show the loading inside the slipstream
+//! rising by 6 % (4 deg) and 10 % (10 deg) of the free part's. A slipstream about one
+//! chord wide (d_s/c 0.95) loses most of that augmentation to its own trailing
+//! vorticity (the jet-width effect of slipstream-wing theory, e.g. Jameson 1970), which
+//! a strip model has no term for; a lifting-line treatment of the immersed span would.
+//! Props off, the wing curves over-predict the balance lift (rms 0.080, max 0.157 at
+//! 9.5 deg: slope 0.079 against 0.064 per deg).
 mod common;
 use common::*;
 use tailsit::aero::Real;
@@ -132,6 +145,7 @@ fn val_prowim_wing_lift_increment_in_the_slipstream() {
         "measured slipstream increment (props on - off, mean inside the propeller's span) at 0 deg: {:.4} (swirl; the model has none)",
         measured_increment(0.0)
     );
+    let mut verdicts = Vec::new();
     for set in ModelSet::ALL {
         let v = base.clone().with_models(set).unwrap();
         let omega = omega_for_thrust(&v);
@@ -145,6 +159,25 @@ fn val_prowim_wing_lift_increment_in_the_slipstream() {
                 100.0 * (inc / meas - 1.0),
                 if ok { "reproduced" } else { "NOT reproduced" }
             );
+            verdicts.push((set.name(), alpha, ok, inc / meas));
         }
+    }
+    // the verdicts pinned as they came out (first run, the rule above unchanged):
+    // NOT reproduced with either set at either angle; model/measured 3.22 and 1.76
+    // (paper set), 4.21 and 2.29 (validated set) at 4 and 10 deg. The strip model gives
+    // the immersed part the stream tube's full dynamic pressure (q_s/q 1.4) over a width
+    // of one chord (d_s/c 0.95); the taps show a third (4 deg) to a half (10 deg) of the
+    // rise it predicts. A change of the
+    // model that moves a verdict, or a ratio out of 1.5..5, fails here and must be
+    // re-judged.
+    for (set, alpha, ok, ratio) in verdicts {
+        assert!(
+            !ok,
+            "{set} set at {alpha} deg now reproduces the increment: re-judge"
+        );
+        assert!(
+            (1.5..5.0).contains(&ratio),
+            "{set} set at {alpha} deg: model/measured {ratio:.2} moved"
+        );
     }
 }

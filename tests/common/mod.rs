@@ -83,30 +83,9 @@ pub fn naca4412_propeller(
     inflow: tailsit::aero::propeller::Inflow,
     sections: PropellerSections,
 ) -> tailsit::aero::Propeller {
-    let by_re: Vec<PathBuf> = NACA4412_RE_TABLES_K
-        .iter()
-        .map(|k| data(&format!("airfoils/naca4412_re{k}k_n6.csv")))
-        .collect();
-    let stations = (r_over_r, c_over_r, beta_deg, beta_offset_deg);
-    let tables = (data("airfoils/naca4412_re100k.csv"), by_re.as_slice());
-    table_propeller(name, diameter_m, blades, stations, inflow, sections, tables)
-}
-
-/// A propeller of the given stations `(r/R, c/R, beta in deg, beta offset in deg)` with
-/// the section tables `(single table, tables by Reynolds number)`: the first for
-/// [`PropellerSections::Single`], the others for [`PropellerSections::ByReynolds`].
-pub fn table_propeller(
-    name: &str,
-    diameter_m: f64,
-    blades: usize,
-    (r_over_r, c_over_r, beta_deg, beta_offset_deg): (&[f64], &[f64], &[f64], f64),
-    inflow: tailsit::aero::propeller::Inflow,
-    sections: PropellerSections,
-    (single, by_re): (PathBuf, &[PathBuf]),
-) -> tailsit::aero::Propeller {
     use std::sync::Arc;
     use tailsit::aero::SectionData;
-    let table = |f: &Path| Arc::new(SectionData::from_file(f).unwrap());
+    let table = |f: &str| Arc::new(SectionData::from_file(data(&format!("airfoils/{f}"))).unwrap());
     let p = tailsit::aero::Propeller::from_stations(
         name,
         diameter_m,
@@ -115,14 +94,19 @@ pub fn table_propeller(
         c_over_r,
         beta_deg,
         beta_offset_deg,
-        table(&single),
+        table("naca4412_re100k.csv"),
     )
     .unwrap()
     .with_inflow(inflow);
     match sections {
         PropellerSections::Single => p,
         PropellerSections::ByReynolds => p
-            .with_reynolds_sections(by_re.iter().map(|f| table(f)).collect())
+            .with_reynolds_sections(
+                NACA4412_RE_TABLES_K
+                    .iter()
+                    .map(|k| table(&format!("naca4412_re{k}k_n6.csv")))
+                    .collect(),
+            )
             .unwrap(),
     }
 }
