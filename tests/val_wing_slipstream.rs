@@ -31,10 +31,17 @@
 //! (+321 %) and 0.180 (+129 %). The measured reason: the strip model gives the immersed
 //! part the stream tube's full dynamic pressure (q_s/q = 1.41 at the wing) and a 2-D
 //! lift at the reduced slipstream angle; the taps show the loading inside the slipstream
-//! rising by 6 % (4 deg) and 10 % (10 deg) of the free part's. A slipstream about one
-//! chord wide (d_s/c 0.95) loses most of that augmentation to its own trailing
-//! vorticity (the jet-width effect of slipstream-wing theory, e.g. Jameson 1970), which
-//! a strip model has no term for; a lifting-line treatment of the immersed span would.
+//! rising by 6 % (4 deg) and 10 % (10 deg) of the free part's, against the ~19 % of the
+//! axial velocity increment at the wing (k_s v0 / V, momentum theory at this thrust).
+//! Checked, and not the cause: a Prandtl lifting line over the whole span with the
+//! slipstream's speed and angle in the immersed strips (200 stations, a one-off script,
+//! not in the model) lowers the 2-D strip increment by only 23 % (0.078 -> 0.060 at
+//! 4 deg, 0.192 -> 0.148 at 10 deg), about the model's own value; and Patterson &
+//! German's finite-slipstream-height factor (J. Aircraft 2016) is 0.98 here (r/c 0.47).
+//! What the strip and lifting-line models share, and the measurement contradicts, is the
+//! immersed part seeing the full momentum-theory velocity increment; the swirl (inboard
+//! up: +0.05..0.17 on the up-going side, -0.04..+0.05 on the down-going side at
+//! 10 deg) is averaged out by the mean, as a swirl-free model must.
 //! Props off, the wing curves over-predict the balance lift (rms 0.080, max 0.157 at
 //! 9.5 deg: slope 0.079 against 0.064 per deg).
 mod common;
@@ -164,12 +171,9 @@ fn val_prowim_wing_lift_increment_in_the_slipstream() {
     }
     // the verdicts pinned as they came out (first run, the rule above unchanged):
     // NOT reproduced with either set at either angle; model/measured 3.22 and 1.76
-    // (paper set), 4.21 and 2.29 (validated set) at 4 and 10 deg. The strip model gives
-    // the immersed part the stream tube's full dynamic pressure (q_s/q 1.4) over a width
-    // of one chord (d_s/c 0.95); the taps show a third (4 deg) to a half (10 deg) of the
-    // rise it predicts. A change of the
-    // model that moves a verdict, or a ratio out of 1.5..5, fails here and must be
-    // re-judged.
+    // (paper set), 4.21 and 2.29 (validated set) at 4 and 10 deg (the reason in the
+    // module docs). A change of the model that moves a verdict, or a ratio out of
+    // 1.5..5, fails here and must be re-judged.
     for (set, alpha, ok, ratio) in verdicts {
         assert!(
             !ok,
