@@ -44,6 +44,19 @@
 //! 10 deg) is averaged out by the mean, as a swirl-free model must.
 //! Props off, the wing curves over-predict the balance lift (rms 0.080, max 0.157 at
 //! 9.5 deg: slope 0.079 against 0.064 per deg).
+//!
+//! **The two published measures disagree, and the model lies between them** (printed as
+//! context, added after the first run; the verdict stays the taps'): the balance's lift
+//! increment (props on minus off; it carries the propellers' thrust and normal force and
+//! the nacelles) is 0.054 at 4 deg and 0.134 at 10 deg, against the model's whole-vehicle
+//! increment 0.034 and 0.081 (paper set; validated 0.040, 0.092): by the balance the
+//! model under-predicts by ~40 %. Of the model's 0.034 at 4 deg, 0.021 is the wing's
+//! (0.060 x 0.356 immersed) and 0.013 the propellers' own forces, so the balance implies
+//! a wing-and-nacelle increment of ~0.04 where the taps give the wing 0.0066
+//! (0.0185 x 0.355). Which is right cannot be settled from these digitised data (the
+//! taps' normalisation, the nacelle's lift and the taps' spanwise sampling are the
+//! candidates); the strip model is therefore neither confirmed nor refuted beyond "within
+//! a factor of about 3 of the wing's increment".
 mod common;
 use common::*;
 use tailsit::aero::Real;
@@ -117,6 +130,17 @@ fn model(v: &Vehicle, alpha_deg: f64, omega: f64) -> (f64, f64, f64, f64) {
     (immersed - free, d.thrust_n, d.immersed_fraction, free)
 }
 
+/// The model's whole lift coefficient (wing and propellers, on the wing area and the
+/// free-stream dynamic pressure) at `alpha_deg` and shaft speed `omega`: what the
+/// balance measures (it carries the propellers' own forces).
+fn model_total_cl(v: &Vehicle, alpha_deg: f64, omega: f64) -> f64 {
+    let a = alpha_deg.to_radians();
+    let x = [V_M_S * a.cos(), V_M_S * a.sin(), 0.0, 0.0, 0.0, 0.0, omega];
+    let d = v.forces_generic(&x, &[0.0, 10.0]);
+    let lift = d.x_force_n * a.sin() - d.z_force_n * a.cos();
+    lift / (d.q_free_pa * v.wing_area_m2())
+}
+
 /// The shaft speed that gives the experiment's thrust setting at 0 deg (bisection).
 fn omega_for_thrust(v: &Vehicle) -> f64 {
     let n = V_M_S / (J * D_EXP_M);
@@ -167,6 +191,28 @@ fn val_prowim_wing_lift_increment_in_the_slipstream() {
                 if ok { "reproduced" } else { "NOT reproduced" }
             );
             verdicts.push((set.name(), alpha, ok, inc / meas));
+            // context, not the verdict: the balance's lift increment (props on - off),
+            // which carries the propellers' thrust and normal force and the nacelles,
+            // against the model's whole-vehicle increment
+            // (the props-off balance ends at 9.47 deg: extended along its last segment)
+            let bal = |f: &str| {
+                let rows: Vec<(f64, f64)> = numeric_rows(&dir().join(f))
+                    .into_iter()
+                    .map(|r| (r[0], r[1]))
+                    .collect();
+                let (a, b) = (rows[rows.len() - 2], rows[rows.len() - 1]);
+                if alpha > b.0 {
+                    b.1 + (alpha - b.0) * (b.1 - a.1) / (b.0 - a.0)
+                } else {
+                    interp(&rows, alpha)
+                }
+            };
+            let model_total =
+                model_total_cl(&v, alpha, omega) - v.wing_curves().coeffs(alpha.to_radians()).cl;
+            println!(
+                "    balance context: CL increment model (wing + propellers) {model_total:.4} against measured {:.4}",
+                bal("cl_props_on_balance.txt") - bal("cl_props_off_balance.txt")
+            );
         }
     }
     // the verdicts pinned as they came out (first run, the rule above unchanged):
