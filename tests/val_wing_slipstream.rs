@@ -43,7 +43,10 @@
 //! up: +0.05..0.17 on the up-going side, -0.04..+0.05 on the down-going side at
 //! 10 deg) is averaged out by the mean, as a swirl-free model must.
 //! Props off, the wing curves over-predict the balance lift (rms 0.080, max 0.157 at
-//! 9.5 deg: slope 0.079 against 0.064 per deg).
+//! 9.5 deg: slope 0.079 against 0.064 per deg). Helmbold's thin-wing slope for this
+//! aspect ratio is 0.076 per deg (`2 pi AR / (2 + sqrt(AR^2 + 4))`, AR 5.33): the
+//! model is within 4 % of lifting-line theory, the measurement 16 % below it (the
+//! nacelles, which stay on with the propellers off, are a candidate).
 //!
 //! **The two published measures disagree, and the model lies between them** (printed as
 //! context, added after the first run; the verdict stays the taps'): the balance's lift
