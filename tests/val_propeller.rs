@@ -14,8 +14,9 @@
 mod common;
 use common::*;
 use std::path::Path;
+use std::sync::Arc;
 use tailsit::aero::propeller::Inflow;
-use tailsit::aero::Propeller;
+use tailsit::aero::{Propeller, SectionData};
 
 const RHO: f64 = 1.225;
 
@@ -26,10 +27,43 @@ const PROPS: [(&str, &str, f64); 3] = [
     ("uiuc_apcsf_11x4.7", "apcsf_11x4.7", 0.2794),
 ];
 
-fn apc(dir: &Path, stem: &str, d: f64, inflow: Inflow, sections: PropellerSections) -> Propeller {
+/// The section models compared: the vehicle's single NACA 4412 table at Re 1e5
+/// (Ncrit 9), and the tables at each station's own Reynolds number (Ncrit 6; rule in
+/// data/airfoils/README.md, "Propeller sections at their own Reynolds number").
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Sections {
+    Single,
+    ByReynolds,
+}
+
+/// The Reynolds numbers of the `naca4412_re*_n6.csv` tables, in thousands.
+const RE_TABLES_K: [u32; 7] = [20, 30, 45, 65, 100, 140, 200];
+
+fn apc(dir: &Path, stem: &str, d: f64, inflow: Inflow, sections: Sections) -> Propeller {
     let g = numeric_rows(&dir.join(format!("{stem}_geom.txt")));
     let col = |k: usize| g.iter().map(|r| r[k]).collect::<Vec<_>>();
-    naca4412_propeller(stem, d, 2, &col(0), &col(1), &col(2), 2.1, inflow, sections)
+    let section = Arc::new(SectionData::from_file(data("airfoils/naca4412_re100k.csv")).unwrap());
+    let p = Propeller::from_stations(stem, d, 2, &col(0), &col(1), &col(2), 2.1, section)
+        .unwrap()
+        .with_inflow(inflow);
+    match sections {
+        Sections::Single => p,
+        Sections::ByReynolds => p
+            .with_reynolds_sections(
+                RE_TABLES_K
+                    .iter()
+                    .map(|k| {
+                        Arc::new(
+                            SectionData::from_file(data(&format!(
+                                "airfoils/naca4412_re{k}k_n6.csv"
+                            )))
+                            .unwrap(),
+                        )
+                    })
+                    .collect(),
+            )
+            .unwrap(),
+    }
 }
 
 fn coeffs(p: &Propeller, rpm: f64, j: f64) -> (f64, f64) {
@@ -111,9 +145,9 @@ fn val_apc_slow_flyers_static_and_advance_ratio_sweeps() {
             return;
         };
         for (inflow, sections) in [
-            (Inflow::Uniform, PropellerSections::Single),
-            (Inflow::AnnularPrandtl, PropellerSections::Single),
-            (Inflow::AnnularPrandtl, PropellerSections::ByReynolds),
+            (Inflow::Uniform, Sections::Single),
+            (Inflow::AnnularPrandtl, Sections::Single),
+            (Inflow::AnnularPrandtl, Sections::ByReynolds),
         ] {
             let p = apc(&dir, stem, d, inflow, sections);
             let e = errors(&dir, stem, &p);
