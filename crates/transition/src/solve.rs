@@ -171,6 +171,18 @@ pub const SHORT_START_FACTOR: f64 = 0.7;
 /// The starts of every solve, as factors of `t_f_guess_s` (the trim-family guess at
 /// each final time): the guess itself, then [`SHORT_START_FACTOR`] and
 /// [`LONG_START_FACTOR`] times it.
+///
+/// **Rule for a fourth start with clipped Hessian eigenvalues** (issue 15; written
+/// before the starts were measured one by one): an earlier session measured, at 24
+/// nodes, the three starts solved with clipped instead of mirrored element-Hessian
+/// eigenvalues, and the best of the six improved two paper cases at twice the CPU time.
+/// The candidate set `S4` is the three starts above plus one clipped start at the
+/// default guess (factor 1). It is adopted if, over the five paper cases at 24 nodes
+/// (outbound clean fastest, inbound clean fastest, flat inbound clean, slats, flaps
+/// and slats): (i) its best objective is no worse than the three starts' on any case,
+/// (ii) lower by more than 1e-4 relative on at least one, and (iii) the summed wall
+/// time of the five solves on two cores is at most 1.25 x the three starts' (four
+/// starts fill two cores in two rounds, as three do). Otherwise the set stays.
 pub const START_FACTORS: [f64; 3] = [1.0, SHORT_START_FACTOR, LONG_START_FACTOR];
 
 /// Solves a transition, calling `observe` after every SQP iteration.
