@@ -46,14 +46,40 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         max_time_s: 600.0,
         ..Default::default()
     };
-    // STARTS=1: one start (the default three: solve::START_FACTORS)
-    let one = std::env::var("STARTS").is_ok_and(|v| v == "1");
-    let factors: &[f64] = if one { &[1.0] } else { &solve::START_FACTORS };
-    let r = solve::solve_transition_from(
+    // STARTS=1: one start (the default three: solve::START_FACTORS); STARTS=4: the
+    // three and a clipped-Hessian start at factor 1; CLIP=1: every start clipped;
+    // FACTOR=f: the one start's final-time factor
+    let clip = std::env::var("CLIP").is_ok();
+    let convexify = if clip {
+        sqp::Convexify::Clip
+    } else {
+        sqp::Convexify::Mirror
+    };
+    let at = |t_f_factor: f64, convexify| Start {
+        t_f_factor,
+        convexify,
+    };
+    let starts: Vec<Start> = match std::env::var("STARTS").as_deref() {
+        Ok("1") => {
+            let f = std::env::var("FACTOR").map_or(Ok(1.0), |v| v.parse())?;
+            vec![at(f, convexify)]
+        }
+        Ok("4") => solve::START_FACTORS
+            .iter()
+            .map(|&f| at(f, convexify))
+            .chain([at(1.0, sqp::Convexify::Clip)])
+            .collect(),
+        _ => solve::START_FACTORS
+            .iter()
+            .map(|&f| at(f, convexify))
+            .collect(),
+    };
+    let t0 = std::time::Instant::now();
+    let r = solve::solve_transition_starts(
         &v,
         s,
         sq,
-        factors,
+        &starts,
         &mut |i| {
             if std::env::var("V").is_ok() {
                 println!(
@@ -69,6 +95,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         },
         None,
     )?;
+    println!("wall {:.2} s", t0.elapsed().as_secs_f64());
+    for o in &r.starts {
+        println!(
+            "  start {}: {:?} J {:.6} ({} it)",
+            o.name, o.status, o.objective, o.iterations
+        );
+    }
     println!("{:?} in {} iterations, {:.3} s (QP {:.3} s, evals {:.3} s of which Hessians {:.3} s); t_f {:.3} s, J {:.5}, viol {:.1e}, kkt {:.1e}", r.status, r.iterations, r.time_s, r.qp_time_s, r.eval_time_s, r.hessian_time_s, r.t_f_s, r.objective, r.violation, r.kkt);
     println!(
         "max dH {:.3} m, max climb {:.3} m, min climb rate {:.3} m/s, mean throttle {:.2} V",

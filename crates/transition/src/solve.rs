@@ -1,6 +1,6 @@
 //! Solving a transition: build the NLP, run the SQP, and return time histories.
 use crate::problem::{TransitionError, TransitionNlp, TransitionSettings};
-use crate::sqp::{IterationInfo, Sqp, SqpSettings, SqpStatus};
+use crate::sqp::{Convexify, IterationInfo, Sqp, SqpSettings, SqpStatus};
 use std::sync::atomic::AtomicBool;
 use tailsit_dynamics::integrate::Method;
 use tailsit_dynamics::sim::{simulate, ControlSchedule, SimSettings};
@@ -183,6 +183,17 @@ pub const SHORT_START_FACTOR: f64 = 0.7;
 /// (ii) lower by more than 1e-4 relative on at least one, and (iii) the summed wall
 /// time of the five solves on two cores is at most 1.25 x the three starts' (four
 /// starts fill two cores in two rounds, as three do). Otherwise the set stays.
+///
+/// **Measured (2026-12-18, `STARTS=4` of the transition example, two alternated rounds):
+/// not adopted.** (i) met: the clipped start never made a case worse; (ii) met: the
+/// inbound clean fastest falls from 2.467829 to 2.455251 (IPOPT's optimum from the same
+/// start); the other four cases are unchanged (outbound 1.469793 from every start; the
+/// flat inbounds clean 35.458215, slats 61.297677, flaps and slats 7.987481, each from
+/// the 8 s or the 5 s start; the clipped start reached 59.116, 61.298 and 11.557);
+/// (iii) not met: the five solves took 7.35 s and 7.29 s against 5.56 s and 5.58 s,
+/// 1.31 x (the clipped start needs more iterations, 77 against 50 on the inbound
+/// fastest, and four threads share the two cores). A clipped start stays available
+/// through [`solve_transition_starts`] and [`crate::sqp::Convexify`].
 pub const START_FACTORS: [f64; 3] = [1.0, SHORT_START_FACTOR, LONG_START_FACTOR];
 
 /// Solves a transition, calling `observe` after every SQP iteration.
@@ -226,9 +237,9 @@ pub fn solve_transition_with_cancel<M: Dynamics + Clone + 'static>(
 }
 
 /// [`solve_transition_with_cancel`] over the given start factors (final-time guesses
-/// `t_f_guess_s` times each; the first start is the observed one). One factor gives a
-/// single solve with no start outcomes; an empty list, or a factor that is not a
-/// positive number, is a [`TransitionError::Settings`].
+/// `t_f_guess_s` times each, solved with `sqp`'s convexification; the first start is
+/// the observed one). One factor gives a single solve with no start outcomes; an empty
+/// list, or a factor that is not a positive number, is a [`TransitionError::Settings`].
 pub fn solve_transition_from<M: Dynamics + Clone + 'static>(
     vehicle: &M,
     settings: TransitionSettings,
@@ -237,49 +248,109 @@ pub fn solve_transition_from<M: Dynamics + Clone + 'static>(
     observe: &mut dyn FnMut(&IterationInfo),
     cancel: Option<&AtomicBool>,
 ) -> Result<TransitionResult, TransitionError> {
-    if factors.is_empty() || factors.iter().any(|f| !(f.is_finite() && *f > 0.0)) {
+    let starts: Vec<Start> = factors
+        .iter()
+        .map(|&t_f_factor| Start {
+            t_f_factor,
+            convexify: sqp.convexify,
+        })
+        .collect();
+    solve_transition_starts(vehicle, settings, sqp, &starts, observe, cancel)
+}
+
+/// One start of a solve: the trim-family guess at `t_f_guess_s` times `t_f_factor`,
+/// solved with the element Hessians convexified by `convexify`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Start {
+    /// Factor on the final-time guess.
+    pub t_f_factor: f64,
+    /// How the SQP makes the element Hessians positive definite.
+    pub convexify: Convexify,
+}
+
+/// [`solve_transition_with_cancel`] over the given starts (the first is the observed
+/// one, each other runs on a thread of its own). One start gives a single solve with no
+/// start outcomes; an empty list, or a factor that is not a positive number, is a
+/// [`TransitionError::Settings`].
+pub fn solve_transition_starts<M: Dynamics + Clone + 'static>(
+    vehicle: &M,
+    settings: TransitionSettings,
+    sqp: SqpSettings,
+    starts: &[Start],
+    observe: &mut dyn FnMut(&IterationInfo),
+    cancel: Option<&AtomicBool>,
+) -> Result<TransitionResult, TransitionError> {
+    if starts.is_empty()
+        || starts
+            .iter()
+            .any(|s| !(s.t_f_factor.is_finite() && s.t_f_factor > 0.0))
+    {
+        let factors: Vec<f64> = starts.iter().map(|s| s.t_f_factor).collect();
         return Err(TransitionError::Settings(format!(
             "start factors: one or more positive numbers, got {factors:?}"
         )));
     }
-    let nlp = TransitionNlp::new(vehicle, settings)?;
-    if factors.len() <= 1 {
-        let direct = Sqp::new(&nlp, sqp).with_cancel(cancel).solve(observe);
+    let at = |s: &Start| {
+        (
+            TransitionSettings {
+                t_f_guess_s: settings.t_f_guess_s * s.t_f_factor,
+                ..settings
+            },
+            SqpSettings {
+                convexify: s.convexify,
+                ..sqp
+            },
+        )
+    };
+    let (first_settings, first_sqp) = at(&starts[0]);
+    let nlp = TransitionNlp::new(vehicle, first_settings)?;
+    if starts.len() <= 1 {
+        let direct = Sqp::new(&nlp, first_sqp).with_cancel(cancel).solve(observe);
         return Ok(finish(&nlp, vehicle, direct, Vec::new(), None));
     }
-    let others: Vec<(TransitionSettings, TransitionNlp)> = factors[1..]
+    let others: Vec<(TransitionSettings, SqpSettings, TransitionNlp)> = starts[1..]
         .iter()
-        .map(|f| {
-            let st = TransitionSettings {
-                t_f_guess_s: settings.t_f_guess_s * f,
-                ..settings
-            };
-            TransitionNlp::new(vehicle, st).map(|p| (st, p))
+        .map(|s| {
+            let (st, sq) = at(s);
+            TransitionNlp::new(vehicle, st).map(|p| (st, sq, p))
         })
         .collect::<Result<_, _>>()?;
     // the observed start on this thread, each other on a thread of its own
     let (direct, rest) = std::thread::scope(|sc| {
         let handles: Vec<_> = others
             .iter()
-            .map(|(_, p)| sc.spawn(move || Sqp::new(p, sqp).with_cancel(cancel).solve(&mut |_| {})))
+            .map(|(_, sq, p)| {
+                let sq = *sq;
+                sc.spawn(move || Sqp::new(p, sq).with_cancel(cancel).solve(&mut |_| {}))
+            })
             .collect();
-        let direct = Sqp::new(&nlp, sqp).with_cancel(cancel).solve(observe);
+        let direct = Sqp::new(&nlp, first_sqp).with_cancel(cancel).solve(observe);
         let rest: Vec<crate::sqp::SqpResult> = handles
             .into_iter()
             .map(|h| h.join().expect("a start's solve panicked"))
             .collect();
         (direct, rest)
     });
-    let outcome = |guess_s: f64, r: &crate::sqp::SqpResult, p: &TransitionNlp| StartOutcome {
-        name: format!("trim family, t_f {guess_s} s"),
-        status: r.status.clone(),
-        objective: r.objective,
-        t_f_s: p.t_f(&r.x),
-        iterations: r.iterations,
+    let outcome = |guess_s: f64, sq: &SqpSettings, r: &crate::sqp::SqpResult, p: &TransitionNlp| {
+        StartOutcome {
+            name: match sq.convexify {
+                Convexify::Mirror => format!("trim family, t_f {guess_s} s"),
+                Convexify::Clip => format!("trim family, t_f {guess_s} s, clipped Hessian"),
+            },
+            status: r.status.clone(),
+            objective: r.objective,
+            t_f_s: p.t_f(&r.x),
+            iterations: r.iterations,
+        }
     };
-    let mut outcomes = vec![outcome(settings.t_f_guess_s, &direct, &nlp)];
-    for ((st, p), r) in others.iter().zip(&rest) {
-        outcomes.push(outcome(st.t_f_guess_s, r, p));
+    let mut outcomes = vec![outcome(
+        first_settings.t_f_guess_s,
+        &first_sqp,
+        &direct,
+        &nlp,
+    )];
+    for ((st, sq, p), r) in others.iter().zip(&rest) {
+        outcomes.push(outcome(st.t_f_guess_s, sq, r, p));
     }
     let interrupted = std::iter::once(&direct)
         .chain(&rest)

@@ -58,6 +58,22 @@ pub struct SqpSettings {
     pub hessian_refresh: usize,
     /// Initial box trust region on the step, scaled variables (default 10).
     pub trust_radius: f64,
+    /// How the element Hessians' negative eigenvalues are made positive (default
+    /// mirrored).
+    pub convexify: Convexify,
+}
+
+/// How an element Hessian's negative eigenvalues are made positive (every eigenvalue is
+/// then floored at `1e-6` of the largest magnitude, and at `1e-6`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Convexify {
+    /// `|lambda|`: a negative curvature keeps its size as the step's curvature along
+    /// that direction (the default; see the measurements at the convexification).
+    #[default]
+    Mirror,
+    /// `max(lambda, floor)`: negative curvature becomes the floor.
+    Clip,
 }
 
 /// Which Hessian of the Lagrangian the QP uses.
@@ -85,6 +101,7 @@ impl Default for SqpSettings {
             hessian: HessianKind::ExactElements,
             hessian_refresh: 3,
             trust_radius: 10.0,
+            convexify: Convexify::Mirror,
         }
     }
 }
@@ -426,6 +443,7 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
         // whatever the thread count (bit-identical results)
         use rayon::prelude::*;
         let blocks = &self.blocks;
+        let convexify = self.settings.convexify;
         let new: Vec<Option<nalgebra::DMatrix<f64>>> = (0..n_el.min(blocks.len()))
             .into_par_iter()
             .map(|e| {
@@ -454,7 +472,10 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
                 let top = eig.eigenvalues.iter().fold(0.0f64, |m, v| m.max(v.abs()));
                 let floor = (1e-6 * top).max(1e-6);
                 let d =
-                    nalgebra::DMatrix::from_diagonal(&eig.eigenvalues.map(|v| v.abs().max(floor)));
+                    nalgebra::DMatrix::from_diagonal(&eig.eigenvalues.map(|v| match convexify {
+                        Convexify::Mirror => v.abs().max(floor),
+                        Convexify::Clip => v.max(floor),
+                    }));
                 Some(&eig.eigenvectors * d * eig.eigenvectors.transpose())
             })
             .collect();

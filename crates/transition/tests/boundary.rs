@@ -114,3 +114,84 @@ fn bad_start_factors_are_refused_before_any_solve() {
         );
     }
 }
+
+#[test]
+fn the_first_start_is_solved_at_its_own_factor() {
+    // one start at factor 0.7 is the solve from 0.7 x the guess (the first factor was
+    // once ignored: a single start always ran from the guess itself)
+    let v = Vehicle::reference(HldConfig::None).unwrap();
+    let at = |t_f_guess_s: f64, factor: f64| {
+        let s = TransitionSettings {
+            direction: Direction::Inbound,
+            nodes: 12,
+            t_f_guess_s,
+            ..Default::default()
+        };
+        tailsit_transition::solve_transition_from(
+            &v,
+            s,
+            tailsit_transition::SqpSettings::default(),
+            &[factor],
+            &mut |_| {},
+            None,
+        )
+        .unwrap()
+    };
+    let (scaled, direct, unscaled) = (at(5.0, 0.7), at(3.5, 1.0), at(5.0, 1.0));
+    assert_eq!(scaled.objective, direct.objective);
+    assert_eq!(scaled.iterations, direct.iterations);
+    assert_ne!(
+        (scaled.iterations, scaled.objective),
+        (unscaled.iterations, unscaled.objective),
+        "the two guesses give the same solve: the test cannot tell them apart"
+    );
+}
+
+#[test]
+fn a_clipped_start_takes_its_own_path_and_is_reported_by_name() {
+    // the clean fastest inbound at 24 nodes: mirrored eigenvalues reach 2.467829 from the
+    // 5 s guess, clipped ones 2.455251 (IPOPT's optimum from the same start; measured,
+    // issue 15); both starts are reported and the best is returned
+    let v = Vehicle::reference(HldConfig::None).unwrap();
+    let s = TransitionSettings {
+        direction: Direction::Inbound,
+        nodes: 24,
+        ..Default::default()
+    };
+    use tailsit_transition::sqp::Convexify;
+    use tailsit_transition::Start;
+    let starts = [
+        Start {
+            t_f_factor: 1.0,
+            convexify: Convexify::Mirror,
+        },
+        Start {
+            t_f_factor: 1.0,
+            convexify: Convexify::Clip,
+        },
+    ];
+    let r = tailsit_transition::solve_transition_starts(
+        &v,
+        s,
+        tailsit_transition::SqpSettings::default(),
+        &starts,
+        &mut |_| {},
+        None,
+    )
+    .unwrap();
+    assert_eq!(r.starts.len(), 2);
+    assert!(
+        r.starts[1].name.ends_with("clipped Hessian"),
+        "{}",
+        r.starts[1].name
+    );
+    let (mirror, clip) = (r.starts[0].objective, r.starts[1].objective);
+    println!(
+        "mirrored {mirror:.6} ({} it), clipped {clip:.6} ({} it)",
+        r.starts[0].iterations, r.starts[1].iterations
+    );
+    assert!(r.starts.iter().all(|o| o.status.success()));
+    assert!((mirror - 2.467829).abs() < 1e-5, "mirrored {mirror}");
+    assert!((clip - 2.455251).abs() < 1e-5, "clipped {clip}");
+    assert_eq!(r.objective, clip.min(mirror));
+}
