@@ -373,6 +373,15 @@ impl std::str::FromStr for PropellerModelKind {
 /// Lindenburg model is not adopted yet, for the measured reason in
 /// `data/airfoils/README.md`. A vehicle file selects a set field by field; `--models`
 /// sets the three fields at once ([`crate::Vehicle::with_models`]).
+///
+/// **Rule for the validated set's propeller surrogate** (issue 16; written before the
+/// validated set's surrogate errors were measured): of the RBF network (`metamodel`,
+/// the paper's) and the tabulated BEMT (`bemt_table`), the validated set takes the one
+/// that meets issue 16's metamodel target against the validated set's own direct BEMT,
+/// thrust error at most 1 % of the largest thrust over the propeller operating points
+/// of the feasible trims of the validated set's 1 m/s x 5 deg grids of the four
+/// configurations; if both meet it, the network (the paper's choice where it suffices);
+/// if neither, the vehicle file's model stays.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum ModelSet {
