@@ -3,20 +3,42 @@
 //! propeller's operating point: shaft speed, axial and in-plane inflow), the thrust
 //! error as a fraction of the largest thrust met there (issue 16's target: <= 1 %;
 //! the worst point sits near the training box's lower shaft-speed edge). The same for
-//! the tabulated BEMT (`bemt_table`), which meets the target.
+//! the tabulated BEMT (`bemt_table`), which meets the target; and both for the
+//! validated model set, against its own direct BEMT (the rule in
+//! `tailsit_dynamics::spec::ModelSet`'s docs chooses its surrogate by this).
 use tailsit::aero::HldConfig;
-use tailsit::dynamics::spec::PropellerModelKind;
+use tailsit::dynamics::spec::{ModelSet, PropellerModelKind};
 use tailsit::dynamics::Vehicle;
 use tailsit::trim::grid::{GridSettings, TrimGrid};
 
-#[test]
-fn metamodel_thrust_error_at_the_feasible_trims() {
+/// Errors of the two surrogates at the feasible trims of one model set.
+struct Errors {
+    points: usize,
+    /// Network: largest and rms thrust error, N; where the largest sits (omega, U_p, W_p).
+    net_max_n: f64,
+    net_rms_n: f64,
+    worst: (f64, f64, f64),
+    /// Tabulated BEMT: largest thrust and torque errors.
+    table_max_n: f64,
+    table_torque_max_nm: f64,
+    /// The largest thrust and torque at those points.
+    thrust_max_n: f64,
+    torque_max_nm: f64,
+}
+
+fn errors(set: Option<ModelSet>) -> Errors {
     let (mut e_max, mut e2, mut n, mut t_max) = (0.0f64, 0.0, 0usize, 0.0f64);
     let mut worst = (0.0, 0.0, 0.0);
-    // the tabulated BEMT: largest thrust and torque errors
     let (mut et_max, mut eq_max, mut q_max) = (0.0f64, 0.0f64, 0.0f64);
     for cfg in HldConfig::ALL {
-        let meta = Vehicle::reference(cfg).unwrap();
+        // the set's BEMT fields with the network, whatever surrogate the set picks
+        let mut meta = Vehicle::reference(cfg).unwrap();
+        if let Some(s) = set {
+            meta = meta.with_models(s).unwrap();
+        }
+        let meta = meta
+            .with_propeller_model(PropellerModelKind::Metamodel)
+            .unwrap();
         let bemt = meta
             .clone()
             .with_propeller_model(PropellerModelKind::Bemt)
@@ -54,30 +76,71 @@ fn metamodel_thrust_error_at_the_feasible_trims() {
             t_max = t_max.max(a.abs());
         }
     }
-    let rms = (e2 / n as f64).sqrt();
+    Errors {
+        points: n,
+        net_max_n: e_max,
+        net_rms_n: (e2 / n as f64).sqrt(),
+        worst,
+        table_max_n: et_max,
+        table_torque_max_nm: eq_max,
+        thrust_max_n: t_max,
+        torque_max_nm: q_max,
+    }
+}
+
+fn print(label: &str, e: &Errors) {
+    let pc = |x: f64| 100.0 * x / e.thrust_max_n;
     println!(
-        "metamodel at {n} feasible trims: thrust error max {:.3} N ({:.2} % of the largest thrust {:.2} N) at omega {:.0} rad/s, U_p {:.2}, W_p {:.2} m/s; rms {:.3} N ({:.2} %)",
-        e_max, 100.0 * e_max / t_max, t_max, worst.0, worst.1, worst.2, rms, 100.0 * rms / t_max
+        "{label}: metamodel at {} feasible trims: thrust error max {:.3} N ({:.2} % of the largest thrust {:.2} N) at omega {:.0} rad/s, U_p {:.2}, W_p {:.2} m/s; rms {:.3} N ({:.2} %); target (max <= 1 %) {}",
+        e.points, e.net_max_n, pc(e.net_max_n), e.thrust_max_n, e.worst.0, e.worst.1, e.worst.2,
+        e.net_rms_n, pc(e.net_rms_n),
+        if e.net_max_n <= 0.01 * e.thrust_max_n { "met" } else { "NOT met" }
     );
     println!(
-        "issue 16's target (max <= 1 % of the largest thrust): {}",
-        if e_max <= 0.01 * t_max {
-            "met"
-        } else {
-            "NOT met"
-        }
+        "{label}: tabulated BEMT at the same points: thrust error max {:.4} N ({:.3} % of the largest thrust), torque {:.5} N m ({:.3} % of the largest torque)",
+        e.table_max_n, pc(e.table_max_n), e.table_torque_max_nm,
+        100.0 * e.table_torque_max_nm / e.torque_max_nm
     );
+}
+
+#[test]
+fn metamodel_thrust_error_at_the_feasible_trims() {
+    let e = errors(None);
+    print("vehicle file's models", &e);
     // pinned as measured (max 2.10 %, rms 0.55 % with the paper's 120-centre network),
     // so that a change shows; the target is printed, not met. Measured alternatives:
     // 200 centres 1.47 / 0.40 %, 300 centres on 3000 samples (spread 0.35) 1.15 / 0.18 %
     // at 12 s of training; a box widened to 150 rad/s is worse (2.77 / 0.98 %)
-    assert!(e_max <= 0.025 * t_max && rms <= 0.007 * t_max);
-    println!(
-        "tabulated BEMT at the same points: thrust error max {:.4} N ({:.3} % of the largest thrust), torque {:.5} N m ({:.3} % of the largest torque)",
-        et_max, 100.0 * et_max / t_max, eq_max, 100.0 * eq_max / q_max
-    );
+    assert!(e.net_max_n <= 0.025 * e.thrust_max_n && e.net_rms_n <= 0.007 * e.thrust_max_n);
     assert!(
-        et_max <= 0.01 * t_max && eq_max <= 0.01 * q_max,
+        e.table_max_n <= 0.01 * e.thrust_max_n && e.table_torque_max_nm <= 0.01 * e.torque_max_nm,
         "the tabulated BEMT misses issue 16's 1 % target"
     );
+}
+
+#[test]
+fn validated_set_surrogates_at_its_feasible_trims() {
+    // the rule in ModelSet's docs, stated before this was first measured: the validated
+    // set takes the surrogate that meets the 1 % target (the network if both do).
+    // Measured: network 1.74 % (rms 0.90 %), tabulated BEMT 0.41 % at 1 429 points
+    let e = errors(Some(ModelSet::Validated));
+    print("validated set", &e);
+    let (net_ok, table_ok) = (
+        e.net_max_n <= 0.01 * e.thrust_max_n,
+        e.table_max_n <= 0.01 * e.thrust_max_n,
+    );
+    let chosen = match (net_ok, table_ok) {
+        (true, _) => PropellerModelKind::Metamodel,
+        (false, true) => PropellerModelKind::BemtTable,
+        (false, false) => PropellerModelKind::Metamodel,
+    };
+    let v = Vehicle::reference(HldConfig::None)
+        .unwrap()
+        .with_models(ModelSet::Validated)
+        .unwrap();
+    assert_eq!(
+        v.spec.propulsion.model, chosen,
+        "the validated set's surrogate is not the one the rule chooses"
+    );
+    assert_eq!(v.models(), Some(ModelSet::Validated));
 }

@@ -73,7 +73,10 @@ fn library_verdicts_of_the_trim_findings() {
 /// as they came out when those sections joined the set: 1 reproduced; 2 not (a positive
 /// gamma is needed at 3.5..7 m/s, but the immersed-wing stall limits none of those
 /// airspeeds); 3 partly (flaps 14.5 deg, slats 2.2 deg); 4 not (with slats no descent at
-/// 5.5 m/s); 5 not (slats 7.3 deg, flaps+slats -5.9 deg).
+/// 5.5 m/s); 5 not (slats 7.3 deg, flaps+slats -5.9 deg). With the tabulated BEMT in
+/// place of the network (the set's surrogate rule, `ModelSet`'s docs) the same verdicts,
+/// the figures moved a little: 2 at 3..7.25 m/s (none stall-limited), 3 flaps 14.1 deg,
+/// slats 2.0 deg, 4 slats no descent at 5.25 m/s, 5 slats 7.4 deg, flaps+slats -6.0 deg.
 #[test]
 fn library_verdicts_of_the_trim_findings_with_the_validated_models() {
     use tailsit::dynamics::spec::ModelSet;

@@ -361,18 +361,19 @@ impl std::str::FromStr for PropellerModelKind {
 
 /// A set of model choices that the findings can be judged with, so that a reader sees
 /// which conclusions depend on them. Both sets carry every fix of the force build-up;
-/// they differ in the three simplifications the paper makes:
+/// they differ in the three simplifications the paper makes, and in the propeller surrogate:
 ///
 /// | | `paper` | `validated` |
 /// |---|---|---|
 /// | BEMT induced velocity (`propulsion.inflow`) | uniform over the disk, no tip loss | per annulus with Prandtl's tip and hub loss (closer to the UIUC measurements: `val_apc_slow_flyers_static_and_advance_ratio_sweeps`) |
 /// | blade sections (`propulsion.sections`) | the blade file's one table (Re 1e5, Ncrit 9) at every station | NACA 4412 tables at each station's own Reynolds number, Ncrit 6 (UIUC static C_T: 10x7 6.7 -> 2.6 %, 10x4.7 15.0 -> 4.9 %, 11x4.7 15.5 -> 4.8 % rms with the annular inflow; rule in `data/airfoils/README.md`) |
 /// | slipstream path (`propulsion.slipstream`) | straight aft along the shaft | carried by the crossflow (skewed wake), so the tail leaves it at incidence |
+/// | propeller surrogate (`propulsion.model`, where the file has one) | the RBF network | the tabulated BEMT (thrust error at the validated set's trims 0.41 % of the largest thrust against the network's 1.74 %: the rule below) |
 ///
 /// The airfoil tables' post-stall model is the same in both (flat plate): the validated
 /// Lindenburg model is not adopted yet, for the measured reason in
 /// `data/airfoils/README.md`. A vehicle file selects a set field by field; `--models`
-/// sets the three fields at once ([`crate::Vehicle::with_models`]).
+/// sets the fields at once ([`crate::Vehicle::with_models`]).
 ///
 /// **Rule for the validated set's propeller surrogate** (issue 16; written before the
 /// validated set's surrogate errors were measured): of the RBF network (`metamodel`,
@@ -381,7 +382,9 @@ impl std::str::FromStr for PropellerModelKind {
 /// thrust error at most 1 % of the largest thrust over the propeller operating points
 /// of the feasible trims of the validated set's 1 m/s x 5 deg grids of the four
 /// configurations; if both meet it, the network (the paper's choice where it suffices);
-/// if neither, the vehicle file's model stays.
+/// if neither, the vehicle file's model stays. Measured (`tests/metamodel_operating_points.rs`,
+/// 1 429 points): the network 1.74 % (rms 0.90 %), the tabulated BEMT 0.41 % (torque
+/// 0.12 %): the validated set takes the tabulated BEMT.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum ModelSet {
@@ -403,7 +406,9 @@ impl ModelSet {
         }
     }
 
-    /// Sets the set's fields of a propulsion description.
+    /// Sets the set's fields of a propulsion description. A surrogate of the BEMT
+    /// becomes the set's: the RBF network (`metamodel`) in the paper set, the tabulated
+    /// BEMT (`bemt_table`, the rule above) in the validated one; the direct BEMT stays.
     pub fn apply(self, p: &mut PropulsionSpec) {
         use tailsit_aero::propeller::Inflow;
         use tailsit_aero::propeller::Sections;
@@ -416,14 +421,22 @@ impl ModelSet {
                 SlipstreamPath::Skewed,
             ),
         };
+        if p.model != PropellerModelKind::Bemt {
+            p.model = match self {
+                ModelSet::Paper => PropellerModelKind::Metamodel,
+                ModelSet::Validated => PropellerModelKind::BemtTable,
+            };
+        }
     }
 
-    /// The set a propulsion description's fields make up, if they make up one.
+    /// The set a propulsion description's fields make up, if they make up one (the
+    /// description is unchanged by [`ModelSet::apply`]).
     pub fn of(p: &PropulsionSpec) -> Option<ModelSet> {
         ModelSet::ALL.into_iter().find(|m| {
             let mut q = p.clone();
             m.apply(&mut q);
-            (q.inflow, q.sections, q.slipstream) == (p.inflow, p.sections, p.slipstream)
+            (q.inflow, q.sections, q.slipstream, q.model)
+                == (p.inflow, p.sections, p.slipstream, p.model)
         })
     }
 }

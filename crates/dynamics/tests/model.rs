@@ -290,7 +290,7 @@ fn skewed_slipstream_leaves_the_tail_before_the_wing() {
 }
 
 #[test]
-fn model_sets_set_the_inflow_and_the_slipstream_path_and_nothing_else() {
+fn model_sets_set_their_fields_and_nothing_else() {
     use tailsit_aero::propeller::Inflow;
     use tailsit_aero::slipstream::SlipstreamPath;
     use tailsit_dynamics::spec::ModelSet;
@@ -317,10 +317,22 @@ fn model_sets_set_the_inflow_and_the_slipstream_path_and_nothing_else() {
         tailsit_aero::propeller::Sections::Reynolds
     );
     assert_eq!(val.propeller().sections(), val.spec.propulsion.sections);
+    // the surrogate: the paper's network, the validated set's tabulated BEMT (the
+    // rule in ModelSet's docs); the direct BEMT is kept by both
+    use tailsit_dynamics::spec::PropellerModelKind as K;
+    assert_eq!(paper.spec.propulsion.model, K::Metamodel);
+    assert_eq!(val.spec.propulsion.model, K::BemtTable);
+    let mut direct = paper.spec.propulsion.clone();
+    direct.model = K::Bemt;
+    for set in ModelSet::ALL {
+        let mut d = direct.clone();
+        set.apply(&mut d);
+        assert_eq!(d.model, K::Bemt, "{set} replaced the direct BEMT");
+    }
     let mut back = val.spec.clone();
     ModelSet::Paper.apply(&mut back.propulsion);
     back.wing.hld = paper.spec.wing.hld;
-    assert_eq!(back, paper.spec, "only the set's three fields differ");
+    assert_eq!(back, paper.spec, "only the set's fields differ");
     // the physics moves: tip loss lowers the static thrust at a shaft speed, and at
     // 45 deg the skewed stream has left the tail
     let u = Control::new(0.0, 7.0);
