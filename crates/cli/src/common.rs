@@ -22,9 +22,10 @@ pub(crate) struct VehicleArgs {
     /// thrust at the trims; 0.3 s to build).
     #[arg(long, conflicts_with = "bemt")]
     pub(crate) propeller: Option<PropellerModelKind>,
-    /// Model set: paper (uniform inflow, one blade-section table, straight slipstream)
-    /// or validated (Prandtl tip and hub loss, blade sections at their own Reynolds
-    /// number, slipstream carried by the crossflow); default: the file's fields.
+    /// Model set: paper (uniform inflow, one blade-section table, straight slipstream,
+    /// the RBF network) or validated (Prandtl tip and hub loss, blade sections at their
+    /// own Reynolds number, slipstream carried by the crossflow, the tabulated BEMT);
+    /// default: the file's fields. `--propeller` overrides the set's surrogate.
     #[arg(long, value_name = "SET")]
     pub(crate) models: Option<tailsit_dynamics::spec::ModelSet>,
 }

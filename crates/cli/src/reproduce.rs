@@ -18,9 +18,10 @@ pub(crate) struct ReproduceArgs {
     #[arg(long, default_value_t = 80)]
     pub(crate) nodes: usize,
     /// Model set to judge with, overriding the vehicle file's `propulsion.inflow`,
-    /// `propulsion.sections` and `propulsion.slipstream`: paper (uniform inflow, one
-    /// section table, straight slipstream) or validated (Prandtl tip and hub loss,
-    /// sections at their own Reynolds number, slipstream carried by the crossflow).
+    /// `propulsion.sections`, `propulsion.slipstream` and its propeller surrogate:
+    /// paper (uniform inflow, one section table, straight slipstream, the RBF network)
+    /// or validated (Prandtl tip and hub loss, sections at their own Reynolds number,
+    /// slipstream carried by the crossflow, the tabulated BEMT).
     #[arg(long, value_name = "SET")]
     pub(crate) models: Option<tailsit_report::ModelSet>,
     /// Judge the findings with this model set as well: a second verdict column in the
