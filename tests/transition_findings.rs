@@ -142,8 +142,9 @@ fn finding8_inbound_flat_clean_climbs_flaps_cannot_start_slats_climb_not_reprodu
         climb(0)
     );
     // flaps: the start, level flight at 16 m/s, violates Table 2's pitch limit (the
-    // flapped wing trims at -16.3 deg pitch, below -10 deg; its tail at -14.7 deg is
-    // within its limit since the CG rule): no transition
+    // flapped wing trims at -15.8 deg pitch, below -10 deg; -16.3 deg before the tables'
+    // Lindenburg post-stall region; its tail is within its limit since the CG rule):
+    // no transition
     assert!(
         cases[1]
             .as_ref()

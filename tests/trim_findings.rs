@@ -51,7 +51,11 @@ fn verdicts(g: &[TrimGrid], label: &str) -> Vec<tailsit::trim::findings::Verdict
 /// (the band is 5.5..7.25 m/s, its lower end not within 1 m/s of 4); 3 partly (flaps
 /// move the stall line 7.4 deg, more than half the slats' 9.5 deg); 4 not (the largest
 /// descent rate falls to 0.68 m/s with slats at 7.75 m/s); 5 not (flaps+slats' lowest
-/// gamma is 1.3 deg above the slats', outside -2..+0.5 deg).
+/// gamma is 1.3 deg above the slats', outside -2..+0.5 deg). Since the tables' post-stall
+/// region is Lindenburg's normal force (the validated choice, data/airfoils/README.md;
+/// the rules unchanged): 1 reproduced; 2 partly (5.75..7.25 m/s); 3 partly (flaps 7.3 deg,
+/// slats 8.7 deg); 4 not (slats 0.68 m/s at 7.75 m/s, flaps+slats 0.70 m/s at 5.75 m/s);
+/// 5 **reproduced** (slats -7.3 deg, flaps+slats -7.0 deg: +0.3 deg, within -2..+0.5).
 #[test]
 fn library_verdicts_of_the_trim_findings() {
     use tailsit::trim::findings::*;
@@ -63,7 +67,7 @@ fn library_verdicts_of_the_trim_findings() {
             Verdict::Partly,
             Verdict::Partly,
             Verdict::NotReproduced,
-            Verdict::NotReproduced
+            Verdict::Reproduced
         ]
     );
 }
@@ -76,7 +80,9 @@ fn library_verdicts_of_the_trim_findings() {
 /// 5.5 m/s); 5 not (slats 7.3 deg, flaps+slats -5.9 deg). With the tabulated BEMT in
 /// place of the network (the set's surrogate rule, `ModelSet`'s docs) the same verdicts,
 /// the figures moved a little: 2 at 3..7.25 m/s (none stall-limited), 3 flaps 14.1 deg,
-/// slats 2.0 deg, 4 slats no descent at 5.25 m/s, 5 slats 7.4 deg, flaps+slats -6.0 deg.
+/// slats 2.0 deg, 4 slats no descent at 5.25 m/s, 5 slats 7.4 deg, flaps+slats -6.0 deg;
+/// with Lindenburg's post-stall normal force in the tables: the same verdicts, 3 flaps
+/// 14.0 deg, slats 1.9 deg, 5 slats 7.3 deg, flaps+slats -6.0 deg.
 #[test]
 fn library_verdicts_of_the_trim_findings_with_the_validated_models() {
     use tailsit::dynamics::spec::ModelSet;

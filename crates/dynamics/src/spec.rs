@@ -370,9 +370,8 @@ impl std::str::FromStr for PropellerModelKind {
 /// | slipstream path (`propulsion.slipstream`) | straight aft along the shaft | carried by the crossflow (skewed wake), so the tail leaves it at incidence |
 /// | propeller surrogate (`propulsion.model`, where the file has one) | the RBF network | the tabulated BEMT (thrust error at the validated set's trims 0.41 % of the largest thrust against the network's 1.74 %: the rule below) |
 ///
-/// The airfoil tables' post-stall model is the same in both (flat plate): the validated
-/// Lindenburg model is not adopted yet, for the measured reason in
-/// `data/airfoils/README.md`. A vehicle file selects a set field by field; `--models`
+/// The airfoil tables' post-stall model is the same in both: Lindenburg's normal force,
+/// chosen by the validation against Sheldahl & Klimas (`data/airfoils/README.md`). A vehicle file selects a set field by field; `--models`
 /// sets the fields at once ([`crate::Vehicle::with_models`]).
 ///
 /// **Rule for the validated set's propeller surrogate** (issue 16; written before the

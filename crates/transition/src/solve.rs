@@ -192,8 +192,12 @@ pub const SHORT_START_FACTOR: f64 = 0.7;
 /// the 8 s or the 5 s start; the clipped start reached 59.116, 61.298 and 11.557);
 /// (iii) not met: the five solves took 7.35 s and 7.29 s against 5.56 s and 5.58 s,
 /// 1.31 x (the clipped start needs more iterations, 77 against 50 on the inbound
-/// fastest, and four threads share the two cores). A clipped start stays available
-/// through [`solve_transition_starts`] and [`crate::sqp::Convexify`].
+/// fastest, and four threads share the two cores). Measured again after the tables'
+/// Lindenburg post-stall region (the same day): (ii) not met either, the clipped start
+/// reaching each case's best of the three (outbound 1.471993, inbound fastest 2.449585,
+/// flat inbound clean 62.093297, slats 60.750608, flaps and slats 11.239658) and
+/// lowering none; 1.18 x the wall time. A clipped start stays available through
+/// [`solve_transition_starts`] and [`crate::sqp::Convexify`].
 pub const START_FACTORS: [f64; 3] = [1.0, SHORT_START_FACTOR, LONG_START_FACTOR];
 
 /// Solves a transition, calling `observe` after every SQP iteration.
