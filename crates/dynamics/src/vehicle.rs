@@ -89,26 +89,11 @@ impl Vehicle {
                 .with_sections(spec.propulsion.sections)
                 .map_err(referenced("propulsion.sections"))?,
         );
-        let metamodel = match spec.propulsion.model {
-            PropellerModelKind::Metamodel => Some(Arc::new(
-                MetamodelCache::from_env()
-                    .train(&propeller, &spec.propulsion.metamodel)?
-                    .0,
-            )),
-            PropellerModelKind::Table => Some(Arc::new(
-                MetamodelCache::from_env()
-                    .train(&propeller, &spec.propulsion.metamodel)?
-                    .0
-                    .tabulated(crate::spec::PROPELLER_TABLE_INTERVALS)?,
-            )),
-            PropellerModelKind::BemtTable => Some(Arc::new(
-                MetamodelCache::from_env()
-                    .train(&propeller, &spec.propulsion.metamodel)?
-                    .0
-                    .tabulated_bemt(&propeller, crate::spec::PROPELLER_TABLE_INTERVALS)?,
-            )),
-            PropellerModelKind::Bemt => None,
-        };
+        let metamodel = surrogate(spec.propulsion.model, &propeller, || {
+            Ok(MetamodelCache::from_env()
+                .train(&propeller, &spec.propulsion.metamodel)?
+                .0)
+        })?;
         let w = &spec.wing;
         let t = &spec.tail;
         let wing_area_m2 = w.span_m * w.chord_m;
@@ -186,17 +171,7 @@ impl Vehicle {
                 }
             })
         };
-        self.metamodel = match kind {
-            PropellerModelKind::Metamodel => Some(Arc::new(network(&self)?)),
-            PropellerModelKind::Table => Some(Arc::new(
-                network(&self)?.tabulated(crate::spec::PROPELLER_TABLE_INTERVALS)?,
-            )),
-            PropellerModelKind::BemtTable => Some(Arc::new(
-                network(&self)?
-                    .tabulated_bemt(&self.propeller, crate::spec::PROPELLER_TABLE_INTERVALS)?,
-            )),
-            PropellerModelKind::Bemt => None,
-        };
+        self.metamodel = surrogate(kind, &self.propeller, || network(&self))?;
         Ok(self)
     }
 
@@ -297,4 +272,22 @@ impl Vehicle {
         let s = &self.spec.fuselage;
         f * (s.cd_normal - s.cd_axial) + s.cd_axial
     }
+}
+
+/// The propeller surrogate of a model kind (none for the direct BEMT), made from the RBF
+/// network that `network` trains or reuses (the tabulated BEMT takes the network's box).
+fn surrogate(
+    kind: PropellerModelKind,
+    propeller: &Propeller,
+    network: impl FnOnce() -> Result<PropellerMetamodel, DynamicsError>,
+) -> Result<Option<Arc<PropellerMetamodel>>, DynamicsError> {
+    let intervals = crate::spec::PROPELLER_TABLE_INTERVALS;
+    Ok(match kind {
+        PropellerModelKind::Metamodel => Some(Arc::new(network()?)),
+        PropellerModelKind::Table => Some(Arc::new(network()?.tabulated(intervals)?)),
+        PropellerModelKind::BemtTable => {
+            Some(Arc::new(network()?.tabulated_bemt(propeller, intervals)?))
+        }
+        PropellerModelKind::Bemt => None,
+    })
 }
