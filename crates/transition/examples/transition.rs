@@ -48,10 +48,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     // STARTS=1: one start (the default three: solve::START_FACTORS); STARTS=4: the
     // three and a clipped-Hessian start at factor 1; CLIP=1: every start clipped;
-    // FACTOR=f: the one start's final-time factor
-    let clip = std::env::var("CLIP").is_ok();
-    let convexify = if clip {
+    // FACTOR=f: the one start's final-time factor; SHARED=1: every start with the
+    // shared variables' curvature by the Schur complement
+    let convexify = if std::env::var("CLIP").is_ok() {
         sqp::Convexify::Clip
+    } else if std::env::var("SHARED").is_ok() {
+        sqp::Convexify::Shared
     } else {
         sqp::Convexify::Mirror
     };

@@ -340,6 +340,7 @@ pub fn solve_transition_starts<M: Dynamics + Clone + 'static>(
             name: match sq.convexify {
                 Convexify::Mirror => format!("trim family, t_f {guess_s} s"),
                 Convexify::Clip => format!("trim family, t_f {guess_s} s, clipped Hessian"),
+                Convexify::Shared => format!("trim family, t_f {guess_s} s, shared t_f curvature"),
             },
             status: r.status.clone(),
             objective: r.objective,

@@ -74,6 +74,30 @@ pub enum Convexify {
     Mirror,
     /// `max(lambda, floor)`: negative curvature becomes the floor.
     Clip,
+    /// As `Mirror` on each element's own variables, but the curvature of the
+    /// variables that several elements share (the transition's final time) kept as the
+    /// elements' signed sum: with `B_e` element `e`'s own block mirrored, `C_e` its
+    /// exact coupling to the shared variables and `S_e` its exact shared block, the
+    /// Schur complement `sum_e (S_e - C_e' B_e^-1 C_e)` of the assembled Hessian is
+    /// mirrored and floored as one matrix, and each element's shared block set to
+    /// `C_e' B_e^-1 C_e` plus an equal share of it. The assembled Hessian is then
+    /// positive definite with the exact coupling and the exact net curvature of the
+    /// shared variables (up to the mirroring of the complement); element-wise
+    /// mirroring instead adds up every element's |curvature| of a shared variable
+    /// (measured at the flat slats inbound, 80 nodes: `d2L/dt_f2` summed exactly
+    /// -18e-3..-8.0 over the first 40 iterations, mirrored element by element
+    /// 1.0e3..3.4e3). Applied when every element that holds a shared variable holds
+    /// all of them (else as `Mirror`).
+    ///
+    /// Rule for making it the default, written before the paper cases were run with
+    /// it: over the five paper cases at 80 nodes (outbound clean fastest, inbound
+    /// clean fastest, flat inbounds clean, slats, flaps and slats), each the best of
+    /// the three starts of [`crate::solve::START_FACTORS`], adopted if (a) the summed
+    /// wall time is lower and no reported objective is higher by more than 1e-4
+    /// relative, or (b) no reported objective is higher by more than 1e-4 relative, at
+    /// least one is lower by more than 1e-3 relative, and the summed wall time is at
+    /// most 1.25 times `Mirror`'s.
+    Shared,
 }
 
 /// Which Hessian of the Lagrangian the QP uses.
@@ -272,6 +296,51 @@ pub struct Sqp<'a, P: Nlp + ?Sized> {
     cancel: Option<&'a std::sync::atomic::AtomicBool>,
     /// The element matrices of the start (shares of the identity).
     b_start: Vec<nalgebra::DMatrix<f64>>,
+    /// For [`Convexify::Shared`]: per element, the local positions of its own and of
+    /// its shared variables (in the order of the shared list), and how many elements
+    /// hold the shared variables; `None` where the rule does not apply.
+    shared: Option<SharedSplit>,
+}
+
+/// The split of the element blocks into own and shared variables.
+#[derive(Debug, Clone)]
+struct SharedSplit {
+    own: Vec<Vec<usize>>,
+    shared: Vec<Vec<usize>>,
+    holders: usize,
+}
+
+impl SharedSplit {
+    /// The split when every element holding a shared variable holds all of them.
+    fn new(blocks: &[Vec<usize>], share: &[usize]) -> Option<Self> {
+        let mut all: Vec<usize> = (0..share.len()).filter(|&i| share[i] > 1).collect();
+        all.sort_unstable();
+        if all.is_empty() {
+            return None;
+        }
+        let mut own = Vec::with_capacity(blocks.len());
+        let mut shared = Vec::with_capacity(blocks.len());
+        let mut holders = 0;
+        for b in blocks {
+            let o: Vec<usize> = (0..b.len()).filter(|&a| share[b[a]] <= 1).collect();
+            let mut sh: Vec<usize> = (0..b.len()).filter(|&a| share[b[a]] > 1).collect();
+            sh.sort_by_key(|&a| b[a]);
+            if !sh.is_empty() {
+                let vars: Vec<usize> = sh.iter().map(|&a| b[a]).collect();
+                if vars != all {
+                    return None;
+                }
+                holders += 1;
+            }
+            own.push(o);
+            shared.push(sh);
+        }
+        Some(SharedSplit {
+            own,
+            shared,
+            holders,
+        })
+    }
 }
 
 impl std::fmt::Debug for State {
@@ -340,6 +409,11 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
         }
         let b = initial_elements(&blocks, &share);
         let b_start = b.clone();
+        let shared = if settings.convexify == Convexify::Shared {
+            SharedSplit::new(&blocks, &share)
+        } else {
+            None
+        };
         let (lo, hi) = nlp.bounds();
         Sqp {
             nlp,
@@ -355,6 +429,7 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
             hess_time: 0.0,
             cancel: None,
             b_start,
+            shared,
         }
     }
 
@@ -444,6 +519,31 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
         use rayon::prelude::*;
         let blocks = &self.blocks;
         let convexify = self.settings.convexify;
+        if let Some(split) = &self.shared {
+            let exact: Vec<Option<nalgebra::DMatrix<f64>>> = (0..n_el.min(blocks.len()))
+                .into_par_iter()
+                .map(|e| {
+                    let hm = match p.element_hessian(&s.x, e, &s.lambda, &s.mu) {
+                        Some(hm) => hm,
+                        None => fd_element_hessian(p, &s.x, &blocks[e], e, &s.lambda, &s.mu),
+                    };
+                    hm.iter().all(|v| v.is_finite()).then_some(hm)
+                })
+                .collect();
+            // all elements or none: the complement needs every element's share
+            if exact.iter().all(|h| h.is_some()) {
+                let exact: Vec<nalgebra::DMatrix<f64>> = exact.into_iter().flatten().collect();
+                if let Some(new) = shared_convexified(&exact, split) {
+                    for (e, m) in new.into_iter().enumerate() {
+                        self.b[e] = m;
+                    }
+                }
+            }
+            let dt = t0.elapsed().as_secs_f64();
+            self.eval_time += dt;
+            self.hess_time += dt;
+            return true;
+        }
         let new: Vec<Option<nalgebra::DMatrix<f64>>> = (0..n_el.min(blocks.len()))
             .into_par_iter()
             .map(|e| {
@@ -468,15 +568,7 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
                 // no uniform gain, not adopted. Both leave the iteration at a linear rate
                 // in these NLPs' flat valleys (a Hessian that keeps the curvature on the
                 // constraints' null space is what would close it).
-                let eig = nalgebra::SymmetricEigen::new(hm);
-                let top = eig.eigenvalues.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-                let floor = (1e-6 * top).max(1e-6);
-                let d =
-                    nalgebra::DMatrix::from_diagonal(&eig.eigenvalues.map(|v| match convexify {
-                        Convexify::Mirror => v.abs().max(floor),
-                        Convexify::Clip => v.max(floor),
-                    }));
-                Some(&eig.eigenvectors * d * eig.eigenvectors.transpose())
+                Some(convexified(hm, convexify))
             })
             .collect();
         for (e, m) in new.into_iter().enumerate() {
@@ -1078,6 +1170,81 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
     }
 }
 
+/// A symmetric matrix with its eigenvalues made positive: mirrored (`|lambda|`, also for
+/// `Shared`) or clipped, then floored at `1e-6` of the largest magnitude, and at `1e-6`.
+fn convexified(hm: nalgebra::DMatrix<f64>, how: Convexify) -> nalgebra::DMatrix<f64> {
+    let eig = nalgebra::SymmetricEigen::new(hm);
+    let top = eig.eigenvalues.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let floor = (1e-6 * top).max(1e-6);
+    let d = nalgebra::DMatrix::from_diagonal(&eig.eigenvalues.map(|v| match how {
+        Convexify::Mirror | Convexify::Shared => v.abs().max(floor),
+        Convexify::Clip => v.max(floor),
+    }));
+    &eig.eigenvectors * d * eig.eigenvectors.transpose()
+}
+
+/// The element matrices of [`Convexify::Shared`] from the exact element Hessians
+/// (`None` if an own block cannot be factored, which its floor should prevent).
+fn shared_convexified(
+    exact: &[nalgebra::DMatrix<f64>],
+    split: &SharedSplit,
+) -> Option<Vec<nalgebra::DMatrix<f64>>> {
+    use nalgebra::DMatrix;
+    let ns = split.shared.iter().map(|s| s.len()).max().unwrap_or(0);
+    let pick = |h: &DMatrix<f64>, r: &[usize], c: &[usize]| {
+        DMatrix::from_fn(r.len(), c.len(), |i, j| h[(r[i], c[j])])
+    };
+    let mut complement = DMatrix::<f64>::zeros(ns, ns);
+    // per element: own block convexified, coupling, C' B^-1 C
+    let mut parts = Vec::with_capacity(exact.len());
+    for (e, h) in exact.iter().enumerate() {
+        let (o, sh) = (&split.own[e], &split.shared[e]);
+        let b = convexified(pick(h, o, o), Convexify::Mirror);
+        if sh.is_empty() {
+            parts.push((b, None));
+            continue;
+        }
+        let c = pick(h, o, sh);
+        let k = if o.is_empty() {
+            DMatrix::zeros(sh.len(), sh.len())
+        } else {
+            let chol = b.clone().cholesky()?;
+            c.transpose() * chol.solve(&c)
+        };
+        complement += pick(h, sh, sh) - &k;
+        parts.push((b, Some((c, k))));
+    }
+    let complement = convexified(complement, Convexify::Mirror) / split.holders as f64;
+    Some(
+        parts
+            .into_iter()
+            .enumerate()
+            .map(|(e, (b, ck))| {
+                let (o, sh) = (&split.own[e], &split.shared[e]);
+                let n = o.len() + sh.len();
+                let mut m = DMatrix::<f64>::zeros(n, n);
+                for (i, &a) in o.iter().enumerate() {
+                    for (j, &c) in o.iter().enumerate() {
+                        m[(a, c)] = b[(i, j)];
+                    }
+                }
+                if let Some((c, k)) = ck {
+                    for (j, &sj) in sh.iter().enumerate() {
+                        for (i, &a) in o.iter().enumerate() {
+                            m[(a, sj)] = c[(i, j)];
+                            m[(sj, a)] = c[(i, j)];
+                        }
+                        for (l, &sl) in sh.iter().enumerate() {
+                            m[(sj, sl)] = k[(j, l)] + complement[(j, l)];
+                        }
+                    }
+                }
+                m
+            })
+            .collect(),
+    )
+}
+
 /// The l1 constraint violation `|c|_1 + |min(g, 0)|_1`.
 fn l1_violation(ceq: &[f64], cin: &[f64]) -> f64 {
     ceq.iter().map(|c| c.abs()).sum::<f64>() + cin.iter().map(|g| (-g).max(0.0)).sum::<f64>()
@@ -1142,4 +1309,95 @@ fn fd_element_hessian<P: Nlp + ?Sized>(
         }
     }
     hm
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::DMatrix;
+
+    /// A random symmetric matrix (deterministic generator), entries in -1..1.
+    fn symmetric(n: usize, seed: u64) -> DMatrix<f64> {
+        let mut r = tailsit_aero::rbf::SplitMix64::new(seed);
+        let mut m = DMatrix::<f64>::zeros(n, n);
+        for i in 0..n {
+            for j in i..n {
+                let v = 2.0 * r.next_f64() - 1.0;
+                m[(i, j)] = v;
+                m[(j, i)] = v;
+            }
+        }
+        m
+    }
+
+    #[test]
+    fn shared_convexification_keeps_the_coupling_and_the_net_shared_curvature() {
+        // four elements of three own variables each and one shared (last) variable
+        let blocks: Vec<Vec<usize>> = (0..4)
+            .map(|e| vec![3 * e, 3 * e + 1, 3 * e + 2, 12])
+            .collect();
+        let mut share = vec![1usize; 13];
+        share[12] = 4;
+        let split = SharedSplit::new(&blocks, &share).expect("uniform sharing");
+        let exact: Vec<DMatrix<f64>> = (0..4).map(|e| symmetric(4, 11 + e as u64)).collect();
+        let got = shared_convexified(&exact, &split).unwrap();
+        let n = 13;
+        let assemble = |els: &[DMatrix<f64>]| {
+            let mut m = DMatrix::<f64>::zeros(n, n);
+            for (b, h) in blocks.iter().zip(els) {
+                for (a, &i) in b.iter().enumerate() {
+                    for (c, &j) in b.iter().enumerate() {
+                        m[(i, j)] += h[(a, c)];
+                    }
+                }
+            }
+            m
+        };
+        let (h_exact, h) = (assemble(&exact), assemble(&got));
+        // positive definite, and every element too (BFGS updates start from them)
+        assert!(h.clone().cholesky().is_some());
+        assert!(got.iter().all(|m| m.clone().cholesky().is_some()));
+        // own blocks mirrored, couplings exact
+        for (e, b) in blocks.iter().enumerate() {
+            let own = DMatrix::from_fn(3, 3, |i, j| exact[e][(i, j)]);
+            let mirrored = convexified(own, Convexify::Mirror);
+            for i in 0..3 {
+                for j in 0..3 {
+                    assert!((h[(b[i], b[j])] - mirrored[(i, j)]).abs() < 1e-12);
+                }
+                assert!((h[(b[i], 12)] - h_exact[(b[i], 12)]).abs() < 1e-12);
+            }
+        }
+        // the shared variable's Schur complement is the mirrored exact one
+        let schur = |m: &DMatrix<f64>, own: &DMatrix<f64>| {
+            let c = m.view((0, 12), (12, 1)).into_owned();
+            m[(12, 12)] - (c.transpose() * own.clone().cholesky().unwrap().solve(&c))[(0, 0)]
+        };
+        let own_h = h.view((0, 0), (12, 12)).into_owned();
+        let exact_net: f64 = (0..4)
+            .map(|e| {
+                let own = convexified(
+                    DMatrix::from_fn(3, 3, |i, j| exact[e][(i, j)]),
+                    Convexify::Mirror,
+                );
+                let c = DMatrix::from_fn(3, 1, |i, _| exact[e][(i, 3)]);
+                exact[e][(3, 3)] - (c.transpose() * own.cholesky().unwrap().solve(&c))[(0, 0)]
+            })
+            .sum();
+        assert!(
+            (schur(&h, &own_h) - exact_net.abs().max(1e-6)).abs() < 1e-10,
+            "{} against {}",
+            schur(&h, &own_h),
+            exact_net
+        );
+    }
+
+    #[test]
+    fn shared_split_needs_uniform_sharing() {
+        // variable 4 in elements 0 and 1, variable 5 in elements 1 and 2
+        let blocks = vec![vec![0, 4], vec![1, 4, 5], vec![2, 5]];
+        let share = vec![1, 1, 1, 1, 2, 2];
+        assert!(SharedSplit::new(&blocks, &share).is_none());
+        assert!(SharedSplit::new(&[vec![0, 1]], &[1, 1]).is_none());
+    }
 }
