@@ -97,6 +97,29 @@ pub enum Convexify {
     /// relative, or (b) no reported objective is higher by more than 1e-4 relative, at
     /// least one is lower by more than 1e-3 relative, and the summed wall time is at
     /// most 1.25 times `Mirror`'s.
+    ///
+    /// Measured (`examples/transition.rs`, `SHARED=1`, two cores, the three starts in
+    /// parallel), Mirror / Shared: wall 3.4 / 5.5 s, 12.6 / 24.2 s, 13.1 / 22.2 s,
+    /// 24.5 / 23.1 s, 9.0 / 20.6 s (62.5 / 95.7 s in all); objectives 1.401739 /
+    /// 1.401739, 2.440341 / **2.422895**, 39.622087 / 39.622087, 27.658586 / 37.585420,
+    /// 10.463540 / 14.377485; SQP iterations of the three starts 69 / 109, 324 / 815,
+    /// 393 / 804, 865 / 801, 281 / 685. Neither (a) nor (b) holds (two objectives
+    /// higher, 1.5 x the time): **not adopted**, kept as an option (it finds the lower
+    /// clean fastest inbound). The exact net curvature of the final time is not what
+    /// holds the flat inbounds to ~0.3 of objective per iteration.
+    ///
+    /// Also measured in that session and not kept: the exact Hessian with `rho J_e'J_e`
+    /// added (an augmented-Lagrangian convexification, `rho` raised until a QDLDL
+    /// factorisation has only positive pivots, the QP's active set counted as
+    /// equalities). Used everywhere it ends the clean fastest outbound (one start, 80
+    /// nodes) at a line-search failure after 45 iterations (Mirror: optimal in 22);
+    /// used only near a solution (violation <= 1e-3, KKT <= 1e-2) acceptable in 28
+    /// iterations and 2.8 s against optimal in 22 and 1.1 s, and the slats flat
+    /// inbound at the iteration limit (J 27.66123 against optimal 27.65859 in 299).
+    /// Measured cause: the reduced Hessian is nearly singular (QP steps 25..36 scaled
+    /// units against ~0.2), and the `rho` it needs (1e3..7e5, against `J_e'J_e`
+    /// diagonals up to 2.9e4 from the final time's column) makes Clarabel's QPs 2..5 x
+    /// longer and leaves the KKT residual at ~1e-5.
     Shared,
 }
 
