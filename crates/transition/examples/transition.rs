@@ -44,6 +44,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .and_then(|v| v.parse().ok())
             .unwrap_or(300),
         max_time_s: 600.0,
+        // TR=r: the initial trust radius
+        trust_radius: std::env::var("TR")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(10.0),
         ..Default::default()
     };
     // STARTS=1: one start (the default three: solve::START_FACTORS); STARTS=4: the

@@ -57,6 +57,16 @@ pub struct SqpSettings {
     /// J 2.43060): no uniform gain, 3 kept.
     pub hessian_refresh: usize,
     /// Initial box trust region on the step, scaled variables (default 10).
+    ///
+    /// Rule for another default, written before the alternatives were run on the paper
+    /// cases (issue 15's global quality: the first full steps from the trim-family
+    /// guess may carry a start into another basin than IPOPT's): a radius from
+    /// {0.1, 0.3, 1, 3} replaces 10 if, over the five paper cases each the best of the
+    /// three starts, (a) at 24 nodes the number of cases where IPOPT's best from the
+    /// same starts is lower (`tests/python/test_global_quality.py`, 4 of 5 today)
+    /// falls, (b) no reported objective at 24 or at 80 nodes is higher by more than
+    /// 1e-4 relative, and (c) the summed wall time at 80 nodes is at most 1.25 times
+    /// today's; of several, the one with the fewest such cases, then the fastest.
     pub trust_radius: f64,
     /// How the element Hessians' negative eigenvalues are made positive (default
     /// mirrored).
