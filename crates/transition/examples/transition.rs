@@ -48,7 +48,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         trust_radius: std::env::var("TR")
             .ok()
             .and_then(|v| v.parse().ok())
-            .unwrap_or(10.0),
+            .unwrap_or(1.0),
         ..Default::default()
     };
     // STARTS=1: one start (the default three: solve::START_FACTORS); STARTS=4: the

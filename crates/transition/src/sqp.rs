@@ -56,7 +56,7 @@ pub struct SqpSettings {
     /// against 55.7 s every 5th and 49.0 s every 8th (acceptable, a lower optimum,
     /// J 2.43060): no uniform gain, 3 kept.
     pub hessian_refresh: usize,
-    /// Initial box trust region on the step, scaled variables (default 10).
+    /// Initial box trust region on the step, scaled variables (default 1).
     ///
     /// Rule for another default, written before the alternatives were run on the paper
     /// cases (issue 15's global quality: the first full steps from the trim-family
@@ -67,6 +67,22 @@ pub struct SqpSettings {
     /// falls, (b) no reported objective at 24 or at 80 nodes is higher by more than
     /// 1e-4 relative, and (c) the summed wall time at 80 nodes is at most 1.25 times
     /// today's; of several, the one with the fewest such cases, then the fastest.
+    ///
+    /// Measured (`examples/transition.rs`, `TR=r`, two cores): at 24 nodes the
+    /// reported objectives for radius 10 / 0.1 / 0.3 / 1 / 3 are, outbound clean
+    /// fastest 1.47199 for all; inbound clean fastest 2.44958 / 2.44958 / 2.46025 /
+    /// 2.44958 / 2.44958; clean flat 62.09330 for all; slats flat 34.49484 /
+    /// 34.49484 / 48.70948 / 34.49484 / 34.49484; flaps and slats flat 11.23966 /
+    /// **5.34356** / 7.79568 / **5.59451** / 11.23966 (IPOPT's best from the same
+    /// starts: 7.118, so the cases where it is lower fall from 4 to 3 with 0.1 and 1).
+    /// At 80 nodes, 10 / 1 / 0.1: the same objectives (1.40174, 2.42290, 39.62209,
+    /// 27.65859, 10.46354) except 0.1's flaps and slats 9.81335; summed wall 64.0 /
+    /// 67.0 / 120.8 s. Radius 1 meets (a), (b) and (c) (1.05 x); 0.1 fails (c)
+    /// (1.89 x): **1 adopted**. The starts' outcomes are sensitive to round-off (the
+    /// network's vectorised evaluation alone moved the 24-node slats inbound from
+    /// 60.751 to 34.495 and the 80-node clean fastest inbound from 2.44034 to 2.42290),
+    /// so a gain from one setting on one case is weak evidence; the rule judges all
+    /// five cases at both node counts.
     pub trust_radius: f64,
     /// How the element Hessians' negative eigenvalues are made positive (default
     /// mirrored).
@@ -157,7 +173,7 @@ impl Default for SqpSettings {
             max_time_s: 60.0,
             hessian: HessianKind::ExactElements,
             hessian_refresh: 3,
-            trust_radius: 10.0,
+            trust_radius: 1.0,
             convexify: Convexify::Mirror,
         }
     }

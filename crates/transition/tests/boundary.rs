@@ -149,10 +149,11 @@ fn the_first_start_is_solved_at_its_own_factor() {
 
 #[test]
 fn a_clipped_start_takes_its_own_path_and_is_reported_by_name() {
-    // the clean fastest inbound at 24 nodes from the 5 s guess: the clipped start ends in
-    // a lower optimum than the mirrored one (measured, issue 15: 2.449585 against
-    // 2.496592; 2.455251 against 2.467829 with the flat-plate post-stall tables); both
-    // starts are reported and the best is returned
+    // the clean fastest inbound at 24 nodes from the 5 s guess: the clipped start takes a
+    // path of its own to another optimum (measured, issue 15: mirrored 2.449585, clipped
+    // 2.504219 with the initial trust radius 1; with 10, clipped 2.449585 against
+    // mirrored 2.496592, and 2.455251 against 2.467829 with the flat-plate post-stall
+    // tables); both starts are reported and the best is returned
     let v = Vehicle::reference(HldConfig::None).unwrap();
     let s = TransitionSettings {
         direction: Direction::Inbound,
@@ -193,8 +194,8 @@ fn a_clipped_start_takes_its_own_path_and_is_reported_by_name() {
     );
     assert!(r.starts.iter().all(|o| o.status.success()));
     assert!(
-        clip < mirror * (1.0 - 1e-4),
-        "clipped {clip} not below mirrored {mirror}"
+        (clip - mirror).abs() > 1e-4 * mirror,
+        "clipped {clip} and mirrored {mirror}: the same optimum"
     );
     assert_eq!(r.objective, clip.min(mirror));
 }

@@ -64,6 +64,19 @@ impl Nlp for Hs {
 
 const INF: f64 = f64::INFINITY;
 
+/// The solver's defaults with the initial trust radius of 10: these problems are not
+/// scaled (starts several units from the optimum), while the default radius, 1, was
+/// chosen for the transition NLP's scaled variables (the rule at
+/// `SqpSettings::trust_radius`). Measured with radius 1: HS1 takes 49 BFGS iterations
+/// (37 with 10), and HS2 ends at its other local minimum on the bound x2 = 1.5
+/// (f = 4.941, x1 = -1.22) instead of f* = 0.0504.
+fn hs_settings() -> SqpSettings {
+    SqpSettings {
+        trust_radius: 10.0,
+        ..Default::default()
+    }
+}
+
 fn problems() -> Vec<Hs> {
     vec![
         Hs {
@@ -378,7 +391,7 @@ fn problems() -> Vec<Hs> {
 #[test]
 fn sqp_solves_hock_schittkowski_problems() {
     for p in problems() {
-        let r = Sqp::new(&p, SqpSettings::default()).solve(&mut |_| {});
+        let r = Sqp::new(&p, hs_settings()).solve(&mut |_| {});
         assert_solves(&p, &r, "BFGS");
     }
 }
@@ -586,7 +599,7 @@ impl Nlp for WithLagrangian<'_> {
 fn sqp_solves_hock_schittkowski_problems_with_the_default_hessian_strategy() {
     for p in problems() {
         let q = WithLagrangian(&p);
-        let r = Sqp::new(&q, SqpSettings::default()).solve(&mut |_| {});
+        let r = Sqp::new(&q, hs_settings()).solve(&mut |_| {});
         assert_solves(&p, &r, "element Hessians");
     }
 }
