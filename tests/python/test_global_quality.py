@@ -3,15 +3,21 @@ derivatives (exact Hessian) and run from each start of the solve's start set, fi
 lower objective than the one tailsit reports (issue 15). At 24 nodes, to keep the suite
 short.
 
-Not met on four cases, marked as expected failures (strict: the mark fails the suite
-once the gap closes, so that it is taken off). Measured with the tables' Lindenburg
-post-stall region (data/airfoils/README.md), 24 nodes: inbound clean fastest, IPOPT
-from t_f 5 s 2.443268 against tailsit's 2.449585; the clean flat inbound, IPOPT from
-5 s 53.773 against 62.093 (it passed with the flat-plate tables: tailsit 35.458, IPOPT
-56.975); the slats flat inbound 33.904 against 60.751; the flaps+slats flat inbound,
-IPOPT from 8 s 7.118 against 11.240. With the flat-plate tables: inbound fastest
-2.455251 against 2.467829, slats 32.207 against 61.298, flaps+slats 5.626 against
-7.200. Each is a KKT point of the
+Not met on three cases, marked as expected failures (strict: the mark fails the suite
+once the gap closes, so that it is taken off). Measured after the SQP's initial trust
+radius became 1 and the network's vectorised evaluation, 24 nodes: inbound clean
+fastest, IPOPT from t_f 5 s 2.446937 against tailsit's 2.449585; the clean flat
+inbound, IPOPT from 3.5 s 53.759 against 62.093; the slats flat inbound, IPOPT 33.904
+(every start) against 34.495. The flaps+slats flat inbound now passes: tailsit 5.595,
+IPOPT's best 14.257 (from 3.5 s; 7.118 from 8 s before those changes, against
+tailsit's 11.240). Earlier, with the tables' Lindenburg post-stall region and radius
+10: inbound fastest 2.443268 against 2.449585, clean flat 53.773 against 62.093,
+slats 33.904 against 60.751; with the flat-plate tables: inbound fastest 2.455251
+against 2.467829, slats 32.207 against 61.298, flaps+slats 5.626 against 7.200 (the
+clean flat inbound passed: tailsit 35.458, IPOPT 56.975). Both solvers' local optima
+move with round-off (the network's vectorised evaluation, a round-off change, alone
+moved IPOPT's best flaps+slats optimum from 7.118 to 14.257).
+Each is a KKT point of the
 NLP (`bench/kkt_multipliers.py` starts IPOPT at tailsit's optimum and it does not
 move): the NLPs have many local optima, and the SQP's path from the same start ends in
 a worse one than IPOPT's barrier path."""
@@ -34,7 +40,7 @@ CASES = [
     pytest.param("none", "inbound", "fastest", marks=WORSE_THAN_IPOPT),
     pytest.param("none", "inbound", "flat", marks=WORSE_THAN_IPOPT),
     pytest.param("slats", "inbound", "flat", marks=WORSE_THAN_IPOPT),
-    pytest.param("flaps+slats", "inbound", "flat", marks=WORSE_THAN_IPOPT),
+    ("flaps+slats", "inbound", "flat"),
 ]
 
 
