@@ -95,6 +95,17 @@ impl<const D: usize, const K: usize> Soa<D, K> {
     }
 }
 
+/// Calls `f` with a zeroed buffer of `m` values, on the stack where it fits.
+#[inline]
+fn with_buffer<R>(m: usize, f: impl FnOnce(&mut [f64]) -> R) -> R {
+    if m <= STACK_CENTRES {
+        let mut stack = [0.0; STACK_CENTRES];
+        f(&mut stack[..m])
+    } else {
+        f(&mut vec![0.0; m])
+    }
+}
+
 /// `exp(x)` for every element, in place, written without branches or calls so that
 /// most of it vectorises: `x = (32 m + j) ln 2 / 32 + r` with `|r| <= ln 2 / 64`
 /// (Cody-Waite, the high part of `ln 2` exact in products with `m`), then
@@ -336,14 +347,16 @@ impl<const D: usize, const K: usize> RbfNetwork<D, K> {
     #[inline]
     fn with_basis<R>(&self, x: &[f64; D], f: impl FnOnce(&[f64]) -> R) -> R {
         let m = self.soa.c[0].len();
-        let mut stack = [0.0; STACK_CENTRES];
-        let mut heap = Vec::new();
-        let phi: &mut [f64] = if m <= STACK_CENTRES {
-            &mut stack[..m]
-        } else {
-            heap.resize(m, 0.0);
-            &mut heap
-        };
+        with_buffer(m, |phi| {
+            self.fill_basis(x, phi);
+            f(phi)
+        })
+    }
+
+    /// The basis functions at `x` into `phi` (one per padded centre).
+    #[inline]
+    fn fill_basis(&self, x: &[f64; D], phi: &mut [f64]) {
+        let m = phi.len();
         let nb2 = -self.b2;
         let c: [&[f64]; D] = std::array::from_fn(|d| &self.soa.c[d][..m]);
         for (j, p) in phi.iter_mut().enumerate() {
@@ -355,7 +368,6 @@ impl<const D: usize, const K: usize> RbfNetwork<D, K> {
             *p = nb2 * d2;
         }
         exp_in_place(phi);
-        f(phi)
     }
 
     #[inline]
@@ -399,48 +411,43 @@ impl<const D: usize, const K: usize> RbfNetwork<D, K> {
             let c: [&[f64]; D] = std::array::from_fn(|d| &self.soa.c[d][..m]);
             // the sums of w phi, w phi (x - c)_k and w phi (x - c)_k (x - c)_l, each over
             // a vector of the centres' terms built in a stack buffer
-            let mut stack = [0.0; STACK_CENTRES];
-            let mut heap = Vec::new();
-            let buf: &mut [f64] = if m <= STACK_CENTRES {
-                &mut stack[..m]
-            } else {
-                heap.resize(m, 0.0);
-                &mut heap
-            };
-            let s0 = self.weighted_sums(phi);
-            let mut y = self.bias;
-            let mut g = [[0.0; D]; K];
-            let mut h = [[[0.0; D]; D]; K];
-            for j in 0..K {
-                y[j] += s0[j];
-            }
-            for k in 0..D {
-                for ((b, p), ck) in buf.iter_mut().zip(phi).zip(c[k]) {
-                    *b = p * (x[k] - ck);
-                }
-                let sk = self.weighted_sums(buf);
+            with_buffer(m, |buf| {
+                let s0 = self.weighted_sums(phi);
+                let mut y = self.bias;
+                let mut g = [[0.0; D]; K];
+                let mut h = [[[0.0; D]; D]; K];
                 for j in 0..K {
-                    g[j][k] = -2.0 * b2 * sk[j];
+                    y[j] += s0[j];
                 }
-                if hessian {
-                    for l in k..D {
-                        for ((b, p), (ck, cl)) in buf.iter_mut().zip(phi).zip(c[k].iter().zip(c[l]))
-                        {
-                            *b = p * (x[k] - ck) * (x[l] - cl);
-                        }
-                        let skl = self.weighted_sums(buf);
-                        for j in 0..K {
-                            let mut v = 4.0 * b2 * b2 * skl[j];
-                            if k == l {
-                                v -= 2.0 * b2 * s0[j];
+                for k in 0..D {
+                    for ((b, p), ck) in buf.iter_mut().zip(phi).zip(c[k]) {
+                        *b = p * (x[k] - ck);
+                    }
+                    let sk = self.weighted_sums(buf);
+                    for j in 0..K {
+                        g[j][k] = -2.0 * b2 * sk[j];
+                    }
+                    if hessian {
+                        for l in k..D {
+                            for ((b, p), (ck, cl)) in
+                                buf.iter_mut().zip(phi).zip(c[k].iter().zip(c[l]))
+                            {
+                                *b = p * (x[k] - ck) * (x[l] - cl);
                             }
-                            h[j][k][l] = v;
-                            h[j][l][k] = v;
+                            let skl = self.weighted_sums(buf);
+                            for j in 0..K {
+                                let mut v = 4.0 * b2 * b2 * skl[j];
+                                if k == l {
+                                    v -= 2.0 * b2 * s0[j];
+                                }
+                                h[j][k][l] = v;
+                                h[j][l][k] = v;
+                            }
                         }
                     }
                 }
-            }
-            (y, g, h)
+                (y, g, h)
+            })
         })
     }
 

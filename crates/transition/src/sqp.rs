@@ -568,17 +568,18 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
         use rayon::prelude::*;
         let blocks = &self.blocks;
         let convexify = self.settings.convexify;
+        // each element's exact Hessian, None where it is not finite
+        let exact: Vec<Option<nalgebra::DMatrix<f64>>> = (0..n_el.min(blocks.len()))
+            .into_par_iter()
+            .map(|e| {
+                let hm = match p.element_hessian(&s.x, e, &s.lambda, &s.mu) {
+                    Some(hm) => hm,
+                    None => fd_element_hessian(p, &s.x, &blocks[e], e, &s.lambda, &s.mu),
+                };
+                hm.iter().all(|v| v.is_finite()).then_some(hm)
+            })
+            .collect();
         if let Some(split) = &self.shared {
-            let exact: Vec<Option<nalgebra::DMatrix<f64>>> = (0..n_el.min(blocks.len()))
-                .into_par_iter()
-                .map(|e| {
-                    let hm = match p.element_hessian(&s.x, e, &s.lambda, &s.mu) {
-                        Some(hm) => hm,
-                        None => fd_element_hessian(p, &s.x, &blocks[e], e, &s.lambda, &s.mu),
-                    };
-                    hm.iter().all(|v| v.is_finite()).then_some(hm)
-                })
-                .collect();
             // all elements or none: the complement needs every element's share
             if exact.iter().all(|h| h.is_some()) {
                 let exact: Vec<nalgebra::DMatrix<f64>> = exact.into_iter().flatten().collect();
@@ -593,32 +594,21 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
             self.hess_time += dt;
             return true;
         }
-        let new: Vec<Option<nalgebra::DMatrix<f64>>> = (0..n_el.min(blocks.len()))
+        // convexify: eigenvalues mirrored (|lambda|), then floored at a small positive
+        // value. Mirroring rather than clipping keeps the size of a negative curvature
+        // as the step's curvature along that direction, so the QP does not run to the
+        // trust region's edge along it (a clipped, tiny curvature would); on a convex
+        // element both leave it unchanged. Clipping measured (issue 15), single start
+        // at 80 nodes: fewer SQP iterations on the flat inbounds (slats 239 -> 175, the
+        // validated set's flaps+slats 525 -> 375) and a lower inbound clean fastest
+        // optimum from three starts (2.43060 against 2.46), but that solve 3.5 x slower
+        // (8.6 -> 30.5 s, two starts at "acceptable") and, at 24 nodes, a worse clean
+        // flat inbound optimum (59.116 against 35.458; IPOPT 56.975): no uniform gain,
+        // not adopted. Both leave the iteration at a linear rate in these NLPs' flat
+        // valleys (see `Convexify::Shared` for two Hessians measured against it since).
+        let new: Vec<Option<nalgebra::DMatrix<f64>>> = exact
             .into_par_iter()
-            .map(|e| {
-                let hm = match p.element_hessian(&s.x, e, &s.lambda, &s.mu) {
-                    Some(hm) => hm,
-                    None => fd_element_hessian(p, &s.x, &blocks[e], e, &s.lambda, &s.mu),
-                };
-                if hm.iter().any(|v| !v.is_finite()) {
-                    return None;
-                }
-                // convexify: eigenvalues mirrored (|lambda|), then floored at a small
-                // positive value. Mirroring rather than clipping keeps the size of a
-                // negative curvature as the step's curvature along that direction, so
-                // the QP does not run to the trust region's edge along it (a clipped,
-                // tiny curvature would); on a convex element both leave it unchanged.
-                // Clipping measured (issue 15), single start at 80 nodes: fewer SQP
-                // iterations on the flat inbounds (slats 239 -> 175, the validated
-                // set's flaps+slats 525 -> 375) and a lower inbound clean fastest
-                // optimum from three starts (2.43060 against 2.46), but that solve 3.5 x
-                // slower (8.6 -> 30.5 s, two starts at "acceptable") and, at 24 nodes, a
-                // worse clean flat inbound optimum (59.116 against 35.458; IPOPT 56.975):
-                // no uniform gain, not adopted. Both leave the iteration at a linear rate
-                // in these NLPs' flat valleys (a Hessian that keeps the curvature on the
-                // constraints' null space is what would close it).
-                Some(convexified(hm, convexify))
-            })
+            .map(|h| h.map(|hm| convexified(hm, convexify)))
             .collect();
         for (e, m) in new.into_iter().enumerate() {
             if let Some(m) = m {
