@@ -52,7 +52,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         ..Default::default()
     };
     // STARTS=1: one start (the default three: solve::START_FACTORS); STARTS=4: the
-    // three and a clipped-Hessian start at factor 1; CLIP=1: every start clipped;
+    // three and a clipped-Hessian start at factor 1 (STARTS=4s: a shared-curvature
+    // start at the long factor); CLIP=1: every start clipped;
     // FACTOR=f: the one start's final-time factor; SHARED=1: every start with the
     // shared variables' curvature by the Schur complement
     let convexify = if std::env::var("CLIP").is_ok() {
@@ -75,6 +76,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .iter()
             .map(|&f| at(f, convexify))
             .chain([at(1.0, sqp::Convexify::Clip)])
+            .collect(),
+        // the three and a shared-curvature start at the long factor
+        Ok("4s") => solve::START_FACTORS
+            .iter()
+            .map(|&f| at(f, convexify))
+            .chain([at(solve::LONG_START_FACTOR, sqp::Convexify::Shared)])
             .collect(),
         _ => solve::START_FACTORS
             .iter()

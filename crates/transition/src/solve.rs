@@ -198,6 +198,17 @@ pub const SHORT_START_FACTOR: f64 = 0.7;
 /// flat inbound clean 62.093297, slats 60.750608, flaps and slats 11.239658) and
 /// lowering none; 1.18 x the wall time. A clipped start stays available through
 /// [`solve_transition_starts`] and [`crate::sqp::Convexify`].
+///
+/// **Rule for a fourth start with the shared final time's curvature** (issue 15;
+/// written before the set was run on the paper cases; seen before: from the 8 s guess
+/// `Convexify::Shared` reached 42.72 on the 24-node clean flat inbound, against 62.09
+/// from the three starts and IPOPT's 53.76, and at 80 nodes, on an earlier build, no
+/// lower optimum on any case): the candidate set is the three starts above plus one
+/// `Shared` start at [`LONG_START_FACTOR`]. It is adopted if, over the five paper
+/// cases (as above), (i) its best objective is lower by more than 1e-4 relative on at
+/// least one case at 24 or at 80 nodes, and (ii) the summed wall time of the five
+/// solves on two cores is at most 1.25 x the three starts' at 24 nodes and at 80
+/// nodes (a best of more starts is never higher, so no case can get worse).
 pub const START_FACTORS: [f64; 3] = [1.0, SHORT_START_FACTOR, LONG_START_FACTOR];
 
 /// Solves a transition, calling `observe` after every SQP iteration.
