@@ -209,6 +209,16 @@ pub const SHORT_START_FACTOR: f64 = 0.7;
 /// least one case at 24 or at 80 nodes, and (ii) the summed wall time of the five
 /// solves on two cores is at most 1.25 x the three starts' at 24 nodes and at 80
 /// nodes (a best of more starts is never higher, so no case can get worse).
+///
+/// **Measured (`STARTS=4s` of the transition example; 24 nodes two alternated rounds,
+/// 80 nodes one): not adopted.** (i) met at 24 nodes: the clean flat inbound falls
+/// from 62.09330 to 42.72153 (the shared start ends `acceptable`; IPOPT's best from
+/// the three starts 53.759) and flaps and slats from 5.59451 to 5.34356; the other
+/// three unchanged (the shared start reached 1.471993, 2.449585 and 36.213883). At 80
+/// nodes no case is lower (the shared start: 1.401739, 2.478769, 39.622087,
+/// 37.585420, 10.563138 at the iteration limit). (ii) not met: 24 nodes 25.73 s
+/// against 19.66 s for the two rounds (1.31 x; 1.52 x and 1.12 x by round), 80 nodes
+/// 85.4 s against 62.2 s (1.37 x).
 pub const START_FACTORS: [f64; 3] = [1.0, SHORT_START_FACTOR, LONG_START_FACTOR];
 
 /// Solves a transition, calling `observe` after every SQP iteration.
