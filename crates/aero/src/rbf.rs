@@ -528,6 +528,10 @@ mod tests {
         assert!(v[0] >= 0.0 && v[0] < 1e-307 && v[1] < 1e-307);
         assert!(v[2].is_finite() && v[2] > 1e307);
         assert!(v[3] >= 0.0 && v[3] < 1e-307);
+        // a NaN stays NaN (never a number made from its bits)
+        let mut v = vec![f64::NAN, 1.0];
+        exp_in_place(&mut v);
+        assert!(v[0].is_nan() && (v[1] - std::f64::consts::E).abs() < 1e-15);
     }
 
     #[test]
