@@ -371,8 +371,9 @@ impl std::str::FromStr for PropellerModelKind {
 /// | propeller surrogate (`propulsion.model`, where the file has one) | the RBF network | the tabulated BEMT (thrust error at the validated set's trims 0.41 % of the largest thrust against the network's 1.74 %: the rule below) |
 ///
 /// The airfoil tables' post-stall model is the same in both: Lindenburg's normal force,
-/// chosen by the validation against Sheldahl & Klimas (`data/airfoils/README.md`). A vehicle file selects a set field by field; `--models`
-/// sets the fields at once ([`crate::Vehicle::with_models`]).
+/// chosen by the validation against Sheldahl & Klimas (`data/airfoils/README.md`). A
+/// vehicle file selects a set field by field; `--models` sets the fields at once
+/// ([`crate::Vehicle::with_models`]).
 ///
 /// **Rule for the validated set's propeller surrogate** (issue 16; written before the
 /// validated set's surrogate errors were measured): of the RBF network (`metamodel`,
