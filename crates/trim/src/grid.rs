@@ -11,7 +11,10 @@
 //! row depends only on the spine, never on the scheduling of other rows, so the
 //! output is bit-identical on 1 and N threads.
 use crate::constraints::{ConstraintKind, Margins};
-use crate::solver::{default_guess, solve_trim, TrimGuess, TrimPoint, TrimSettings};
+use crate::solver::{
+    default_guess, solve_trim, solve_trim_from, ResidualJacobian, TrimGuess, TrimPoint,
+    TrimSettings,
+};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
@@ -266,7 +269,7 @@ fn continue_from_hover(
     ts: &TrimSettings,
 ) -> (TrimPoint, Vec<TrimPoint>) {
     let g = gamma_rad;
-    let hover = solve_with_retries(vehicle, 0.0, g, &[default_guess(vehicle, 0.0)], ts);
+    let hover = solve_with_retries(vehicle, 0.0, g, &[default_guess(vehicle, 0.0)], None, ts).0;
     let mut points = Vec::with_capacity(airspeeds_m_s.len());
     let mut last: Option<TrimPoint> = Some(hover).filter(|p| p.converged());
     for &v in airspeeds_m_s {
@@ -282,7 +285,7 @@ fn continue_from_hover(
                 guesses.push(gl);
             }
             guesses.push(default_guess(vehicle, v));
-            let p = solve_with_retries(vehicle, v, g, &guesses, ts);
+            let p = solve_with_retries(vehicle, v, g, &guesses, None, ts).0;
             if p.converged() {
                 p
             } else {
@@ -425,6 +428,9 @@ fn solve_row(
         row[j0] = Some(spine_i);
         for dir in [1isize, -1] {
             let mut prev = spine_i;
+            // the Jacobian at `prev` (with `TrimJacobian::Broyden`, the next point's
+            // start); the spine's is not kept
+            let mut prev_jac: Option<ResidualJacobian> = None;
             // the converged point before `prev`, when the two are neighbours
             let mut before: Option<TrimPoint> = None;
             let mut failures = 0usize;
@@ -467,14 +473,16 @@ fn solve_row(
                 high.0[0] = a_deg.to_radians();
                 high.0[2] = de_deg.to_radians();
                 guesses.push(high);
-                let p = solve_with_retries(vehicle, v, g, &guesses, ts);
+                let (p, jac) = solve_with_retries(vehicle, v, g, &guesses, prev_jac, ts);
                 if p.converged() {
                     before = (failures == 0 && prev.converged()).then_some(prev);
                     prev = p;
+                    prev_jac = jac;
                     failures = 0;
                 } else {
                     failures += 1;
                     before = None;
+                    prev_jac = None;
                 }
                 row[j as usize] = Some(p);
                 j += dir;
@@ -496,7 +504,8 @@ fn solve_row(
                 if nbrs.is_empty() {
                     continue;
                 }
-                let p = solve_with_retries(vehicle, v, settings.gamma(j).to_radians(), &nbrs, ts);
+                let g = settings.gamma(j).to_radians();
+                let (p, _) = solve_with_retries(vehicle, v, g, &nbrs, None, ts);
                 if p.converged() {
                     row[j] = Some(p);
                     changed = true;
@@ -743,15 +752,22 @@ fn solve_with_retries(
     v: f64,
     g: f64,
     guesses: &[TrimGuess],
+    jacobian: Option<ResidualJacobian>,
     ts: &TrimSettings,
-) -> TrimPoint {
+) -> (TrimPoint, Option<ResidualJacobian>) {
     let mut first = None;
     for gs in guesses {
-        let p = solve_trim(vehicle, v, g, *gs, ts);
+        let (p, j) = solve_trim_from(vehicle, v, g, *gs, jacobian, ts);
         if p.converged() {
-            return p;
+            return (p, j);
         }
         first.get_or_insert(p);
     }
-    first.unwrap_or_else(|| solve_trim(vehicle, v, g, default_guess(vehicle, v), ts))
+    match first {
+        Some(p) => (p, None),
+        None => (
+            solve_trim(vehicle, v, g, default_guess(vehicle, v), ts),
+            None,
+        ),
+    }
 }

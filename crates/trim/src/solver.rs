@@ -29,6 +29,8 @@ pub struct TrimSettings {
     pub tol: f64,
     /// Iteration limit (default 60).
     pub max_iter: usize,
+    /// How the Newton iteration gets its Jacobian (default [`TrimJacobian::Exact`]).
+    pub jacobian: TrimJacobian,
 }
 
 impl Default for TrimSettings {
@@ -36,8 +38,47 @@ impl Default for TrimSettings {
         TrimSettings {
             tol: 1e-9,
             max_iter: 60,
+            jacobian: TrimJacobian::Exact,
         }
     }
+}
+
+/// The Jacobian of the Newton iteration.
+///
+/// A model evaluation with the four-direction duals of the exact Jacobian costs about
+/// 2.6 times one of the values alone (3.1 against 1.2 us, criterion, this machine), and
+/// a point of a grid's continuation starts next to a neighbour whose Jacobian is
+/// known. `Broyden` starts from the exact Jacobian (or the neighbour's, when the grid
+/// passes one), evaluates every trial point by values alone and updates the Jacobian by
+/// Broyden's rank-one secant formula; the exact Jacobian is evaluated again wherever a
+/// Broyden direction fails (no Newton direction, no descent within the line search, or
+/// the stagnation test), so the verdicts of the iteration (singular, out of range)
+/// always rest on an exact Jacobian.
+///
+/// Rule for the grid's default, written before the measurement: the four default
+/// grids switch to `Broyden` if, against `Exact`, (a) no configuration loses more than
+/// 0.1 % of its converged points and every point converged by both agrees within 1e-6
+/// in each unknown (rad, rad/s / 1000, rad, V / 10), (b) the coverage test
+/// (`crates/trim/tests/coverage.rs`) and the trim and findings tests pass unchanged, and
+/// (c) the criterion median of `trim_grid_default_all_four` falls by at least 10 %,
+/// the two builds alternated.
+///
+/// Measured (`cargo run --release -p tailsit-trim --example jacobian_rule`): not
+/// adopted, by (a). Broyden converges every point `Exact` converges and 64 more
+/// (clean 10 796 / 10 796, flaps 10 918 / 10 926, slats 10 347 / 10 368, flaps and
+/// slats 10 661 / 10 696), but 11 of the points converged by both end on another trim
+/// branch (clean 0, flaps 2, slats 1, flaps and slats 8; largest difference 0.74 of a
+/// scaled unknown), and the feasible points of flaps and slats fall from 7 431 to
+/// 7 430. It takes 1.6 to 2.0 times the model evaluations (values instead of duals)
+/// and one run of the four grids 0.79 s against 0.94 s (16 %, single runs, not the
+/// criterion median of (c), which was not needed).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TrimJacobian {
+    /// The exact Jacobian at every accepted iterate (the model in dual numbers).
+    Exact,
+    /// Broyden's updates between exact Jacobians (see the type's docs).
+    Broyden,
 }
 
 /// Outcome of a trim solve.
@@ -241,6 +282,24 @@ pub fn solve_trim(
     guess: TrimGuess,
     s: &TrimSettings,
 ) -> TrimPoint {
+    solve_trim_from(vehicle, airspeed_m_s, gamma_rad, guess, None, s).0
+}
+
+/// The Jacobian of the scaled residual with respect to the solver's scaled unknowns, as
+/// a neighbour hands it on (see [`TrimJacobian::Broyden`]).
+pub(crate) type ResidualJacobian = nalgebra::Matrix4<f64>;
+
+/// [`solve_trim`] with, for [`TrimJacobian::Broyden`], a starting Jacobian (a
+/// neighbour's); returns the Jacobian at the final iterate (exact or updated), or
+/// `None` when the iteration stopped before any.
+pub(crate) fn solve_trim_from(
+    vehicle: &dyn Dynamics,
+    airspeed_m_s: f64,
+    gamma_rad: f64,
+    guess: TrimGuess,
+    jacobian: Option<ResidualJacobian>,
+    s: &TrimSettings,
+) -> (TrimPoint, Option<ResidualJacobian>) {
     let hover = airspeed_m_s == 0.0;
     let p = Problem {
         v: vehicle,
@@ -249,6 +308,7 @@ pub fn solve_trim(
         hover,
         scale: residual_scale(vehicle),
     };
+    let broyden = s.jacobian == TrimJacobian::Broyden;
     let xs = [1.0, 1000.0, 1.0, 10.0]; // variable scales
     let mut z = guess.0;
     let mut evals = 0usize;
@@ -273,7 +333,7 @@ pub fn solve_trim(
         && gamma_rad.is_finite()
         && z.iter().all(|v| v.is_finite()))
     {
-        return finish(
+        let p = finish(
             z,
             TrimStatus::Diverged,
             0,
@@ -281,13 +341,31 @@ pub fn solve_trim(
             f64::NAN,
             Diagnostics::default(),
         );
+        return (p, None);
     }
-    let (mut r, mut jac, mut d) = p.residual_jacobian(&z, &xs);
+    // `exact`: whether `jac` is the exact Jacobian at `z` (always, unless Broyden)
+    let (mut r, mut jac, mut d, mut exact) = match jacobian {
+        Some(j) if broyden && j.iter().all(|v| v.is_finite()) => {
+            let (r, d) = p.residual(&z);
+            (r, j, d, false)
+        }
+        _ => {
+            let (r, j, d) = p.residual_jacobian(&z, &xs);
+            (r, j, d, true)
+        }
+    };
     evals += 1;
     let mut f = norm2(&r);
     let mut outside = 0usize;
     let mut history = [f64::INFINITY; 4];
-    for it in 0..=s.max_iter {
+    // the exact Jacobian at `z` in place of a Broyden estimate (the residual is bit for
+    // bit the same, so only the Jacobian is taken)
+    let refresh = |z: &[f64; 4], evals: &mut usize| {
+        *evals += 1;
+        p.residual_jacobian(z, &xs).1
+    };
+    let mut it = 0usize;
+    while it <= s.max_iter {
         // stagnation at a non-zero minimum of |r|^2 (where J^T r = 0 with r != 0, so J is
         // singular): no trim nearby; less than 1 % decrease over the last two iterations
         history.rotate_left(1);
@@ -295,23 +373,36 @@ pub fn solve_trim(
         // (from the third iterate on: from the fourth, as before, the default grids spent
         // 1.0 % more evaluations for the same converged points)
         if it >= 2 && history[3] > (1.0 - 1e-2) * history[1] && norm_inf(&r) > 1e3 * s.tol {
+            if !exact {
+                // a Broyden estimate may stall where Newton would not: judge with the
+                // exact Jacobian
+                jac = refresh(&z, &mut evals);
+                exact = true;
+                history = [f64::INFINITY; 4];
+                history[3] = f;
+                it += 1;
+                continue;
+            }
             let st = if d.in_model_range {
                 TrimStatus::SingularJacobian
             } else {
                 TrimStatus::OutOfRange
             };
-            return finish(z, st, it, evals, norm_inf(&r), d);
+            return (finish(z, st, it, evals, norm_inf(&r), d), Some(jac));
         }
         let res = norm_inf(&r);
         if !res.is_finite() || z[1] <= 0.0 || z[3] <= 0.0 {
-            return finish(z, TrimStatus::Diverged, it, evals, res, d);
+            return (finish(z, TrimStatus::Diverged, it, evals, res, d), None);
         }
         // the iterate keeps leaving the metamodel's box (two iterations in a row): the
         // trim (if any) is outside the model (four in a row found no more trims on the
         // four default grids than two, at 8 % more evaluations)
         outside = if d.in_model_range { 0 } else { outside + 1 };
         if outside >= 2 && res > s.tol {
-            return finish(z, TrimStatus::OutOfRange, it, evals, res, d);
+            return (
+                finish(z, TrimStatus::OutOfRange, it, evals, res, d),
+                Some(jac),
+            );
         }
         if res <= s.tol {
             let st = if d.in_model_range {
@@ -335,10 +426,13 @@ pub fn solve_trim(
                     (z, r, d) = (zn, rn, dn);
                 }
             }
-            return finish(z, st, it, evals, norm_inf(&r), d);
+            return (finish(z, st, it, evals, norm_inf(&r), d), Some(jac));
         }
         if it == s.max_iter {
-            return finish(z, TrimStatus::IterationLimit, it, evals, res, d);
+            return (
+                finish(z, TrimStatus::IterationLimit, it, evals, res, d),
+                Some(jac),
+            );
         }
         let rv = nalgebra::Vector4::from(r);
         let newton = jac.lu().solve(&(-rv));
@@ -353,6 +447,8 @@ pub fn solve_trim(
                 // singular Jacobian (after a failed Newton search it rescued no point
                 // of the four default grids and cost 9 % of their evaluations)
                 (_, Some(dz)) if dz.iter().all(|v| v.is_finite()) => break,
+                // a singular Broyden estimate: the exact Jacobian decides (below)
+                _ if !exact => break,
                 _ => {
                     // Levenberg-Marquardt step
                     let jt = jac.transpose();
@@ -389,11 +485,11 @@ pub fn solve_trim(
                     zn[0] = wrap(zn[0]);
                 }
                 if zn[1] > 0.0 && zn[3] > 0.0 {
-                    // the first trial carries the Jacobian (the full Newton step is the
-                    // common case, and then it is ready for the next iteration);
+                    // exact: the first trial carries the Jacobian (the full Newton step
+                    // is the common case, and then it is ready for the next iteration);
                     // backtracking trials are values only, and the Jacobian follows
-                    // at the point accepted
-                    let first = t == lim;
+                    // at the point accepted. Broyden: values only
+                    let first = t == lim && !broyden;
                     let (rn, jn, dn) = if first {
                         let (rn, jn, dn) = p.residual_jacobian(&zn, &xs);
                         (rn, Some(jn), dn)
@@ -406,11 +502,25 @@ pub fn solve_trim(
                     if fnew.is_finite() && fnew <= (1.0 - 1e-4 * t) * f {
                         jac = match jn {
                             Some(j) => j,
+                            None if broyden => {
+                                // Broyden's update on the step taken, in the scaled
+                                // variables of the Jacobian's columns (the wrap of the
+                                // angle is a multiple of 2 pi: the step is `t dir`)
+                                let sk = dir * t;
+                                let yk = nalgebra::Vector4::from(rn) - rv;
+                                let ss = sk.dot(&sk);
+                                if ss > 0.0 {
+                                    jac + (yk - jac * sk) * sk.transpose() / ss
+                                } else {
+                                    jac
+                                }
+                            }
                             None => {
                                 evals += 1;
                                 p.residual_jacobian(&zn, &xs).1
                             }
                         };
+                        exact = !broyden;
                         z = zn;
                         r = rn;
                         d = dn;
@@ -426,19 +536,39 @@ pub fn solve_trim(
             }
         }
         if !accepted {
+            if !exact {
+                // the Broyden direction failed: retry this iterate with the exact Jacobian
+                jac = refresh(&z, &mut evals);
+                exact = true;
+                it += 1;
+                continue;
+            }
             let res = norm_inf(&r);
             if !d.in_model_range {
-                return finish(z, TrimStatus::OutOfRange, it, evals, res, d);
+                return (
+                    finish(z, TrimStatus::OutOfRange, it, evals, res, d),
+                    Some(jac),
+                );
             }
             if res <= s.tol * 1e3 {
                 // stagnated at round-off just above the tolerance: not a trim
-                return finish(z, TrimStatus::IterationLimit, it, evals, res, d);
+                return (
+                    finish(z, TrimStatus::IterationLimit, it, evals, res, d),
+                    Some(jac),
+                );
             }
-            return finish(z, TrimStatus::SingularJacobian, it, evals, res, d);
+            return (
+                finish(z, TrimStatus::SingularJacobian, it, evals, res, d),
+                Some(jac),
+            );
         }
+        it += 1;
     }
     let res = norm_inf(&r);
-    finish(z, TrimStatus::IterationLimit, s.max_iter, evals, res, d)
+    (
+        finish(z, TrimStatus::IterationLimit, s.max_iter, evals, res, d),
+        Some(jac),
+    )
 }
 
 fn wrap(a: f64) -> f64 {

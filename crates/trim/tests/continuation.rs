@@ -57,3 +57,82 @@ fn family_ends_at_the_asked_airspeed_and_bad_input_is_a_status() {
         assert!(!p.converged(), "{bad}: {:?}", p.status);
     }
 }
+
+/// `TrimJacobian::Broyden` (not the default, see its docs) reaches the trims the exact
+/// Newton iteration reaches: single points from the default guess (hover, level,
+/// climbing and descending, every configuration), and a small grid, where each point
+/// starts from its neighbour's Jacobian, to the tolerance in every unknown.
+#[test]
+fn broyden_updates_reach_the_exact_newton_trims() {
+    use tailsit_trim::solver::{default_guess, solve_trim, TrimJacobian};
+    let exact = TrimSettings::default();
+    let broyden = TrimSettings {
+        jacobian: TrimJacobian::Broyden,
+        ..exact
+    };
+    let scales = [1.0, 1000.0, 1.0, 10.0];
+    let apart = |a: &tailsit_trim::solver::TrimPoint, b: &tailsit_trim::solver::TrimPoint| {
+        let (ga, gb) = (a.guess().0, b.guess().0);
+        (0..4)
+            .map(|k| (ga[k] - gb[k]).abs() / scales[k])
+            .fold(0.0f64, f64::max)
+    };
+    let mut compared = 0;
+    for cfg in HldConfig::ALL {
+        let v = Vehicle::reference(cfg).unwrap();
+        for (speed, gamma_deg) in [
+            (0.0, 0.0),
+            (6.0, 0.0),
+            (12.0, 0.0),
+            (12.0, 10.0),
+            (9.0, -20.0),
+        ] {
+            let g = f64::to_radians(gamma_deg);
+            let a = solve_trim(&v, speed, g, default_guess(&v, speed), &exact);
+            let b = solve_trim(&v, speed, g, default_guess(&v, speed), &broyden);
+            assert_eq!(a.status, b.status, "{cfg:?} V {speed} gamma {gamma_deg}");
+            if a.converged() {
+                let d = apart(&a, &b);
+                assert!(
+                    d < 1e-8,
+                    "{cfg:?} V {speed} gamma {gamma_deg}: apart by {d}"
+                );
+                assert!(b.residual <= exact.tol);
+                compared += 1;
+            }
+        }
+    }
+    assert!(compared > 10, "{compared} of 20 points converged");
+    // a grid: every point starts from its neighbour's Jacobian
+    let v = Vehicle::reference(HldConfig::Slats).unwrap();
+    let mut s = GridSettings {
+        airspeed_m_s: [0.0, 16.0],
+        airspeed_step_m_s: 2.0,
+        gamma_deg: [-40.0, 40.0],
+        gamma_step_deg: 5.0,
+        ..Default::default()
+    };
+    let ge = TrimGrid::solve(&v, &s).unwrap();
+    s.trim = broyden;
+    let gb = TrimGrid::solve(&v, &s).unwrap();
+    let mut both = 0;
+    for (a, b) in ge.points.iter().zip(&gb.points) {
+        if a.trim.converged() {
+            assert!(
+                b.trim.converged(),
+                "{} {}",
+                a.trim.airspeed_m_s,
+                a.trim.gamma_rad
+            );
+            let d = apart(&a.trim, &b.trim);
+            assert!(
+                d < 1e-8,
+                "V {} gamma {}: apart by {d}",
+                a.trim.airspeed_m_s,
+                a.trim.gamma_rad
+            );
+            both += 1;
+        }
+    }
+    assert!(both > ge.points.len() / 2, "{both} of {}", ge.points.len());
+}
