@@ -86,8 +86,29 @@ pub fn step_generic<B: ButcherTable, T: Real, const N: usize>(
     y: &[T; N],
     h: T,
 ) -> [T; N] {
+    step_generic_from::<B, T, N>(f, t, y, h, None)
+}
+
+/// [`step_generic`] with the first stage's derivative `f(t, y)` given when the caller
+/// has evaluated it already (a closed loop that needs the diagnostics at every step):
+/// every method here has `c_0 = 0`, so the result is bit for bit that of
+/// [`step_generic`] with one evaluation fewer.
+pub fn step_generic_from<B: ButcherTable, T: Real, const N: usize>(
+    f: &mut impl FnMut(T, &[T; N]) -> [T; N],
+    t: T,
+    y: &[T; N],
+    h: T,
+    first_stage: Option<[T; N]>,
+) -> [T; N] {
+    debug_assert!(B::c(0) == 0.0);
     let mut k: [[T; N]; 8] = [[T::cst(0.0); N]; 8];
     for i in 0..B::STAGES {
+        if i == 0 {
+            if let Some(k0) = first_stage {
+                k[0] = k0;
+                continue;
+            }
+        }
         let mut yi = *y;
         for j in 0..i {
             let a = B::a(i, j);
@@ -108,6 +129,24 @@ pub fn step_generic<B: ButcherTable, T: Real, const N: usize>(
         }
     }
     out
+}
+
+/// [`step_with`] with the first stage's derivative `f(t, y)` given (see
+/// [`step_generic_from`]): bit for bit the same step, one evaluation fewer.
+pub fn step_with_first_stage<const N: usize>(
+    method: Method,
+    f: &mut impl FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>,
+    t: f64,
+    y: &SVector<f64, N>,
+    h: f64,
+    first_stage: &SVector<f64, N>,
+) -> SVector<f64, N> {
+    let mut g = |t: f64, v: &[f64; N]| -> [f64; N] { f(t, &SVector::from(*v)).into() };
+    let (y, k0) = ((*y).into(), Some((*first_stage).into()));
+    SVector::from(match method {
+        Method::Rk4 => step_generic_from::<Rk4, f64, N>(&mut g, t, &y, h, k0),
+        Method::Euler => step_generic_from::<Euler, f64, N>(&mut g, t, &y, h, k0),
+    })
 }
 
 /// One step with a runtime-selected method.
@@ -137,6 +176,29 @@ mod tests {
             y = step::<B, 1>(&mut f, i as f64 * h, &y, h);
         }
         (y[0] - 1f64.sin().exp()).abs()
+    }
+
+    #[test]
+    fn a_given_first_stage_gives_the_same_step_with_one_evaluation_fewer() {
+        let calls = std::cell::Cell::new(0usize);
+        let mut f = |t: f64, y: &SVector<f64, 2>| {
+            calls.set(calls.get() + 1);
+            SVector::<f64, 2>::new(y[1] * t.cos(), -y[0].sin() + 0.3 * t)
+        };
+        let y = SVector::<f64, 2>::new(0.7, -1.3);
+        let (t, h) = (0.37, 1e-2);
+        for m in [Method::Rk4, Method::Euler] {
+            let plain = step_with(m, &mut f, t, &y, h);
+            let k0 = f(t, &y);
+            let before = calls.get();
+            let given = step_with_first_stage(m, &mut f, t, &y, h, &k0);
+            let stages = if m == Method::Rk4 { 4 } else { 1 };
+            assert_eq!(calls.get() - before, stages - 1, "{m:?}");
+            assert_eq!(plain, given, "{m:?}: not bit for bit");
+            // a different first stage does change the step (it is used)
+            let other = step_with_first_stage(m, &mut f, t, &y, h, &(k0 * 2.0));
+            assert_ne!(plain, other, "{m:?}");
+        }
     }
 
     #[test]

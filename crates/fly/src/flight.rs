@@ -22,7 +22,7 @@ use crate::FlyError;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::sync::atomic::{AtomicBool, Ordering};
-use tailsit_dynamics::integrate::{step_with, Method};
+use tailsit_dynamics::integrate::{step_with_first_stage, Method};
 use tailsit_dynamics::wind::{derivative_in_wind, Wind};
 use tailsit_dynamics::{Control, Diagnostics, Dynamics, State};
 
@@ -238,7 +238,16 @@ pub fn fly(
                 .0
                 .to_vector()
         };
-        x = State(step_with(Method::Rk4, &mut f, t, &x.0, h));
+        // the derivative at (t, x) evaluated above for the diagnostics is RK4's first
+        // stage: the same step with three more evaluations instead of four
+        x = State(step_with_first_stage(
+            Method::Rk4,
+            &mut f,
+            t,
+            &x.0,
+            h,
+            &xd.to_vector(),
+        ));
     }
     let (xr_end, _, _) = reference.at(sched, s.duration_s);
     let tend = s.duration_s;
