@@ -76,15 +76,23 @@ fn main() -> ExitCode {
                 let _ = e.print(); // --help, --version
                 return ExitCode::SUCCESS;
             }
-            // one clear line: clap's first line, without its usage block
+            // one clear line: clap's message (with the arguments it names on the lines
+            // below its first, as for a missing argument), without its usage block
             let msg = e.to_string();
-            let first = msg
+            let parts: Vec<&str> = msg
                 .lines()
-                .find(|l| !l.trim().is_empty())
-                .unwrap_or("invalid arguments");
+                .take_while(|l| !l.trim_start().starts_with("Usage:"))
+                .map(str::trim)
+                .filter(|l| !l.is_empty() && !l.starts_with("For more information"))
+                .collect();
+            let line = if parts.is_empty() {
+                "invalid arguments".to_string()
+            } else {
+                parts.join(" ")
+            };
             eprintln!(
                 "tailsit: {} (see 'tailsit --help')",
-                first.trim_start_matches("error: ")
+                line.trim_start_matches("error: ")
             );
             return ExitCode::from(2);
         }

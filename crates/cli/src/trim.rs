@@ -20,8 +20,9 @@ pub(crate) struct TrimArgs {
     /// Solve one point at this airspeed, m/s (with --gamma).
     #[arg(long, allow_hyphen_values = true)]
     pub(crate) v: Option<f64>,
-    /// Flight-path angle of the single point, deg (default 0).
-    #[arg(long, allow_hyphen_values = true)]
+    /// Flight-path angle of the single point, deg (default 0; needs --v: the grid's range
+    /// is --gamma-range).
+    #[arg(long, allow_hyphen_values = true, requires = "v")]
     pub(crate) gamma: Option<f64>,
     #[command(flatten)]
     pub(crate) grid: GridArgs,

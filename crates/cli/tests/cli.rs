@@ -49,6 +49,14 @@ fn bad_invocations_exit_2_with_one_line() {
         (&["trim", "--gamma-range", "-100", "0"], "gamma range"),
         (&["trim", "--v", "nan"], "finite"),
         (&["trim", "--v", "-3"], "airspeed"),
+        // the single point's flight-path angle without its airspeed (the grid would
+        // silently ignore it)
+        (&["trim", "--gamma", "200"], "--v"),
+        // clap's suggestion, on its own line in clap's message, kept in the one line
+        (
+            &["trim", "--vehicl", "x"],
+            "similar argument exists: '--vehicle'",
+        ),
         (
             &["trim", "--vehicle", "/nonexistent/v.toml"],
             "/nonexistent/v.toml",
