@@ -89,22 +89,32 @@ fn benches(c: &mut Criterion) {
     });
     let hover = State::new(0.0, 0.0, 1.37, 0.0, 0.0, 0.0, 534.0);
     let sched = ControlSchedule::constant(Control::new(0.0277, 5.877));
-    c.bench_function("simulate_10s_1ms_metamodel", |b| {
-        b.iter(|| {
-            let mut n = 0usize;
-            simulate(
-                &meta,
-                &hover,
-                &sched,
-                &SimSettings {
-                    log_every: 1000,
-                    ..Default::default()
-                },
-                &mut |_| n += 1,
-            )
-            .unwrap();
-            black_box(n)
-        })
+    // the network, and the network tabulated (`--propeller table`, the cheaper surrogate)
+    let table = meta
+        .clone()
+        .with_propeller_model(PropellerModelKind::Table)
+        .unwrap();
+    for (name, v) in [("metamodel", &meta), ("table_propeller", &table)] {
+        c.bench_function(&format!("simulate_10s_1ms_{name}"), |b| {
+            b.iter(|| {
+                let mut n = 0usize;
+                simulate(
+                    v,
+                    &hover,
+                    &sched,
+                    &SimSettings {
+                        log_every: 1000,
+                        ..Default::default()
+                    },
+                    &mut |_| n += 1,
+                )
+                .unwrap();
+                black_box(n)
+            })
+        });
+    }
+    c.bench_function("derivative_value_table_propeller", |b| {
+        b.iter(|| black_box(table.derivative(black_box(&x), black_box(&u))))
     });
 }
 
