@@ -145,7 +145,7 @@ fn default_transition_nodes() -> usize {
     80
 }
 fn default_transition_max_time_s() -> f64 {
-    60.0
+    tailsit_transition::SqpSettings::default().max_time_s
 }
 fn default_samples() -> usize {
     50
@@ -191,8 +191,9 @@ pub struct StudyFile {
     /// figures; 4..400).
     #[serde(default = "default_transition_nodes")]
     pub transition_nodes: usize,
-    /// Wall-time limit of each transition's SQP, s (default 60, the solver's; a solve
-    /// stopped by it is a row with status `time_limit`).
+    /// Wall-time limit of each transition's SQP, s (default 600, the solver's: see
+    /// `SqpSettings::max_time_s`; a solve stopped by it is a row with status
+    /// `time_limit`).
     #[serde(default = "default_transition_max_time_s")]
     pub transition_max_time_s: f64,
     /// The transitions (default: the paper's; see [`TransitionCase`]).

@@ -41,7 +41,14 @@ pub struct SqpSettings {
     pub tol_acceptable: f64,
     /// Iteration limit (default 300).
     pub max_iter: usize,
-    /// Wall-time limit, s (default 60).
+    /// Wall-time limit, s (default 600): a safety net for a solve that does not end,
+    /// not a budget. The iteration limit ends every paper case first (the longest,
+    /// the slats flat inbound at 80 nodes, takes its 300 iterations in ~22 s of one
+    /// core), but a solve shares the cores with the other starts and cases that run
+    /// beside it (`tailsit reproduce`: up to six solver threads on two cores), so a
+    /// limit near that (60 s until this session) could end a start by the machine's
+    /// load, and the result would then depend on it. A limit that binds is reported
+    /// (`time_limit`, or `acceptable` with the best acceptable point).
     pub max_time_s: f64,
     /// Hessian approximation (default: element Hessians where the NLP provides element
     /// Lagrangians, exact when it also gives them, partitioned BFGS otherwise).
@@ -170,7 +177,7 @@ impl Default for SqpSettings {
             tol_constraint: 1e-6,
             tol_acceptable: 1e-4,
             max_iter: 300,
-            max_time_s: 60.0,
+            max_time_s: 600.0,
             hessian: HessianKind::ExactElements,
             hessian_refresh: 3,
             trust_radius: 1.0,
