@@ -103,6 +103,18 @@ pub struct SqpSettings {
 pub enum Convexify {
     /// `|lambda|`: a negative curvature keeps its size as the step's curvature along
     /// that direction (the default; see the measurements at the convexification).
+    ///
+    /// Rule for a scaled mirror, written before the paper cases were run with it (the
+    /// slats flat inbound's descent phase, seen before: full steps led by the elevator
+    /// rates, 2..5 scaled units, each gaining ~0.4 of objective; `Clip` took that case
+    /// in 224 iterations against 300): negative eigenvalues become `beta |lambda|`
+    /// (floored as now), `beta` from {0.1, 0.3} replacing Mirror's 1 if, over the five
+    /// paper cases each the best of the three starts of [`crate::solve::START_FACTORS`],
+    /// (a) no reported objective at 24 or at 80 nodes is higher than Mirror's by more
+    /// than 1e-4 relative, and (b) the summed wall time at 80 nodes (two cores, the
+    /// starts in parallel, alternated with Mirror's runs) is at most 0.9 times Mirror's,
+    /// or at least one objective is lower by more than 1e-3 relative with the summed
+    /// wall at most 1.25 times; of two that pass, the faster.
     #[default]
     Mirror,
     /// `max(lambda, floor)`: negative curvature becomes the floor.
