@@ -115,6 +115,14 @@ pub enum Convexify {
     /// starts in parallel, alternated with Mirror's runs) is at most 0.9 times Mirror's,
     /// or at least one objective is lower by more than 1e-3 relative with the summed
     /// wall at most 1.25 times; of two that pass, the faster.
+    ///
+    /// Measured (`examples/transition.rs`, the negative eigenvalues scaled in a local
+    /// build; two cores): at 24 nodes Mirror / 0.3 / 0.1 reach 1.47199 for all, 2.44958
+    /// for all, 62.09330 for all, slats flat 34.49484 / **45.85722** / **45.85722** and
+    /// flaps and slats 5.59451 / 5.34356 / 5.34356; at 80 nodes Mirror / 0.3 the same
+    /// objectives (1.40174, 2.42290, 39.62209, 27.65859, 10.46354) in 80.3 / 65.9 s
+    /// summed wall (0.82 x; the slats flat inbound 29.1 / 22.4 s). Both fail (a) on the
+    /// 24-node slats flat inbound: **not adopted**, Mirror kept.
     #[default]
     Mirror,
     /// `max(lambda, floor)`: negative curvature becomes the floor.
