@@ -87,6 +87,11 @@ fn benches(c: &mut Criterion) {
     c.bench_function("derivative_hessians_stage_metamodel", |b| {
         b.iter(|| black_box(meta.derivative_dual2(black_box(&xc), black_box(&uc))))
     });
+    // the state derivative alone (the transition's shooting intervals): five of the
+    // diagnostics' 24 lifts
+    c.bench_function("state_derivative_hessians_stage_metamodel", |b| {
+        b.iter(|| black_box(meta.state_derivative_dual2(black_box(&xc), black_box(&uc))))
+    });
     let hover = State::new(0.0, 0.0, 1.37, 0.0, 0.0, 0.0, 534.0);
     let sched = ControlSchedule::constant(Control::new(0.0277, 5.877));
     // the network, and the network tabulated (`--propeller table`, the cheaper surrogate)

@@ -25,7 +25,11 @@ impl Vehicle {
         (self.eom(x, &d), d)
     }
 
-    /// Equations (1)-(7) given the forces and moments of the build-up.
+    /// Equations (1)-(7) given the forces and moments of the build-up. It reads five
+    /// diagnostics only (the forces, the pitching moment and the two torques): the
+    /// state-derivative-only duals (`eom_inputs`) carry exactly those, and the test
+    /// `state_derivative_alone_equals_the_full_evaluation_bit_for_bit` fails if it
+    /// reads another.
     fn eom<T: Real>(&self, x: &[T; 7], d: &Diagnostics<T>) -> [T; 7] {
         let s = &self.spec;
         let (m, g) = (s.mass.mass_kg, s.environment.g_m_s2);
@@ -50,28 +54,40 @@ impl Vehicle {
         x: &[Dual1; 7],
         u: &[Dual1; 2],
     ) -> ([Dual1; 7], Diagnostics<Dual1>) {
+        let (d6, lift) = self.build_up_six(x, u);
+        let d = d6.map(|f| lift.first(f));
+        (self.eom(x, &d), d)
+    }
+
+    /// The force build-up in six-direction first-order duals at the real parts of `x`,
+    /// `u`, and the chain rule that carries a result to the caller's directions.
+    fn build_up_six(
+        &self,
+        x: &[Dual1; 7],
+        u: &[Dual1; 2],
+    ) -> (Diagnostics<num_dual::DualSVec64<6>>, Lift1) {
         use tailsit_aero::real::gradient;
         type D6 = num_dual::DualSVec64<6>;
-        const N: usize = crate::model::NDIR;
         let z = build_up_inputs(x, u);
         let (x6, u6) = six_direction_inputs(x, u, |v, k| D6::from_re(v).derivative(k));
         let d6 = self.forces_generic(&x6, &u6);
-        let mut gz = nalgebra::SMatrix::<f64, N, 6>::zeros();
+        let mut gz = nalgebra::SMatrix::<f64, { crate::model::NDIR }, 6>::zeros();
         for (j, v) in z.iter().enumerate() {
             gz.set_column(j, &gradient(v));
         }
-        let lift = |f: &D6| -> Dual1 {
-            if f.eps.0.is_none() {
-                return Dual1::from_re(f.re);
-            }
-            let v = gz * gradient(f);
-            Dual1::new(
-                f.re,
-                num_dual::Derivative::some(num_dual_na::SVector::from_column_slice(v.as_slice())),
-            )
-        };
-        let d = d6.map(lift);
-        (self.eom(x, &d), d)
+        (d6, Lift1 { gz })
+    }
+
+    /// The state derivative alone of [`Vehicle::derivative_dual_lifted`], bit for bit
+    /// (the diagnostics the equations of motion do not read are not carried to the
+    /// caller's directions).
+    pub(crate) fn state_derivative_dual_lifted(
+        &self,
+        x: &[Dual1; 7],
+        u: &[Dual1; 2],
+    ) -> [Dual1; 7] {
+        let (d6, lift) = self.build_up_six(x, u);
+        self.eom(x, &eom_inputs(&d6, |f| lift.first(f)))
     }
 
     /// [`Vehicle::derivative_generic`] in [`Dual2`], by the chain rule through the
@@ -92,7 +108,18 @@ impl Vehicle {
         x: &[Dual2; 7],
         u: &[Dual2; 2],
     ) -> ([Dual2; 7], Diagnostics<Dual2>) {
-        use tailsit_aero::real::gradient_hessian;
+        let (d6, lift) = self.build_up_six2(x, u);
+        let d = d6.map(|f| lift.second(f));
+        (self.eom(x, &d), d)
+    }
+
+    /// The force build-up in six-direction second-order duals at the real parts of
+    /// `x`, `u`, and the chain rule that carries a result to the caller's directions.
+    fn build_up_six2(
+        &self,
+        x: &[Dual2; 7],
+        u: &[Dual2; 2],
+    ) -> (Diagnostics<num_dual::Dual2SVec64<6>>, Lift2) {
         type D6 = num_dual::Dual2SVec64<6>;
         const N: usize = crate::model::NDIR;
         let z = build_up_inputs(x, u);
@@ -112,29 +139,82 @@ impl Vehicle {
                 hz[j] = Some(nalgebra::SMatrix::from_column_slice(m.as_slice()));
             }
         }
-        let lift = |f: &D6| -> Dual2 {
-            if f.v1.0.is_none() && f.v2.0.is_none() {
-                return Dual2::from_re(f.re);
-            }
-            let (g, h) = gradient_hessian(f);
-            let v1 = gz * g;
-            let gh = gz * h;
-            let mut v2 = gh * gz.transpose();
-            for (j, hj) in hz.iter().enumerate() {
-                if let Some(hj) = hj {
-                    if g[j] != 0.0 {
-                        v2 += hj * g[j];
-                    }
+        (d6, Lift2 { gz, hz })
+    }
+
+    /// The state derivative alone of [`Vehicle::derivative_dual2_lifted`], bit for bit
+    /// (the diagnostics the equations of motion do not read are not carried to the
+    /// caller's directions: 5 of the 24 lifts).
+    pub(crate) fn state_derivative_dual2_lifted(
+        &self,
+        x: &[Dual2; 7],
+        u: &[Dual2; 2],
+    ) -> [Dual2; 7] {
+        let (d6, lift) = self.build_up_six2(x, u);
+        self.eom(x, &eom_inputs(&d6, |f| lift.second(f)))
+    }
+}
+
+/// The diagnostics [`Vehicle::eom`] reads, carried by `lift`; every other field zero
+/// (they are not returned: only the state derivative is).
+fn eom_inputs<D: Real, T: Real>(d: &Diagnostics<D>, lift: impl Fn(&D) -> T) -> Diagnostics<T> {
+    let mut e = Diagnostics::zeroed();
+    e.x_force_n = lift(&d.x_force_n);
+    e.z_force_n = lift(&d.z_force_n);
+    e.pitch_moment_nm = lift(&d.pitch_moment_nm);
+    e.motor_torque_nm = lift(&d.motor_torque_nm);
+    e.prop_torque_nm = lift(&d.prop_torque_nm);
+    e
+}
+
+/// The first-order chain rule from the build-up's six inputs to the caller's
+/// directions: `grad f = G g`.
+struct Lift1 {
+    gz: nalgebra::SMatrix<f64, { crate::model::NDIR }, 6>,
+}
+
+impl Lift1 {
+    fn first(&self, f: &num_dual::DualSVec64<6>) -> Dual1 {
+        use tailsit_aero::real::gradient;
+        if f.eps.0.is_none() {
+            return Dual1::from_re(f.re);
+        }
+        let v = self.gz * gradient(f);
+        Dual1::new(
+            f.re,
+            num_dual::Derivative::some(num_dual_na::SVector::from_column_slice(v.as_slice())),
+        )
+    }
+}
+
+/// The second-order chain rule: `grad f = G g`, `hess f = G H G' + sum_j g_j hess z_j`.
+struct Lift2 {
+    gz: nalgebra::SMatrix<f64, { crate::model::NDIR }, 6>,
+    hz: [Option<nalgebra::SMatrix<f64, { crate::model::NDIR }, { crate::model::NDIR }>>; 6],
+}
+
+impl Lift2 {
+    fn second(&self, f: &num_dual::Dual2SVec64<6>) -> Dual2 {
+        use tailsit_aero::real::gradient_hessian;
+        if f.v1.0.is_none() && f.v2.0.is_none() {
+            return Dual2::from_re(f.re);
+        }
+        let (g, h) = gradient_hessian(f);
+        let v1 = self.gz * g;
+        let gh = self.gz * h;
+        let mut v2 = gh * self.gz.transpose();
+        for (j, hj) in self.hz.iter().enumerate() {
+            if let Some(hj) = hj {
+                if g[j] != 0.0 {
+                    v2 += hj * g[j];
                 }
             }
-            Dual2::new(
-                f.re,
-                num_dual::Derivative::some(num_dual_na::SMatrix::from_column_slice(v1.as_slice())),
-                num_dual::Derivative::some(num_dual_na::SMatrix::from_column_slice(v2.as_slice())),
-            )
-        };
-        let d = d6.map(lift);
-        (self.eom(x, &d), d)
+        }
+        Dual2::new(
+            f.re,
+            num_dual::Derivative::some(num_dual_na::SMatrix::from_column_slice(v1.as_slice())),
+            num_dual::Derivative::some(num_dual_na::SMatrix::from_column_slice(v2.as_slice())),
+        )
     }
 }
 
@@ -180,6 +260,14 @@ impl Dynamics for Vehicle {
 
     fn derivative_dual2(&self, x: &[Dual2; 7], u: &[Dual2; 2]) -> ([Dual2; 7], Diagnostics<Dual2>) {
         self.derivative_dual2_lifted(x, u)
+    }
+
+    fn state_derivative_dual(&self, x: &[Dual1; 7], u: &[Dual1; 2]) -> [Dual1; 7] {
+        self.state_derivative_dual_lifted(x, u)
+    }
+
+    fn state_derivative_dual2(&self, x: &[Dual2; 7], u: &[Dual2; 2]) -> [Dual2; 7] {
+        self.state_derivative_dual2_lifted(x, u)
     }
 
     fn limits(&self) -> FlightLimits {

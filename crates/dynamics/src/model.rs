@@ -165,6 +165,12 @@ pub trait ModelScalar: Real {
         x: &[Self; 7],
         u: &[Self; 2],
     ) -> ([Self; 7], Diagnostics<Self>);
+    /// The state derivative alone, bit for bit that of [`ModelScalar::evaluate`] (for
+    /// callers that do not read the diagnostics: a model may then skip carrying their
+    /// derivatives).
+    fn state_derivative(model: &dyn Dynamics, x: &[Self; 7], u: &[Self; 2]) -> [Self; 7] {
+        Self::evaluate(model, x, u).0
+    }
 }
 
 impl ModelScalar for f64 {
@@ -176,7 +182,7 @@ impl ModelScalar for f64 {
 
 /// The dual scalars, each through its own [`Dynamics`] method.
 macro_rules! model_scalar {
-    ($($t:ty => $method:ident),*) => {$(
+    ($($t:ty => $method:ident, $state_method:ident),*) => {$(
         impl ModelScalar for $t {
             fn evaluate(
                 model: &dyn Dynamics,
@@ -185,11 +191,27 @@ macro_rules! model_scalar {
             ) -> ([Self; 7], Diagnostics<Self>) {
                 model.$method(x, u)
             }
+            fn state_derivative(model: &dyn Dynamics, x: &[Self; 7], u: &[Self; 2]) -> [Self; 7] {
+                model.$state_method(x, u)
+            }
         }
     )*};
 }
 
-model_scalar!(Dual1 => derivative_dual, Dual4 => derivative_dual4, Dual2 => derivative_dual2);
+model_scalar!(
+    Dual1 => derivative_dual, state_derivative_dual,
+    Dual2 => derivative_dual2, state_derivative_dual2
+);
+
+impl ModelScalar for Dual4 {
+    fn evaluate(
+        model: &dyn Dynamics,
+        x: &[Self; 7],
+        u: &[Self; 2],
+    ) -> ([Self; 7], Diagnostics<Self>) {
+        model.derivative_dual4(x, u)
+    }
+}
 
 /// Exact first derivatives of the model at one state and control.
 #[derive(Debug, Clone, PartialEq)]
@@ -225,6 +247,16 @@ pub trait Dynamics: Send + Sync + std::fmt::Debug {
     /// [`Dynamics::derivative`] in second-order dual numbers (gradients and Hessians
     /// with respect to up to [`NDIR`] parameters of the caller).
     fn derivative_dual2(&self, x: &[Dual2; 7], u: &[Dual2; 2]) -> ([Dual2; 7], Diagnostics<Dual2>);
+    /// The state derivative of [`Dynamics::derivative_dual`] alone, bit for bit (a model
+    /// may skip carrying the diagnostics' derivatives; the shooting intervals of the
+    /// transition read none).
+    fn state_derivative_dual(&self, x: &[Dual1; 7], u: &[Dual1; 2]) -> [Dual1; 7] {
+        self.derivative_dual(x, u).0
+    }
+    /// The state derivative of [`Dynamics::derivative_dual2`] alone, bit for bit.
+    fn state_derivative_dual2(&self, x: &[Dual2; 7], u: &[Dual2; 2]) -> [Dual2; 7] {
+        self.derivative_dual2(x, u).0
+    }
     /// Exact `A = d xdot/dx`, `B = d xdot/du` and the diagnostics' gradients.
     fn jacobians(&self, x: &State, u: &Control) -> Jacobians {
         let xs: [Dual1; 7] = std::array::from_fn(|i| Dual1::from_re(x.0[i]).derivative(i));

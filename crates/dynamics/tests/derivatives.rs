@@ -482,3 +482,57 @@ fn lifted_derivatives_equal_direct_ones() {
         println!("{label}: lifted against direct first- and second-order duals, worst {worst:.1e}");
     }
 }
+
+/// The state-derivative-only duals (`Dynamics::state_derivative_dual`,
+/// `state_derivative_dual2`, which carry only the diagnostics the equations of motion
+/// read to the caller's directions) give the full evaluation's state derivative bit
+/// for bit: values, gradients and Hessians, at every case (hover, stall, reverse flow,
+/// windmilling, the metamodel's edges), with inputs that carry Hessians of their own (as
+/// at RK4's later stages), for the network and the direct BEMT.
+#[test]
+fn state_derivative_alone_equals_the_full_evaluation_bit_for_bit() {
+    for v in [
+        Vehicle::reference(HldConfig::FlapsSlats).unwrap(),
+        Vehicle::reference(HldConfig::None)
+            .unwrap()
+            .with_propeller_model(PropellerModelKind::Bemt)
+            .unwrap(),
+    ] {
+        for (k, (name, x, u)) in cases().into_iter().enumerate() {
+            let z: [f64; 9] = std::array::from_fn(|i| if i < 7 { x[i] } else { u[i - 7] });
+            let (xs, us) = curved_inputs(&z, 11 + k as u64);
+            let alone = v.state_derivative_dual2(&xs, &us);
+            let (full, _) = v.derivative_dual2(&xs, &us);
+            for i in 0..7 {
+                let ((ga, ha), (gb, hb)) =
+                    (gradient_hessian(&alone[i]), gradient_hessian(&full[i]));
+                assert_eq!(alone[i].val(), full[i].val(), "{name}: value {i}");
+                assert_eq!(ga, gb, "{name}: gradient {i}");
+                assert_eq!(ha, hb, "{name}: Hessian {i}");
+            }
+            let to1 = |d: &Dual2| {
+                let (g, _) = gradient_hessian(d);
+                let mut o = Dual1::from_re(d.val());
+                for k in 0..12 {
+                    o += Dual1::from_re(0.0).derivative(k) * g[k];
+                }
+                o
+            };
+            let (x1, u1): ([Dual1; 7], [Dual1; 2]) = (xs.map(|d| to1(&d)), us.map(|d| to1(&d)));
+            let alone1 = v.state_derivative_dual(&x1, &u1);
+            let (full1, _) = v.derivative_dual(&x1, &u1);
+            for i in 0..7 {
+                assert_eq!(
+                    alone1[i].val(),
+                    full1[i].val(),
+                    "{name}: first-order value {i}"
+                );
+                assert_eq!(
+                    tailsit_aero::real::gradient(&alone1[i]),
+                    tailsit_aero::real::gradient(&full1[i]),
+                    "{name}: first-order gradient {i}"
+                );
+            }
+        }
+    }
+}

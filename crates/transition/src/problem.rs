@@ -575,7 +575,7 @@ impl TransitionNlp {
         let model = &*self.vehicle;
         let mut f = |_t: T, v: &[T; NY]| -> [T; NY] {
             let x: [T; 7] = std::array::from_fn(|i| v[i]);
-            let (xd, _) = T::evaluate(model, &x, &[v[7], v[8]]);
+            let xd = T::state_derivative(model, &x, &[v[7], v[8]]);
             std::array::from_fn(|i| if i < 7 { xd[i] } else { r[i - 7] })
         };
         let mut v = *y;
@@ -622,7 +622,7 @@ impl TransitionNlp {
 
     fn final_eq_generic<T: ModelScalar>(&self, y: &[T; NY]) -> [T; NFINAL] {
         let x: [T; 7] = std::array::from_fn(|i| y[i]);
-        let e = T::evaluate(&*self.vehicle, &x, &[y[7], y[8]]).0; // U', W', Q', omega' = e[0, 1, 3, 6]
+        let e = T::state_derivative(&*self.vehicle, &x, &[y[7], y[8]]); // U', W', Q', omega' = e[0, 1, 3, 6]
         let (a, b) = match self.settings.direction {
             Direction::Outbound => (
                 (x[0].hypot_r(x[1]) - self.settings.speed_m_s) / 10.0,
