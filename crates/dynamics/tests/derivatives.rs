@@ -403,6 +403,17 @@ fn curved_inputs(z: &[f64; 9], s: u64) -> ([Dual2; 7], [Dual2; 2]) {
     (x, u)
 }
 
+/// A second-order dual's value and gradient as a first-order dual (the same inputs'
+/// gradients, for the first-order paths).
+fn first_order(d: &Dual2) -> Dual1 {
+    let (g, _) = gradient_hessian(d);
+    let mut o = Dual1::from_re(d.val());
+    for k in 0..12 {
+        o += Dual1::from_re(0.0).derivative(k) * g[k];
+    }
+    o
+}
+
 #[test]
 fn lifted_derivatives_equal_direct_ones() {
     // `derivative_dual` and `derivative_dual2` evaluate the force build-up in six directions and carries it
@@ -426,15 +437,8 @@ fn lifted_derivatives_equal_direct_ones() {
             let z: [f64; 9] = std::array::from_fn(|i| if i < 7 { x[i] } else { u[i - 7] });
             let (xs, us) = curved_inputs(&z, 7 + k as u64);
             // first order: the same inputs' gradients in first-order duals
-            let to1 = |d: &Dual2| {
-                let (g, _) = gradient_hessian(d);
-                let mut o = Dual1::from_re(d.val());
-                for k in 0..12 {
-                    o += Dual1::from_re(0.0).derivative(k) * g[k];
-                }
-                o
-            };
-            let (x1, u1): ([Dual1; 7], [Dual1; 2]) = (xs.map(|d| to1(&d)), us.map(|d| to1(&d)));
+            let (x1, u1): ([Dual1; 7], [Dual1; 2]) =
+                (xs.map(|d| first_order(&d)), us.map(|d| first_order(&d)));
             let (f1l, d1l) = v.derivative_dual(&x1, &u1);
             let (f1d, d1d) = v.derivative_generic::<Dual1>(&x1, &u1);
             let mut pairs1: Vec<(Dual1, Dual1)> = f1l.iter().copied().zip(f1d).collect();
@@ -510,15 +514,8 @@ fn state_derivative_alone_equals_the_full_evaluation_bit_for_bit() {
                 assert_eq!(ga, gb, "{name}: gradient {i}");
                 assert_eq!(ha, hb, "{name}: Hessian {i}");
             }
-            let to1 = |d: &Dual2| {
-                let (g, _) = gradient_hessian(d);
-                let mut o = Dual1::from_re(d.val());
-                for k in 0..12 {
-                    o += Dual1::from_re(0.0).derivative(k) * g[k];
-                }
-                o
-            };
-            let (x1, u1): ([Dual1; 7], [Dual1; 2]) = (xs.map(|d| to1(&d)), us.map(|d| to1(&d)));
+            let (x1, u1): ([Dual1; 7], [Dual1; 2]) =
+                (xs.map(|d| first_order(&d)), us.map(|d| first_order(&d)));
             let alone1 = v.state_derivative_dual(&x1, &u1);
             let (full1, _) = v.derivative_dual(&x1, &u1);
             for i in 0..7 {
