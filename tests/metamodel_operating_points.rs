@@ -6,6 +6,19 @@
 //! the tabulated BEMT (`bemt_table`), which meets the target; and both for the
 //! validated model set, against its own direct BEMT (the rule in
 //! `tailsit_dynamics::spec::ModelSet`'s docs chooses its surrogate by this).
+//!
+//! **Rule for the network's training settings** (written before the scan it judges;
+//! session 16). The network's cost is its centre count, so candidates keep 120 centres:
+//! spread in {0.3, 0.4, 0.5, 0.6} x the weight solve's singular-value cutoff `rcond` in
+//! {1e-6 (today), 1e-9} x training samples in {900 (today), 1800}. (a) Selection: the
+//! smallest largest thrust error at the feasible trims of the 1 m/s x 5 deg grid of the
+//! four configurations (this test's measure). (b) Confirmation, on points the selection
+//! did not see: the grid offset by half a step (airspeed 0.5..19.5 m/s, flight path
+//! -87.5..87.5 deg) must also have its largest thrust error <= 1 %, the largest torque
+//! error at the trims must not exceed today's (3.7 % of the largest torque), and the
+//! smoothness regression (`issue_metamodel_noise.rs`) and the derivative tests must pass.
+//! (c) A candidate within 0.05 % of the best in (a) that changes fewer settings wins. If
+//! the selected candidate fails (b), today's settings stay and the measurement is reported.
 use tailsit::aero::HldConfig;
 use tailsit::dynamics::spec::{ModelSet, PropellerModelKind};
 use tailsit::dynamics::Vehicle;
