@@ -19,6 +19,18 @@
 //! smoothness regression (`issue_metamodel_noise.rs`) and the derivative tests must pass.
 //! (c) A candidate within 0.05 % of the best in (a) that changes fewer settings wins. If
 //! the selected candidate fails (b), today's settings stay and the measurement is reported.
+//! Measured: best by (a) spread 0.4 / rcond 1e-9 / 900 samples, 1.12 % (today 1.91 %;
+//! the sixteen candidates 1.12..2.10 %); on the offset grid 1.08 % (today 1.74 %): fails
+//! (b), **today's settings stay**.
+//!
+//! **Second rule: a polynomial tail** (written after the tail candidates' (a) figures were
+//! seen, before any of their (b) figures: (b) is the held-out part). The network fitted
+//! with a linear or quadratic polynomial in the unit-cube inputs beside its bias (the
+//! centres chosen for what the polynomial leaves; 3 or 9 more terms per output, no more
+//! Gaussians). Candidates: tail degree {1, 2} x spread {0.3, 0.4, 0.5} at rcond 1e-9, and
+//! {1, 2} at spread 0.5 / rcond 1e-6, all at 120 centres and 900 samples. (a), (b) and (c)
+//! as above; in addition (d) the thrust error's largest value over 2 000 random points of
+//! the training box (seed 7) must not exceed today's network's.
 use tailsit::aero::HldConfig;
 use tailsit::dynamics::spec::{ModelSet, PropellerModelKind};
 use tailsit::dynamics::Vehicle;
