@@ -47,6 +47,10 @@ def run_and_interrupt(code, after_s):
     prog = textwrap.dedent(
         f"""
         import os, signal, threading, time, tailsit
+        # Python's own Ctrl-C handler, whatever the parent left: a shell that starts a job
+        # in the background (no job control) starts it with SIGINT ignored, and Python
+        # then installs no handler at all
+        signal.signal(signal.SIGINT, signal.default_int_handler)
         v = tailsit.Vehicle.reference("slats")
         threading.Timer({after_s}, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
         t0 = time.perf_counter()
