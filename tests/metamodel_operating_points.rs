@@ -1,14 +1,14 @@
 //! The propeller metamodel against the direct BEMT where the vehicle flies: at every
 //! feasible trim of a 1 m/s x 5 deg grid of the four configurations (each
 //! propeller's operating point: shaft speed, axial and in-plane inflow), the thrust
-//! error as a fraction of the largest thrust met there (issue 16's target: <= 1 %;
-//! the worst point sits near the training box's lower shaft-speed edge). The same for
-//! the tabulated BEMT (`bemt_table`), which meets the target; and both for the
+//! error as a fraction of the largest thrust met there (issue 16's target: <= 1 %). The
+//! same for the tabulated BEMT (`bemt_table`); both meet the target; and both for the
 //! validated model set, against its own direct BEMT (the rule in
 //! `tailsit_dynamics::spec::ModelSet`'s docs chooses its surrogate by this).
 //!
 //! **Rule for the network's training settings** (written before the scan it judges;
-//! session 16). The network's cost is its centre count, so candidates keep 120 centres:
+//! session 16; each candidate measured by `cargo run --release -p tailsit-trim --example
+//! metamodel_rule`). The network's cost is its centre count, so candidates keep 120 centres:
 //! spread in {0.3, 0.4, 0.5, 0.6} x the weight solve's singular-value cutoff `rcond` in
 //! {1e-6 (today), 1e-9} x training samples in {900 (today), 1800}. (a) Selection: the
 //! smallest largest thrust error at the feasible trims of the 1 m/s x 5 deg grid of the
@@ -31,6 +31,10 @@
 //! {1, 2} at spread 0.5 / rcond 1e-6, all at 120 centres and 900 samples. (a), (b) and (c)
 //! as above; in addition (d) the thrust error's largest value over 2 000 random points of
 //! the training box (seed 7) must not exceed today's network's.
+//! Measured: best by (a) tail degree 2, spread 0.3, rcond 1e-9: 0.95 % (the eight
+//! candidates 0.95..2.46 %); (b) offset grid 0.997 %, torque 2.07 % at the trims (1.91 %
+//! offset), the smoothness and derivative tests pass; (d) 1.85 % against today's 1.92 %:
+//! **adopted** (the defaults of `MetamodelSettings`).
 use tailsit::aero::HldConfig;
 use tailsit::dynamics::spec::{ModelSet, PropellerModelKind};
 use tailsit::dynamics::Vehicle;
@@ -132,11 +136,14 @@ fn print(label: &str, e: &Errors) {
 fn metamodel_thrust_error_at_the_feasible_trims() {
     let e = errors(None);
     print("vehicle file's models", &e);
-    // pinned as measured (max 2.10 %, rms 0.55 % with the paper's 120-centre network),
-    // so that a change shows; the target is printed, not met. Measured alternatives:
-    // 200 centres 1.47 / 0.40 %, 300 centres on 3000 samples (spread 0.35) 1.15 / 0.18 %
-    // at 12 s of training; a box widened to 150 rad/s is worse (2.77 / 0.98 %)
-    assert!(e.net_max_n <= 0.025 * e.thrust_max_n && e.net_rms_n <= 0.007 * e.thrust_max_n);
+    // issue 16's target, met since the network's polynomial tail (second rule above):
+    // measured max 0.95 %, rms 0.39 % at 1 721 points (before: 1.91 / 0.54 %; earlier
+    // alternatives, without the tail: 200 centres 1.47 / 0.40 %, 300 centres on 3000
+    // samples 1.15 / 0.18 %, a box widened to 150 rad/s 2.77 / 0.98 %)
+    assert!(
+        e.net_max_n <= 0.01 * e.thrust_max_n && e.net_rms_n <= 0.005 * e.thrust_max_n,
+        "the network misses issue 16's 1 % target at the trims"
+    );
     assert!(
         e.table_max_n <= 0.01 * e.thrust_max_n && e.table_torque_max_nm <= 0.01 * e.torque_max_nm,
         "the tabulated BEMT misses issue 16's 1 % target"
@@ -147,7 +154,9 @@ fn metamodel_thrust_error_at_the_feasible_trims() {
 fn validated_set_surrogates_at_its_feasible_trims() {
     // the rule in ModelSet's docs, stated before this was first measured: the validated
     // set takes the surrogate that meets the 1 % target (the network if both do).
-    // Measured: network 1.74 % (rms 0.90 %), tabulated BEMT 0.41 % at 1 429 points
+    // Measured: network 1.74 % (rms 0.90 %), tabulated BEMT 0.41 % at 1 429 points; with
+    // the network's polynomial tail, network 1.17 % (rms 0.34 %), tabulated BEMT 0.22 % at
+    // 1 447 points: the same choice
     let e = errors(Some(ModelSet::Validated));
     print("validated set", &e);
     let (net_ok, table_ok) = (

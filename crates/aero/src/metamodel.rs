@@ -8,6 +8,16 @@
 //! is odd in `W_p`); `H` is rebuilt as `W_p (H/W_p)`. Outside the training box the
 //! network is evaluated at the nearest box point and [`PropellerMetamodel::in_range`]
 //! says so, so that callers can flag the point as out of the model's range.
+//!
+//! **Training** (the paper's method: orthogonal least squares on a Latin hypercube).
+//! One set of 120 Gaussian centres serves the four outputs, fitted beside a quadratic
+//! polynomial in the unit-cube inputs (`tail_degree`; the centres are chosen for what the
+//! polynomial leaves), spread 0.3, singular values below 1e-9 of the largest dropped in
+//! the weight solve. These were chosen by the rules in
+//! `tests/metamodel_operating_points.rs` (written before the figures they judge): the
+//! largest thrust error at the vehicle's feasible trims fell from 1.91 % of the largest
+//! thrust (spread 0.5, rcond 1e-6, a constant) to 0.95 %, and 0.997 % on a grid the
+//! choice did not see (issue 16's target 1 %), at the same number of Gaussians.
 use crate::propeller::{Propeller, PropellerOutput};
 use crate::rbf::{latin_hypercube, RbfNetwork, RbfSettings};
 use crate::real::Real;
@@ -28,15 +38,18 @@ pub struct MetamodelSettings {
     pub samples: usize,
     /// Seed of the Latin hypercube (default 20140601).
     pub seed: u64,
-    /// Gaussian spread in unit-cube units (default 0.5).
+    /// Gaussian spread in unit-cube units (default 0.3).
     pub spread: f64,
     /// Largest number of centres (default 120).
     pub max_centres: usize,
     /// Air density used for training, kg/m^3 (default 1.225).
     pub rho_kg_m3: f64,
-    /// Relative singular-value cutoff of the weight solve (default 1e-6: keeps the weights
-    /// small, so that round-off does not make the model noisy for finite differences).
+    /// Relative singular-value cutoff of the weight solve (default 1e-9; a cutoff keeps
+    /// the weights small, so that round-off does not make the model noisy).
     pub rcond: f64,
+    /// Degree of the polynomial fitted beside the Gaussians in the unit-cube inputs
+    /// (0: a constant, 1: linear, 2: quadratic; default 2).
+    pub tail_degree: usize,
 }
 
 impl Default for MetamodelSettings {
@@ -47,10 +60,11 @@ impl Default for MetamodelSettings {
             w_p_max_m_s: 22.0,
             samples: 900,
             seed: 20140601,
-            spread: 0.5,
+            spread: 0.3,
             max_centres: 120,
             rho_kg_m3: 1.225,
-            rcond: 1e-6,
+            rcond: 1e-9,
+            tail_degree: 2,
         }
     }
 }
@@ -204,6 +218,7 @@ impl PropellerMetamodel {
             max_centres: s.max_centres,
             goal: 1e-9,
             rcond: s.rcond,
+            tail_degree: s.tail_degree,
         };
         m.net = RbfNetwork::train(&x, &y, &rs)?;
         m.scale = scale;

@@ -22,12 +22,12 @@
 //! error: the model is trained and used as before.
 use crate::metamodel::{MetamodelSettings, PropellerMetamodel};
 use crate::propeller::Propeller;
-use crate::rbf::RbfNetwork;
+use crate::rbf::{monomials, RbfNetwork};
 use crate::AeroError;
 use sha2::{Digest, Sha256};
 use std::path::{Path, PathBuf};
 
-const MAGIC: &[u8; 8] = b"TSITMM01";
+const MAGIC: &[u8; 8] = b"TSITMM02";
 const TRAINING_SOURCES: [&str; 3] = [
     include_str!("rbf.rs"),
     include_str!("metamodel.rs"),
@@ -102,6 +102,7 @@ impl MetamodelCache {
         h.update((s.samples as u64).to_le_bytes());
         h.update(s.seed.to_le_bytes());
         h.update((s.max_centres as u64).to_le_bytes());
+        h.update((s.tail_degree as u64).to_le_bytes());
         h.finalize().into()
     }
 
@@ -145,13 +146,16 @@ impl MetamodelCache {
 
 fn encode(m: &PropellerMetamodel, key: &[u8; 32]) -> Vec<u8> {
     let (centres, weights, bias, b2) = m.net.parts();
-    let mut out = Vec::with_capacity(64 + 8 * (7 * centres.len() + 9) + 32);
+    let (degree, poly) = m.net.tail();
+    let mut out = Vec::with_capacity(72 + 8 * (7 * centres.len() + 4 * poly.len() + 9) + 32);
     out.extend_from_slice(MAGIC);
     out.extend_from_slice(key);
     out.extend_from_slice(&(centres.len() as u64).to_le_bytes());
+    out.extend_from_slice(&(degree as u64).to_le_bytes());
     let mut put = |v: f64| out.extend_from_slice(&v.to_le_bytes());
     centres.iter().flatten().for_each(|v| put(*v));
     weights.iter().flatten().for_each(|v| put(*v));
+    poly.iter().flatten().for_each(|v| put(*v));
     bias.iter().for_each(|v| put(*v));
     put(b2);
     m.scale.iter().for_each(|v| put(*v));
@@ -165,7 +169,7 @@ fn decode(
     key: &[u8; 32],
     s: &MetamodelSettings,
 ) -> Result<PropellerMetamodel, String> {
-    let head = MAGIC.len() + 32 + 8;
+    let head = MAGIC.len() + 32 + 16;
     if bytes.len() < head + 32 || &bytes[..8] != MAGIC {
         return Err("not a tailsit metamodel file (or an older format)".into());
     }
@@ -177,7 +181,13 @@ fn decode(
         return Err("stale: trained for another propeller or settings".into());
     }
     let m = u64::from_le_bytes(body[40..48].try_into().map_err(|_| "short header")?) as usize;
-    let n_f64 = 7 * m + 4 + 1 + 4;
+    let degree = u64::from_le_bytes(body[48..56].try_into().map_err(|_| "short header")?);
+    if degree > 2 {
+        return Err(format!("polynomial tail of degree {degree} (at most 2)"));
+    }
+    let degree = degree as usize;
+    let nt = monomials(3, degree).len();
+    let n_f64 = 7 * m + 4 * nt + 4 + 1 + 4;
     if m > 100_000 || body.len() != head + 8 * n_f64 {
         return Err(format!("length {} does not fit {m} centres", bytes.len()));
     }
@@ -188,12 +198,22 @@ fn decode(
     let centres = (0..m).map(|i| [vals[3 * i], vals[3 * i + 1], vals[3 * i + 2]]);
     let w0 = 3 * m;
     let weights = (0..m).map(|i| std::array::from_fn(|k| vals[w0 + 4 * i + k]));
-    let b0 = 7 * m;
+    let p0 = 7 * m;
+    let poly = (0..nt)
+        .map(|i| std::array::from_fn(|k| vals[p0 + 4 * i + k]))
+        .collect();
+    let b0 = 7 * m + 4 * nt;
     let bias = std::array::from_fn(|k| vals[b0 + k]);
     let b2 = vals[b0 + 4];
     let scale: [f64; 4] = std::array::from_fn(|k| vals[b0 + 5 + k]);
-    let net = RbfNetwork::from_parts(centres.collect(), weights.collect(), bias, b2)
-        .ok_or("parameters out of range")?;
+    let net = RbfNetwork::from_parts(
+        centres.collect(),
+        weights.collect(),
+        bias,
+        b2,
+        (degree, poly),
+    )
+    .ok_or("parameters out of range")?;
     if !scale.iter().all(|v| v.is_finite() && *v > 0.0) {
         return Err("output scales out of range".into());
     }

@@ -61,10 +61,39 @@ pub struct RbfNetwork<const D: usize, const K: usize> {
     weights: Vec<[f64; K]>,
     bias: [f64; K],
     b2: f64,
+    /// Polynomial tail beyond the bias: coefficients of [`monomials`]`(D, degree)`.
+    poly: Vec<[f64; K]>,
+    /// Degree of the polynomial tail (0: the bias alone).
+    degree: usize,
+    /// The tail's monomials, [`monomials`]`(D, degree)` (kept, so that an evaluation
+    /// does not build the list).
+    terms: Vec<(usize, Option<usize>)>,
     /// The same centres and weights by coordinate and by output (structure of arrays),
     /// padded with zero-weight centres to a multiple of [`LANES`]: the layout the
     /// evaluation loops are written for, so that the compiler vectorises them.
     soa: Soa<D, K>,
+}
+
+/// The monomials of a polynomial tail in `d` inputs beyond the constant, up to
+/// `degree` (at most 2): `(i, None)` is `x_i`, `(i, Some(j))` with `i <= j` is `x_i x_j`.
+pub fn monomials(d: usize, degree: usize) -> Vec<(usize, Option<usize>)> {
+    let mut m = Vec::new();
+    if degree >= 1 {
+        m.extend((0..d).map(|i| (i, None)));
+    }
+    if degree >= 2 {
+        for i in 0..d {
+            m.extend((i..d).map(|j| (i, Some(j))));
+        }
+    }
+    m
+}
+
+fn monomial(x: &[f64], t: (usize, Option<usize>)) -> f64 {
+    match t {
+        (i, None) => x[i],
+        (i, Some(j)) => x[i] * x[j],
+    }
 }
 
 /// Centres per step of the evaluation loops (independent accumulators).
@@ -186,6 +215,9 @@ pub struct RbfSettings {
     pub goal: f64,
     /// Singular values below `rcond * sigma_max` are dropped in the weight solve (default 1e-9).
     pub rcond: f64,
+    /// Degree of the polynomial tail fitted with the centres (0: the bias alone, 1:
+    /// linear, 2: quadratic; default 0).
+    pub tail_degree: usize,
 }
 
 impl Default for RbfSettings {
@@ -195,6 +227,7 @@ impl Default for RbfSettings {
             max_centres: 120,
             goal: 1e-7,
             rcond: 1e-9,
+            tail_degree: 0,
         }
     }
 }
@@ -212,28 +245,61 @@ impl<const D: usize, const K: usize> RbfNetwork<D, K> {
         if !(s.spread > 0.0) {
             return Err(AeroError::param("spread", s.spread, "must be positive"));
         }
+        if s.tail_degree > 2 {
+            return Err(AeroError::param(
+                "tail_degree",
+                s.tail_degree as f64,
+                "need 0, 1 or 2",
+            ));
+        }
         let b2 = (0.832_554_611_157_697_8 / s.spread).powi(2);
         let basis = |a: &[f64; D], c: &[f64; D]| {
             let d2: f64 = (0..D).map(|k| (a[k] - c[k]).powi(2)).sum();
             (-d2 * b2).exp()
         };
-        // centred targets (the bias carries the mean), normalised per output
-        let mean: [f64; K] =
-            std::array::from_fn(|k| y.iter().map(|v| v[k]).sum::<f64>() / n as f64);
-        let yc: Vec<[f64; K]> = y
-            .iter()
-            .map(|v| std::array::from_fn(|k| v[k] - mean[k]))
-            .collect();
+        // the tail's columns (the bias and the monomials at the training points),
+        // orthonormalised: targets and candidate columns are taken orthogonal to them, so
+        // that the centres are chosen for what the tail does not explain
+        let terms = monomials(D, s.tail_degree);
+        let mut q: Vec<Vec<f64>> = Vec::new();
+        for t in std::iter::once(None).chain(terms.iter().copied().map(Some)) {
+            let mut v: Vec<f64> = x
+                .iter()
+                .map(|p| t.map_or(1.0, |t| monomial(p, t)))
+                .collect();
+            for u in &q {
+                let a: f64 = v.iter().zip(u).map(|(a, b)| a * b).sum();
+                v.iter_mut().zip(u).for_each(|(vv, b)| *vv -= a * b);
+            }
+            let nv = v.iter().map(|a| a * a).sum::<f64>().sqrt();
+            if nv > 1e-12 * (n as f64).sqrt() {
+                v.iter_mut().for_each(|a| *a /= nv);
+                q.push(v);
+            }
+        }
+        let project_out = |v: &mut [f64]| {
+            for u in &q {
+                let a: f64 = v.iter().zip(u).map(|(a, b)| a * b).sum();
+                v.iter_mut().zip(u).for_each(|(vv, b)| *vv -= a * b);
+            }
+        };
+        // targets without their tail part, normalised per output
+        let mut yc: Vec<[f64; K]> = y.to_vec();
+        for k in 0..K {
+            let mut col: Vec<f64> = y.iter().map(|v| v[k]).collect();
+            project_out(&mut col);
+            for (i, v) in col.into_iter().enumerate() {
+                yc[i][k] = v;
+            }
+        }
         let energy: [f64; K] =
             std::array::from_fn(|k| yc.iter().map(|v| v[k] * v[k]).sum::<f64>().max(1e-300));
         // candidate columns, orthogonalised in place (modified Gram-Schmidt)
         let mut cols: Vec<Vec<f64>> = (0..n)
             .map(|j| (0..n).map(|i| basis(&x[i], &x[j])).collect())
             .collect();
-        // remove the bias direction (constant column) from every candidate
         for c in cols.iter_mut() {
-            let m = c.iter().sum::<f64>() / n as f64;
-            c.iter_mut().for_each(|v| *v -= m);
+            project_out(c);
         }
         let mut chosen: Vec<usize> = Vec::new();
         let mut used = vec![false; n];
@@ -275,14 +341,18 @@ impl<const D: usize, const K: usize> RbfNetwork<D, K> {
                 c.iter_mut().zip(&pj).for_each(|(u, v)| *u -= a * v);
             }
         }
-        // least squares on the chosen centres plus bias
+        // least squares on the chosen centres, the tail's monomials and the bias
         let m = chosen.len();
-        let mut a = DMatrix::<f64>::zeros(n, m + 1);
+        let nt = terms.len();
+        let mut a = DMatrix::<f64>::zeros(n, m + nt + 1);
         for i in 0..n {
             for (jj, &j) in chosen.iter().enumerate() {
                 a[(i, jj)] = basis(&x[i], &x[j]);
             }
-            a[(i, m)] = 1.0;
+            for (tt, &t) in terms.iter().enumerate() {
+                a[(i, m + tt)] = monomial(&x[i], t);
+            }
+            a[(i, m + nt)] = 1.0;
         }
         let svd = a.svd(true, true);
         // truncate small singular values: wide Gaussians make the basis ill-conditioned,
@@ -291,6 +361,7 @@ impl<const D: usize, const K: usize> RbfNetwork<D, K> {
         let smax = svd.singular_values.max();
         let cutoff = s.rcond * smax;
         let mut weights = vec![[0.0; K]; m];
+        let mut poly = vec![[0.0; K]; nt];
         let mut bias = [0.0; K];
         for k in 0..K {
             let rhs = DVector::from_iterator(n, y.iter().map(|v| v[k]));
@@ -301,7 +372,10 @@ impl<const D: usize, const K: usize> RbfNetwork<D, K> {
             for jj in 0..m {
                 weights[jj][k] = sol[jj];
             }
-            bias[k] = sol[m];
+            for tt in 0..nt {
+                poly[tt][k] = sol[m + tt];
+            }
+            bias[k] = sol[m + nt];
         }
         let centres: Vec<[f64; D]> = chosen.iter().map(|&j| x[j]).collect();
         let soa = Soa::new(&centres, &weights);
@@ -310,6 +384,9 @@ impl<const D: usize, const K: usize> RbfNetwork<D, K> {
             weights,
             bias,
             b2,
+            poly,
+            degree: s.tail_degree,
+            terms,
             soa,
         })
     }
@@ -374,7 +451,9 @@ impl<const D: usize, const K: usize> RbfNetwork<D, K> {
     fn eval_f64(&self, x: &[f64; D]) -> [f64; K] {
         self.with_basis(x, |phi| {
             let s = self.weighted_sums(phi);
-            std::array::from_fn(|k| self.bias[k] + s[k])
+            let mut y: [f64; K] = std::array::from_fn(|k| self.bias[k] + s[k]);
+            self.add_tail(x, &mut y, None);
+            y
         })
     }
 
@@ -446,39 +525,100 @@ impl<const D: usize, const K: usize> RbfNetwork<D, K> {
                         }
                     }
                 }
+                self.add_tail(x, &mut y, Some((&mut g, hessian.then_some(&mut h))));
                 (y, g, h)
             })
         })
     }
 
+    /// Adds the polynomial tail's value (and gradient and Hessian) at `x`.
+    #[allow(clippy::type_complexity)]
+    #[inline]
+    fn add_tail(
+        &self,
+        x: &[f64; D],
+        y: &mut [f64; K],
+        d: Option<(&mut [[f64; D]; K], Option<&mut [[[f64; D]; D]; K]>)>,
+    ) {
+        if self.poly.is_empty() {
+            return;
+        }
+        let (mut g, mut h) = match d {
+            Some((g, h)) => (Some(g), h),
+            None => (None, None),
+        };
+        for (t, c) in self.terms.iter().zip(&self.poly) {
+            let v = monomial(x, *t);
+            for k in 0..K {
+                y[k] += c[k] * v;
+            }
+            if let Some(g) = g.as_deref_mut() {
+                for k in 0..K {
+                    match *t {
+                        (i, None) => g[k][i] += c[k],
+                        (i, Some(j)) => {
+                            g[k][i] += c[k] * x[j];
+                            g[k][j] += c[k] * x[i];
+                        }
+                    }
+                }
+            }
+            if let (Some(h), (i, Some(j))) = (h.as_deref_mut(), *t) {
+                for k in 0..K {
+                    h[k][i][j] += c[k];
+                    if i != j {
+                        h[k][j][i] += c[k];
+                    } else {
+                        h[k][i][i] += c[k];
+                    }
+                }
+            }
+        }
+    }
+
     /// The network's parameters: centres, weights, bias and the Gaussian exponent
-    /// factor `b2` (`phi = exp(-b2 |x - c|^2)`), e.g. to store a trained network.
+    /// factor `b2` (`phi = exp(-b2 |x - c|^2)`), e.g. to store a trained network; the
+    /// polynomial tail is [`RbfNetwork::tail`].
     #[allow(clippy::type_complexity)]
     pub fn parts(&self) -> (&[[f64; D]], &[[f64; K]], [f64; K], f64) {
         (&self.centres, &self.weights, self.bias, self.b2)
     }
 
-    /// Rebuilds a network from [`RbfNetwork::parts`]; `None` when the parts do not fit
-    /// (different counts, non-finite values, non-positive `b2`).
+    /// The polynomial tail: its degree and the coefficients of [`monomials`]`(D, degree)`.
+    pub fn tail(&self) -> (usize, &[[f64; K]]) {
+        (self.degree, &self.poly)
+    }
+
+    /// Rebuilds a network from [`RbfNetwork::parts`] and [`RbfNetwork::tail`]; `None`
+    /// when the parts do not fit (different counts, non-finite values, non-positive
+    /// `b2`, a degree above 2 or a tail of another length).
     pub fn from_parts(
         centres: Vec<[f64; D]>,
         weights: Vec<[f64; K]>,
         bias: [f64; K],
         b2: f64,
+        (degree, poly): (usize, Vec<[f64; K]>),
     ) -> Option<Self> {
         let finite = centres.iter().flatten().all(|v| v.is_finite())
             && weights.iter().flatten().all(|v| v.is_finite())
+            && poly.iter().flatten().all(|v| v.is_finite())
             && bias.iter().all(|v| v.is_finite());
-        (centres.len() == weights.len() && finite && b2.is_finite() && b2 > 0.0).then(|| {
-            let soa = Soa::new(&centres, &weights);
-            RbfNetwork {
-                centres,
-                weights,
-                bias,
-                b2,
-                soa,
-            }
-        })
+        let tail_fits = degree <= 2 && poly.len() == monomials(D, degree).len();
+        (centres.len() == weights.len() && finite && tail_fits && b2.is_finite() && b2 > 0.0).then(
+            || {
+                let soa = Soa::new(&centres, &weights);
+                RbfNetwork {
+                    centres,
+                    weights,
+                    bias,
+                    b2,
+                    poly,
+                    degree,
+                    terms: monomials(D, degree),
+                    soa,
+                }
+            },
+        )
     }
 
     /// Largest output weight magnitude (a conditioning indicator).
@@ -544,6 +684,7 @@ mod tests {
             .collect();
         let net = RbfNetwork::train(&x, &y, &RbfSettings::default()).unwrap();
         let (centres, weights, bias, b2) = net.parts();
+        assert_eq!(net.tail(), (0, &[][..]));
         for p in latin_hypercube::<3>(20, 9) {
             let (yv, g, h) = net.eval_derivatives(&p, true);
             let mut y0 = bias;
@@ -600,6 +741,7 @@ mod tests {
             max_centres: 30,
             goal: 0.0,
             rcond: 1e-12,
+            tail_degree: 0,
         };
         let net = RbfNetwork::train(&x, &y, &s).unwrap();
         // 29 centres and the bias span the 30 training values
@@ -639,5 +781,114 @@ mod tests {
             .map(|p| (net.eval(p)[0] - f(p)[0]).abs())
             .fold(0.0, f64::max);
         assert!(worst < 0.01, "worst error {worst}");
+    }
+
+    #[test]
+    fn a_quadratic_tail_carries_a_quadratic_exactly() {
+        // a quadratic in the inputs lies in the tail's span: the centres have nothing
+        // left to explain, and the network reproduces it off the training points
+        let x = latin_hypercube::<3>(120, 5);
+        let f = |p: &[f64; 3]| [1.0 + 2.0 * p[0] - p[1] * p[2] + 0.5 * p[2] * p[2]];
+        let y: Vec<[f64; 1]> = x.iter().map(f).collect();
+        let s = RbfSettings {
+            tail_degree: 2,
+            ..Default::default()
+        };
+        let net = RbfNetwork::train(&x, &y, &s).unwrap();
+        for p in latin_hypercube::<3>(50, 6) {
+            assert!((net.eval(&p)[0] - f(&p)[0]).abs() < 1e-9, "{p:?}");
+        }
+        assert_eq!(net.tail().1.len(), 9);
+        // without the tail the same data leave an error the tail removes
+        let plain = RbfNetwork::train(
+            &x,
+            &y,
+            &RbfSettings {
+                max_centres: 3,
+                ..s
+            },
+        );
+        let plain0 = RbfNetwork::train(
+            &x,
+            &y,
+            &RbfSettings {
+                max_centres: 3,
+                tail_degree: 0,
+                ..s
+            },
+        );
+        let e = |n: &RbfNetwork<3, 1>| {
+            latin_hypercube::<3>(50, 6)
+                .iter()
+                .map(|p| (n.eval(p)[0] - f(p)[0]).abs())
+                .fold(0.0, f64::max)
+        };
+        assert!(e(&plain.unwrap()) < 1e-9 && e(&plain0.unwrap()) > 1e-3);
+        assert!(RbfNetwork::train(
+            &x,
+            &y,
+            &RbfSettings {
+                tail_degree: 3,
+                ..s
+            }
+        )
+        .is_err());
+    }
+
+    #[test]
+    fn tail_derivatives_match_central_differences() {
+        let x = latin_hypercube::<3>(200, 8);
+        let y: Vec<[f64; 2]> = x
+            .iter()
+            .map(|p| {
+                [
+                    (2.0 * p[0]).sin() * p[1] + p[2],
+                    (p[0] - p[2]).powi(2) * p[1],
+                ]
+            })
+            .collect();
+        for degree in [1, 2] {
+            let s = RbfSettings {
+                spread: 0.3,
+                max_centres: 40,
+                tail_degree: degree,
+                ..Default::default()
+            };
+            let net = RbfNetwork::train(&x, &y, &s).unwrap();
+            assert_eq!(net.tail().0, degree);
+            let h = 1e-4;
+            for p in latin_hypercube::<3>(10, 4) {
+                let (v, g, hs) = net.eval_derivatives(&p, true);
+                let scale = net.max_weight().max(1.0);
+                for j in 0..2 {
+                    assert!((v[j] - net.eval(&p)[j]).abs() <= 1e-13 * scale);
+                }
+                for k in 0..3 {
+                    let at = |d: f64| {
+                        let mut q = p;
+                        q[k] += d;
+                        net.eval_derivatives(&q, false)
+                    };
+                    let (vp, gp, _) = at(h);
+                    let (vm, gm, _) = at(-h);
+                    let (vp2, gp2, _) = at(2.0 * h);
+                    let (vm2, gm2, _) = at(-2.0 * h);
+                    for j in 0..2 {
+                        // fourth-order central differences
+                        let fd = (8.0 * (vp[j] - vm[j]) - (vp2[j] - vm2[j])) / (12.0 * h);
+                        assert!((g[j][k] - fd).abs() <= 1e-8 * scale, "{degree} {j} {k}");
+                        for l in 0..3 {
+                            let fd2 = (8.0 * (gp[j][l] - gm[j][l]) - (gp2[j][l] - gm2[j][l]))
+                                / (12.0 * h);
+                            assert!(
+                                (hs[j][l][k] - fd2).abs() <= 1e-7 * scale,
+                                "{degree} {j} {k} {l}: {} vs {fd2}",
+                                hs[j][l][k]
+                            );
+                        }
+                    }
+                }
+            }
+        }
     }
 }

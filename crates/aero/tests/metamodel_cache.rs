@@ -157,6 +157,10 @@ fn key_follows_the_propeller_and_every_setting() {
             rcond: 1e-7,
             ..small()
         },
+        MetamodelSettings {
+            tail_degree: 1,
+            ..small()
+        },
     ];
     for v in variants {
         assert_ne!(MetamodelCache::key(&p, &v), k0, "{v:?}");

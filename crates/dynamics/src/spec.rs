@@ -368,7 +368,7 @@ impl std::str::FromStr for PropellerModelKind {
 /// | BEMT induced velocity (`propulsion.inflow`) | uniform over the disk, no tip loss | per annulus with Prandtl's tip and hub loss (closer to the UIUC measurements: `val_apc_slow_flyers_static_and_advance_ratio_sweeps`) |
 /// | blade sections (`propulsion.sections`) | the blade file's one table (Re 1e5, Ncrit 9) at every station | NACA 4412 tables at each station's own Reynolds number, Ncrit 6 (UIUC static C_T: 10x7 6.7 -> 2.6 %, 10x4.7 15.0 -> 4.9 %, 11x4.7 15.5 -> 4.8 % rms with the annular inflow; rule in `data/airfoils/README.md`) |
 /// | slipstream path (`propulsion.slipstream`) | straight aft along the shaft | carried by the crossflow (skewed wake), so the tail leaves it at incidence |
-/// | propeller surrogate (`propulsion.model`, where the file has one) | the RBF network | the tabulated BEMT (thrust error at the validated set's trims 0.41 % of the largest thrust against the network's 1.74 %: the rule below) |
+/// | propeller surrogate (`propulsion.model`, where the file has one) | the RBF network | the tabulated BEMT (thrust error at the validated set's trims 0.22 % of the largest thrust against the network's 1.17 %: the rule below) |
 ///
 /// The airfoil tables' post-stall model is the same in both: Lindenburg's normal force,
 /// chosen by the validation against Sheldahl & Klimas (`data/airfoils/README.md`). A
@@ -384,7 +384,9 @@ impl std::str::FromStr for PropellerModelKind {
 /// configurations; if both meet it, the network (the paper's choice where it suffices);
 /// if neither, the vehicle file's model stays. Measured (`tests/metamodel_operating_points.rs`,
 /// 1 429 points): the network 1.74 % (rms 0.90 %), the tabulated BEMT 0.41 % (torque
-/// 0.12 %): the validated set takes the tabulated BEMT.
+/// 0.12 %): the validated set takes the tabulated BEMT. With the network's quadratic
+/// polynomial tail (session 16; 1 447 points): the network 1.17 % (rms 0.34 %), the
+/// tabulated BEMT 0.22 %: the same choice.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum ModelSet {
@@ -799,6 +801,13 @@ impl VehicleSpec {
                 "propulsion.metamodel.max_centres",
                 mm.max_centres as f64,
                 "need 1..1000 centres and no more than the samples",
+            ));
+        }
+        if mm.tail_degree > 2 {
+            return Err(bad(
+                "propulsion.metamodel.tail_degree",
+                mm.tail_degree as f64,
+                "need 0 (a constant), 1 (linear) or 2 (quadratic)",
             ));
         }
         if let Some(d) = self.propulsion.diameter_m {

@@ -180,6 +180,15 @@ fn vehicle_file_errors_name_file_field_and_value() {
         &text.replace("spin = -1.0", "spin = 0.5"),
         &["propulsion.mounts[1].spin"],
     );
+    check(
+        &format!("{text}\n[propulsion.metamodel]\ntail_degree = 3\n"),
+        &["my_vehicle.toml", "propulsion.metamodel.tail_degree", "3"],
+    );
+    assert!(VehicleSpec::from_toml_str(
+        &format!("{text}\n[propulsion.metamodel]\ntail_degree = 1\n"),
+        p
+    )
+    .is_ok());
     assert!(VehicleSpec::from_toml_str(&text, p).is_ok());
 }
 

@@ -63,7 +63,8 @@ impl Default for TrimSettings {
 /// (c) the criterion median of `trim_grid_default_all_four` falls by at least 10 %,
 /// the two builds alternated.
 ///
-/// Measured (`cargo run --release -p tailsit-trim --example jacobian_rule`): not
+/// Measured (`cargo run --release -p tailsit-trim --example jacobian_rule`, with the
+/// metamodel of session 15, before its polynomial tail): not
 /// adopted, by (a). Broyden converges every point `Exact` converges and 64 more
 /// (clean 10 796 / 10 796, flaps 10 918 / 10 926, slats 10 347 / 10 368, flaps and
 /// slats 10 661 / 10 696), but 11 of the points converged by both end on another trim

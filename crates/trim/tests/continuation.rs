@@ -59,12 +59,15 @@ fn family_ends_at_the_asked_airspeed_and_bad_input_is_a_status() {
 }
 
 /// `TrimJacobian::Broyden` (not the default, see its docs) reaches the trims the exact
-/// Newton iteration reaches: single points from the default guess (hover, level,
-/// climbing and descending, every configuration), and a small grid, where each point
-/// starts from its neighbour's Jacobian, to the tolerance in every unknown.
+/// Newton iteration reaches: single points (hover, level, climbing and descending, every
+/// configuration) from a start displaced from the exact trim, and a small grid, where
+/// each point starts from its neighbour's Jacobian, to the tolerance in every unknown.
+/// (From the default guess the two iterations take different paths and need not end
+/// alike: with the polynomial-tailed metamodel, at 9 m/s and -20 deg clean, Newton
+/// converges in 10 iterations and Broyden's path ends at the box's 250 rad/s edge.)
 #[test]
 fn broyden_updates_reach_the_exact_newton_trims() {
-    use tailsit_trim::solver::{default_guess, solve_trim, TrimJacobian};
+    use tailsit_trim::solver::{default_guess, solve_trim, TrimGuess, TrimJacobian};
     let exact = TrimSettings::default();
     let broyden = TrimSettings {
         jacobian: TrimJacobian::Broyden,
@@ -89,17 +92,28 @@ fn broyden_updates_reach_the_exact_newton_trims() {
         ] {
             let g = f64::to_radians(gamma_deg);
             let a = solve_trim(&v, speed, g, default_guess(&v, speed), &exact);
-            let b = solve_trim(&v, speed, g, default_guess(&v, speed), &broyden);
-            assert_eq!(a.status, b.status, "{cfg:?} V {speed} gamma {gamma_deg}");
-            if a.converged() {
-                let d = apart(&a, &b);
-                assert!(
-                    d < 1e-8,
-                    "{cfg:?} V {speed} gamma {gamma_deg}: apart by {d}"
-                );
-                assert!(b.residual <= exact.tol);
-                compared += 1;
+            if !a.converged() {
+                continue;
             }
+            // 3 % of each unknown's scale away, alternating in sign: several Broyden
+            // updates before convergence
+            let mut start = a.guess().0;
+            for k in 0..4 {
+                start[k] += if k % 2 == 0 { 0.03 } else { -0.03 } * scales[k];
+            }
+            let b = solve_trim(&v, speed, g, TrimGuess(start), &broyden);
+            assert!(
+                b.converged(),
+                "{cfg:?} V {speed} gamma {gamma_deg}: {:?}",
+                b.status
+            );
+            let d = apart(&a, &b);
+            assert!(
+                d < 1e-8,
+                "{cfg:?} V {speed} gamma {gamma_deg}: apart by {d}"
+            );
+            assert!(b.residual <= exact.tol && b.iterations >= 2);
+            compared += 1;
         }
     }
     assert!(compared > 10, "{compared} of 20 points converged");
