@@ -52,8 +52,12 @@ impl Default for TrimSettings {
 /// passes one), evaluates every trial point by values alone and updates the Jacobian by
 /// Broyden's rank-one secant formula; the exact Jacobian is evaluated again wherever a
 /// Broyden direction fails (no Newton direction, no descent within the line search, or
-/// the stagnation test), so the verdicts of the iteration (singular, out of range)
-/// always rest on an exact Jacobian.
+/// the stagnation test), so the verdict `singular` always rests on an exact Jacobian;
+/// `out of range` (two iterates in a row outside the model's range) may follow Broyden
+/// steps. From the default guess the two iterations take different paths: with the
+/// polynomial-tailed metamodel, at 9 m/s and -20 deg clean, Newton converges in 10
+/// iterations while Broyden's path leaves the metamodel's box (out of range at 132 rad/s
+/// after 7 iterations).
 ///
 /// Rule for the grid's default, written before the measurement: the four default
 /// grids switch to `Broyden` if, against `Exact`, (a) no configuration loses more than

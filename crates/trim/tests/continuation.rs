@@ -63,8 +63,7 @@ fn family_ends_at_the_asked_airspeed_and_bad_input_is_a_status() {
 /// configuration) from a start displaced from the exact trim, and a small grid, where
 /// each point starts from its neighbour's Jacobian, to the tolerance in every unknown.
 /// (From the default guess the two iterations take different paths and need not end
-/// alike: with the polynomial-tailed metamodel, at 9 m/s and -20 deg clean, Newton
-/// converges in 10 iterations and Broyden's path ends at the box's 250 rad/s edge.)
+/// alike: see `TrimJacobian`'s docs.)
 #[test]
 fn broyden_updates_reach_the_exact_newton_trims() {
     use tailsit_trim::solver::{default_guess, solve_trim, TrimGuess, TrimJacobian};
