@@ -8,8 +8,9 @@
 //! of the training algorithm or the BEMT can never serve a stale network.
 //!
 //! **File.** `<dir>/metamodel-<first 32 hex digits of the key>.bin`: an 8-byte magic
-//! and format version, the full 32-byte key, the centre count, the parameters as
-//! little-endian `f64` (bit-exact: a cached model evaluates identically to a freshly
+//! and format version, the full 32-byte key, the centre count, the polynomial tail's
+//! degree, the parameters (centres, weights, the tail's coefficients, bias, Gaussian
+//! exponent, output scales) as little-endian `f64` (bit-exact: a cached model evaluates identically to a freshly
 //! trained one), and a SHA-256 checksum of all of the above. A file that is short,
 //! has another magic, another key (stale) or a wrong checksum (corrupt) is ignored
 //! and replaced. Files are written to a temporary file in the same folder and
