@@ -219,6 +219,28 @@ pub const SHORT_START_FACTOR: f64 = 0.7;
 /// 37.585420, 10.563138 at the iteration limit). (ii) not met: 24 nodes 25.73 s
 /// against 19.66 s for the two rounds (1.31 x; 1.52 x and 1.12 x by round), 80 nodes
 /// 85.4 s against 62.2 s (1.37 x).
+///
+/// **Rule for a wider start set solved coarse-to-fine** (issue 15; written on
+/// 2026-12-21 before any 80-node figure of it was run). Seen before, at 24 nodes, the
+/// built-in SQP and IPOPT (exact Hessian, tol 1e-8) each from the trim-family guess at
+/// ten final-time factors 0.5, 0.6, 0.7, 0.85, 1.0, 1.2, 1.4, 1.6, 2.0, 2.4 on the five
+/// paper cases: the SQP's optima ranged 66.39..42.56 (clean flat inbound, the lowest
+/// from 10 and 12 s), 90.08..36.93 (slats), 28.86..6.21 (flaps and slats),
+/// 2.5334..2.4583 (inbound fastest), and 1.462585 from every start (outbound);
+/// IPOPT's 120.6..60.38, 53.94..18.40 (from 7 s), 35.65..5.54 (from 12 s),
+/// 2.5297..2.4605, and 1.462585. The candidate: the five factors 0.5, 0.7, 1.0, 1.4,
+/// 2.0 (final-time guesses from half to twice the default, in steps of about
+/// sqrt 2: 2.5 to 10 s), each solved at `min(nodes, 24)` nodes on a pool of one worker
+/// per core; when the solve has more nodes, the best of them (a usable status first,
+/// then the lowest objective) is interpolated onto the solve's mesh and solved there,
+/// and that solve is the result. The set was chosen after the 24-node scan, so the
+/// 24-node global-quality test (`tests/python/test_global_quality.py`) is no held-out
+/// check of it; the 80-node figures are. Adopted if, over the five paper cases at 80
+/// nodes: (a) the objective is lower than the three starts' best (session 16: 1.3936,
+/// 2.4352, 45.06, 30.41, 11.23) by more than 1e-4 relative on at least three cases
+/// and higher by more than 1 % on none, and (b) the summed wall time of the five
+/// solves on two cores is at most 1.25 x the three starts' (the two alternated).
+/// Otherwise the three starts stay.
 pub const START_FACTORS: [f64; 3] = [1.0, SHORT_START_FACTOR, LONG_START_FACTOR];
 
 /// Solves a transition, calling `observe` after every SQP iteration.
