@@ -83,17 +83,30 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .map(|&f| at(f, convexify))
             .chain([at(solve::LONG_START_FACTOR, sqp::Convexify::Shared)])
             .collect(),
+        // the five final-time factors of the coarse-to-fine rule at `solve::START_FACTORS`
+        Ok("5") => [0.5, 0.7, 1.0, 1.4, 2.0]
+            .iter()
+            .map(|&f| at(f, convexify))
+            .collect(),
         _ => solve::START_FACTORS
             .iter()
             .map(|&f| at(f, convexify))
             .collect(),
     };
     let t0 = std::time::Instant::now();
-    let r = solve::solve_transition_starts(
+    // COARSE=n: the starts on n intervals, the best refined (STARTS=5 alone: n = 24,
+    // the coarse-to-fine rule at `solve::START_FACTORS`)
+    let coarse: usize = match std::env::var("COARSE") {
+        Ok(n) => n.parse()?,
+        Err(_) if std::env::var("STARTS").as_deref() == Ok("5") => solve::COARSE_NODES,
+        Err(_) => nodes,
+    };
+    let r = solve::solve_transition_coarse_to_fine(
         &v,
         s,
         sq,
         &starts,
+        coarse,
         &mut |i| {
             if std::env::var("V").is_ok() {
                 println!(

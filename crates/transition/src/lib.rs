@@ -21,6 +21,7 @@ pub mod problem;
 pub use problem::{Direction, TransitionNlp, TransitionSettings, Weights};
 pub mod solve;
 pub use solve::{
-    solve_transition, solve_transition_from, solve_transition_starts, solve_transition_with_cancel,
-    NodeMargins, Start, StartOutcome, TransitionMargins, TransitionResult,
+    solve_transition, solve_transition_coarse_to_fine, solve_transition_from,
+    solve_transition_starts, solve_transition_with_cancel, NodeMargins, Start, StartOutcome,
+    TransitionMargins, TransitionResult,
 };

@@ -406,6 +406,61 @@ impl TransitionNlp {
         Ok(self)
     }
 
+    /// The solution `z` of `coarse` (the same problem on another mesh) carried onto this
+    /// NLP's mesh, as a warm start ([`TransitionNlp::with_initial_guess`]): the nodes'
+    /// states and controls interpolated linearly in normalised time (`t / t_f`), the
+    /// rates the controls' differences over this mesh's intervals (so the controls stay
+    /// piecewise linear and every rate lies between two of `coarse`'s), `t_f` kept, the
+    /// first node this NLP's start trim exactly. An error when `z` does not fit `coarse`
+    /// or the two NLPs differ in direction, speed or weights.
+    pub fn resampled_guess(
+        &self,
+        coarse: &TransitionNlp,
+        z: &[f64],
+    ) -> Result<Vec<f64>, TransitionError> {
+        let (a, b) = (&self.settings, &coarse.settings);
+        if a.direction != b.direction || a.speed_m_s != b.speed_m_s || a.weights != b.weights {
+            return Err(TransitionError::Settings(
+                "a resampled guess needs the same direction, speed and weights".into(),
+            ));
+        }
+        if z.len() != coarse.guess.len() || z.iter().any(|v| !v.is_finite()) {
+            return Err(TransitionError::Settings(format!(
+                "the coarse solution has {} values, need {} finite ones",
+                z.len(),
+                coarse.guess.len()
+            )));
+        }
+        let (n, m) = (self.n_nodes(), coarse.n_nodes());
+        let tf = coarse.t_f(z);
+        let ys: Vec<[f64; NY]> = (0..=n)
+            .map(|k| {
+                if k == 0 {
+                    return self.start;
+                }
+                let s = k as f64 * m as f64 / n as f64;
+                let j = (s.floor() as usize).min(m - 1);
+                let t = s - j as f64;
+                let (y0, y1) = (coarse.node(z, j), coarse.node(z, j + 1));
+                std::array::from_fn(|i| y0[i] + t * (y1[i] - y0[i]))
+            })
+            .collect();
+        let h = tf / n as f64;
+        let mut out = vec![0.0; self.guess.len()];
+        for (k, y) in ys.iter().enumerate() {
+            for i in 0..NY {
+                out[k * NB + i] = y[i] / SY[i];
+            }
+            if k < n {
+                for j in 0..NR {
+                    out[k * NB + NY + j] = (ys[k + 1][7 + j] - y[7 + j]) / h / SR[j];
+                }
+            }
+        }
+        out[self.i_tf()] = tf / ST;
+        Ok(out)
+    }
+
     fn n_nodes(&self) -> usize {
         self.settings.nodes
     }

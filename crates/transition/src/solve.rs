@@ -241,7 +241,22 @@ pub const SHORT_START_FACTOR: f64 = 0.7;
 /// and higher by more than 1 % on none, and (b) the summed wall time of the five
 /// solves on two cores is at most 1.25 x the three starts' (the two alternated).
 /// Otherwise the three starts stay.
+///
+/// **Measured (2026-12-21, `STARTS=5` of the transition example against the three
+/// starts, two alternated rounds, 80 nodes): not adopted, by (a).** Objectives: outbound
+/// 1.393603 and inbound fastest 2.435160 unchanged (the refinement of the coarse best
+/// reaches the three starts' optimum), slats flat 30.40531 unchanged (optimal, where the
+/// three starts end `acceptable`), flaps and slats flat 11.23236 -> 10.64991 (lower), but
+/// the clean flat inbound 45.06207 -> 59.43843 (32 % higher: its coarse best, 44.212 from
+/// 10 s, refined in 200 iterations to another optimum at t_f 7.02 s, where each of the
+/// three starts on the fine mesh reaches 45.062 at 8.54 s). (b) met: 45.6 and 51.1 s
+/// against 83.3 and 96.4 s (0.55 x and 0.53 x; 7 to 22 s per case against 4 to 29 s).
+/// The coarse-to-fine solve stays available ([`solve_transition_coarse_to_fine`]).
 pub const START_FACTORS: [f64; 3] = [1.0, SHORT_START_FACTOR, LONG_START_FACTOR];
+
+/// The coarse mesh of the coarse-to-fine rule at [`START_FACTORS`] (intervals; see
+/// [`solve_transition_coarse_to_fine`]).
+pub const COARSE_NODES: usize = 24;
 
 /// Solves a transition, calling `observe` after every SQP iteration.
 ///
@@ -327,6 +342,35 @@ pub fn solve_transition_starts<M: Dynamics + Clone + 'static>(
     observe: &mut dyn FnMut(&IterationInfo),
     cancel: Option<&AtomicBool>,
 ) -> Result<TransitionResult, TransitionError> {
+    solve_transition_coarse_to_fine(
+        vehicle,
+        settings,
+        sqp,
+        starts,
+        settings.nodes,
+        observe,
+        cancel,
+    )
+}
+
+/// [`solve_transition_starts`] with the starts solved on a mesh of
+/// `min(coarse_nodes, settings.nodes)` intervals; when that is coarser than the
+/// solve's, the best of them (a usable status first, then the lowest objective) is
+/// carried onto the solve's mesh ([`TransitionNlp::resampled_guess`]) and solved there,
+/// and that solve is the result (should it fail, the best start's own guess is solved
+/// on the solve's mesh too and the better of the two kept). The starts' outcomes are
+/// named with their mesh, the refinement's `refined at N nodes from ...`. Measured
+/// against the three starts on the solve's own mesh: not the default (see the rule at
+/// [`START_FACTORS`]).
+pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
+    vehicle: &M,
+    settings: TransitionSettings,
+    sqp: SqpSettings,
+    starts: &[Start],
+    coarse_nodes: usize,
+    observe: &mut dyn FnMut(&IterationInfo),
+    cancel: Option<&AtomicBool>,
+) -> Result<TransitionResult, TransitionError> {
     if starts.is_empty()
         || starts
             .iter()
@@ -350,84 +394,175 @@ pub fn solve_transition_starts<M: Dynamics + Clone + 'static>(
         )
     };
     let (first_settings, first_sqp) = at(&starts[0]);
-    let nlp = TransitionNlp::new(vehicle, first_settings)?;
     if starts.len() <= 1 {
+        let nlp = TransitionNlp::new(vehicle, first_settings)?;
         let direct = Sqp::new(&nlp, first_sqp).with_cancel(cancel).solve(observe);
         return Ok(finish(&nlp, vehicle, direct, Vec::new(), None));
     }
-    let others: Vec<(TransitionSettings, SqpSettings, TransitionNlp)> = starts[1..]
+    // the starts, on the coarse mesh when the solve's is finer
+    let coarse_nodes = settings.nodes.min(coarse_nodes.max(1));
+    let refine = settings.nodes > coarse_nodes;
+    let problems: Vec<(TransitionSettings, SqpSettings, TransitionNlp)> = starts
         .iter()
         .map(|s| {
             let (st, sq) = at(s);
+            let st = TransitionSettings {
+                nodes: coarse_nodes,
+                ..st
+            };
             TransitionNlp::new(vehicle, st).map(|p| (st, sq, p))
         })
         .collect::<Result<_, _>>()?;
-    // the observed start on this thread, each other on a thread of its own
-    let (direct, rest) = std::thread::scope(|sc| {
-        let handles: Vec<_> = others
+    let results = solve_pool(&problems, observe, cancel);
+    let start_name = |guess_s: f64, sq: &SqpSettings| {
+        let mesh = if refine {
+            format!(", {coarse_nodes} nodes")
+        } else {
+            String::new()
+        };
+        match sq.convexify {
+            Convexify::Mirror => format!("trim family, t_f {guess_s} s{mesh}"),
+            Convexify::Clip => format!("trim family, t_f {guess_s} s{mesh}, clipped Hessian"),
+            Convexify::Shared => {
+                format!("trim family, t_f {guess_s} s{mesh}, shared t_f curvature")
+            }
+        }
+    };
+    let outcome = |name: String, r: &crate::sqp::SqpResult, p: &TransitionNlp| StartOutcome {
+        name,
+        status: r.status.clone(),
+        objective: r.objective,
+        t_f_s: p.t_f(&r.x),
+        iterations: r.iterations,
+    };
+    let mut outcomes: Vec<StartOutcome> = problems
+        .iter()
+        .zip(&results)
+        .map(|((st, sq, p), r)| outcome(start_name(st.t_f_guess_s, sq), r, p))
+        .collect();
+    let interrupted = results.iter().any(|r| r.status == SqpStatus::Interrupted);
+    let better = |a: &crate::sqp::SqpResult, b: &crate::sqp::SqpResult| {
+        (a.status.success() && !b.status.success())
+            || (a.status.success() == b.status.success() && a.objective < b.objective)
+    };
+    let mut k_best = 0;
+    for k in 1..results.len() {
+        if better(&results[k], &results[k_best]) {
+            k_best = k;
+        }
+    }
+    let sum = |rs: &mut dyn Iterator<Item = &crate::sqp::SqpResult>| {
+        rs.fold((0, 0.0, 0.0, 0.0, 0.0), |t, o| {
+            (
+                t.0 + o.iterations,
+                t.1 + o.time_s,
+                t.2 + o.qp_time_s,
+                t.3 + o.eval_time_s,
+                t.4 + o.hessian_time_s,
+            )
+        })
+    };
+    if !refine || interrupted {
+        let totals = sum(&mut results
+            .iter()
+            .enumerate()
+            .filter(|(k, _)| *k != k_best)
+            .map(|(_, r)| r));
+        let mut results = results;
+        let mut best = results.swap_remove(k_best);
+        if interrupted {
+            best.status = SqpStatus::Interrupted;
+        }
+        return Ok(finish(
+            &problems[k_best].2,
+            vehicle,
+            best,
+            outcomes,
+            Some(totals),
+        ));
+    }
+    // the best start carried onto the solve's mesh and solved there
+    let (best_settings, best_sqp, best_nlp) = &problems[k_best];
+    let fine_settings = TransitionSettings {
+        nodes: settings.nodes,
+        ..*best_settings
+    };
+    let fine = TransitionNlp::new(vehicle, fine_settings)?;
+    let warm = fine.resampled_guess(best_nlp, &results[k_best].x)?;
+    let fine = fine.with_initial_guess(warm)?;
+    let refined = Sqp::new(&fine, *best_sqp)
+        .with_cancel(cancel)
+        .solve(observe);
+    outcomes.push(outcome(
+        format!(
+            "refined at {} nodes from {}",
+            settings.nodes, outcomes[k_best].name
+        ),
+        &refined,
+        &fine,
+    ));
+    let mut totals = sum(&mut results.iter());
+    let mut best = refined;
+    let mut best_nlp = fine;
+    if !best.status.success() && best.status != SqpStatus::Interrupted {
+        // the refinement failed: the best start's own guess on the solve's mesh
+        let direct_nlp = TransitionNlp::new(vehicle, fine_settings)?;
+        let direct = Sqp::new(&direct_nlp, *best_sqp)
+            .with_cancel(cancel)
+            .solve(observe);
+        outcomes.push(outcome(
+            format!(
+                "trim family, t_f {} s, {} nodes",
+                fine_settings.t_f_guess_s, settings.nodes
+            ),
+            &direct,
+            &direct_nlp,
+        ));
+        let other = if better(&direct, &best) {
+            best_nlp = direct_nlp;
+            std::mem::replace(&mut best, direct)
+        } else {
+            direct
+        };
+        let t = sum(&mut std::iter::once(&other));
+        totals = (
+            totals.0 + t.0,
+            totals.1 + t.1,
+            totals.2 + t.2,
+            totals.3 + t.3,
+            totals.4 + t.4,
+        );
+    }
+    Ok(finish(&best_nlp, vehicle, best, outcomes, Some(totals)))
+}
+
+/// Solves every problem from its own initial guess, the first on this thread (observed),
+/// each other on a thread of its own; the results in the problems' order.
+fn solve_pool(
+    problems: &[(TransitionSettings, SqpSettings, TransitionNlp)],
+    observe: &mut dyn FnMut(&IterationInfo),
+    cancel: Option<&AtomicBool>,
+) -> Vec<crate::sqp::SqpResult> {
+    let (first, rest) = problems.split_first().expect("at least one start");
+    std::thread::scope(|sc| {
+        let handles: Vec<_> = rest
             .iter()
             .map(|(_, sq, p)| {
                 let sq = *sq;
                 sc.spawn(move || Sqp::new(p, sq).with_cancel(cancel).solve(&mut |_| {}))
             })
             .collect();
-        let direct = Sqp::new(&nlp, first_sqp).with_cancel(cancel).solve(observe);
-        let rest: Vec<crate::sqp::SqpResult> = handles
-            .into_iter()
-            .map(|h| h.join().expect("a start's solve panicked"))
-            .collect();
-        (direct, rest)
-    });
-    let outcome = |guess_s: f64, sq: &SqpSettings, r: &crate::sqp::SqpResult, p: &TransitionNlp| {
-        StartOutcome {
-            name: match sq.convexify {
-                Convexify::Mirror => format!("trim family, t_f {guess_s} s"),
-                Convexify::Clip => format!("trim family, t_f {guess_s} s, clipped Hessian"),
-                Convexify::Shared => format!("trim family, t_f {guess_s} s, shared t_f curvature"),
-            },
-            status: r.status.clone(),
-            objective: r.objective,
-            t_f_s: p.t_f(&r.x),
-            iterations: r.iterations,
-        }
-    };
-    let mut outcomes = vec![outcome(
-        first_settings.t_f_guess_s,
-        &first_sqp,
-        &direct,
-        &nlp,
-    )];
-    for ((st, sq, p), r) in others.iter().zip(&rest) {
-        outcomes.push(outcome(st.t_f_guess_s, sq, r, p));
-    }
-    let interrupted = std::iter::once(&direct)
-        .chain(&rest)
-        .any(|r| r.status == SqpStatus::Interrupted);
-    let better = |a: &crate::sqp::SqpResult, b: &crate::sqp::SqpResult| {
-        (a.status.success() && !b.status.success())
-            || (a.status.success() == b.status.success() && a.objective < b.objective)
-    };
-    let mut all: Vec<crate::sqp::SqpResult> = std::iter::once(direct).chain(rest).collect();
-    let mut k_best = 0;
-    for k in 1..all.len() {
-        if better(&all[k], &all[k_best]) {
-            k_best = k;
-        }
-    }
-    let mut best = all.swap_remove(k_best);
-    let totals = all.iter().fold((0, 0.0, 0.0, 0.0, 0.0), |t, o| {
-        (
-            t.0 + o.iterations,
-            t.1 + o.time_s,
-            t.2 + o.qp_time_s,
-            t.3 + o.eval_time_s,
-            t.4 + o.hessian_time_s,
-        )
-    });
-    if interrupted {
-        best.status = SqpStatus::Interrupted;
-    }
-    Ok(finish(&nlp, vehicle, best, outcomes, Some(totals)))
+        let direct = Sqp::new(&first.2, first.1)
+            .with_cancel(cancel)
+            .solve(observe);
+        std::iter::once(direct)
+            .chain(
+                handles
+                    .into_iter()
+                    .map(|h| h.join().expect("a start's solve panicked")),
+            )
+            .collect()
+    })
 }
 
 /// The result of the chosen solve, with the starts' outcomes and the other solves'

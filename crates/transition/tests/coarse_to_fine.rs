@@ -1,0 +1,220 @@
+//! The multi-start solve on a coarse mesh and its refinement (the rule at
+//! `solve::START_FACTORS`): the resampled warm start, the pool's independence of the
+//! thread count, and what a refined solve reports.
+use tailsit_aero::HldConfig;
+use tailsit_dynamics::Vehicle;
+use tailsit_transition::nlp::Nlp;
+use tailsit_transition::{
+    problem::TransitionError, solve::COARSE_NODES, Direction, SqpSettings, TransitionNlp,
+    TransitionSettings, Weights,
+};
+
+fn nlp(direction: Direction, nodes: usize, t_f_guess_s: f64) -> TransitionNlp {
+    let v = Vehicle::reference(HldConfig::None).unwrap();
+    TransitionNlp::new(
+        &v,
+        TransitionSettings {
+            direction,
+            nodes,
+            t_f_guess_s,
+            ..Default::default()
+        },
+    )
+    .unwrap()
+}
+
+#[test]
+fn resampling_onto_the_same_mesh_gives_the_solution_back() {
+    let a = nlp(Direction::Inbound, 12, 4.0);
+    let b = nlp(Direction::Inbound, 12, 7.0);
+    // any vector of the right size: the guess of another final time
+    let z = a.initial_guess();
+    let r = b.resampled_guess(&a, &z).unwrap();
+    assert_eq!(r.len(), z.len());
+    for (k, (x, y)) in r.iter().zip(&z).enumerate() {
+        assert!(
+            (x - y).abs() <= 1e-12 * y.abs().max(1.0),
+            "variable {k}: {x} against {y}"
+        );
+    }
+}
+
+#[test]
+fn a_resampled_guess_keeps_the_coarse_controls_and_final_time() {
+    let coarse = nlp(Direction::Outbound, 6, 3.0);
+    let fine = nlp(Direction::Outbound, 15, 9.0);
+    let z = coarse.initial_guess();
+    let w = fine.resampled_guess(&coarse, &z).unwrap();
+    assert_eq!(w.len(), fine.initial_guess().len());
+    assert!((fine.t_f(&w) - coarse.t_f(&z)).abs() < 1e-12);
+    // the first node is the start trim
+    assert_eq!(fine.node(&w, 0), fine.node(&fine.initial_guess(), 0));
+    let tf = coarse.t_f(&z);
+    let coarse_at = |t: f64| {
+        // the coarse piecewise-linear node values at time t
+        let s = t / tf * 6.0;
+        let j = (s.floor() as usize).min(5);
+        let (a, b) = (coarse.node(&z, j), coarse.node(&z, j + 1));
+        let f = s - j as f64;
+        std::array::from_fn::<f64, 9, _>(|i| a[i] + f * (b[i] - a[i]))
+    };
+    let h = tf / 15.0;
+    for k in 1..=15 {
+        let (y, c) = (fine.node(&w, k), coarse_at(k as f64 * h));
+        for i in 0..9 {
+            assert!(
+                (y[i] - c[i]).abs() < 1e-9 * c[i].abs().max(1.0),
+                "node {k}, value {i}"
+            );
+        }
+        // the rates carry each interval's control change: the controls stay piecewise
+        // linear through the nodes
+        if k < 15 {
+            let (r, y1) = (fine.rates(&w, k), fine.node(&w, k + 1));
+            for j in 0..2 {
+                let step = y[7 + j] + r[j] * h;
+                assert!((step - y1[7 + j]).abs() < 1e-9, "interval {k}, control {j}");
+            }
+        }
+    }
+}
+
+#[test]
+fn resampling_refuses_another_problem_or_a_wrong_size() {
+    let a = nlp(Direction::Inbound, 8, 5.0);
+    let b = nlp(Direction::Outbound, 16, 5.0);
+    let z = a.initial_guess();
+    assert!(matches!(
+        b.resampled_guess(&a, &z),
+        Err(TransitionError::Settings(_))
+    ));
+    let c = nlp(Direction::Inbound, 16, 5.0);
+    assert!(
+        matches!(c.resampled_guess(&a, &z[1..]), Err(TransitionError::Settings(m)) if m.contains("values"))
+    );
+    let mut bad = z.clone();
+    bad[3] = f64::NAN;
+    assert!(c.resampled_guess(&a, &bad).is_err());
+    let v = Vehicle::reference(HldConfig::None).unwrap();
+    let flat = TransitionNlp::new(
+        &v,
+        TransitionSettings {
+            direction: Direction::Inbound,
+            weights: Weights::FLAT,
+            nodes: 16,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert!(flat.resampled_guess(&a, &z).is_err());
+}
+
+fn outbound_fastest(
+    nodes: usize,
+    factors: &[f64],
+    coarse_nodes: usize,
+) -> tailsit_transition::TransitionResult {
+    let v = Vehicle::reference(HldConfig::None).unwrap();
+    let s = TransitionSettings {
+        nodes,
+        ..Default::default()
+    };
+    let starts: Vec<tailsit_transition::Start> = factors
+        .iter()
+        .map(|&t_f_factor| tailsit_transition::Start {
+            t_f_factor,
+            convexify: tailsit_transition::sqp::Convexify::Mirror,
+        })
+        .collect();
+    tailsit_transition::solve_transition_coarse_to_fine(
+        &v,
+        s,
+        SqpSettings::default(),
+        &starts,
+        coarse_nodes,
+        &mut |_| {},
+        None,
+    )
+    .unwrap()
+}
+
+#[test]
+fn a_finer_solve_refines_the_best_coarse_start_on_its_own_mesh() {
+    let nodes = COARSE_NODES + 6;
+    let r = outbound_fastest(nodes, &[0.7, 1.4], COARSE_NODES);
+    assert!(r.status.success(), "{:?}", r.status);
+    assert_eq!(r.nodes.len(), nodes + 1);
+    // two coarse starts and the refinement
+    assert_eq!(r.starts.len(), 3, "{:?}", r.starts);
+    for o in &r.starts[..2] {
+        assert!(
+            o.name.ends_with(&format!("{COARSE_NODES} nodes")),
+            "{}",
+            o.name
+        );
+    }
+    let last = &r.starts[2];
+    assert!(
+        last.name
+            .starts_with(&format!("refined at {nodes} nodes from trim family")),
+        "{}",
+        last.name
+    );
+    assert_eq!(last.objective, r.objective);
+    // the reported iterations are every solve's
+    assert_eq!(
+        r.iterations,
+        r.starts.iter().map(|o| o.iterations).sum::<usize>()
+    );
+    // the refined optimum is a KKT point of the fine NLP; its final time is the coarse
+    // optimum's to within the discretisation (the fastest outbound's t_f moves 0.9 % from
+    // 80 to 160 nodes)
+    assert!(
+        r.kkt <= 1e-6 && r.violation <= 1e-6,
+        "kkt {} violation {}",
+        r.kkt,
+        r.violation
+    );
+    let best = r.starts[..2]
+        .iter()
+        .min_by(|a, b| a.objective.total_cmp(&b.objective))
+        .unwrap();
+    assert!(
+        (r.t_f_s - best.t_f_s).abs() < 0.1 * best.t_f_s,
+        "{} against {}",
+        r.t_f_s,
+        best.t_f_s
+    );
+}
+
+#[test]
+fn at_or_below_the_coarse_mesh_the_starts_are_the_plain_multi_start() {
+    // nothing is refined: the same result as the starts solved on the solve's own mesh
+    let plain = {
+        let v = Vehicle::reference(HldConfig::None).unwrap();
+        let s = TransitionSettings {
+            nodes: 12,
+            ..Default::default()
+        };
+        tailsit_transition::solve_transition_from(
+            &v,
+            s,
+            SqpSettings::default(),
+            &[0.7, 1.0, 1.4],
+            &mut |_| {},
+            None,
+        )
+        .unwrap()
+    };
+    for coarse in [12, 24] {
+        let r = outbound_fastest(12, &[0.7, 1.0, 1.4], coarse);
+        assert_eq!(r.starts, plain.starts);
+        assert_eq!(r.x, plain.x);
+    }
+    assert_eq!(plain.starts.len(), 3);
+    assert!(
+        plain.starts.iter().all(|o| !o.name.contains("nodes")),
+        "{:?}",
+        plain.starts
+    );
+}
