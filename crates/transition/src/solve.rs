@@ -252,6 +252,16 @@ pub const SHORT_START_FACTOR: f64 = 0.7;
 /// three starts on the fine mesh reaches 45.062 at 8.54 s). (b) met: 45.6 and 51.1 s
 /// against 83.3 and 96.4 s (0.55 x and 0.53 x; 7 to 22 s per case against 4 to 29 s).
 /// The coarse-to-fine solve stays available ([`solve_transition_coarse_to_fine`]).
+///
+/// **Rule for the coarse-to-fine solve with the default start beside the refinement**
+/// (issue 15; written on 2026-12-21 after the measurement above, before this candidate
+/// was run; its objectives follow largely from solves measured above, its wall time
+/// does not). The candidate: the five factors above on 24 intervals, then on the
+/// solve's mesh two solves in parallel, the refinement of the coarse best and the
+/// trim-family guess at factor 1 (5 s), the better reported. Adopted if, over the
+/// five paper cases at 80 nodes, (a) no objective is higher than the three starts'
+/// best by more than 1e-4 relative, and (b) the summed wall time of the five solves on
+/// two cores is at most 0.85 x the three starts' (two alternated rounds).
 pub const START_FACTORS: [f64; 3] = [1.0, SHORT_START_FACTOR, LONG_START_FACTOR];
 
 /// The coarse mesh of the coarse-to-fine rule at [`START_FACTORS`] (intervals; see
