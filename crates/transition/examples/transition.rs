@@ -51,9 +51,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .unwrap_or(1.0),
         ..Default::default()
     };
-    // STARTS=1: one start (the default three: solve::START_FACTORS); STARTS=4: the
-    // three and a clipped-Hessian start at factor 1 (STARTS=4s: a shared-curvature
-    // start at the long factor); CLIP=1: every start clipped;
+    // STARTS=1: one start (default: solve::START_FACTORS, each on the solve's mesh;
+    // COARSE and FINE below); STARTS=3: the three starts before them (1, 0.7, 1.6);
+    // STARTS=4: those three and a clipped-Hessian start at factor 1 (STARTS=4s: a
+    // shared-curvature start at 1.6); CLIP=1: every start clipped;
     // FACTOR=f: the one start's final-time factor; SHARED=1: every start with the
     // shared variables' curvature by the Schur complement
     let convexify = if std::env::var("CLIP").is_ok() {
@@ -72,16 +73,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let f = std::env::var("FACTOR").map_or(Ok(1.0), |v| v.parse())?;
             vec![at(f, convexify)]
         }
-        Ok("4") => solve::START_FACTORS
+        Ok("3") => [1.0, 0.7, 1.6].iter().map(|&f| at(f, convexify)).collect(),
+        Ok("4") => [1.0, 0.7, 1.6]
             .iter()
             .map(|&f| at(f, convexify))
             .chain([at(1.0, sqp::Convexify::Clip)])
             .collect(),
         // the three and a shared-curvature start at the long factor
-        Ok("4s") => solve::START_FACTORS
+        Ok("4s") => [1.0, 0.7, 1.6]
             .iter()
             .map(|&f| at(f, convexify))
-            .chain([at(solve::LONG_START_FACTOR, sqp::Convexify::Shared)])
+            .chain([at(1.6, sqp::Convexify::Shared)])
             .collect(),
         // the five final-time factors of the coarse-to-fine rule at `solve::START_FACTORS`
         Ok("5") => [0.5, 0.7, 1.0, 1.4, 2.0]
@@ -94,34 +96,49 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .collect(),
     };
     let t0 = std::time::Instant::now();
-    // COARSE=n: the starts on n intervals, the best refined (STARTS=5 alone: n = 24,
-    // the coarse-to-fine rule at `solve::START_FACTORS`)
+    // COARSE=n: the starts on n intervals, the best refined (default: the solve's own
+    // mesh, except STARTS=5: 24, as in the coarse-to-fine rules at
+    // `solve::START_FACTORS`); FINE=1: the factor-1 start on the solve's mesh beside the
+    // refinement. Without STARTS, COARSE and FINE: the library's default solve
     let coarse: usize = match std::env::var("COARSE") {
         Ok(n) => n.parse()?,
         Err(_) if std::env::var("STARTS").as_deref() == Ok("5") => solve::COARSE_NODES,
         Err(_) => nodes,
     };
-    let r = solve::solve_transition_coarse_to_fine(
-        &v,
-        s,
-        sq,
-        &starts,
-        coarse,
-        &mut |i| {
-            if std::env::var("V").is_ok() {
-                println!(
-                    "{:3} f {:.6} viol {:.2e} kkt {:.2e} step {:.3} {}",
-                    i.iteration,
-                    i.objective,
-                    i.violation,
-                    i.kkt,
-                    i.step,
-                    if i.elastic { "elastic" } else { "" }
-                )
-            }
-        },
-        None,
-    )?;
+    let default = ["STARTS", "COARSE", "FINE"]
+        .iter()
+        .all(|k| std::env::var(k).is_err());
+    let mut observe = |i: &sqp::IterationInfo| {
+        if std::env::var("V").is_ok() {
+            println!(
+                "{:3} f {:.6} viol {:.2e} kkt {:.2e} step {:.3} {}",
+                i.iteration,
+                i.objective,
+                i.violation,
+                i.kkt,
+                i.step,
+                if i.elastic { "elastic" } else { "" }
+            )
+        }
+    };
+    let r = if default {
+        solve::solve_transition_from(&v, s, sq, &solve::START_FACTORS, &mut observe, None)?
+    } else {
+        solve::solve_transition_coarse_to_fine(
+            &v,
+            s,
+            sq,
+            &starts,
+            coarse,
+            &if std::env::var("FINE").is_ok() {
+                vec![at(1.0, convexify)]
+            } else {
+                vec![]
+            },
+            &mut observe,
+            None,
+        )?
+    };
     println!("wall {:.2} s", t0.elapsed().as_secs_f64());
     for o in &r.starts {
         println!(

@@ -159,18 +159,13 @@ pub struct StartOutcome {
     pub iterations: usize,
 }
 
-/// The final-time factor of the long trim-family start (`t_f_guess` times this): the
-/// flat inbound optima of the paper's cases lie at 3.5..8.5 s, on both sides of the
-/// 5 s default guess.
-pub const LONG_START_FACTOR: f64 = 1.6;
-
-/// The final-time factor of the short trim-family start: the fastest inbound
-/// transition's optima lie at 2.3..2.5 s, below the default guess.
-pub const SHORT_START_FACTOR: f64 = 0.7;
-
-/// The starts of every solve, as factors of `t_f_guess_s` (the trim-family guess at
-/// each final time): the guess itself, then [`SHORT_START_FACTOR`] and
-/// [`LONG_START_FACTOR`] times it.
+/// The starts of every multi-start solve, as factors of `t_f_guess_s` (the trim-family
+/// guess at each final time): from half to twice the guess in steps of about sqrt 2
+/// (2.5, 3.5, 5, 7 and 10 s by default), the guess itself first. Solved on
+/// [`COARSE_NODES`] intervals when the solve has more; then the coarse best, refined,
+/// and the first start, on the solve's mesh (see [`solve_transition_from`] and the last
+/// rule below, by which this set replaced the three starts 1, 0.7 and 1.6 solved on the
+/// solve's own mesh).
 ///
 /// **Rule for a fourth start with clipped Hessian eigenvalues** (issue 15; written
 /// before the starts were measured one by one): an earlier session measured, at 24
@@ -204,7 +199,7 @@ pub const SHORT_START_FACTOR: f64 = 0.7;
 /// `Convexify::Shared` reached 42.72 on the 24-node clean flat inbound, against 62.09
 /// from the three starts and IPOPT's 53.76, and at 80 nodes, on an earlier build, no
 /// lower optimum on any case): the candidate set is the three starts above plus one
-/// `Shared` start at [`LONG_START_FACTOR`]. It is adopted if, over the five paper
+/// `Shared` start at the long factor 1.6. It is adopted if, over the five paper
 /// cases (as above), (i) its best objective is lower by more than 1e-4 relative on at
 /// least one case at 24 or at 80 nodes, and (ii) the summed wall time of the five
 /// solves on two cores is at most 1.25 x the three starts' at 24 nodes and at 80
@@ -262,7 +257,15 @@ pub const SHORT_START_FACTOR: f64 = 0.7;
 /// five paper cases at 80 nodes, (a) no objective is higher than the three starts'
 /// best by more than 1e-4 relative, and (b) the summed wall time of the five solves on
 /// two cores is at most 0.85 x the three starts' (two alternated rounds).
-pub const START_FACTORS: [f64; 3] = [1.0, SHORT_START_FACTOR, LONG_START_FACTOR];
+///
+/// **Measured (the same day, `STARTS=5 FINE=1` of the transition example, two alternated
+/// rounds, 80 nodes): adopted.** (a) met: outbound 1.393603, inbound fastest 2.435160,
+/// clean flat 45.06207 (the 5 s start on the fine mesh; the refinement 59.438), slats flat
+/// 30.40531 (now `optimal`, the three starts `acceptable`), all unchanged; flaps and
+/// slats flat 11.23236 -> 10.64991 (the refinement). (b) met: 54.2 and 64.7 s against
+/// 77.0 and 86.9 s (0.70 x and 0.74 x). The default set is this one, with the guess
+/// itself first ([`START_FACTORS`]).
+pub const START_FACTORS: [f64; 5] = [1.0, 0.5, 0.7, 1.4, 2.0];
 
 /// The coarse mesh of the coarse-to-fine rule at [`START_FACTORS`] (intervals; see
 /// [`solve_transition_coarse_to_fine`]).
@@ -270,23 +273,25 @@ pub const COARSE_NODES: usize = 24;
 
 /// Solves a transition, calling `observe` after every SQP iteration.
 ///
-/// The transition NLPs have several local optima, so the reported optimum is the
-/// best of a fixed set of starts, the same for every case: the trim-family guess at
-/// the final times of [`START_FACTORS`] (5, 3.5 and 8 s by default), solved in
-/// parallel (the first observed, on this thread); the best result (a usable status
-/// first, then the lowest objective) is returned with every start's outcome in
-/// [`TransitionResult::starts`], and the reported iterations and times are the sums
-/// over the starts (CPU time, not wall time). Measured on the paper's cases at 80
-/// nodes: the fastest outbound reaches 1.408014 from each start; the fastest inbound
-/// 2.4669 (5 s), 2.4095 (3.5 s) and 2.4615 (8 s) (2.3961 and 2.4098 from the last two
-/// before a change of the derivatives' rounding: the SQP's path is chaotic there, one
-/// more reason for several starts); flat inbound clean 43.398 from
-/// each; slats 33.061 (5 and 8 s; the 3.5 s start at the iteration limit);
-/// flaps+slats 22.887 (5 s), 11.096 (8 s) and 14.303 (3.5 s). A start from the
-/// fastest transition's solution (a homotopy in the weights) was tried for the flat
-/// weights and never won: 43.398, 34.748 and 47.013, the last two at the
-/// 300-iteration limit. With one start (`START_FACTORS` cut to its first entry by
-/// [`solve_transition_from`]) only the guess is solved.
+/// The transition NLPs have many local optima, so the reported optimum is the best
+/// of a fixed set of starts, the same for every case: the trim-family guess at the
+/// final times of [`START_FACTORS`] (5, 2.5, 3.5, 7 and 10 s by default), solved in
+/// parallel on [`COARSE_NODES`] intervals (the first observed, on this thread); on a
+/// finer solve the coarse best is resampled onto the solve's mesh and solved there
+/// beside the 5 s start, and the better of the two is the result. Every solve's
+/// outcome is in [`TransitionResult::starts`] (the coarse starts, then the two fine
+/// solves), and the reported iterations and times are the sums over all of them (CPU
+/// time, not wall time). Measured on the paper's cases at 80 nodes (2026-12-21): the
+/// fastest outbound 1.393603 (1.462585 from each coarse start, the refinement and the
+/// 5 s start alike); the fastest inbound 2.435160 (both fine solves); flat inbound
+/// clean 45.06207 (the 5 s start; the refinement of the coarse best, 44.212 from 10 s,
+/// ends at 59.438); slats 30.40531; flaps and slats 10.64991 (the refinement). With
+/// three starts on the solve's own mesh (the set before): 1.393603, 2.435160,
+/// 45.06207, 30.40531 and 11.23236 at 1.35 x the wall time (rules and figures at
+/// [`START_FACTORS`]). A start from the fastest transition's solution (a homotopy in
+/// the weights) was tried for the flat weights on an earlier build and never won.
+/// With one start ([`solve_transition_from`] with one factor) only the guess is
+/// solved.
 pub fn solve_transition<M: Dynamics + Clone + 'static>(
     vehicle: &M,
     settings: TransitionSettings,
@@ -309,9 +314,11 @@ pub fn solve_transition_with_cancel<M: Dynamics + Clone + 'static>(
 }
 
 /// [`solve_transition_with_cancel`] over the given start factors (final-time guesses
-/// `t_f_guess_s` times each, solved with `sqp`'s convexification; the first start is
-/// the observed one). One factor gives a single solve with no start outcomes; an empty
-/// list, or a factor that is not a positive number, is a [`TransitionError::Settings`].
+/// `t_f_guess_s` times each, solved with `sqp`'s convexification): with more than one,
+/// [`solve_transition_coarse_to_fine`] on [`COARSE_NODES`] intervals with the first
+/// factor's start also on the solve's mesh (at or below that mesh, the plain best of
+/// the starts). One factor gives a single solve with no start outcomes; an empty list,
+/// or a factor that is not a positive number, is a [`TransitionError::Settings`].
 pub fn solve_transition_from<M: Dynamics + Clone + 'static>(
     vehicle: &M,
     settings: TransitionSettings,
@@ -327,7 +334,19 @@ pub fn solve_transition_from<M: Dynamics + Clone + 'static>(
             convexify: sqp.convexify,
         })
         .collect();
-    solve_transition_starts(vehicle, settings, sqp, &starts, observe, cancel)
+    if starts.len() <= 1 {
+        return solve_transition_starts(vehicle, settings, sqp, &starts, observe, cancel);
+    }
+    solve_transition_coarse_to_fine(
+        vehicle,
+        settings,
+        sqp,
+        &starts,
+        COARSE_NODES,
+        &starts[..1],
+        observe,
+        cancel,
+    )
 }
 
 /// One start of a solve: the trim-family guess at `t_f_guess_s` times `t_f_factor`,
@@ -358,6 +377,7 @@ pub fn solve_transition_starts<M: Dynamics + Clone + 'static>(
         sqp,
         starts,
         settings.nodes,
+        &[],
         observe,
         cancel,
     )
@@ -367,8 +387,9 @@ pub fn solve_transition_starts<M: Dynamics + Clone + 'static>(
 /// `min(coarse_nodes, settings.nodes)` intervals; when that is coarser than the
 /// solve's, the best of them (a usable status first, then the lowest objective) is
 /// carried onto the solve's mesh ([`TransitionNlp::resampled_guess`]) and solved there,
-/// and that solve is the result (should it fail, the best start's own guess is solved
-/// on the solve's mesh too and the better of the two kept). The starts' outcomes are
+/// beside each of `fine_starts` on the solve's mesh (in parallel), and the best of
+/// these is the result (should none be usable, the best start's own guess is solved on
+/// the solve's mesh too). `fine_starts` are validated like `starts`. The starts' outcomes are
 /// named with their mesh, the refinement's `refined at N nodes from ...`. Measured
 /// against the three starts on the solve's own mesh: not the default (see the rule at
 /// [`START_FACTORS`]).
@@ -378,15 +399,21 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
     sqp: SqpSettings,
     starts: &[Start],
     coarse_nodes: usize,
+    fine_starts: &[Start],
     observe: &mut dyn FnMut(&IterationInfo),
     cancel: Option<&AtomicBool>,
 ) -> Result<TransitionResult, TransitionError> {
     if starts.is_empty()
         || starts
             .iter()
+            .chain(fine_starts)
             .any(|s| !(s.t_f_factor.is_finite() && s.t_f_factor > 0.0))
     {
-        let factors: Vec<f64> = starts.iter().map(|s| s.t_f_factor).collect();
+        let factors: Vec<f64> = starts
+            .iter()
+            .chain(fine_starts)
+            .map(|s| s.t_f_factor)
+            .collect();
         return Err(TransitionError::Settings(format!(
             "start factors: one or more positive numbers, got {factors:?}"
         )));
@@ -491,7 +518,7 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
             Some(totals),
         ));
     }
-    // the best start carried onto the solve's mesh and solved there
+    // the best start carried onto the solve's mesh and solved there, beside the fine starts
     let (best_settings, best_sqp, best_nlp) = &problems[k_best];
     let fine_settings = TransitionSettings {
         nodes: settings.nodes,
@@ -499,51 +526,70 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
     };
     let fine = TransitionNlp::new(vehicle, fine_settings)?;
     let warm = fine.resampled_guess(best_nlp, &results[k_best].x)?;
-    let fine = fine.with_initial_guess(warm)?;
-    let refined = Sqp::new(&fine, *best_sqp)
-        .with_cancel(cancel)
-        .solve(observe);
-    outcomes.push(outcome(
-        format!(
-            "refined at {} nodes from {}",
-            settings.nodes, outcomes[k_best].name
-        ),
-        &refined,
-        &fine,
-    ));
-    let mut totals = sum(&mut results.iter());
-    let mut best = refined;
-    let mut best_nlp = fine;
-    if !best.status.success() && best.status != SqpStatus::Interrupted {
-        // the refinement failed: the best start's own guess on the solve's mesh
-        let direct_nlp = TransitionNlp::new(vehicle, fine_settings)?;
-        let direct = Sqp::new(&direct_nlp, *best_sqp)
-            .with_cancel(cancel)
-            .solve(observe);
-        outcomes.push(outcome(
-            format!(
-                "trim family, t_f {} s, {} nodes",
-                fine_settings.t_f_guess_s, settings.nodes
-            ),
-            &direct,
-            &direct_nlp,
-        ));
-        let other = if better(&direct, &best) {
-            best_nlp = direct_nlp;
-            std::mem::replace(&mut best, direct)
-        } else {
-            direct
-        };
-        let t = sum(&mut std::iter::once(&other));
-        totals = (
-            totals.0 + t.0,
-            totals.1 + t.1,
-            totals.2 + t.2,
-            totals.3 + t.3,
-            totals.4 + t.4,
+    let mut fine_problems = vec![(fine_settings, *best_sqp, fine.with_initial_guess(warm)?)];
+    let mut names = vec![format!(
+        "refined at {} nodes from {}",
+        settings.nodes, outcomes[k_best].name
+    )];
+    let on_fine = |st: &TransitionSettings, sq: &SqpSettings| {
+        let name = start_name(st.t_f_guess_s, sq);
+        let (head, tail) = name.split_at(
+            name.find(&format!(", {coarse_nodes} nodes"))
+                .unwrap_or(name.len()),
         );
+        let tail = tail.trim_start_matches(&format!(", {coarse_nodes} nodes"));
+        format!("{head}, {} nodes{tail}", settings.nodes)
+    };
+    for s in fine_starts {
+        let (st, sq) = at(s);
+        names.push(on_fine(&st, &sq));
+        fine_problems.push((st, sq, TransitionNlp::new(vehicle, st)?));
     }
-    Ok(finish(&best_nlp, vehicle, best, outcomes, Some(totals)))
+    let mut fine_results = solve_pool(&fine_problems, observe, cancel);
+    let stopped =
+        |rs: &[crate::sqp::SqpResult]| rs.iter().any(|r| r.status == SqpStatus::Interrupted);
+    if !stopped(&fine_results) && !fine_results.iter().any(|r| r.status.success()) {
+        // none usable: the best start's own guess on the solve's mesh
+        let p = TransitionNlp::new(vehicle, fine_settings)?;
+        let r = Sqp::new(&p, *best_sqp).with_cancel(cancel).solve(observe);
+        names.push(on_fine(&fine_settings, best_sqp));
+        fine_problems.push((fine_settings, *best_sqp, p));
+        fine_results.push(r);
+    }
+    for ((_, _, p), (r, name)) in fine_problems.iter().zip(fine_results.iter().zip(names)) {
+        outcomes.push(outcome(name, r, p));
+    }
+    let mut k_fine = 0;
+    for k in 1..fine_results.len() {
+        if better(&fine_results[k], &fine_results[k_fine]) {
+            k_fine = k;
+        }
+    }
+    let coarse = sum(&mut results.iter());
+    let others = sum(&mut fine_results
+        .iter()
+        .enumerate()
+        .filter(|(k, _)| *k != k_fine)
+        .map(|(_, r)| r));
+    let totals = (
+        coarse.0 + others.0,
+        coarse.1 + others.1,
+        coarse.2 + others.2,
+        coarse.3 + others.3,
+        coarse.4 + others.4,
+    );
+    let interrupted = stopped(&fine_results);
+    let mut best = fine_results.swap_remove(k_fine);
+    if interrupted {
+        best.status = SqpStatus::Interrupted;
+    }
+    Ok(finish(
+        &fine_problems[k_fine].2,
+        vehicle,
+        best,
+        outcomes,
+        Some(totals),
+    ))
 }
 
 /// Solves every problem from its own initial guess, the first on this thread (observed),

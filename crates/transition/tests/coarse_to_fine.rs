@@ -132,6 +132,7 @@ fn outbound_fastest(
         SqpSettings::default(),
         &starts,
         coarse_nodes,
+        &[],
         &mut |_| {},
         None,
     )
