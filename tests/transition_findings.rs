@@ -211,10 +211,12 @@ fn finding8_inbound_flat_clean_climbs_flaps_cannot_start_slats_climb_not_reprodu
 
 #[test]
 fn fastest_inbound_with_slats_ends_at_its_best_acceptable_point() {
-    // not a paper case: the SQP passes within the acceptable tolerances (KKT 9.5e-6,
-    // violation 4.4e-7) and later fails its line search; it used to report that failure
-    // (and before, locally_infeasible) with the last iterate, and now returns the best
-    // acceptable iterate as `acceptable`
+    // not a paper case: with the three starts on the fine mesh the SQP passed within the
+    // acceptable tolerances (KKT 9.5e-6, violation 4.4e-7) and later failed its line
+    // search; it used to report that failure (and before, locally_infeasible) with the
+    // last iterate, then returned the best acceptable iterate as `acceptable`. Since the
+    // coarse-to-fine starts (session 17) it ends `optimal` (KKT 9.0e-7, 313 iterations
+    // over the seven solves); either status passes
     let v = Vehicle::reference(HldConfig::Slats).unwrap();
     let r = solve_transition(
         &v,

@@ -390,9 +390,10 @@ pub fn solve_transition_starts<M: Dynamics + Clone + 'static>(
 /// beside each of `fine_starts` on the solve's mesh (in parallel), and the best of
 /// these is the result (should none be usable, the best start's own guess is solved on
 /// the solve's mesh too). `fine_starts` are validated like `starts`. The starts' outcomes are
-/// named with their mesh, the refinement's `refined at N nodes from ...`. Measured
-/// against the three starts on the solve's own mesh: not the default (see the rule at
-/// [`START_FACTORS`]).
+/// named with their mesh, the refinement's `refined at N nodes from ...`. The default
+/// solve is this one with [`START_FACTORS`], [`COARSE_NODES`] and the first start as the
+/// fine start ([`solve_transition_from`]); without a fine start, measured, it is not
+/// (the rules at [`START_FACTORS`]).
 pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
     vehicle: &M,
     settings: TransitionSettings,

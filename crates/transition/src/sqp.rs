@@ -109,7 +109,7 @@ pub enum Convexify {
     /// rates, 2..5 scaled units, each gaining ~0.4 of objective; `Clip` took that case
     /// in 224 iterations against 300): negative eigenvalues become `beta |lambda|`
     /// (floored as now), `beta` from {0.1, 0.3} replacing Mirror's 1 if, over the five
-    /// paper cases each the best of the three starts of [`crate::solve::START_FACTORS`],
+    /// paper cases each the best of the three starts then in `START_FACTORS` (1, 0.7, 1.6),
     /// (a) no reported objective at 24 or at 80 nodes is higher than Mirror's by more
     /// than 1e-4 relative, and (b) the summed wall time at 80 nodes (two cores, the
     /// starts in parallel, alternated with Mirror's runs) is at most 0.9 times Mirror's,
@@ -145,7 +145,7 @@ pub enum Convexify {
     /// Rule for making it the default, written before the paper cases were run with
     /// it: over the five paper cases at 80 nodes (outbound clean fastest, inbound
     /// clean fastest, flat inbounds clean, slats, flaps and slats), each the best of
-    /// the three starts of [`crate::solve::START_FACTORS`], adopted if (a) the summed
+    /// the three starts then in `START_FACTORS` (1, 0.7, 1.6), adopted if (a) the summed
     /// wall time is lower and no reported objective is higher by more than 1e-4
     /// relative, or (b) no reported objective is higher by more than 1e-4 relative, at
     /// least one is lower by more than 1e-3 relative, and the summed wall time is at
