@@ -135,3 +135,23 @@ def test_nlp_trajectory_decodes_a_solution_vector_as_the_solve_reports_it():
     for bad in ([], [0.0], [1.0, float("inf")]):
         with pytest.raises(tailsit.InputError, match="start factors"):
             tailsit.transition(v, "outbound", "fastest", nodes=10, start_factors=bad)
+
+
+def test_a_finer_solve_refines_the_best_coarse_start_beside_the_first():
+    # more nodes than tailsit.COARSE_NODES: the starts on the coarse mesh, then the best of
+    # them refined and the first start on the solve's own mesh; the result is the better
+    # of those two
+    v = tailsit.Vehicle.reference("none")
+    nodes = tailsit.COARSE_NODES + 6
+    r = tailsit.transition(v, "outbound", "fastest", nodes=nodes)
+    assert r["status"] == "optimal", r["status_detail"]
+    n = len(tailsit.START_FACTORS)
+    assert len(r["starts"]) == n + 2, [s["name"] for s in r["starts"]]
+    coarse, fine = r["starts"][:n], r["starts"][n:]
+    assert all(s["name"].endswith(f"{tailsit.COARSE_NODES} nodes") for s in coarse)
+    assert fine[0]["name"].startswith(f"refined at {nodes} nodes from ")
+    assert fine[1]["name"] == f"trim family, t_f 5 s, {nodes} nodes"
+    usable = [s["objective"] for s in fine if s["status"] in ("optimal", "acceptable")]
+    assert r["objective"] == min(usable)
+    assert len(r["time_s"]) == nodes + 1
+    assert r["iterations"] == sum(s["iterations"] for s in r["starts"])

@@ -114,12 +114,13 @@ pub(crate) fn run_transition(a: TransitionArgs) -> Result<(), Failure> {
     );
     if !r.starts.is_empty() {
         say!(
-            "best of {} starts (SQP iterations are summed over them):",
+            "the best of {} solves (SQP iterations are summed over them):",
             r.starts.len()
         );
+        let width = r.starts.iter().map(|s| s.name.len()).max().unwrap_or(0);
         for st in &r.starts {
             say!(
-                "  {:<24} {:<20} objective {:>10.5}  t_f {:6.3} s  {:4} iterations",
+                "  {:<width$} {:<20} objective {:>10.5}  t_f {:6.3} s  {:4} iterations",
                 st.name,
                 st.status.name(),
                 st.objective,

@@ -38,6 +38,8 @@ fn _tailsit(m: &Bound<'_, PyModule>) -> PyResult<()> {
         "START_FACTORS",
         tailsit_transition::solve::START_FACTORS.to_vec(),
     )?;
+    // the intervals the starts are solved on when a solve has more
+    m.add("COARSE_NODES", tailsit_transition::solve::COARSE_NODES)?;
     m.add_function(wrap_pyfunction!(vehicle::airfoil_coefficients, m)?)?;
     m.add_function(wrap_pyfunction!(vehicle::write_reference_vehicle, m)?)?;
     m.add_function(wrap_pyfunction!(trim::trim_point, m)?)?;

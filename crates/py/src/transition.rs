@@ -39,9 +39,11 @@ pub(crate) fn parse_transition(
 /// Solves an optimal transition with the built-in SQP. `direction`: "outbound" or
 /// "inbound"; `weights`: "fastest", "flat" or (w1, w2, w3, w4); `t_f_guess_s` and
 /// `start_factors` (default `START_FACTORS`): the starts' final-time guesses,
-/// `t_f_guess_s` times each factor (`[1.0]`: one start). Returns
-/// time histories (arrays, SI), status, iterations, timings and "starts" (each start's
-/// name, status, objective, t_f_s and iterations; the result is the best of them).
+/// `t_f_guess_s` times each factor (`[1.0]`: one start). Several starts are solved on
+/// 24 intervals; with more `nodes`, the best of them is refined on the solve's mesh
+/// beside the first start (`COARSE_NODES`). Returns time histories (arrays, SI),
+/// status, iterations, timings and "starts" (each solve's name, status, objective,
+/// t_f_s and iterations; the result is the best of the solves on the solve's mesh).
 /// Raises SolverError only on bad problems; a non-converged SQP is reported in
 /// "status" with the best iterate.
 #[pyfunction]

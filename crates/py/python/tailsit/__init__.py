@@ -15,6 +15,7 @@ solves and simulations.
 """
 from ._tailsit import (  # noqa: F401
     START_FACTORS,
+    COARSE_NODES,
     InputError,
     SolverError,
     TailsitError,
@@ -43,5 +44,5 @@ __all__ = [
     "Vehicle", "TransitionNlp", "airfoil_coefficients", "linearize", "simulate",
     "stability_grid", "transition", "fly", "wind_limits", "study",
     "trim_envelope", "trim_grid", "trim_point", "trim_residual", "write_reference_vehicle",
-    "START_FACTORS", "ipopt_problem",
+    "START_FACTORS", "COARSE_NODES", "ipopt_problem",
 ]

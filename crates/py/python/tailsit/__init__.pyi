@@ -91,12 +91,14 @@ def trim_residual(vehicle: Vehicle, airspeed_m_s: float, gamma_deg: float, z: Ar
 def trim_envelope(vehicle: Vehicle, v_range: Tuple[float, float] = (0.0, 20.0), v_step: float = 0.25, gamma_range: Tuple[float, float] = (-90.0, 90.0), gamma_step: float = 1.0) -> Dict[str, object]:
     """Per airspeed: gamma_min_deg, gamma_max_deg, max_descent_rate_m_s, level_feasible; and line_* segments."""
 START_FACTORS: List[float]
-"""Final-time factors (times t_f_guess_s) of the starts a transition solve is the best of."""
+"""Final-time factors (times t_f_guess_s) of a transition solve's starts."""
+COARSE_NODES: int
+"""Intervals the starts are solved on when a solve has more (the best is then refined on the solve's mesh beside the first start)."""
 def transition(vehicle: Vehicle, direction: str = "outbound", weights: Union[str, Sequence[float], None] = None, speed_m_s: float = 16.0, nodes: int = 80, t_f_guess_s: float = 5.0, start_factors: Optional[Sequence[float]] = None) -> Dict[str, object]:
     """Optimal transition by the built-in SQP, the best of the starts at t_f_guess_s
     times start_factors (default START_FACTORS; [1.0] for one start): status (and status_detail naming, e.g., the non-finite
-    constraint), iterations, t_f_s, timings, time histories, starts (each start's name,
-    status, objective, t_f_s, iterations). Ctrl-C raises KeyboardInterrupt at the next
+    constraint), iterations, t_f_s, timings, time histories, starts (each solve's name,
+    status, objective, t_f_s, iterations: the coarse starts, then the refined best and the first start on the solve's mesh). Ctrl-C raises KeyboardInterrupt at the next
     SQP iteration."""
 def ipopt_problem(nlp: TransitionNlp, on_iteration: Optional[Callable[[], None]] = None) -> Any:
     """A cyipopt.Problem of `nlp` (needs cyipopt): exact gradient, sparse Jacobian and
