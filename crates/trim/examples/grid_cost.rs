@@ -1,0 +1,112 @@
+//! Where the four default grids spend their model evaluations: counts of value and
+//! four-direction dual evaluations over all solves (kept and discarded), split by the
+//! grid point's final status.
+//!
+//! `cargo run --release -p tailsit-trim --example grid_cost`
+use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
+use std::time::Instant;
+use tailsit_aero::HldConfig;
+use tailsit_dynamics::*;
+use tailsit_trim::grid::{GridSettings, TrimGrid};
+
+#[derive(Debug)]
+struct Counting {
+    inner: Vehicle,
+    values: AtomicUsize,
+    duals: AtomicUsize,
+}
+
+impl Dynamics for Counting {
+    fn derivative(&self, x: &State, u: &Control) -> (StateDerivative, Diagnostics) {
+        self.values.fetch_add(1, Relaxed);
+        self.inner.derivative(x, u)
+    }
+    fn derivative_dual(&self, x: &[Dual1; 7], u: &[Dual1; 2]) -> ([Dual1; 7], Diagnostics<Dual1>) {
+        self.inner.derivative_dual(x, u)
+    }
+    fn derivative_dual4(&self, x: &[Dual4; 7], u: &[Dual4; 2]) -> ([Dual4; 7], Diagnostics<Dual4>) {
+        self.duals.fetch_add(1, Relaxed);
+        self.inner.derivative_dual4(x, u)
+    }
+    fn derivative_dual2(&self, x: &[Dual2; 7], u: &[Dual2; 2]) -> ([Dual2; 7], Diagnostics<Dual2>) {
+        self.inner.derivative_dual2(x, u)
+    }
+    fn limits(&self) -> FlightLimits {
+        self.inner.limits()
+    }
+    fn scales(&self) -> ModelScales {
+        self.inner.scales()
+    }
+    fn shaft_speed_range_rad_s(&self) -> Option<[f64; 2]> {
+        self.inner.shaft_speed_range_rad_s()
+    }
+    fn no_load_speed_rad_s(&self, throttle_v: f64) -> f64 {
+        self.inner.no_load_speed_rad_s(throttle_v)
+    }
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let base = Vehicle::reference(HldConfig::None)?;
+    let only = std::env::var("HLD").ok();
+    for cfg in HldConfig::ALL {
+        if only.as_deref().is_some_and(|h| h != cfg.name()) {
+            continue;
+        }
+        let v = Counting {
+            inner: base.clone().with_hld(cfg),
+            values: AtomicUsize::new(0),
+            duals: AtomicUsize::new(0),
+        };
+        let mut s = GridSettings::default();
+        if let Ok(t) = std::env::var("THREADS") {
+            s.threads = t.parse()?;
+        }
+        let t = Instant::now();
+        let g = TrimGrid::solve(&v, &s)?;
+        let wall = t.elapsed().as_secs_f64();
+        let n = g.points.len();
+        let conv = g.points.iter().filter(|p| p.trim.converged()).count();
+        let kept_conv: usize = g
+            .points
+            .iter()
+            .filter(|p| p.trim.converged())
+            .map(|p| p.trim.evaluations)
+            .sum();
+        let kept_fail: usize = g
+            .points
+            .iter()
+            .filter(|p| !p.trim.converged())
+            .map(|p| p.trim.evaluations)
+            .sum();
+        if let Ok(path) = std::env::var("DUMP") {
+            use std::io::Write;
+            let mut f =
+                std::io::BufWriter::new(std::fs::File::create(format!("{path}.{}", cfg.name()))?);
+            for p in &g.points {
+                let z = p.trim.guess().0;
+                writeln!(
+                    f,
+                    "{} {:.9} {:.6} {:.9} {:.9} {}",
+                    p.trim.status.name(),
+                    z[0],
+                    z[1],
+                    z[2],
+                    z[3],
+                    p.feasible()
+                )?;
+            }
+        }
+        let mut st = std::collections::BTreeMap::new();
+        for p in &g.points {
+            *st.entry(p.trim.status.name()).or_insert(0usize) += 1;
+        }
+        println!(
+            "{:12} {n} points, converged {conv}; values {}, duals {}; kept evaluations: converged {kept_conv} ({:.2}/pt), failed {kept_fail}; {wall:.3} s; {st:?}",
+            cfg.name(),
+            v.values.load(Relaxed),
+            v.duals.load(Relaxed),
+            kept_conv as f64 / conv as f64,
+        );
+    }
+    Ok(())
+}
