@@ -386,12 +386,13 @@ pub fn solve_transition_starts<M: Dynamics + Clone + 'static>(
 /// [`solve_transition_starts`] with the starts solved on a mesh of
 /// `min(coarse_nodes, settings.nodes)` intervals; when that is coarser than the
 /// solve's, the best of them (a usable status first, then the lowest objective) is
-/// carried onto the solve's mesh ([`TransitionNlp::resampled_guess`]) and solved there,
-/// beside each of `fine_starts` on the solve's mesh (in parallel), and the best of
-/// these is the result (should none be usable, the best start's own guess is solved on
-/// the solve's mesh too). `fine_starts` are validated like `starts`. The starts' outcomes are
-/// named with their mesh, the refinement's `refined at N nodes from ...`. The default
-/// solve is this one with [`START_FACTORS`], [`COARSE_NODES`] and the first start as the
+/// carried onto the solve's mesh ([`TransitionNlp::resampled_guess`]) and solved there
+/// beside each of `fine_starts` (in parallel), and the best of these is the result
+/// (should none be usable, the best start's own guess is solved on the solve's mesh
+/// too). When the solve's mesh is no finer than `coarse_nodes`, only `starts` are
+/// solved, on it. `fine_starts` are validated like `starts`. The outcomes are named
+/// with their mesh, the refinement's `refined at N nodes from ...`. The default solve
+/// is this one with [`START_FACTORS`], [`COARSE_NODES`] and the first start as the
 /// fine start ([`solve_transition_from`]); without a fine start, measured, it is not
 /// (the rules at [`START_FACTORS`]).
 pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
@@ -452,9 +453,10 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
         })
         .collect::<Result<_, _>>()?;
     let results = solve_pool(&problems, observe, cancel);
-    let start_name = |guess_s: f64, sq: &SqpSettings| {
+    // a start's name, with its mesh when the solve has two
+    let start_name = |guess_s: f64, sq: &SqpSettings, nodes: usize| {
         let mesh = if refine {
-            format!(", {coarse_nodes} nodes")
+            format!(", {nodes} nodes")
         } else {
             String::new()
         };
@@ -476,7 +478,7 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
     let mut outcomes: Vec<StartOutcome> = problems
         .iter()
         .zip(&results)
-        .map(|((st, sq, p), r)| outcome(start_name(st.t_f_guess_s, sq), r, p))
+        .map(|((st, sq, p), r)| outcome(start_name(st.t_f_guess_s, sq, coarse_nodes), r, p))
         .collect();
     let interrupted = results.iter().any(|r| r.status == SqpStatus::Interrupted);
     let better = |a: &crate::sqp::SqpResult, b: &crate::sqp::SqpResult| {
@@ -532,15 +534,8 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
         "refined at {} nodes from {}",
         settings.nodes, outcomes[k_best].name
     )];
-    let on_fine = |st: &TransitionSettings, sq: &SqpSettings| {
-        let name = start_name(st.t_f_guess_s, sq);
-        let (head, tail) = name.split_at(
-            name.find(&format!(", {coarse_nodes} nodes"))
-                .unwrap_or(name.len()),
-        );
-        let tail = tail.trim_start_matches(&format!(", {coarse_nodes} nodes"));
-        format!("{head}, {} nodes{tail}", settings.nodes)
-    };
+    let on_fine =
+        |st: &TransitionSettings, sq: &SqpSettings| start_name(st.t_f_guess_s, sq, settings.nodes);
     for s in fine_starts {
         let (st, sq) = at(s);
         names.push(on_fine(&st, &sq));
