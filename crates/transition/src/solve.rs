@@ -452,7 +452,7 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
             TransitionNlp::new(vehicle, st).map(|p| (st, sq, p))
         })
         .collect::<Result<_, _>>()?;
-    let results = solve_pool(&problems, observe, cancel);
+    let results = solve_each(&problems, observe, cancel);
     // a start's name, with its mesh when the solve has two
     let start_name = |guess_s: f64, sq: &SqpSettings, nodes: usize| {
         let mesh = if refine {
@@ -485,12 +485,11 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
         (a.status.success() && !b.status.success())
             || (a.status.success() == b.status.success() && a.objective < b.objective)
     };
-    let mut k_best = 0;
-    for k in 1..results.len() {
-        if better(&results[k], &results[k_best]) {
-            k_best = k;
-        }
-    }
+    // the first of the best (a usable status first, then the lowest objective)
+    let best_of = |rs: &[crate::sqp::SqpResult]| {
+        (1..rs.len()).fold(0, |kb, k| if better(&rs[k], &rs[kb]) { k } else { kb })
+    };
+    let k_best = best_of(&results);
     let sum = |rs: &mut dyn Iterator<Item = &crate::sqp::SqpResult>| {
         rs.fold((0, 0.0, 0.0, 0.0, 0.0), |t, o| {
             (
@@ -541,7 +540,7 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
         names.push(on_fine(&st, &sq));
         fine_problems.push((st, sq, TransitionNlp::new(vehicle, st)?));
     }
-    let mut fine_results = solve_pool(&fine_problems, observe, cancel);
+    let mut fine_results = solve_each(&fine_problems, observe, cancel);
     let stopped =
         |rs: &[crate::sqp::SqpResult]| rs.iter().any(|r| r.status == SqpStatus::Interrupted);
     if !stopped(&fine_results) && !fine_results.iter().any(|r| r.status.success()) {
@@ -555,25 +554,14 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
     for ((_, _, p), (r, name)) in fine_problems.iter().zip(fine_results.iter().zip(names)) {
         outcomes.push(outcome(name, r, p));
     }
-    let mut k_fine = 0;
-    for k in 1..fine_results.len() {
-        if better(&fine_results[k], &fine_results[k_fine]) {
-            k_fine = k;
-        }
-    }
-    let coarse = sum(&mut results.iter());
-    let others = sum(&mut fine_results
-        .iter()
-        .enumerate()
-        .filter(|(k, _)| *k != k_fine)
-        .map(|(_, r)| r));
-    let totals = (
-        coarse.0 + others.0,
-        coarse.1 + others.1,
-        coarse.2 + others.2,
-        coarse.3 + others.3,
-        coarse.4 + others.4,
-    );
+    let k_fine = best_of(&fine_results);
+    let totals = sum(&mut results.iter().chain(
+        fine_results
+            .iter()
+            .enumerate()
+            .filter(|(k, _)| *k != k_fine)
+            .map(|(_, r)| r),
+    ));
     let interrupted = stopped(&fine_results);
     let mut best = fine_results.swap_remove(k_fine);
     if interrupted {
@@ -590,7 +578,7 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
 
 /// Solves every problem from its own initial guess, the first on this thread (observed),
 /// each other on a thread of its own; the results in the problems' order.
-fn solve_pool(
+fn solve_each(
     problems: &[(TransitionSettings, SqpSettings, TransitionNlp)],
     observe: &mut dyn FnMut(&IterationInfo),
     cancel: Option<&AtomicBool>,

@@ -1,6 +1,6 @@
 //! The multi-start solve on a coarse mesh and its refinement (the rule at
-//! `solve::START_FACTORS`): the resampled warm start, the pool's independence of the
-//! thread count, and what a refined solve reports.
+//! `solve::START_FACTORS`): the resampled warm start, what a refined solve reports,
+//! and that a solve no finer than the coarse mesh is the plain multi-start.
 use tailsit_aero::HldConfig;
 use tailsit_dynamics::Vehicle;
 use tailsit_transition::nlp::Nlp;
@@ -58,6 +58,17 @@ fn a_resampled_guess_keeps_the_coarse_controls_and_final_time() {
         let f = s - j as f64;
         std::array::from_fn::<f64, 9, _>(|i| a[i] + f * (b[i] - a[i]))
     };
+    // the fine nodes at the coarse nodes' times (every 2.5 fine intervals: fine 5, 10, 15
+    // are coarse 2, 4, 6) carry the coarse values themselves
+    for (k, j) in [(5, 2), (10, 4), (15, 6)] {
+        let (y, c) = (fine.node(&w, k), coarse.node(&z, j));
+        for i in 0..9 {
+            assert!(
+                (y[i] - c[i]).abs() < 1e-12 * c[i].abs().max(1.0),
+                "fine node {k} against coarse node {j}, value {i}"
+            );
+        }
+    }
     let h = tf / 15.0;
     for k in 1..=15 {
         let (y, c) = (fine.node(&w, k), coarse_at(k as f64 * h));
