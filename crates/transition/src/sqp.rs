@@ -173,6 +173,34 @@ pub enum Convexify {
     /// units against ~0.2), and the `rho` it needs (1e3..7e5, against `J_e'J_e`
     /// diagonals up to 2.9e4 from the final time's column) makes Clarabel's QPs 2..5 x
     /// longer and leaves the KKT residual at ~1e-5.
+    ///
+    /// Measured in session 18 and not kept: the stage-wise convexification of
+    /// Verschueren, Zanon, Quirynen and Diehl (SIAM J. Optim. 27, 2017), which moves
+    /// curvature between neighbouring shooting intervals so that each element is
+    /// positive semi-definite while the Hessian along the linearised dynamics stays
+    /// exact where it is positive definite (backwards from the last node: `M = H_e +
+    /// T_e' P T_e`, the rate block `M_vv` mirrored only where indefinite, `P` the
+    /// Schur complement on `(y_e, t_f)`; exact element Hessians at every iteration).
+    /// As published it fails on the paper cases: at the second iteration of the clean
+    /// fastest inbound (80 nodes, one start) `P`'s most negative eigenvalue grows
+    /// from -1.4e5 at the last interval to -3.5e28 at the eighth (the negative state
+    /// curvature of the far-from-optimal multipliers carried back through the
+    /// unstable hover), the mirrored rate blocks reach 1e26 and Clarabel fails
+    /// (`qp_failure` after 2 iterations; the clean fastest outbound after 3). Applied
+    /// only where every rate block and the first interval's free block are positive
+    /// definite (Mirror otherwise) it never applies: the last interval's rate block is
+    /// indefinite at every iteration of both cases (the final-trim rows fix 7 of
+    /// node N's 9 states, which the recursion does not see); with `rho C'C` of those
+    /// rows added to the last node's block (`rho` 1e2..1e4 of its largest entry) the
+    /// first indefinite rate block moves to intervals 56..66 of the inbound (71 of
+    /// the outbound), where bounds and path rows are active. Either way the solve ran
+    /// Mirror with exact element Hessians at every iteration: 134 iterations, 12.8..15.8
+    /// s for the inbound (193 and 13.6 s with the default refresh) and 57 iterations,
+    /// 6.1 s for the outbound (22 and 1.9 s), the same optima (2.50555 against 2.49521
+    /// for the inbound; 1.39360). Making it apply needs the QP's active set in the
+    /// recursion (penalties on the active rows, with the multipliers corrected), which
+    /// is the augmented-Lagrangian variant above with its nearly singular reduced
+    /// Hessian.
     Shared,
 }
 
