@@ -401,7 +401,17 @@ pub(crate) fn solve_trim_from(
         }
         // the iterate keeps leaving the metamodel's box (two iterations in a row): the
         // trim (if any) is outside the model (four in a row found no more trims on the
-        // four default grids than two, at 8 % more evaluations)
+        // four default grids than two, at 8 % more evaluations).
+        //
+        // Rule for stopping at the first iterate outside (issue 14), written before
+        // the wider check was run (seen before, session 17: on the four default grids
+        // the same converged points with 7 % fewer evaluations): adopted if (a) on the
+        // four default grids of both model sets (`paper`, `validated`) every point
+        // converged with two converges with one, every unknown within 1e-6 (rad,
+        // rad/s / 1000, rad, V / 10), and none converges with one only; (b) the
+        // coverage, continuation and trim-findings tests and the transition findings
+        // pass unchanged (the same verdicts and pinned figures); (c) the model
+        // evaluations of the eight grids fall by at least 5 %.
         outside = if d.in_model_range { 0 } else { outside + 1 };
         if outside >= 2 && res > s.tol {
             return (
