@@ -2,7 +2,9 @@
 //! four-direction dual evaluations over all solves (kept and discarded), split by the
 //! grid point's final status.
 //!
-//! `cargo run --release -p tailsit-trim --example grid_cost`
+//! `cargo run --release -p tailsit-trim --example grid_cost` (env: `THREADS`, `HLD`,
+//! `MODELS=paper|validated`, `DUMP=path`: every point's status, unknowns and
+//! feasibility into `path.<configuration>`)
 use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
 use std::time::Instant;
 use tailsit_aero::HldConfig;
@@ -46,7 +48,11 @@ impl Dynamics for Counting {
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let base = Vehicle::reference(HldConfig::None)?;
+    // MODELS=paper|validated: the model set (default: the vehicle file's)
+    let base = match std::env::var("MODELS") {
+        Ok(m) => Vehicle::reference(HldConfig::None)?.with_models(m.parse()?)?,
+        Err(_) => Vehicle::reference(HldConfig::None)?,
+    };
     let only = std::env::var("HLD").ok();
     for cfg in HldConfig::ALL {
         if only.as_deref().is_some_and(|h| h != cfg.name()) {

@@ -412,6 +412,15 @@ pub(crate) fn solve_trim_from(
         // coverage, continuation and trim-findings tests and the transition findings
         // pass unchanged (the same verdicts and pinned figures); (c) the model
         // evaluations of the eight grids fall by at least 5 %.
+        //
+        // Measured (`examples/grid_cost.rs` with `MODELS` and `DUMP`, session 18): (a)
+        // holds (the same converged points on all eight grids, bit for bit, the same
+        // feasible points; one failed flaps+slats point's status moves from singular to
+        // out of range); but the evaluations fall by 4.5 % (854 834 -> 816 029: 4.8..6.1
+        // % on the paper set's grids, 3.3..4.3 % on the validated set's, whose failed
+        // points cost more evaluations each: 14.7 against 8.8 in the kept solve of the
+        // clean grids, with 327 iteration limits against 7): (c) fails, **not
+        // adopted**, so (b) was not run.
         outside = if d.in_model_range { 0 } else { outside + 1 };
         if outside >= 2 && res > s.tol {
             return (
