@@ -438,6 +438,20 @@ fn solve_row(
             while j >= 0 && (j as usize) < ng {
                 let g = settings.gamma(j as usize).to_radians();
                 let mut guesses = vec![];
+                // Rule for a quadratic predictor through the last three trims (issue 14),
+                // written before it was run on the grids (seen before: along the
+                // converged rows of the clean and flaps+slats paper grids, the secant's
+                // largest scaled error in the unknowns has a median of 8.8e-5 / 9.8e-5,
+                // a quadratic's 1.1e-5 / 1.8e-5, so Newton from it would more often
+                // converge in one step): it is tried first where three converged
+                // neighbours precede the point, the secant kept where two do, and
+                // adopted if (a) on the four default grids of both model sets every
+                // point converged before converges, every unknown within 1e-6 (rad,
+                // rad/s / 1000, rad, V / 10), none converges only with it, and the
+                // feasible points are the same; (b) the coverage, continuation,
+                // trim-findings and transition-findings tests pass unchanged; (c) the
+                // model evaluations of the eight grids, a dual evaluation counted as
+                // 2.6 values (their cost ratio), fall by at least 5 %.
                 if prev.converged() {
                     // secant predictor along the march: extrapolate the last two trims
                     if let Some(b) = before {
