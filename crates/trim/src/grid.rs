@@ -452,6 +452,15 @@ fn solve_row(
                 // trim-findings and transition-findings tests pass unchanged; (c) the
                 // model evaluations of the eight grids, a dual evaluation counted as
                 // 2.6 values (their cost ratio), fall by at least 5 %.
+                //
+                // Measured (`examples/grid_cost.rs`, session 18): **not adopted**, by (a)
+                // and (c). The converged points' evaluations fall (4.14 -> 3.74 per point
+                // on the clean paper grid), but 4..30 points per grid (135 of the
+                // eight grids' ~80 000 converged) end on another trim of their (V,
+                // gamma), up to 45 scaled units away (the three-point extrapolation
+                // overshoots where a row's branch turns), one more slats point
+                // converges and one validated flaps+slats point changes feasibility;
+                // the weighted evaluations fall by 3.9 % (2.7..6.7 % per grid).
                 if prev.converged() {
                     // secant predictor along the march: extrapolate the last two trims
                     if let Some(b) = before {
