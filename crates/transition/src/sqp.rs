@@ -123,6 +123,20 @@ pub enum Convexify {
     /// objectives (1.40174, 2.42290, 39.62209, 27.65859, 10.46354) in 80.3 / 65.9 s
     /// summed wall (0.82 x; the slats flat inbound 29.1 / 22.4 s). Both fail (a) on the
     /// 24-node slats flat inbound: **not adopted**, Mirror kept.
+    ///
+    /// Rule for the same question under the coarse-to-fine multi-start (session 18,
+    /// written before any of the variants was run with it; what was seen before: the
+    /// flat inbounds' fine solves spend most of their 200..270 iterations in full
+    /// steps that each gain ~0.1..0.4 of objective, the mirrored curvature, not the
+    /// trust region, keeping the steps short): negative eigenvalues become `beta
+    /// |lambda|` (floored as now) with `beta` from {0.3, 0.1, 0 (`Clip`)}, replacing
+    /// Mirror's 1 if, over the five paper cases each solved by the default multi-start
+    /// at 80 nodes (`solve::START_FACTORS`, coarse to fine), (a) no reported objective
+    /// is higher than Mirror's by more than 1e-4 relative, (b) at 24 nodes (the
+    /// global-quality test's mesh, `tests/python/test_global_quality.py`) the number
+    /// of cases where IPOPT from the same starts is lower does not grow (one today),
+    /// and (c) the summed wall time at 80 nodes (two cores, alternated with Mirror's
+    /// runs) is at most 0.85 times Mirror's; of several that pass, the fastest.
     #[default]
     Mirror,
     /// `max(lambda, floor)`: negative curvature becomes the floor.
