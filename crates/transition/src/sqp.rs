@@ -137,6 +137,19 @@ pub enum Convexify {
     /// of cases where IPOPT from the same starts is lower does not grow (one today),
     /// and (c) the summed wall time at 80 nodes (two cores, alternated with Mirror's
     /// runs) is at most 0.85 times Mirror's; of several that pass, the fastest.
+    ///
+    /// Measured (`examples/transition.rs`, the scaled mirror in a local build, two
+    /// cores; 0.1 failed (b) at 24 nodes and was not run at 80): **not adopted**,
+    /// Mirror kept. At 24 nodes Mirror / 0.3 / 0.1 / 0 report 1.46258 for all;
+    /// 2.45828 / 2.46046 / **2.47175** / 2.45828 (IPOPT's best 2.460465); 44.21208 /
+    /// 44.21208 / 44.21208 / 39.61992 (60.378); 36.92875 / 24.42714 / 24.42714 /
+    /// 24.46892 (18.400: lower than all); 6.20873 / 6.79575 / **8.22516** / 6.24077
+    /// (6.841). At 80 nodes Mirror / 0.3 / 0: 1.39360 for all; 2.43516 / 2.43468 /
+    /// 2.43516; 45.06207 for all; 30.40531 for all; 10.64991 / **11.98568** /
+    /// 10.60166, so 0.3 fails (a); summed wall of the two alternated rounds 56.7, 58.0
+    /// / 50.3, 50.7 / 61.5, 57.2 s, so 0 (clipping) fails (c) at 1.03 x (fewer
+    /// iterations on the flat inbounds, 601 -> 470 clean, 728 -> 645 slats, but 507 ->
+    /// 683 on the fastest inbound).
     #[default]
     Mirror,
     /// `max(lambda, floor)`: negative curvature becomes the floor.
