@@ -92,6 +92,23 @@ impl Pattern {
     }
 }
 
+/// Clarabel's settings for every QP: its default tolerances (1e-8 on the gap and the
+/// residuals) and iterative refinement.
+///
+/// Rule for two cheaper variants (issue 15: "looser QP tolerances far from the
+/// solution"), written before either was run on the paper cases (seen before, the
+/// clean fastest outbound from one start at 80 nodes: Clarabel's iterative
+/// refinement, its residual products and solves, is about a third of its time; with
+/// refinement tolerances 1e-10 instead of 1e-13 / 1e-12 each QP took 33 against 43 ms
+/// but the solve 25 SQP iterations against 22): (1) gap and feasibility tolerances
+/// `clamp(1e-2 max(KKT, violation), 1e-8, 1e-5)` at the current iterate; (2) (1) with
+/// the refinement's tolerances at 1e-10. One replaces the defaults if, over the five
+/// paper cases each solved by the default multi-start at 80 nodes, (a) no reported
+/// objective is higher than today's by more than 1e-4 relative, (b) at 24 nodes the
+/// number of cases where IPOPT's best from the same starts is lower
+/// (`tests/python/test_global_quality.py`) does not grow (one today), and (c) the
+/// summed wall time at 80 nodes (two cores, alternated) is at most 0.85 times
+/// today's; of two that pass, the faster.
 fn settings() -> DefaultSettings<f64> {
     DefaultSettingsBuilder::default()
         .verbose(false)
