@@ -109,6 +109,14 @@ impl Pattern {
 /// (`tests/python/test_global_quality.py`) does not grow (one today), and (c) the
 /// summed wall time at 80 nodes (two cores, alternated) is at most 0.85 times
 /// today's; of two that pass, the faster.
+///
+/// Measured (session 18, a local build; two cores): **neither adopted**. At 24 nodes
+/// (1) reports 1.46258, 2.46046, 44.21208, 53.90936, 6.01663 (IPOPT lower on one
+/// case, as today), (2) the same but flaps+slats 8.22637 against IPOPT's 6.841, so
+/// (2) fails (b). At 80 nodes (1) reports the same optima (the fastest inbound lower,
+/// 2.43468 against 2.43516) in 592 against 507 SQP iterations on that case; summed
+/// wall of two alternated rounds 54.2, 47.4 s today against 50.4, 59.3 s: 1.08 x,
+/// (c) fails (the solver threads' summed time 230 against 233 s).
 fn settings() -> DefaultSettings<f64> {
     DefaultSettingsBuilder::default()
         .verbose(false)
