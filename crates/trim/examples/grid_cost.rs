@@ -102,12 +102,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 )?;
             }
         }
+        // per status: points and the kept solves' evaluations
         let mut st = std::collections::BTreeMap::new();
         for p in &g.points {
-            *st.entry(p.trim.status.name()).or_insert(0usize) += 1;
+            let e = st.entry(p.trim.status.name()).or_insert((0usize, 0usize));
+            e.0 += 1;
+            e.1 += p.trim.evaluations;
         }
         println!(
-            "{:12} {n} points, converged {conv}; values {}, duals {}; kept evaluations: converged {kept_conv} ({:.2}/pt), failed {kept_fail}; {wall:.3} s; {st:?}",
+            "{:12} {n} points, converged {conv}; values {}, duals {}; kept evaluations: converged {kept_conv} ({:.2}/pt), failed {kept_fail}; {wall:.3} s; (points, kept evaluations) by status {st:?}",
             cfg.name(),
             v.values.load(Relaxed),
             v.duals.load(Relaxed),

@@ -376,7 +376,20 @@ pub(crate) fn solve_trim_from(
         history.rotate_left(1);
         history[3] = f;
         // (from the third iterate on: from the fourth, as before, the default grids spent
-        // 1.0 % more evaluations for the same converged points)
+        // 1.0 % more evaluations for the same converged points).
+        //
+        // Rule for a stronger stagnation test (issue 14), written before it was run on
+        // the grids (seen before, `examples/grid_cost.rs` on the clean paper grid: the
+        // 1 129 points that end singular cost 21 751 of the grid's 85 160 evaluations,
+        // 19.4 per kept solve, those stopping after 8 or more iterations about 30 each,
+        // their |r|^2 falling 1..5 % per two iterations before the test ends them): the
+        // required decrease over two iterations of 1 % becomes 5 % or 10 %, adopted if
+        // (a) on the four default grids of both model sets every point converged before
+        // converges, every unknown within 1e-6 (rad, rad/s / 1000, rad, V / 10), and
+        // the feasible points are the same; (b) the coverage, continuation,
+        // trim-findings and transition-findings tests pass unchanged; (c) the model
+        // evaluations of the eight grids, a dual evaluation counted as 2.6 values,
+        // fall by at least 5 %; of two that pass, the one with fewer evaluations.
         if it >= 2 && history[3] > (1.0 - 1e-2) * history[1] && norm_inf(&r) > 1e3 * s.tol {
             if !exact {
                 // a Broyden estimate may stall where Newton would not: judge with the
