@@ -393,9 +393,10 @@ pub(crate) fn solve_trim_from(
         //
         // Measured (session 18): **neither adopted**, by (a). With 5 % the weighted
         // evaluations fall by 12.5 % (4.6..7.7 % on the paper set's grids, 13.9..20.0 %
-        // on the validated set's) but 14 converged points are lost (paper flaps 5,
-        // validated clean 9, two of them feasible before) and one validated point ends
-        // on another trim; with 10 % 19.4 % fewer evaluations and 83 points lost.
+        // on the validated set's) but 14 converged points are lost (paper flaps 5, all
+        // five feasible; validated clean 9, where 2 others converge only with it and
+        // the feasible points differ at 2) and validated points end on other trims; with
+        // 10 % 19.4 % fewer evaluations and 83 points lost.
         if it >= 2 && history[3] > (1.0 - 1e-2) * history[1] && norm_inf(&r) > 1e3 * s.tol {
             if !exact {
                 // a Broyden estimate may stall where Newton would not: judge with the
