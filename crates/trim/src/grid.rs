@@ -477,7 +477,13 @@ fn solve_row(
                 // and the default guess when there is none); descending (where the last
                 // trim did not come back on the four default grids) only probe.
                 // Each point tries one probe of [`PROBES_DEG`], cycled along the row;
-                // the fill passes below spread what a probe finds
+                // the fill passes below spread what a probe finds. These descending
+                // probes are most of a grid's failed solves (clean paper grid: 3 710
+                // probe-only points, 32 340 of its 85 160 evaluations, 8 of them
+                // converging), but probing only every 2nd / 3rd / 5th point (measured in
+                // session 18 on the eight default grids, no rule written: 17.8 / 23.9 /
+                // 29.6 % fewer weighted evaluations) loses 52 / 208 / 1 005 converged
+                // points: what the probes find is often narrow.
                 let probe_only = failures >= 2 && dir < 0;
                 if probe_only {
                     guesses.clear();
