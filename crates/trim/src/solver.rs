@@ -532,7 +532,22 @@ pub(crate) fn solve_trim_from(
                     // exact: the first trial carries the Jacobian (the full Newton step
                     // is the common case, and then it is ready for the next iteration);
                     // backtracking trials are values only, and the Jacobian follows
-                    // at the point accepted. Broyden: values only
+                    // at the point accepted. Broyden: values only.
+                    //
+                    // Rule for a value-only last step (issue 14), written before it was
+                    // run: where the current residual is already small (max |r_i| <= rho,
+                    // rho from {1e-5, 1e-6}), Newton's full step is expected to converge,
+                    // so its trial is evaluated by values alone; if it converges, the
+                    // polish uses the Jacobian at hand (the previous iterate's: a chord
+                    // step), else the Jacobian at the accepted point follows as after a
+                    // backtracking trial. Adopted if (a) on the four default grids of both
+                    // model sets every point converged before converges, every unknown
+                    // within 1e-6 (rad, rad/s / 1000, rad, V / 10), none converges only
+                    // with it, and the feasible points are the same; (b) the coverage,
+                    // continuation, trim-findings and transition-findings tests pass
+                    // unchanged; (c) the model evaluations of the eight grids, a dual
+                    // evaluation counted as 2.6 values, fall by at least 5 %; of two that
+                    // pass, the one with fewer evaluations.
                     let first = t == lim && !broyden;
                     let (rn, jn, dn) = if first {
                         let (rn, jn, dn) = p.residual_jacobian(&zn, &xs);
