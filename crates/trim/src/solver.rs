@@ -12,7 +12,8 @@
 //! `Q' J_Y / (m c)` (m/s^2) and `omega' J_pm / 0.05 N m` (dimensionless torque
 //! imbalance per 0.05 N m). Newton with the exact 4 x 4 Jacobian (the model in
 //! four-direction dual numbers, [`Dynamics::derivative_dual4`]; each trial point
-//! carries it, so an accepted full step costs one evaluation), a backtracking
+//! carries it, so an accepted full step costs one evaluation, except a last step from
+//! a residual below [`LAST_STEP_RESIDUAL`], taken by values alone), a backtracking
 //! (Armijo) line search on `|r|^2`, and a Levenberg-Marquardt step when the Jacobian
 //! is singular (no Newton direction).
 //! Converged means `max |r_i| <= tol` (default 1e-9).
@@ -279,6 +280,13 @@ pub fn default_guess(vehicle: &dyn Dynamics, airspeed_m_s: f64) -> TrimGuess {
     }
 }
 
+/// The largest scaled residual from which Newton's full step is evaluated by values
+/// alone (see the rule at the line search in [`solve_trim`]'s iteration): measured on
+/// the eight default grids (both model sets), the same converged points (every unknown
+/// within 1e-9) and feasible points, and the weighted evaluations (a dual counted as
+/// 2.6 values) 6.4 % fewer (4.9..9.0 % per grid; 5.2 % with 1e-6).
+pub const LAST_STEP_RESIDUAL: f64 = 1e-5;
+
 /// Solves one trim point from a guess.
 pub fn solve_trim(
     vehicle: &dyn Dynamics,
@@ -295,8 +303,9 @@ pub fn solve_trim(
 pub(crate) type ResidualJacobian = nalgebra::Matrix4<f64>;
 
 /// [`solve_trim`] with, for [`TrimJacobian::Broyden`], a starting Jacobian (a
-/// neighbour's); returns the Jacobian at the final iterate (exact or updated), or
-/// `None` when the iteration stopped before any.
+/// neighbour's); returns the Jacobian at the final iterate (exact or updated; after a
+/// value-only last step, the previous iterate's), or `None` when the iteration stopped
+/// before any.
 pub(crate) fn solve_trim_from(
     vehicle: &dyn Dynamics,
     airspeed_m_s: f64,
@@ -547,8 +556,11 @@ pub(crate) fn solve_trim_from(
                     // continuation, trim-findings and transition-findings tests pass
                     // unchanged; (c) the model evaluations of the eight grids, a dual
                     // evaluation counted as 2.6 values, fall by at least 5 %; of two that
-                    // pass, the one with fewer evaluations.
-                    let first = t == lim && !broyden;
+                    // pass, the one with fewer evaluations. Measured (session 18): both
+                    // pass (a) and (c) (6.4 % and 5.2 % fewer); 1e-5 adopted
+                    // ([`LAST_STEP_RESIDUAL`]), with (b) run on it.
+                    let last = !broyden && t == 1.0 && norm_inf(&r) <= LAST_STEP_RESIDUAL;
+                    let first = t == lim && !broyden && !last;
                     let (rn, jn, dn) = if first {
                         let (rn, jn, dn) = p.residual_jacobian(&zn, &xs);
                         (rn, Some(jn), dn)
@@ -574,6 +586,9 @@ pub(crate) fn solve_trim_from(
                                     jac
                                 }
                             }
+                            // the value-only last step converged: the Jacobian at
+                            // hand polishes it
+                            None if last && norm_inf(&rn) <= s.tol => jac,
                             None => {
                                 evals += 1;
                                 p.residual_jacobian(&zn, &xs).1
