@@ -559,6 +559,17 @@ pub(crate) fn solve_trim_from(
                     // pass, the one with fewer evaluations. Measured (session 18): both
                     // pass (a) and (c) (6.4 % and 5.2 % fewer); 1e-5 adopted
                     // ([`LAST_STEP_RESIDUAL`]), with (b) run on it.
+                    //
+                    // Rule for a value-only step from outside the metamodel's box
+                    // (issue 14), written before it was run: where the current iterate
+                    // is outside the box, the full step's trial is evaluated by values
+                    // alone; if the accepted point is outside too the solve stops there
+                    // (two in a row, as now) without its Jacobian, else the Jacobian
+                    // follows. Every converged point's iteration is then the same bit for
+                    // bit, so it is adopted if (a) the converged points of the eight
+                    // default grids are bit-identical, (b) the weighted evaluations fall,
+                    // and (c) the criterion median of the four grids is not higher (old
+                    // and new alternated, two runs each).
                     let last = !broyden && t == 1.0 && norm_inf(&r) <= LAST_STEP_RESIDUAL;
                     let first = t == lim && !broyden && !last;
                     let (rn, jn, dn) = if first {
