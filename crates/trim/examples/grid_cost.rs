@@ -3,7 +3,7 @@
 //! grid point's final status.
 //!
 //! `cargo run --release -p tailsit-trim --example grid_cost` (env: `THREADS`, `HLD`,
-//! `MODELS=paper|validated`, `DUMP=path`: every point's status, unknowns and
+//! `MODELS=paper|validated`, `DUMP=path`: every point's status, unknowns (to the bit) and
 //! feasibility into `path.<configuration>`)
 use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
 use std::time::Instant;
@@ -92,7 +92,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 let z = p.trim.guess().0;
                 writeln!(
                     f,
-                    "{} {:.9} {:.6} {:.9} {:.9} {}",
+                    "{} {:e} {:e} {:e} {:e} {}",
                     p.trim.status.name(),
                     z[0],
                     z[1],

@@ -569,9 +569,14 @@ pub(crate) fn solve_trim_from(
                     // bit, so it is adopted if (a) the converged points of the eight
                     // default grids are bit-identical, (b) the weighted evaluations fall,
                     // and (c) the criterion median of the four grids is not higher (old
-                    // and new alternated, two runs each).
+                    // and new alternated, two runs each). Measured (session 18): (a) the
+                    // converged points bit-identical (`examples/grid_cost.rs`, `DUMP`);
+                    // (b) 2.9 % fewer weighted evaluations (1.9..4.5 % per grid); (c) the
+                    // four grids 470 / 470 and 575 / 498 ms (old / new, alternated, a
+                    // noisy phase): adopted.
                     let last = !broyden && t == 1.0 && norm_inf(&r) <= LAST_STEP_RESIDUAL;
-                    let first = t == lim && !broyden && !last;
+                    let from_outside = !broyden && t == lim && outside >= 1;
+                    let first = t == lim && !broyden && !last && !from_outside;
                     let (rn, jn, dn) = if first {
                         let (rn, jn, dn) = p.residual_jacobian(&zn, &xs);
                         (rn, Some(jn), dn)
@@ -600,6 +605,8 @@ pub(crate) fn solve_trim_from(
                             // the value-only last step converged: the Jacobian at
                             // hand polishes it
                             None if last && norm_inf(&rn) <= s.tol => jac,
+                            // outside again: the solve stops there, its Jacobian unused
+                            None if from_outside && !dn.in_model_range => jac,
                             None => {
                                 evals += 1;
                                 p.residual_jacobian(&zn, &xs).1
