@@ -1,12 +1,14 @@
 //! Newton's last step: from a residual below `LAST_STEP_RESIDUAL` the full step is
 //! evaluated by values alone and the converged point polished with the Jacobian at
 //! hand; from farther away every accepted trial carries its Jacobian. Both end at the
-//! trim the default guess finds, to round-off.
+//! trim the default guess finds, to round-off. A step from outside the metamodel's box
+//! is tried by values alone, and a solve that lands outside again stops there.
 use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
 use tailsit_aero::HldConfig;
 use tailsit_dynamics::*;
 use tailsit_trim::solver::{
-    default_guess, solve_trim, trim_residual, TrimGuess, TrimSettings, LAST_STEP_RESIDUAL,
+    default_guess, solve_trim, trim_residual, TrimGuess, TrimSettings, TrimStatus,
+    LAST_STEP_RESIDUAL,
 };
 
 /// The reference vehicle, counting value and four-direction evaluations.
@@ -111,4 +113,25 @@ fn from_farther_away_the_accepted_steps_carry_their_jacobians() {
         v.duals.load(Relaxed)
     );
     assert!(max_diff(p.guess(), reference.guess()) < 1e-12);
+}
+
+#[test]
+fn a_step_that_lands_outside_the_box_again_is_not_differentiated() {
+    // a steep descent at 5 m/s: Newton from the default guess leaves the metamodel's
+    // box twice in a row (no trim in the model's range); the second is reached by a
+    // value-only step and the solve stops there
+    let s = TrimSettings::default();
+    let v = counting();
+    let p = solve_trim(
+        &v,
+        5.0,
+        f64::to_radians(-80.0),
+        default_guess(&v.inner, 5.0),
+        &s,
+    );
+    assert_eq!(p.status, TrimStatus::OutOfRange);
+    assert!(!p.diag.in_model_range);
+    let (duals, values) = (v.duals.load(Relaxed), v.values.load(Relaxed));
+    assert_eq!(duals + values, p.evaluations);
+    assert_eq!(values, 1, "{duals} duals, {values} values");
 }
