@@ -223,8 +223,8 @@ pub enum Convexify {
     /// the outbound), where bounds and path rows are active. Either way the solve ran
     /// Mirror with exact element Hessians at every iteration: 134 iterations, 12.8..15.8
     /// s for the inbound (193 and 13.6 s with the default refresh) and 57 iterations,
-    /// 6.1 s for the outbound (22 and 1.9 s), the same optima (2.50555 against 2.49521
-    /// for the inbound; 1.39360). Making it apply needs the QP's active set in the
+    /// 6.1 s for the outbound (22 and 1.9 s); the outbound's optimum the same (1.39360),
+    /// the inbound's another, higher one (2.50555 against 2.49521). Making it apply needs the QP's active set in the
     /// recursion (penalties on the active rows, with the multipliers corrected), which
     /// is the augmented-Lagrangian variant above with its nearly singular reduced
     /// Hessian.
