@@ -269,6 +269,15 @@ pub const START_FACTORS: [f64; 5] = [1.0, 0.5, 0.7, 1.4, 2.0];
 
 /// The coarse mesh of the coarse-to-fine rule at [`START_FACTORS`] (intervals; see
 /// [`solve_transition_coarse_to_fine`]).
+///
+/// Rule for another coarse mesh (session 18, written before either was run; chosen
+/// from one scan in session 17): 16 or 40 intervals replace 24 if, over the five paper
+/// cases at 80 nodes (the default multi-start otherwise unchanged), (a) no reported
+/// objective is higher than with 24 by more than 1e-4 relative, (b) at 24 nodes (where
+/// 16 refines and 40 does not apply) the number of cases where IPOPT's best from the
+/// same starts is lower (`tests/python/test_global_quality.py`) does not grow (one
+/// today), and (c) the summed wall time at 80 nodes (two cores, alternated) is at most
+/// 0.85 times 24's; of two that pass, the faster.
 pub const COARSE_NODES: usize = 24;
 
 /// Solves a transition, calling `observe` after every SQP iteration.
