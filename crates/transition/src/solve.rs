@@ -278,6 +278,13 @@ pub const START_FACTORS: [f64; 5] = [1.0, 0.5, 0.7, 1.4, 2.0];
 /// same starts is lower (`tests/python/test_global_quality.py`) does not grow (one
 /// today), and (c) the summed wall time at 80 nodes (two cores, alternated) is at most
 /// 0.85 times 24's; of two that pass, the faster.
+///
+/// Measured (a local build, `examples/transition.rs`): **neither adopted**, 24 kept.
+/// 16 fails (b): at 24 nodes, refined from 16, the optima rise (inbound fastest 2.47667,
+/// clean flat 66.38752, slats 42.17484, flaps+slats 13.76351), so IPOPT is lower on
+/// four cases. 40 fails (c): at 80 nodes the optima are the same or within 1e-4
+/// (inbound fastest 2.43527 against 2.43516, flaps+slats lower, 10.42763) but the wall
+/// time 70.5 / 70.3 s against 46.9 / 47.4 s (1.49 x).
 pub const COARSE_NODES: usize = 24;
 
 /// Solves a transition, calling `observe` after every SQP iteration.
