@@ -150,6 +150,15 @@ pub enum Convexify {
     /// / 50.3, 50.7 / 61.5, 57.2 s, so 0 (clipping) fails (c) at 1.03 x (fewer
     /// iterations on the flat inbounds, 601 -> 470 clean, 728 -> 645 slats, but 507 ->
     /// 683 on the fastest inbound).
+    ///
+    /// Rule for an adaptive scale (session 18, written before it was run, after the
+    /// fixed scales above): `beta` starts at 1, is halved after every full step the
+    /// line search accepts (down to 0.05) and multiplied by 4 after a shorter one (up
+    /// to 1), and scales the negative eigenvalues at each exact refresh, so that a
+    /// solve marching along a valley in accepted full steps lets the QP follow the
+    /// negative curvature further (the trust region then bounds the step), and one
+    /// whose steps are cut returns to the mirror. Adopted by the same (a), (b) and (c)
+    /// as the fixed scales.
     #[default]
     Mirror,
     /// `max(lambda, floor)`: negative curvature becomes the floor.
