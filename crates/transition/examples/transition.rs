@@ -61,9 +61,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         sqp::Convexify::Clip
     } else if std::env::var("SHARED").is_ok() {
         sqp::Convexify::Shared
+    } else if std::env::var("ADAPTIVE").is_ok() {
+        sqp::Convexify::Adaptive
     } else {
         sqp::Convexify::Mirror
     };
+    // CLIP, SHARED, ADAPTIVE: every start's convexification (also the default solve's)
+    let sq = SqpSettings { convexify, ..sq };
     let at = |t_f_factor: f64, convexify| Start {
         t_f_factor,
         convexify,

@@ -482,6 +482,9 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
             Convexify::Shared => {
                 format!("trim family, t_f {guess_s} s{mesh}, shared t_f curvature")
             }
+            Convexify::Adaptive => {
+                format!("trim family, t_f {guess_s} s{mesh}, adaptive mirror")
+            }
         }
     };
     let outcome = |name: String, r: &crate::sqp::SqpResult, p: &TransitionNlp| StartOutcome {

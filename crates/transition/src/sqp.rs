@@ -159,6 +159,15 @@ pub enum Convexify {
     /// negative curvature further (the trust region then bounds the step), and one
     /// whose steps are cut returns to the mirror. Adopted by the same (a), (b) and (c)
     /// as the fixed scales.
+    ///
+    /// Measured (two cores, two alternated rounds): **not adopted**, by (a); kept as
+    /// [`Convexify::Adaptive`]. (b) met: at 24 nodes 1.46258, 2.46046 (IPOPT's best
+    /// 2.460465), 39.61533 (lower than Mirror's 44.21208), 21.72315 (lower than 36.92875;
+    /// IPOPT's 18.400 still lower), 6.20873: IPOPT lower on one case, as with Mirror.
+    /// (c) met: 33.6 / 34.2 s against 47.1 / 45.3 s (0.73 x; the fastest inbound 3.9
+    /// against 11.3 s, 267 against 507 SQP iterations over its seven solves). (a) not
+    /// met: 1.39360, 2.43468 (lower), 45.06207, 30.40531 the same or lower, but
+    /// flaps+slats 10.65326 against 10.64991 (3.1e-4 higher).
     #[default]
     Mirror,
     /// `max(lambda, floor)`: negative curvature becomes the floor.
@@ -238,6 +247,14 @@ pub enum Convexify {
     /// is the augmented-Lagrangian variant above with its nearly singular reduced
     /// Hessian.
     Shared,
+    /// As `Mirror`, with the mirrored negative eigenvalues scaled by a factor that
+    /// follows the line search: halved after every accepted full step (down to 0.05),
+    /// multiplied by 4 after a shorter one (up to 1), applied at each exact refresh (the
+    /// rule and the measurement at `Mirror`). Not the default: at 80 nodes it reached
+    /// the five paper cases' optima in 0.73 x the wall time, but the flaps and slats
+    /// flat inbound's 3.1e-4 higher (10.65326 against 10.64991), against the rule's
+    /// 1e-4.
+    Adaptive,
 }
 
 /// Which Hessian of the Lagrangian the QP uses.
@@ -433,6 +450,8 @@ pub struct Sqp<'a, P: Nlp + ?Sized> {
     hi: Vec<f64>,
     eval_time: f64,
     hess_time: f64,
+    /// [`Convexify::Adaptive`]'s current scale of the negative curvature.
+    beta: f64,
     cancel: Option<&'a std::sync::atomic::AtomicBool>,
     /// The element matrices of the start (shares of the identity).
     b_start: Vec<nalgebra::DMatrix<f64>>,
@@ -567,6 +586,7 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
             hi,
             eval_time: 0.0,
             hess_time: 0.0,
+            beta: 1.0,
             cancel: None,
             b_start,
             shared,
@@ -659,6 +679,7 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
         use rayon::prelude::*;
         let blocks = &self.blocks;
         let convexify = self.settings.convexify;
+        let beta = self.beta;
         // each element's exact Hessian, None where it is not finite
         let exact: Vec<Option<nalgebra::DMatrix<f64>>> = (0..n_el.min(blocks.len()))
             .into_par_iter()
@@ -699,7 +720,7 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
         // valleys (see `Convexify::Shared` for two Hessians measured against it since).
         let new: Vec<Option<nalgebra::DMatrix<f64>>> = exact
             .into_par_iter()
-            .map(|h| h.map(|hm| convexified(hm, convexify)))
+            .map(|h| h.map(|hm| convexified_scaled(hm, convexify, beta)))
             .collect();
         for (e, m) in new.into_iter().enumerate() {
             if let Some(m) = m {
@@ -1178,6 +1199,14 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
                 sn.mu_lo = s.mu_lo.clone();
                 sn.mu_hi = s.mu_hi.clone();
             }
+            if self.settings.convexify == Convexify::Adaptive {
+                // see `Convexify::Adaptive`
+                self.beta = if alpha >= 1.0 {
+                    (0.5 * self.beta).max(ADAPTIVE_BETA_MIN)
+                } else {
+                    (4.0 * self.beta).min(1.0)
+                };
+            }
             let refresh = self.settings.hessian_refresh.max(1);
             let exact = (it <= 5 || it % refresh == 0) && self.exact_hessians(&sn);
             if !exact {
@@ -1302,12 +1331,38 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
 
 /// A symmetric matrix with its eigenvalues made positive: mirrored (`|lambda|`, also for
 /// `Shared`) or clipped, then floored at `1e-6` of the largest magnitude, and at `1e-6`.
+/// The smallest scale of [`Convexify::Adaptive`].
+const ADAPTIVE_BETA_MIN: f64 = 0.05;
+
+/// [`convexified`], with [`Convexify::Adaptive`]'s negative eigenvalues scaled by `beta`
+/// before the floor.
+fn convexified_scaled(
+    hm: nalgebra::DMatrix<f64>,
+    how: Convexify,
+    beta: f64,
+) -> nalgebra::DMatrix<f64> {
+    if how != Convexify::Adaptive {
+        return convexified(hm, how);
+    }
+    let eig = nalgebra::SymmetricEigen::new(hm);
+    let top = eig.eigenvalues.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let floor = (1e-6 * top).max(1e-6);
+    let d = nalgebra::DMatrix::from_diagonal(&eig.eigenvalues.map(|v| {
+        if v < 0.0 {
+            (beta * v.abs()).max(floor)
+        } else {
+            v.max(floor)
+        }
+    }));
+    &eig.eigenvectors * d * eig.eigenvectors.transpose()
+}
+
 fn convexified(hm: nalgebra::DMatrix<f64>, how: Convexify) -> nalgebra::DMatrix<f64> {
     let eig = nalgebra::SymmetricEigen::new(hm);
     let top = eig.eigenvalues.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     let floor = (1e-6 * top).max(1e-6);
     let d = nalgebra::DMatrix::from_diagonal(&eig.eigenvalues.map(|v| match how {
-        Convexify::Mirror | Convexify::Shared => v.abs().max(floor),
+        Convexify::Mirror | Convexify::Shared | Convexify::Adaptive => v.abs().max(floor),
         Convexify::Clip => v.max(floor),
     }));
     &eig.eigenvectors * d * eig.eigenvectors.transpose()

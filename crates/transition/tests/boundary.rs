@@ -199,3 +199,47 @@ fn a_clipped_start_takes_its_own_path_and_is_reported_by_name() {
     );
     assert_eq!(r.objective, clip.min(mirror));
 }
+
+#[test]
+fn an_adaptive_mirror_start_takes_its_own_path_to_the_same_outbound_optimum() {
+    // the clean fastest outbound at 24 nodes from the 5 s guess: the adaptive scale of
+    // the negative curvature changes the path (the iterations) but not the optimum
+    let v = Vehicle::reference(HldConfig::None).unwrap();
+    let s = TransitionSettings {
+        direction: Direction::Outbound,
+        nodes: 24,
+        ..Default::default()
+    };
+    use tailsit_transition::sqp::Convexify;
+    use tailsit_transition::Start;
+    let starts = [Convexify::Mirror, Convexify::Adaptive].map(|convexify| Start {
+        t_f_factor: 1.0,
+        convexify,
+    });
+    let r = tailsit_transition::solve_transition_starts(
+        &v,
+        s,
+        tailsit_transition::SqpSettings::default(),
+        &starts,
+        &mut |_| {},
+        None,
+    )
+    .unwrap();
+    assert_eq!(r.starts.len(), 2);
+    assert!(
+        r.starts[1].name.ends_with("adaptive mirror"),
+        "{}",
+        r.starts[1].name
+    );
+    let (m, a) = (&r.starts[0], &r.starts[1]);
+    println!(
+        "mirrored {:.6} ({} it), adaptive {:.6} ({} it)",
+        m.objective, m.iterations, a.objective, a.iterations
+    );
+    assert!(r.starts.iter().all(|o| o.status.success()));
+    assert!((a.objective - m.objective).abs() <= 1e-6 * m.objective);
+    assert_ne!(
+        a.iterations, m.iterations,
+        "the same path: the option does nothing"
+    );
+}

@@ -1,7 +1,8 @@
 //! The SQP solver on standard small NLPs with known optima (Hock & Schittkowski): 20
 //! problems, with active bounds, constraints active at the optimum, infeasible starts
-//! and curved equality constraints, each solved with BFGS and with the element
-//! Hessians (the default), iteration counts pinned within a band.
+//! and curved equality constraints, each solved with BFGS, with the element Hessians
+//! (the default) and with them under the adaptive mirror, iteration counts pinned
+//! within a band.
 use tailsit_transition::nlp::{fd_jacobian_values, Nlp};
 use tailsit_transition::{Sqp, SqpResult, SqpSettings, SqpStatus};
 
@@ -601,5 +602,18 @@ fn sqp_solves_hock_schittkowski_problems_with_the_default_hessian_strategy() {
         let q = WithLagrangian(&p);
         let r = Sqp::new(&q, hs_settings()).solve(&mut |_| {});
         assert_solves(&p, &r, "element Hessians");
+    }
+}
+
+#[test]
+fn sqp_solves_hock_schittkowski_problems_with_the_adaptive_mirror() {
+    for p in problems() {
+        let q = WithLagrangian(&p);
+        let s = SqpSettings {
+            convexify: tailsit_transition::sqp::Convexify::Adaptive,
+            ..hs_settings()
+        };
+        let r = Sqp::new(&q, s).solve(&mut |_| {});
+        assert_solves(&p, &r, "element Hessians, adaptive mirror");
     }
 }
