@@ -137,6 +137,18 @@ def test_nlp_trajectory_decodes_a_solution_vector_as_the_solve_reports_it():
             tailsit.transition(v, "outbound", "fastest", nodes=10, start_factors=bad)
 
 
+def test_the_hessian_convexification_is_an_argument():
+    v = tailsit.Vehicle.reference("none")
+    r = tailsit.transition(v, "outbound", "fastest", nodes=10, hessian="adaptive")
+    assert r["status"] == "optimal"
+    assert all(s["name"].endswith("adaptive mirror") for s in r["starts"])
+    mirror = tailsit.transition(v, "outbound", "fastest", nodes=10)
+    assert not any("adaptive" in s["name"] for s in mirror["starts"])
+    assert abs(r["objective"] - mirror["objective"]) < 1e-6 * mirror["objective"]
+    with pytest.raises(tailsit.InputError, match="unknown Hessian convexification"):
+        tailsit.transition(v, "outbound", "fastest", nodes=10, hessian="flipped")
+
+
 def test_a_finer_solve_refines_the_best_coarse_start_beside_the_first():
     # more nodes than tailsit.COARSE_NODES: the starts on the coarse mesh, then the best of
     # them refined and the first start on the solve's own mesh; the result is the better

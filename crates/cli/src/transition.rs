@@ -28,6 +28,12 @@ pub(crate) struct TransitionArgs {
     /// Initial guess of the final time, s.
     #[arg(long, default_value_t = 5.0)]
     pub(crate) t_f_guess: f64,
+    /// How the SQP makes the Hessian's negative curvature positive: mirror (the
+    /// default), adaptive (the mirrored curvature scaled down along accepted full steps:
+    /// 0.73 x the time on the paper's five cases, but it may end in another local
+    /// optimum), clip or shared.
+    #[arg(long, default_value = "mirror")]
+    pub(crate) hessian: tailsit_transition::sqp::Convexify,
     /// Print one line per SQP iteration.
     #[arg(long)]
     pub(crate) verbose: bool,
@@ -81,7 +87,10 @@ pub(crate) fn run_transition(a: TransitionArgs) -> Result<(), Failure> {
     let r = solve_transition_with_cancel(
         &vehicle,
         settings,
-        SqpSettings::default(),
+        SqpSettings {
+            convexify: a.hessian,
+            ..Default::default()
+        },
         &mut observe,
         Some(cancel),
     )

@@ -267,6 +267,16 @@ fn transition_writes_csv_mcap_and_svg() {
         .unwrap();
     assert_eq!(bad.status.code(), Some(2));
     let bad = bin()
+        .args(["transition", "--hessian", "flipped"])
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&bad.stderr);
+    assert!(
+        err.contains("unknown Hessian convexification 'flipped'") && err.contains("adaptive"),
+        "{err}"
+    );
+    let bad = bin()
         .args(["transition", "--speed", "50"])
         .output()
         .unwrap();
@@ -1083,4 +1093,21 @@ fn ctrl_c_stops_a_transitions_study_within_a_variant() {
         std::fs::read_to_string(&journal).map_or(0, |s| s.lines().count()),
         0
     );
+}
+
+#[test]
+fn transition_takes_the_hessian_convexification_and_names_it() {
+    let out = bin()
+        .args(["transition", "--nodes", "20", "--hessian", "adaptive"])
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{stdout} {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(stdout.contains("status: optimal"), "{stdout}");
+    // every start is listed with the convexification it was solved with
+    assert!(stdout.contains("adaptive mirror"), "{stdout}");
 }

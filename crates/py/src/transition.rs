@@ -44,10 +44,12 @@ pub(crate) fn parse_transition(
 /// beside the first start (`COARSE_NODES`). Returns time histories (arrays, SI),
 /// status, iterations, timings and "starts" (each solve's name, status, objective,
 /// t_f_s and iterations; the result is the best of the solves on the solve's mesh).
-/// Raises SolverError only on bad problems; a non-converged SQP is reported in
-/// "status" with the best iterate.
+/// `hessian`: how the SQP makes the Hessian's negative curvature positive, "mirror"
+/// (the default), "adaptive" (faster on the paper's cases, possibly another local
+/// optimum), "clip" or "shared". Raises SolverError only on bad problems; a
+/// non-converged SQP is reported in "status" with the best iterate.
 #[pyfunction]
-#[pyo3(signature = (vehicle, direction = "outbound", weights = None, speed_m_s = 16.0, nodes = 80, t_f_guess_s = 5.0, start_factors = None))]
+#[pyo3(signature = (vehicle, direction = "outbound", weights = None, speed_m_s = 16.0, nodes = 80, t_f_guess_s = 5.0, start_factors = None, hessian = "mirror"))]
 pub(crate) fn transition<'py>(
     py: Python<'py>,
     vehicle: &Vehicle,
@@ -57,7 +59,10 @@ pub(crate) fn transition<'py>(
     nodes: usize,
     t_f_guess_s: f64,
     start_factors: Option<Vec<f64>>,
+    hessian: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let convexify: tailsit_transition::sqp::Convexify =
+        hessian.parse().map_err(crate::errors::input_err)?;
     let w = weights.unwrap_or_else(|| pyo3::types::PyString::new(py, "fastest").into_any());
     let s = parse_transition(direction, &w, speed_m_s, nodes, t_f_guess_s)?;
     let factors =
@@ -67,7 +72,10 @@ pub(crate) fn transition<'py>(
         tailsit_transition::solve_transition_from(
             &*veh,
             s,
-            tailsit_transition::SqpSettings::default(),
+            tailsit_transition::SqpSettings {
+                convexify,
+                ..Default::default()
+            },
             &factors,
             &mut |_| {},
             Some(cancel),

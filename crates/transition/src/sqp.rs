@@ -257,6 +257,41 @@ pub enum Convexify {
     Adaptive,
 }
 
+impl Convexify {
+    /// Every variant, in the order of [`Convexify::NAMES`].
+    pub const ALL: [Convexify; 4] = [
+        Convexify::Mirror,
+        Convexify::Clip,
+        Convexify::Shared,
+        Convexify::Adaptive,
+    ];
+    /// The names as written in files and on the command line.
+    pub const NAMES: [&'static str; 4] = ["mirror", "clip", "shared", "adaptive"];
+    /// The variant's name.
+    pub fn name(self) -> &'static str {
+        Self::NAMES[Self::ALL
+            .iter()
+            .position(|&c| c == self)
+            .expect("every variant is in ALL")]
+    }
+}
+
+impl std::str::FromStr for Convexify {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Self::NAMES
+            .iter()
+            .position(|n| n.eq_ignore_ascii_case(s.trim()))
+            .map(|k| Self::ALL[k])
+            .ok_or_else(|| {
+                format!(
+                    "unknown Hessian convexification '{s}' (expected one of {})",
+                    Self::NAMES.join(", ")
+                )
+            })
+    }
+}
+
 /// Which Hessian of the Lagrangian the QP uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
