@@ -75,8 +75,8 @@ pub mod wind;
 
 pub use error::DynamicsError;
 pub use model::{
-    Diagnostics, Dual1, Dual2, Dual4, Dynamics, FlightLimits, Jacobians, ModelScalar, ModelScales,
-    ModelSwitches, NDIR,
+    Counted, Diagnostics, Dual1, Dual2, Dual4, Dynamics, FlightLimits, Jacobians, ModelScalar,
+    ModelScales, ModelSwitches, NDIR,
 };
 pub use spec::VehicleSpec;
 pub use state::{Control, State, StateDerivative};

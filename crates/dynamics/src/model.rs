@@ -346,3 +346,99 @@ impl Default for ModelSwitches {
         }
     }
 }
+
+/// A model that counts its evaluations by kind (values, first-order duals over
+/// [`NDIR`] and over four directions, second-order duals), otherwise the wrapped model
+/// itself: for the measurements of where a solver's evaluations go (the trim grid's
+/// `examples/grid_cost.rs`) and for tests that pin how many a solve takes.
+#[derive(Debug)]
+pub struct Counted<D: Dynamics> {
+    inner: D,
+    counts: [std::sync::atomic::AtomicUsize; 4],
+}
+
+impl<D: Dynamics> Counted<D> {
+    /// Wraps a model, every count at zero.
+    pub fn new(inner: D) -> Self {
+        Counted {
+            inner,
+            counts: Default::default(),
+        }
+    }
+    /// The wrapped model.
+    pub fn inner(&self) -> &D {
+        &self.inner
+    }
+    fn add(&self, k: usize) {
+        self.counts[k].fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    }
+    fn get(&self, k: usize) -> usize {
+        self.counts[k].load(std::sync::atomic::Ordering::Relaxed)
+    }
+    /// Value evaluations ([`Dynamics::derivative`]).
+    pub fn values(&self) -> usize {
+        self.get(0)
+    }
+    /// First-order dual evaluations over [`NDIR`] directions (with or without the
+    /// diagnostics, and through [`Dynamics::jacobians`]).
+    pub fn duals(&self) -> usize {
+        self.get(1)
+    }
+    /// First-order dual evaluations over four directions (the trim's Newton iteration).
+    pub fn duals4(&self) -> usize {
+        self.get(2)
+    }
+    /// Second-order dual evaluations (with or without the diagnostics).
+    pub fn duals2(&self) -> usize {
+        self.get(3)
+    }
+    /// Every count back to zero.
+    pub fn reset(&self) {
+        for c in &self.counts {
+            c.store(0, std::sync::atomic::Ordering::Relaxed);
+        }
+    }
+}
+
+impl<D: Dynamics> Dynamics for Counted<D> {
+    fn derivative(&self, x: &State, u: &Control) -> (StateDerivative, Diagnostics) {
+        self.add(0);
+        self.inner.derivative(x, u)
+    }
+    fn derivative_dual(&self, x: &[Dual1; 7], u: &[Dual1; 2]) -> ([Dual1; 7], Diagnostics<Dual1>) {
+        self.add(1);
+        self.inner.derivative_dual(x, u)
+    }
+    fn derivative_dual4(&self, x: &[Dual4; 7], u: &[Dual4; 2]) -> ([Dual4; 7], Diagnostics<Dual4>) {
+        self.add(2);
+        self.inner.derivative_dual4(x, u)
+    }
+    fn derivative_dual2(&self, x: &[Dual2; 7], u: &[Dual2; 2]) -> ([Dual2; 7], Diagnostics<Dual2>) {
+        self.add(3);
+        self.inner.derivative_dual2(x, u)
+    }
+    fn state_derivative_dual(&self, x: &[Dual1; 7], u: &[Dual1; 2]) -> [Dual1; 7] {
+        self.add(1);
+        self.inner.state_derivative_dual(x, u)
+    }
+    fn state_derivative_dual2(&self, x: &[Dual2; 7], u: &[Dual2; 2]) -> [Dual2; 7] {
+        self.add(3);
+        self.inner.state_derivative_dual2(x, u)
+    }
+    fn jacobians(&self, x: &State, u: &Control) -> Jacobians {
+        self.add(1);
+        self.inner.jacobians(x, u)
+    }
+    fn limits(&self) -> FlightLimits {
+        self.inner.limits()
+    }
+    fn scales(&self) -> ModelScales {
+        self.inner.scales()
+    }
+    fn shaft_speed_range_rad_s(&self) -> Option<[f64; 2]> {
+        self.inner.shaft_speed_range_rad_s()
+    }
+    fn no_load_speed_rad_s(&self, throttle_v: f64) -> f64 {
+        self.inner.no_load_speed_rad_s(throttle_v)
+    }
+}

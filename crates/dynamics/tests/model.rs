@@ -556,3 +556,36 @@ fn mounts_at_one_position_give_the_forces_of_separate_mounts() {
         }
     }
 }
+
+#[test]
+fn a_counted_model_counts_each_kind_and_answers_as_the_model() {
+    use tailsit_dynamics::{Counted, Dual1, Dual2, Dual4, Dynamics};
+    let v = Vehicle::reference(HldConfig::None).unwrap();
+    let c = Counted::new(v.clone());
+    let x = State::new(9.0, 3.0, 0.6, 0.01, 0.0, 0.0, 520.0);
+    let u = Control::new(-0.1, 5.5);
+    assert_eq!(c.derivative(&x, &u).0 .0, v.derivative(&x, &u).0 .0);
+    let x1: [Dual1; 7] = std::array::from_fn(|i| Dual1::from_re(x.0[i]));
+    let u1: [Dual1; 2] = std::array::from_fn(|i| Dual1::from_re(u.0[i]));
+    let _ = c.derivative_dual(&x1, &u1);
+    let _ = c.state_derivative_dual(&x1, &u1);
+    let ja = c.jacobians(&x, &u);
+    assert_eq!(ja.a, v.jacobians(&x, &u).a);
+    let x4: [Dual4; 7] = std::array::from_fn(|i| Dual4::from_re(x.0[i]));
+    let u4: [Dual4; 2] = std::array::from_fn(|i| Dual4::from_re(u.0[i]));
+    let _ = c.derivative_dual4(&x4, &u4);
+    let x2: [Dual2; 7] = std::array::from_fn(|i| Dual2::from_re(x.0[i]));
+    let u2: [Dual2; 2] = std::array::from_fn(|i| Dual2::from_re(u.0[i]));
+    let _ = c.derivative_dual2(&x2, &u2);
+    let _ = c.state_derivative_dual2(&x2, &u2);
+    assert_eq!(
+        (c.values(), c.duals(), c.duals4(), c.duals2()),
+        (1, 3, 1, 2)
+    );
+    assert_eq!(c.limits(), v.limits());
+    c.reset();
+    assert_eq!(
+        (c.values(), c.duals(), c.duals4(), c.duals2()),
+        (0, 0, 0, 0)
+    );
+}

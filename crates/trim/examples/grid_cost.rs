@@ -5,47 +5,10 @@
 //! `cargo run --release -p tailsit-trim --example grid_cost` (env: `THREADS`, `HLD`,
 //! `MODELS=paper|validated`, `DUMP=path`: every point's status, unknowns (to the bit) and
 //! feasibility into `path.<configuration>`)
-use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
 use std::time::Instant;
 use tailsit_aero::HldConfig;
 use tailsit_dynamics::*;
 use tailsit_trim::grid::{GridSettings, TrimGrid};
-
-#[derive(Debug)]
-struct Counting {
-    inner: Vehicle,
-    values: AtomicUsize,
-    duals: AtomicUsize,
-}
-
-impl Dynamics for Counting {
-    fn derivative(&self, x: &State, u: &Control) -> (StateDerivative, Diagnostics) {
-        self.values.fetch_add(1, Relaxed);
-        self.inner.derivative(x, u)
-    }
-    fn derivative_dual(&self, x: &[Dual1; 7], u: &[Dual1; 2]) -> ([Dual1; 7], Diagnostics<Dual1>) {
-        self.inner.derivative_dual(x, u)
-    }
-    fn derivative_dual4(&self, x: &[Dual4; 7], u: &[Dual4; 2]) -> ([Dual4; 7], Diagnostics<Dual4>) {
-        self.duals.fetch_add(1, Relaxed);
-        self.inner.derivative_dual4(x, u)
-    }
-    fn derivative_dual2(&self, x: &[Dual2; 7], u: &[Dual2; 2]) -> ([Dual2; 7], Diagnostics<Dual2>) {
-        self.inner.derivative_dual2(x, u)
-    }
-    fn limits(&self) -> FlightLimits {
-        self.inner.limits()
-    }
-    fn scales(&self) -> ModelScales {
-        self.inner.scales()
-    }
-    fn shaft_speed_range_rad_s(&self) -> Option<[f64; 2]> {
-        self.inner.shaft_speed_range_rad_s()
-    }
-    fn no_load_speed_rad_s(&self, throttle_v: f64) -> f64 {
-        self.inner.no_load_speed_rad_s(throttle_v)
-    }
-}
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     // MODELS=paper|validated: the model set (default: the vehicle file's)
@@ -58,11 +21,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         if only.as_deref().is_some_and(|h| h != cfg.name()) {
             continue;
         }
-        let v = Counting {
-            inner: base.clone().with_hld(cfg),
-            values: AtomicUsize::new(0),
-            duals: AtomicUsize::new(0),
-        };
+        let v = Counted::new(base.clone().with_hld(cfg));
         let mut s = GridSettings::default();
         if let Ok(t) = std::env::var("THREADS") {
             s.threads = t.parse()?;
@@ -112,8 +71,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         println!(
             "{:12} {n} points, converged {conv}; values {}, duals {}; kept evaluations: converged {kept_conv} ({:.2}/pt), failed {kept_fail}; {wall:.3} s; (points, kept evaluations) by status {st:?}",
             cfg.name(),
-            v.values.load(Relaxed),
-            v.duals.load(Relaxed),
+            v.values(),
+            v.duals4(),
             kept_conv as f64 / conv as f64,
         );
     }

@@ -3,7 +3,6 @@
 //! hand; from farther away every accepted trial carries its Jacobian. Both end at the
 //! trim the default guess finds, to round-off. A step from outside the metamodel's box
 //! is tried by values alone, and a solve that lands outside again stops there.
-use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
 use tailsit_aero::HldConfig;
 use tailsit_dynamics::*;
 use tailsit_trim::solver::{
@@ -11,49 +10,8 @@ use tailsit_trim::solver::{
     LAST_STEP_RESIDUAL,
 };
 
-/// The reference vehicle, counting value and four-direction evaluations.
-#[derive(Debug)]
-struct Counting {
-    inner: Vehicle,
-    values: AtomicUsize,
-    duals: AtomicUsize,
-}
-
-impl Dynamics for Counting {
-    fn derivative(&self, x: &State, u: &Control) -> (StateDerivative, Diagnostics) {
-        self.values.fetch_add(1, Relaxed);
-        self.inner.derivative(x, u)
-    }
-    fn derivative_dual(&self, x: &[Dual1; 7], u: &[Dual1; 2]) -> ([Dual1; 7], Diagnostics<Dual1>) {
-        self.inner.derivative_dual(x, u)
-    }
-    fn derivative_dual4(&self, x: &[Dual4; 7], u: &[Dual4; 2]) -> ([Dual4; 7], Diagnostics<Dual4>) {
-        self.duals.fetch_add(1, Relaxed);
-        self.inner.derivative_dual4(x, u)
-    }
-    fn derivative_dual2(&self, x: &[Dual2; 7], u: &[Dual2; 2]) -> ([Dual2; 7], Diagnostics<Dual2>) {
-        self.inner.derivative_dual2(x, u)
-    }
-    fn limits(&self) -> FlightLimits {
-        self.inner.limits()
-    }
-    fn scales(&self) -> ModelScales {
-        self.inner.scales()
-    }
-    fn shaft_speed_range_rad_s(&self) -> Option<[f64; 2]> {
-        self.inner.shaft_speed_range_rad_s()
-    }
-    fn no_load_speed_rad_s(&self, throttle_v: f64) -> f64 {
-        self.inner.no_load_speed_rad_s(throttle_v)
-    }
-}
-
-fn counting() -> Counting {
-    Counting {
-        inner: Vehicle::reference(HldConfig::None).unwrap(),
-        values: AtomicUsize::new(0),
-        duals: AtomicUsize::new(0),
-    }
+fn counting() -> Counted<Vehicle> {
+    Counted::new(Vehicle::reference(HldConfig::None).unwrap())
 }
 
 /// The unknowns in the solver's scales (rad, rad/s / 1000, rad, V / 10).
@@ -72,25 +30,25 @@ fn a_step_from_near_the_trim_takes_values_alone_and_lands_on_the_trim() {
     let (v_m_s, gamma) = (12.0, 0.0);
     let s = TrimSettings::default();
     let v = counting();
-    let reference = solve_trim(&v.inner, v_m_s, gamma, default_guess(&v.inner, v_m_s), &s);
+    let reference = solve_trim(v.inner(), v_m_s, gamma, default_guess(v.inner(), v_m_s), &s);
     assert!(reference.converged());
     // a guess whose residual is below the threshold, but far above the tolerance
     let mut g = reference.guess();
     g.0[0] += 2e-8;
     g.0[1] -= 1e-5;
-    let r0 = trim_residual(&v.inner, v_m_s, gamma, &g.0);
+    let r0 = trim_residual(v.inner(), v_m_s, gamma, &g.0);
     let r0 = r0.iter().fold(0.0f64, |m, x| m.max(x.abs()));
     assert!(
         r0 > 1e3 * s.tol && r0 < LAST_STEP_RESIDUAL,
         "guess residual {r0:e}"
     );
-    v.values.store(0, Relaxed);
+    v.reset();
     let p = solve_trim(&v, v_m_s, gamma, g, &s);
     assert!(p.converged(), "{:?}", p.status);
     assert!(p.residual <= s.tol);
     // the Jacobian at the guess, then the step and the polish by values
-    assert_eq!(v.duals.load(Relaxed), 1);
-    assert_eq!(v.values.load(Relaxed), 2);
+    assert_eq!(v.duals4(), 1);
+    assert_eq!(v.values(), 2);
     assert_eq!(p.evaluations, 3);
     assert!(max_diff(p.guess(), reference.guess()) < 1e-12);
 }
@@ -100,18 +58,14 @@ fn from_farther_away_the_accepted_steps_carry_their_jacobians() {
     let (v_m_s, gamma) = (12.0, 0.0);
     let s = TrimSettings::default();
     let v = counting();
-    let reference = solve_trim(&v.inner, v_m_s, gamma, default_guess(&v.inner, v_m_s), &s);
+    let reference = solve_trim(v.inner(), v_m_s, gamma, default_guess(v.inner(), v_m_s), &s);
     let mut g = reference.guess();
     g.0[0] += 0.02;
     g.0[3] += 0.1;
     let p = solve_trim(&v, v_m_s, gamma, g, &s);
     assert!(p.converged(), "{:?}", p.status);
     // at least the guess's and one accepted step's Jacobians
-    assert!(
-        v.duals.load(Relaxed) >= 2,
-        "{} duals",
-        v.duals.load(Relaxed)
-    );
+    assert!(v.duals4() >= 2, "{} duals", v.duals4());
     assert!(max_diff(p.guess(), reference.guess()) < 1e-12);
 }
 
@@ -126,12 +80,12 @@ fn a_step_that_lands_outside_the_box_again_is_not_differentiated() {
         &v,
         5.0,
         f64::to_radians(-80.0),
-        default_guess(&v.inner, 5.0),
+        default_guess(v.inner(), 5.0),
         &s,
     );
     assert_eq!(p.status, TrimStatus::OutOfRange);
     assert!(!p.diag.in_model_range);
-    let (duals, values) = (v.duals.load(Relaxed), v.values.load(Relaxed));
+    let (duals, values) = (v.duals4(), v.values());
     assert_eq!(duals + values, p.evaluations);
     assert_eq!(values, 1, "{duals} duals, {values} values");
 }
