@@ -755,7 +755,7 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
         // valleys (see `Convexify::Shared` for two Hessians measured against it since).
         let new: Vec<Option<nalgebra::DMatrix<f64>>> = exact
             .into_par_iter()
-            .map(|h| h.map(|hm| convexified_scaled(hm, convexify, beta)))
+            .map(|h| h.map(|hm| convexified_scaled(hm, negative_scale(convexify, beta))))
             .collect();
         for (e, m) in new.into_iter().enumerate() {
             if let Some(m) = m {
@@ -1364,27 +1364,30 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
     }
 }
 
-/// A symmetric matrix with its eigenvalues made positive: mirrored (`|lambda|`, also for
-/// `Shared`) or clipped, then floored at `1e-6` of the largest magnitude, and at `1e-6`.
 /// The smallest scale of [`Convexify::Adaptive`].
 const ADAPTIVE_BETA_MIN: f64 = 0.05;
 
-/// [`convexified`], with [`Convexify::Adaptive`]'s negative eigenvalues scaled by `beta`
-/// before the floor.
-fn convexified_scaled(
-    hm: nalgebra::DMatrix<f64>,
-    how: Convexify,
-    beta: f64,
-) -> nalgebra::DMatrix<f64> {
-    if how != Convexify::Adaptive {
-        return convexified(hm, how);
+/// The factor a convexification multiplies a negative eigenvalue's magnitude by: 1
+/// (mirrored) for `Mirror` and `Shared`, 0 (clipped) for `Clip`, `Adaptive`'s current
+/// scale `beta`.
+fn negative_scale(how: Convexify, beta: f64) -> f64 {
+    match how {
+        Convexify::Mirror | Convexify::Shared => 1.0,
+        Convexify::Clip => 0.0,
+        Convexify::Adaptive => beta,
     }
+}
+
+/// A symmetric matrix with its eigenvalues made positive: a negative one becomes
+/// `scale |lambda|` ([`negative_scale`]), then every one is floored at `1e-6` of the
+/// largest magnitude, and at `1e-6`.
+fn convexified_scaled(hm: nalgebra::DMatrix<f64>, scale: f64) -> nalgebra::DMatrix<f64> {
     let eig = nalgebra::SymmetricEigen::new(hm);
     let top = eig.eigenvalues.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     let floor = (1e-6 * top).max(1e-6);
     let d = nalgebra::DMatrix::from_diagonal(&eig.eigenvalues.map(|v| {
         if v < 0.0 {
-            (beta * v.abs()).max(floor)
+            (scale * v.abs()).max(floor)
         } else {
             v.max(floor)
         }
@@ -1392,15 +1395,9 @@ fn convexified_scaled(
     &eig.eigenvectors * d * eig.eigenvectors.transpose()
 }
 
+/// [`convexified_scaled`] with `how`'s scale (`Adaptive` at its largest, 1).
 fn convexified(hm: nalgebra::DMatrix<f64>, how: Convexify) -> nalgebra::DMatrix<f64> {
-    let eig = nalgebra::SymmetricEigen::new(hm);
-    let top = eig.eigenvalues.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    let floor = (1e-6 * top).max(1e-6);
-    let d = nalgebra::DMatrix::from_diagonal(&eig.eigenvalues.map(|v| match how {
-        Convexify::Mirror | Convexify::Shared | Convexify::Adaptive => v.abs().max(floor),
-        Convexify::Clip => v.max(floor),
-    }));
-    &eig.eigenvectors * d * eig.eigenvectors.transpose()
+    convexified_scaled(hm, negative_scale(how, 1.0))
 }
 
 /// The element matrices of [`Convexify::Shared`] from the exact element Hessians
