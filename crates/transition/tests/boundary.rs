@@ -147,72 +147,20 @@ fn the_first_start_is_solved_at_its_own_factor() {
     );
 }
 
-#[test]
-fn a_clipped_start_takes_its_own_path_and_is_reported_by_name() {
-    // the clean fastest inbound at 24 nodes from the 5 s guess: the clipped start takes a
-    // path of its own to another optimum (measured, issue 15: mirrored 2.449585, clipped
-    // 2.504219 with the initial trust radius 1; with 10, clipped 2.449585 against
-    // mirrored 2.496592, and 2.455251 against 2.467829 with the flat-plate post-stall
-    // tables); both starts are reported and the best is returned
+/// The clean fastest transition at 24 nodes from the 5 s guess, one mirrored start and
+/// one with `other`'s convexification, both reported.
+fn mirrored_and(
+    direction: Direction,
+    other: tailsit_transition::sqp::Convexify,
+) -> tailsit_transition::TransitionResult {
+    use tailsit_transition::sqp::Convexify;
     let v = Vehicle::reference(HldConfig::None).unwrap();
     let s = TransitionSettings {
-        direction: Direction::Inbound,
+        direction,
         nodes: 24,
         ..Default::default()
     };
-    use tailsit_transition::sqp::Convexify;
-    use tailsit_transition::Start;
-    let starts = [
-        Start {
-            t_f_factor: 1.0,
-            convexify: Convexify::Mirror,
-        },
-        Start {
-            t_f_factor: 1.0,
-            convexify: Convexify::Clip,
-        },
-    ];
-    let r = tailsit_transition::solve_transition_starts(
-        &v,
-        s,
-        tailsit_transition::SqpSettings::default(),
-        &starts,
-        &mut |_| {},
-        None,
-    )
-    .unwrap();
-    assert_eq!(r.starts.len(), 2);
-    assert!(
-        r.starts[1].name.ends_with("clipped Hessian"),
-        "{}",
-        r.starts[1].name
-    );
-    let (mirror, clip) = (r.starts[0].objective, r.starts[1].objective);
-    println!(
-        "mirrored {mirror:.6} ({} it), clipped {clip:.6} ({} it)",
-        r.starts[0].iterations, r.starts[1].iterations
-    );
-    assert!(r.starts.iter().all(|o| o.status.success()));
-    assert!(
-        (clip - mirror).abs() > 1e-4 * mirror,
-        "clipped {clip} and mirrored {mirror}: the same optimum"
-    );
-    assert_eq!(r.objective, clip.min(mirror));
-}
-
-#[test]
-fn an_adaptive_mirror_start_takes_its_own_path_to_the_same_outbound_optimum() {
-    // the clean fastest outbound at 24 nodes from the 5 s guess: the adaptive scale of
-    // the negative curvature changes the path (the iterations) but not the optimum
-    let v = Vehicle::reference(HldConfig::None).unwrap();
-    let s = TransitionSettings {
-        direction: Direction::Outbound,
-        nodes: 24,
-        ..Default::default()
-    };
-    use tailsit_transition::sqp::Convexify;
-    use tailsit_transition::Start;
-    let starts = [Convexify::Mirror, Convexify::Adaptive].map(|convexify| Start {
+    let starts = [Convexify::Mirror, other].map(|convexify| tailsit_transition::Start {
         t_f_factor: 1.0,
         convexify,
     });
@@ -226,6 +174,43 @@ fn an_adaptive_mirror_start_takes_its_own_path_to_the_same_outbound_optimum() {
     )
     .unwrap();
     assert_eq!(r.starts.len(), 2);
+    assert!(r.starts.iter().all(|o| o.status.success()));
+    r
+}
+
+#[test]
+fn a_clipped_start_takes_its_own_path_and_is_reported_by_name() {
+    // the clean fastest inbound at 24 nodes from the 5 s guess: the clipped start takes a
+    // path of its own to another optimum (measured, issue 15: mirrored 2.449585, clipped
+    // 2.504219 with the initial trust radius 1; with 10, clipped 2.449585 against
+    // mirrored 2.496592, and 2.455251 against 2.467829 with the flat-plate post-stall
+    // tables); both starts are reported and the best is returned
+    let r = mirrored_and(Direction::Inbound, tailsit_transition::sqp::Convexify::Clip);
+    assert!(
+        r.starts[1].name.ends_with("clipped Hessian"),
+        "{}",
+        r.starts[1].name
+    );
+    let (mirror, clip) = (r.starts[0].objective, r.starts[1].objective);
+    println!(
+        "mirrored {mirror:.6} ({} it), clipped {clip:.6} ({} it)",
+        r.starts[0].iterations, r.starts[1].iterations
+    );
+    assert!(
+        (clip - mirror).abs() > 1e-4 * mirror,
+        "clipped {clip} and mirrored {mirror}: the same optimum"
+    );
+    assert_eq!(r.objective, clip.min(mirror));
+}
+
+#[test]
+fn an_adaptive_mirror_start_takes_its_own_path_to_the_same_outbound_optimum() {
+    // the clean fastest outbound at 24 nodes from the 5 s guess: the adaptive scale of
+    // the negative curvature changes the path (the iterations) but not the optimum
+    let r = mirrored_and(
+        Direction::Outbound,
+        tailsit_transition::sqp::Convexify::Adaptive,
+    );
     assert!(
         r.starts[1].name.ends_with("adaptive mirror"),
         "{}",
@@ -236,7 +221,6 @@ fn an_adaptive_mirror_start_takes_its_own_path_to_the_same_outbound_optimum() {
         "mirrored {:.6} ({} it), adaptive {:.6} ({} it)",
         m.objective, m.iterations, a.objective, a.iterations
     );
-    assert!(r.starts.iter().all(|o| o.status.success()));
     assert!((a.objective - m.objective).abs() <= 1e-6 * m.objective);
     assert_ne!(
         a.iterations, m.iterations,
