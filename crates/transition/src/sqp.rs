@@ -253,7 +253,11 @@ pub enum Convexify {
     /// rule and the measurement at `Mirror`). Not the default: at 80 nodes it reached
     /// the five paper cases' optima in 0.73 x the wall time, but the flaps and slats
     /// flat inbound's 3.1e-4 higher (10.65326 against 10.64991), against the rule's
-    /// 1e-4.
+    /// 1e-4. Checked afterwards on the `validated` model set's five cases (held out, one
+    /// round each, two cores): 71.7 s against 106.0 s (0.68 x), every optimum the same
+    /// or lower (inbound fastest 2.39073 against 2.40110, clean flat 58.44807 against
+    /// 60.11422; outbound 1.49166, slats 44.39796, flaps+slats 12.90599 the same). That
+    /// check came after the rule's verdict and does not change it.
     Adaptive,
 }
 
