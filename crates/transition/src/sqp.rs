@@ -271,13 +271,6 @@ impl Convexify {
     ];
     /// The names as written in files and on the command line.
     pub const NAMES: [&'static str; 4] = ["mirror", "clip", "shared", "adaptive"];
-    /// The variant's name.
-    pub fn name(self) -> &'static str {
-        Self::NAMES[Self::ALL
-            .iter()
-            .position(|&c| c == self)
-            .expect("every variant is in ALL")]
-    }
 }
 
 impl std::str::FromStr for Convexify {

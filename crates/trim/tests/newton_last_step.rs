@@ -6,7 +6,7 @@
 use tailsit_aero::HldConfig;
 use tailsit_dynamics::*;
 use tailsit_trim::solver::{
-    default_guess, solve_trim, trim_residual, TrimGuess, TrimSettings, TrimStatus,
+    default_guess, solve_trim, trim_residual, TrimGuess, TrimPoint, TrimSettings, TrimStatus,
     LAST_STEP_RESIDUAL,
 };
 
@@ -25,13 +25,26 @@ fn max_diff(a: TrimGuess, b: TrimGuess) -> f64 {
     (0..4).map(|k| (a[k] - b[k]).abs()).fold(0.0, f64::max)
 }
 
+/// Level flight at 12 m/s: the counted model, and the trim the default guess finds
+/// (solved by the model itself, uncounted).
+fn level_12() -> (Counted<Vehicle>, TrimPoint) {
+    let v = counting();
+    let reference = solve_trim(
+        v.inner(),
+        12.0,
+        0.0,
+        default_guess(v.inner(), 12.0),
+        &TrimSettings::default(),
+    );
+    assert!(reference.converged());
+    (v, reference)
+}
+
 #[test]
 fn a_step_from_near_the_trim_takes_values_alone_and_lands_on_the_trim() {
     let (v_m_s, gamma) = (12.0, 0.0);
     let s = TrimSettings::default();
-    let v = counting();
-    let reference = solve_trim(v.inner(), v_m_s, gamma, default_guess(v.inner(), v_m_s), &s);
-    assert!(reference.converged());
+    let (v, reference) = level_12();
     // a guess whose residual is below the threshold, but far above the tolerance
     let mut g = reference.guess();
     g.0[0] += 2e-8;
@@ -42,7 +55,6 @@ fn a_step_from_near_the_trim_takes_values_alone_and_lands_on_the_trim() {
         r0 > 1e3 * s.tol && r0 < LAST_STEP_RESIDUAL,
         "guess residual {r0:e}"
     );
-    v.reset();
     let p = solve_trim(&v, v_m_s, gamma, g, &s);
     assert!(p.converged(), "{:?}", p.status);
     assert!(p.residual <= s.tol);
@@ -57,8 +69,7 @@ fn a_step_from_near_the_trim_takes_values_alone_and_lands_on_the_trim() {
 fn from_farther_away_the_accepted_steps_carry_their_jacobians() {
     let (v_m_s, gamma) = (12.0, 0.0);
     let s = TrimSettings::default();
-    let v = counting();
-    let reference = solve_trim(v.inner(), v_m_s, gamma, default_guess(v.inner(), v_m_s), &s);
+    let (v, reference) = level_12();
     let mut g = reference.guess();
     g.0[0] += 0.02;
     g.0[3] += 0.1;
