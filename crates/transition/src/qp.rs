@@ -117,6 +117,18 @@ impl Pattern {
 /// 2.43468 against 2.43516) in 592 against 507 SQP iterations on that case; summed
 /// wall of two alternated rounds 54.2, 47.4 s today against 50.4, 59.3 s: 1.08 x,
 /// (c) fails (the solver threads' summed time 230 against 233 s).
+///
+/// Rule for Clarabel's supernodal LDL factorisation (issue 15: "a structure-exploiting
+/// linear solve of the banded KKT system is welcome where Clarabel allows it"; Clarabel's
+/// `faer-sparse` feature, `direct_solve_method = "faer"` with `max_threads = 1` so that
+/// each solve stays on one core), written before it was run on any QP of the project:
+/// it replaces QDLDL (today's, Clarabel's default) if, over the five paper cases each
+/// solved by the default multi-start at 80 nodes, (a) no reported objective is higher
+/// than today's by more than 1e-4 relative, (b) at 24 nodes the number of cases where
+/// IPOPT's best from the same starts is lower (`tests/python/test_global_quality.py`)
+/// does not grow, and (c) the summed wall time at 80 nodes (two cores, two alternated
+/// rounds) is at most 0.85 times today's; and (d) the fresh-clone CI stays within 25
+/// minutes with the larger build.
 fn settings() -> DefaultSettings<f64> {
     DefaultSettingsBuilder::default()
         .verbose(false)
