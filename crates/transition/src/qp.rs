@@ -129,6 +129,16 @@ impl Pattern {
 /// does not grow, and (c) the summed wall time at 80 nodes (two cores, two alternated
 /// rounds) is at most 0.85 times today's; and (d) the fresh-clone CI stays within 25
 /// minutes with the larger build.
+///
+/// Measured (session 19, a local build, two cores, `examples/transition.rs`, two
+/// alternated rounds): **not adopted**. Summed wall of the five cases 43.8 / 42.5 s
+/// (QDLDL) against 46.6 / 46.7 s (faer): 1.08 x, (c) fails; the QP time per SQP
+/// iteration falls by only ~9 % (outbound clean fastest 21.9 -> 19.9 ms: on this
+/// ~3 800-row banded KKT system the factorisation's supernodes are small), while the
+/// changed round-off moves the SQP's path (fastest inbound 507 -> 617 iterations, J
+/// 2.43516 -> 2.43474; flaps+slats flat 10.64991 -> 10.65326, 3.1e-4 relative
+/// higher, so (a) fails too). The build (faer and its dependencies) took 2 min 40 s
+/// from scratch on the two cores.
 fn settings() -> DefaultSettings<f64> {
     DefaultSettingsBuilder::default()
         .verbose(false)
