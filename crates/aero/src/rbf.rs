@@ -97,6 +97,20 @@ fn monomial(x: &[f64], t: (usize, Option<usize>)) -> f64 {
 }
 
 /// Centres per step of the evaluation loops (independent accumulators).
+///
+/// Rule for evaluating these loops with AVX2 where the processor has it (selected at
+/// run time; the portable build targets x86-64's baseline SSE2, two lanes, so the
+/// gathers of [`exp_in_place`]'s table and half of the four partial sums run scalar or
+/// in pairs), written before it was measured: the network's value and derivative
+/// kernels are compiled twice, once with `target_feature(enable = "avx2")`, and the
+/// AVX2 copy is called where `is_x86_feature_detected!("avx2")` holds. Adopted if (a)
+/// the two copies give the same bits (values, gradients and Hessians) at 20 000 random
+/// points of the network's box and beyond it, in a test that runs on every machine
+/// with AVX2 (no fused multiply-add is enabled and Rust does not contract, so the
+/// operations and their order are the same: this is a check, not a hope); (b)
+/// criterion, alternated (old, new, old, new): the metamodel evaluation
+/// (`aero/metamodel_eval`) and one trim point (`trim_point_v12_level`) each at least
+/// 5 % faster; (c) the workspace's tests pass unchanged.
 const LANES: usize = 4;
 /// Networks of up to this many centres evaluate without allocating.
 const STACK_CENTRES: usize = 256;
