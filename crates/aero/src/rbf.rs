@@ -111,6 +111,23 @@ fn monomial(x: &[f64], t: (usize, Option<usize>)) -> f64 {
 /// criterion, alternated (old, new, old, new): the metamodel evaluation
 /// (`aero/metamodel_eval`) and one trim point (`trim_point_v12_level`) each at least
 /// 5 % faster; (c) the workspace's tests pass unchanged.
+///
+/// Measured (session 19): **adopted**. The dispatch is the `pulp` crate's
+/// (`pulp::Arch`, safe: the workspace forbids `unsafe`), whose x86-64-v3 level enables
+/// FMA with AVX2; Rust emits no fused operation unless asked, and (a) holds: the test
+/// `dispatched_kernels_give_the_baseline_bits` finds the same bits at all 20 000
+/// points. A closure passed to the dispatch is not inlined into it (its body stays a
+/// baseline function: measured no change until the kernels' path had no closures), so
+/// the kernels are structs and their buffers plain stack arrays. (b) criterion,
+/// alternated old / new / old / new: `metamodel_eval` 524 / 340 / 525 / 352 ns
+/// (-34 %), `trim_point_v12_level` 17.02 / 15.81 / 17.07 / 15.91 us (-7 %): met.
+/// (c) `scripts/test-all.sh` passed (the Rust workspace and the Python suite, the
+/// findings unchanged). Beside the rule, in the same alternation: the state
+/// derivative's value 1.13 / 0.94 / 1.22 / 0.93 us, four directions 3.05 / 2.94 / 3.13
+/// / 2.84 us, gradients and Hessians over 12 directions 53.7 / 51.2 / 52.9 / 53.1 us
+/// (unchanged: the network is a small part there), the 10 s simulation at 1 ms 45.7 /
+/// 36.5 / 47.7 / 37.5 ms (219 -> 270 x real time), the four default trim grids 461 /
+/// 424 / 469 / 428 ms.
 const LANES: usize = 4;
 /// Networks of up to this many centres evaluate without allocating.
 const STACK_CENTRES: usize = 256;
@@ -138,14 +155,34 @@ impl<const D: usize, const K: usize> Soa<D, K> {
     }
 }
 
-/// Calls `f` with a zeroed buffer of `m` values, on the stack where it fits.
-#[inline]
-fn with_buffer<R>(m: usize, f: impl FnOnce(&mut [f64]) -> R) -> R {
-    if m <= STACK_CENTRES {
-        let mut stack = [0.0; STACK_CENTRES];
-        f(&mut stack[..m])
-    } else {
-        f(&mut vec![0.0; m])
+/// The network's value kernel for [`pulp::Arch::dispatch`], which calls it from a
+/// function compiled for the chosen instruction set; it is inlined there with every
+/// `#[inline(always)]` function it calls. (A closure would not be: its body stays a
+/// function of the baseline build, so the kernels' path has none.)
+struct ValuesKernel<'a, const D: usize, const K: usize>(&'a RbfNetwork<D, K>, &'a [f64; D]);
+
+impl<const D: usize, const K: usize> pulp::WithSimd for ValuesKernel<'_, D, K> {
+    type Output = [f64; K];
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _: S) -> Self::Output {
+        self.0.eval_f64_body(self.1)
+    }
+}
+
+/// The derivative kernel, as [`ValuesKernel`]: values, gradients and (with the flag)
+/// Hessians.
+struct DerivativesKernel<'a, const D: usize, const K: usize>(
+    &'a RbfNetwork<D, K>,
+    &'a [f64; D],
+    bool,
+);
+
+impl<const D: usize, const K: usize> pulp::WithSimd for DerivativesKernel<'_, D, K> {
+    #[allow(clippy::type_complexity)]
+    type Output = ([f64; K], [[f64; D]; K], [[[f64; D]; D]; K]);
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _: S) -> Self::Output {
+        self.0.eval_derivatives_body(self.1, self.2)
     }
 }
 
@@ -158,7 +195,7 @@ fn with_buffer<R>(m: usize, f: impl FnOnce(&mut [f64]) -> R) -> R {
 /// `-708 <= x <= 709` (measured 1.8 ulp over a million points); arguments outside are
 /// clamped to that range (`exp(-708)` is 3e-308). About twice as fast as calling
 /// `f64::exp` per element.
-#[inline]
+#[inline(always)]
 pub fn exp_in_place(v: &mut [f64]) {
     const INV_STEP: f64 = 32.0 / std::f64::consts::LN_2;
     // fdlibm's split of ln 2: the high part has 21 trailing zero bits
@@ -433,19 +470,8 @@ impl<const D: usize, const K: usize> RbfNetwork<D, K> {
         })
     }
 
-    /// Calls `f` with the basis functions at `x`, one per (padded) centre, in a stack
-    /// buffer where they fit.
-    #[inline]
-    fn with_basis<R>(&self, x: &[f64; D], f: impl FnOnce(&[f64]) -> R) -> R {
-        let m = self.soa.c[0].len();
-        with_buffer(m, |phi| {
-            self.fill_basis(x, phi);
-            f(phi)
-        })
-    }
-
     /// The basis functions at `x` into `phi` (one per padded centre).
-    #[inline]
+    #[inline(always)]
     fn fill_basis(&self, x: &[f64; D], phi: &mut [f64]) {
         let m = phi.len();
         let nb2 = -self.b2;
@@ -461,20 +487,45 @@ impl<const D: usize, const K: usize> RbfNetwork<D, K> {
         exp_in_place(phi);
     }
 
+    /// The values at `x`: [`RbfNetwork::eval_f64_body`] compiled for the best
+    /// instruction set the processor has (AVX2 and its peers, else x86-64's baseline;
+    /// the same bits either way, see [`LANES`]).
     #[inline]
     fn eval_f64(&self, x: &[f64; D]) -> [f64; K] {
-        self.with_basis(x, |phi| {
-            let s = self.weighted_sums(phi);
-            let mut y: [f64; K] = std::array::from_fn(|k| self.bias[k] + s[k]);
-            self.add_tail(x, &mut y, None);
-            y
-        })
+        pulp::Arch::new().dispatch(ValuesKernel(self, x))
+    }
+
+    /// The kernel of [`RbfNetwork::eval_f64`].
+    #[inline(always)]
+    fn eval_f64_body(&self, x: &[f64; D]) -> [f64; K] {
+        // no closures on this path: a closure's body is not inlined into the
+        // dispatched copy, so it would run in the baseline build
+        let m = self.soa.c[0].len();
+        if m <= STACK_CENTRES {
+            let mut phi = [0.0; STACK_CENTRES];
+            self.values_with(x, &mut phi[..m])
+        } else {
+            self.values_with(x, &mut vec![0.0; m])
+        }
+    }
+
+    /// The values at `x`, with `phi` (one per padded centre) as the basis' buffer.
+    #[inline(always)]
+    fn values_with(&self, x: &[f64; D], phi: &mut [f64]) -> [f64; K] {
+        self.fill_basis(x, phi);
+        let s = self.weighted_sums(phi);
+        let mut y = self.bias;
+        for k in 0..K {
+            y[k] += s[k];
+        }
+        self.add_tail(x, &mut y, None);
+        y
     }
 
     /// `sum_i w_ki v_i` for every output `k`, in one pass over `v` (a multiple of
     /// [`LANES`] long), each in `LANES` partial sums (a fixed order, so the result does
     /// not depend on the machine).
-    #[inline]
+    #[inline(always)]
     fn weighted_sums(&self, v: &[f64]) -> [f64; K] {
         let m = v.len();
         let w: [&[f64]; K] = std::array::from_fn(|k| &self.soa.w[k][..m]);
@@ -492,62 +543,92 @@ impl<const D: usize, const K: usize> RbfNetwork<D, K> {
 
     /// Values, gradients and (when `hessian`) Hessians of every output at `x`:
     /// `d phi/dx = -2 b2 (x - c) phi`, `d2 phi/dx2 = (4 b2^2 (x - c)(x - c)' - 2 b2 I) phi`.
+    /// Compiled for the best instruction set the processor has (AVX2 and its peers,
+    /// else x86-64's baseline; the same bits either way).
     #[allow(clippy::type_complexity)]
     pub fn eval_derivatives(
         &self,
         x: &[f64; D],
         hessian: bool,
     ) -> ([f64; K], [[f64; D]; K], [[[f64; D]; D]; K]) {
+        pulp::Arch::new().dispatch(DerivativesKernel(self, x, hessian))
+    }
+
+    /// The kernel of [`RbfNetwork::eval_derivatives`].
+    #[allow(clippy::type_complexity)]
+    #[inline(always)]
+    fn eval_derivatives_body(
+        &self,
+        x: &[f64; D],
+        hessian: bool,
+    ) -> ([f64; K], [[f64; D]; K], [[[f64; D]; D]; K]) {
+        let m = self.soa.c[0].len();
+        if m <= STACK_CENTRES {
+            let (mut phi, mut buf) = ([0.0; STACK_CENTRES], [0.0; STACK_CENTRES]);
+            self.derivatives_with(x, hessian, &mut phi[..m], &mut buf[..m])
+        } else {
+            self.derivatives_with(x, hessian, &mut vec![0.0; m], &mut vec![0.0; m])
+        }
+    }
+
+    /// [`RbfNetwork::eval_derivatives_body`] with `phi` as the basis' buffer and `buf`
+    /// for the sums' terms (each one per padded centre).
+    #[allow(clippy::type_complexity)]
+    #[inline(always)]
+    fn derivatives_with(
+        &self,
+        x: &[f64; D],
+        hessian: bool,
+        phi: &mut [f64],
+        buf: &mut [f64],
+    ) -> ([f64; K], [[f64; D]; K], [[[f64; D]; D]; K]) {
         let b2 = self.b2;
-        self.with_basis(x, |phi| {
-            let m = phi.len();
-            let c: [&[f64]; D] = std::array::from_fn(|d| &self.soa.c[d][..m]);
-            // the sums of w phi, w phi (x - c)_k and w phi (x - c)_k (x - c)_l, each over
-            // a vector of the centres' terms built in a stack buffer
-            with_buffer(m, |buf| {
-                let s0 = self.weighted_sums(phi);
-                let mut y = self.bias;
-                let mut g = [[0.0; D]; K];
-                let mut h = [[[0.0; D]; D]; K];
-                for j in 0..K {
-                    y[j] += s0[j];
-                }
-                for k in 0..D {
-                    for ((b, p), ck) in buf.iter_mut().zip(phi).zip(c[k]) {
-                        *b = p * (x[k] - ck);
+        self.fill_basis(x, phi);
+        let phi = &*phi;
+        let m = phi.len();
+        // the sums of w phi, w phi (x - c)_k and w phi (x - c)_k (x - c)_l, each over
+        // a vector of the centres' terms built in `buf`
+        let s0 = self.weighted_sums(phi);
+        let mut y = self.bias;
+        let mut g = [[0.0; D]; K];
+        let mut h = [[[0.0; D]; D]; K];
+        for j in 0..K {
+            y[j] += s0[j];
+        }
+        for k in 0..D {
+            let ck = &self.soa.c[k][..m];
+            for ((b, p), c) in buf.iter_mut().zip(phi).zip(ck) {
+                *b = p * (x[k] - c);
+            }
+            let sk = self.weighted_sums(buf);
+            for j in 0..K {
+                g[j][k] = -2.0 * b2 * sk[j];
+            }
+            if hessian {
+                for l in k..D {
+                    let cl = &self.soa.c[l][..m];
+                    for ((b, p), (c, d)) in buf.iter_mut().zip(phi).zip(ck.iter().zip(cl)) {
+                        *b = p * (x[k] - c) * (x[l] - d);
                     }
-                    let sk = self.weighted_sums(buf);
+                    let skl = self.weighted_sums(buf);
                     for j in 0..K {
-                        g[j][k] = -2.0 * b2 * sk[j];
-                    }
-                    if hessian {
-                        for l in k..D {
-                            for ((b, p), (ck, cl)) in
-                                buf.iter_mut().zip(phi).zip(c[k].iter().zip(c[l]))
-                            {
-                                *b = p * (x[k] - ck) * (x[l] - cl);
-                            }
-                            let skl = self.weighted_sums(buf);
-                            for j in 0..K {
-                                let mut v = 4.0 * b2 * b2 * skl[j];
-                                if k == l {
-                                    v -= 2.0 * b2 * s0[j];
-                                }
-                                h[j][k][l] = v;
-                                h[j][l][k] = v;
-                            }
+                        let mut v = 4.0 * b2 * b2 * skl[j];
+                        if k == l {
+                            v -= 2.0 * b2 * s0[j];
                         }
+                        h[j][k][l] = v;
+                        h[j][l][k] = v;
                     }
                 }
-                self.add_tail(x, &mut y, Some((&mut g, hessian.then_some(&mut h))));
-                (y, g, h)
-            })
-        })
+            }
+        }
+        self.add_tail(x, &mut y, Some((&mut g, hessian.then_some(&mut h))));
+        (y, g, h)
     }
 
     /// Adds the polynomial tail's value (and gradient and Hessian) at `x`.
     #[allow(clippy::type_complexity)]
-    #[inline]
+    #[inline(always)]
     fn add_tail(
         &self,
         x: &[f64; D],
@@ -686,6 +767,60 @@ mod tests {
         let mut v = vec![f64::NAN, 1.0];
         exp_in_place(&mut v);
         assert!(v[0].is_nan() && (v[1] - std::f64::consts::E).abs() < 1e-15);
+    }
+
+    /// The kernels compiled for the processor's best instruction set (AVX2 here) give
+    /// the same bits as the baseline x86-64 build (the rule at [`LANES`], part (a)):
+    /// values, gradients and Hessians of a network of 120 centres with a quadratic
+    /// tail (the metamodel's shape: three inputs, four outputs), at 20 000 points
+    /// inside the unit cube and beyond it.
+    #[test]
+    fn dispatched_kernels_give_the_baseline_bits() {
+        let arch = pulp::Arch::new();
+        println!("instruction set: {arch:?}");
+        let x = latin_hypercube::<3>(400, 3);
+        let y: Vec<[f64; 4]> = x
+            .iter()
+            .map(|p| {
+                [
+                    (3.0 * p[0]).sin() * p[1] + p[2],
+                    p[2] * p[2] - p[0] * p[1],
+                    (p[0] - p[2]).exp(),
+                    (5.0 * p[1]).cos() * p[0],
+                ]
+            })
+            .collect();
+        let settings = RbfSettings {
+            spread: 0.3,
+            tail_degree: 2,
+            ..RbfSettings::default()
+        };
+        let net = RbfNetwork::train(&x, &y, &settings).unwrap();
+        assert!(net.n_centres() >= 100, "{} centres", net.n_centres());
+        type Derivatives = ([f64; 4], [[f64; 3]; 4], [[[f64; 3]; 3]; 4]);
+        let bits = |d: &Derivatives| {
+            let mut v: Vec<u64> = d.0.iter().map(|v| v.to_bits()).collect();
+            v.extend(d.1.iter().flatten().map(|v| v.to_bits()));
+            v.extend(d.2.iter().flatten().flatten().map(|v| v.to_bits()));
+            v
+        };
+        let mut r = SplitMix64::new(11);
+        for i in 0..20_000 {
+            // a quarter of the points up to half a box beyond the unit cube
+            let reach = if i % 4 == 0 { 2.0 } else { 1.0 };
+            let p: [f64; 3] = std::array::from_fn(|_| 0.5 + reach * (r.next_f64() - 0.5));
+            // the public entry points dispatch; the bodies called here are the baseline
+            let (fast, slow) = (net.eval_f64(&p), net.eval_f64_body(&p));
+            assert_eq!(
+                fast.map(f64::to_bits),
+                slow.map(f64::to_bits),
+                "values at {p:?}"
+            );
+            let hessian = i % 2 == 0;
+            let fast = net.eval_derivatives(&p, hessian);
+            let slow = net.eval_derivatives_body(&p, hessian);
+            assert_eq!(bits(&fast), bits(&slow), "derivatives at {p:?}");
+        }
     }
 
     #[test]
