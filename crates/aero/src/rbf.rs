@@ -128,6 +128,17 @@ fn monomial(x: &[f64], t: (usize, Option<usize>)) -> f64 {
 /// (unchanged: the network is a small part there), the 10 s simulation at 1 ms 45.7 /
 /// 36.5 / 47.7 / 37.5 ms (219 -> 270 x real time), the four default trim grids 461 /
 /// 424 / 469 / 428 ms.
+///
+/// Rule for evaluating the kernels chunk by chunk (written before it was measured;
+/// seen before: `memset` of the 256-value stack buffers is 2.7 % of a Monte Carlo run
+/// with the network, the kernels 32 %): the basis functions are made 16 at a time in
+/// a small buffer and added into every sum before the next 16, so that no buffer of
+/// all the centres is zeroed, written and read again; each sum still takes its terms
+/// in the same order, so the bits cannot change. Adopted if (a) the values,
+/// gradients and Hessians at the 20 000 points of `dispatched_kernels_give_the_baseline_bits`
+/// have the same bits as today's code (a hash of all of them, compared before and
+/// after), (b) criterion, alternated (old, new, old, new): `metamodel_eval` at least
+/// 5 % faster, (c) the workspace's tests pass unchanged.
 const LANES: usize = 4;
 /// Networks of up to this many centres evaluate without allocating.
 const STACK_CENTRES: usize = 256;
