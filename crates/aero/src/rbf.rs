@@ -139,6 +139,12 @@ fn monomial(x: &[f64], t: (usize, Option<usize>)) -> f64 {
 /// have the same bits as today's code (a hash of all of them, compared before and
 /// after), (b) criterion, alternated (old, new, old, new): `metamodel_eval` at least
 /// 5 % faster, (c) the workspace's tests pass unchanged.
+///
+/// Measured (session 19): **not adopted**. (a) held (the same hash of all the bits),
+/// but (b) failed: `metamodel_eval` 336 / 456 / 335 / 453 ns (old, new, old, new:
+/// 1.35 x slower; the state derivative's value 0.89 -> 1.02 us, the 10 s simulation
+/// 35.6 -> 40.2 ms): the exponential's loop over 16 values at a time, and the sums'
+/// loops restarted per chunk, cost more than the buffer they save.
 const LANES: usize = 4;
 /// Networks of up to this many centres evaluate without allocating.
 const STACK_CENTRES: usize = 256;
