@@ -145,6 +145,18 @@ fn monomial(x: &[f64], t: (usize, Option<usize>)) -> f64 {
 /// 1.35 x slower; the state derivative's value 0.89 -> 1.02 us, the 10 s simulation
 /// 35.6 -> 40.2 ms): the exponential's loop over 16 values at a time, and the sums'
 /// loops restarted per chunk, cost more than the buffer they save.
+///
+/// Rule for the derivative kernel's sums in one pass (written before it was measured;
+/// seen before: the derivative kernel is ~21 % of the four default trim grids' time,
+/// the value kernel ~9 %): the basis functions stay one buffer, but the sums of
+/// `w phi`, `w phi (x - c)_k` (and with Hessians `w phi (x - c)_k (x - c)_l`) are
+/// accumulated together in one pass over the centres, each weight loaded once and no
+/// term written to a buffer and read back; each sum takes the same terms in the same
+/// order, so the bits cannot change. Adopted if (a) the hash of the values,
+/// gradients and Hessians at the 20 000 test points is today's, (b) criterion,
+/// alternated (old, new, old, new): `derivative_dual4_metamodel` and
+/// `trim_grid_default_all_four` each at least 3 % faster, (c) the workspace's tests
+/// pass unchanged.
 const LANES: usize = 4;
 /// Networks of up to this many centres evaluate without allocating.
 const STACK_CENTRES: usize = 256;
