@@ -157,9 +157,24 @@ fn monomial(x: &[f64], t: (usize, Option<usize>)) -> f64 {
 /// alternated (old, new, old, new): `derivative_dual4_metamodel` and
 /// `trim_grid_default_all_four` each at least 3 % faster, (c) the workspace's tests
 /// pass unchanged.
+///
+/// Measured (session 19): **adopted**. (a) the same hash. (b) after two alternated
+/// rounds within the noise of each other's ends (the four-direction evaluation
+/// 3.15 / 2.83 / 2.86 / 2.80 us, the grids 427 / 403 / 414 / 404 ms), two more rounds,
+/// judged on each side's median over the four (decided before the extra rounds ran):
+/// four directions 2.99 -> 2.80 us (-6.4 %), the four grids 418 -> 404 ms (-3.4 %),
+/// new below old in every round: met. The Hessian path (12 directions) unchanged
+/// (49..52 us either way). (c) `scripts/test-all.sh` passed.
 const LANES: usize = 4;
 /// Networks of up to this many centres evaluate without allocating.
 const STACK_CENTRES: usize = 256;
+
+/// A sum's value from its `LANES` partial sums (a fixed order, so the result does not
+/// depend on the machine).
+#[inline(always)]
+fn lane_sums<const K: usize>(acc: [[f64; LANES]; K]) -> [f64; K] {
+    acc.map(|a| (a[0] + a[1]) + (a[2] + a[3]))
+}
 
 #[derive(Debug, Clone)]
 struct Soa<const D: usize, const K: usize> {
@@ -567,7 +582,7 @@ impl<const D: usize, const K: usize> RbfNetwork<D, K> {
                 }
             }
         }
-        acc.map(|a| (a[0] + a[1]) + (a[2] + a[3]))
+        lane_sums(acc)
     }
 
     /// Values, gradients and (when `hessian`) Hessians of every output at `x`:
@@ -593,15 +608,17 @@ impl<const D: usize, const K: usize> RbfNetwork<D, K> {
     ) -> ([f64; K], [[f64; D]; K], [[[f64; D]; D]; K]) {
         let m = self.soa.c[0].len();
         if m <= STACK_CENTRES {
-            let (mut phi, mut buf) = ([0.0; STACK_CENTRES], [0.0; STACK_CENTRES]);
-            self.derivatives_with(x, hessian, &mut phi[..m], &mut buf[..m])
+            let mut phi = [0.0; STACK_CENTRES];
+            self.derivatives_with(x, hessian, &mut phi[..m])
         } else {
-            self.derivatives_with(x, hessian, &mut vec![0.0; m], &mut vec![0.0; m])
+            self.derivatives_with(x, hessian, &mut vec![0.0; m])
         }
     }
 
-    /// [`RbfNetwork::eval_derivatives_body`] with `phi` as the basis' buffer and `buf`
-    /// for the sums' terms (each one per padded centre).
+    /// [`RbfNetwork::eval_derivatives_body`] with `phi` (one per padded centre) as the
+    /// basis' buffer: the sums of `w phi`, `w phi (x - c)_k` and (with `hessian`)
+    /// `w phi (x - c)_k (x - c)_l` in one pass over the centres, each in `LANES`
+    /// partial sums taking its terms in the centres' order.
     #[allow(clippy::type_complexity)]
     #[inline(always)]
     fn derivatives_with(
@@ -609,15 +626,53 @@ impl<const D: usize, const K: usize> RbfNetwork<D, K> {
         x: &[f64; D],
         hessian: bool,
         phi: &mut [f64],
-        buf: &mut [f64],
     ) -> ([f64; K], [[f64; D]; K], [[[f64; D]; D]; K]) {
         let b2 = self.b2;
         self.fill_basis(x, phi);
         let phi = &*phi;
         let m = phi.len();
-        // the sums of w phi, w phi (x - c)_k and w phi (x - c)_k (x - c)_l, each over
-        // a vector of the centres' terms built in `buf`
-        let s0 = self.weighted_sums(phi);
+        let c: [&[f64]; D] = std::array::from_fn(|d| &self.soa.c[d][..m]);
+        let w: [&[f64]; K] = std::array::from_fn(|k| &self.soa.w[k][..m]);
+        let zero = [[0.0; LANES]; K];
+        let (mut acc0, mut accg, mut acch) = (zero, [zero; D], [[zero; D]; D]);
+        for (i, p) in phi.chunks_exact(LANES).enumerate() {
+            let base = i * LANES;
+            // phi (x - c)_k of the chunk's centres
+            let mut t = [[0.0; LANES]; D];
+            for k in 0..D {
+                for l in 0..LANES {
+                    t[k][l] = p[l] * (x[k] - c[k][base + l]);
+                }
+            }
+            for j in 0..K {
+                let wj = &w[j][base..base + LANES];
+                for l in 0..LANES {
+                    acc0[j][l] += wj[l] * p[l];
+                }
+                for k in 0..D {
+                    for l in 0..LANES {
+                        accg[k][j][l] += wj[l] * t[k][l];
+                    }
+                }
+            }
+            if hessian {
+                for k in 0..D {
+                    for q in k..D {
+                        let mut tt = [0.0; LANES];
+                        for l in 0..LANES {
+                            tt[l] = t[k][l] * (x[q] - c[q][base + l]);
+                        }
+                        for j in 0..K {
+                            let wj = &w[j][base..base + LANES];
+                            for l in 0..LANES {
+                                acch[k][q][j][l] += wj[l] * tt[l];
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        let s0 = lane_sums(acc0);
         let mut y = self.bias;
         let mut g = [[0.0; D]; K];
         let mut h = [[[0.0; D]; D]; K];
@@ -625,21 +680,13 @@ impl<const D: usize, const K: usize> RbfNetwork<D, K> {
             y[j] += s0[j];
         }
         for k in 0..D {
-            let ck = &self.soa.c[k][..m];
-            for ((b, p), c) in buf.iter_mut().zip(phi).zip(ck) {
-                *b = p * (x[k] - c);
-            }
-            let sk = self.weighted_sums(buf);
+            let sk = lane_sums(accg[k]);
             for j in 0..K {
                 g[j][k] = -2.0 * b2 * sk[j];
             }
             if hessian {
                 for l in k..D {
-                    let cl = &self.soa.c[l][..m];
-                    for ((b, p), (c, d)) in buf.iter_mut().zip(phi).zip(ck.iter().zip(cl)) {
-                        *b = p * (x[k] - c) * (x[l] - d);
-                    }
-                    let skl = self.weighted_sums(buf);
+                    let skl = lane_sums(acch[k][l]);
                     for j in 0..K {
                         let mut v = 4.0 * b2 * b2 * skl[j];
                         if k == l {
