@@ -25,6 +25,22 @@
 //! 6. Fuselage drag `C_Df(alpha)` on the frontal area (0.1 at 0/180 deg, 1.0 at 90 deg,
 //!    shaped like the NACA 0012 drag between 0 and 90 deg and mirrored), slender-body
 //!    moment (10) `M = 0.5 rho V^2 V_fus sin 2 alpha`; gear drag `q S_w C_Dg` through the CG.
+//!
+//! Rule for the per-propeller working arrays sized to the vehicle's propellers
+//! (written before it was measured; seen before, in an exploration that set
+//! [`MAX_PROPELLERS`] to the reference's 2: the state derivative's value 6 % and its
+//! four-direction evaluation 8 % faster, the Hessians 2 %): the build-up's arrays of
+//! [`MAX_PROPELLERS`] (16) scalars each, built and copied whole on every evaluation
+//! (the propellers' outputs, the slipstream widths, induced velocities, immersed
+//! areas and intervals; ~220 scalars, for a dual number of four directions ~10 KB),
+//! become `arrayvec::ArrayVec`s holding one entry per propeller. The arithmetic is
+//! the same, in the same order. Adopted if (a) the state derivative's values and
+//! four-direction derivatives have the same bits as today's at 2 000 random states
+//! of each reference configuration (a hash, compared before and after), (b)
+//! criterion, alternated, each side's median over four rounds:
+//! `derivative_value_metamodel` and `derivative_dual4_metamodel` each at least 4 %
+//! faster, (c) the workspace's tests pass unchanged (the many-propeller test
+//! included).
 use crate::model::Diagnostics;
 use crate::spec::MAX_PROPELLERS;
 use crate::state::{Control, State};
