@@ -41,6 +41,12 @@
 //! `derivative_value_metamodel` and `derivative_dual4_metamodel` each at least 4 %
 //! faster, (c) the workspace's tests pass unchanged (the many-propeller test
 //! included).
+//!
+//! Measured (session 19): **not adopted**. (a) held (the same hash), but (b) failed:
+//! medians over four alternated rounds, the value 910 -> 922 ns (+1.3 %), four
+//! directions 2.84 -> 2.75 us (-3.1 %): the vectors' length checks on every push and
+//! index cost what the smaller copies save. (The exploration's 6 / 8 % came from
+//! arrays of 2, which a vehicle file of up to 16 propellers cannot have.)
 use crate::model::Diagnostics;
 use crate::spec::MAX_PROPELLERS;
 use crate::state::{Control, State};
