@@ -47,6 +47,11 @@
 //! directions 2.84 -> 2.75 us (-3.1 %): the vectors' length checks on every push and
 //! index cost what the smaller copies save. (The exploration's 6 / 8 % came from
 //! arrays of 2, which a vehicle file of up to 16 propellers cannot have.)
+//!
+//! Rule for a second variant (written before it was measured): the build-up is
+//! generic over its arrays' capacity, compiled for 4 and for [`MAX_PROPELLERS`], and
+//! a vehicle of up to 4 propellers (the reference has 2) takes the small copy; plain
+//! arrays, no length checks. Adopted on the same (a), (b) and (c).
 use crate::model::Diagnostics;
 use crate::spec::MAX_PROPELLERS;
 use crate::state::{Control, State};
