@@ -52,6 +52,11 @@
 //! generic over its arrays' capacity, compiled for 4 and for [`MAX_PROPELLERS`], and
 //! a vehicle of up to 4 propellers (the reference has 2) takes the small copy; plain
 //! arrays, no length checks. Adopted on the same (a), (b) and (c).
+//!
+//! Measured (session 19): **not adopted**. (a) held (the same hash); (b) medians over
+//! four alternated rounds: four directions 2.89 -> 2.63 us (-9.2 %), but the value
+//! 927 -> 905 ns (-2.4 %, the rule asks 4 % of both): an array of `f64` is cheap to
+//! build whatever its length, so the gain is the dual numbers'.
 use crate::model::Diagnostics;
 use crate::spec::MAX_PROPELLERS;
 use crate::state::{Control, State};
