@@ -226,4 +226,33 @@ fn val_post_stall_model_chosen_against_sheldahl_klimas_at_their_reynolds_numbers
     let li = by[&("naca0012_re360k", "lindenburg")];
     assert!(li[1] <= 0.05, "cd rms {}", li[1]);
     assert!(li[2] <= 0.10, "post-stall cl rms {}", li[2]);
+
+    // The reference's own spread, for scale (session 19): the same report's NACA 0015
+    // tables, interpolated to the NACA 0012 table's angles, differ from it by more than
+    // the 0.10 target in cl rms at the 0012 table's (probable) Reynolds number 3.6e5
+    // (measured 0.135; 0.084 for the 0015 at 1.6e5): the target asks less than the
+    // distance between two neighbouring sections of one reference.
+    let interp = |rows: &[[f64; 3]], a: f64| -> f64 {
+        let k = rows.partition_point(|r| r[0] < a).clamp(1, rows.len() - 1);
+        let (r0, r1) = (rows[k - 1], rows[k]);
+        if r1[0] == r0[0] {
+            return r1[1];
+        }
+        r0[1] + (r1[1] - r0[1]) * (a - r0[0]) / (r1[0] - r0[0])
+    };
+    let sk15_36 = cactus_block(&d15.join("CACTUS_NACA_0015.dat"), "3.6e5");
+    for (label, rows) in [("3.6e5", &sk15_36), ("1.6e5", &sk15)] {
+        let e: Vec<f64> = sk12.iter().map(|r| interp(rows, r[0]) - r[1]).collect();
+        println!(
+            "Sheldahl & Klimas NACA 0015 Re {label} against their NACA 0012 table: cl rms {:.3}",
+            rms_max(&e).0
+        );
+        if label == "3.6e5" {
+            assert!(
+                rms_max(&e).0 > 0.10,
+                "the reference's spread {}",
+                rms_max(&e).0
+            );
+        }
+    }
 }
