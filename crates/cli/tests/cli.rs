@@ -34,6 +34,18 @@ fn bin() -> Command {
     c
 }
 
+/// Asserts that a finished command exited 0, with its stdout and stderr in the
+/// message when it did not.
+fn assert_success(out: &std::process::Output) {
+    assert!(
+        out.status.success(),
+        "exit {:?}\nstdout: {}\nstderr: {}",
+        out.status.code(),
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
 fn tmp(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("tailsit_cli_{}", std::process::id()));
     std::fs::create_dir_all(&d).unwrap();
@@ -118,11 +130,7 @@ fn trim_grid_outputs_are_well_formed() {
         .arg(&svg)
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_success(&out);
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(stdout.contains("limiting"), "{stdout}");
     let text = std::fs::read_to_string(&csv).unwrap();
@@ -181,11 +189,7 @@ fn simulate_writes_csv_and_mcap_that_reads_back() {
         .arg(&mc)
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_success(&out);
     let text = std::fs::read_to_string(&csv).unwrap();
     assert_eq!(text.lines().count(), 1 + 101);
     let bytes = std::fs::read(&mc).unwrap();
@@ -245,11 +249,7 @@ fn transition_writes_csv_mcap_and_svg() {
         .output()
         .unwrap();
     let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success(),
-        "{stdout} {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_success(&out);
     for k in ["status: optimal", "t_f", "replay", "worst margins"] {
         assert!(stdout.contains(k), "'{k}' missing: {stdout}");
     }
@@ -323,12 +323,7 @@ fn reproduce_coarse_writes_every_file_well_formed() {
         .arg(&dir)
         .output()
         .unwrap();
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success(),
-        "{stdout} {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_success(&out);
     let report = std::fs::read_to_string(dir.join("report.md")).unwrap();
     // eight findings rows, each with a measured figure and a verdict
     let rows: Vec<&str> = report
@@ -579,11 +574,7 @@ fn fine_grid_streams_with_bounded_memory() {
         .output()
         .unwrap();
     let so = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_success(&out);
     let peak_mib: f64 = so
         .lines()
         .find_map(|l| l.strip_prefix("peak memory (resident): "))
@@ -668,11 +659,7 @@ fn vehicle_new_writes_an_editable_copy_that_trims_like_the_built_in_one() {
     let dir = tmp("new_vehicle");
     let _ = std::fs::remove_dir_all(&dir);
     let out = bin().args(["vehicle", "new"]).arg(&dir).output().unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_success(&out);
     let file = dir.join("vehicle.toml");
     let text = std::fs::read_to_string(&file).unwrap();
     assert!(text.contains("airfoil = \"airfoils/naca4412_re200k.csv\""));
@@ -770,11 +757,7 @@ fn linearize_prints_the_model_and_writes_json() {
         .output()
         .unwrap();
     let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_success(&out);
     for needle in [
         "A:",
         "B:",
@@ -832,11 +815,7 @@ fn stability_and_design_write_their_files() {
         .arg(&locus)
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_success(&out);
     let text = std::fs::read_to_string(&csv).unwrap();
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
@@ -859,11 +838,7 @@ fn stability_and_design_write_their_files() {
         .output()
         .unwrap();
     let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_success(&out);
     for needle in [
         "wing loading",
         "static margin",
@@ -897,11 +872,7 @@ fn fly_writes_csv_mcap_and_svg_and_runs_a_monte_carlo() {
         .output()
         .unwrap();
     let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success(),
-        "{stdout}{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_success(&out);
     assert!(stdout.contains("success"), "{stdout}");
     let text = std::fs::read_to_string(&csv).unwrap();
     let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
@@ -937,11 +908,7 @@ fn fly_writes_csv_mcap_and_svg_and_runs_a_monte_carlo() {
         .arg(&json)
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_success(&out);
     let doc: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
     assert_eq!(doc["summary"]["per_run"].as_array().unwrap().len(), 4);
@@ -1102,11 +1069,7 @@ fn transition_takes_the_hessian_convexification_and_names_it() {
         .output()
         .unwrap();
     let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success(),
-        "{stdout} {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_success(&out);
     assert!(stdout.contains("status: optimal"), "{stdout}");
     // every start is listed with the convexification it was solved with
     assert!(stdout.contains("adaptive mirror"), "{stdout}");
