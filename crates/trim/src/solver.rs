@@ -287,6 +287,30 @@ pub fn default_guess(vehicle: &dyn Dynamics, airspeed_m_s: f64) -> TrimGuess {
 /// 2.6 values) 6.4 % fewer (4.9..9.0 % per grid; 5.2 % with 1e-6).
 pub const LAST_STEP_RESIDUAL: f64 = 1e-5;
 
+// Rule for chord steps in the grid (issue 14, session 20), written before they were
+// implemented or run. Seen before: the four default grids spend ~47 000 four-direction
+// evaluations and ~40 000 value evaluations each, a converged point 4.1 kept evaluations
+// on average, a dual costing ~2.4 values (2.2 against 0.9 us); the value-only last step
+// above is taken once, from a residual below 1e-5. The change: where the current
+// residual is at most `rho` (max |r_i|) and Newton's full step is taken uncapped, its
+// trial is evaluated by values alone; if the trial converges, the polish uses the
+// Jacobian at hand (as now); if it does not but contracts the residual by at least
+// `kappa = 0.1` (max |r_i| <= 0.1 of the current one) and passes the Armijo test, it is
+// accepted with the Jacobian kept (a chord step: the iterate's Jacobian is then marked
+// not exact, so the stagnation and failed-search verdicts first re-evaluate the exact
+// one, as for Broyden's); otherwise the Jacobian at the accepted point follows as now.
+// Applied where the grid solves (its `GridSettings::trim`), not to single trims or the
+// trim family (`TrimSettings::default()` unchanged, so the transitions' boundary trims,
+// the linear models and the flights keep today's bits). `rho` from {1e-3, 1e-2}.
+// Adopted if (a) on the four default grids of both model sets every point converged
+// before converges, none converges only with it, every unknown within 1e-6 (rad,
+// rad/s / 1000, rad, V / 10), and the feasible points are the same; (b) the coverage,
+// continuation, trim-findings and transition-findings tests pass unchanged; (c) the
+// model evaluations of the eight grids, a dual counted as 2.6 values (as in the rules
+// above), fall by at least 5 %; (d) the criterion median of
+// `trim_grid_default_all_four` is lower than today's (old and new builds alternated,
+// two runs each); of two that pass, the one with fewer weighted evaluations.
+
 /// Solves one trim point from a guess.
 pub fn solve_trim(
     vehicle: &dyn Dynamics,
