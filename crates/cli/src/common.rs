@@ -115,7 +115,7 @@ impl GridArgs {
             gamma_deg: [self.gamma_range[0], self.gamma_range[1]],
             gamma_step_deg: self.gamma_step,
             threads: self.threads,
-            trim: tailsit_trim::TrimSettings::default(),
+            ..Default::default()
         };
         s.validate().map_err(input)?;
         Ok(s)

@@ -32,6 +32,11 @@ pub struct TrimSettings {
     pub max_iter: usize,
     /// How the Newton iteration gets its Jacobian (default [`TrimJacobian::Exact`]).
     pub jacobian: TrimJacobian,
+    /// Chord steps below this residual (max |r_i|; default 0: none): an uncapped Newton
+    /// step from an iterate whose residual is at most this is evaluated by values
+    /// alone and, when it contracts the residual by [`CHORD_CONTRACTION`], taken with
+    /// the Jacobian kept (see the rule at [`LAST_STEP_RESIDUAL`]).
+    pub chord_residual: f64,
 }
 
 impl Default for TrimSettings {
@@ -40,6 +45,7 @@ impl Default for TrimSettings {
             tol: 1e-9,
             max_iter: 60,
             jacobian: TrimJacobian::Exact,
+            chord_residual: 0.0,
         }
     }
 }
@@ -287,6 +293,10 @@ pub fn default_guess(vehicle: &dyn Dynamics, airspeed_m_s: f64) -> TrimGuess {
 /// 2.6 values) 6.4 % fewer (4.9..9.0 % per grid; 5.2 % with 1e-6).
 pub const LAST_STEP_RESIDUAL: f64 = 1e-5;
 
+/// The contraction of the largest residual a chord step must reach to keep its
+/// Jacobian ([`TrimSettings::chord_residual`]).
+pub const CHORD_CONTRACTION: f64 = 0.1;
+
 // Rule for chord steps in the grid (issue 14, session 20), written before they were
 // implemented or run. Seen before: the four default grids spend ~47 000 four-direction
 // evaluations and ~40 000 value evaluations each, a converged point 4.1 kept evaluations
@@ -310,6 +320,29 @@ pub const LAST_STEP_RESIDUAL: f64 = 1e-5;
 // above), fall by at least 5 %; (d) the criterion median of
 // `trim_grid_default_all_four` is lower than today's (old and new builds alternated,
 // two runs each); of two that pass, the one with fewer weighted evaluations.
+//
+// Measured (session 20, `examples/grid_cost.rs` with `CHORD`, `MODELS` and `DUMP`):
+// **not adopted**, by (b). (a) holds for both: no point lost or gained on the eight
+// grids, every unknown within 1.1e-8, the same feasible points; (c) 1e-2 gives 7.1 %
+// fewer weighted evaluations (1 663 724 -> 1 545 581; paper set 641 774 -> 579 581,
+// validated 1 021 950 -> 966 000), 1e-3 1.8 %. But the continuation test
+// `single_point_equals_the_grid_level_row_bit_for_bit` fails: the grid's level row is
+// the trim family's bit for bit (one continuation from hover for every consumer), and
+// chord steps in the grid alone break that by design (at V = 0 already), which the
+// rule overlooked.
+//
+// Rule for chord steps everywhere (session 20, written after the grid-only variant
+// above was measured, so (a) and (c) below are known to hold for the grids, whose
+// solves are the same in both variants; what is not yet seen is every other
+// consumer): `TrimSettings::default()` takes `chord_residual = 1e-2`, so single
+// trims, the trim family and the grid share one iteration again. Adopted if (a) and
+// (c) above hold (as measured), (b) every test of `scripts/test-all.sh` passes
+// unchanged (the findings, the transitions' pinned figures, the linear models and
+// flights), (d) the five paper transitions at 80 nodes (`examples/transition.rs`,
+// default multi-start) report objectives within 1e-4 relative of today's (1.39360,
+// 2.43516, 45.06207, 30.40531, 10.64991), and (e) the criterion medians of
+// `trim_grid_default_all_four` and `trim_point_v12_level` are lower than today's (old
+// and new alternated, two runs each).
 
 /// Solves one trim point from a guess.
 pub fn solve_trim(
@@ -599,8 +632,9 @@ pub(crate) fn solve_trim_from(
                     // four grids 470 / 470 and 575 / 498 ms (old / new, alternated, a
                     // noisy phase): adopted.
                     let last = !broyden && t == 1.0 && norm_inf(&r) <= LAST_STEP_RESIDUAL;
+                    let chord = !broyden && t == 1.0 && norm_inf(&r) <= s.chord_residual;
                     let from_outside = !broyden && t == lim && outside >= 1;
-                    let first = t == lim && !broyden && !last && !from_outside;
+                    let first = t == lim && !broyden && !last && !chord && !from_outside;
                     let (rn, jn, dn) = if first {
                         let (rn, jn, dn) = p.residual_jacobian(&zn, &xs);
                         (rn, Some(jn), dn)
@@ -611,6 +645,7 @@ pub(crate) fn solve_trim_from(
                     evals += 1;
                     let fnew = norm2(&rn);
                     if fnew.is_finite() && fnew <= (1.0 - 1e-4 * t) * f {
+                        let mut chord_kept = false;
                         jac = match jn {
                             Some(j) => j,
                             None if broyden => {
@@ -628,7 +663,14 @@ pub(crate) fn solve_trim_from(
                             }
                             // the value-only last step converged: the Jacobian at
                             // hand polishes it
-                            None if last && norm_inf(&rn) <= s.tol => jac,
+                            None if (last || chord) && norm_inf(&rn) <= s.tol => jac,
+                            // a chord step: contracted enough, the Jacobian kept
+                            None if chord
+                                && norm_inf(&rn) <= CHORD_CONTRACTION * norm_inf(&r) =>
+                            {
+                                chord_kept = true;
+                                jac
+                            }
                             // outside again: the solve stops there, its Jacobian unused
                             None if from_outside && !dn.in_model_range => jac,
                             None => {
@@ -636,7 +678,7 @@ pub(crate) fn solve_trim_from(
                                 p.residual_jacobian(&zn, &xs).1
                             }
                         };
-                        exact = !broyden;
+                        exact = !broyden && !chord_kept;
                         z = zn;
                         r = rn;
                         d = dn;
