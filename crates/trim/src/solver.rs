@@ -343,6 +343,24 @@ pub const CHORD_CONTRACTION: f64 = 0.1;
 // 2.43516, 45.06207, 30.40531, 10.64991), and (e) the criterion medians of
 // `trim_grid_default_all_four` and `trim_point_v12_level` are lower than today's (old
 // and new alternated, two runs each).
+//
+// Measured (session 20): **not adopted**, by (d). The five paper transitions (old /
+// new builds, default multi-start, two cores): 1.39360 / 1.39360, 2.43516 / 2.43468,
+// 45.06207 / 45.06207, 30.40531 / 30.40531, but flaps+slats flat 10.64991 / 10.65326
+// (3.1e-4 relative higher: the same neighbouring local optimum that other round-off
+// changes reach, see `tailsit_transition::qp`'s settings); SQP iterations 156 / 159,
+// 507 / 499, 601 / 593, 728 / 914, 432 / 395. (b) and (e) were not run.
+//
+// Rule for chord steps in the grid's rows (session 20, written after the two variants
+// above were measured; (a) and (c) are then known to within the spine's share, 81 of
+// each grid's 14 661 points, and what is unseen is the tests and the timing): the rows'
+// marches, retries and probes take chord steps (`GridSettings::row_chord_residual`,
+// 1e-2), the spine (the level row, which is the trim family's continuation bit for
+// bit), single trims and the trim family take none (`TrimSettings::default()`
+// unchanged). Adopted if (a) and (c) of the first rule hold (measured again), (b)
+// every test of `scripts/test-all.sh` passes unchanged, and (e) the criterion median
+// of `trim_grid_default_all_four` is lower than today's by at least 3 % (old and new
+// alternated, two runs each).
 
 /// Solves one trim point from a guess.
 pub fn solve_trim(
@@ -665,9 +683,7 @@ pub(crate) fn solve_trim_from(
                             // hand polishes it
                             None if (last || chord) && norm_inf(&rn) <= s.tol => jac,
                             // a chord step: contracted enough, the Jacobian kept
-                            None if chord
-                                && norm_inf(&rn) <= CHORD_CONTRACTION * norm_inf(&r) =>
-                            {
+                            None if chord && norm_inf(&rn) <= CHORD_CONTRACTION * norm_inf(&r) => {
                                 chord_kept = true;
                                 jac
                             }

@@ -2,7 +2,9 @@
 //! evaluated by values alone and the converged point polished with the Jacobian at
 //! hand; from farther away every accepted trial carries its Jacobian. Both end at the
 //! trim the default guess finds, to round-off. A step from outside the metamodel's box
-//! is tried by values alone, and a solve that lands outside again stops there.
+//! is tried by values alone, and a solve that lands outside again stops there. With
+//! chord steps on (`TrimSettings::chord_residual`), a step from a residual below it
+//! keeps the Jacobian at hand while the residual contracts.
 use tailsit_aero::HldConfig;
 use tailsit_dynamics::*;
 use tailsit_trim::solver::{
@@ -99,4 +101,42 @@ fn a_step_that_lands_outside_the_box_again_is_not_differentiated() {
     let (duals, values) = (v.duals4(), v.values());
     assert_eq!(duals + values, p.evaluations);
     assert_eq!(values, 1, "{duals} duals, {values} values");
+}
+
+#[test]
+fn chord_steps_keep_the_first_jacobian_and_land_on_the_same_trim() {
+    // a guess whose residual lies between the value-only last step's threshold and the
+    // chord threshold: one Jacobian (at the guess), then chord steps and the polish by
+    // values; with chord steps off, each accepted step above 1e-5 carries its Jacobian
+    let (v_m_s, gamma) = (12.0, 0.0);
+    let s = TrimSettings {
+        chord_residual: 1e-2,
+        ..Default::default()
+    };
+    let (v, reference) = level_12();
+    let mut g = reference.guess();
+    g.0[0] += 5e-5;
+    g.0[3] -= 5e-4;
+    let r0 = trim_residual(v.inner(), v_m_s, gamma, &g.0);
+    let r0 = r0.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    assert!(
+        r0 > LAST_STEP_RESIDUAL && r0 < s.chord_residual,
+        "guess residual {r0:e}"
+    );
+    let p = solve_trim(&v, v_m_s, gamma, g, &s);
+    assert!(p.converged(), "{:?}", p.status);
+    assert_eq!(v.duals4(), 1, "{} values", v.values());
+    assert!(v.values() >= 2);
+    assert_eq!(p.evaluations, v.duals4() + v.values());
+    assert!(max_diff(p.guess(), reference.guess()) < 1e-12);
+
+    let newton = counting();
+    let off = TrimSettings {
+        chord_residual: 0.0,
+        ..s
+    };
+    let q = solve_trim(&newton, v_m_s, gamma, g, &off);
+    assert!(q.converged(), "{:?}", q.status);
+    assert!(newton.duals4() >= 2, "{} duals", newton.duals4());
+    assert!(max_diff(p.guess(), q.guess()) < 1e-12);
 }
