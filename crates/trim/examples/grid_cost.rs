@@ -24,7 +24,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let v = Counted::new(base.clone().with_hld(cfg));
         let mut s = GridSettings::default();
         if let Ok(c) = std::env::var("CHORD") {
-            s.trim.chord_residual = c.parse()?;
+            s.row_chord_residual = c.parse()?;
         }
         if let Ok(t) = std::env::var("THREADS") {
             s.threads = t.parse()?;

@@ -36,6 +36,11 @@ pub struct GridSettings {
     pub threads: usize,
     /// Trim solver settings.
     pub trim: TrimSettings,
+    /// Chord steps in the rows' marches, retries and probes
+    /// ([`TrimSettings::chord_residual`] there; default [`ROW_CHORD_RESIDUAL`]); the
+    /// spine (the level row, the trim family's continuation bit for bit) takes
+    /// `trim`'s own.
+    pub row_chord_residual: f64,
 }
 
 impl Default for GridSettings {
@@ -47,9 +52,17 @@ impl Default for GridSettings {
             gamma_step_deg: 1.0,
             threads: 0,
             trim: TrimSettings::default(),
+            row_chord_residual: ROW_CHORD_RESIDUAL,
         }
     }
 }
+
+/// The default [`GridSettings::row_chord_residual`], adopted by the rule at
+/// [`crate::solver::LAST_STEP_RESIDUAL`] (session 20): on the eight default grids (both
+/// model sets) the same converged and feasible points (every unknown within 1.1e-8) with
+/// 7 % fewer weighted evaluations (a dual counted as 2.6 values; 23 % fewer duals), and
+/// the four grids' criterion median 481 -> 370 ms over four alternated rounds.
+pub const ROW_CHORD_RESIDUAL: f64 = 1e-2;
 
 /// The trim crate's errors (grid and point settings, the run, its output).
 #[derive(Debug, thiserror::Error)]
@@ -414,7 +427,10 @@ fn solve_row(
     i: usize,
 ) -> Vec<GridPoint> {
     let ng = settings.n_gamma();
-    let ts = &settings.trim;
+    let ts = &TrimSettings {
+        chord_residual: settings.row_chord_residual,
+        ..settings.trim
+    };
     let (j0, hover, spine_i) = (spine.j0, spine.hover, spine.points[i]);
     let v = settings.airspeed(i);
     let mut row: Vec<Option<TrimPoint>> = vec![None; ng];

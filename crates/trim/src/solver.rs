@@ -361,6 +361,14 @@ pub const CHORD_CONTRACTION: f64 = 0.1;
 // every test of `scripts/test-all.sh` passes unchanged, and (e) the criterion median
 // of `trim_grid_default_all_four` is lower than today's by at least 3 % (old and new
 // alternated, two runs each).
+//
+// Measured (session 20): **adopted** ([`crate::grid::ROW_CHORD_RESIDUAL`]). (a) no
+// point lost or gained on the eight grids, every unknown within 1.1e-8, the same
+// feasible points; (c) 7.05 % fewer weighted evaluations (1 663 724 -> 1 546 363: duals
+// 47 853 -> 36 929 and values 37 312 -> 49 802 on the clean paper grid); (b)
+// `scripts/test-all.sh` passed; (e) the four grids old / new / old / new 526.5 / 339.2
+// / 499.4 / 346.8 ms (two more rounds in a noisier phase, new first: 393.5 / 462.9 /
+// 448.0 / 380.9 ms; the four rounds' medians 481 against 370 ms).
 
 /// Solves one trim point from a guess.
 pub fn solve_trim(
