@@ -369,6 +369,24 @@ pub const CHORD_CONTRACTION: f64 = 0.1;
 // `scripts/test-all.sh` passed; (e) the four grids old / new / old / new 526.5 / 339.2
 // / 499.4 / 346.8 ms (two more rounds in a noisier phase, new first: 393.5 / 462.9 /
 // 448.0 / 380.9 ms; the four rounds' medians 481 against 370 ms).
+//
+// Rule for the neighbour's Jacobian at the predictor (session 20, written before it
+// was implemented or run; seen before: the secant predictor's largest scaled error has
+// a median of ~1e-4, session 18, and with the row chord steps each converged point
+// still starts with a four-direction evaluation at its first guess): in the grid's rows,
+// where the march hands on the Jacobian of the point just solved, the first guess is
+// evaluated by values alone; if its residual is at most the row chord residual the
+// iteration starts with the neighbour's Jacobian as a chord Jacobian (not exact: the
+// contraction test, the stagnation and failed-search verdicts apply as for a chord
+// step), else the exact Jacobian at the guess follows (the value evaluation spent);
+// the row's other guesses (retries, probes) start as now, and Broyden's iteration is
+// unchanged. Adopted if, against the row chord steps (today's), (a) on the four default
+// grids of both model sets every point converged before converges, none converges only
+// with it, every unknown within 1e-6 (rad, rad/s / 1000, rad, V / 10), and the feasible
+// points are the same; (b) every test of `scripts/test-all.sh` passes unchanged; (c)
+// the weighted evaluations of the eight grids (a dual counted as 2.6 values) fall by at
+// least 5 %; (d) the criterion median of `trim_grid_default_all_four` is lower by at
+// least 3 % (old and new alternated, two runs each).
 
 /// Solves one trim point from a guess.
 pub fn solve_trim(
