@@ -387,6 +387,13 @@ pub const CHORD_CONTRACTION: f64 = 0.1;
 // the weighted evaluations of the eight grids (a dual counted as 2.6 values) fall by at
 // least 5 %; (d) the criterion median of `trim_grid_default_all_four` is lower by at
 // least 3 % (old and new alternated, two runs each).
+//
+// Measured (session 20, `examples/grid_cost.rs`): **not adopted**, by (c). (a) holds (no
+// point lost or gained, every unknown within 1.1e-8, the same feasible points), but the
+// weighted evaluations rise by 6.6 % (1 546 363 -> 1 645 651): on the clean paper grid
+// duals 36 929 -> 28 930 and values 49 802 -> 83 732, the neighbour's Jacobian
+// contracting too little for the chord steps to pay (or the first guess's residual
+// above 1e-2, its value evaluation spent).
 
 /// Solves one trim point from a guess.
 pub fn solve_trim(
