@@ -3,8 +3,9 @@
 //! grid point's final status.
 //!
 //! `cargo run --release -p tailsit-trim --example grid_cost` (env: `THREADS`, `HLD`,
-//! `MODELS=paper|validated`, `DUMP=path`: every point's status, unknowns (to the bit) and
-//! feasibility into `path.<configuration>`)
+//! `MODELS=paper|validated`, `DUMP=path`: every point's status, unknowns (to the bit),
+//! feasibility, airspeed, flight-path angle (deg), iterations and kept evaluations into
+//! `path.<configuration>`)
 use std::time::Instant;
 use tailsit_aero::HldConfig;
 use tailsit_dynamics::*;
@@ -54,13 +55,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 let z = p.trim.guess().0;
                 writeln!(
                     f,
-                    "{} {:e} {:e} {:e} {:e} {}",
+                    "{} {:e} {:e} {:e} {:e} {} {} {} {} {}",
                     p.trim.status.name(),
                     z[0],
                     z[1],
                     z[2],
                     z[3],
-                    p.feasible()
+                    p.feasible(),
+                    p.trim.airspeed_m_s,
+                    p.trim.gamma_rad.to_degrees().round(),
+                    p.trim.iterations,
+                    p.trim.evaluations,
                 )?;
             }
         }

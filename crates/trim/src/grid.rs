@@ -499,7 +499,13 @@ fn solve_row(
                 // converging), but probing only every 2nd / 3rd / 5th point (measured in
                 // session 18 on the eight default grids, no rule written: 17.8 / 23.9 /
                 // 29.6 % fewer weighted evaluations) loses 52 / 208 / 1 005 converged
-                // points: what the probes find is often narrow.
+                // points: what the probes find is often narrow. Session 20 (with the rows'
+                // chord steps), the probe-only solves of the four default grids: paper
+                // set 14 107 solves, 94 785 evaluations (~27 % of the grids'), 30
+                // converging in 4..18 iterations, the others out of range (11 626,
+                // median 2 iterations) or singular (2 416, median 5, 90th percentile 13);
+                // validated set 17 878 solves, 229 355 evaluations, 60 converging in
+                // 4..45 iterations, 1 017 at the iteration limit (67 217 evaluations).
                 let probe_only = failures >= 2 && dir < 0;
                 if probe_only {
                     guesses.clear();
