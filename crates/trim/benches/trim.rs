@@ -35,6 +35,23 @@ fn benches(c: &mut Criterion) {
             ))
         })
     });
+    // a point of a grid row's march: 12 m/s level from the secant through the trims at
+    // -2 and -1 deg, with the rows' chord steps
+    let row = TrimSettings {
+        chord_residual: tailsit_trim::grid::ROW_CHORD_RESIDUAL,
+        ..TrimSettings::default()
+    };
+    let t2 = solve_trim(&base, 12.0, (-2f64).to_radians(), warm, &row).guess().0;
+    let t1 = solve_trim(&base, 12.0, (-1f64).to_radians(), warm, &row).guess().0;
+    let secant = TrimGuess(std::array::from_fn(|k| 2.0 * t1[k] - t2[k]));
+    c.bench_function("trim_point_v12_level_row_march", |b| {
+        b.iter(|| black_box(solve_trim(&base, 12.0, 0.0, black_box(secant), &row)))
+    });
+    let q = solve_trim(&base, 12.0, 0.0, secant, &row);
+    println!(
+        "trim point at 12 m/s level in a row's march: {} iterations, {} model evaluations",
+        q.iterations, q.evaluations
+    );
     let p = solve_trim(&base, 12.0, 0.0, warm, &TrimSettings::default());
     println!(
         "trim point at 12 m/s level: {} iterations, {} model evaluations",

@@ -394,6 +394,16 @@ pub const CHORD_CONTRACTION: f64 = 0.1;
 // duals 36 929 -> 28 930 and values 49 802 -> 83 732, the neighbour's Jacobian
 // contracting too little for the chord steps to pay (or the first guess's residual
 // above 1e-2, its value evaluation spent).
+//
+// Rule for reusing the Jacobian's LU factorisation (session 20, written before it was
+// implemented; seen before: in `trim_point_v12_level_row_march`, a row point of 3
+// iterations and 5 evaluations at 7.7 us, nalgebra's 4 x 4 LU factorisation and solve
+// take ~7 % of the samples, and a chord step factorises the same Jacobian again): the
+// factorisation is kept with the matrix it factorises and reused while the Jacobian is
+// unchanged (bit for bit). Adopted if (a) the eight default grids' dumps
+// (`examples/grid_cost.rs`, `DUMP`) are bit-identical, (b) the trim crate's tests pass,
+// and (c) the criterion median of `trim_point_v12_level_row_march` falls by at least
+// 2 % (old and new alternated, two runs each).
 
 /// Solves one trim point from a guess.
 pub fn solve_trim(
