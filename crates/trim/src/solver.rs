@@ -404,6 +404,10 @@ pub const CHORD_CONTRACTION: f64 = 0.1;
 // (`examples/grid_cost.rs`, `DUMP`) are bit-identical, (b) the trim crate's tests pass,
 // and (c) the criterion median of `trim_point_v12_level_row_march` falls by at least
 // 2 % (old and new alternated, two runs each).
+//
+// Measured (session 20): **not adopted**, by (c). (a) the dumps bit-identical, (b) the
+// tests passed, but old / new / old / new 7.27 / 7.32 / 7.28 / 9.01 us: keeping and
+// comparing the factorisation costs what refactorising a 4 x 4 matrix does.
 
 /// Solves one trim point from a guess.
 pub fn solve_trim(
