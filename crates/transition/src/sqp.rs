@@ -258,6 +258,19 @@ pub enum Convexify {
     /// or lower (inbound fastest 2.39073 against 2.40110, clean flat 58.44807 against
     /// 60.11422; outbound 1.49166, slats 44.39796, flaps+slats 12.90599 the same). That
     /// check came after the rule's verdict and does not change it.
+    ///
+    /// Explored in session 20 and dropped before any rule was committed (a local
+    /// build, the 24-node clean fastest outbound from one start, where Mirror is
+    /// optimal in 23 iterations): the exact Hessian unmodified plus `rho J_e' J_e +
+    /// delta I` (`delta` the smallest of an IPOPT-like sequence making the assembled
+    /// matrix definite by its LDL' pivots, the QP's equality multipliers corrected by
+    /// `rho J_e d`), motivated by the spectra along IPOPT's path on the 24-node slats
+    /// flat inbound (full-space smallest eigenvalue -701..-101 839, on the equality
+    /// null space -4.1..-116, with `rho` 1e4 -5.6..-193). Without a cap the shift grew
+    /// with the multipliers (1e2 -> 2e16 in eight iterations); capped at 1e4 (mirroring
+    /// beyond), `rho` 1e4 gave shifts 0.02..0.4 and full steps that zig-zag (the
+    /// violation alternating 1e-3 / 5e-3) and `rho` 1e2 shifts 500..3 000 and steps
+    /// gaining 1e-4 of objective each: both at the 300-iteration limit.
     Adaptive,
 }
 
