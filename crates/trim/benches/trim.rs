@@ -41,8 +41,12 @@ fn benches(c: &mut Criterion) {
         chord_residual: tailsit_trim::grid::ROW_CHORD_RESIDUAL,
         ..TrimSettings::default()
     };
-    let t2 = solve_trim(&base, 12.0, (-2f64).to_radians(), warm, &row).guess().0;
-    let t1 = solve_trim(&base, 12.0, (-1f64).to_radians(), warm, &row).guess().0;
+    let t2 = solve_trim(&base, 12.0, (-2f64).to_radians(), warm, &row)
+        .guess()
+        .0;
+    let t1 = solve_trim(&base, 12.0, (-1f64).to_radians(), warm, &row)
+        .guess()
+        .0;
     let secant = TrimGuess(std::array::from_fn(|k| 2.0 * t1[k] - t2[k]));
     c.bench_function("trim_point_v12_level_row_march", |b| {
         b.iter(|| black_box(solve_trim(&base, 12.0, 0.0, black_box(secant), &row)))

@@ -149,3 +149,63 @@ fn broyden_updates_reach_the_exact_newton_trims() {
     }
     assert!(both > ge.points.len() / 2, "{both} of {}", ge.points.len());
 }
+
+/// The rows' chord steps (`GridSettings::row_chord_residual`, on by default) reach the
+/// trims exact Newton reaches, point for point, with fewer four-direction evaluations;
+/// the level row (the spine) is the same bit for bit either way.
+#[test]
+fn the_rows_chord_steps_reach_the_exact_newton_trims_with_fewer_jacobians() {
+    use tailsit_dynamics::Counted;
+    let scales = [1.0, 1000.0, 1.0, 10.0];
+    let v = Vehicle::reference(HldConfig::FlapsSlats).unwrap();
+    let on = GridSettings {
+        airspeed_m_s: [0.0, 18.0],
+        airspeed_step_m_s: 1.5,
+        gamma_deg: [-60.0, 60.0],
+        gamma_step_deg: 3.0,
+        ..Default::default()
+    };
+    assert!(on.row_chord_residual > 0.0);
+    let off = GridSettings {
+        row_chord_residual: 0.0,
+        ..on
+    };
+    let (cv_on, cv_off) = (Counted::new(v.clone()), Counted::new(v));
+    let (g_on, g_off) = (
+        TrimGrid::solve(&cv_on, &on).unwrap(),
+        TrimGrid::solve(&cv_off, &off).unwrap(),
+    );
+    let j0 = (0..on.n_gamma())
+        .min_by(|a, b| on.gamma(*a).abs().total_cmp(&on.gamma(*b).abs()))
+        .unwrap();
+    let mut both = 0;
+    for i in 0..on.n_airspeed() {
+        for j in 0..on.n_gamma() {
+            let (a, b) = (g_on.at(i, j), g_off.at(i, j));
+            let at = format!("V {} gamma {}", on.airspeed(i), on.gamma(j));
+            assert_eq!(a.trim.converged(), b.trim.converged(), "{at}");
+            if j == j0 {
+                assert_eq!(a.trim.state, b.trim.state, "level row, {at}");
+                assert_eq!(a.trim.control, b.trim.control, "level row, {at}");
+            }
+            if a.trim.converged() {
+                let (ga, gb) = (a.trim.guess().0, b.trim.guess().0);
+                let d = (0..4)
+                    .map(|k| (ga[k] - gb[k]).abs() / scales[k])
+                    .fold(0.0f64, f64::max);
+                assert!(d < 1e-8, "{at}: apart by {d}");
+                assert_eq!(a.feasible(), b.feasible(), "{at}");
+                both += 1;
+            }
+        }
+    }
+    assert!(both > 300, "{both} converged points");
+    println!(
+        "{both} converged points; duals {} against {}, values {} against {}",
+        cv_on.duals4(),
+        cv_off.duals4(),
+        cv_on.values(),
+        cv_off.values()
+    );
+    assert!(cv_on.duals4() < cv_off.duals4() * 9 / 10);
+}
