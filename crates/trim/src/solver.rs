@@ -408,6 +408,23 @@ pub const CHORD_CONTRACTION: f64 = 0.1;
 // Measured (session 20): **not adopted**, by (c). (a) the dumps bit-identical, (b) the
 // tests passed, but old / new / old / new 7.27 / 7.32 / 7.28 / 9.01 us: keeping and
 // comparing the factorisation costs what refactorising a 4 x 4 matrix does.
+//
+// Rule for the grid's rows without the polish (session 20, written before it was
+// implemented or run; seen before: a converged point of a row's march costs one
+// four-direction and ~3.3 value evaluations with the rows' chord steps, one of the values
+// the polish, which takes a converged trim from the tolerance (max |r_i| <= 1e-9) to
+// round-off so that a trim is the same point whichever guess found it; the spine and the
+// trim family, whose trims the transitions start and end at, need that, a row's points
+// feed the envelope, the margins and the stability map at the tolerance): the rows'
+// solves (march, retries, probes and fill passes) end at convergence without the polish;
+// the spine, single trims and the trim family keep it. Adopted if, against the rows'
+// chord steps (today's), (a) on the four default grids of both model sets every point
+// converged before converges, none converges only without the polish, every unknown
+// within 1e-6 (rad, rad/s / 1000, rad, V / 10), and the feasible points are the same;
+// (b) every test of `scripts/test-all.sh` passes unchanged; (c) the weighted evaluations
+// of the eight grids (a dual counted as 2.6 values) fall by at least 5 %; (d) the
+// criterion median of `trim_grid_default_all_four` is lower by at least 3 % (old and new
+// alternated, two runs each).
 
 /// Solves one trim point from a guess.
 pub fn solve_trim(
