@@ -41,6 +41,10 @@ pub struct GridSettings {
     /// spine (the level row, the trim family's continuation bit for bit) takes
     /// `trim`'s own.
     pub row_chord_residual: f64,
+    /// Whether the rows' converged trims are polished to round-off
+    /// ([`TrimSettings::polish`] there; default [`ROW_POLISH`]); the spine takes
+    /// `trim`'s own.
+    pub row_polish: bool,
 }
 
 impl Default for GridSettings {
@@ -53,6 +57,7 @@ impl Default for GridSettings {
             threads: 0,
             trim: TrimSettings::default(),
             row_chord_residual: ROW_CHORD_RESIDUAL,
+            row_polish: ROW_POLISH,
         }
     }
 }
@@ -63,6 +68,14 @@ impl Default for GridSettings {
 /// 7 % fewer weighted evaluations (a dual counted as 2.6 values; 23 % fewer duals), and
 /// the four grids' criterion median 481 -> 370 ms over four alternated rounds.
 pub const ROW_CHORD_RESIDUAL: f64 = 1e-2;
+
+/// The default [`GridSettings::row_polish`]: the rows' trims end at the tolerance
+/// (max |r_i| <= 1e-9), the spine's and the trim family's are polished to round-off.
+/// Adopted by the rule at [`crate::solver::LAST_STEP_RESIDUAL`] (session 20): the same
+/// converged and feasible points on the eight default grids (every unknown within
+/// 1.04e-7), 5.1 % fewer weighted evaluations, the four grids 347 / 361 -> 305 / 311 ms
+/// (alternated).
+pub const ROW_POLISH: bool = false;
 
 /// The trim crate's errors (grid and point settings, the run, its output).
 #[derive(Debug, thiserror::Error)]
@@ -429,6 +442,7 @@ fn solve_row(
     let ng = settings.n_gamma();
     let ts = &TrimSettings {
         chord_residual: settings.row_chord_residual,
+        polish: settings.row_polish && settings.trim.polish,
         ..settings.trim
     };
     let (j0, hover, spine_i) = (spine.j0, spine.hover, spine.points[i]);

@@ -37,6 +37,9 @@ pub struct TrimSettings {
     /// alone and, when it contracts the residual by [`CHORD_CONTRACTION`], taken with
     /// the Jacobian kept (see the rule at [`LAST_STEP_RESIDUAL`]).
     pub chord_residual: f64,
+    /// Whether a converged trim is polished by one more Newton step with the Jacobian at
+    /// hand, from the tolerance to round-off (default true).
+    pub polish: bool,
 }
 
 impl Default for TrimSettings {
@@ -46,6 +49,7 @@ impl Default for TrimSettings {
             max_iter: 60,
             jacobian: TrimJacobian::Exact,
             chord_residual: 0.0,
+            polish: true,
         }
     }
 }
@@ -425,6 +429,12 @@ pub const CHORD_CONTRACTION: f64 = 0.1;
 // of the eight grids (a dual counted as 2.6 values) fall by at least 5 %; (d) the
 // criterion median of `trim_grid_default_all_four` is lower by at least 3 % (old and new
 // alternated, two runs each).
+//
+// Measured (session 20): **adopted** ([`crate::grid::ROW_POLISH`] = false). (a) no point
+// lost or gained on the eight grids, every unknown within 1.04e-7 (1.2e-8 on the paper
+// set's), the same feasible points; (c) 1 546 363 -> 1 467 410 weighted evaluations
+// (-5.1 %); (d) old / new / old / new 346.6 / 304.6 / 361.4 / 311.3 ms (-13 %); (b)
+// `scripts/test-all.sh` passed.
 
 /// Solves one trim point from a guess.
 pub fn solve_trim(
@@ -607,7 +617,12 @@ pub(crate) fn solve_trim_from(
             // the tolerance to round-off, and a trim is then the same point whichever
             // guess found it (the SQP's boundary trims depend on it)
             let (mut z, mut r, mut d, mut evals) = (z, r, d, evals);
-            if let Some(dz) = jac.lu().solve(&(-nalgebra::Vector4::from(r))) {
+            let polish = if s.polish {
+                jac.lu().solve(&(-nalgebra::Vector4::from(r)))
+            } else {
+                None
+            };
+            if let Some(dz) = polish {
                 let mut zn = z;
                 for k in 0..4 {
                     zn[k] += dz[k] * xs[k];
