@@ -209,3 +209,53 @@ fn the_rows_chord_steps_reach_the_exact_newton_trims_with_fewer_jacobians() {
     );
     assert!(cv_on.duals4() < cv_off.duals4() * 9 / 10);
 }
+
+/// The rows' trims end at the tolerance, unpolished (`GridSettings::row_polish`, off by
+/// default): the same converged and feasible points as polished rows, within 1e-6 in
+/// every unknown, each with its residual within the tolerance, for fewer evaluations.
+#[test]
+fn unpolished_rows_end_within_the_tolerance_at_the_polished_trims() {
+    use tailsit_dynamics::Counted;
+    let scales = [1.0, 1000.0, 1.0, 10.0];
+    let v = Vehicle::reference(HldConfig::Flaps).unwrap();
+    let off = GridSettings {
+        airspeed_m_s: [0.0, 18.0],
+        airspeed_step_m_s: 1.5,
+        gamma_deg: [-60.0, 60.0],
+        gamma_step_deg: 3.0,
+        ..Default::default()
+    };
+    assert!(!off.row_polish);
+    let on = GridSettings {
+        row_polish: true,
+        ..off
+    };
+    let (cv_off, cv_on) = (Counted::new(v.clone()), Counted::new(v));
+    let (g_off, g_on) = (
+        TrimGrid::solve(&cv_off, &off).unwrap(),
+        TrimGrid::solve(&cv_on, &on).unwrap(),
+    );
+    let mut both = 0;
+    for (a, b) in g_off.points.iter().zip(&g_on.points) {
+        let at = format!("V {} gamma {}", a.trim.airspeed_m_s, a.trim.gamma_rad);
+        assert_eq!(a.trim.converged(), b.trim.converged(), "{at}");
+        if a.trim.converged() {
+            assert!(a.trim.residual <= off.trim.tol, "{at}: {}", a.trim.residual);
+            let (ga, gb) = (a.trim.guess().0, b.trim.guess().0);
+            let d = (0..4)
+                .map(|k| (ga[k] - gb[k]).abs() / scales[k])
+                .fold(0.0f64, f64::max);
+            assert!(d < 1e-6, "{at}: apart by {d}");
+            assert_eq!(a.feasible(), b.feasible(), "{at}");
+            both += 1;
+        }
+    }
+    assert!(both > 300, "{both} converged points");
+    assert!(
+        cv_off.values() < cv_on.values(),
+        "{} values against {}",
+        cv_off.values(),
+        cv_on.values()
+    );
+    assert_eq!(cv_off.duals4(), cv_on.duals4());
+}
