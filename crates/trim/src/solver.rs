@@ -435,6 +435,16 @@ pub const CHORD_CONTRACTION: f64 = 0.1;
 // set's), the same feasible points; (c) 1 546 363 -> 1 467 410 weighted evaluations
 // (-5.1 %); (d) old / new / old / new 346.6 / 304.6 / 361.4 / 311.3 ms (-13 %); (b)
 // `scripts/test-all.sh` passed.
+//
+// Rule for a 4 x 4 LU solve written out (session 20, written before it was implemented;
+// seen before: nalgebra's generic LU factorisation and solve are ~3 % of the four grids'
+// samples): the Newton, polish and Levenberg-Marquardt solves use a 4 x 4 copy of
+// nalgebra 0.33's partial-pivoting LU and triangular solves, the same operations in the
+// same order. Adopted if (a) it gives nalgebra's bits on random, pivoting, singular and
+// non-finite matrices (a unit test), (b) the eight default grids' dumps are
+// bit-identical, (c) the trim crate's tests pass, and (d) the criterion median of
+// `trim_grid_default_all_four` falls by at least 2 % (old and new alternated, two runs
+// each).
 
 /// Solves one trim point from a guess.
 pub fn solve_trim(
