@@ -445,6 +445,11 @@ pub const CHORD_CONTRACTION: f64 = 0.1;
 // bit-identical, (c) the trim crate's tests pass, and (d) the criterion median of
 // `trim_grid_default_all_four` falls by at least 2 % (old and new alternated, two runs
 // each).
+//
+// Measured (session 20): **not adopted**, by (d). (a) nalgebra's bits on 20 000 random,
+// pivoting, singular and non-finite systems; (b) the dumps bit-identical; (c) the tests
+// passed; but old / new / old / new 324.8 / 344.2 / 338.4 / 323.4 ms: no gain beyond
+// the machine's noise.
 
 /// Solves one trim point from a guess.
 pub fn solve_trim(
