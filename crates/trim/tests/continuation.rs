@@ -3,9 +3,10 @@
 //! where it loses the branch, its multistart finds the trim the grid found (to the
 //! solver's tolerance); `trim_family` is the transition's trim family.
 use tailsit_aero::HldConfig;
+use tailsit_dynamics::Counted;
 use tailsit_dynamics::Vehicle;
 use tailsit_trim::grid::{trim_family, trim_from_hover, GridSettings, TrimGrid};
-use tailsit_trim::solver::TrimSettings;
+use tailsit_trim::solver::{TrimPoint, TrimSettings};
 
 #[test]
 fn single_point_equals_the_grid_level_row_bit_for_bit() {
@@ -73,12 +74,6 @@ fn broyden_updates_reach_the_exact_newton_trims() {
         ..exact
     };
     let scales = [1.0, 1000.0, 1.0, 10.0];
-    let apart = |a: &tailsit_trim::solver::TrimPoint, b: &tailsit_trim::solver::TrimPoint| {
-        let (ga, gb) = (a.guess().0, b.guess().0);
-        (0..4)
-            .map(|k| (ga[k] - gb[k]).abs() / scales[k])
-            .fold(0.0f64, f64::max)
-    };
     let mut compared = 0;
     for cfg in HldConfig::ALL {
         let v = Vehicle::reference(cfg).unwrap();
@@ -106,7 +101,7 @@ fn broyden_updates_reach_the_exact_newton_trims() {
                 "{cfg:?} V {speed} gamma {gamma_deg}: {:?}",
                 b.status
             );
-            let d = apart(&a, &b);
+            let d = scaled_apart(&a, &b);
             assert!(
                 d < 1e-8,
                 "{cfg:?} V {speed} gamma {gamma_deg}: apart by {d}"
@@ -137,7 +132,7 @@ fn broyden_updates_reach_the_exact_newton_trims() {
                 a.trim.airspeed_m_s,
                 a.trim.gamma_rad
             );
-            let d = apart(&a.trim, &b.trim);
+            let d = scaled_apart(&a.trim, &b.trim);
             assert!(
                 d < 1e-8,
                 "V {} gamma {}: apart by {d}",
@@ -150,64 +145,92 @@ fn broyden_updates_reach_the_exact_newton_trims() {
     assert!(both > ge.points.len() / 2, "{both} of {}", ge.points.len());
 }
 
-/// The rows' chord steps (`GridSettings::row_chord_residual`, on by default) reach the
-/// trims exact Newton reaches, point for point, with fewer four-direction evaluations;
-/// the level row (the spine) is the same bit for bit either way.
-#[test]
-fn the_rows_chord_steps_reach_the_exact_newton_trims_with_fewer_jacobians() {
-    use tailsit_dynamics::Counted;
+/// The largest difference of two trims' unknowns in the solver's scales (rad,
+/// rad/s / 1000, rad, V / 10).
+fn scaled_apart(a: &TrimPoint, b: &TrimPoint) -> f64 {
     let scales = [1.0, 1000.0, 1.0, 10.0];
-    let v = Vehicle::reference(HldConfig::FlapsSlats).unwrap();
-    let on = GridSettings {
+    let (ga, gb) = (a.guess().0, b.guess().0);
+    (0..4)
+        .map(|k| (ga[k] - gb[k]).abs() / scales[k])
+        .fold(0.0f64, f64::max)
+}
+
+/// A 13 x 41 grid: 0..18 m/s by 1.5, -60..60 deg by 3 (the default settings otherwise).
+fn small_grid() -> GridSettings {
+    GridSettings {
         airspeed_m_s: [0.0, 18.0],
         airspeed_step_m_s: 1.5,
         gamma_deg: [-60.0, 60.0],
         gamma_step_deg: 3.0,
         ..Default::default()
-    };
+    }
+}
+
+/// The grid of `v` with settings `a` and with `b`, each on its own counted copy; checks
+/// that both converge the same points, each pair within `within` (scaled) and equally
+/// feasible, and returns the number of such pairs and the two counted models.
+fn same_converged_points(
+    v: Vehicle,
+    a: &GridSettings,
+    b: &GridSettings,
+    within: f64,
+    mut each: impl FnMut(&TrimPoint, &TrimPoint),
+) -> (usize, Counted<Vehicle>, Counted<Vehicle>) {
+    let (ca, cb) = (Counted::new(v.clone()), Counted::new(v));
+    let (ga, gb) = (
+        TrimGrid::solve(&ca, a).unwrap(),
+        TrimGrid::solve(&cb, b).unwrap(),
+    );
+    let mut both = 0;
+    for (p, q) in ga.points.iter().zip(&gb.points) {
+        let at = format!("V {} gamma {}", p.trim.airspeed_m_s, p.trim.gamma_rad);
+        assert_eq!(p.trim.converged(), q.trim.converged(), "{at}");
+        each(&p.trim, &q.trim);
+        if p.trim.converged() {
+            let d = scaled_apart(&p.trim, &q.trim);
+            assert!(d < within, "{at}: apart by {d}");
+            assert_eq!(p.feasible(), q.feasible(), "{at}");
+            both += 1;
+        }
+    }
+    assert!(both > 300, "{both} converged points");
+    (both, ca, cb)
+}
+
+/// The rows' chord steps (`GridSettings::row_chord_residual`, on by default) reach the
+/// trims exact Newton reaches, point for point, with fewer four-direction evaluations;
+/// the level row (the spine) is the same bit for bit either way.
+#[test]
+fn the_rows_chord_steps_reach_the_exact_newton_trims_with_fewer_jacobians() {
+    let on = small_grid();
     assert!(on.row_chord_residual > 0.0);
     let off = GridSettings {
         row_chord_residual: 0.0,
         ..on
     };
-    let (cv_on, cv_off) = (Counted::new(v.clone()), Counted::new(v));
-    let (g_on, g_off) = (
-        TrimGrid::solve(&cv_on, &on).unwrap(),
-        TrimGrid::solve(&cv_off, &off).unwrap(),
+    let (level, mut level_points) = (0.0, 0);
+    let (both, c_on, c_off) = same_converged_points(
+        Vehicle::reference(HldConfig::FlapsSlats).unwrap(),
+        &on,
+        &off,
+        1e-8,
+        |a, b| {
+            if a.gamma_rad == level {
+                level_points += 1;
+                assert_eq!(a.state, b.state, "level row, V {}", a.airspeed_m_s);
+                assert_eq!(a.control, b.control, "level row, V {}", a.airspeed_m_s);
+            }
+        },
     );
-    let j0 = (0..on.n_gamma())
-        .min_by(|a, b| on.gamma(*a).abs().total_cmp(&on.gamma(*b).abs()))
-        .unwrap();
-    let mut both = 0;
-    for i in 0..on.n_airspeed() {
-        for j in 0..on.n_gamma() {
-            let (a, b) = (g_on.at(i, j), g_off.at(i, j));
-            let at = format!("V {} gamma {}", on.airspeed(i), on.gamma(j));
-            assert_eq!(a.trim.converged(), b.trim.converged(), "{at}");
-            if j == j0 {
-                assert_eq!(a.trim.state, b.trim.state, "level row, {at}");
-                assert_eq!(a.trim.control, b.trim.control, "level row, {at}");
-            }
-            if a.trim.converged() {
-                let (ga, gb) = (a.trim.guess().0, b.trim.guess().0);
-                let d = (0..4)
-                    .map(|k| (ga[k] - gb[k]).abs() / scales[k])
-                    .fold(0.0f64, f64::max);
-                assert!(d < 1e-8, "{at}: apart by {d}");
-                assert_eq!(a.feasible(), b.feasible(), "{at}");
-                both += 1;
-            }
-        }
-    }
-    assert!(both > 300, "{both} converged points");
+    assert_eq!(level_points, on.n_airspeed());
     println!(
         "{both} converged points; duals {} against {}, values {} against {}",
-        cv_on.duals4(),
-        cv_off.duals4(),
-        cv_on.values(),
-        cv_off.values()
+        c_on.duals4(),
+        c_off.duals4(),
+        c_on.values(),
+        c_off.values()
     );
-    assert!(cv_on.duals4() < cv_off.duals4() * 9 / 10);
+    assert!(c_on.duals4() < c_off.duals4() * 9 / 10);
 }
 
 /// The rows' trims end at the tolerance, unpolished (`GridSettings::row_polish`, off by
@@ -215,47 +238,29 @@ fn the_rows_chord_steps_reach_the_exact_newton_trims_with_fewer_jacobians() {
 /// every unknown, each with its residual within the tolerance, for fewer evaluations.
 #[test]
 fn unpolished_rows_end_within_the_tolerance_at_the_polished_trims() {
-    use tailsit_dynamics::Counted;
-    let scales = [1.0, 1000.0, 1.0, 10.0];
-    let v = Vehicle::reference(HldConfig::Flaps).unwrap();
-    let off = GridSettings {
-        airspeed_m_s: [0.0, 18.0],
-        airspeed_step_m_s: 1.5,
-        gamma_deg: [-60.0, 60.0],
-        gamma_step_deg: 3.0,
-        ..Default::default()
-    };
+    let off = small_grid();
     assert!(!off.row_polish);
     let on = GridSettings {
         row_polish: true,
         ..off
     };
-    let (cv_off, cv_on) = (Counted::new(v.clone()), Counted::new(v));
-    let (g_off, g_on) = (
-        TrimGrid::solve(&cv_off, &off).unwrap(),
-        TrimGrid::solve(&cv_on, &on).unwrap(),
+    let tol = off.trim.tol;
+    let (_, c_off, c_on) = same_converged_points(
+        Vehicle::reference(HldConfig::Flaps).unwrap(),
+        &off,
+        &on,
+        1e-6,
+        |a, _| {
+            if a.converged() {
+                assert!(a.residual <= tol, "{}", a.residual);
+            }
+        },
     );
-    let mut both = 0;
-    for (a, b) in g_off.points.iter().zip(&g_on.points) {
-        let at = format!("V {} gamma {}", a.trim.airspeed_m_s, a.trim.gamma_rad);
-        assert_eq!(a.trim.converged(), b.trim.converged(), "{at}");
-        if a.trim.converged() {
-            assert!(a.trim.residual <= off.trim.tol, "{at}: {}", a.trim.residual);
-            let (ga, gb) = (a.trim.guess().0, b.trim.guess().0);
-            let d = (0..4)
-                .map(|k| (ga[k] - gb[k]).abs() / scales[k])
-                .fold(0.0f64, f64::max);
-            assert!(d < 1e-6, "{at}: apart by {d}");
-            assert_eq!(a.feasible(), b.feasible(), "{at}");
-            both += 1;
-        }
-    }
-    assert!(both > 300, "{both} converged points");
     assert!(
-        cv_off.values() < cv_on.values(),
+        c_off.values() < c_on.values(),
         "{} values against {}",
-        cv_off.values(),
-        cv_on.values()
+        c_off.values(),
+        c_on.values()
     );
-    assert_eq!(cv_off.duals4(), cv_on.duals4());
+    assert_eq!(c_off.duals4(), c_on.duals4());
 }

@@ -42,17 +42,21 @@ fn level_12() -> (Counted<Vehicle>, TrimPoint) {
     (v, reference)
 }
 
+/// The trim's unknowns displaced by `dz` (rad, rad/s, rad, V), and the largest scaled
+/// residual there (at 12 m/s level).
+fn displaced(v: &Counted<Vehicle>, trim: &TrimPoint, dz: [f64; 4]) -> (TrimGuess, f64) {
+    let g = TrimGuess(std::array::from_fn(|k| trim.guess().0[k] + dz[k]));
+    let r = trim_residual(v.inner(), 12.0, 0.0, &g.0);
+    (g, r.iter().fold(0.0f64, |m, x| m.max(x.abs())))
+}
+
 #[test]
 fn a_step_from_near_the_trim_takes_values_alone_and_lands_on_the_trim() {
     let (v_m_s, gamma) = (12.0, 0.0);
     let s = TrimSettings::default();
     let (v, reference) = level_12();
     // a guess whose residual is below the threshold, but far above the tolerance
-    let mut g = reference.guess();
-    g.0[0] += 2e-8;
-    g.0[1] -= 1e-5;
-    let r0 = trim_residual(v.inner(), v_m_s, gamma, &g.0);
-    let r0 = r0.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let (g, r0) = displaced(&v, &reference, [2e-8, -1e-5, 0.0, 0.0]);
     assert!(
         r0 > 1e3 * s.tol && r0 < LAST_STEP_RESIDUAL,
         "guess residual {r0:e}"
@@ -114,11 +118,7 @@ fn chord_steps_keep_the_first_jacobian_and_land_on_the_same_trim() {
         ..Default::default()
     };
     let (v, reference) = level_12();
-    let mut g = reference.guess();
-    g.0[0] += 5e-5;
-    g.0[3] -= 5e-4;
-    let r0 = trim_residual(v.inner(), v_m_s, gamma, &g.0);
-    let r0 = r0.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let (g, r0) = displaced(&v, &reference, [5e-5, 0.0, 0.0, -5e-4]);
     assert!(
         r0 > LAST_STEP_RESIDUAL && r0 < s.chord_residual,
         "guess residual {r0:e}"
