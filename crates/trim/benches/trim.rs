@@ -36,9 +36,10 @@ fn benches(c: &mut Criterion) {
         })
     });
     // a point of a grid row's march: 12 m/s level from the secant through the trims at
-    // -2 and -1 deg, with the rows' chord steps
+    // -2 and -1 deg, with the rows' chord steps and without the polish
     let row = TrimSettings {
         chord_residual: tailsit_trim::grid::ROW_CHORD_RESIDUAL,
+        polish: tailsit_trim::grid::ROW_POLISH,
         ..TrimSettings::default()
     };
     let t2 = solve_trim(&base, 12.0, (-2f64).to_radians(), warm, &row)
