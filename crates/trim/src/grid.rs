@@ -424,6 +424,26 @@ pub fn trim_from_hover(
 /// the flaps' lift is trimmed at -8..-32 deg; without the two negative probes the
 /// default grids with flaps and with flaps and slats converged 96.9 % and 93.2 % of
 /// their trimmable points, with them 99.7 % and 99.6 %: `tests/coverage.rs`).
+///
+/// Rule for sparser descending probes (issue 14, session 21: "fewer retries for points
+/// beyond the envelope", coverage >= 99 %), written before it was run. Seen before:
+/// session 18 measured probing only every 2nd point (with four fill passes, no rule
+/// written) at 17.8 % fewer weighted evaluations and 52 converged points lost on the
+/// eight default grids; this session, before the rule, the probe-only solves were 31 %
+/// of the paper set's four grids' evaluations (94 755 of ~308 000, a dual counted as
+/// one), and the probes' converged points lie 2..71 failures past the row's last trim.
+/// The change: the descending probe-only points probe at every 2nd point of the row
+/// (`j` even), cycling [`PROBES_DEG`] over the probed points (probe `(j / 2) % 5`), and
+/// the fill passes run until a pass changes nothing (at most 64, instead of 4), so
+/// that a branch a probe finds later is still spread back towards the march. Adopted if
+/// (a) on the eight default grids (both model sets) at most 0.1 % of each grid's
+/// converged points are lost, and for every airspeed the lowest and highest feasible
+/// flight-path angle (the envelope's edges in the trim figure) are unchanged; (b) the
+/// coverage test (>= 99 % in every configuration), the continuation, trim-findings and
+/// transition-findings tests pass unchanged; (c) the weighted evaluations of the eight
+/// grids (a dual counted as 2.6 values) fall by at least 10 %; (d) the criterion
+/// median of `trim_grid_default_all_four` falls by at least 8 % (old and new
+/// alternated, two runs each).
 const PROBES_DEG: [(f64, f64); 5] = [
     (20.0, -15.0),
     (45.0, -15.0),
