@@ -66,6 +66,7 @@ fn stats(g: &TrimGrid) {
                 "out_of_range" => 'o',
                 "iteration_limit" => 'i',
                 "singular_jacobian" => 's',
+                "not_searched" => ' ',
                 _ => 'd',
             })
             .collect();

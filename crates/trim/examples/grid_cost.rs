@@ -3,7 +3,7 @@
 //! grid point's final status.
 //!
 //! `cargo run --release -p tailsit-trim --example grid_cost` (env: `THREADS`, `HLD`,
-//! `MODELS=paper|validated`, `DUMP=path`: every point's status, unknowns (to the bit),
+//! `MODELS=paper|validated`, `PROBE_STRIDE`, `FILL_PASSES`, `CHORD`, `DUMP=path`: every point's status, unknowns (to the bit),
 //! feasibility, airspeed, flight-path angle (deg), iterations and kept evaluations into
 //! `path.<configuration>`)
 use std::time::Instant;
@@ -26,6 +26,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let mut s = GridSettings::default();
         if let Ok(c) = std::env::var("CHORD") {
             s.row_chord_residual = c.parse()?;
+        }
+        if let Ok(k) = std::env::var("PROBE_STRIDE") {
+            s.probe_stride = k.parse()?;
+        }
+        if let Ok(k) = std::env::var("FILL_PASSES") {
+            s.fill_passes = k.parse()?;
         }
         if let Ok(t) = std::env::var("THREADS") {
             s.threads = t.parse()?;

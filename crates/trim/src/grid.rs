@@ -13,7 +13,7 @@
 use crate::constraints::{ConstraintKind, Margins};
 use crate::solver::{
     default_guess, solve_trim, solve_trim_from, ResidualJacobian, TrimGuess, TrimPoint,
-    TrimSettings,
+    TrimSettings, TrimStatus,
 };
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -45,6 +45,12 @@ pub struct GridSettings {
     /// ([`TrimSettings::polish`] there; default [`ROW_POLISH`]); the spine takes
     /// `trim`'s own.
     pub row_polish: bool,
+    /// The descending probe-only points (past two failures in a row) probe at every
+    /// `probe_stride`-th point of the row (default [`PROBE_STRIDE`]; 1: every point).
+    pub probe_stride: usize,
+    /// Largest number of fill passes per row; they stop earlier at the first pass that
+    /// changes nothing (default [`FILL_PASSES`]).
+    pub fill_passes: usize,
 }
 
 impl Default for GridSettings {
@@ -58,6 +64,8 @@ impl Default for GridSettings {
             trim: TrimSettings::default(),
             row_chord_residual: ROW_CHORD_RESIDUAL,
             row_polish: ROW_POLISH,
+            probe_stride: PROBE_STRIDE,
+            fill_passes: FILL_PASSES,
         }
     }
 }
@@ -76,6 +84,14 @@ pub const ROW_CHORD_RESIDUAL: f64 = 1e-2;
 /// 1.04e-7), 5.1 % fewer weighted evaluations, the four grids 347 / 361 -> 305 / 311 ms
 /// (alternated).
 pub const ROW_POLISH: bool = false;
+
+/// The default [`GridSettings::probe_stride`]: every point (a stride of 2 was measured
+/// and not adopted, by the rule at `PROBES_DEG`).
+pub const PROBE_STRIDE: usize = 1;
+
+/// The default [`GridSettings::fill_passes`] (64 with a probe stride of 2 was measured
+/// and not adopted, by the rule at `PROBES_DEG`).
+pub const FILL_PASSES: usize = 4;
 
 /// The trim crate's errors (grid and point settings, the run, its output).
 #[derive(Debug, thiserror::Error)]
@@ -144,6 +160,11 @@ impl GridSettings {
                 "steps must be positive, got {} m/s and {} deg",
                 self.airspeed_step_m_s, self.gamma_step_deg
             )));
+        }
+        if self.probe_stride == 0 {
+            return Err(GridError::Settings(
+                "probe_stride must be at least 1 (1: probe at every point)".into(),
+            ));
         }
         let n = self.n_airspeed() * self.n_gamma();
         if n > 50_000_000 {
@@ -444,6 +465,18 @@ pub fn trim_from_hover(
 /// grids (a dual counted as 2.6 values) fall by at least 10 %; (d) the criterion
 /// median of `trim_grid_default_all_four` falls by at least 8 % (old and new
 /// alternated, two runs each).
+///
+/// Measured (`examples/grid_cost.rs` with `PROBE_STRIDE=2 FILL_PASSES=64`, `MODELS` and
+/// `DUMP`, session 21): **not adopted**, by (a). The weighted evaluations fall by 22.7 %
+/// (1 467 410 -> 1 134 485; 9.2..23.3 % per paper grid, 19.1..33.7 % per validated
+/// one), and the paper set's feasible points and envelope edges are unchanged, but
+/// the converged points lost are 0 / 5 / 5 / 19 (paper: clean, flaps, slats, flaps and
+/// slats; 0.178 % of the last) and 11 / 30 / 24 / 4 (validated; up to 0.311 %, 5 of
+/// them feasible, 17 points gained elsewhere, some on other branches up to 5.8 scaled
+/// units away), and one envelope edge moves on each of the validated clean and flaps
+/// grids. (b)..(d) were not run. [`GridSettings::probe_stride`] and
+/// [`GridSettings::fill_passes`] stay options, defaults unchanged, for a coarser and
+/// faster envelope where a few narrow branches do not matter.
 const PROBES_DEG: [(f64, f64); 5] = [
     (20.0, -15.0),
     (45.0, -15.0),
@@ -541,6 +574,21 @@ fn solve_row(
                 // validated set 17 878 solves, 229 355 evaluations, 60 converging in
                 // 4..45 iterations, 1 017 at the iteration limit (67 217 evaluations).
                 let probe_only = failures >= 2 && dir < 0;
+                let stride = settings.probe_stride;
+                if probe_only && !(j as usize).is_multiple_of(stride) {
+                    // not a probed point: left failed (the fill passes may reach it)
+                    row[j as usize] = Some(TrimPoint {
+                        gamma_rad: g,
+                        status: TrimStatus::NotSearched,
+                        iterations: 0,
+                        evaluations: 0,
+                        residual: f64::INFINITY,
+                        ..prev
+                    });
+                    failures += 1;
+                    j += dir;
+                    continue;
+                }
                 if probe_only {
                     guesses.clear();
                 } else if failures < 2 || guesses.is_empty() {
@@ -554,7 +602,7 @@ fn solve_row(
                 } else {
                     default_guess(vehicle, v)
                 };
-                let (a_deg, de_deg) = PROBES_DEG[(j as usize) % PROBES_DEG.len()];
+                let (a_deg, de_deg) = PROBES_DEG[(j as usize / stride) % PROBES_DEG.len()];
                 high.0[0] = a_deg.to_radians();
                 high.0[2] = de_deg.to_radians();
                 guesses.push(high);
@@ -575,7 +623,7 @@ fn solve_row(
         }
         // fill passes: retry failed points from converged neighbours in the row
         // (picks up branches the outward march entered from the far side)
-        for _ in 0..4 {
+        for _ in 0..settings.fill_passes {
             let mut changed = false;
             for j in 0..ng {
                 if row[j].map(|p| p.converged()).unwrap_or(false) {

@@ -113,6 +113,10 @@ pub enum TrimStatus {
     /// A propeller operating point of the (converged or final) iterate lies outside the
     /// metamodel's training box: no trim inside the model's range was found.
     OutOfRange,
+    /// Not solved: a point of a grid row beyond the envelope that the march did not
+    /// probe ([`crate::grid::GridSettings::probe_stride`]) and no fill pass reached;
+    /// its values are the row's last trim's, its residual infinite.
+    NotSearched,
 }
 
 impl TrimStatus {
@@ -124,6 +128,7 @@ impl TrimStatus {
             TrimStatus::SingularJacobian => "singular_jacobian",
             TrimStatus::Diverged => "diverged",
             TrimStatus::OutOfRange => "out_of_range",
+            TrimStatus::NotSearched => "not_searched",
         }
     }
 }

@@ -6,7 +6,7 @@ use tailsit_aero::HldConfig;
 use tailsit_dynamics::Counted;
 use tailsit_dynamics::Vehicle;
 use tailsit_trim::grid::{trim_family, trim_from_hover, GridSettings, TrimGrid};
-use tailsit_trim::solver::{TrimPoint, TrimSettings};
+use tailsit_trim::solver::{TrimPoint, TrimSettings, TrimStatus};
 
 #[test]
 fn single_point_equals_the_grid_level_row_bit_for_bit() {
@@ -263,4 +263,54 @@ fn unpolished_rows_end_within_the_tolerance_at_the_polished_trims() {
         c_on.values()
     );
     assert_eq!(c_off.duals4(), c_on.duals4());
+}
+
+/// A probe stride of 2 (`GridSettings::probe_stride`, not the default) leaves every
+/// other descending point beyond a row's envelope unsearched: those points say so
+/// (`not_searched`, infinite residual, never feasible) and cost nothing, the march
+/// before them is the default grid's bit for bit, and the grid takes fewer
+/// evaluations; a stride of 0 is refused.
+#[test]
+fn a_probe_stride_of_two_leaves_half_the_probes_unsearched_and_says_so() {
+    let every = small_grid();
+    assert_eq!(every.probe_stride, 1);
+    let half = GridSettings {
+        probe_stride: 2,
+        ..every
+    };
+    let v = Vehicle::reference(HldConfig::None).unwrap();
+    let (ca, cb) = (Counted::new(v.clone()), Counted::new(v.clone()));
+    let (ga, gb) = (
+        TrimGrid::solve(&ca, &every).unwrap(),
+        TrimGrid::solve(&cb, &half).unwrap(),
+    );
+    let mut unsearched = 0;
+    for (p, q) in ga.points.iter().zip(&gb.points) {
+        assert_ne!(p.trim.status, TrimStatus::NotSearched);
+        if q.trim.status == TrimStatus::NotSearched {
+            unsearched += 1;
+            assert!(!q.feasible() && q.trim.residual == f64::INFINITY);
+            assert_eq!((q.trim.iterations, q.trim.evaluations), (0, 0));
+            // only descending points beyond a failed one
+            assert!(q.trim.gamma_rad < 0.0 && !p.feasible());
+        }
+        // climbing, every point is searched as by default
+        if p.trim.gamma_rad >= 0.0 {
+            assert_eq!(p.trim.state, q.trim.state);
+            assert_eq!(p.trim.status, q.trim.status);
+        }
+    }
+    println!(
+        "{unsearched} unsearched points; weighted evaluations {:.0} against {:.0}",
+        cb.values() as f64 + 2.6 * cb.duals4() as f64,
+        ca.values() as f64 + 2.6 * ca.duals4() as f64
+    );
+    assert!(unsearched > 20, "{unsearched}");
+    assert!(cb.duals4() < ca.duals4());
+    let zero = GridSettings {
+        probe_stride: 0,
+        ..every
+    };
+    let e = TrimGrid::solve(&v, &zero).unwrap_err().to_string();
+    assert!(e.contains("probe_stride"), "{e}");
 }
