@@ -748,6 +748,28 @@ pub(crate) fn solve_trim_from(
                     // (b) 2.9 % fewer weighted evaluations (1.9..4.5 % per grid); (c) the
                     // four grids 470 / 470 and 575 / 498 ms (old / new, alternated, a
                     // noisy phase): adopted.
+                    //
+                    // Rule for a lazy first trial after a rejected one (issue 14,
+                    // session 21), written before it was run. Seen before: in session
+                    // 20, 17..38 % of all first trials were rejected (clean paper grid,
+                    // by residual decade), below the ~38 % at which a lazy first trial
+                    // pays (a dual costing 2.6 values); this session, before the rule,
+                    // the solves that end singular cost 18..26 evaluations each and are
+                    // ~31 % of the paper grids' evaluations (45 % of the validated
+                    // set's), with the iteration limit another 15 % there. The change:
+                    // within one solve, a first trial is evaluated by values alone
+                    // (its Jacobian then follows at the accepted point, as after a
+                    // backtracking trial) (i) once any first trial of the solve has
+                    // been rejected, or (ii) when the previous iteration's first trial
+                    // was rejected. The residual of a value evaluation is the dual
+                    // evaluation's bit for bit, so every iterate, every decision and
+                    // every trim is the same; only the evaluations move. Adopted if (a)
+                    // the eight default grids' dumps are bit-identical but for the
+                    // evaluation counts, (b) the weighted evaluations of the eight
+                    // grids (a dual counted as 2.6 values) fall by at least 4 %, and
+                    // (c) the criterion median of `trim_grid_default_all_four` falls
+                    // by at least 3 % (old and new alternated, two runs each); of (i)
+                    // and (ii), if both pass, the one with fewer weighted evaluations.
                     let last = !broyden && t == 1.0 && norm_inf(&r) <= LAST_STEP_RESIDUAL;
                     let chord = !broyden && t == 1.0 && norm_inf(&r) <= s.chord_residual;
                     let from_outside = !broyden && t == lim && outside >= 1;
