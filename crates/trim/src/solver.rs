@@ -770,6 +770,15 @@ pub(crate) fn solve_trim_from(
                     // (c) the criterion median of `trim_grid_default_all_four` falls
                     // by at least 3 % (old and new alternated, two runs each); of (i)
                     // and (ii), if both pass, the one with fewer weighted evaluations.
+                    //
+                    // Measured (`examples/grid_cost.rs`, session 21): **neither
+                    // adopted**, by (b): the weighted evaluations fall by 1.52 % (i)
+                    // and 2.92 % (ii) (1 467 410 -> 1 445 139 / 1 424 508). (a) held on
+                    // the paper set's four grids but not on the validated set's: there
+                    // a value evaluation's residual differs from the dual evaluation's
+                    // in the last bits, so 39 clean-grid trims moved by round-off
+                    // (the premise above holds for the paper set only). (c) was not
+                    // run.
                     let last = !broyden && t == 1.0 && norm_inf(&r) <= LAST_STEP_RESIDUAL;
                     let chord = !broyden && t == 1.0 && norm_inf(&r) <= s.chord_residual;
                     let from_outside = !broyden && t == lim && outside >= 1;
