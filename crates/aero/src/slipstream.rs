@@ -63,7 +63,7 @@ pub fn immersed_span_fraction<T: Real>(offset_m: T, diameter_m: T) -> T {
     let r = (offset_m * 2.0).div_r(diameter_m);
     let x = (-(r * r) + 1.0).max_r(T::cst(0.0));
     let norm = (1.0f64 + C).powf(1.5);
-    ((x * x) / ((x + C) * (x + C).sqrt()) * norm).clamp_r(0.0, 1.0)
+    ((x * x).div_r((x + C) * (x + C).sqrt()) * norm).clamp_r(0.0, 1.0)
 }
 
 /// Slipstream state at one station behind a propeller.

@@ -533,3 +533,77 @@ fn state_derivative_alone_equals_the_full_evaluation_bit_for_bit() {
         }
     }
 }
+
+/// A seeded uniform number in `[lo, hi)` (64-bit LCG, the top 53 bits).
+fn uniform(s: &mut u64, lo: f64, hi: f64) -> f64 {
+    *s = s
+        .wrapping_mul(6_364_136_223_846_793_005)
+        .wrapping_add(1_442_695_040_888_963_407);
+    lo + (hi - lo) * ((*s >> 11) as f64 / (1u64 << 53) as f64)
+}
+
+/// The dual evaluations' real parts are the plain evaluation's values bit for bit, in
+/// both model sets and every configuration, state derivative and every diagnostic
+/// (the trim's value-only steps and the SQP's line search rely on it; before the
+/// immersed span fraction divided by `div_r`, the validated set's crossflow-carried
+/// slipstream moved ~10 % of the immersed fractions by a rounding).
+#[test]
+fn dual_evaluations_give_the_plain_values_bit_for_bit_in_both_model_sets() {
+    use tailsit_dynamics::Dual4;
+    for set in ["paper", "validated"] {
+        for hld in HldConfig::ALL {
+            let v = Vehicle::reference(hld)
+                .unwrap()
+                .with_models(set.parse().unwrap())
+                .unwrap();
+            let mut s = 7u64;
+            for k in 0..400 {
+                let (u, w) = if k % 10 == 0 {
+                    (0.0, 0.0)
+                } else {
+                    (uniform(&mut s, -5.0, 22.0), uniform(&mut s, -12.0, 12.0))
+                };
+                let q = if k % 2 == 0 {
+                    0.0
+                } else {
+                    uniform(&mut s, -2.0, 2.0)
+                };
+                let x = [
+                    u,
+                    w,
+                    uniform(&mut s, -3.0, 3.0),
+                    q,
+                    0.0,
+                    0.0,
+                    uniform(&mut s, 250.0, 950.0),
+                ];
+                let c = [uniform(&mut s, -0.4, 0.4), uniform(&mut s, 4.0, 9.5)];
+                let (xd, d) = v.derivative(&State(x.into()), &Control(c.into()));
+                let plain = format!("{:?} {d:?}", xd.0.as_slice());
+                let at = format!("{set} {hld} state {x:?} control {c:?}");
+                let x4: [Dual4; 7] =
+                    std::array::from_fn(|i| Dual4::from_re(x[i]).derivative(i % 4));
+                let c4: [Dual4; 2] =
+                    std::array::from_fn(|i| Dual4::from_re(c[i]).derivative(2 + i));
+                let (y, e) = v.derivative_dual4(&x4, &c4);
+                let re = format!("{:?} {:?}", y.map(|z| z.re), e.map(|z| z.re));
+                assert_eq!(plain, re, "four directions, {at}");
+                let x1: [Dual1; 7] = std::array::from_fn(|i| Dual1::from_re(x[i]).derivative(i));
+                let c1: [Dual1; 2] =
+                    std::array::from_fn(|i| Dual1::from_re(c[i]).derivative(7 + i));
+                let (y, e) = v.derivative_dual(&x1, &c1);
+                let re = format!("{:?} {:?}", y.map(|z| z.re), e.map(|z| z.re));
+                assert_eq!(plain, re, "twelve directions, {at}");
+                if k % 4 == 1 {
+                    let x2: [Dual2; 7] =
+                        std::array::from_fn(|i| Dual2::from_re(x[i]).derivative(i));
+                    let c2: [Dual2; 2] =
+                        std::array::from_fn(|i| Dual2::from_re(c[i]).derivative(7 + i));
+                    let (y, e) = v.derivative_dual2(&x2, &c2);
+                    let re = format!("{:?} {:?}", y.map(|z| z.re), e.map(|z| z.re));
+                    assert_eq!(plain, re, "second order, {at}");
+                }
+            }
+        }
+    }
+}
