@@ -779,6 +779,26 @@ pub(crate) fn solve_trim_from(
                     // in the last bits, so 39 clean-grid trims moved by round-off
                     // (the premise above holds for the paper set only). (c) was not
                     // run.
+                    //
+                    // Rule for lazy first trials in the grid's probes (issue 14, session
+                    // 21), written before it was run. Seen before: the two variants
+                    // above (1.5 / 2.9 % fewer weighted evaluations over all solves);
+                    // the validated set's rounding difference has since been fixed
+                    // (the immersed span fraction's `div_r`), so a value evaluation's
+                    // residual is the dual one's bit for bit in both sets; the
+                    // probe-only solves (descending points past two failures, which
+                    // try one probe guess each) are ~31 % of the paper grids'
+                    // evaluations, and their stagnating solves reject most first
+                    // trials. The change: (iii) every first trial of a probe-only
+                    // solve is evaluated by values alone (its Jacobian then at the
+                    // accepted point), all other solves unchanged; (iv) the same, with
+                    // (ii) above in every other solve of the grid. Adopted if (a) the
+                    // eight default grids' dumps are bit-identical but for the
+                    // evaluation counts; (b) the weighted evaluations of the eight
+                    // grids fall by at least 3 %; (c) the criterion median of
+                    // `trim_grid_default_all_four` is lower than today's over four runs
+                    // of each build, alternated; of (iii) and (iv), if both pass, the
+                    // one with fewer weighted evaluations.
                     let last = !broyden && t == 1.0 && norm_inf(&r) <= LAST_STEP_RESIDUAL;
                     let chord = !broyden && t == 1.0 && norm_inf(&r) <= s.chord_residual;
                     let from_outside = !broyden && t == lim && outside >= 1;
