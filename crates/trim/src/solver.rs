@@ -799,6 +799,15 @@ pub(crate) fn solve_trim_from(
                     // `trim_grid_default_all_four` is lower than today's over four runs
                     // of each build, alternated; of (iii) and (iv), if both pass, the
                     // one with fewer weighted evaluations.
+                    //
+                    // Measured (`examples/grid_cost.rs`, session 21): **neither
+                    // adopted**, by (b). (a) held: the eight grids' dumps bit-identical
+                    // but for the evaluation counts (the validated set too, now), but the
+                    // weighted evaluations rise, by 6.75 % (iii) and 5.18 % (iv) (1 467
+                    // 410 -> 1 566 525 / 1 543 361): most first trials of the probes are
+                    // accepted (each then costs a value and a dual), the stagnating
+                    // iterations being fewer than their evaluations suggested. (c) was
+                    // not run.
                     let last = !broyden && t == 1.0 && norm_inf(&r) <= LAST_STEP_RESIDUAL;
                     let chord = !broyden && t == 1.0 && norm_inf(&r) <= s.chord_residual;
                     let from_outside = !broyden && t == lim && outside >= 1;
