@@ -341,6 +341,27 @@ impl Vehicle {
     /// `(U + Q z + k_s v0, W - Q x)`, the free rest `(U + Q z, W - Q x)`. Forces and
     /// moments about the CG are added to `acc` (immersed portions first, then the free
     /// part); the area-weighted sums the diagnostics and the downwash need are returned.
+    ///
+    /// Rule for four changes that keep every bit (issue 14, session 21), written before
+    /// they were measured. Seen before: in the value evaluation the slipstream's growth
+    /// factor `k_s = 1 + s / sqrt(s^2 + R^2)`, a constant of the geometry computed at
+    /// every call (three per evaluation), is ~13 % of this function's samples; the
+    /// atan2's derivative part `atan(n / d)` of a fraction with no real part (the libm
+    /// `atan` ~1.5 % of a four-direction evaluation) is the fraction itself through the
+    /// second order (measured: the model hash unchanged, four-direction instructions
+    /// 19 164 -> 18 814); the network's stack buffers are zeroed for 256 centres where
+    /// the default network has 120. The changes: (1) `k_s` of every mount and surface
+    /// (wing, tail, fins) computed once with the vehicle, (2) `atan2_r` without the
+    /// `atan` for first- and second-order duals, (3) the network's stack buffers for
+    /// 128 centres (larger networks allocate, as beyond 256 today), (4) the elevator's
+    /// deflection terms (`sin delta`, the efficiency) computed once per evaluation for
+    /// both tail portions. Adopted, all four or none, if (a) `examples/model_hash.rs`
+    /// gives today's eight hashes; (b) instructions per evaluation
+    /// (`examples/eval_loop.rs` under callgrind, the difference of 3 000 and 1 000
+    /// evaluations) fall by at least 2 % for the value and for the four-direction
+    /// duals; (c) the workspace's tests pass; (d) the criterion median of
+    /// `trim_grid_default_all_four` is lower than today's over four runs of each
+    /// build, alternated.
     fn lifting_surface<T: Real>(
         &self,
         curves: &WingCurves,

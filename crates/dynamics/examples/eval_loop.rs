@@ -1,0 +1,58 @@
+//! `N` model evaluations of one kind at 16 states along a level-flight family (2..17
+//! m/s, -10..35 deg, q = `Q`), for instruction counts (`valgrind --tool=callgrind`,
+//! the difference of two `N`) and timings that rules compare build against build.
+//!
+//! `N=3000 MODE=value|dual4|dual2 cargo run --release -p tailsit-dynamics --example eval_loop`
+use tailsit_aero::HldConfig;
+use tailsit_dynamics::*;
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let n: usize = std::env::var("N")?.parse()?;
+    let mode = std::env::var("MODE")?;
+    let q: f64 = std::env::var("Q").map_or(Ok(0.0), |v| v.parse())?;
+    let v = Vehicle::reference(HldConfig::None)?;
+    let states: Vec<([f64; 7], [f64; 2])> = (0..16)
+        .map(|k| {
+            let sp = 2.0 + k as f64;
+            let a = (-10.0 + 3.0 * k as f64).to_radians();
+            let x = [
+                sp * a.cos(),
+                sp * a.sin(),
+                a,
+                q,
+                0.0,
+                0.0,
+                400.0 + 10.0 * k as f64,
+            ];
+            (x, [0.05, 6.0])
+        })
+        .collect();
+    let mut acc = 0.0;
+    for i in 0..n {
+        let (x, c) = states[i % 16];
+        acc += match mode.as_str() {
+            "value" => v.derivative(&State(x.into()), &Control(c.into())).0 .0[0],
+            "dual4" => {
+                let x4: [Dual4; 7] = std::array::from_fn(|k| {
+                    let d = Dual4::from_re(x[k]);
+                    if k < 4 {
+                        d.derivative(k)
+                    } else {
+                        d
+                    }
+                });
+                let c4: [Dual4; 2] = std::array::from_fn(|k| Dual4::from_re(c[k]));
+                v.derivative_dual4(&x4, &c4).0[0].re
+            }
+            "dual2" => {
+                let x2: [Dual2; 7] = std::array::from_fn(|k| Dual2::from_re(x[k]).derivative(k));
+                let c2: [Dual2; 2] =
+                    std::array::from_fn(|k| Dual2::from_re(c[k]).derivative(7 + k));
+                v.state_derivative_dual2(&x2, &c2)[0].re
+            }
+            m => return Err(format!("MODE {m}: value, dual4 or dual2").into()),
+        };
+    }
+    println!("{acc}");
+    Ok(())
+}
