@@ -362,6 +362,13 @@ impl Vehicle {
     /// duals; (c) the workspace's tests pass; (d) the criterion median of
     /// `trim_grid_default_all_four` is lower than today's over four runs of each
     /// build, alternated.
+    ///
+    /// Measured (session 21): **not adopted**, by (b). (a) held (the eight hashes
+    /// unchanged), but the instructions per evaluation fell by 1.1 % for the value
+    /// (7 595 -> 7 512) against 3.2 % for the four-direction duals (19 162 -> 18 544)
+    /// and the second-order ones (306 984 -> 297 194): the value's savings are a few
+    /// long-latency instructions (square roots, divisions, a `sin`) and a `memset`,
+    /// which an instruction count barely sees. (c) and (d) were not run.
     fn lifting_surface<T: Real>(
         &self,
         curves: &WingCurves,
