@@ -544,6 +544,24 @@ fn solve_row(
                 // overshoots where a row's branch turns), one more slats point
                 // converges and one validated flaps+slats point changes feasibility;
                 // the weighted evaluations fall by 3.9 % (2.7..6.7 % per grid).
+                // Rule for fewer retries at the envelope's edge (issue 14, session 21:
+                // "fewer retries for points beyond the envelope"), written before it
+                // was run. Seen before (this session, the clean paper grid,
+                // instrumented): where the march's first guess (the secant) fails
+                // (780 points), the last trim converges 7 times in 780 tries for 11 743
+                // evaluations (a dual counted as one), the spine point 10 in 761 for
+                // 12 116, the default guess 87 in 761, the probe 39 in 381; the
+                // validated clean grid alike (11 / 938, 16 / 899, 77, 33); and the fill
+                // passes retry every point still failed from its converged neighbours,
+                // the last trim among them. The change: (alpha) the last trim is not
+                // tried where the secant was; (beta) nor the spine point there. Adopted
+                // if (a) on the eight default grids every point converged before
+                // converges, every unknown within 1e-6 (rad, rad/s / 1000, rad, V / 10),
+                // and the feasible points are the same; (b) the weighted evaluations
+                // of the eight grids (a dual counted as 2.6 values) fall by at least 5
+                // %; (c) the criterion median of `trim_grid_default_all_four` is lower
+                // than today's over four runs of each build, alternated; of (alpha) and
+                // (beta), if both pass, the one with fewer weighted evaluations.
                 if prev.converged() {
                     // secant predictor along the march: extrapolate the last two trims
                     if let Some(b) = before {
