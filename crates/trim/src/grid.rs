@@ -562,6 +562,14 @@ fn solve_row(
                 // %; (c) the criterion median of `trim_grid_default_all_four` is lower
                 // than today's over four runs of each build, alternated; of (alpha) and
                 // (beta), if both pass, the one with fewer weighted evaluations.
+                //
+                // Measured (`examples/grid_cost.rs`, session 21): **neither adopted**.
+                // (alpha): no converged point lost, the feasible points the same, but
+                // one flaps+slats point of each model set ends 0.017 scaled units from
+                // its trim before (another root), against (a)'s 1e-6, and the weighted
+                // evaluations fall by 1.87 % (1 467 410 -> 1 439 913; rule 5 %). (beta):
+                // 3.92 % fewer (1 409 905), but a feasible paper flaps+slats point is
+                // lost and the same point moves. (c) was not run.
                 if prev.converged() {
                     // secant predictor along the march: extrapolate the last two trims
                     if let Some(b) = before {
