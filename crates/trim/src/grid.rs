@@ -544,6 +544,7 @@ fn solve_row(
                 // overshoots where a row's branch turns), one more slats point
                 // converges and one validated flaps+slats point changes feasibility;
                 // the weighted evaluations fall by 3.9 % (2.7..6.7 % per grid).
+                //
                 // Rule for fewer retries at the envelope's edge (issue 14, session 21:
                 // "fewer retries for points beyond the envelope"), written before it
                 // was run. Seen before (this session, the clean paper grid,
