@@ -504,6 +504,31 @@ impl Vehicle {
     }
 }
 
+/// The elevator deflection beyond which the plain-flap model does not hold, rad (90
+/// deg: a flap turned further faces the flow with its other side, which the model's
+/// thin-airfoil effectiveness, its efficiency fit (readings to 40 deg) and its `sin^2`
+/// profile drag do not describe).
+///
+/// Rule for the elevator's model range (issue 14, session 21), written before it was
+/// run. Seen before (this session): a trim solve of the validated clean grid that ends
+/// at the iteration limit (63 evaluations) crawls with its elevator at 82..100 deg,
+/// each step capped at 0.3 rad, the plain-flap lift increment there flat in the
+/// deflection (its efficiency `1/sqrt(1 + (delta/22.7 deg)^2)` makes `eta delta`
+/// saturate); on the eight default grids 21..93 converged trims per grid have their
+/// elevator beyond 60 deg (all infeasible: the limit is 30 deg), and 94..711 failed
+/// points end beyond it. The change: a state whose elevator exceeds this range is
+/// outside the model's range (`Diagnostics::in_model_range` false, as outside the
+/// propeller metamodel's box), so the trim's out-of-range rule (two iterates in a row
+/// outside) ends such solves. Adopted if (a) on the eight default grids the feasible
+/// points are the same, and every point converged before with its elevator within the
+/// range converges, every unknown within 1e-6 (rad, rad/s / 1000, rad, V / 10); (b)
+/// the coverage, continuation, trim-findings and transition-findings tests pass
+/// unchanged; (c) the weighted evaluations of the eight grids (a dual counted as 2.6
+/// values) fall by at least 4 %; (d) the criterion median of
+/// `trim_grid_default_all_four` is lower than today's over four runs of each build,
+/// alternated.
+pub const ELEVATOR_MODEL_RANGE_RAD: f64 = std::f64::consts::FRAC_PI_2;
+
 /// Immersed fraction of a surface below which its immersed angle of attack (the angle
 /// the stall limits of Table 2 constrain) blends into the free part's, so that the
 /// constrained angle stays continuous (with a continuous slope) as the slipstream
