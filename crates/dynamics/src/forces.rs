@@ -527,6 +527,15 @@ impl Vehicle {
 /// values) fall by at least 4 %; (d) the criterion median of
 /// `trim_grid_default_all_four` is lower than today's over four runs of each build,
 /// alternated.
+///
+/// Measured (`examples/grid_cost.rs`, session 21): **not adopted**, by (a) and (c).
+/// The weighted evaluations fall by 2.25 % only (1 467 410 -> 1 434 333; 6.2 % on the
+/// clean paper grid, 0.8..2.0 % on the validated ones); the paper grids keep every
+/// feasible point and lose 25..80 converged ones (their elevators beyond 90 deg, as the
+/// rule allows), but the validated clean grid loses two feasible points and one
+/// envelope edge, and points of three validated grids move to other roots (up to 5.8
+/// scaled units) where a march's path changed. Not applied: the constant documents the
+/// model's range; the model does not flag it.
 pub const ELEVATOR_MODEL_RANGE_RAD: f64 = std::f64::consts::FRAC_PI_2;
 
 /// Immersed fraction of a surface below which its immersed angle of attack (the angle
