@@ -136,6 +136,34 @@ impl Vehicle {
         };
         let mut props = [none; MAX_PROPELLERS];
         let mut prop_q_sum = zero;
+        // Rule for an elevator model range (issue 14, session 21), written before it was
+        // run: a state whose elevator exceeds 90 deg would be outside the model's range
+        // (`in_model_range` false, as outside the propeller metamodel's box), a flap
+        // turned further facing the flow with its other side, which the plain-flap model
+        // (thin-airfoil effectiveness, an efficiency fit to readings up to 40 deg, the
+        // `sin^2` profile drag) does not describe; the trim's out-of-range rule (two
+        // iterates in a row outside) would then end such solves. Seen before: a trim
+        // solve of the validated clean grid that ends at the iteration limit (63
+        // evaluations) crawls with its elevator at 82..100 deg, each step capped at 0.3
+        // rad, the plain-flap lift increment flat in the deflection there (`eta delta`
+        // saturates); on the eight default grids 21..93 converged trims per grid have
+        // their elevator beyond 60 deg (all infeasible: the limit is 30 deg), and
+        // 94..711 failed points end beyond it. Adopted if (a) on the eight default grids
+        // the feasible points are the same, and every point converged before with its
+        // elevator within the range converges, every unknown within 1e-6 (rad, rad/s /
+        // 1000, rad, V / 10); (b) the coverage, continuation, trim-findings and
+        // transition-findings tests pass unchanged; (c) the weighted evaluations of the
+        // eight grids (a dual counted as 2.6 values) fall by at least 4 %; (d) the
+        // criterion median of `trim_grid_default_all_four` is lower than today's over
+        // four runs of each build, alternated.
+        //
+        // Measured (`examples/grid_cost.rs`, session 21): **not adopted**, by (a) and
+        // (c). The weighted evaluations fall by 2.25 % only (1 467 410 -> 1 434 333; 6.2
+        // % on the clean paper grid, 0.8..2.0 % on the validated ones); the paper grids
+        // keep every feasible point and lose 25..80 converged ones (their elevators
+        // beyond 90 deg, as the rule allows), but the validated clean grid loses two
+        // feasible points and one envelope edge, and points of three validated grids
+        // move to other roots (up to 5.8 scaled units) where a march's path changed.
         for (i, mt) in s.propulsion.mounts.iter().enumerate().take(MAX_PROPELLERS) {
             let up = u + q * mt.z_m;
             let wp = w - q * mt.x_m;
@@ -503,40 +531,6 @@ impl Vehicle {
         }
     }
 }
-
-/// The elevator deflection beyond which the plain-flap model does not hold, rad (90
-/// deg: a flap turned further faces the flow with its other side, which the model's
-/// thin-airfoil effectiveness, its efficiency fit (readings to 40 deg) and its `sin^2`
-/// profile drag do not describe).
-///
-/// Rule for the elevator's model range (issue 14, session 21), written before it was
-/// run. Seen before (this session): a trim solve of the validated clean grid that ends
-/// at the iteration limit (63 evaluations) crawls with its elevator at 82..100 deg,
-/// each step capped at 0.3 rad, the plain-flap lift increment there flat in the
-/// deflection (its efficiency `1/sqrt(1 + (delta/22.7 deg)^2)` makes `eta delta`
-/// saturate); on the eight default grids 21..93 converged trims per grid have their
-/// elevator beyond 60 deg (all infeasible: the limit is 30 deg), and 94..711 failed
-/// points end beyond it. The change: a state whose elevator exceeds this range is
-/// outside the model's range (`Diagnostics::in_model_range` false, as outside the
-/// propeller metamodel's box), so the trim's out-of-range rule (two iterates in a row
-/// outside) ends such solves. Adopted if (a) on the eight default grids the feasible
-/// points are the same, and every point converged before with its elevator within the
-/// range converges, every unknown within 1e-6 (rad, rad/s / 1000, rad, V / 10); (b)
-/// the coverage, continuation, trim-findings and transition-findings tests pass
-/// unchanged; (c) the weighted evaluations of the eight grids (a dual counted as 2.6
-/// values) fall by at least 4 %; (d) the criterion median of
-/// `trim_grid_default_all_four` is lower than today's over four runs of each build,
-/// alternated.
-///
-/// Measured (`examples/grid_cost.rs`, session 21): **not adopted**, by (a) and (c).
-/// The weighted evaluations fall by 2.25 % only (1 467 410 -> 1 434 333; 6.2 % on the
-/// clean paper grid, 0.8..2.0 % on the validated ones); the paper grids keep every
-/// feasible point and lose 25..80 converged ones (their elevators beyond 90 deg, as the
-/// rule allows), but the validated clean grid loses two feasible points and one
-/// envelope edge, and points of three validated grids move to other roots (up to 5.8
-/// scaled units) where a march's path changed. Not applied: the constant documents the
-/// model's range; the model does not flag it.
-pub const ELEVATOR_MODEL_RANGE_RAD: f64 = std::f64::consts::FRAC_PI_2;
 
 /// Immersed fraction of a surface below which its immersed angle of attack (the angle
 /// the stall limits of Table 2 constrain) blends into the free part's, so that the
