@@ -78,12 +78,7 @@ fn cases() -> Vec<(&'static str, [f64; 7], [f64; 2])> {
         ),
     ];
     let mut s: u64 = 0x2545_f491_4f6c_dd1d;
-    let mut r = move || {
-        s ^= s << 13;
-        s ^= s >> 7;
-        s ^= s << 17;
-        (s >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut r = move || xorshift(&mut s);
     for _ in 0..30 {
         let x = [
             -4.0 + 26.0 * r(),
@@ -534,12 +529,17 @@ fn state_derivative_alone_equals_the_full_evaluation_bit_for_bit() {
     }
 }
 
-/// A seeded uniform number in `[lo, hi)` (64-bit LCG, the top 53 bits).
+/// The next number of a xorshift sequence from the nonzero state `s`, uniform in `[0, 1)`.
+fn xorshift(s: &mut u64) -> f64 {
+    *s ^= *s << 13;
+    *s ^= *s >> 7;
+    *s ^= *s << 17;
+    (*s >> 11) as f64 / (1u64 << 53) as f64
+}
+
+/// A seeded uniform number in `[lo, hi)`.
 fn uniform(s: &mut u64, lo: f64, hi: f64) -> f64 {
-    *s = s
-        .wrapping_mul(6_364_136_223_846_793_005)
-        .wrapping_add(1_442_695_040_888_963_407);
-    lo + (hi - lo) * ((*s >> 11) as f64 / (1u64 << 53) as f64)
+    lo + (hi - lo) * xorshift(s)
 }
 
 /// The dual evaluations' real parts are the plain evaluation's values bit for bit, in

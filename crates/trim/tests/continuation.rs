@@ -267,8 +267,8 @@ fn unpolished_rows_end_within_the_tolerance_at_the_polished_trims() {
 
 /// A probe stride of 2 (`GridSettings::probe_stride`, not the default) leaves every
 /// other descending point beyond a row's envelope unsearched: those points say so
-/// (`not_searched`, infinite residual, never feasible) and cost nothing, the march
-/// before them is the default grid's bit for bit, and the grid takes fewer
+/// (`not_searched`, infinite residual, never feasible) and cost nothing, the climbing
+/// half of every row is the default grid's bit for bit, and the grid takes fewer
 /// evaluations; a stride of 0 is refused.
 #[test]
 fn a_probe_stride_of_two_leaves_half_the_probes_unsearched_and_says_so() {
