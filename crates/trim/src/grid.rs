@@ -716,6 +716,15 @@ impl TrimGrid {
         })
     }
 
+    // Rule for solving several vehicles' grids in one pool (issue 14, session 22;
+    // written before it was run): a function solving the spines of all the vehicles
+    // in parallel (one per task) and then every row of every vehicle in one rayon
+    // pool replaces the serial loop over the four configurations in `tailsit
+    // reproduce` and in the four-grid benchmark if (a) every grid it returns is bit
+    // for bit the one `TrimGrid::solve` gives (a test) and (b) the four default grids
+    // on two threads take, as the median of 10 rounds alternating the two in one
+    // process, at least 2 % less wall time than the serial loop of `TrimGrid::solve`.
+    // Otherwise the function stays available and the loop is kept.
     /// Solves the grid and hands each row to `sink(i, row)` in airspeed order, holding
     /// at most `batch_rows` rows (solved in parallel) in memory at a time: memory stays
     /// bounded however fine the grid. Every row depends only on the spine, so the rows
