@@ -716,15 +716,6 @@ impl TrimGrid {
         })
     }
 
-    // Rule for solving several vehicles' grids in one pool (issue 14, session 22;
-    // written before it was run): a function solving the spines of all the vehicles
-    // in parallel (one per task) and then every row of every vehicle in one rayon
-    // pool replaces the serial loop over the four configurations in `tailsit
-    // reproduce` and in the four-grid benchmark if (a) every grid it returns is bit
-    // for bit the one `TrimGrid::solve` gives (a test) and (b) the four default grids
-    // on two threads take, as the median of 10 rounds alternating the two in one
-    // process, at least 2 % less wall time than the serial loop of `TrimGrid::solve`.
-    // Otherwise the function stays available and the loop is kept.
     /// Solves the grid and hands each row to `sink(i, row)` in airspeed order, holding
     /// at most `batch_rows` rows (solved in parallel) in memory at a time: memory stays
     /// bounded however fine the grid. Every row depends only on the spine, so the rows
@@ -775,6 +766,85 @@ impl TrimGrid {
             start = end;
         }
         Ok(())
+    }
+
+    /// Solves one grid per vehicle, all on one pool of `settings.threads` workers: the
+    /// vehicles' spines in parallel (one task each), then every row of every vehicle
+    /// as one parallel loop, so a core that finishes one vehicle's rows takes the next
+    /// vehicle's instead of waiting. Each grid is bit for bit the one
+    /// [`TrimGrid::solve`] gives (every row depends only on its own vehicle's spine).
+    /// `ctl.progress` counts rows over all the vehicles; cancelling stops before the
+    /// next row and returns [`GridError::Cancelled`].
+    ///
+    /// Rule for using it instead of a loop over [`TrimGrid::solve`] (issue 14, session
+    /// 22; written before it was run): it replaces the serial loop over the four
+    /// configurations in `tailsit reproduce` and in the four-grid benchmark if (a)
+    /// every grid it returns is bit for bit the one `TrimGrid::solve` gives (a test)
+    /// and (b) the four default grids on two threads take, as the median of 10 rounds
+    /// alternating the two in one process (`examples/pool_rule.rs`), at least 2 % less
+    /// wall time than the serial loop. Otherwise it stays available and the loop is
+    /// kept.
+    ///
+    /// Measured (session 22): **not adopted**, by (b). (a) holds (the test
+    /// `grids_of_several_vehicles_in_one_pool_are_each_vehicles_own_bit_for_bit`);
+    /// the medians are 349.7 ms (318.2..523.3) for the loop against 364.3 ms
+    /// (336.5..589.8) in one pool, +4.2 %: the spines' parallelism (~1.5 ms a grid)
+    /// and the three fewer end-of-grid waits do not show above the machine's noise.
+    pub fn solve_all(
+        vehicles: &[&dyn Dynamics],
+        settings: &GridSettings,
+        ctl: RunControl<'_>,
+    ) -> Result<Vec<Self>, GridError> {
+        settings.validate()?;
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(settings.threads)
+            .build()
+            .map_err(|e| GridError::Threads(e.to_string()))?;
+        if ctl.cancelled() {
+            return Err(GridError::Cancelled);
+        }
+        let nv = settings.n_airspeed();
+        let spines: Vec<Spine> = pool.install(|| {
+            vehicles
+                .par_iter()
+                .with_max_len(1)
+                .map(|v| solve_spine(*v, settings))
+                .collect()
+        });
+        if ctl.cancelled() {
+            return Err(GridError::Cancelled);
+        }
+        let done = AtomicUsize::new(0);
+        let rows: Vec<Option<Vec<GridPoint>>> = pool.install(|| {
+            (0..vehicles.len() * nv)
+                .into_par_iter()
+                .map(|k| {
+                    if ctl.cancelled() {
+                        return None;
+                    }
+                    let (g, i) = (k / nv, k % nv);
+                    let r = solve_row(vehicles[g], settings, &spines[g], i);
+                    (ctl.progress)(done.fetch_add(1, Ordering::Relaxed) + 1);
+                    Some(r)
+                })
+                .collect()
+        });
+        if ctl.cancelled() {
+            return Err(GridError::Cancelled);
+        }
+        let ng = settings.n_gamma();
+        let mut grids: Vec<Self> = (0..vehicles.len())
+            .map(|_| TrimGrid {
+                settings: *settings,
+                points: Vec::with_capacity(nv * ng),
+            })
+            .collect();
+        for (k, r) in rows.into_iter().enumerate() {
+            grids[k / nv.max(1)]
+                .points
+                .extend(r.ok_or(GridError::Cancelled)?);
+        }
+        Ok(grids)
     }
 
     /// Point at row `i` (airspeed) and column `j` (gamma).

@@ -314,3 +314,60 @@ fn a_probe_stride_of_two_leaves_half_the_probes_unsearched_and_says_so() {
     let e = TrimGrid::solve(&v, &zero).unwrap_err().to_string();
     assert!(e.contains("probe_stride"), "{e}");
 }
+
+#[test]
+fn grids_of_several_vehicles_in_one_pool_are_each_vehicles_own_bit_for_bit() {
+    use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+    use tailsit_dynamics::Dynamics;
+    use tailsit_trim::grid::{GridError, RunControl};
+    let vs: Vec<Vehicle> = HldConfig::ALL
+        .iter()
+        .map(|c| Vehicle::reference(*c).unwrap())
+        .collect();
+    let dyns: Vec<&dyn Dynamics> = vs.iter().map(|v| v as &dyn Dynamics).collect();
+    let s = GridSettings {
+        airspeed_step_m_s: 1.0,
+        gamma_step_deg: 5.0,
+        threads: 2,
+        ..Default::default()
+    };
+    let rows = AtomicUsize::new(0);
+    let ctl = RunControl {
+        progress: &|_| {
+            rows.fetch_add(1, Ordering::Relaxed);
+        },
+        cancel: None,
+    };
+    let all = TrimGrid::solve_all(&dyns, &s, ctl).unwrap();
+    assert_eq!(all.len(), 4);
+    assert_eq!(rows.load(Ordering::Relaxed), 4 * s.n_airspeed());
+    let one_thread = GridSettings { threads: 1, ..s };
+    for (v, g) in vs.iter().zip(&all) {
+        let own = TrimGrid::solve(v, &one_thread).unwrap();
+        assert_eq!(g.points.len(), own.points.len());
+        let converged = own.points.iter().filter(|p| p.trim.converged()).count();
+        assert!(converged > own.points.len() / 4, "{converged} converged");
+        // Debug prints every f64 to the shortest text that reads back to its bits
+        for (a, b) in g.points.iter().zip(&own.points) {
+            assert_eq!(format!("{a:?}"), format!("{b:?}"));
+        }
+    }
+    // no vehicles: no grids; a raised cancel flag: Cancelled; bad settings: their error
+    assert!(TrimGrid::solve_all(&[], &s, RunControl::default())
+        .unwrap()
+        .is_empty());
+    let stop = AtomicBool::new(true);
+    let ctl = RunControl {
+        progress: &|_| {},
+        cancel: Some(&stop),
+    };
+    assert!(matches!(
+        TrimGrid::solve_all(&dyns, &s, ctl),
+        Err(GridError::Cancelled)
+    ));
+    let bad = GridSettings {
+        gamma_step_deg: 0.0,
+        ..s
+    };
+    assert!(TrimGrid::solve_all(&dyns, &bad, RunControl::default()).is_err());
+}
