@@ -303,6 +303,26 @@ impl std::str::FromStr for Convexify {
 }
 
 /// Which Hessian of the Lagrangian the QP uses.
+///
+/// Rule for the objective's element Hessians (issue 15, session 22; written before it
+/// was run by the default multi-start): a generalised Gauss-Newton Hessian, every
+/// element's Hessian of its objective share alone (the multipliers' constraint
+/// curvature dropped), convexified as the Lagrangian's is. Seen before, in a local
+/// exploratory build, one start (5 s) at 80 nodes, the objective's Hessians at every
+/// iteration / at the refreshes with the BFGS updates between: outbound clean fastest
+/// 22 -> 156 / 29 SQP iterations, the same J; inbound clean fastest 193 -> 145 / 55,
+/// J 2.49521 -> 2.49725 / 2.49777; clean flat inbound 159 -> 49 / 74, the same J;
+/// slats flat 273 -> 110 / 149, the same J; flaps and slats flat (at the refreshes
+/// only) 58 -> 253, J 21.418 -> 16.468. The candidates: the objective's Hessians with
+/// `hessian_refresh` 1 (every iteration) and 3 (today's BFGS between). One replaces
+/// `ExactElements` as the default if, over the five paper cases each solved by the
+/// default multi-start at 80 nodes (`solve::START_FACTORS`, coarse to fine), (a) no
+/// reported objective is higher than today's by more than 1e-4 relative, (b) at 24
+/// nodes the number of cases where IPOPT's best from the same starts
+/// (`tests/python/test_global_quality.py`: 1.46258, 2.460465, 60.378, 18.400, 6.841)
+/// is lower than the reported objective does not grow (one today, the slats flat
+/// inbound), and (c) the summed wall time at 80 nodes (two cores, two alternated
+/// rounds with today's) is at most 0.85 times today's; of two that pass, the faster.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum HessianKind {
