@@ -30,8 +30,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         ..Default::default()
     };
     let sq = SqpSettings {
+        // BFGS=1: partitioned BFGS only; GN=1: the objective's element Hessians
         hessian: if std::env::var("BFGS").is_ok() {
             sqp::HessianKind::Bfgs
+        } else if std::env::var("GN").is_ok() {
+            sqp::HessianKind::Objective
         } else {
             sqp::HessianKind::ExactElements
         },

@@ -67,6 +67,13 @@ pub trait Nlp: Sync {
         let _ = (x, e, lambda, mu);
         None
     }
+    /// The exact Hessian of element `e`'s share of the objective alone over its
+    /// variables (for [`crate::sqp::HessianKind::Objective`]). Default: the element
+    /// Hessian with every multiplier zero.
+    fn element_objective_hessian(&self, x: &[f64], e: usize) -> Option<nalgebra::DMatrix<f64>> {
+        let (lambda, mu) = (vec![0.0; self.m_eq()], vec![0.0; self.m_ineq()]);
+        self.element_hessian(x, e, &lambda, &mu)
+    }
     /// Name of a constraint row, for messages.
     fn constraint_name(&self, row: usize) -> String {
         if row < self.m_eq() {

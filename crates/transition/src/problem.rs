@@ -581,15 +581,9 @@ impl TransitionNlp {
     ) -> T {
         let n = self.n_nodes();
         let (y, r, tf) = self.seeded::<T>(z, e, n);
-        let h = tf / n as f64;
-        let w = self.settings.weights.0;
-        let dh = y[5] - self.start[5];
-        let wt = if e == 0 || e == n { 0.5 } else { 1.0 };
         // the objective's share, times sigma (1 for the SQP; IPOPT's obj_factor)
-        let mut l = tf * w[0] / (n + 1) as f64 + h * w[1] * wt * dh * dh;
-        if e < n {
-            l += h * (r[0] * w[2] * r[0] + r[1] * w[3] * r[1]);
-        }
+        let h = tf / n as f64;
+        let mut l = self.element_objective_generic(e, &y, &r, tf);
         if sigma != 1.0 {
             l *= sigma;
         }
@@ -613,6 +607,22 @@ impl TransitionNlp {
         let p = self.path_generic(e, &y);
         for i in 0..NPATH {
             l -= p[i] * mu[e * NPATH + i];
+        }
+        l
+    }
+
+    /// Element `e`'s share of the objective (11) at its node's seeded variables: `w1
+    /// t_f / (N + 1)`, the node's trapezoid weight of `w2 dH^2` and, but at the last
+    /// node, its rates' `w3, w4` terms, each times the interval `t_f / N`.
+    fn element_objective_generic<T: Seed>(&self, e: usize, y: &[T; NY], r: &[T; NR], tf: T) -> T {
+        let n = self.n_nodes();
+        let h = tf / n as f64;
+        let w = self.settings.weights.0;
+        let dh = y[5] - self.start[5];
+        let wt = if e == 0 || e == n { 0.5 } else { 1.0 };
+        let mut l = tf * w[0] / (n + 1) as f64 + h * w[1] * wt * dh * dh;
+        if e < n {
+            l += h * (r[0] * w[2] * r[0] + r[1] * w[3] * r[1]);
         }
         l
     }
@@ -938,6 +948,15 @@ impl Nlp for TransitionNlp {
         // (y_e, r_e, t_f), or (y_N, t_f) for the last element
         Some(self.element_hessian_scaled(z, e, 1.0, lambda, mu))
     }
+    fn element_objective_hessian(&self, z: &[f64], e: usize) -> Option<nalgebra::DMatrix<f64>> {
+        // the objective's share alone in second-order duals: no shooting
+        let n = self.n_nodes();
+        let (y, r, tf) = self.seeded::<Dual2>(z, e, n);
+        let l = self.element_objective_generic(e, &y, &r, tf);
+        let (_, h) = gradient_hessian(&l);
+        let ne = if e < n { NB + 1 } else { NY + 1 };
+        Some(nalgebra::DMatrix::from_fn(ne, ne, |a, b| h[(a, b)]))
+    }
     fn element_objective_gradient(&self, z: &[f64], e: usize, g: &mut [f64]) {
         // element e's objective share: node e's trapezoid and rate terms, plus w1 t_f / (N+1)
         let n = self.n_nodes();
@@ -1091,5 +1110,62 @@ mod hessian_tests {
         println!(
             "element Hessians: {checked} elements, worst error {worst:.2e} of the largest entry"
         );
+    }
+
+    #[test]
+    fn objective_hessians_are_the_differences_of_the_objective_gradient() {
+        // the objective's element Hessians (HessianKind::Objective) against central
+        // differences of the hand-written element objective gradient, and against the
+        // element Lagrangian's Hessian with every multiplier zero
+        let v = Vehicle::reference(HldConfig::Slats).unwrap();
+        let nlp = TransitionNlp::new(
+            &v,
+            TransitionSettings {
+                nodes: 6,
+                weights: Weights::FLAT,
+                direction: Direction::Inbound,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        let mut z = nlp.initial_guess();
+        for (i, x) in z.iter_mut().enumerate() {
+            *x += 1e-2 * ((i * 7919) % 13) as f64 / 13.0;
+        }
+        let (zl, zm) = (vec![0.0; nlp.m_eq()], vec![0.0; nlp.m_ineq()]);
+        let mut nonzero = 0;
+        for (e, (vars, _)) in nlp.elements().iter().enumerate() {
+            let h = nlp.element_objective_hessian(&z, e).unwrap();
+            let full = nlp.element_hessian(&z, e, &zl, &zm).unwrap();
+            assert!(
+                (&h - &full).amax() <= 1e-14 * full.amax().max(1.0),
+                "element {e}"
+            );
+            let ne = vars.len();
+            let grad = |x: &[f64]| {
+                let mut g = vec![0.0; ne];
+                nlp.element_objective_gradient(x, e, &mut g);
+                g
+            };
+            for b in 0..ne {
+                let d = 1e-5;
+                let (mut xp, mut xm) = (z.clone(), z.clone());
+                xp[vars[b]] += d;
+                xm[vars[b]] -= d;
+                let (gp, gm) = (grad(&xp), grad(&xm));
+                for a in 0..ne {
+                    // the objective is a polynomial of degree 3 in its variables:
+                    // central differences of its gradient are exact but for round-off
+                    let fd = (gp[a] - gm[a]) / (2.0 * d);
+                    assert!(
+                        (fd - h[(a, b)]).abs() <= 1e-7 * h.amax().max(1e-3),
+                        "element {e}: H[{a},{b}] {} against {fd}",
+                        h[(a, b)]
+                    );
+                }
+            }
+            nonzero += usize::from(h.amax() > 0.0);
+        }
+        assert_eq!(nonzero, nlp.elements().len());
     }
 }

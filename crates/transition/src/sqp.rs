@@ -323,6 +323,18 @@ impl std::str::FromStr for Convexify {
 /// is lower than the reported objective does not grow (one today, the slats flat
 /// inbound), and (c) the summed wall time at 80 nodes (two cores, two alternated
 /// rounds with today's) is at most 0.85 times today's; of two that pass, the faster.
+///
+/// Measured (session 22, `GN=1` and `GN=1 REFRESH=1` of `examples/transition.rs`, two
+/// cores, one round; (a) decides it, so the second round and the 24-node runs were not
+/// needed): **neither adopted**, by (a). Summed wall of the five cases: today's 48.1 s,
+/// every iteration 56.4 s, at the refreshes 31.7 s (0.66 x). Objectives: 1.39360,
+/// 2.43516, 45.06207 and 30.40531 for all three (every iteration: the fastest inbound
+/// `acceptable`), but the flaps and slats flat inbound 10.64991 today against 18.13420
+/// (every iteration) and 11.98568 (at the refreshes; the neighbouring optimum the scaled
+/// mirror 0.3 found in session 18). SQP iterations of the five cases' seven solves,
+/// today / every iteration / at the refreshes: 156 / 589 / 194, 507 / 745 / 308, 601 /
+/// 166 / 240, 728 / 877 / 494, 432 / 630 / 545; the Hessians' time falls from 25 s of
+/// CPU to 1..5 s (the objective's Hessians need no shooting). Kept as an option.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum HessianKind {
@@ -334,6 +346,12 @@ pub enum HessianKind {
     ExactElements,
     /// Partitioned damped BFGS only.
     Bfgs,
+    /// A generalised Gauss-Newton Hessian: the element Hessians of the objective's
+    /// shares alone (the element Lagrangians with every multiplier zero, so the
+    /// constraints' curvature is dropped), made positive as `ExactElements`' are, at the
+    /// same refreshes, with the same BFGS updates between (not the default: the rule
+    /// and its measurement above).
+    Objective,
 }
 
 impl Default for SqpSettings {
@@ -745,13 +763,21 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
         let blocks = &self.blocks;
         let convexify = self.settings.convexify;
         let beta = self.beta;
+        let objective_only = self.settings.hessian == HessianKind::Objective;
         // each element's exact Hessian, None where it is not finite
         let exact: Vec<Option<nalgebra::DMatrix<f64>>> = (0..n_el.min(blocks.len()))
             .into_par_iter()
             .map(|e| {
-                let hm = match p.element_hessian(&s.x, e, &s.lambda, &s.mu) {
-                    Some(hm) => hm,
-                    None => fd_element_hessian(p, &s.x, &blocks[e], e, &s.lambda, &s.mu),
+                let hm = if objective_only {
+                    p.element_objective_hessian(&s.x, e).unwrap_or_else(|| {
+                        let (zl, zm) = (vec![0.0; s.lambda.len()], vec![0.0; s.mu.len()]);
+                        fd_element_hessian(p, &s.x, &blocks[e], e, &zl, &zm)
+                    })
+                } else {
+                    match p.element_hessian(&s.x, e, &s.lambda, &s.mu) {
+                        Some(hm) => hm,
+                        None => fd_element_hessian(p, &s.x, &blocks[e], e, &s.lambda, &s.mu),
+                    }
                 };
                 hm.iter().all(|v| v.is_finite()).then_some(hm)
             })

@@ -617,3 +617,28 @@ fn sqp_solves_hock_schittkowski_problems_with_the_adaptive_mirror() {
         assert_solves(&p, &r, "element Hessians, adaptive mirror");
     }
 }
+
+#[test]
+fn sqp_solves_linearly_constrained_problems_with_the_objectives_hessians() {
+    // a generalised Gauss-Newton Hessian (the objective's curvature at the refreshes,
+    // the Lagrangian's BFGS updates between) drops the constraints' curvature: where
+    // every constraint is linear (or a bound) it is the Lagrangian's Hessian, and the
+    // solves match the element Hessians' pinned iterations. Elsewhere it may fail
+    // (measured: HS10, a linear objective on a curved constraint, ends at a line-search
+    // failure after 25 iterations; HS7 takes 51 iterations against 13, HS71 13 against 6)
+    const LINEAR: [&str; 10] = [
+        "HS1", "HS2", "HS3", "HS4", "HS5", "HS21", "HS28", "HS35", "HS48", "HS76",
+    ];
+    let mut solved = 0;
+    for p in problems().iter().filter(|p| LINEAR.contains(&p.name)) {
+        let q = WithLagrangian(p);
+        let s = SqpSettings {
+            hessian: tailsit_transition::sqp::HessianKind::Objective,
+            ..hs_settings()
+        };
+        let r = Sqp::new(&q, s).solve(&mut |_| {});
+        assert_solves(p, &r, "the objective's Hessians");
+        solved += 1;
+    }
+    assert_eq!(solved, LINEAR.len());
+}
