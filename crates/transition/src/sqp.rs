@@ -335,6 +335,25 @@ impl std::str::FromStr for Convexify {
 /// today / every iteration / at the refreshes: 156 / 589 / 194, 507 / 745 / 308, 601 /
 /// 166 / 240, 728 / 877 / 494, 432 / 630 / 545; the Hessians' time falls from 25 s of
 /// CPU to 1..5 s (the objective's Hessians need no shooting). Kept as an option.
+///
+/// Rule for the objective's Hessians on the fine mesh only (session 22; written after
+/// the measurement above and after reading its starts' outcomes, before this candidate
+/// was run). Seen: with the objective's Hessians everywhere the coarse starts end in
+/// other optima (the flaps and slats flat inbound's coarse best 7.52257 against
+/// 6.20873, refined to 11.98568 against 10.64991), while the 5 s start on the 80-node
+/// mesh reaches today's fine optimum in fewer iterations on three cases (clean flat
+/// 159 -> 74, slats flat 273 -> 149, outbound 22 -> 29 the other way) and another on two
+/// (inbound fastest 2.49521 -> 2.49777, flaps and slats flat 21.418 -> 16.468, neither
+/// the reported one). The candidate: the coarse starts as today (mirrored element
+/// Hessians), the two solves on the solve's mesh (the refinement of the coarse best and
+/// the 5 s start) with the objective's Hessians at the refreshes and the BFGS updates
+/// between. Adopted as the default multi-start if (a) over the five paper cases at 80
+/// nodes (the paper model set) no reported objective is higher than today's by more
+/// than 1e-4 relative, (b) the same holds on the `validated` model set's five cases
+/// (held out: none of its solves has been run with the objective's Hessians), and (c)
+/// the summed wall time of the paper set's five cases at 80 nodes (two cores, two
+/// alternated rounds) is at most 0.85 times today's. At 24 nodes the default solve has
+/// no fine mesh, so the global-quality count there cannot change.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum HessianKind {
