@@ -128,7 +128,21 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             )
         }
     };
-    let r = if default {
+    // FINE_EXACT=1: the default solve with the mirrored exact element Hessians on the
+    // fine mesh too (the default before session 22; see `solve::FINE_HESSIAN`)
+    let r = if default && std::env::var("FINE_EXACT").is_ok() {
+        solve::solve_transition_coarse_to_fine(
+            &v,
+            s,
+            sq,
+            &starts,
+            solve::COARSE_NODES,
+            &starts[..1],
+            sq.hessian,
+            &mut observe,
+            None,
+        )?
+    } else if default {
         solve::solve_transition_from(&v, s, sq, &solve::START_FACTORS, &mut observe, None)?
     } else {
         solve::solve_transition_coarse_to_fine(
@@ -142,6 +156,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             } else {
                 vec![]
             },
+            sq.hessian,
             &mut observe,
             None,
         )?

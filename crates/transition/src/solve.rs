@@ -1,6 +1,6 @@
 //! Solving a transition: build the NLP, run the SQP, and return time histories.
 use crate::problem::{TransitionError, TransitionNlp, TransitionSettings};
-use crate::sqp::{Convexify, IterationInfo, Sqp, SqpSettings, SqpStatus};
+use crate::sqp::{Convexify, HessianKind, IterationInfo, Sqp, SqpSettings, SqpStatus};
 use std::sync::atomic::AtomicBool;
 use tailsit_dynamics::integrate::Method;
 use tailsit_dynamics::sim::{simulate, ControlSchedule, SimSettings};
@@ -287,6 +287,24 @@ pub const START_FACTORS: [f64; 5] = [1.0, 0.5, 0.7, 1.4, 2.0];
 /// time 70.5 / 70.3 s against 46.9 / 47.4 s (1.49 x).
 pub const COARSE_NODES: usize = 24;
 
+/// The Hessian of the default multi-start's solves on the solve's own mesh (the
+/// refinement of the coarse best and the fine start) when the SQP's is the default
+/// ([`HessianKind::ExactElements`]): the objective's element Hessians, a generalised
+/// Gauss-Newton Hessian, at the refreshes, with the Lagrangian's BFGS updates between.
+/// The coarse starts keep the mirrored element Hessians.
+///
+/// Adopted in session 22 by the rule at [`HessianKind`] ("the objective's Hessians on
+/// the fine mesh only", written before it was run): the five paper cases at 80 nodes
+/// reach today's optima, every one (1.39360, 2.43516, 45.06207, 30.40531, 10.64991),
+/// as do the held-out `validated` model set's five (1.49166, 2.40110, 60.11422,
+/// 44.39796, 12.90599); summed wall time on two cores, two alternated rounds, 45.0 /
+/// 41.3 s before against 32.2 / 32.1 s (0.74 x; the validated set, one round, 106.0 ->
+/// 76.7 s). By case (paper set, first round, before -> after): outbound 2.6 -> 3.1 s,
+/// fastest inbound 11.9 -> 4.2 s, flat inbounds clean 11.1 -> 5.0 s, slats 13.7 -> 7.2
+/// s, flaps and slats 5.7 -> 12.7 s (its fine 5 s start takes 253 iterations to another
+/// optimum, 16.468, against 58 to 21.418; the refinement reports).
+pub const FINE_HESSIAN: HessianKind = HessianKind::Objective;
+
 /// Solves a transition, calling `observe` after every SQP iteration.
 ///
 /// The transition NLPs have many local optima, so the reported optimum is the best
@@ -353,6 +371,11 @@ pub fn solve_transition_from<M: Dynamics + Clone + 'static>(
     if starts.len() <= 1 {
         return solve_transition_starts(vehicle, settings, sqp, &starts, observe, cancel);
     }
+    let fine_hessian = if sqp.hessian == HessianKind::ExactElements {
+        FINE_HESSIAN
+    } else {
+        sqp.hessian
+    };
     solve_transition_coarse_to_fine(
         vehicle,
         settings,
@@ -360,6 +383,7 @@ pub fn solve_transition_from<M: Dynamics + Clone + 'static>(
         &starts,
         COARSE_NODES,
         &starts[..1],
+        fine_hessian,
         observe,
         cancel,
     )
@@ -394,6 +418,7 @@ pub fn solve_transition_starts<M: Dynamics + Clone + 'static>(
         starts,
         settings.nodes,
         &[],
+        sqp.hessian,
         observe,
         cancel,
     )
@@ -406,11 +431,12 @@ pub fn solve_transition_starts<M: Dynamics + Clone + 'static>(
 /// beside each of `fine_starts` (in parallel), and the best of these is the result
 /// (should none be usable, the best start's own guess is solved on the solve's mesh
 /// too). When the solve's mesh is no finer than `coarse_nodes`, only `starts` are
-/// solved, on it. `fine_starts` are validated like `starts`. The outcomes are named
+/// solved, on it. Every solve on the solve's mesh takes the Hessian `fine_hessian`
+/// (the default solve: [`FINE_HESSIAN`]). `fine_starts` are validated like `starts`. The outcomes are named
 /// with their mesh, the refinement's `refined at N nodes from ...`. The default solve
 /// is this one with [`START_FACTORS`], [`COARSE_NODES`] and the first start as the
-/// fine start ([`solve_transition_from`]); without a fine start, measured, it is not
-/// (the rules at [`START_FACTORS`]).
+/// fine start and [`FINE_HESSIAN`] on the fine mesh ([`solve_transition_from`]);
+/// without a fine start, measured, it is not (the rules at [`START_FACTORS`]).
 pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
     vehicle: &M,
     settings: TransitionSettings,
@@ -418,6 +444,7 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
     starts: &[Start],
     coarse_nodes: usize,
     fine_starts: &[Start],
+    fine_hessian: HessianKind,
     observe: &mut dyn FnMut(&IterationInfo),
     cancel: Option<&AtomicBool>,
 ) -> Result<TransitionResult, TransitionError> {
@@ -547,6 +574,11 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
     };
     let fine = TransitionNlp::new(vehicle, fine_settings)?;
     let warm = fine.resampled_guess(best_nlp, &results[k_best].x)?;
+    let on_fine_mesh = |sq: SqpSettings| SqpSettings {
+        hessian: fine_hessian,
+        ..sq
+    };
+    let best_sqp = &on_fine_mesh(*best_sqp);
     let mut fine_problems = vec![(fine_settings, *best_sqp, fine.with_initial_guess(warm)?)];
     let mut names = vec![format!(
         "refined at {} nodes from {}",
@@ -556,6 +588,7 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
         |st: &TransitionSettings, sq: &SqpSettings| start_name(st.t_f_guess_s, sq, settings.nodes);
     for s in fine_starts {
         let (st, sq) = at(s);
+        let sq = on_fine_mesh(sq);
         names.push(on_fine(&st, &sq));
         fine_problems.push((st, sq, TransitionNlp::new(vehicle, st)?));
     }

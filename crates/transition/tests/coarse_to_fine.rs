@@ -144,6 +144,7 @@ fn outbound_fastest(
         &starts,
         coarse_nodes,
         &[],
+        SqpSettings::default().hessian,
         &mut |_| {},
         None,
     )
@@ -229,4 +230,79 @@ fn at_or_below_the_coarse_mesh_the_starts_are_the_plain_multi_start() {
         "{:?}",
         plain.starts
     );
+}
+
+#[test]
+fn the_fine_mesh_takes_its_own_hessian_and_the_default_takes_the_objectives() {
+    use tailsit_transition::sqp::HessianKind;
+    let v = Vehicle::reference(HldConfig::None).unwrap();
+    let nodes = COARSE_NODES + 6;
+    let s = TransitionSettings {
+        nodes,
+        ..Default::default()
+    };
+    let factors = [0.7, 1.4];
+    let starts: Vec<tailsit_transition::Start> = factors
+        .iter()
+        .map(|&t_f_factor| tailsit_transition::Start {
+            t_f_factor,
+            convexify: tailsit_transition::sqp::Convexify::Mirror,
+        })
+        .collect();
+    let with = |fine_hessian| {
+        tailsit_transition::solve_transition_coarse_to_fine(
+            &v,
+            s,
+            SqpSettings::default(),
+            &starts,
+            COARSE_NODES,
+            &starts[..1],
+            fine_hessian,
+            &mut |_| {},
+            None,
+        )
+        .unwrap()
+    };
+    let default = tailsit_transition::solve_transition_from(
+        &v,
+        s,
+        SqpSettings::default(),
+        &factors,
+        &mut |_| {},
+        None,
+    )
+    .unwrap();
+    let (objective, exact) = (
+        with(tailsit_transition::solve::FINE_HESSIAN),
+        with(HessianKind::ExactElements),
+    );
+    assert_eq!(
+        tailsit_transition::solve::FINE_HESSIAN,
+        HessianKind::Objective
+    );
+    // the default solve is the coarse-to-fine one with the objective's Hessians on the
+    // fine mesh, bit for bit
+    assert_eq!(default.x, objective.x);
+    assert_eq!(default.starts, objective.starts);
+    // the coarse starts are the same whatever the fine mesh's Hessian; the fine solves
+    // (the refinement and the 0.7 start) reach the same optimum by either
+    assert_eq!(objective.starts.len(), 4);
+    assert_eq!(objective.starts[..2], exact.starts[..2]);
+    for (a, b) in objective.starts[2..].iter().zip(&exact.starts[2..]) {
+        assert!(a.status.success() && b.status.success(), "{a:?} {b:?}");
+        assert!(
+            (a.objective - b.objective).abs() <= 1e-6 * b.objective,
+            "{}: {} against {}",
+            a.name,
+            a.objective,
+            b.objective
+        );
+    }
+    assert!(objective.kkt <= 1e-6 && objective.violation <= 1e-6);
+    // the fine solves' paths differ (measured: 30 and 22 SQP iterations with the
+    // objective's Hessians against 14 and 29), so the default's bits name its Hessian
+    let its = |r: &tailsit_transition::TransitionResult| -> Vec<usize> {
+        r.starts[2..].iter().map(|o| o.iterations).collect()
+    };
+    assert_ne!(its(&objective), its(&exact));
 }
