@@ -303,6 +303,17 @@ pub const COARSE_NODES: usize = 24;
 /// fastest inbound 11.9 -> 4.2 s, flat inbounds clean 11.1 -> 5.0 s, slats 13.7 -> 7.2
 /// s, flaps and slats 5.7 -> 12.7 s (its fine 5 s start takes 253 iterations to another
 /// optimum, 16.468, against 58 to 21.418; the refinement reports).
+///
+/// Found after the adoption, on a case outside the rule's ten (session 22): the flaps
+/// and slats fastest outbound at 80 nodes ended both fine solves and the fallback at the
+/// iteration limit (violation 1.5e-3, J 1.50889) where the exact element Hessians had
+/// reached `acceptable` at 1.60912: a fastest transition's objective is nearly linear
+/// (`w1 t_f`), so its curvature is the constraints', which these Hessians drop (as on
+/// HS10, `tests/hock_schittkowski.rs`). Since then, where no fine solve is usable the
+/// refinement is solved again with the coarse solves' Hessian (the case: `acceptable`
+/// at 1.60912 again, in 51 s of wall against 24 s before the adoption); the paper's and
+/// the validated set's five cases never reach that fallback, so their figures above
+/// stand.
 pub const FINE_HESSIAN: HessianKind = HessianKind::Objective;
 
 /// Solves a transition, calling `observe` after every SQP iteration.
@@ -429,8 +440,9 @@ pub fn solve_transition_starts<M: Dynamics + Clone + 'static>(
 /// solve's, the best of them (a usable status first, then the lowest objective) is
 /// carried onto the solve's mesh ([`TransitionNlp::resampled_guess`]) and solved there
 /// beside each of `fine_starts` (in parallel), and the best of these is the result
-/// (should none be usable, the best start's own guess is solved on the solve's mesh
-/// too). When the solve's mesh is no finer than `coarse_nodes`, only `starts` are
+/// (should none be usable, the refinement is solved again with the starts' own Hessian
+/// when `fine_hessian` differs from it, and then, if still none is, the best start's
+/// own guess on the solve's mesh). When the solve's mesh is no finer than `coarse_nodes`, only `starts` are
 /// solved, on it. Every solve on the solve's mesh takes the Hessian `fine_hessian`
 /// (the default solve: [`FINE_HESSIAN`]). `fine_starts` are validated like `starts`. The outcomes are named
 /// with their mesh, the refinement's `refined at N nodes from ...`. The default solve
@@ -578,8 +590,13 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
         hessian: fine_hessian,
         ..sq
     };
-    let best_sqp = &on_fine_mesh(*best_sqp);
-    let mut fine_problems = vec![(fine_settings, *best_sqp, fine.with_initial_guess(warm)?)];
+    let coarse_sqp = *best_sqp;
+    let best_sqp = &on_fine_mesh(coarse_sqp);
+    let mut fine_problems = vec![(
+        fine_settings,
+        *best_sqp,
+        fine.clone().with_initial_guess(warm.clone())?,
+    )];
     let mut names = vec![format!(
         "refined at {} nodes from {}",
         settings.nodes, outcomes[k_best].name
@@ -595,12 +612,30 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
     let mut fine_results = solve_each(&fine_problems, observe, cancel);
     let stopped =
         |rs: &[crate::sqp::SqpResult]| rs.iter().any(|r| r.status == SqpStatus::Interrupted);
-    if !stopped(&fine_results) && !fine_results.iter().any(|r| r.status.success()) {
+    let none_usable =
+        |rs: &[crate::sqp::SqpResult]| !stopped(rs) && !rs.iter().any(|r| r.status.success());
+    if none_usable(&fine_results) && fine_hessian != coarse_sqp.hessian {
+        // none usable with the fine mesh's Hessian: the refinement again with the coarse
+        // solves' (the objective's Hessians drop the constraints' curvature, which a
+        // nearly linear objective needs: measured, the flaps and slats fastest outbound
+        // ended all three of its fine solves at the iteration limit with them)
+        let p = fine.clone().with_initial_guess(warm)?;
+        let r = Sqp::new(&p, coarse_sqp).with_cancel(cancel).solve(observe);
+        names.push(format!(
+            "refined at {} nodes from {}, {} Hessian",
+            settings.nodes,
+            outcomes[k_best].name,
+            coarse_sqp.hessian.name()
+        ));
+        fine_problems.push((fine_settings, coarse_sqp, p));
+        fine_results.push(r);
+    }
+    if none_usable(&fine_results) {
         // none usable: the best start's own guess on the solve's mesh
         let p = TransitionNlp::new(vehicle, fine_settings)?;
-        let r = Sqp::new(&p, *best_sqp).with_cancel(cancel).solve(observe);
-        names.push(on_fine(&fine_settings, best_sqp));
-        fine_problems.push((fine_settings, *best_sqp, p));
+        let r = Sqp::new(&p, coarse_sqp).with_cancel(cancel).solve(observe);
+        names.push(on_fine(&fine_settings, &coarse_sqp));
+        fine_problems.push((fine_settings, coarse_sqp, p));
         fine_results.push(r);
     }
     for ((_, _, p), (r, name)) in fine_problems.iter().zip(fine_results.iter().zip(names)) {

@@ -373,6 +373,17 @@ pub enum HessianKind {
     Objective,
 }
 
+impl HessianKind {
+    /// Short name, as in a start's outcome: `exact element`, `BFGS`, `objective`.
+    pub fn name(self) -> &'static str {
+        match self {
+            HessianKind::ExactElements => "exact element",
+            HessianKind::Bfgs => "BFGS",
+            HessianKind::Objective => "objective",
+        }
+    }
+}
+
 impl Default for SqpSettings {
     fn default() -> Self {
         SqpSettings {

@@ -306,3 +306,46 @@ fn the_fine_mesh_takes_its_own_hessian_and_the_default_takes_the_objectives() {
     };
     assert_ne!(its(&objective), its(&exact));
 }
+
+#[test]
+fn where_the_objectives_hessians_find_no_usable_point_the_refinement_is_solved_again_exactly() {
+    // the flaps-and-slats fastest outbound on 30 nodes (measured: with the objective's
+    // Hessians the refinement ends at a line-search failure and the 5 s start at the
+    // iteration limit; refined again with the exact element Hessians it is optimal)
+    let v = Vehicle::reference(HldConfig::FlapsSlats).unwrap();
+    let s = TransitionSettings {
+        nodes: 30,
+        ..Default::default()
+    };
+    let sqp = SqpSettings {
+        max_iter: 80,
+        ..Default::default()
+    };
+    let r = tailsit_transition::solve_transition_from(
+        &v,
+        s,
+        sqp,
+        &tailsit_transition::solve::START_FACTORS,
+        &mut |_| {},
+        None,
+    )
+    .unwrap();
+    let n = tailsit_transition::solve::START_FACTORS.len();
+    let fine = &r.starts[n..];
+    assert_eq!(fine.len(), 3, "{fine:?}");
+    assert!(fine[..2].iter().all(|o| !o.status.success()), "{fine:?}");
+    assert!(
+        fine[2].name.ends_with(", exact element Hessian")
+            && fine[2].name.starts_with("refined at 30 nodes"),
+        "{}",
+        fine[2].name
+    );
+    assert!(fine[2].status.success(), "{:?}", fine[2].status);
+    assert_eq!(r.objective, fine[2].objective);
+    assert!(
+        r.kkt <= 1e-6 && r.violation <= 1e-6,
+        "{} {}",
+        r.kkt,
+        r.violation
+    );
+}
