@@ -314,6 +314,16 @@ pub const COARSE_NODES: usize = 24;
 /// at 1.60912 again, in 51 s of wall against 24 s before the adoption); the paper's and
 /// the validated set's five cases never reach that fallback, so their figures above
 /// stand.
+///
+/// Measured afterwards on the seven other solvable combinations of direction,
+/// configuration and weights (paper set, 80 nodes, two cores, one run each; outside the
+/// rule, reported, not judged): every objective the same, wall time before -> after
+/// outbound clean flat 4.1 -> 3.4 s, outbound slats fastest 2.3 -> 2.5 s, outbound slats
+/// flat 12.6 -> 12.2 s, outbound flaps and slats fastest 26.8 -> 48.1 s (the fallback),
+/// outbound flaps and slats flat 10.6 -> 13.4 s, inbound slats fastest 5.0 -> 4.6 s,
+/// inbound flaps and slats fastest 29.1 -> 36.4 s: 90.4 -> 120.7 s in all (1.34 x), the
+/// flaps and slats cases slower (the flapped configurations' fine solves need the
+/// constraints' curvature). The flapped cases fail at their boundary trims either way.
 pub const FINE_HESSIAN: HessianKind = HessianKind::Objective;
 
 /// Solves a transition, calling `observe` after every SQP iteration.
