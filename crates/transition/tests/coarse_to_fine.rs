@@ -120,6 +120,17 @@ fn resampling_refuses_another_problem_or_a_wrong_size() {
     assert!(flat.resampled_guess(&a, &z).is_err());
 }
 
+/// The starts at `factors` with the default (mirrored) convexification.
+fn mirror_starts(factors: &[f64]) -> Vec<tailsit_transition::Start> {
+    factors
+        .iter()
+        .map(|&t_f_factor| tailsit_transition::Start {
+            t_f_factor,
+            convexify: tailsit_transition::sqp::Convexify::Mirror,
+        })
+        .collect()
+}
+
 fn outbound_fastest(
     nodes: usize,
     factors: &[f64],
@@ -130,13 +141,7 @@ fn outbound_fastest(
         nodes,
         ..Default::default()
     };
-    let starts: Vec<tailsit_transition::Start> = factors
-        .iter()
-        .map(|&t_f_factor| tailsit_transition::Start {
-            t_f_factor,
-            convexify: tailsit_transition::sqp::Convexify::Mirror,
-        })
-        .collect();
+    let starts = mirror_starts(factors);
     tailsit_transition::solve_transition_coarse_to_fine(
         &v,
         s,
@@ -242,13 +247,7 @@ fn the_fine_mesh_takes_its_own_hessian_and_the_default_takes_the_objectives() {
         ..Default::default()
     };
     let factors = [0.7, 1.4];
-    let starts: Vec<tailsit_transition::Start> = factors
-        .iter()
-        .map(|&t_f_factor| tailsit_transition::Start {
-            t_f_factor,
-            convexify: tailsit_transition::sqp::Convexify::Mirror,
-        })
-        .collect();
+    let starts = mirror_starts(&factors);
     let with = |fine_hessian| {
         tailsit_transition::solve_transition_coarse_to_fine(
             &v,

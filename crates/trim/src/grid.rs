@@ -687,6 +687,22 @@ fn solve_row(
         .collect()
 }
 
+/// The grid's worker pool, after the settings are validated and the cancel flag checked.
+fn worker_pool(
+    settings: &GridSettings,
+    ctl: &RunControl<'_>,
+) -> Result<rayon::ThreadPool, GridError> {
+    settings.validate()?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(settings.threads)
+        .build()
+        .map_err(|e| GridError::Threads(e.to_string()))?;
+    if ctl.cancelled() {
+        return Err(GridError::Cancelled);
+    }
+    Ok(pool)
+}
+
 /// Receives the rows of a streamed grid: `(row index, points)`.
 pub type RowSink<'a> = dyn FnMut(usize, &[GridPoint]) -> Result<(), GridError> + 'a;
 
@@ -728,14 +744,7 @@ impl TrimGrid {
         batch_rows: usize,
         sink: &mut RowSink<'_>,
     ) -> Result<(), GridError> {
-        settings.validate()?;
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(settings.threads)
-            .build()
-            .map_err(|e| GridError::Threads(e.to_string()))?;
-        if ctl.cancelled() {
-            return Err(GridError::Cancelled);
-        }
+        let pool = worker_pool(settings, &ctl)?;
         let nv = settings.n_airspeed();
         let spine = solve_spine(vehicle, settings);
         let done = AtomicUsize::new(0);
@@ -795,14 +804,7 @@ impl TrimGrid {
         settings: &GridSettings,
         ctl: RunControl<'_>,
     ) -> Result<Vec<Self>, GridError> {
-        settings.validate()?;
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(settings.threads)
-            .build()
-            .map_err(|e| GridError::Threads(e.to_string()))?;
-        if ctl.cancelled() {
-            return Err(GridError::Cancelled);
-        }
+        let pool = worker_pool(settings, &ctl)?;
         let nv = settings.n_airspeed();
         let spines: Vec<Spine> = pool.install(|| {
             vehicles
