@@ -452,10 +452,11 @@ pub fn solve_transition_starts<M: Dynamics + Clone + 'static>(
 /// beside each of `fine_starts` (in parallel), and the best of these is the result
 /// (should none be usable, the refinement is solved again with the starts' own Hessian
 /// when `fine_hessian` differs from it, and then, if still none is, the best start's
-/// own guess on the solve's mesh). When the solve's mesh is no finer than `coarse_nodes`, only `starts` are
-/// solved, on it. Every solve on the solve's mesh takes the Hessian `fine_hessian`
-/// (the default solve: [`FINE_HESSIAN`]). `fine_starts` are validated like `starts`. The outcomes are named
-/// with their mesh, the refinement's `refined at N nodes from ...`. The default solve
+/// own guess on the solve's mesh). When the solve's mesh is no finer than
+/// `coarse_nodes`, only `starts` are solved, on it. Every solve on the solve's mesh
+/// takes the Hessian `fine_hessian` (the default solve: [`FINE_HESSIAN`]) but those
+/// fallbacks. `fine_starts` are validated like `starts`. The outcomes are named with
+/// their mesh, the refinement's `refined at N nodes from ...`. The default solve
 /// is this one with [`START_FACTORS`], [`COARSE_NODES`] and the first start as the
 /// fine start and [`FINE_HESSIAN`] on the fine mesh ([`solve_transition_from`]);
 /// without a fine start, measured, it is not (the rules at [`START_FACTORS`]).
