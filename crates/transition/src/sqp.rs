@@ -354,6 +354,10 @@ impl std::str::FromStr for Convexify {
 /// the summed wall time of the paper set's five cases at 80 nodes (two cores, two
 /// alternated rounds) is at most 0.85 times today's. At 24 nodes the default solve has
 /// no fine mesh, so the global-quality count there cannot change.
+///
+/// Measured (session 22): **adopted**, (a), (b) and (c) met: every objective of both
+/// sets the same, 0.74 x the wall time (figures at
+/// [`crate::solve::FINE_HESSIAN`], with a fallback found needed afterwards).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum HessianKind {
@@ -368,8 +372,9 @@ pub enum HessianKind {
     /// A generalised Gauss-Newton Hessian: the element Hessians of the objective's
     /// shares alone (the element Lagrangians with every multiplier zero, so the
     /// constraints' curvature is dropped), made positive as `ExactElements`' are, at the
-    /// same refreshes, with the same BFGS updates between (not the default: the rule
-    /// and its measurement above).
+    /// same refreshes, with the same BFGS updates between. Not the SQP's default; the
+    /// default multi-start's solves on the fine mesh take it
+    /// ([`crate::solve::FINE_HESSIAN`]; the rules and measurements above).
     Objective,
 }
 
