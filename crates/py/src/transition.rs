@@ -41,7 +41,9 @@ pub(crate) fn parse_transition(
 /// `start_factors` (default `START_FACTORS`): the starts' final-time guesses,
 /// `t_f_guess_s` times each factor (`[1.0]`: one start). Several starts are solved on
 /// 24 intervals; with more `nodes`, the best of them is refined on the solve's mesh
-/// beside the first start (`COARSE_NODES`). Returns time histories (arrays, SI),
+/// beside the first start (`COARSE_NODES`), those two with the objective's element
+/// Hessians (a generalised Gauss-Newton Hessian; `FINE_HESSIAN` in the Rust docs).
+/// Returns time histories (arrays, SI),
 /// status, iterations, timings and "starts" (each solve's name, status, objective,
 /// t_f_s and iterations; the result is the best of the solves on the solve's mesh).
 /// `hessian`: how the SQP makes the Hessian's negative curvature positive, "mirror"
