@@ -550,11 +550,8 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
         .map(|((st, sq, p), r)| outcome(start_name(st.t_f_guess_s, sq, coarse_nodes), r, p))
         .collect();
     let interrupted = results.iter().any(|r| r.status == SqpStatus::Interrupted);
-    let better = |a: &crate::sqp::SqpResult, b: &crate::sqp::SqpResult| {
-        (a.status.success() && !b.status.success())
-            || (a.status.success() == b.status.success() && a.objective < b.objective)
-    };
-    // the first of the best (a usable status first, then the lowest objective)
+    // the first of the best (a usable status first, then the lowest objective; of
+    // unusable ones the least violated)
     let best_of = |rs: &[crate::sqp::SqpResult]| {
         (1..rs.len()).fold(0, |kb, k| if better(&rs[k], &rs[kb]) { k } else { kb })
     };
@@ -672,6 +669,22 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
         outcomes,
         Some(totals),
     ))
+}
+
+/// Whether solve `a` is better than `b`: a usable status before an unusable one; of two
+/// usable ones the lower objective; of two unusable ones the lower constraint violation,
+/// then the lower objective (a failed solve's lower objective is often bought by
+/// violating the constraints: measured, the validated set's flaps and slats flat
+/// outbound reported J 0.32406 at violation 3.2e-3 beside J 0.36743 at 1.3e-7).
+fn better(a: &crate::sqp::SqpResult, b: &crate::sqp::SqpResult) -> bool {
+    match (a.status.success(), b.status.success()) {
+        (true, false) => true,
+        (false, true) => false,
+        (true, true) => a.objective < b.objective,
+        (false, false) => {
+            a.violation < b.violation || (a.violation == b.violation && a.objective < b.objective)
+        }
+    }
 }
 
 /// Solves every problem from its own initial guess, the first on this thread (observed),
@@ -812,4 +825,42 @@ pub fn replay_end_difference(
         (last.h_m() - e.h_m()).abs(),
     ];
     Ok(d.iter().fold(0.0f64, |m, v| m.max(*v)))
+}
+
+#[cfg(test)]
+mod selection_tests {
+    use super::better;
+    use crate::sqp::{SqpResult, SqpStatus};
+
+    fn result(status: SqpStatus, objective: f64, violation: f64) -> SqpResult {
+        SqpResult {
+            status,
+            x: vec![],
+            objective,
+            violation,
+            kkt: 0.0,
+            lambda: vec![],
+            mu: vec![],
+            iterations: 1,
+            time_s: 0.0,
+            qp_time_s: 0.0,
+            eval_time_s: 0.0,
+            hessian_time_s: 0.0,
+        }
+    }
+
+    #[test]
+    fn usable_first_then_the_objective_and_of_failures_the_least_violated() {
+        let ok = |j| result(SqpStatus::Optimal, j, 1e-9);
+        let failed = |j, v| result(SqpStatus::IterationLimit, j, v);
+        assert!(better(&ok(5.0), &failed(1.0, 0.0)));
+        assert!(!better(&failed(1.0, 0.0), &ok(5.0)));
+        assert!(better(&ok(1.0), &ok(2.0)) && !better(&ok(2.0), &ok(1.0)));
+        // two failures: the feasible one, even at a higher objective
+        assert!(better(&failed(0.36743, 1.3e-7), &failed(0.32406, 3.2e-3)));
+        assert!(!better(&failed(0.32406, 3.2e-3), &failed(0.36743, 1.3e-7)));
+        assert!(better(&failed(1.0, 1e-3), &failed(2.0, 1e-3)));
+        let acceptable = result(SqpStatus::Acceptable, 3.0, 1e-7);
+        assert!(better(&acceptable, &failed(0.1, 0.0)));
+    }
 }
