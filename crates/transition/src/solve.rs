@@ -324,6 +324,9 @@ pub const COARSE_NODES: usize = 24;
 /// inbound flaps and slats fastest 29.1 -> 36.4 s: 90.4 -> 120.7 s in all (1.34 x), the
 /// flaps and slats cases slower (the flapped configurations' fine solves need the
 /// constraints' curvature). The flapped cases fail at their boundary trims either way.
+/// The same seven on the validated model set: 270.2 -> 370.7 s (1.37 x), the same
+/// optima but the inbound slats fastest's (lower, 2.30061 -> 2.29795, in 8.1 s against
+/// 36.7 s), the flaps and slats outbounds failing either way (docs/performance-history.md).
 pub const FINE_HESSIAN: HessianKind = HessianKind::Objective;
 
 /// Solves a transition, calling `observe` after every SQP iteration.
