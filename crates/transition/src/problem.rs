@@ -494,8 +494,16 @@ impl TransitionNlp {
         lambda: &[f64],
         mu: &[f64],
     ) -> nalgebra::DMatrix<f64> {
-        let l = self.element_lagrangian_generic::<Dual2>(z, e, sigma, lambda, mu);
-        let (_, h) = gradient_hessian(&l);
+        self.element_block(
+            e,
+            &self.element_lagrangian_generic::<Dual2>(z, e, sigma, lambda, mu),
+        )
+    }
+
+    /// The Hessian carried by `l` (seeded by [`TransitionNlp::seeded`] at node `e`) over
+    /// element `e`'s variables.
+    fn element_block(&self, e: usize, l: &Dual2) -> nalgebra::DMatrix<f64> {
+        let (_, h) = gradient_hessian(l);
         let ne = if e < self.n_nodes() { NB + 1 } else { NY + 1 };
         nalgebra::DMatrix::from_fn(ne, ne, |a, b| h[(a, b)])
     }
@@ -952,10 +960,7 @@ impl Nlp for TransitionNlp {
         // the objective's share alone in second-order duals: no shooting
         let n = self.n_nodes();
         let (y, r, tf) = self.seeded::<Dual2>(z, e, n);
-        let l = self.element_objective_generic(e, &y, &r, tf);
-        let (_, h) = gradient_hessian(&l);
-        let ne = if e < n { NB + 1 } else { NY + 1 };
-        Some(nalgebra::DMatrix::from_fn(ne, ne, |a, b| h[(a, b)]))
+        Some(self.element_block(e, &self.element_objective_generic(e, &y, &r, tf)))
     }
     fn element_objective_gradient(&self, z: &[f64], e: usize, g: &mut [f64]) {
         // element e's objective share: node e's trapezoid and rate terms, plus w1 t_f / (N+1)
