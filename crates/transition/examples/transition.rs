@@ -102,6 +102,39 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .map(|&f| at(f, convexify))
             .collect(),
     };
+    // X0=file: one solve from the scaled variables in `file` (whitespace-separated,
+    // e.g. another solver's optimum from `tailsit.TransitionNlp`), with the settings above
+    if let Ok(f) = std::env::var("X0") {
+        let z: Vec<f64> = std::fs::read_to_string(&f)?
+            .split_whitespace()
+            .map(|t| t.parse())
+            .collect::<Result<_, _>>()?;
+        let nlp = TransitionNlp::new(&v, s)?.with_initial_guess(z)?;
+        let r = Sqp::new(&nlp, sq).solve(&mut |i: &sqp::IterationInfo| {
+            if std::env::var("V").is_ok() {
+                println!(
+                    "{:3} f {:.6} viol {:.2e} kkt {:.2e} step {:.3} {} {}",
+                    i.iteration,
+                    i.objective,
+                    i.violation,
+                    i.kkt,
+                    i.step,
+                    if i.elastic { "elastic" } else { "" },
+                    i.most_violated
+                )
+            }
+        });
+        println!(
+            "from {f}: {:?} in {} iterations, J {:.5}, viol {:.1e}, kkt {:.1e}, t_f {:.3} s",
+            r.status,
+            r.iterations,
+            r.objective,
+            r.violation,
+            r.kkt,
+            nlp.t_f(&r.x)
+        );
+        return Ok(());
+    }
     let t0 = std::time::Instant::now();
     // COARSE=n: the starts on n intervals, the best refined (default: the solve's own
     // mesh, except STARTS=5: 24, as in the coarse-to-fine rules at
