@@ -165,6 +165,21 @@ fn monomial(x: &[f64], t: (usize, Option<usize>)) -> f64 {
 /// four directions 2.99 -> 2.80 us (-6.4 %), the four grids 418 -> 404 ms (-3.4 %),
 /// new below old in every round: met. The Hessian path (12 directions) unchanged
 /// (49..52 us either way). (c) `scripts/test-all.sh` passed.
+///
+/// Rule for the value kernel's weighted sums one output at a time (session 23, written
+/// before it was timed; seen before: the compiler vectorises today's one pass across
+/// the four outputs, transposing every chunk of weights with shuffles, and callgrind
+/// counts 7 595 -> 7 180 instructions per state-derivative value with each output's
+/// sum in a pass of its own (-5.5 %); the derivative kernel's sums per output, tried
+/// at the same time, gave no gain in instructions (19 181 -> 19 158 per
+/// four-direction evaluation) and are not part of it): each output's sum over the
+/// centres in its own pass over the basis, `acc[k][l]` taking the same terms in the
+/// same order, so the bits cannot change. Adopted if (a) the hash of the values,
+/// gradients and Hessians at the 20 000 test points is today's
+/// (`dispatched_kernels_give_the_baseline_bits`) and `examples/model_hash.rs` gives
+/// today's eight hashes, (b) criterion, alternated (old, new, old, new): the median of
+/// `metamodel_eval` over each build's runs at least 3 % lower, and that of
+/// `trim_grid_default_all_four` not higher, (c) the workspace's tests pass unchanged.
 const LANES: usize = 4;
 /// Networks of up to this many centres evaluate without allocating.
 const STACK_CENTRES: usize = 256;
