@@ -180,6 +180,14 @@ fn monomial(x: &[f64], t: (usize, Option<usize>)) -> f64 {
 /// today's eight hashes, (b) criterion, alternated (old, new, old, new): the median of
 /// `metamodel_eval` over each build's runs at least 3 % lower, and that of
 /// `trim_grid_default_all_four` not higher, (c) the workspace's tests pass unchanged.
+///
+/// Measured (session 23): **adopted**. (a) the same hashes. (b) the rule's four runs:
+/// `metamodel_eval` 342.7 / 391.6 / 450.4 / 365.2 ns (old, new, old, new: medians of the
+/// two 396.6 -> 378.4 ns, -4.6 %), `trim_grid_default_all_four` 420.1 / 303.7 / 422.0 /
+/// 302.1 ms; four more rounds run after the verdict, in a noisier phase, showed no
+/// difference (the grids 502.5 / 533.5 / 373.6 / 372.3 ms, one trim point 18.7 / 15.4
+/// / 15.4 / 15.4 us, old first): the gain is the instructions' 5.5 %, not the first
+/// rounds' 28 %, which the machine's phase made. (c) `scripts/test-all.sh` passed.
 const LANES: usize = 4;
 /// Networks of up to this many centres evaluate without allocating.
 const STACK_CENTRES: usize = 256;
@@ -581,19 +589,19 @@ impl<const D: usize, const K: usize> RbfNetwork<D, K> {
         y
     }
 
-    /// `sum_i w_ki v_i` for every output `k`, in one pass over `v` (a multiple of
-    /// [`LANES`] long), each in `LANES` partial sums (a fixed order, so the result does
+    /// `sum_i w_ki v_i` for every output `k`, each in its own pass over `v` (a multiple
+    /// of [`LANES`] long) in `LANES` partial sums (a fixed order, so the result does
     /// not depend on the machine).
     #[inline(always)]
     fn weighted_sums(&self, v: &[f64]) -> [f64; K] {
         let m = v.len();
         let w: [&[f64]; K] = std::array::from_fn(|k| &self.soa.w[k][..m]);
         let mut acc = [[0.0; LANES]; K];
-        for (i, cv) in v.chunks_exact(LANES).enumerate() {
-            for k in 0..K {
-                let cw = &w[k][i * LANES..(i + 1) * LANES];
+        // one pass per output (the rule at `LANES`): vectorised over the lanes
+        for (a, wk) in acc.iter_mut().zip(w) {
+            for (cv, cw) in v.chunks_exact(LANES).zip(wk.chunks_exact(LANES)) {
                 for l in 0..LANES {
-                    acc[k][l] += cw[l] * cv[l];
+                    a[l] += cw[l] * cv[l];
                 }
             }
         }
