@@ -188,6 +188,21 @@ fn monomial(x: &[f64], t: (usize, Option<usize>)) -> f64 {
 /// difference (the grids 502.5 / 533.5 / 373.6 / 372.3 ms, one trim point 18.7 / 15.4
 /// / 15.4 / 15.4 us, old first): the gain is the instructions' 5.5 %, not the first
 /// rounds' 28 %, which the machine's phase made. (c) `scripts/test-all.sh` passed.
+///
+/// Rule for the derivative kernel's chunked indexing (session 23, written before it was
+/// measured; seen before, callgrind on today's kernel: the terms `phi (x - c)_k` cost
+/// ~930 instructions per four-direction evaluation for 384 products, about two per
+/// product, so they are not vectorised: the centres are indexed lane by lane, each
+/// index checked): the basis, the centres and the weights taken as slices of
+/// `LANES`-wide chunks of one common length, so that every chunk is a fixed-size
+/// array, with the same arithmetic in the same order (the bits cannot change).
+/// Adopted if (a) the hash test `dispatched_kernels_give_the_baseline_bits` and
+/// `examples/model_hash.rs` give today's hashes, (b) callgrind counts at least 3 %
+/// fewer instructions per four-direction state derivative (`examples/eval_loop.rs`,
+/// the difference of 3 000 and 1 000 evaluations), and criterion, alternated (old,
+/// new, old, new), gives medians of `derivative_dual4_metamodel` and
+/// `trim_grid_default_all_four` (each build's runs) that are not higher, (c) the
+/// workspace's tests pass unchanged.
 const LANES: usize = 4;
 /// Networks of up to this many centres evaluate without allocating.
 const STACK_CENTRES: usize = 256;
