@@ -203,6 +203,13 @@ fn monomial(x: &[f64], t: (usize, Option<usize>)) -> f64 {
 /// new, old, new), gives medians of `derivative_dual4_metamodel` and
 /// `trim_grid_default_all_four` (each build's runs) that are not higher, (c) the
 /// workspace's tests pass unchanged.
+///
+/// Measured (session 23): **adopted**. (a) the same hashes. (b) instructions per
+/// four-direction state derivative 19 181 -> 18 423 (-3.95 %; second-order, twelve
+/// directions, 307 895 -> 304 520); criterion (old, new, old, new):
+/// `derivative_dual4_metamodel` 2.558 / 2.230 / 2.398 / 2.332 us (medians of the two
+/// 2.478 -> 2.281 us), `trim_grid_default_all_four` 339.2 / 347.8 / 323.9 / 296.9 ms
+/// (331.6 -> 322.4 ms). (c) `scripts/test-all.sh` passed.
 const LANES: usize = 4;
 /// Networks of up to this many centres evaluate without allocating.
 const STACK_CENTRES: usize = 256;
@@ -212,6 +219,12 @@ const STACK_CENTRES: usize = 256;
 #[inline(always)]
 fn lane_sums<const K: usize>(acc: [[f64; LANES]; K]) -> [f64; K] {
     acc.map(|a| (a[0] + a[1]) + (a[2] + a[3]))
+}
+
+/// The first `nc` chunks of `LANES` values of `v`.
+#[inline(always)]
+fn lane_chunks(v: &[f64], nc: usize) -> &[[f64; LANES]] {
+    &v.as_chunks::<LANES>().0[..nc]
 }
 
 #[derive(Debug, Clone)]
@@ -669,21 +682,25 @@ impl<const D: usize, const K: usize> RbfNetwork<D, K> {
         self.fill_basis(x, phi);
         let phi = &*phi;
         let m = phi.len();
-        let c: [&[f64]; D] = std::array::from_fn(|d| &self.soa.c[d][..m]);
-        let w: [&[f64]; K] = std::array::from_fn(|k| &self.soa.w[k][..m]);
+        // every operand as chunks of LANES of one length (the rule at `LANES`), so that
+        // each chunk is a fixed-size array and no lane is index-checked
+        let nc = m / LANES;
+        let pc = lane_chunks(phi, nc);
+        let c: [&[[f64; LANES]]; D] = std::array::from_fn(|d| lane_chunks(&self.soa.c[d], nc));
+        let w: [&[[f64; LANES]]; K] = std::array::from_fn(|k| lane_chunks(&self.soa.w[k], nc));
         let zero = [[0.0; LANES]; K];
         let (mut acc0, mut accg, mut acch) = (zero, [zero; D], [[zero; D]; D]);
-        for (i, p) in phi.chunks_exact(LANES).enumerate() {
-            let base = i * LANES;
+        for (i, p) in pc.iter().enumerate() {
             // phi (x - c)_k of the chunk's centres
             let mut t = [[0.0; LANES]; D];
             for k in 0..D {
+                let ck = &c[k][i];
                 for l in 0..LANES {
-                    t[k][l] = p[l] * (x[k] - c[k][base + l]);
+                    t[k][l] = p[l] * (x[k] - ck[l]);
                 }
             }
             for j in 0..K {
-                let wj = &w[j][base..base + LANES];
+                let wj = &w[j][i];
                 for l in 0..LANES {
                     acc0[j][l] += wj[l] * p[l];
                 }
@@ -696,12 +713,13 @@ impl<const D: usize, const K: usize> RbfNetwork<D, K> {
             if hessian {
                 for k in 0..D {
                     for q in k..D {
+                        let cq = &c[q][i];
                         let mut tt = [0.0; LANES];
                         for l in 0..LANES {
-                            tt[l] = t[k][l] * (x[q] - c[q][base + l]);
+                            tt[l] = t[k][l] * (x[q] - cq[l]);
                         }
                         for j in 0..K {
-                            let wj = &w[j][base..base + LANES];
+                            let wj = &w[j][i];
                             for l in 0..LANES {
                                 acch[k][q][j][l] += wj[l] * tt[l];
                             }
