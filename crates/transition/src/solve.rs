@@ -329,6 +329,26 @@ pub const COARSE_NODES: usize = 24;
 /// 36.7 s), the flaps and slats outbounds failing either way (docs/performance-history.md).
 pub const FINE_HESSIAN: HessianKind = HessianKind::Objective;
 
+/// The curvature added to the diagonal of the control rates' (scaled) Hessian at every
+/// refresh in the last fallback of `solve_transition_coarse_to_fine`
+/// (`SqpSettings::damping`, to come).
+///
+/// Rule for that fallback (session 23, written after exploring it on the validated
+/// model set's flaps+slats fastest outbound, the case that chose the value among 0.001,
+/// 0.01, 0.1 and 1 from the 5 s start, and checked once on the flat outbound at 0.01;
+/// there, from IPOPT's optima, the undamped SQP converges in 2 and the damped end point
+/// polishes in 40 iterations): where no solve on the fine mesh is usable after the
+/// fallbacks before it, the best start's own guess on the fine mesh is solved with the
+/// rates damped by this value (a proximal term on the steps, which moves the SQP's
+/// path but not the NLP's optima), and then undamped from that end point; the best of
+/// all the solves is the result. Adopted if (a) every case whose default solve is
+/// usable today is unchanged bit for bit (by construction: the fallback runs only where
+/// none is; checked on the paper set's five cases by their objectives and iteration
+/// counts), (b) the validated set's flaps+slats fastest and flat outbounds at 80 nodes
+/// end usable (`optimal` or `acceptable`) with objectives within 5 % of IPOPT's best
+/// from the five starts (2.48650 and 0.30382), (c) the workspace's tests pass.
+pub const RATE_DAMPING: f64 = 0.01;
+
 /// Solves a transition, calling `observe` after every SQP iteration.
 ///
 /// The transition NLPs have many local optima, so the reported optimum is the best
