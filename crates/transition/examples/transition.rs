@@ -195,6 +195,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         )?
     };
     println!("wall {:.2} s", t0.elapsed().as_secs_f64());
+    // XOUT=file: the result's scaled variables, whitespace-separated (for X0)
+    if let Ok(f) = std::env::var("XOUT") {
+        let txt: Vec<String> = r.x.iter().map(|v| format!("{v:e}")).collect();
+        std::fs::write(f, txt.join("\n"))?;
+    }
     for o in &r.starts {
         println!(
             "  start {}: {:?} J {:.6} ({} it)",

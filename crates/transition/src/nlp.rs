@@ -39,6 +39,11 @@ pub trait Nlp: Sync {
             (0..self.m_eq() + self.m_ineq()).collect(),
         )]
     }
+    /// Variables whose element-Hessian diagonal [`crate::SqpSettings::damping`] raises
+    /// (e.g. control rates with nearly no curvature of their own). Default: none.
+    fn damped_variables(&self) -> Vec<usize> {
+        Vec::new()
+    }
     /// Gradient of element `e`'s share of the objective, in the order of that element's
     /// variables. Default (one element): the whole gradient.
     fn element_objective_gradient(&self, x: &[f64], e: usize, grad: &mut [f64]) {

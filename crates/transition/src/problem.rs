@@ -917,6 +917,12 @@ impl Nlp for TransitionNlp {
         }
         debug_assert_eq!(idx, v.len());
     }
+    fn damped_variables(&self) -> Vec<usize> {
+        // the control rates r_k of every interval
+        (0..self.n_nodes())
+            .flat_map(|k| (0..NR).map(move |j| k * NB + NY + j))
+            .collect()
+    }
     fn elements(&self) -> Vec<(Vec<usize>, Vec<usize>)> {
         // element k < N: node k's variables (y_k, r_k) and t_f; its continuity rows and
         // path rows. Element N: (y_N, t_f) with the initial... final-trim and last path rows.

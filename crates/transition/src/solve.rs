@@ -330,8 +330,8 @@ pub const COARSE_NODES: usize = 24;
 pub const FINE_HESSIAN: HessianKind = HessianKind::Objective;
 
 /// The curvature added to the diagonal of the control rates' (scaled) Hessian at every
-/// refresh in the last fallback of `solve_transition_coarse_to_fine`
-/// (`SqpSettings::damping`, to come).
+/// refresh in the last fallback of [`solve_transition_coarse_to_fine`]
+/// ([`SqpSettings::damping`]).
 ///
 /// Rule for that fallback (session 23, written after exploring it on the validated
 /// model set's flaps+slats fastest outbound, the case that chose the value among 0.001,
@@ -347,6 +347,18 @@ pub const FINE_HESSIAN: HessianKind = HessianKind::Objective;
 /// counts), (b) the validated set's flaps+slats fastest and flat outbounds at 80 nodes
 /// end usable (`optimal` or `acceptable`) with objectives within 5 % of IPOPT's best
 /// from the five starts (2.48650 and 0.30382), (c) the workspace's tests pass.
+///
+/// Measured (session 23; the rule was committed while the first judging run, started
+/// after it was written, was under way): **adopted**. (a) the paper set's five cases at
+/// 80 nodes end as before (177, 312, 425, 509, 626 iterations; 1.39360, 2.43516,
+/// 45.06207, 30.40531, 10.64991). (b) The fastest outbound: every solve before the
+/// fallback fails as before, the damped solve ends `acceptable` at J 2.55013 and the
+/// undamped one from it `acceptable` at 2.52480 (violation 3.9e-7, KKT 1.4e-5; IPOPT's
+/// best 2.48650: +1.5 %); the flat outbound: the damped solve stops at a line-search
+/// failure (J 0.71836), the undamped one from it ends `optimal` at 0.30382, IPOPT's
+/// best (124 iterations). The fallback costs its two solves' time only where nothing
+/// else is usable (the fastest outbound 387 s of wall in all, the flat 160 s, with the
+/// fresh-clone CI running beside them). (c) `scripts/test-all.sh` passed.
 pub const RATE_DAMPING: f64 = 0.01;
 
 /// Solves a transition, calling `observe` after every SQP iteration.
@@ -475,7 +487,9 @@ pub fn solve_transition_starts<M: Dynamics + Clone + 'static>(
 /// beside each of `fine_starts` (in parallel), and the best of these is the result
 /// (should none be usable, the refinement is solved again with the starts' own Hessian
 /// when `fine_hessian` differs from it, and then, if still none is, the best start's
-/// own guess on the solve's mesh). When the solve's mesh is no finer than
+/// own guess on the solve's mesh, and if still none is, that guess with the control
+/// rates damped by [`RATE_DAMPING`] and then undamped from its end point). When the
+/// solve's mesh is no finer than
 /// `coarse_nodes`, only `starts` are solved, on it. Every solve on the solve's mesh
 /// takes the Hessian `fine_hessian` (the default solve: [`FINE_HESSIAN`]) but those
 /// fallbacks. `fine_starts` are validated like `starts`. The outcomes are named with
@@ -668,6 +682,29 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
         names.push(on_fine(&fine_settings, &coarse_sqp));
         fine_problems.push((fine_settings, coarse_sqp, p));
         fine_results.push(r);
+    }
+    if none_usable(&fine_results) {
+        // still none usable: that guess with the control rates damped (`RATE_DAMPING`,
+        // and its rule), then undamped from the damped solve's end point
+        let damped = SqpSettings {
+            damping: RATE_DAMPING,
+            ..coarse_sqp
+        };
+        let p = TransitionNlp::new(vehicle, fine_settings)?;
+        let r = Sqp::new(&p, damped).with_cancel(cancel).solve(observe);
+        let polish = (!stopped(std::slice::from_ref(&r)))
+            .then(|| p.clone().with_initial_guess(r.x.clone()).ok())
+            .flatten();
+        let name = on_fine(&fine_settings, &coarse_sqp);
+        names.push(format!("{name}, damped rates"));
+        fine_problems.push((fine_settings, damped, p));
+        fine_results.push(r);
+        if let Some(p) = polish {
+            let r = Sqp::new(&p, coarse_sqp).with_cancel(cancel).solve(observe);
+            names.push(format!("{name}, from the damped solve"));
+            fine_problems.push((fine_settings, coarse_sqp, p));
+            fine_results.push(r);
+        }
     }
     for ((_, _, p), (r, name)) in fine_problems.iter().zip(fine_results.iter().zip(names)) {
         outcomes.push(outcome(name, r, p));

@@ -94,6 +94,12 @@ pub struct SqpSettings {
     /// How the element Hessians' negative eigenvalues are made positive (default
     /// mirrored).
     pub convexify: Convexify,
+    /// Curvature added, at every element-Hessian refresh, to the diagonal of each
+    /// variable the NLP marks as damped ([`Nlp::damped_variables`]: the transition's
+    /// control rates); default 0 (none). A proximal term on those variables' steps: it
+    /// moves the SQP's path, not the NLP's optima (the default solve's last fallback,
+    /// `tailsit_transition::solve::RATE_DAMPING`).
+    pub damping: f64,
 }
 
 /// How an element Hessian's negative eigenvalues are made positive (every eigenvalue is
@@ -401,6 +407,7 @@ impl Default for SqpSettings {
             hessian_refresh: 3,
             trust_radius: 1.0,
             convexify: Convexify::Mirror,
+            damping: 0.0,
         }
     }
 }
@@ -559,6 +566,9 @@ pub struct Sqp<'a, P: Nlp + ?Sized> {
     nlp: &'a P,
     settings: SqpSettings,
     structure: Vec<(usize, usize)>,
+    // per block, the local positions of the NLP's damped variables (empty without
+    // `SqpSettings::damping`)
+    damped: Vec<Vec<usize>>,
     blocks: Vec<Vec<usize>>,
     // for each Jacobian entry: (element, local column) of the row's element
     entry_elem: Vec<(usize, usize)>,
@@ -692,10 +702,26 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
             None
         };
         let (lo, hi) = nlp.bounds();
+        // each block's local positions of the damped variables (none without damping)
+        let damped = if settings.damping > 0.0 {
+            let mut is_damped = vec![false; n];
+            for i in nlp.damped_variables() {
+                if i < n {
+                    is_damped[i] = true;
+                }
+            }
+            blocks
+                .iter()
+                .map(|b| (0..b.len()).filter(|&l| is_damped[b[l]]).collect())
+                .collect()
+        } else {
+            Vec::new()
+        };
         Sqp {
             nlp,
             settings,
             structure,
+            damped,
             blocks,
             entry_elem,
             hess_entries,
@@ -824,6 +850,7 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
                 if let Some(new) = shared_convexified(&exact, split) {
                     for (e, m) in new.into_iter().enumerate() {
                         self.b[e] = m;
+                        self.damp(e);
                     }
                 }
             }
@@ -851,12 +878,23 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
         for (e, m) in new.into_iter().enumerate() {
             if let Some(m) = m {
                 self.b[e] = m;
+                self.damp(e);
             }
         }
         let dt = t0.elapsed().as_secs_f64();
         self.eval_time += dt;
         self.hess_time += dt;
         true
+    }
+
+    /// Adds [`SqpSettings::damping`] to the diagonal of element `e`'s damped variables
+    /// (after a refresh of its matrix).
+    fn damp(&mut self, e: usize) {
+        if let Some(locals) = self.damped.get(e) {
+            for &l in locals {
+                self.b[e][(l, l)] += self.settings.damping;
+            }
+        }
     }
 
     /// Gradient of every element's Lagrangian share in its local variables (bounds are

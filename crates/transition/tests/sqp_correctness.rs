@@ -116,3 +116,50 @@ fn an_elastic_qp_with_a_huge_penalty_does_not_end_the_solve() {
         r.iterations
     );
 }
+
+/// The rates' damping (`SqpSettings::damping`, the default solve's last fallback) is a
+/// proximal term on the steps: it changes the SQP's path, not the optimum it converges
+/// to. On a small transition both solves end optimal at the same point; the damped
+/// variables are the control rates only.
+#[test]
+fn damping_the_rates_moves_the_path_but_not_the_optimum() {
+    use tailsit_aero::HldConfig;
+    use tailsit_dynamics::Vehicle;
+    use tailsit_transition::{TransitionNlp, TransitionSettings};
+    let v = Vehicle::reference(HldConfig::None).unwrap();
+    let nlp = TransitionNlp::new(
+        &v,
+        TransitionSettings {
+            nodes: 10,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    // the rates: the two last of each interval's eleven variables (y_k, r_k)
+    let damped = nlp.damped_variables();
+    assert_eq!(damped.len(), 2 * 10);
+    assert!(damped.iter().all(|&i| i % 11 >= 9 && i < 11 * 10));
+    let plain = Sqp::new(&nlp, SqpSettings::default()).solve(&mut |_| {});
+    let with = Sqp::new(
+        &nlp,
+        SqpSettings {
+            damping: 0.01,
+            ..Default::default()
+        },
+    )
+    .solve(&mut |_| {});
+    assert_eq!(plain.status, SqpStatus::Optimal, "{:?}", plain.status);
+    assert_eq!(with.status, SqpStatus::Optimal, "{:?}", with.status);
+    assert_ne!(plain.iterations, 0);
+    // a different path (the damped QPs take other steps) ...
+    assert!(plain.x != with.x || plain.iterations != with.iterations);
+    // ... to the same optimum
+    let rel = (plain.objective - with.objective).abs() / plain.objective.abs();
+    assert!(rel < 1e-6, "{} against {}", plain.objective, with.objective);
+    let dx = plain
+        .x
+        .iter()
+        .zip(&with.x)
+        .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+    assert!(dx < 1e-3, "largest difference of a scaled variable {dx}");
+}
