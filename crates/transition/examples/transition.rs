@@ -52,6 +52,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .ok()
             .and_then(|v| v.parse().ok())
             .unwrap_or(1.0),
+        // DAMP=d: the control rates damped by d in every solve (`SqpSettings::damping`)
+        damping: std::env::var("DAMP")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(0.0),
         ..Default::default()
     };
     // STARTS=1: one start (default: solve::START_FACTORS, each on the solve's mesh;
