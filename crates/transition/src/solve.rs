@@ -490,7 +490,8 @@ pub fn solve_transition_starts<M: Dynamics + Clone + 'static>(
 /// own guess on the solve's mesh, and if still none is, that guess with the control
 /// rates damped by [`RATE_DAMPING`] and then undamped from its end point). When the
 /// solve's mesh is no finer than
-/// `coarse_nodes`, only `starts` are solved, on it. Every solve on the solve's mesh
+/// `coarse_nodes`, only `starts` are solved, on it. Settings that
+/// [`SqpSettings::validate`] refuses are a [`TransitionError::Settings`]. Every solve on the solve's mesh
 /// takes the Hessian `fine_hessian` (the default solve: [`FINE_HESSIAN`]) but those
 /// fallbacks. `fine_starts` are validated like `starts`. The outcomes are named with
 /// their mesh, the refinement's `refined at N nodes from ...`. The default solve
@@ -508,6 +509,7 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
     observe: &mut dyn FnMut(&IterationInfo),
     cancel: Option<&AtomicBool>,
 ) -> Result<TransitionResult, TransitionError> {
+    sqp.validate().map_err(TransitionError::Settings)?;
     if starts.is_empty()
         || starts
             .iter()

@@ -412,6 +412,43 @@ impl Default for SqpSettings {
     }
 }
 
+impl SqpSettings {
+    /// Checks the settings: positive finite tolerances, at least one iteration, a
+    /// positive time limit (infinity allowed), a positive finite trust radius and a
+    /// finite, non-negative damping; the message names the field and its value.
+    pub fn validate(&self) -> Result<(), String> {
+        let positive = |name: &str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(format!(
+                    "SQP setting {name} = {v}: a positive number expected"
+                ))
+            }
+        };
+        positive("tol", self.tol)?;
+        positive("tol_constraint", self.tol_constraint)?;
+        positive("tol_acceptable", self.tol_acceptable)?;
+        positive("trust_radius", self.trust_radius)?;
+        if self.max_iter == 0 {
+            return Err("SQP setting max_iter = 0: at least one iteration expected".into());
+        }
+        if !(self.max_time_s > 0.0) {
+            return Err(format!(
+                "SQP setting max_time_s = {}: a positive number of seconds expected",
+                self.max_time_s
+            ));
+        }
+        if !(self.damping.is_finite() && self.damping >= 0.0) {
+            return Err(format!(
+                "SQP setting damping = {}: a finite number >= 0 expected",
+                self.damping
+            ));
+        }
+        Ok(())
+    }
+}
+
 /// Final status of a solve.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]

@@ -163,3 +163,44 @@ fn damping_the_rates_moves_the_path_but_not_the_optimum() {
         .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
     assert!(dx < 1e-3, "largest difference of a scaled variable {dx}");
 }
+
+/// Settings a solve cannot use are refused with the field named, before any work
+/// (here a NaN damping, which would otherwise be silently no damping, and a zero trust
+/// radius); the defaults pass.
+#[test]
+fn unusable_sqp_settings_are_refused_with_the_field_named() {
+    use tailsit_aero::HldConfig;
+    use tailsit_dynamics::Vehicle;
+    use tailsit_transition::problem::TransitionError;
+    use tailsit_transition::{solve_transition, TransitionSettings};
+    assert_eq!(SqpSettings::default().validate(), Ok(()));
+    let v = Vehicle::reference(HldConfig::None).unwrap();
+    for (bad, field) in [
+        (
+            SqpSettings {
+                damping: f64::NAN,
+                ..Default::default()
+            },
+            "damping",
+        ),
+        (
+            SqpSettings {
+                trust_radius: 0.0,
+                ..Default::default()
+            },
+            "trust_radius",
+        ),
+        (
+            SqpSettings {
+                max_iter: 0,
+                ..Default::default()
+            },
+            "max_iter",
+        ),
+    ] {
+        match solve_transition(&v, TransitionSettings::default(), bad, &mut |_| {}) {
+            Err(TransitionError::Settings(m)) => assert!(m.contains(field), "{m}"),
+            other => panic!("{field}: expected a settings error, got {other:?}"),
+        }
+    }
+}
