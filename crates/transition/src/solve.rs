@@ -694,7 +694,7 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
         };
         let p = TransitionNlp::new(vehicle, fine_settings)?;
         let r = Sqp::new(&p, damped).with_cancel(cancel).solve(observe);
-        let polish = (!stopped(std::slice::from_ref(&r)))
+        let polish = (r.status != SqpStatus::Interrupted)
             .then(|| p.clone().with_initial_guess(r.x.clone()).ok())
             .flatten();
         let name = on_fine(&fine_settings, &coarse_sqp);
