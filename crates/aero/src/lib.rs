@@ -36,6 +36,7 @@
 
 pub mod airfoil;
 pub mod bundle;
+pub mod dense_dual;
 mod error;
 pub mod metamodel;
 pub mod metamodel_cache;

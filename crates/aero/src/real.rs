@@ -131,16 +131,35 @@ pub fn taylor_seed(x0: f64) -> Dual2_64 {
     Dual2_64::new(x0, 1.0, 0.0)
 }
 
-/// The gradient of a first-order dual number as a vector.
-///
-/// (num-dual stores derivatives in its own nalgebra version; they are copied out
-/// through slices, so the workspace's nalgebra stays independent of it.)
-#[inline]
-pub fn gradient<const N: usize>(x: &DualSVec64<N>) -> nalgebra::SVector<f64, N> {
-    match &x.eps.0 {
-        Some(m) => nalgebra::SVector::from_column_slice(m.as_slice()),
-        None => nalgebra::SVector::zeros(),
+/// A first-order dual number over `N` directions whose gradient can be read.
+pub trait Gradient<const N: usize> {
+    /// The derivatives in the `N` directions.
+    fn gradient_vector(&self) -> nalgebra::SVector<f64, N>;
+}
+
+impl<const N: usize> Gradient<N> for DualSVec64<N> {
+    /// (num-dual stores derivatives in its own nalgebra version; they are copied out
+    /// through slices, so the workspace's nalgebra stays independent of it.)
+    #[inline]
+    fn gradient_vector(&self) -> nalgebra::SVector<f64, N> {
+        match &self.eps.0 {
+            Some(m) => nalgebra::SVector::from_column_slice(m.as_slice()),
+            None => nalgebra::SVector::zeros(),
+        }
     }
+}
+
+impl Gradient<4> for crate::dense_dual::DenseDual4<f64> {
+    #[inline]
+    fn gradient_vector(&self) -> nalgebra::SVector<f64, 4> {
+        nalgebra::SVector::from(self.gradient())
+    }
+}
+
+/// The gradient of a first-order dual number as a vector.
+#[inline]
+pub fn gradient<const N: usize, G: Gradient<N>>(x: &G) -> nalgebra::SVector<f64, N> {
+    x.gradient_vector()
 }
 
 /// The gradient and the Hessian of a second-order dual number.

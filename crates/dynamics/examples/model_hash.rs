@@ -16,6 +16,17 @@ fn uniform(s: &mut u64, lo: f64, hi: f64) -> f64 {
     lo + (hi - lo) * ((*s >> 11) as f64 / (1u64 << 53) as f64)
 }
 
+/// A four-direction dual number with real part `val` and derivatives `g`, built by
+/// arithmetic alone (the same bits as setting the parts), so that this example runs
+/// with any four-direction scalar.
+fn seeded4(val: f64, g: [f64; 4]) -> Dual4 {
+    let mut z = Dual4::from_re(val);
+    for (k, gk) in g.iter().enumerate() {
+        z += Dual4::from_re(0.0).derivative(k) * *gk;
+    }
+    z
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let n: usize = std::env::var("POINTS").map_or(Ok(2000), |v| v.parse())?;
     let mut all = std::collections::hash_map::DefaultHasher::new();
@@ -50,14 +61,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 let seed4: Vec<[f64; 4]> = (0..9)
                     .map(|_| std::array::from_fn(|_| uniform(&mut s, -1.0, 1.0)))
                     .collect();
-                let dual4 = |i: usize, val: f64| {
-                    let mut z = Dual4::from_re(val);
-                    z.eps = num_dual::Derivative::some(seed4[i].into());
-                    z
-                };
-                let x4: [Dual4; 7] = std::array::from_fn(|i| dual4(i, x[i]));
-                let c4: [Dual4; 2] = std::array::from_fn(|i| dual4(7 + i, c[i]));
-                format!("{:?}", v.derivative_dual4(&x4, &c4)).hash(&mut h);
+                let x4: [Dual4; 7] = std::array::from_fn(|i| seeded4(x[i], seed4[i]));
+                let c4: [Dual4; 2] = std::array::from_fn(|i| seeded4(c[i], seed4[7 + i]));
+                // the four-direction duals as numbers (real part and gradient), not
+                // as their type prints itself
+                let (f4, d4) = v.derivative_dual4(&x4, &c4);
+                let parts = |z: &Dual4| (z.re, tailsit_aero::real::gradient(z));
+                format!("{:?}{:?}", f4.map(|z| parts(&z)), d4.map(parts)).hash(&mut h);
                 format!("{:?}", v.jacobians(&State(x.into()), &Control(c.into()))).hash(&mut h);
                 let x2: [Dual2; 7] = std::array::from_fn(|i| Dual2::from_re(x[i]).derivative(i));
                 let c2: [Dual2; 2] =

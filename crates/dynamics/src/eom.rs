@@ -73,7 +73,7 @@ impl Vehicle {
         let d6 = self.forces_generic(&x6, &u6);
         let mut gz = nalgebra::SMatrix::<f64, { crate::model::NDIR }, 6>::zeros();
         for (j, v) in z.iter().enumerate() {
-            gz.set_column(j, &gradient(v));
+            gz.set_column(j, &gradient(*v));
         }
         (d6, Lift1 { gz })
     }

@@ -1,0 +1,307 @@
+//! A first-order dual number over four directions whose derivative part is always
+//! stored ([`DenseDual4`]): the trim's scalar.
+//!
+//! num-dual's [`num_dual::DualSVec64`] keeps its derivative part as an `Option` (absent
+//! for a constant), so every operation first matches on the two operands' parts and
+//! moves a 40-byte option around. Here the part is a plain `[T; 4]` (zero for a
+//! constant) and every operation is straight-line code the compiler vectorises. The
+//! arithmetic is num-dual's, term for term and in the same order (the product rule
+//! `a' b + b' a`, the quotient rule `(a' b - b' a) / b^2` through the reciprocal, the
+//! chain rule `f'(a) a'`, and every elementary function from num-dual's own
+//! `impl_first_derivatives!`), so real parts are bit for bit num-dual's and derivative
+//! parts differ at most where num-dual skips an absent part: in the sign of a zero
+//! (`0 - 0` is `+0`, num-dual's negated absent part `-0`), or where a constant is
+//! multiplied by a non-finite number.
+//!
+//! Adoption rule (written before the measurements that judge it, session 24):
+//! [`DenseDual4`] becomes the model's four-direction scalar (`tailsit_dynamics::Dual4`)
+//! if (1) at the states of `examples/model_hash.rs` (both model sets, the four
+//! configurations) every real part of the four-direction evaluation (state derivative
+//! and diagnostics) equals num-dual's bit for bit and every derivative part equals it
+//! up to the sign of a zero; (2) the instructions per four-direction state derivative
+//! (`valgrind --tool=callgrind`, `examples/eval_loop.rs`, the difference of two `N`)
+//! fall by at least 5 %; and (3) criterion's `trim_grid_default_all_four`, run old, new,
+//! old, new, is lower for the new build in both pairs. Otherwise num-dual's type stays.
+//!
+//! Measured (session 24): **not adopted**, by (2). (1) held: the 16 000 lines of
+//! `examples/dual4_dump.rs` identical, signs of zeros included. (2) failed: 18 423 ->
+//! 19 669 instructions per four-direction state derivative (+6.8 %), of which 3 383 are
+//! the `memset` that builds the force build-up's per-propeller arrays (16 entries each,
+//! a dual of 40 bytes always written where num-dual writes only an empty option's tag;
+//! valgrind counts `rep stosb` byte by byte); the rest fell 18 190 -> 16 286 (-10.5 %).
+//! (3) was not judged (one noisy round, old / new / old / new: 2.94 / 2.40 / 2.49 /
+//! 2.50 us per four-direction evaluation).
+//!
+//! Rule for a second variant (written before it was measured, session 24):
+//! [`DenseDual4`] as the four-direction scalar together with the force build-up
+//! generic over its per-propeller arrays' capacity, compiled for 4 and for
+//! `MAX_PROPELLERS` (16), a vehicle of up to 4 propellers (the reference has 2) taking
+//! the small copy (the session-19 variant of `tailsit_dynamics::forces`, not adopted
+//! alone: four directions -9.2 %, the value -2.4 % against the 4 % its rule asked of
+//! both). Adopted if (1) the lines of `examples/dual4_dump.rs` are identical to
+//! today's build's and `examples/model_hash.rs` prints today's `all 38bfe0b9f98fd3c5`;
+//! (2) the instructions per four-direction state derivative (callgrind,
+//! `examples/eval_loop.rs`, the difference of two `N`) fall by at least 5 % and those
+//! per value do not rise; (3) criterion's `trim_grid_default_all_four`, run old, new,
+//! old, new, is lower for the new build in both pairs; (4) the workspace's tests pass
+//! unchanged.
+use num_dual::{DualNum, DualNumFloat, DualStruct};
+use num_traits::{FloatConst, FromPrimitive, Inv, Num, One, Signed, Zero};
+use std::fmt;
+use std::iter::{Product, Sum};
+use std::ops::{
+    Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Rem, RemAssign, Sub, SubAssign,
+};
+
+/// The derivative part of a [`DenseDual4`]: four directions, always stored.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Eps4<T>(pub [T; 4]);
+
+impl<T: DualNum> Eps4<T> {
+    #[inline(always)]
+    fn zero() -> Self {
+        Eps4(std::array::from_fn(|_| T::zero()))
+    }
+}
+
+impl<T: DualNum> Add<&Eps4<T>> for Eps4<T> {
+    type Output = Self;
+    #[inline(always)]
+    fn add(self, o: &Self) -> Self {
+        Eps4(std::array::from_fn(|i| self.0[i].clone() + &o.0[i]))
+    }
+}
+impl<T: DualNum> Sub<&Eps4<T>> for Eps4<T> {
+    type Output = Self;
+    #[inline(always)]
+    fn sub(self, o: &Self) -> Self {
+        Eps4(std::array::from_fn(|i| self.0[i].clone() - &o.0[i]))
+    }
+}
+impl<T: DualNum> Add for Eps4<T> {
+    type Output = Self;
+    #[inline(always)]
+    fn add(self, o: Self) -> Self {
+        self + &o
+    }
+}
+impl<T: DualNum> Sub for Eps4<T> {
+    type Output = Self;
+    #[inline(always)]
+    fn sub(self, o: Self) -> Self {
+        self - &o
+    }
+}
+impl<T: DualNum> Neg for Eps4<T> {
+    type Output = Self;
+    #[inline(always)]
+    fn neg(self) -> Self {
+        Eps4(self.0.map(|v| -v))
+    }
+}
+impl<T: DualNum> AddAssign for Eps4<T> {
+    #[inline(always)]
+    fn add_assign(&mut self, o: Self) {
+        for (a, b) in self.0.iter_mut().zip(o.0) {
+            *a += b;
+        }
+    }
+}
+impl<T: DualNum> SubAssign for Eps4<T> {
+    #[inline(always)]
+    fn sub_assign(&mut self, o: Self) {
+        for (a, b) in self.0.iter_mut().zip(o.0) {
+            *a -= b;
+        }
+    }
+}
+impl<T: DualNum> MulAssign<T> for Eps4<T> {
+    #[inline(always)]
+    fn mul_assign(&mut self, f: T) {
+        for a in self.0.iter_mut() {
+            *a *= f.clone();
+        }
+    }
+}
+impl<T: DualNum> DivAssign<T> for Eps4<T> {
+    #[inline(always)]
+    fn div_assign(&mut self, f: T) {
+        for a in self.0.iter_mut() {
+            *a /= f.clone();
+        }
+    }
+}
+impl<T: DualNum> Mul<T> for Eps4<T> {
+    type Output = Self;
+    #[inline(always)]
+    fn mul(self, f: T) -> Self {
+        Eps4(self.0.map(|v| v * f.clone()))
+    }
+}
+impl<T: DualNum> Mul<&T> for Eps4<T> {
+    type Output = Self;
+    #[inline(always)]
+    fn mul(self, f: &T) -> Self {
+        self * f.clone()
+    }
+}
+
+/// A first-order dual number over four directions with its derivative part always
+/// stored (see the module docs): `re + eps . e`.
+#[derive(Clone, Copy, Debug)]
+pub struct DenseDual4<T> {
+    /// The real part.
+    pub re: T,
+    /// The derivatives in the four directions.
+    pub eps: Eps4<T>,
+}
+
+impl<T: DualNum> DenseDual4<T> {
+    /// A dual number from its parts.
+    #[inline(always)]
+    pub fn new(re: T, eps: Eps4<T>) -> Self {
+        Self { re, eps }
+    }
+    /// A constant (zero derivatives).
+    #[inline(always)]
+    pub fn from_re(re: T) -> Self {
+        Self::new(re, Eps4::zero())
+    }
+    /// The same number seeded as variable `index` (derivative one in direction
+    /// `index`, zero in the others), as num-dual's `derivative`.
+    #[inline]
+    pub fn derivative(mut self, index: usize) -> Self {
+        self.eps = Eps4::zero();
+        self.eps.0[index] = T::one();
+        self
+    }
+    #[inline(always)]
+    fn chain_rule(&self, f0: T, f1: T) -> Self {
+        Self::new(f0, self.eps.clone() * f1)
+    }
+}
+
+impl DenseDual4<f64> {
+    /// A number with the given real part and derivatives.
+    #[inline(always)]
+    pub fn with_gradient(re: f64, eps: [f64; 4]) -> Self {
+        Self::new(re, Eps4(eps))
+    }
+    /// The derivatives in the four directions.
+    #[inline(always)]
+    pub fn gradient(&self) -> [f64; 4] {
+        self.eps.0
+    }
+}
+
+/* product rule, as num-dual's */
+impl<T: DualNum> Mul<&DenseDual4<T>> for &DenseDual4<T> {
+    type Output = DenseDual4<T>;
+    #[inline(always)]
+    fn mul(self, other: &DenseDual4<T>) -> DenseDual4<T> {
+        DenseDual4::new(
+            self.re.clone() * other.re.clone(),
+            self.eps.clone() * other.re.clone() + other.eps.clone() * self.re.clone(),
+        )
+    }
+}
+
+/* quotient rule, as num-dual's (through the reciprocal) */
+impl<T: DualNum> Div<&DenseDual4<T>> for &DenseDual4<T> {
+    type Output = DenseDual4<T>;
+    #[inline(always)]
+    fn div(self, other: &DenseDual4<T>) -> DenseDual4<T> {
+        let inv = other.re.recip();
+        DenseDual4::new(
+            self.re.clone() * inv.clone(),
+            (self.eps.clone() * other.re.clone() - other.eps.clone() * self.re.clone())
+                * inv.clone()
+                * inv,
+        )
+    }
+}
+
+impl<T: DualNum> fmt::Display for DenseDual4<T> {
+    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        write!(f, "{} + [", self.re)?;
+        for (i, v) in self.eps.0.iter().enumerate() {
+            if i > 0 {
+                write!(f, ", ")?;
+            }
+            write!(f, "{v}")?;
+        }
+        write!(f, "]ε")
+    }
+}
+
+// every operation and elementary function from num-dual's own macros (the code that
+// defines its `DualVec`), so the arithmetic is the same term for term
+mod derive {
+    use super::*;
+    use num_dual::{
+        chain_rule, first, forward_binop, impl_add_sub_rem, impl_assign_ops, impl_comparisons,
+        impl_derivatives, impl_dual, impl_dual_struct, impl_first_derivatives, impl_float_const,
+        impl_from_f, impl_from_primitive, impl_inv, impl_iterator, impl_neg, impl_num,
+        impl_scalar_op, impl_signed, impl_zero_one, second, third, zeroth,
+    };
+
+    impl_first_derivatives!(DenseDual4, [eps]);
+    impl_dual!(DenseDual4, [eps]);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::real::{gradient, Real};
+    use num_dual::DualSVec64;
+
+    /// An expression using every kind of operation the model uses.
+    fn expr<T: Real>(x: [T; 4]) -> T {
+        let (s, c) = (x[0] * 0.7).sin_cos();
+        let r = x[1].hypot_r(x[2]);
+        let a = x[2].atan2_r(x[0] - 0.1);
+        let q = (x[3] * x[3] + 1.0).sqrt().recip();
+        let p = (x[1] * 0.3).exp() * x[3].powi(3) - x[0].powf(1.5);
+        let mut acc = T::cst(0.25);
+        acc += s * r - c / (x[3] + 2.0);
+        acc -= a.tanh() * q;
+        acc * p + (x[2] - x[1]).abs() + x[0].max_r(x[1]).div_r(x[3] + 3.0)
+    }
+
+    #[test]
+    fn the_dense_dual_has_num_duals_bits_and_exact_derivatives() {
+        let mut s = 7u64;
+        let mut uni = |lo: f64, hi: f64| {
+            s = s
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            lo + (hi - lo) * ((s >> 11) as f64 / (1u64 << 53) as f64)
+        };
+        for _ in 0..500 {
+            let x: [f64; 4] = [uni(0.2, 2.0), uni(-2.0, 2.0), uni(-2.0, 2.0), uni(0.1, 3.0)];
+            let g: [[f64; 4]; 4] = std::array::from_fn(|_| std::array::from_fn(|_| uni(-1.0, 1.0)));
+            let dense = expr(std::array::from_fn(|i| {
+                DenseDual4::with_gradient(x[i], g[i])
+            }));
+            let nd = expr(std::array::from_fn(|i| {
+                let mut z = DualSVec64::<4>::from_re(x[i]);
+                z.eps = num_dual::Derivative::some(g[i].into());
+                z
+            }));
+            assert_eq!(dense.re.to_bits(), nd.re.to_bits());
+            let (gd, gn) = (gradient(&dense), gradient(&nd));
+            for k in 0..4 {
+                assert_eq!(gd[k].to_bits(), gn[k].to_bits(), "direction {k} at {x:?}");
+                // against central differences along the seeded direction
+                let h = 1e-6;
+                let at = |t: f64| expr(std::array::from_fn(|i| x[i] + t * g[i][k]));
+                let fd = (at(h) - at(-h)) / (2.0 * h);
+                assert!(
+                    (fd - gd[k]).abs() <= 1e-6 * (1.0 + gd[k].abs()),
+                    "{fd} {}",
+                    gd[k]
+                );
+            }
+        }
+    }
+}
