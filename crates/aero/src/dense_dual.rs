@@ -1,5 +1,5 @@
 //! A first-order dual number over four directions whose derivative part is always
-//! stored ([`DenseDual4`]): the trim's scalar.
+//! stored ([`DenseDual4`]): the trim's scalar (`tailsit_dynamics::Dual4`).
 //!
 //! num-dual's [`num_dual::DualSVec64`] keeps its derivative part as an `Option` (absent
 //! for a constant), so every operation first matches on the two operands' parts and
@@ -45,6 +45,14 @@
 //! per value do not rise; (3) criterion's `trim_grid_default_all_four`, run old, new,
 //! old, new, is lower for the new build in both pairs; (4) the workspace's tests pass
 //! unchanged.
+//!
+//! Measured (session 24): **adopted**. (1) the 16 000 dump lines identical and the
+//! model hash `all 38bfe0b9f98fd3c5`; (2) instructions per four-direction state
+//! derivative 18 423 -> 16 778 (-8.9 %), per value 7 180 -> 6 958 (-3.1 %); (3) the four
+//! trim grids 358.5 / 298.7 / 303.4 / 270.2 ms (old, new, old, new); (4) the
+//! workspace's tests and the Python suite pass (`scripts/test-all.sh`). Beside them,
+//! two alternated rounds: one four-direction state derivative 2.92 / 2.26 / 3.55 /
+//! 2.33 us, one trim point from the default guess 13.0 / 12.2 / 19.4 / 13.2 us.
 use num_dual::{DualNum, DualNumFloat, DualStruct};
 use num_traits::{FloatConst, FromPrimitive, Inv, Num, One, Signed, Zero};
 use std::fmt;

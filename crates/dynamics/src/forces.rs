@@ -57,8 +57,17 @@
 //! four alternated rounds: four directions 2.89 -> 2.63 us (-9.2 %), but the value
 //! 927 -> 905 ns (-2.4 %, the rule asks 4 % of both): an array of `f64` is cheap to
 //! build whatever its length, so the gain is the dual numbers'.
+//!
+//! Adopted (session 24) together with the four-direction dual whose derivative part
+//! is always stored, by the rule at `tailsit_aero::dense_dual` (a dense dual makes the
+//! zeroing of a 16-entry array cost what an optional part did not): the build-up is
+//! compiled for capacity 4 (`SMALL_CAPACITY`) and for [`MAX_PROPELLERS`].
 use crate::model::Diagnostics;
 use crate::spec::MAX_PROPELLERS;
+
+/// The capacity of the build-up's small copy (see the rule at
+/// `tailsit_aero::dense_dual`): vehicles of up to this many propellers.
+const SMALL_CAPACITY: usize = 4;
 use crate::state::{Control, State};
 use crate::vehicle::Vehicle;
 use std::f64::consts::PI;
@@ -111,6 +120,16 @@ impl Vehicle {
     /// [`Vehicle::forces`] in any scalar of the model: states `(U, W, theta, Q, X, H,
     /// omega)` and controls `(delta_e, throttle)` as in [`State`] and [`Control`].
     pub fn forces_generic<T: Real>(&self, x: &[T; 7], ctl: &[T; 2]) -> Diagnostics<T> {
+        if self.spec.propulsion.mounts.len() <= SMALL_CAPACITY {
+            self.forces_sized::<T, SMALL_CAPACITY>(x, ctl)
+        } else {
+            self.forces_sized::<T, MAX_PROPELLERS>(x, ctl)
+        }
+    }
+
+    /// [`Vehicle::forces_generic`] with per-propeller working arrays of capacity `C`
+    /// (at least the vehicle's propellers).
+    fn forces_sized<T: Real, const C: usize>(&self, x: &[T; 7], ctl: &[T; 2]) -> Diagnostics<T> {
         let s = &self.spec;
         let rho = s.environment.rho_kg_m3;
         let (u, w, q) = (x[0], x[1], x[3]);
@@ -134,7 +153,7 @@ impl Vehicle {
             inplane_force_n: zero,
             induced_velocity_m_s: zero,
         };
-        let mut props = [none; MAX_PROPELLERS];
+        let mut props = [none; C];
         let mut prop_q_sum = zero;
         // Rule for an elevator model range (issue 14, session 21), written before it was
         // run: a state whose elevator exceeds 90 deg would be outside the model's range
@@ -164,7 +183,7 @@ impl Vehicle {
         // beyond 90 deg, as the rule allows), but the validated clean grid loses two
         // feasible points and one envelope edge, and points of three validated grids
         // move to other roots (up to 5.8 scaled units) where a march's path changed.
-        for (i, mt) in s.propulsion.mounts.iter().enumerate().take(MAX_PROPELLERS) {
+        for (i, mt) in s.propulsion.mounts.iter().enumerate().take(C) {
             let up = u + q * mt.z_m;
             let wp = w - q * mt.x_m;
             let (o, ok) = if i > 0
@@ -397,29 +416,29 @@ impl Vehicle {
     /// and the second-order ones (306 984 -> 297 194): the value's savings are a few
     /// long-latency instructions (square roots, divisions, a `sin`) and a `memset`,
     /// which an instruction count barely sees. (c) and (d) were not run.
-    fn lifting_surface<T: Real>(
+    fn lifting_surface<T: Real, const C: usize>(
         &self,
         curves: &WingCurves,
         g: &SurfaceGeometry<T>,
         (u, w, q): (T, T, T),
-        props: &[PropellerOutput<T>; MAX_PROPELLERS],
+        props: &[PropellerOutput<T>; C],
         (fx, fz, m): Totals<'_, T>,
     ) -> SurfaceLoads<T> {
         let s = &self.spec;
         let rho = s.environment.rho_kg_m3;
         let radius = self.propeller.radius_m();
-        let n_p = s.propulsion.mounts.len().min(MAX_PROPELLERS);
+        let n_p = s.propulsion.mounts.len().min(C);
         let zero = T::cst(0.0);
         let (ul, wl) = (u + q * g.z_m, w - q * g.x_m);
         let mounts = &s.propulsion.mounts;
         // mounts at one position (x, z) (the reference's pair, side by side) put the same
         // slipstream on the surface: it is computed once, and their immersed portions,
         // which see the same flow, are one portion of their summed area
-        let mut first = [0usize; MAX_PROPELLERS];
-        let mut widths = [zero; MAX_PROPELLERS];
-        let mut induced = [zero; MAX_PROPELLERS];
+        let mut first = [0usize; C];
+        let mut widths = [zero; C];
+        let mut induced = [zero; C];
         let skewed = s.propulsion.slipstream == SlipstreamPath::Skewed;
-        for (i, mt) in mounts.iter().enumerate().take(MAX_PROPELLERS) {
+        for (i, mt) in mounts.iter().enumerate().take(C) {
             first[i] = (0..i)
                 .find(|&j| mounts[j].x_m == mt.x_m && mounts[j].z_m == mt.z_m)
                 .unwrap_or(i);
@@ -443,7 +462,7 @@ impl Vehicle {
             induced[i] = st.induced_m_s;
         }
         immersed_widths(mounts, g.span_m, &mut widths);
-        let mut areas = [zero; MAX_PROPELLERS];
+        let mut areas = [zero; C];
         for i in 0..n_p {
             let area = widths[i] * g.chord_m;
             if area.val() > 0.0 {
@@ -585,15 +604,15 @@ struct Portion<T> {
 
 /// Immersed widths: each slipstream interval `[y - d/2, y + d/2]` clipped to the
 /// span; where two intervals overlap, the overlap is shared equally.
-fn immersed_widths<T: Real>(
+fn immersed_widths<T: Real, const C: usize>(
     mounts: &[crate::spec::PropellerMount],
     span: f64,
-    widths: &mut [T; MAX_PROPELLERS],
+    widths: &mut [T; C],
 ) {
-    let n = mounts.len().min(MAX_PROPELLERS);
+    let n = mounts.len().min(C);
     let half = T::cst(0.5 * span);
     let zero = T::cst(0.0);
-    let mut iv = [(zero, zero); MAX_PROPELLERS];
+    let mut iv = [(zero, zero); C];
     for i in 0..n {
         let (lo, hi) = (
             -(widths[i] * 0.5) + mounts[i].y_m,

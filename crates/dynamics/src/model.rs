@@ -152,8 +152,10 @@ pub type Dual1 = DualSVec64<NDIR>;
 pub type Dual2 = Dual2SVec64<NDIR>;
 
 /// A first-order dual number over four directions: the trim's unknowns (or any
-/// four-parameter sensitivity), three times cheaper than [`Dual1`].
-pub type Dual4 = DualSVec64<4>;
+/// four-parameter sensitivity), three times cheaper than [`Dual1`]. Its derivative
+/// part is always stored ([`tailsit_aero::dense_dual::DenseDual4`]: num-dual's
+/// arithmetic without its optional parts).
+pub type Dual4 = tailsit_aero::dense_dual::DenseDual4<f64>;
 
 /// The scalars [`Dynamics`] evaluates in: `f64` (values) and the dual numbers
 /// [`Dual1`], [`Dual4`], [`Dual2`], so that a consumer can write one generic function
