@@ -51,8 +51,10 @@
 //! derivative 18 423 -> 16 778 (-8.9 %), per value 7 180 -> 6 958 (-3.1 %); (3) the four
 //! trim grids 358.5 / 298.7 / 303.4 / 270.2 ms (old, new, old, new); (4) the
 //! workspace's tests and the Python suite pass (`scripts/test-all.sh`). Beside them,
-//! two alternated rounds: one four-direction state derivative 2.92 / 2.26 / 3.55 /
-//! 2.33 us, one trim point from the default guess 13.0 / 12.2 / 19.4 / 13.2 us.
+//! alternated: one four-direction state derivative (`derivative_dual4_metamodel`, which
+//! until then measured num-dual's type, now the model's `Dual4`; eight rounds) old
+//! 2.25 / 2.22 / 2.24 / 2.29 us, new 2.07 / 3.77 / 1.99 / 2.01 us; one trim point from
+//! the default guess 13.0 / 12.2 / 19.4 / 13.2 us (old, new, old, new).
 use num_dual::{DualNum, DualNumFloat, DualStruct};
 use num_traits::{FloatConst, FromPrimitive, Inv, Num, One, Signed, Zero};
 use std::fmt;

@@ -50,18 +50,18 @@ fn benches(c: &mut Criterion) {
         });
     }
     {
-        use tailsit_aero::real::DualSVec64;
-        let x4: [DualSVec64<4>; 7] = std::array::from_fn(|i| {
-            let d = DualSVec64::<4>::from_re(x.0[i]);
+        // the trim's scalar, seeded as the trim seeds it (four of the states)
+        let x4: [Dual4; 7] = std::array::from_fn(|i| {
+            let d = Dual4::from_re(x.0[i]);
             if i < 4 {
                 d.derivative(i)
             } else {
                 d
             }
         });
-        let u4: [DualSVec64<4>; 2] = std::array::from_fn(|i| DualSVec64::<4>::from_re(u.0[i]));
+        let u4: [Dual4; 2] = std::array::from_fn(|i| Dual4::from_re(u.0[i]));
         c.bench_function("derivative_dual4_metamodel", |b| {
-            b.iter(|| black_box(meta.derivative_generic(black_box(&x4), black_box(&u4))))
+            b.iter(|| black_box(meta.derivative_dual4(black_box(&x4), black_box(&u4))))
         });
     }
     let xs: [Dual2; 7] = std::array::from_fn(|i| Dual2::from_re(x.0[i]).derivative(i));
