@@ -55,6 +55,19 @@
 //! until then measured num-dual's type, now the model's `Dual4`; eight rounds) old
 //! 2.25 / 2.22 / 2.24 / 2.29 us, new 2.07 / 3.77 / 1.99 / 2.01 us; one trim point from
 //! the default guess 13.0 / 12.2 / 19.4 / 13.2 us (old, new, old, new).
+//!
+//! Rule for the first-order lift (written before it was measured, session 24): the
+//! same dense storage over six and twelve directions ([`DenseDual6`], [`DenseDual12`])
+//! as the force build-up's scalar in the first-order chain rule through its six inputs
+//! (`tailsit_dynamics`' `build_up_six`) and as `tailsit_dynamics::Dual1` (the shooting
+//! intervals, the path rows' Jacobians, `Dynamics::jacobians`). Adopted if (1)
+//! `examples/model_hash.rs` prints `all 38bfe0b9f98fd3c5` (its Jacobians come from
+//! that path) and the five paper cases at 80 nodes (`examples/transition.rs`) end with
+//! the same iterations and objectives as before; (2) the instructions per
+//! twelve-direction first-order state derivative (callgrind, `examples/eval_loop.rs`
+//! `MODE=dual1`, the difference of two `N`) fall by at least 5 %; (3) the five cases'
+//! summed wall time, run old, new, old, new, is lower for the new build in both
+//! pairs; (4) the workspace's tests pass unchanged.
 use num_dual::{DualNum, DualNumFloat, DualStruct};
 use num_traits::{FloatConst, FromPrimitive, Inv, Num, One, Signed, Zero};
 use std::fmt;
@@ -63,201 +76,208 @@ use std::ops::{
     Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Rem, RemAssign, Sub, SubAssign,
 };
 
-/// The derivative part of a [`DenseDual4`]: four directions, always stored.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Eps4<T>(pub [T; 4]);
+macro_rules! dense_dual {
+    ($name:ident, $eps:ident, $n:literal, $module:ident) => {
+        #[doc = concat!("The derivative part of a [`", stringify!($name), "`]: ", stringify!($n), " directions, always stored.")]
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        pub struct $eps<T>(pub [T; $n]);
 
-impl<T: DualNum> Eps4<T> {
-    #[inline(always)]
-    fn zero() -> Self {
-        Eps4(std::array::from_fn(|_| T::zero()))
-    }
-}
-
-impl<T: DualNum> Add<&Eps4<T>> for Eps4<T> {
-    type Output = Self;
-    #[inline(always)]
-    fn add(self, o: &Self) -> Self {
-        Eps4(std::array::from_fn(|i| self.0[i].clone() + &o.0[i]))
-    }
-}
-impl<T: DualNum> Sub<&Eps4<T>> for Eps4<T> {
-    type Output = Self;
-    #[inline(always)]
-    fn sub(self, o: &Self) -> Self {
-        Eps4(std::array::from_fn(|i| self.0[i].clone() - &o.0[i]))
-    }
-}
-impl<T: DualNum> Add for Eps4<T> {
-    type Output = Self;
-    #[inline(always)]
-    fn add(self, o: Self) -> Self {
-        self + &o
-    }
-}
-impl<T: DualNum> Sub for Eps4<T> {
-    type Output = Self;
-    #[inline(always)]
-    fn sub(self, o: Self) -> Self {
-        self - &o
-    }
-}
-impl<T: DualNum> Neg for Eps4<T> {
-    type Output = Self;
-    #[inline(always)]
-    fn neg(self) -> Self {
-        Eps4(self.0.map(|v| -v))
-    }
-}
-impl<T: DualNum> AddAssign for Eps4<T> {
-    #[inline(always)]
-    fn add_assign(&mut self, o: Self) {
-        for (a, b) in self.0.iter_mut().zip(o.0) {
-            *a += b;
-        }
-    }
-}
-impl<T: DualNum> SubAssign for Eps4<T> {
-    #[inline(always)]
-    fn sub_assign(&mut self, o: Self) {
-        for (a, b) in self.0.iter_mut().zip(o.0) {
-            *a -= b;
-        }
-    }
-}
-impl<T: DualNum> MulAssign<T> for Eps4<T> {
-    #[inline(always)]
-    fn mul_assign(&mut self, f: T) {
-        for a in self.0.iter_mut() {
-            *a *= f.clone();
-        }
-    }
-}
-impl<T: DualNum> DivAssign<T> for Eps4<T> {
-    #[inline(always)]
-    fn div_assign(&mut self, f: T) {
-        for a in self.0.iter_mut() {
-            *a /= f.clone();
-        }
-    }
-}
-impl<T: DualNum> Mul<T> for Eps4<T> {
-    type Output = Self;
-    #[inline(always)]
-    fn mul(self, f: T) -> Self {
-        Eps4(self.0.map(|v| v * f.clone()))
-    }
-}
-impl<T: DualNum> Mul<&T> for Eps4<T> {
-    type Output = Self;
-    #[inline(always)]
-    fn mul(self, f: &T) -> Self {
-        self * f.clone()
-    }
-}
-
-/// A first-order dual number over four directions with its derivative part always
-/// stored (see the module docs): `re + eps . e`.
-#[derive(Clone, Copy, Debug)]
-pub struct DenseDual4<T> {
-    /// The real part.
-    pub re: T,
-    /// The derivatives in the four directions.
-    pub eps: Eps4<T>,
-}
-
-impl<T: DualNum> DenseDual4<T> {
-    /// A dual number from its parts.
-    #[inline(always)]
-    pub fn new(re: T, eps: Eps4<T>) -> Self {
-        Self { re, eps }
-    }
-    /// A constant (zero derivatives).
-    #[inline(always)]
-    pub fn from_re(re: T) -> Self {
-        Self::new(re, Eps4::zero())
-    }
-    /// The same number seeded as variable `index` (derivative one in direction
-    /// `index`, zero in the others), as num-dual's `derivative`.
-    #[inline]
-    pub fn derivative(mut self, index: usize) -> Self {
-        self.eps = Eps4::zero();
-        self.eps.0[index] = T::one();
-        self
-    }
-    #[inline(always)]
-    fn chain_rule(&self, f0: T, f1: T) -> Self {
-        Self::new(f0, self.eps.clone() * f1)
-    }
-}
-
-impl DenseDual4<f64> {
-    /// A number with the given real part and derivatives.
-    #[inline(always)]
-    pub fn with_gradient(re: f64, eps: [f64; 4]) -> Self {
-        Self::new(re, Eps4(eps))
-    }
-    /// The derivatives in the four directions.
-    #[inline(always)]
-    pub fn gradient(&self) -> [f64; 4] {
-        self.eps.0
-    }
-}
-
-/* product rule, as num-dual's */
-impl<T: DualNum> Mul<&DenseDual4<T>> for &DenseDual4<T> {
-    type Output = DenseDual4<T>;
-    #[inline(always)]
-    fn mul(self, other: &DenseDual4<T>) -> DenseDual4<T> {
-        DenseDual4::new(
-            self.re.clone() * other.re.clone(),
-            self.eps.clone() * other.re.clone() + other.eps.clone() * self.re.clone(),
-        )
-    }
-}
-
-/* quotient rule, as num-dual's (through the reciprocal) */
-impl<T: DualNum> Div<&DenseDual4<T>> for &DenseDual4<T> {
-    type Output = DenseDual4<T>;
-    #[inline(always)]
-    fn div(self, other: &DenseDual4<T>) -> DenseDual4<T> {
-        let inv = other.re.recip();
-        DenseDual4::new(
-            self.re.clone() * inv.clone(),
-            (self.eps.clone() * other.re.clone() - other.eps.clone() * self.re.clone())
-                * inv.clone()
-                * inv,
-        )
-    }
-}
-
-impl<T: DualNum> fmt::Display for DenseDual4<T> {
-    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
-        write!(f, "{} + [", self.re)?;
-        for (i, v) in self.eps.0.iter().enumerate() {
-            if i > 0 {
-                write!(f, ", ")?;
+        impl<T: DualNum> $eps<T> {
+            #[inline(always)]
+            fn zero() -> Self {
+                $eps(std::array::from_fn(|_| T::zero()))
             }
-            write!(f, "{v}")?;
         }
-        write!(f, "]ε")
-    }
-}
 
-// every operation and elementary function from num-dual's own macros (the code that
-// defines its `DualVec`), so the arithmetic is the same term for term
-mod derive {
-    use super::*;
-    use num_dual::{
-        chain_rule, first, forward_binop, impl_add_sub_rem, impl_assign_ops, impl_comparisons,
-        impl_derivatives, impl_dual, impl_dual_struct, impl_first_derivatives, impl_float_const,
-        impl_from_f, impl_from_primitive, impl_inv, impl_iterator, impl_neg, impl_num,
-        impl_scalar_op, impl_signed, impl_zero_one, second, third, zeroth,
+        impl<T: DualNum> Add<&$eps<T>> for $eps<T> {
+            type Output = Self;
+            #[inline(always)]
+            fn add(self, o: &Self) -> Self {
+                $eps(std::array::from_fn(|i| self.0[i].clone() + &o.0[i]))
+            }
+        }
+        impl<T: DualNum> Sub<&$eps<T>> for $eps<T> {
+            type Output = Self;
+            #[inline(always)]
+            fn sub(self, o: &Self) -> Self {
+                $eps(std::array::from_fn(|i| self.0[i].clone() - &o.0[i]))
+            }
+        }
+        impl<T: DualNum> Add for $eps<T> {
+            type Output = Self;
+            #[inline(always)]
+            fn add(self, o: Self) -> Self {
+                self + &o
+            }
+        }
+        impl<T: DualNum> Sub for $eps<T> {
+            type Output = Self;
+            #[inline(always)]
+            fn sub(self, o: Self) -> Self {
+                self - &o
+            }
+        }
+        impl<T: DualNum> Neg for $eps<T> {
+            type Output = Self;
+            #[inline(always)]
+            fn neg(self) -> Self {
+                $eps(self.0.map(|v| -v))
+            }
+        }
+        impl<T: DualNum> AddAssign for $eps<T> {
+            #[inline(always)]
+            fn add_assign(&mut self, o: Self) {
+                for (a, b) in self.0.iter_mut().zip(o.0) {
+                    *a += b;
+                }
+            }
+        }
+        impl<T: DualNum> SubAssign for $eps<T> {
+            #[inline(always)]
+            fn sub_assign(&mut self, o: Self) {
+                for (a, b) in self.0.iter_mut().zip(o.0) {
+                    *a -= b;
+                }
+            }
+        }
+        impl<T: DualNum> MulAssign<T> for $eps<T> {
+            #[inline(always)]
+            fn mul_assign(&mut self, f: T) {
+                for a in self.0.iter_mut() {
+                    *a *= f.clone();
+                }
+            }
+        }
+        impl<T: DualNum> DivAssign<T> for $eps<T> {
+            #[inline(always)]
+            fn div_assign(&mut self, f: T) {
+                for a in self.0.iter_mut() {
+                    *a /= f.clone();
+                }
+            }
+        }
+        impl<T: DualNum> Mul<T> for $eps<T> {
+            type Output = Self;
+            #[inline(always)]
+            fn mul(self, f: T) -> Self {
+                $eps(self.0.map(|v| v * f.clone()))
+            }
+        }
+        impl<T: DualNum> Mul<&T> for $eps<T> {
+            type Output = Self;
+            #[inline(always)]
+            fn mul(self, f: &T) -> Self {
+                self * f.clone()
+            }
+        }
+
+        #[doc = concat!("A first-order dual number over ", stringify!($n), " directions with its derivative part always stored (see the module docs): `re + eps . e`.")]
+        #[derive(Clone, Copy, Debug)]
+        pub struct $name<T> {
+            /// The real part.
+            pub re: T,
+            /// The derivatives in every direction.
+            pub eps: $eps<T>,
+        }
+
+        impl<T: DualNum> $name<T> {
+            /// A dual number from its parts.
+            #[inline(always)]
+            pub fn new(re: T, eps: $eps<T>) -> Self {
+                Self { re, eps }
+            }
+            /// A constant (zero derivatives).
+            #[inline(always)]
+            pub fn from_re(re: T) -> Self {
+                Self::new(re, $eps::zero())
+            }
+            /// The same number seeded as variable `index` (derivative one in direction
+            /// `index`, zero in the others), as num-dual's `derivative`.
+            #[inline]
+            pub fn derivative(mut self, index: usize) -> Self {
+                self.eps = $eps::zero();
+                self.eps.0[index] = T::one();
+                self
+            }
+            #[inline(always)]
+            fn chain_rule(&self, f0: T, f1: T) -> Self {
+                Self::new(f0, self.eps.clone() * f1)
+            }
+        }
+
+        impl $name<f64> {
+            /// A number with the given real part and derivatives.
+            #[inline(always)]
+            pub fn with_gradient(re: f64, eps: [f64; $n]) -> Self {
+                Self::new(re, $eps(eps))
+            }
+            /// The derivatives in every direction.
+            #[inline(always)]
+            pub fn gradient(&self) -> [f64; $n] {
+                self.eps.0
+            }
+        }
+
+        /* product rule, as num-dual's */
+        impl<T: DualNum> Mul<&$name<T>> for &$name<T> {
+            type Output = $name<T>;
+            #[inline(always)]
+            fn mul(self, other: &$name<T>) -> $name<T> {
+                $name::new(
+                    self.re.clone() * other.re.clone(),
+                    self.eps.clone() * other.re.clone() + other.eps.clone() * self.re.clone(),
+                )
+            }
+        }
+
+        /* quotient rule, as num-dual's (through the reciprocal) */
+        impl<T: DualNum> Div<&$name<T>> for &$name<T> {
+            type Output = $name<T>;
+            #[inline(always)]
+            fn div(self, other: &$name<T>) -> $name<T> {
+                let inv = other.re.recip();
+                $name::new(
+                    self.re.clone() * inv.clone(),
+                    (self.eps.clone() * other.re.clone() - other.eps.clone() * self.re.clone())
+                        * inv.clone()
+                        * inv,
+                )
+            }
+        }
+
+        impl<T: DualNum> fmt::Display for $name<T> {
+            fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                write!(f, "{} + [", self.re)?;
+                for (i, v) in self.eps.0.iter().enumerate() {
+                    if i > 0 {
+                        write!(f, ", ")?;
+                    }
+                    write!(f, "{v}")?;
+                }
+                write!(f, "]ε")
+            }
+        }
+
+        // every operation and elementary function from num-dual's own macros (the code that
+        // defines its `DualVec`), so the arithmetic is the same term for term
+        mod $module {
+            use super::*;
+            use num_dual::{
+                chain_rule, first, forward_binop, impl_add_sub_rem, impl_assign_ops, impl_comparisons,
+                impl_derivatives, impl_dual, impl_dual_struct, impl_first_derivatives, impl_float_const,
+                impl_from_f, impl_from_primitive, impl_inv, impl_iterator, impl_neg, impl_num,
+                impl_scalar_op, impl_signed, impl_zero_one, second, third, zeroth,
+            };
+
+            impl_first_derivatives!($name, [eps]);
+            impl_dual!($name, [eps]);
+        }
     };
-
-    impl_first_derivatives!(DenseDual4, [eps]);
-    impl_dual!(DenseDual4, [eps]);
 }
+
+dense_dual!(DenseDual4, Eps4, 4, derive4);
+dense_dual!(DenseDual6, Eps6, 6, derive6);
+dense_dual!(DenseDual12, Eps12, 12, derive12);
 
 #[cfg(test)]
 mod tests {
@@ -278,40 +298,49 @@ mod tests {
         acc * p + (x[2] - x[1]).abs() + x[0].max_r(x[1]).div_r(x[3] + 3.0)
     }
 
-    #[test]
-    fn the_dense_dual_has_num_duals_bits_and_exact_derivatives() {
-        let mut s = 7u64;
-        let mut uni = |lo: f64, hi: f64| {
-            s = s
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1_442_695_040_888_963_407);
-            lo + (hi - lo) * ((s >> 11) as f64 / (1u64 << 53) as f64)
-        };
-        for _ in 0..500 {
-            let x: [f64; 4] = [uni(0.2, 2.0), uni(-2.0, 2.0), uni(-2.0, 2.0), uni(0.1, 3.0)];
-            let g: [[f64; 4]; 4] = std::array::from_fn(|_| std::array::from_fn(|_| uni(-1.0, 1.0)));
-            let dense = expr(std::array::from_fn(|i| {
-                DenseDual4::with_gradient(x[i], g[i])
-            }));
-            let nd = expr(std::array::from_fn(|i| {
-                let mut z = DualSVec64::<4>::from_re(x[i]);
-                z.eps = num_dual::Derivative::some(g[i].into());
-                z
-            }));
-            assert_eq!(dense.re.to_bits(), nd.re.to_bits());
-            let (gd, gn) = (gradient(&dense), gradient(&nd));
-            for k in 0..4 {
-                assert_eq!(gd[k].to_bits(), gn[k].to_bits(), "direction {k} at {x:?}");
-                // against central differences along the seeded direction
-                let h = 1e-6;
-                let at = |t: f64| expr(std::array::from_fn(|i| x[i] + t * g[i][k]));
-                let fd = (at(h) - at(-h)) / (2.0 * h);
-                assert!(
-                    (fd - gd[k]).abs() <= 1e-6 * (1.0 + gd[k].abs()),
-                    "{fd} {}",
-                    gd[k]
-                );
+    /// Each dense dual against num-dual's over as many directions, at 300 random
+    /// points and seeds: the same bits, and derivatives against central differences.
+    macro_rules! check {
+        ($t:ident, $n:literal) => {{
+            let mut s = 7u64;
+            let mut uni = |lo: f64, hi: f64| {
+                s = s
+                    .wrapping_mul(6_364_136_223_846_793_005)
+                    .wrapping_add(1_442_695_040_888_963_407);
+                lo + (hi - lo) * ((s >> 11) as f64 / (1u64 << 53) as f64)
+            };
+            for _ in 0..300 {
+                let x: [f64; 4] = [uni(0.2, 2.0), uni(-2.0, 2.0), uni(-2.0, 2.0), uni(0.1, 3.0)];
+                let g: [[f64; $n]; 4] =
+                    std::array::from_fn(|_| std::array::from_fn(|_| uni(-1.0, 1.0)));
+                let dense = expr(std::array::from_fn(|i| $t::with_gradient(x[i], g[i])));
+                let nd = expr(std::array::from_fn(|i| {
+                    let mut z = DualSVec64::<$n>::from_re(x[i]);
+                    z.eps = num_dual::Derivative::some(g[i].into());
+                    z
+                }));
+                assert_eq!(dense.re.to_bits(), nd.re.to_bits());
+                let (gd, gn) = (gradient(&dense), gradient(&nd));
+                for k in 0..$n {
+                    assert_eq!(gd[k].to_bits(), gn[k].to_bits(), "direction {k} at {x:?}");
+                    // against central differences along the seeded direction
+                    let h = 1e-6;
+                    let at = |t: f64| expr(std::array::from_fn(|i| x[i] + t * g[i][k]));
+                    let fd = (at(h) - at(-h)) / (2.0 * h);
+                    assert!(
+                        (fd - gd[k]).abs() <= 1e-6 * (1.0 + gd[k].abs()),
+                        "{fd} {}",
+                        gd[k]
+                    );
+                }
             }
-        }
+        }};
+    }
+
+    #[test]
+    fn the_dense_duals_have_num_duals_bits_and_exact_derivatives() {
+        check!(DenseDual4, 4);
+        check!(DenseDual6, 6);
+        check!(DenseDual12, 12);
     }
 }

@@ -149,12 +149,17 @@ impl<const N: usize> Gradient<N> for DualSVec64<N> {
     }
 }
 
-impl Gradient<4> for crate::dense_dual::DenseDual4<f64> {
-    #[inline]
-    fn gradient_vector(&self) -> nalgebra::SVector<f64, 4> {
-        nalgebra::SVector::from(self.gradient())
-    }
+macro_rules! dense_gradient {
+    ($($t:ident: $n:literal),*) => {$(
+        impl Gradient<$n> for crate::dense_dual::$t<f64> {
+            #[inline]
+            fn gradient_vector(&self) -> nalgebra::SVector<f64, $n> {
+                nalgebra::SVector::from(self.gradient())
+            }
+        }
+    )*};
 }
+dense_gradient!(DenseDual4: 4, DenseDual6: 6, DenseDual12: 12);
 
 /// The gradient of a first-order dual number as a vector.
 #[inline]

@@ -2,7 +2,7 @@
 //! m/s, -10..35 deg, q = `Q`), for instruction counts (`valgrind --tool=callgrind`,
 //! the difference of two `N`) and timings that rules compare build against build.
 //!
-//! `N=3000 MODE=value|dual4|dual2 cargo run --release -p tailsit-dynamics --example eval_loop`
+//! `N=3000 MODE=value|dual4|dual1|dual2 cargo run --release -p tailsit-dynamics --example eval_loop`
 use tailsit_aero::HldConfig;
 use tailsit_dynamics::*;
 
@@ -50,7 +50,19 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     std::array::from_fn(|k| Dual2::from_re(c[k]).derivative(7 + k));
                 v.state_derivative_dual2(&x2, &c2)[0].re
             }
-            m => return Err(format!("MODE {m}: value, dual4 or dual2").into()),
+            "dual1" => {
+                // as a shooting interval's stages see them: every state and control
+                // carrying its own direction and a share of the three others (the
+                // interval's rates and final time)
+                let seed = |val: f64, k: usize| {
+                    Dual1::from_re(val).derivative(k)
+                        + Dual1::from_re(0.0).derivative(9 + k % 3) * 0.5
+                };
+                let x1: [Dual1; 7] = std::array::from_fn(|k| seed(x[k], k));
+                let c1: [Dual1; 2] = std::array::from_fn(|k| seed(c[k], 7 + k));
+                v.state_derivative_dual(&x1, &c1)[0].re
+            }
+            m => return Err(format!("MODE {m}: value, dual4, dual1 or dual2").into()),
         };
     }
     println!("{acc}");
