@@ -68,6 +68,19 @@
 //! `MODE=dual1`, the difference of two `N`) fall by at least 5 %; (3) the five cases'
 //! summed wall time, run old, new, old, new, is lower for the new build in both
 //! pairs; (4) the workspace's tests pass unchanged.
+//!
+//! Measured (session 24): **not adopted as written**, by (1): the model hash moved
+//! (`all ddafc9a339ede17d`). A dump of every Jacobian entry at the hash's 16 000 states
+//! (A, B and 24 diagnostics' gradients) differs in 1 584 entries of 355 lines, every one
+//! a zero of the other sign (no value differs): where num-dual skips an absent part,
+//! the dense sum adds a zero of its own sign. (2)..(4) were not measured then.
+//!
+//! Rule for the same change with signs of zeros allowed (written after (1) above was
+//! seen, before (2)..(4) were run; the DenseDual4 rule allowed them from the start):
+//! adopted if (1') every Jacobian entry at the hash's states (`A`, `B`, the
+//! diagnostics' gradients) equals today's as a number (`-0 == +0`), the values and
+//! second-order parts of the hash unchanged, and the five paper cases at 80 nodes end
+//! with the same iterations and objectives as before; and (2), (3), (4) as above.
 use num_dual::{DualNum, DualNumFloat, DualStruct};
 use num_traits::{FloatConst, FromPrimitive, Inv, Num, One, Signed, Zero};
 use std::fmt;
