@@ -81,6 +81,19 @@
 //! diagnostics' gradients) equals today's as a number (`-0 == +0`), the values and
 //! second-order parts of the hash unchanged, and the five paper cases at 80 nodes end
 //! with the same iterations and objectives as before; and (2), (3), (4) as above.
+//!
+//! Measured (session 24): **not adopted**, by (2). (1') held as far as it was run (the
+//! same numbers; the hash without its Jacobians unchanged, `SKIP=jacobians`:
+//! `all 3a27b01d58730dae`); (2) 24 414 -> 23 337 instructions per twelve-direction
+//! first-order state derivative (-4.4 %, the rule asks 5 %): 2 512 of the new build's
+//! are the `memset` of a whole `Diagnostics<Dual1>` (24 duals of 104 bytes) that
+//! `eom_inputs` builds for the five fields the equations of motion read.
+//!
+//! Rule for a third variant (written before it was measured, session 24): the same
+//! change, and the equations of motion read their five inputs from a struct of their
+//! own (`EomInputs`: the two forces, the pitching moment, the motor and propeller
+//! torques) instead of a `Diagnostics` with every other field zero (the same
+//! arithmetic). Adopted on (1'), (2), (3) and (4) above.
 use num_dual::{DualNum, DualNumFloat, DualStruct};
 use num_traits::{FloatConst, FromPrimitive, Inv, Num, One, Signed, Zero};
 use std::fmt;
