@@ -94,6 +94,16 @@
 //! own (`EomInputs`: the two forces, the pitching moment, the motor and propeller
 //! torques) instead of a `Diagnostics` with every other field zero (the same
 //! arithmetic). Adopted on (1'), (2), (3) and (4) above.
+//!
+//! Measured (session 24): **adopted**. (1') every Jacobian entry the same number
+//! (`tools/compare_dumps.py` on two `examples/jac_dump.rs`: 1 584 zeros of the other
+//! sign, no value), the hash without the Jacobians `all 3a27b01d58730dae` unchanged,
+//! the five paper cases the same iterations and objectives (177 / 312 / 425 / 509 /
+//! 626; 1.39360, 2.43516, 45.06207, 30.40531, 10.64991); (2) 24 414 -> 20 838
+//! instructions per twelve-direction first-order state derivative (-14.6 %); (3) the
+//! five cases' summed wall 32.44 / 30.74 / 33.64 / 32.34 s (old, new, old, new); (4)
+//! `scripts/test-all.sh` passes. The model hash with its Jacobians is now
+//! `all ddafc9a339ede17d`.
 use num_dual::{DualNum, DualNumFloat, DualStruct};
 use num_traits::{FloatConst, FromPrimitive, Inv, Num, One, Signed, Zero};
 use std::fmt;

@@ -3,7 +3,9 @@
 //! second-order duals over the twelve directions): for rules that ask a change of the
 //! force build-up to leave every bit as it was.
 //!
-//! `cargo run --release -p tailsit-dynamics --example model_hash` (env: `POINTS`)
+//! `cargo run --release -p tailsit-dynamics --example model_hash` (env: `POINTS`;
+//! `SKIP=jacobians`: without the Jacobians, for changes that may flip signs of zeros
+//! there, which `examples/jac_dump.rs` compares as numbers)
 use std::hash::{Hash, Hasher};
 use tailsit_aero::HldConfig;
 use tailsit_dynamics::*;
@@ -68,7 +70,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 let (f4, d4) = v.derivative_dual4(&x4, &c4);
                 let parts = |z: &Dual4| (z.re, tailsit_aero::real::gradient(z));
                 format!("{:?}{:?}", f4.map(|z| parts(&z)), d4.map(parts)).hash(&mut h);
-                format!("{:?}", v.jacobians(&State(x.into()), &Control(c.into()))).hash(&mut h);
+                if std::env::var("SKIP").as_deref() != Ok("jacobians") {
+                    format!("{:?}", v.jacobians(&State(x.into()), &Control(c.into()))).hash(&mut h);
+                }
                 let x2: [Dual2; 7] = std::array::from_fn(|i| Dual2::from_re(x[i]).derivative(i));
                 let c2: [Dual2; 2] =
                     std::array::from_fn(|i| Dual2::from_re(c[i]).derivative(7 + i));

@@ -22,7 +22,7 @@ impl Vehicle {
     /// [`State`] and [`Control`]).
     pub fn derivative_generic<T: Real>(&self, x: &[T; 7], u: &[T; 2]) -> ([T; 7], Diagnostics<T>) {
         let d = self.forces_generic(x, u);
-        (self.eom(x, &d), d)
+        (self.eom(x, &eom_inputs(&d, |v| *v)), d)
     }
 
     /// Equations (1)-(7) given the forces and moments of the build-up. It reads five
@@ -30,7 +30,7 @@ impl Vehicle {
     /// state-derivative-only duals (`eom_inputs`) carry exactly those, and the test
     /// `state_derivative_alone_equals_the_full_evaluation_bit_for_bit` fails if it
     /// reads another.
-    fn eom<T: Real>(&self, x: &[T; 7], d: &Diagnostics<T>) -> [T; 7] {
+    fn eom<T: Real>(&self, x: &[T; 7], d: &EomInputs<T>) -> [T; 7] {
         let s = &self.spec;
         let (m, g) = (s.mass.mass_kg, s.environment.g_m_s2);
         let (uu, ww, th, q) = (x[0], x[1], x[2], x[3]);
@@ -56,7 +56,7 @@ impl Vehicle {
     ) -> ([Dual1; 7], Diagnostics<Dual1>) {
         let (d6, lift) = self.build_up_six(x, u);
         let d = d6.map(|f| lift.first(f));
-        (self.eom(x, &d), d)
+        (self.eom(x, &eom_inputs(&d, |v| *v)), d)
     }
 
     /// The force build-up in six-direction first-order duals at the real parts of `x`,
@@ -65,9 +65,12 @@ impl Vehicle {
         &self,
         x: &[Dual1; 7],
         u: &[Dual1; 2],
-    ) -> (Diagnostics<num_dual::DualSVec64<6>>, Lift1) {
+    ) -> (
+        Diagnostics<tailsit_aero::dense_dual::DenseDual6<f64>>,
+        Lift1,
+    ) {
         use tailsit_aero::real::gradient;
-        type D6 = num_dual::DualSVec64<6>;
+        type D6 = tailsit_aero::dense_dual::DenseDual6<f64>;
         let z = build_up_inputs(x, u);
         let (x6, u6) = six_direction_inputs(x, u, |v, k| D6::from_re(v).derivative(k));
         let d6 = self.forces_generic(&x6, &u6);
@@ -110,7 +113,7 @@ impl Vehicle {
     ) -> ([Dual2; 7], Diagnostics<Dual2>) {
         let (d6, lift) = self.build_up_six2(x, u);
         let d = d6.map(|f| lift.second(f));
-        (self.eom(x, &d), d)
+        (self.eom(x, &eom_inputs(&d, |v| *v)), d)
     }
 
     /// The force build-up in six-direction second-order duals at the real parts of
@@ -155,16 +158,25 @@ impl Vehicle {
     }
 }
 
-/// The diagnostics [`Vehicle::eom`] reads, carried by `lift`; every other field zero
-/// (they are not returned: only the state derivative is).
-fn eom_inputs<D: Real, T: Real>(d: &Diagnostics<D>, lift: impl Fn(&D) -> T) -> Diagnostics<T> {
-    let mut e = Diagnostics::zeroed();
-    e.x_force_n = lift(&d.x_force_n);
-    e.z_force_n = lift(&d.z_force_n);
-    e.pitch_moment_nm = lift(&d.pitch_moment_nm);
-    e.motor_torque_nm = lift(&d.motor_torque_nm);
-    e.prop_torque_nm = lift(&d.prop_torque_nm);
-    e
+/// The diagnostics [`Vehicle::eom`] reads (the rest it does not need to see: a
+/// whole `Diagnostics` of twelve-direction duals is 2.5 KB to build).
+struct EomInputs<T> {
+    x_force_n: T,
+    z_force_n: T,
+    pitch_moment_nm: T,
+    motor_torque_nm: T,
+    prop_torque_nm: T,
+}
+
+/// The diagnostics [`Vehicle::eom`] reads, carried by `lift`.
+fn eom_inputs<D: Real, T: Real>(d: &Diagnostics<D>, lift: impl Fn(&D) -> T) -> EomInputs<T> {
+    EomInputs {
+        x_force_n: lift(&d.x_force_n),
+        z_force_n: lift(&d.z_force_n),
+        pitch_moment_nm: lift(&d.pitch_moment_nm),
+        motor_torque_nm: lift(&d.motor_torque_nm),
+        prop_torque_nm: lift(&d.prop_torque_nm),
+    }
 }
 
 /// The first-order chain rule from the build-up's six inputs to the caller's
@@ -174,16 +186,13 @@ struct Lift1 {
 }
 
 impl Lift1 {
-    fn first(&self, f: &num_dual::DualSVec64<6>) -> Dual1 {
+    fn first(&self, f: &tailsit_aero::dense_dual::DenseDual6<f64>) -> Dual1 {
         use tailsit_aero::real::gradient;
-        if f.eps.0.is_none() {
+        let g = gradient(f);
+        if g.iter().all(|v| *v == 0.0) {
             return Dual1::from_re(f.re);
         }
-        let v = self.gz * gradient(f);
-        Dual1::new(
-            f.re,
-            num_dual::Derivative::some(num_dual_na::SVector::from_column_slice(v.as_slice())),
-        )
+        Dual1::with_gradient(f.re, (self.gz * g).into())
     }
 }
 

@@ -6,7 +6,7 @@
 use crate::state::{Control, State, StateDerivative};
 pub use crate::vehicle::{reference_vehicle_path, Vehicle};
 use nalgebra::{SMatrix, SVector};
-use tailsit_aero::real::{gradient, Dual2SVec64, DualSVec64};
+use tailsit_aero::real::{gradient, Dual2SVec64};
 use tailsit_aero::Real;
 
 /// Everything a solver may want to know about one model evaluation (SI units), in the
@@ -146,8 +146,10 @@ impl<T> Diagnostics<T> {
 /// augmented states, two control rates and the final time). Seeding fewer leaves the
 /// other directions zero.
 pub const NDIR: usize = 12;
-/// A first-order dual number over [`NDIR`] directions (value and gradient).
-pub type Dual1 = DualSVec64<NDIR>;
+/// A first-order dual number over [`NDIR`] directions (value and gradient), its
+/// derivative part always stored ([`tailsit_aero::dense_dual::DenseDual12`]: num-dual's
+/// arithmetic without its optional parts).
+pub type Dual1 = tailsit_aero::dense_dual::DenseDual12<f64>;
 /// A second-order dual number over [`NDIR`] directions (value, gradient, Hessian).
 pub type Dual2 = Dual2SVec64<NDIR>;
 
