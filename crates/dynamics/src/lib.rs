@@ -46,7 +46,12 @@
 //! session, and, measured alternately in a later (slower) phase of the machine, 323 us
 //! evaluated directly in twelve directions against 80 us (92 us with curved inputs, as
 //! at RK4's later stages) through the force build-up's six inputs and the
-//! second-order chain rule ([`Dynamics::derivative_dual2`]'s method). The values
+//! second-order chain rule ([`Dynamics::derivative_dual2`]'s method). The
+//! first-order duals ([`Dual4`], [`Dual1`] and the lift's six directions) store their
+//! derivative parts always ([`tailsit_aero::dense_dual`]: num-dual's arithmetic without
+//! its optional parts), measured in session 24 at 16 778 instructions per
+//! four-direction and 20 838 per twelve-direction state derivative, against 18 423 and
+//! 24 414 with num-dual's types (about 2.0 and 3.4..4.4 us). The values
 //! of a first-order dual evaluation are those of the plain one bit for bit with the
 //! metamodel propeller (the helpers of [`tailsit_aero::real`] keep division, `atan2`
 //! and `hypot` correctly rounded; the direct BEMT evaluates all azimuths when carrying
