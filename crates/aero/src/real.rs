@@ -6,7 +6,9 @@
 //! build-up and the equations of motion) is generic over [`Real`]: `f64` for values,
 //! and the dual numbers of [`num_dual`] for derivatives, forward mode:
 //! [`num_dual::DualSVec64`] carries a gradient (first derivatives),
-//! [`num_dual::Dual2SVec64`] a gradient and a Hessian. Branches (table intervals,
+//! [`num_dual::Dual2SVec64`] a gradient and a Hessian; the model's first-order duals
+//! are [`crate::dense_dual`]'s (num-dual's arithmetic with the derivative part always
+//! stored, measured faster there). Branches (table intervals,
 //! clamps, the sign tests of the slipstream and of the BEMT root bracket) are decided
 //! on the real part, so each evaluation differentiates the branch it takes: the
 //! derivative is exact wherever the model is smooth, and one-sided at its few kinks.

@@ -25,11 +25,11 @@ impl Vehicle {
         (self.eom(x, &eom_inputs(&d, |v| *v)), d)
     }
 
-    /// Equations (1)-(7) given the forces and moments of the build-up. It reads five
-    /// diagnostics only (the forces, the pitching moment and the two torques): the
-    /// state-derivative-only duals (`eom_inputs`) carry exactly those, and the test
-    /// `state_derivative_alone_equals_the_full_evaluation_bit_for_bit` fails if it
-    /// reads another.
+    /// Equations (1)-(7) given the forces and moments of the build-up: the five
+    /// diagnostics of [`EomInputs`] (the forces, the pitching moment and the two
+    /// torques), all the state-derivative-only duals carry (`eom_inputs`; the test
+    /// `state_derivative_alone_equals_the_full_evaluation_bit_for_bit` compares them
+    /// with the full evaluation).
     fn eom<T: Real>(&self, x: &[T; 7], d: &EomInputs<T>) -> [T; 7] {
         let s = &self.spec;
         let (m, g) = (s.mass.mass_kg, s.environment.g_m_s2);

@@ -64,10 +64,6 @@
 //! compiled for capacity 4 (`SMALL_CAPACITY`) and for [`MAX_PROPELLERS`].
 use crate::model::Diagnostics;
 use crate::spec::MAX_PROPELLERS;
-
-/// The capacity of the build-up's small copy (see the rule at
-/// `tailsit_aero::dense_dual`): vehicles of up to this many propellers.
-const SMALL_CAPACITY: usize = 4;
 use crate::state::{Control, State};
 use crate::vehicle::Vehicle;
 use std::f64::consts::PI;
@@ -78,6 +74,10 @@ use tailsit_aero::slipstream::{
 };
 use tailsit_aero::wing::{ControlSurface, WingCurves};
 use tailsit_aero::Real;
+
+/// The capacity of the build-up's small copy (see the rule at
+/// `tailsit_aero::dense_dual`): vehicles of up to this many propellers.
+const SMALL_CAPACITY: usize = 4;
 
 /// Where a lifting surface sits and how it is set (body axes from the CG).
 struct SurfaceGeometry<T> {
