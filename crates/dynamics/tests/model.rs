@@ -589,3 +589,80 @@ fn a_counted_model_counts_each_kind_and_answers_as_the_model() {
         (0, 0, 0, 0)
     );
 }
+
+/// The model's dense four-direction dual (`Dual4`) against num-dual's `DualSVec64<4>`
+/// through the whole build-up (the same generic source), at seeded states of both model
+/// sets and a vehicle of many propellers (the build-up's large copy): the real parts bit
+/// for bit, the derivatives the same numbers (a zero may differ in sign).
+#[test]
+fn the_dense_four_direction_dual_gives_num_duals_numbers() {
+    use tailsit_aero::real::{gradient, DualSVec64};
+    use tailsit_dynamics::Dual4;
+    let mut s = 99u64;
+    let mut uni = |lo: f64, hi: f64| {
+        s = s
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        lo + (hi - lo) * ((s >> 11) as f64 / (1u64 << 53) as f64)
+    };
+    let base = Vehicle::reference(HldConfig::Slats).unwrap();
+    let mut many = base.spec.clone();
+    let m0 = many.propulsion.mounts[0];
+    many.propulsion.mounts = (0..6)
+        .map(|i| {
+            let mut m = m0;
+            m.y_m = -0.5 + 0.2 * i as f64;
+            m
+        })
+        .collect();
+    let vehicles = [
+        Vehicle::reference(HldConfig::None).unwrap(),
+        Vehicle::reference(HldConfig::FlapsSlats)
+            .unwrap()
+            .with_models("validated".parse().unwrap())
+            .unwrap(),
+        Vehicle::build(many, &base.source).unwrap(),
+    ];
+    for v in &vehicles {
+        for _ in 0..200 {
+            let x = [
+                uni(-5.0, 25.0),
+                uni(-15.0, 15.0),
+                uni(-3.2, 3.2),
+                uni(-3.0, 3.0),
+                0.0,
+                uni(0.0, 10.0),
+                uni(100.0, 1100.0),
+            ];
+            let c = [uni(-0.6, 0.6), uni(3.0, 10.0)];
+            let g: [[f64; 4]; 9] = std::array::from_fn(|_| std::array::from_fn(|_| uni(-1.0, 1.0)));
+            let dense_in = |i: usize, val: f64| Dual4::with_gradient(val, g[i]);
+            let nd_in = |i: usize, val: f64| {
+                let mut z = DualSVec64::<4>::from_re(val);
+                z.eps = num_dual::Derivative::some(g[i].into());
+                z
+            };
+            let (fd, dd) = v.derivative_generic(
+                &std::array::from_fn(|i| dense_in(i, x[i])),
+                &std::array::from_fn(|i| dense_in(7 + i, c[i])),
+            );
+            let (fn4, dn) = v.derivative_generic(
+                &std::array::from_fn(|i| nd_in(i, x[i])),
+                &std::array::from_fn(|i| nd_in(7 + i, c[i])),
+            );
+            let mut pairs: Vec<(Dual4, DualSVec64<4>)> = fd.into_iter().zip(fn4).collect();
+            pairs.extend([
+                (dd.thrust_n, dn.thrust_n),
+                (dd.alpha_tail_rad, dn.alpha_tail_rad),
+                (dd.q_immersed_pa, dn.q_immersed_pa),
+                (dd.pitch_moment_nm, dn.pitch_moment_nm),
+                (dd.motor_current_a, dn.motor_current_a),
+                (dd.tail_immersed_fraction, dn.tail_immersed_fraction),
+            ]);
+            for (a, b) in pairs {
+                assert_eq!(a.re.to_bits(), b.re.to_bits(), "at {x:?} {c:?}");
+                assert_eq!(gradient(&a), gradient(&b), "at {x:?} {c:?}");
+            }
+        }
+    }
+}
