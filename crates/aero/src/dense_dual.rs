@@ -104,6 +104,29 @@
 //! five cases' summed wall 32.44 / 30.74 / 33.64 / 32.34 s (old, new, old, new); (4)
 //! `scripts/test-all.sh` passes. The model hash with its Jacobians is now
 //! `all ddafc9a339ede17d`.
+//!
+//! Rule for the second-order lift (written before it was measured, session 25): a
+//! second-order dual over six directions whose gradient and Hessian are always stored
+//! (`DenseDual2x6`: the real part, 6 and 36 numbers), with num-dual's `Dual2Vec`
+//! arithmetic term for term (the product, quotient and chain rules in num-dual's order,
+//! every elementary function from num-dual's `impl_second_derivatives!`), as the force
+//! build-up's scalar in the second-order lift (`tailsit_dynamics`' `build_up_six2`, read
+//! by its `Lift2::second`) instead of `Dual2SVec64<6>`. Seen before: the build-up in
+//! `Dual2SVec64<6>` is 79 % of a twelve-direction second-order state derivative
+//! (234 600 of 297 700 instructions, callgrind, `examples/eval_loop.rs MODE=dual2`), and
+//! the element Hessians 38 % of the single-start clean fastest outbound at 80 nodes on
+//! one thread (0.668 of 1.734 s, the solver's own timers). Adopted if (1) a test
+//! evaluates the build-up in both types at seeded states of both model sets and of a
+//! six-propeller vehicle and finds every real part equal bit for bit and every gradient
+//! and Hessian entry the same number (a zero may differ in sign), and the five paper
+//! cases at 80 nodes (the default multi-start, `examples/transition.rs`) end with
+//! today's iterations and objectives (177 / 312 / 425 / 509 / 626; 1.39360, 2.43516,
+//! 45.06207, 30.40531, 10.64991); (2) the instructions per twelve-direction
+//! second-order state derivative (`MODE=dual2`, the difference of two `N`) fall by at
+//! least 10 %; (3) the single-start clean fastest outbound at 80 nodes on one thread
+//! (`STARTS=1 RAYON_NUM_THREADS=1`), run old, new, old, new, reports less Hessian time
+//! and less wall time for the new build in both pairs; (4) `scripts/test-all.sh`
+//! passes. Otherwise num-dual's type stays.
 use num_dual::{DualNum, DualNumFloat, DualStruct};
 use num_traits::{FloatConst, FromPrimitive, Inv, Num, One, Signed, Zero};
 use std::fmt;
