@@ -127,6 +127,33 @@
 //! (`STARTS=1 RAYON_NUM_THREADS=1`), run old, new, old, new, reports less Hessian time
 //! and less wall time for the new build in both pairs; (4) `scripts/test-all.sh`
 //! passes. Otherwise num-dual's type stays.
+//!
+//! Measured (session 25): **not adopted**, by (3). (1) held: the test
+//! `the_dense_second_order_dual_gives_num_duals_numbers_through_the_build_up`
+//! (`tailsit_dynamics`' tests) passes, and the five paper cases ended with today's
+//! iterations and objectives; (2) held: 297 755 -> 253 495 instructions per
+//! twelve-direction second-order state derivative (-14.9 %; the build-up 234 600 ->
+//! 191 000, its lifting surfaces 146 000 -> 108 600); (3) failed in its first pair:
+//! old 1.631 s (Hessians 0.625 s), new 1.808 s (0.655 s), then old 1.818 s (0.730 s),
+//! new 1.794 s (0.649 s). Single runs of this solve move by ~10 % with the machine's
+//! phase, more than a ~12 % cut of its Hessians (~35 % of it) can show.
+//!
+//! Rule for a second variant (written after the first variant's figures above were
+//! seen, before this variant was built or run): the same six-direction type in the
+//! build-up, and the model's twelve-direction second-order scalar
+//! (`tailsit_dynamics::Dual2`: the shooting intervals' RK4 stages, the equations of
+//! motion, the element Lagrangians of the transition's Hessians) dense as well
+//! (`DenseDual2x12`, the same arithmetic). Adopted if (1') a test evaluates the model
+//! directly in both twelve-direction types (`derivative_generic`, inputs with
+//! gradients and Hessians of their own, as inside an RK4 stage) at seeded states of
+//! both model sets and finds every real part equal bit for bit and every gradient and
+//! Hessian entry the same number, the test of (1) passes, and the five paper cases at
+//! 80 nodes end with today's iterations and objectives; (2') the instructions per
+//! twelve-direction second-order state derivative (`MODE=dual2`) fall by at least
+//! 20 % from today's 297 755; (3') the single-start clean fastest outbound at 80 nodes
+//! on one thread, run old, new four times alternated: the new build's median Hessian
+//! time at least 10 % below the old's and its median wall time lower; (4)
+//! `scripts/test-all.sh` passes.
 use num_dual::{DualNum, DualNumFloat, DualStruct};
 use num_traits::{FloatConst, FromPrimitive, Inv, Num, One, Signed, Zero};
 use std::fmt;
@@ -338,6 +365,250 @@ dense_dual!(DenseDual4, Eps4, 4, derive4);
 dense_dual!(DenseDual6, Eps6, 6, derive6);
 dense_dual!(DenseDual12, Eps12, 12, derive12);
 
+/// The gradient part of a second-order dense dual: `N` directions, always stored.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Grad<T, const N: usize>(pub [T; N]);
+
+/// The Hessian part of a second-order dense dual, `h[i][j]` the entry of row `i` and
+/// column `j`, always stored (all `N x N` entries, as num-dual's).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Hess<T, const N: usize>(pub [[T; N]; N]);
+
+/// The elementwise operations num-dual's macros ask of a derivative part.
+macro_rules! part_ops {
+    ($part:ident, $map:ident, $zip:ident) => {
+        impl<T: DualNum, const N: usize> $part<T, N> {
+            #[inline(always)]
+            fn zero() -> Self {
+                $part($map(|| T::zero()))
+            }
+        }
+        impl<T: DualNum, const N: usize> Add<&$part<T, N>> for $part<T, N> {
+            type Output = Self;
+            #[inline(always)]
+            fn add(self, o: &Self) -> Self {
+                $part($zip(&self.0, &o.0, |a, b| a.clone() + b))
+            }
+        }
+        impl<T: DualNum, const N: usize> Sub<&$part<T, N>> for $part<T, N> {
+            type Output = Self;
+            #[inline(always)]
+            fn sub(self, o: &Self) -> Self {
+                $part($zip(&self.0, &o.0, |a, b| a.clone() - b))
+            }
+        }
+        impl<T: DualNum, const N: usize> Add for $part<T, N> {
+            type Output = Self;
+            #[inline(always)]
+            fn add(self, o: Self) -> Self {
+                self + &o
+            }
+        }
+        impl<T: DualNum, const N: usize> Sub for $part<T, N> {
+            type Output = Self;
+            #[inline(always)]
+            fn sub(self, o: Self) -> Self {
+                self - &o
+            }
+        }
+        impl<T: DualNum, const N: usize> Neg for $part<T, N> {
+            type Output = Self;
+            #[inline(always)]
+            fn neg(self) -> Self {
+                $part($zip(&self.0, &self.0, |a, _| -a.clone()))
+            }
+        }
+        impl<T: DualNum, const N: usize> AddAssign for $part<T, N> {
+            #[inline(always)]
+            fn add_assign(&mut self, o: Self) {
+                *self = self.clone() + &o;
+            }
+        }
+        impl<T: DualNum, const N: usize> SubAssign for $part<T, N> {
+            #[inline(always)]
+            fn sub_assign(&mut self, o: Self) {
+                *self = self.clone() - &o;
+            }
+        }
+        impl<T: DualNum, const N: usize> MulAssign<T> for $part<T, N> {
+            #[inline(always)]
+            fn mul_assign(&mut self, f: T) {
+                *self = self.clone() * f;
+            }
+        }
+        impl<T: DualNum, const N: usize> DivAssign<T> for $part<T, N> {
+            #[inline(always)]
+            fn div_assign(&mut self, f: T) {
+                *self = $part($zip(&self.0, &self.0, |a, _| a.clone() / f.clone()));
+            }
+        }
+        impl<T: DualNum, const N: usize> Mul<T> for $part<T, N> {
+            type Output = Self;
+            #[inline(always)]
+            fn mul(self, f: T) -> Self {
+                $part($zip(&self.0, &self.0, |a, _| a.clone() * f.clone()))
+            }
+        }
+        impl<T: DualNum, const N: usize> Mul<&T> for $part<T, N> {
+            type Output = Self;
+            #[inline(always)]
+            fn mul(self, f: &T) -> Self {
+                self * f.clone()
+            }
+        }
+    };
+}
+
+#[inline(always)]
+fn vec_from<T, const N: usize>(f: impl Fn() -> T) -> [T; N] {
+    std::array::from_fn(|_| f())
+}
+
+#[inline(always)]
+fn mat_from<T, const N: usize>(f: impl Fn() -> T) -> [[T; N]; N] {
+    std::array::from_fn(|_| std::array::from_fn(|_| f()))
+}
+
+#[inline(always)]
+fn vec_zip<T, const N: usize>(a: &[T; N], b: &[T; N], f: impl Fn(&T, &T) -> T) -> [T; N] {
+    std::array::from_fn(|i| f(&a[i], &b[i]))
+}
+
+#[inline(always)]
+fn mat_zip<T, const N: usize>(
+    a: &[[T; N]; N],
+    b: &[[T; N]; N],
+    f: impl Fn(&T, &T) -> T,
+) -> [[T; N]; N] {
+    std::array::from_fn(|i| std::array::from_fn(|j| f(&a[i][j], &b[i][j])))
+}
+
+part_ops!(Grad, vec_from, vec_zip);
+part_ops!(Hess, mat_from, mat_zip);
+
+impl<T: DualNum, const N: usize> Grad<T, N> {
+    /// `a' b` (num-dual's `tr_mul` of two row gradients): entry `(i, j)` is `a_i b_j`.
+    #[inline(always)]
+    fn tr_mul(&self, b: &Self) -> Hess<T, N> {
+        Hess(std::array::from_fn(|i| {
+            std::array::from_fn(|j| self.0[i].clone() * b.0[j].clone())
+        }))
+    }
+}
+
+macro_rules! dense_dual2 {
+    ($name:ident, $n:literal, $module:ident) => {
+        #[doc = concat!("A second-order dual number over ", stringify!($n), " directions with its gradient and Hessian always stored (see the module docs): num-dual's `Dual2Vec` arithmetic.")]
+        #[derive(Clone, Copy, Debug)]
+        pub struct $name<T> {
+            /// The real part.
+            pub re: T,
+            /// The gradient.
+            pub v1: Grad<T, $n>,
+            /// The Hessian.
+            pub v2: Hess<T, $n>,
+        }
+
+        impl<T: DualNum> $name<T> {
+            /// A dual number from its parts.
+            #[inline(always)]
+            pub fn new(re: T, v1: Grad<T, $n>, v2: Hess<T, $n>) -> Self {
+                Self { re, v1, v2 }
+            }
+            /// A constant (zero derivatives).
+            #[inline(always)]
+            pub fn from_re(re: T) -> Self {
+                Self::new(re, Grad::zero(), Hess::zero())
+            }
+            /// The same number seeded as variable `index` (gradient one in direction
+            /// `index`, zero elsewhere), as num-dual's `derivative`.
+            #[inline]
+            pub fn derivative(mut self, index: usize) -> Self {
+                self.v1 = Grad::zero();
+                self.v1.0[index] = T::one();
+                self
+            }
+            #[inline(always)]
+            fn chain_rule(&self, f0: T, f1: T, f2: T) -> Self {
+                Self::new(
+                    f0,
+                    self.v1.clone() * f1.clone(),
+                    self.v2.clone() * f1 + self.v1.tr_mul(&self.v1) * f2,
+                )
+            }
+        }
+
+        impl $name<f64> {
+            /// The gradient and the Hessian (`[i][j]`: row `i`, column `j`).
+            #[inline(always)]
+            pub fn parts(&self) -> ([f64; $n], [[f64; $n]; $n]) {
+                (self.v1.0, self.v2.0)
+            }
+        }
+
+        /* product rule, as num-dual's Dual2Vec */
+        impl<T: DualNum> Mul<&$name<T>> for &$name<T> {
+            type Output = $name<T>;
+            #[inline(always)]
+            fn mul(self, other: &$name<T>) -> $name<T> {
+                $name::new(
+                    self.re.clone() * other.re.clone(),
+                    other.v1.clone() * self.re.clone() + self.v1.clone() * other.re.clone(),
+                    other.v2.clone() * self.re.clone()
+                        + self.v1.tr_mul(&other.v1)
+                        + other.v1.tr_mul(&self.v1)
+                        + self.v2.clone() * other.re.clone(),
+                )
+            }
+        }
+
+        /* quotient rule, as num-dual's Dual2Vec */
+        impl<T: DualNum> Div<&$name<T>> for &$name<T> {
+            type Output = $name<T>;
+            #[inline(always)]
+            fn div(self, other: &$name<T>) -> $name<T> {
+                let inv = other.re.recip();
+                let inv2 = inv.clone() * inv.clone();
+                $name::new(
+                    self.re.clone() * inv.clone(),
+                    (self.v1.clone() * other.re.clone() - other.v1.clone() * self.re.clone())
+                        * inv2.clone(),
+                    self.v2.clone() * inv.clone()
+                        - (other.v2.clone() * self.re.clone()
+                            + self.v1.tr_mul(&other.v1)
+                            + other.v1.tr_mul(&self.v1))
+                            * inv2.clone()
+                        + other.v1.tr_mul(&other.v1)
+                            * ((T::one() + T::one()) * self.re.clone() * inv2 * inv),
+                )
+            }
+        }
+
+        impl<T: DualNum> fmt::Display for $name<T> {
+            fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                write!(f, "{} + {:?}ε1 + {:?}ε1²", self.re, self.v1.0, self.v2.0)
+            }
+        }
+
+        // every operation and elementary function from num-dual's own macros (the code
+        // that defines its `Dual2Vec`), so the arithmetic is the same term for term
+        mod $module {
+            use super::*;
+            use num_dual::{
+                chain_rule, first, forward_binop, impl_add_sub_rem, impl_assign_ops, impl_comparisons,
+                impl_derivatives, impl_dual, impl_dual_struct, impl_float_const, impl_from_f,
+                impl_from_primitive, impl_inv, impl_iterator, impl_neg, impl_num, impl_scalar_op,
+                impl_second_derivatives, impl_signed, impl_zero_one, second, third, zeroth,
+            };
+
+            impl_second_derivatives!($name, [v1, v2]);
+            impl_dual!($name, [v1, v2]);
+        }
+    };
+}
+
+dense_dual2!(DenseDual2x6, 6, derive2x6);
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -394,6 +665,84 @@ mod tests {
                 }
             }
         }};
+    }
+
+    /// The dense second-order dual against num-dual's `Dual2SVec64<6>` at 300 random
+    /// points and seeds (gradients and Hessians seeded too, as the lift's inputs are):
+    /// real parts bit for bit, gradient and Hessian entries the same numbers; and the
+    /// Hessian along two seeded directions against central differences.
+    #[test]
+    fn the_dense_second_order_dual_has_num_duals_numbers_and_exact_hessians() {
+        use crate::real::gradient_hessian;
+        use num_dual::Dual2SVec64;
+        let mut s = 11u64;
+        let mut uni = |lo: f64, hi: f64| {
+            s = s
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            lo + (hi - lo) * ((s >> 11) as f64 / (1u64 << 53) as f64)
+        };
+        for trial in 0..300 {
+            let x: [f64; 4] = [uni(0.2, 2.0), uni(-2.0, 2.0), uni(-2.0, 2.0), uni(0.1, 3.0)];
+            // every third trial: plain seeds (gradient e_k, no Hessian), as the
+            // build-up's inputs; else random gradients and symmetric Hessians
+            let plain = trial % 3 == 0;
+            let g: [[f64; 6]; 4] = std::array::from_fn(|i| {
+                std::array::from_fn(|k| if plain { f64::from(u8::from(k == i)) } else { uni(-1.0, 1.0) })
+            });
+            let mut hs = [[[0.0; 6]; 6]; 4];
+            if !plain {
+                for h in hs.iter_mut() {
+                    for a in 0..6 {
+                        for b in 0..=a {
+                            let v = uni(-0.5, 0.5);
+                            h[a][b] = v;
+                            h[b][a] = v;
+                        }
+                    }
+                }
+            }
+            let dense = expr(std::array::from_fn(|i| {
+                DenseDual2x6::new(x[i], Grad(g[i]), Hess(hs[i]))
+            }));
+            let nd = expr(std::array::from_fn(|i| {
+                let mut z = Dual2SVec64::<6>::from_re(x[i]);
+                z.v1 = num_dual::Derivative::some(num_dual_na::SMatrix::<f64, 1, 6>::from_row_slice(&g[i]));
+                if !plain {
+                    z.v2 = num_dual::Derivative::some(num_dual_na::SMatrix::<f64, 6, 6>::from_fn(|a, b| hs[i][a][b]));
+                }
+                z
+            }));
+            assert_eq!(dense.re.to_bits(), nd.re.to_bits(), "at {x:?}");
+            let (gn, hn) = gradient_hessian(&nd);
+            let (gd, hd) = dense.parts();
+            for a in 0..6 {
+                assert_eq!(gd[a], gn[a], "gradient {a} at {x:?}");
+                for b in 0..6 {
+                    assert_eq!(hd[a][b], hn[(a, b)], "Hessian ({a}, {b}) at {x:?}");
+                }
+            }
+            if plain {
+                // seeds e_k on the four inputs: directions 0..4 are the inputs
+                let f = |d: [f64; 4]| expr(std::array::from_fn(|i| x[i] + d[i]));
+                let h = 1e-4;
+                for (a, b) in [(0, 0), (1, 3), (2, 2), (0, 3)] {
+                    let at = |sa: f64, sb: f64| {
+                        let mut d = [0.0; 4];
+                        d[a] += sa * h;
+                        d[b] += sb * h;
+                        f(d)
+                    };
+                    let fd = (at(1.0, 1.0) - at(1.0, -1.0) - at(-1.0, 1.0) + at(-1.0, -1.0))
+                        / (4.0 * h * h);
+                    assert!(
+                        (fd - hd[a][b]).abs() <= 1e-4 * (1.0 + hd[a][b].abs()),
+                        "({a}, {b}): {fd} {}",
+                        hd[a][b]
+                    );
+                }
+            }
+        }
     }
 
     #[test]
