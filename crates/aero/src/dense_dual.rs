@@ -1,5 +1,8 @@
 //! A first-order dual number over four directions whose derivative part is always
 //! stored ([`DenseDual4`]): the trim's scalar (`tailsit_dynamics::Dual4`).
+//! Also its six- and twelve-direction kin ([`DenseDual6`], [`DenseDual12`]: the
+//! first-order lift and `tailsit_dynamics::Dual1`), and a second-order dual over six
+//! directions ([`DenseDual2x6`]: measured, not adopted; the rules below).
 //!
 //! num-dual's [`num_dual::DualSVec64`] keeps its derivative part as an `Option` (absent
 //! for a constant), so every operation first matches on the two operands' parts and
@@ -154,6 +157,16 @@
 //! on one thread, run old, new four times alternated: the new build's median Hessian
 //! time at least 10 % below the old's and its median wall time lower; (4)
 //! `scripts/test-all.sh` passes.
+//!
+//! Measured (session 25): **not adopted**, by (2'). Instructions per twelve-direction
+//! second-order state derivative 297 755 -> 247 105 (-17.0 %, the rule asks 20 %): the
+//! equations of motion in twelve directions 36 100 -> 22 100, but the dense
+//! twelve-direction values (1 256 bytes each) are copied whole where num-dual moves an
+//! option (48 000 instructions of `memcpy` per evaluation), so the second type adds
+//! only 2.1 points to the first variant's 14.9 %. (3') was not run. The model keeps
+//! num-dual's second-order types; [`DenseDual2x6`] stays here, tested against
+//! num-dual's, for a later variant (its rule must then measure time over more than
+//! single alternated runs).
 use num_dual::{DualNum, DualNumFloat, DualStruct};
 use num_traits::{FloatConst, FromPrimitive, Inv, Num, One, Signed, Zero};
 use std::fmt;
@@ -688,7 +701,13 @@ mod tests {
             // build-up's inputs; else random gradients and symmetric Hessians
             let plain = trial % 3 == 0;
             let g: [[f64; 6]; 4] = std::array::from_fn(|i| {
-                std::array::from_fn(|k| if plain { f64::from(u8::from(k == i)) } else { uni(-1.0, 1.0) })
+                std::array::from_fn(|k| {
+                    if plain {
+                        f64::from(u8::from(k == i))
+                    } else {
+                        uni(-1.0, 1.0)
+                    }
+                })
             });
             let mut hs = [[[0.0; 6]; 6]; 4];
             if !plain {
@@ -707,9 +726,13 @@ mod tests {
             }));
             let nd = expr(std::array::from_fn(|i| {
                 let mut z = Dual2SVec64::<6>::from_re(x[i]);
-                z.v1 = num_dual::Derivative::some(num_dual_na::SMatrix::<f64, 1, 6>::from_row_slice(&g[i]));
+                z.v1 = num_dual::Derivative::some(
+                    num_dual_na::SMatrix::<f64, 1, 6>::from_row_slice(&g[i]),
+                );
                 if !plain {
-                    z.v2 = num_dual::Derivative::some(num_dual_na::SMatrix::<f64, 6, 6>::from_fn(|a, b| hs[i][a][b]));
+                    z.v2 = num_dual::Derivative::some(num_dual_na::SMatrix::<f64, 6, 6>::from_fn(
+                        |a, b| hs[i][a][b],
+                    ));
                 }
                 z
             }));
