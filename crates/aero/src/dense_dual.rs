@@ -641,17 +641,22 @@ mod tests {
         acc * p + (x[2] - x[1]).abs() + x[0].max_r(x[1]).div_r(x[3] + 3.0)
     }
 
+    /// Seeded uniform numbers in `[lo, hi)` (64-bit LCG, the top 53 bits).
+    fn uniform(seed: u64) -> impl FnMut(f64, f64) -> f64 {
+        let mut s = seed;
+        move |lo, hi| {
+            s = s
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            lo + (hi - lo) * ((s >> 11) as f64 / (1u64 << 53) as f64)
+        }
+    }
+
     /// Each dense dual against num-dual's over as many directions, at 300 random
     /// points and seeds: the same bits, and derivatives against central differences.
     macro_rules! check {
         ($t:ident, $n:literal) => {{
-            let mut s = 7u64;
-            let mut uni = |lo: f64, hi: f64| {
-                s = s
-                    .wrapping_mul(6_364_136_223_846_793_005)
-                    .wrapping_add(1_442_695_040_888_963_407);
-                lo + (hi - lo) * ((s >> 11) as f64 / (1u64 << 53) as f64)
-            };
+            let mut uni = uniform(7);
             for _ in 0..300 {
                 let x: [f64; 4] = [uni(0.2, 2.0), uni(-2.0, 2.0), uni(-2.0, 2.0), uni(0.1, 3.0)];
                 let g: [[f64; $n]; 4] =
@@ -682,19 +687,13 @@ mod tests {
 
     /// The dense second-order dual against num-dual's `Dual2SVec64<6>` at 300 random
     /// points and seeds (gradients and Hessians seeded too, as the lift's inputs are):
-    /// real parts bit for bit, gradient and Hessian entries the same numbers; and the
-    /// Hessian along two seeded directions against central differences.
+    /// real parts bit for bit, gradient and Hessian entries the same numbers; and, with
+    /// plain seeds, four Hessian entries against central differences.
     #[test]
     fn the_dense_second_order_dual_has_num_duals_numbers_and_exact_hessians() {
         use crate::real::gradient_hessian;
         use num_dual::Dual2SVec64;
-        let mut s = 11u64;
-        let mut uni = |lo: f64, hi: f64| {
-            s = s
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1_442_695_040_888_963_407);
-            lo + (hi - lo) * ((s >> 11) as f64 / (1u64 << 53) as f64)
-        };
+        let mut uni = uniform(11);
         for trial in 0..300 {
             let x: [f64; 4] = [uni(0.2, 2.0), uni(-2.0, 2.0), uni(-2.0, 2.0), uni(0.1, 3.0)];
             // every third trial: plain seeds (gradient e_k, no Hessian), as the
