@@ -133,7 +133,7 @@
 //!
 //! Measured (session 25): **not adopted**, by (3). (1) held: the test
 //! `the_dense_second_order_dual_gives_num_duals_numbers_through_the_build_up`
-//! (`tailsit_dynamics`' tests) passes, and the five paper cases ended with today's
+//! (`tailsit_dynamics`' tests, commit abf329d) passed, and the five paper cases ended with today's
 //! iterations and objectives; (2) held: 297 755 -> 253 495 instructions per
 //! twelve-direction second-order state derivative (-14.9 %; the build-up 234 600 ->
 //! 191 000, its lifting surfaces 146 000 -> 108 600); (3) failed in its first pair:
@@ -160,13 +160,13 @@
 //!
 //! Measured (session 25): **not adopted**, by (2'). Instructions per twelve-direction
 //! second-order state derivative 297 755 -> 247 105 (-17.0 %, the rule asks 20 %): the
-//! equations of motion in twelve directions 36 100 -> 22 100, but the dense
-//! twelve-direction values (1 256 bytes each) are copied whole where num-dual moves an
-//! option (48 000 instructions of `memcpy` per evaluation), so the second type adds
-//! only 2.1 points to the first variant's 14.9 %. (3') was not run. The model keeps
-//! num-dual's second-order types; [`DenseDual2x6`] stays here, tested against
-//! num-dual's, for a later variant (its rule must then measure time over more than
-//! single alternated runs).
+//! second type cut the equations of motion in twelve directions 36 100 -> 22 100 and
+//! the `memcpy` 56 300 -> 48 200 (num-dual's build 62 800), 2.1 points more than the
+//! first variant's 14.9 %; the dense six-direction build-up's `memset` (~15 000 per
+//! evaluation, counted byte by byte) stays. (3') was not run. The model keeps num-dual's
+//! second-order types; [`DenseDual2x6`] stays here, tested against num-dual's (the
+//! test through the build-up was removed with the variant; it is in abf329d), for a
+//! later variant, whose rule must measure time over more than single alternated runs.
 use num_dual::{DualNum, DualNumFloat, DualStruct};
 use num_traits::{FloatConst, FromPrimitive, Inv, Num, One, Signed, Zero};
 use std::fmt;
