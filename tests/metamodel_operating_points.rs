@@ -35,6 +35,20 @@
 //! candidates 0.95..2.46 %); (b) offset grid 0.997 %, torque 2.07 % at the trims (1.91 %
 //! offset), the smoothness and derivative tests pass; (d) 1.85 % against today's 1.92 %:
 //! **adopted** (the defaults of `MetamodelSettings`).
+//!
+//! **Third rule: the settings again for the measured propeller** (session 26; written
+//! after the first run with the reference's APC Slow Flyer 11x4.7 showed today's settings
+//! at 1.40 % (rms 0.30 %, 1 491 points; worst at omega 713 rad/s, U_p 18 m/s, where the
+//! low-pitch blade windmills) and before any candidate below was trained). The cost stays:
+//! 120 centres, tail degree 2, rcond 1e-9; candidates spread in {0.3 (today), 0.4, 0.5} x
+//! training samples in {900 (today), 1800}. (a) Selection: the smallest largest thrust
+//! error at the trims (this test's measure). (b) Confirmation: the offset grid's largest
+//! thrust error <= 1 %; the largest torque error at the trims not above today's settings'
+//! on this propeller; the box error (2 000 points, seed 7) not above today's settings' on
+//! this propeller; the smoothness regression and the derivative tests pass. (c) A
+//! candidate within 0.05 % of the best in (a) that changes fewer settings wins. If the
+//! selected candidate fails (b), or (a)'s best misses 1 %, today's settings stay and the
+//! target is reported not met.
 use tailsit::aero::HldConfig;
 use tailsit::dynamics::spec::{ModelSet, PropellerModelKind};
 use tailsit::dynamics::Vehicle;
