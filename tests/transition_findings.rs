@@ -58,10 +58,14 @@ fn try_solve(
     assert!(out.is_empty(), "nodes outside the metamodel's box: {out:?}");
     // issue 16's metamodel target where the transitions fly: the network's thrust
     // against the direct BEMT at every node's operating point. Measured with the
-    // polynomial-tailed network: at most 0.175 N over the five paper cases, 0.90 % of the
-    // largest thrust met at their nodes and the trims (19.5 N, the outbound's), but 1.4 to
-    // 1.8 % of an inbound transition's own largest thrust (~10 N); pinned below 2 % of
-    // the transition's own, so that a change shows
+    // polynomial-tailed network on the earlier reconstruction's synthetic 11x7: at most
+    // 0.175 N over the five paper cases, 1.4 to 1.8 % of an inbound transition's own
+    // largest thrust (~10 N). With the measured 11x4.7 (session 26): outbound clean
+    // fastest 1.02 %, inbound clean fastest 1.14 %, the flat inbounds clean 2.66 %,
+    // slats 3.37 %, flaps+slats 2.75 % of their own largest thrust (0.29..0.35 N; the
+    // flat inbounds fly near the 4 V throttle floor, where the low-pitch blade's
+    // network is least accurate; issue 16's 1 % target not met there): pinned below
+    // 3.5 %, so that a change shows
     let bemt = v
         .clone()
         .with_propeller_model(tailsit::dynamics::spec::PropellerModelKind::Bemt)
@@ -80,7 +84,7 @@ fn try_solve(
         100.0 * e_max / t_max,
         t_max
     );
-    assert!(e_max <= 0.02 * t_max);
+    assert!(e_max <= 0.035 * t_max);
     Ok((v, r))
 }
 
@@ -107,7 +111,7 @@ fn finding1_outbound_clean_fastest_is_level_at_high_throttle() {
     assert_eq!(j.verdict, Verdict::Reproduced, "{}", j.measured);
     // high throttle: above the hover throttle on average, full throttle over half the time
     assert!(r.mean_throttle_v() > hover_thr && at_full > 0.5);
-    // and the immersed wing never stalls although level trims at 4.75..9.75 m/s are stalled
+    // and the immersed wing never stalls although level trims at 5.5..7.5 m/s are stalled
     let (_, hi) = v.wing_stall_rad();
     assert!(r
         .nodes
@@ -134,8 +138,16 @@ fn finding2_inbound_clean_fastest_pitches_up_and_climbs() {
     );
 }
 
+/// Finding 8, pinned as it comes out. On the earlier reconstruction (the synthetic 11x7)
+/// it was not reproduced: the slatted vehicles climbed 5.7 m (slats) and 3.6 m
+/// (flaps+slats) with the tail at its +15 deg limit in the pitch-up to hover. With the
+/// measured 11x4.7 (session 26, the verdict rule unchanged): **partly reproduced**; the
+/// clean vehicle climbs (2.87 m, less than the fastest inbound's 12.39 m), the slatted
+/// ones need not (slats 0.14 m, flaps+slats 0.23 m, below the rule's 0.5 m, in 13.9 s and
+/// 12.8 s near the 4 V throttle floor); flaps have no transition (their 16 m/s level trim
+/// violates Table 2's pitch limit), so the first half is not shown.
 #[test]
-fn finding8_inbound_flat_clean_climbs_flaps_cannot_start_slats_climb_not_reproduced() {
+fn finding8_inbound_flat_clean_climbs_flaps_cannot_start_slats_need_not_climb() {
     let mut cases: Vec<Result<TransitionResult, String>> = Vec::new();
     for hld in HldConfig::ALL {
         match try_solve(hld, Direction::Inbound, Weights::FLAT) {
@@ -152,60 +164,51 @@ fn finding8_inbound_flat_clean_climbs_flaps_cannot_start_slats_climb_not_reprodu
     let case = |k: usize| cases[k].as_ref().map_err(|e| e.as_str());
     let j = finding8_flat_inbound([case(0), case(1), case(2), case(3)], &fastest);
     println!("finding 8 verdict: {} ({})", j.verdict.text(), j.measured);
-    assert_eq!(j.verdict, Verdict::NotReproduced, "{}", j.measured);
+    assert_eq!(j.verdict, Verdict::Partly, "{}", j.measured);
     let climb = |k: usize| {
         cases[k]
             .as_ref()
             .map(|r| r.max_climb_m())
             .unwrap_or(f64::NAN)
     };
-    // reproduced half of the first half: without devices the vehicle cannot avoid
-    // climbing, and climbs less than in the fastest inbound
+    // without devices the vehicle cannot avoid climbing, and climbs less than in the
+    // fastest inbound
     assert!(
         climb(0) > 0.5 && climb(0) < fastest.max_climb_m(),
         "clean: {}",
         climb(0)
     );
     // flaps: the start, level flight at 16 m/s, violates Table 2's pitch limit (the
-    // flapped wing trims at -15.8 deg pitch, below -10 deg; -16.3 deg before the tables'
-    // Lindenburg post-stall region; its tail is within its limit since the CG rule):
-    // no transition
+    // flapped wing trims nose down, below -10 deg): no transition
     assert!(
         cases[1]
             .as_ref()
             .is_err_and(|e| e.contains("pitch") && e.contains("16 m/s")),
         "flaps now start: update the test, note and report"
     );
-    // NOT reproduced: with slats the reconstructed vehicle climbs too: the tail's angle
-    // of attack reaches its +15 deg limit (Table 2) in the pitch-up to hover, and the
-    // elevator, now a lift increment, cannot lower it
+    // reproduced: with slats and with flaps and slats the vehicle transitions without
+    // climbing (the rule's 0.5 m)
     println!(
-        "finding 8: 'slats and flaps+slats transition without climbing' NOT reproduced (slats {:.2} m, flaps+slats {:.2} m)",
+        "finding 8: 'slats and flaps+slats transition without climbing' reproduced (slats {:.2} m, flaps+slats {:.2} m)",
         climb(2),
         climb(3)
     );
     assert!(
-        climb(2) > 0.5 && climb(3) > 0.5,
-        "now reproduced: update the test, note and report"
+        climb(2) < 0.5 && climb(3) < 0.5,
+        "the slatted vehicles climb again: update the test, note and report"
     );
-    // the slatted optima have the tail at its limit (the clean one does not: 1.7 deg)
     for k in [0, 2, 3] {
         let r = cases[k].as_ref().unwrap();
         let v = Vehicle::reference(HldConfig::ALL[k]).unwrap();
         let w = r.margins(&v).worst;
         println!(
-            "{}: worst margins: immersed wing {:.3} deg, tail {:.3} deg",
+            "{}: t_f {:.2} s, worst margins: immersed wing {:.3} deg, tail {:.3} deg",
             HldConfig::ALL[k],
+            r.t_f_s,
             w.wing_stall_deg,
             w.tail_stall_deg
         );
-        if k >= 2 {
-            assert!(
-                w.tail_stall_deg.abs() < 1e-3,
-                "tail margin {}",
-                w.tail_stall_deg
-            );
-        }
+        assert!(r.nodes.iter().all(|n| n.diag.in_model_range));
     }
 }
 

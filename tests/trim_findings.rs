@@ -56,6 +56,11 @@ fn verdicts(g: &[TrimGrid], label: &str) -> Vec<tailsit::trim::findings::Verdict
 /// the rules unchanged): 1 reproduced; 2 partly (5.75..7.25 m/s); 3 partly (flaps 7.3 deg,
 /// slats 8.7 deg); 4 not (slats 0.68 m/s at 7.75 m/s, flaps+slats 0.70 m/s at 5.75 m/s);
 /// 5 **reproduced** (slats -7.3 deg, flaps+slats -7.0 deg: +0.3 deg, within -2..+0.5).
+/// With the measured APC Slow Flyer 11x4.7 (session 26; the rules unchanged): 1
+/// reproduced; 2 partly (5.5..7.5 m/s, all nine airspeeds stall-limited); 3 partly (flaps
+/// 8.7 deg, slats 9.0 deg); 4 not (slats 0.57 m/s at 6.5 m/s, flaps+slats 1.00 m/s at
+/// 5.75 m/s); 5 **not** (slats -7.0 deg, flaps+slats -10.6 deg: 3.6 deg better, outside
+/// -2..+0.5).
 #[test]
 fn library_verdicts_of_the_trim_findings() {
     use tailsit::trim::findings::*;
@@ -67,7 +72,7 @@ fn library_verdicts_of_the_trim_findings() {
             Verdict::Partly,
             Verdict::Partly,
             Verdict::NotReproduced,
-            Verdict::Reproduced
+            Verdict::NotReproduced
         ]
     );
 }
@@ -82,7 +87,11 @@ fn library_verdicts_of_the_trim_findings() {
 /// the figures moved a little: 2 at 3..7.25 m/s (none stall-limited), 3 flaps 14.1 deg,
 /// slats 2.0 deg, 4 slats no descent at 5.25 m/s, 5 slats 7.4 deg, flaps+slats -6.0 deg;
 /// with Lindenburg's post-stall normal force in the tables: the same verdicts, 3 flaps
-/// 14.0 deg, slats 1.9 deg, 5 slats 7.3 deg, flaps+slats -6.0 deg.
+/// 14.0 deg, slats 1.9 deg, 5 slats 7.3 deg, flaps+slats -6.0 deg. With the measured
+/// 11x4.7 and the network as the set's surrogate again (session 26, by the surrogate
+/// rule): the same verdicts; 2 at 3..7.25 m/s (none stall-limited), 3 flaps 15.2 deg,
+/// slats 2.0 deg, 4 slats no descent at 5.75 m/s (-1.20 m/s), 5 slats 9.0 deg,
+/// flaps+slats -6.1 deg.
 #[test]
 fn library_verdicts_of_the_trim_findings_with_the_validated_models() {
     use tailsit::dynamics::spec::ModelSet;

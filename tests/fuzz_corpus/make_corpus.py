@@ -49,8 +49,8 @@ vehicle = {
     "negative_count.toml": ref.replace("count = 2 ", "count = -1 ", 1),
     "duplicate_key.toml": ref.replace("mass_kg = 2.0", "mass_kg = 2.0\nmass_kg = 3.0"),
     "string_for_number.toml": ref.replace("mass_kg = 2.0", 'mass_kg = "2.0"'),
-    "missing_blade.toml": ref.replace("../propellers/ts11x7.csv", "../propellers/none.csv"),
-    "blade_is_dir.toml": ref.replace("../propellers/ts11x7.csv", "../propellers"),
+    "missing_blade.toml": ref.replace("../propellers/apcsf_11x4.7.csv", "../propellers/none.csv"),
+    "blade_is_dir.toml": ref.replace("../propellers/apcsf_11x4.7.csv", "../propellers"),
     "unicode_keys.toml": "[mäss]\nmass_kg = 2\n\"\u202e\" = 1\n",
     # 12 propellers with a fin behind each: valid (the force build-up once held 8)
     "props_12.toml": props(12).replace("count = 2 ", "count = 12 ", 1),

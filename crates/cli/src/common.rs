@@ -24,7 +24,7 @@ pub(crate) struct VehicleArgs {
     pub(crate) propeller: Option<PropellerModelKind>,
     /// Model set: paper (uniform inflow, one blade-section table, straight slipstream,
     /// the RBF network) or validated (Prandtl tip and hub loss, blade sections at their
-    /// own Reynolds number, slipstream carried by the crossflow, the tabulated BEMT);
+    /// own Reynolds number, slipstream carried by the crossflow, the RBF network);
     /// default: the file's fields. `--propeller` overrides the set's surrogate.
     #[arg(long, value_name = "SET")]
     pub(crate) models: Option<tailsit_dynamics::spec::ModelSet>,

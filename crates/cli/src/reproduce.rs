@@ -21,7 +21,7 @@ pub(crate) struct ReproduceArgs {
     /// `propulsion.sections`, `propulsion.slipstream` and its propeller surrogate:
     /// paper (uniform inflow, one section table, straight slipstream, the RBF network)
     /// or validated (Prandtl tip and hub loss, sections at their own Reynolds number,
-    /// slipstream carried by the crossflow, the tabulated BEMT).
+    /// slipstream carried by the crossflow, the RBF network).
     #[arg(long, value_name = "SET")]
     pub(crate) models: Option<tailsit_report::ModelSet>,
     /// Judge the findings with this model set as well: a second verdict column in the

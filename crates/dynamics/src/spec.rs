@@ -368,7 +368,7 @@ impl std::str::FromStr for PropellerModelKind {
 /// | BEMT induced velocity (`propulsion.inflow`) | uniform over the disk, no tip loss | per annulus with Prandtl's tip and hub loss (closer to the UIUC measurements: `val_apc_slow_flyers_static_and_advance_ratio_sweeps`) |
 /// | blade sections (`propulsion.sections`) | the blade file's one table (Re 1e5, Ncrit 9) at every station | NACA 4412 tables at each station's own Reynolds number, Ncrit 6 (UIUC static C_T: 10x7 6.7 -> 2.6 %, 10x4.7 15.0 -> 4.9 %, 11x4.7 15.5 -> 4.8 % rms with the annular inflow; rule in `data/airfoils/README.md`) |
 /// | slipstream path (`propulsion.slipstream`) | straight aft along the shaft | carried by the crossflow (skewed wake), so the tail leaves it at incidence |
-/// | propeller surrogate (`propulsion.model`, where the file has one) | the RBF network | the tabulated BEMT (thrust error at the validated set's trims 0.22 % of the largest thrust against the network's 1.17 %: the rule below) |
+/// | propeller surrogate (`propulsion.model`, where the file has one) | the RBF network | the RBF network, by the rule below (with the reference's measured 11x4.7 both surrogates meet the target at the validated set's trims, the network 0.90 %; with the earlier synthetic 11x7 only the tabulated BEMT did, and the set took it) |
 ///
 /// The airfoil tables' post-stall model is the same in both: Lindenburg's normal force,
 /// chosen by the validation against Sheldahl & Klimas (`data/airfoils/README.md`). A
@@ -386,7 +386,9 @@ impl std::str::FromStr for PropellerModelKind {
 /// 1 429 points): the network 1.74 % (rms 0.90 %), the tabulated BEMT 0.41 % (torque
 /// 0.12 %): the validated set takes the tabulated BEMT. With the network's quadratic
 /// polynomial tail (session 16; 1 447 points): the network 1.17 % (rms 0.34 %), the
-/// tabulated BEMT 0.22 %: the same choice.
+/// tabulated BEMT 0.22 %: the same choice. With the reference's measured propeller (the
+/// APC Slow Flyer 11x4.7, session 26; 1 291 points): the network 0.90 % (rms 0.27 %), the
+/// tabulated BEMT 0.05 %: both meet it, so the validated set takes the network.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum ModelSet {
@@ -409,8 +411,8 @@ impl ModelSet {
     }
 
     /// Sets the set's fields of a propulsion description. A surrogate of the BEMT
-    /// becomes the set's: the RBF network (`metamodel`) in the paper set, the tabulated
-    /// BEMT (`bemt_table`, the rule above) in the validated one; the direct BEMT stays.
+    /// becomes the set's: the RBF network (`metamodel`) in both (the rule above); the
+    /// direct BEMT stays.
     pub fn apply(self, p: &mut PropulsionSpec) {
         use tailsit_aero::propeller::Inflow;
         use tailsit_aero::propeller::Sections;
@@ -424,10 +426,7 @@ impl ModelSet {
             ),
         };
         if p.model != PropellerModelKind::Bemt {
-            p.model = match self {
-                ModelSet::Paper => PropellerModelKind::Metamodel,
-                ModelSet::Validated => PropellerModelKind::BemtTable,
-            };
+            p.model = PropellerModelKind::Metamodel;
         }
     }
 
@@ -514,7 +513,7 @@ pub struct PropulsionSpec {
 impl Default for PropulsionSpec {
     fn default() -> Self {
         PropulsionSpec {
-            blade: PathBuf::from("../propellers/ts11x7.csv"),
+            blade: PathBuf::from("../propellers/apcsf_11x4.7.csv"),
             diameter_m: None,
             pitch_m: None,
             model: PropellerModelKind::Metamodel,

@@ -46,12 +46,13 @@ fn forces_are_continuous_through_0_90_and_180_deg() {
 #[test]
 fn counter_rotating_propellers_cancel_torque_reactions() {
     let v = vehicle();
-    for (uu, ww) in [(0.0, 0.0), (8.0, 3.0), (16.0, 0.5)] {
+    // loaded propellers (the low-pitch 11x4.7 at 16 m/s needs ~950 rad/s for thrust)
+    for (uu, ww, om) in [(0.0, 0.0, 650.0), (8.0, 3.0, 650.0), (16.0, 0.5, 950.0)] {
         let d = v.forces(
-            &State::new(uu, ww, 0.5, 0.0, 0.0, 0.0, 650.0),
+            &State::new(uu, ww, 0.5, 0.0, 0.0, 0.0, om),
             &Control::new(0.0, 7.0),
         );
-        assert!(d.prop_torque_nm > 0.05);
+        assert!(d.prop_torque_nm > 0.05, "{}", d.prop_torque_nm);
         assert!(
             d.roll_torque_reaction_nm.abs() < 1e-12,
             "net roll torque {}",
@@ -326,11 +327,11 @@ fn model_sets_set_their_fields_and_nothing_else() {
         tailsit_aero::propeller::Sections::Reynolds
     );
     assert_eq!(val.propeller().sections(), val.spec.propulsion.sections);
-    // the surrogate: the paper's network, the validated set's tabulated BEMT (the
-    // rule in ModelSet's docs); the direct BEMT is kept by both
+    // the surrogate: the network in both sets (the rule in ModelSet's docs, with the
+    // measured propeller); the direct BEMT is kept by both
     use tailsit_dynamics::spec::PropellerModelKind as K;
     assert_eq!(paper.spec.propulsion.model, K::Metamodel);
-    assert_eq!(val.spec.propulsion.model, K::BemtTable);
+    assert_eq!(val.spec.propulsion.model, K::Metamodel);
     let mut direct = paper.spec.propulsion.clone();
     direct.model = K::Bemt;
     for set in ModelSet::ALL {

@@ -22,26 +22,26 @@ fn reference_vehicle_summary_matches_its_design_checks() {
         d.wing_loading_n_m2
     );
     assert!((d.tail_volume - 0.62).abs() < 0.005, "{}", d.tail_volume);
-    // comment: T/W 2.3 (direct BEMT); the summary uses the vehicle's metamodel
+    // comment: T/W 1.89 (the vehicle's metamodel, as the summary)
     assert!(
-        (d.thrust_to_weight - 2.3).abs() < 0.05,
+        (d.thrust_to_weight - 1.89).abs() < 0.01,
         "{}",
         d.thrust_to_weight
     );
     assert!(d.static_thrust_in_model_range);
-    // comment: hover trims at 5.85 V, theta 78 deg
+    // comment: hover trims at 6.70 V, theta 78.6 deg
     assert!(
-        (d.hover_throttle_v - 5.85).abs() < 0.05,
+        (d.hover_throttle_v - 6.70).abs() < 0.01,
         "{}",
         d.hover_throttle_v
     );
     assert!(
-        (d.hover_pitch_deg - 78.0).abs() < 1.0,
+        (d.hover_pitch_deg - 78.6).abs() < 0.1,
         "{}",
         d.hover_pitch_deg
     );
-    // comment: the model's margin is 5.1 % at 10 m/s, 14.7 % at 12, 28.9 % at 14, 22.6 %
-    // at 16, 25.1 % at 18 and 27.5 % at 20 m/s
+    // comment: the model's margin is 4.9 % at 10 m/s, 14.3 % at 12, 29.0 % at 14, 23.0 %
+    // at 16, 25.4 % at 18 and 28.3 % at 20 m/s
     let sm = |s: f64| {
         d.static_margin
             .iter()
@@ -50,12 +50,12 @@ fn reference_vehicle_summary_matches_its_design_checks() {
             .static_margin
     };
     for (v, m) in [
-        (10.0, 0.051),
-        (12.0, 0.147),
-        (14.0, 0.289),
-        (16.0, 0.226),
-        (18.0, 0.251),
-        (20.0, 0.275),
+        (10.0, 0.049),
+        (12.0, 0.143),
+        (14.0, 0.290),
+        (16.0, 0.230),
+        (18.0, 0.254),
+        (20.0, 0.283),
     ] {
         assert!((sm(v) - m).abs() < 0.005, "{v} m/s: {}", sm(v));
     }
@@ -160,11 +160,12 @@ fn glide_ratio_is_lift_over_drag_of_the_glide_trim() {
 }
 
 /// Issue 16's propeller question, measured: with the validated BEMT (annular momentum,
-/// Prandtl tip and hub loss) the measured APC Slow Flyer 11x4.7 of the variant file
-/// hovers at 6.86 V (T/W 1.79) and level flight is feasible at every airspeed: Fig. 2's
-/// clean stall band, a declared constraint of the reconstruction, is gone; so it is
-/// for the reference's synthetic 11x7 with the same BEMT (with the paper's uniform
-/// inflow it has the band). Pinned so that a change of either shows.
+/// Prandtl tip and hub loss) the reference's measured APC Slow Flyer 11x4.7 (the variant
+/// file) hovers at 6.86 V (T/W 1.79) and level flight is feasible at every airspeed:
+/// Fig. 2's clean stall band, a declared constraint of the reconstruction, is gone; so it
+/// is for the earlier reconstruction's synthetic 11x7 with the same BEMT. With the paper's
+/// uniform inflow (the model of the paper's figures) both propellers have the band.
+/// Pinned so that a change of either shows.
 #[test]
 fn the_tip_loss_bemt_removes_the_clean_stall_band_of_the_reconstruction() {
     use tailsit_aero::propeller::Inflow;
@@ -190,15 +191,15 @@ fn the_tip_loss_bemt_removes_the_clean_stall_band_of_the_reconstruction() {
     );
     assert!(d.level_range_continuous && d.level_gaps_m_s.is_empty());
     let path = tailsit_dynamics::model::reference_vehicle_path();
-    for (inflow, band) in [(Inflow::Uniform, true), (Inflow::AnnularPrandtl, false)] {
-        let mut spec = VehicleSpec::from_file(&path).unwrap();
-        spec.propulsion.inflow = inflow;
-        let v = Vehicle::build(spec, &path).unwrap();
-        let d = design_summary(&v, &DesignSettings::default()).unwrap();
-        println!(
-            "synthetic 11x7, {inflow:?}: level gaps {:?}",
-            d.level_gaps_m_s
-        );
-        assert_eq!(!d.level_gaps_m_s.is_empty(), band, "{inflow:?}");
+    for blade in ["../propellers/apcsf_11x4.7.csv", "../propellers/ts11x7.csv"] {
+        for (inflow, band) in [(Inflow::Uniform, true), (Inflow::AnnularPrandtl, false)] {
+            let mut spec = VehicleSpec::from_file(&path).unwrap();
+            spec.propulsion.blade = blade.into();
+            spec.propulsion.inflow = inflow;
+            let v = Vehicle::build(spec, &path).unwrap();
+            let d = design_summary(&v, &DesignSettings::default()).unwrap();
+            println!("{blade}, {inflow:?}: level gaps {:?}", d.level_gaps_m_s);
+            assert_eq!(!d.level_gaps_m_s.is_empty(), band, "{blade} {inflow:?}");
+        }
     }
 }

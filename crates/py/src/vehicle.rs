@@ -62,7 +62,7 @@ impl Vehicle {
     /// The same vehicle with a model set: "paper" (uniform inflow, one blade-section
     /// table, straight slipstream, the RBF network) or "validated" (Prandtl tip and hub
     /// loss, blade sections at their own Reynolds number, slipstream carried by the
-    /// crossflow, the tabulated BEMT); a direct-BEMT vehicle keeps the direct BEMT.
+    /// crossflow, the RBF network); a direct-BEMT vehicle keeps the direct BEMT.
     fn with_models(&self, py: Python<'_>, models: &str) -> PyResult<Self> {
         let m: tailsit_dynamics::spec::ModelSet = models.parse().map_err(input_err)?;
         let v = (*self.inner).clone();

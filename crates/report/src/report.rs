@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use tailsit_dynamics::Vehicle;
 
 /// What the two model sets are, in the report's words.
-const MODEL_SETS: &str = "paper: uniform induced velocity without tip loss, one blade-section table, slipstream straight aft, the RBF network as the propeller surrogate; validated: per-annulus induced velocity with Prandtl's tip and hub loss, blade sections at their own Reynolds number, slipstream carried by the crossflow, the tabulated BEMT as the surrogate";
+const MODEL_SETS: &str = "paper: uniform induced velocity without tip loss, one blade-section table, slipstream straight aft, the RBF network as the propeller surrogate; validated: per-annulus induced velocity with Prandtl's tip and hub loss, blade sections at their own Reynolds number, slipstream carried by the crossflow, the RBF network as the surrogate (the tabulated BEMT before the measured propeller)";
 
 pub(crate) fn markdown(
     r: &Report,

@@ -60,8 +60,9 @@ fn a_trust_region_multiplier_does_not_make_a_point_optimal() {
 }
 
 /// The flat flaps+slats inbound from the 3.5 s start on the earlier reconstruction (the
-/// reference with its CG 0.030 m further aft and the paper's gear drag `C_Dg` = 0.01,
-/// before the design rules of data/vehicles/README.md placed them): at its fifth
+/// reference with its CG 0.030 m further aft, the paper's gear drag `C_Dg` = 0.01 and
+/// the synthetic 11x7 propeller, before the design rules of data/vehicles/README.md
+/// placed the CG and the drag and before the measured propeller): at its fifth
 /// iteration the QP is inconsistent, and the elastic QP with a penalty above the grown
 /// multipliers (2.4e10) was reported dual infeasible by Clarabel, which ended the solve
 /// as `qp_failure` (objective 73.2). The elastic QP is now retried at the penalty's
@@ -70,7 +71,8 @@ fn a_trust_region_multiplier_does_not_make_a_point_optimal() {
 /// (134 elastic QPs in 168 iterations) and end in a line-search failure at objective
 /// 16.74: the start is a hard one, and the test asserts what it is for, that no elastic
 /// QP ends the solve (before the fix it ended at the fifth iteration); its convergence was
-/// measured on the flat-plate tables (`optimal`).
+/// measured on the flat-plate tables (`optimal`). Measured in session 26 on this vehicle:
+/// 4 elastic QPs, the 300-iteration limit at objective 23.06.
 #[test]
 fn an_elastic_qp_with_a_huge_penalty_does_not_end_the_solve() {
     use tailsit_aero::HldConfig;
@@ -81,6 +83,7 @@ fn an_elastic_qp_with_a_huge_penalty_does_not_end_the_solve() {
     let mut spec = reference.spec.clone();
     spec.move_cg_forward(-0.030);
     spec.gear = GearSpec::coefficient(0.01);
+    spec.propulsion.blade = "../propellers/ts11x7.csv".into();
     let v = Vehicle::build(spec, &reference.source).unwrap();
     let s = TransitionSettings {
         direction: Direction::Inbound,

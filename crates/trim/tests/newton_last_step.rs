@@ -88,15 +88,16 @@ fn from_farther_away_the_accepted_steps_carry_their_jacobians() {
 
 #[test]
 fn a_step_that_lands_outside_the_box_again_is_not_differentiated() {
-    // a steep descent at 5 m/s: Newton from the default guess leaves the metamodel's
+    // a vertical descent at 5 m/s: Newton from the default guess leaves the metamodel's
     // box twice in a row (no trim in the model's range); the second is reached by a
-    // value-only step and the solve stops there
+    // value-only step and the solve stops there (at -80 deg with the earlier synthetic
+    // propeller; with the measured 11x4.7 that point trims inside the box)
     let s = TrimSettings::default();
     let v = counting();
     let p = solve_trim(
         &v,
         5.0,
-        f64::to_radians(-80.0),
+        f64::to_radians(-90.0),
         default_guess(v.inner(), 5.0),
         &s,
     );
