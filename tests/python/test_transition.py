@@ -86,11 +86,15 @@ def test_slsqp_confirms_the_builtin_sqp_optimum(nlp):
         {"type": "ineq", "fun": lambda x: nlp.constraints(x)[1], "jac": lambda x: jac(x)[me:]},
     ]
     opts = {"maxiter": 500, "ftol": 1e-10}
-    # from the same initial guess: SLSQP finds a local optimum no better than ours
-    # (the problem is non-convex; measured: SLSQP 1.89 s, built-in 1.53 s)
+    # from the same initial guess: SLSQP finds no feasible point better than ours (the
+    # problem is non-convex; measured on the earlier reconstruction: SLSQP 1.89 s,
+    # built-in 1.53 s; with the measured 11x4.7 SLSQP stops in a line-search failure at
+    # t_f 1.595 s with the constraints violated by 0.66, the built-in SQP 1.940 s)
     r0 = scipy_optimize.minimize(nlp.objective, nlp.initial_guess(), jac=nlp.gradient, bounds=list(zip(lo, hi)), constraints=cons, method="SLSQP", options=opts)
-    print(f"SLSQP from the guess: success {r0.success}, {r0.nit} iterations, t_f {nlp.t_f(r0.x):.4f} s; built-in SQP t_f {builtin['t_f_s']:.4f} s")
-    assert nlp.t_f(r0.x) >= builtin["t_f_s"] * (1 - 1e-3)
+    eq, ineq = nlp.constraints(r0.x)
+    viol0 = float(max(np.max(np.abs(eq)), np.max(np.maximum(-ineq, 0.0))))
+    print(f"SLSQP from the guess: success {r0.success}, {r0.nit} iterations, t_f {nlp.t_f(r0.x):.4f} s, violation {viol0:.1e}; built-in SQP t_f {builtin['t_f_s']:.4f} s")
+    assert nlp.t_f(r0.x) >= builtin["t_f_s"] * (1 - 1e-3) or viol0 > 1e-6
     # started next to the built-in optimum, SLSQP stays there: the same NLP, the same KKT point
     x1 = np.clip(builtin["x"] + 1e-4, lo, hi)
     r1 = scipy_optimize.minimize(nlp.objective, x1, jac=nlp.gradient, bounds=list(zip(lo, hi)), constraints=cons, method="SLSQP", options=opts)
