@@ -261,12 +261,14 @@ fn eigenvalues_match_the_nonlinear_simulation() {
 /// zeta, the Nelson form is printed. With the measured 11x4.7 (session 26) the speed
 /// damping of the low-pitch propeller makes the phugoid nearly critical (zeta 0.86 at
 /// 16 m/s) and over-damped at 20 m/s (two real roots, compared through their
-/// characteristic polynomial): the quasi-static form is within 2.3 % in wn but 0.058 in
-/// zeta at 16 m/s, so its zeta is now asserted only to be closer than Nelson's (0.255
-/// off); wn stays asserted within 5 %.
+/// characteristic polynomial): the quasi-static form is within 1.6..2.6 % in wn at 12,
+/// 14, 16 and 20 m/s but 0.092 / 0.063 / 0.058 / 0.049 off in zeta, so its zeta is now
+/// asserted only to be closer than Nelson's (0.15..0.26 off): a weaker assertion than
+/// the earlier 0.05, which this vehicle does not meet; wn stays asserted within 5 %, and
+/// 12 and 14 m/s were added to the speeds checked.
 #[test]
 fn textbook_approximations_in_fast_level_flight() {
-    for v in [16.0, 20.0] {
+    for v in [12.0, 14.0, 16.0, 20.0] {
         let full = lin(v, 0.0);
         let red = full.motor_residualised().unwrap();
         let a0 = full.state.alpha_rad();
