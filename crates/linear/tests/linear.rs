@@ -148,11 +148,11 @@ fn hover_is_unstable_and_fast_level_flight_is_stable() {
                 "{kinds:?}"
             );
         }
-        let slowest = slow
+        let slow_wn_max = slow
             .iter()
             .map(|m| m.natural_frequency_rad_s)
             .fold(0.0, f64::max);
-        assert!(sp.natural_frequency_rad_s > 5.0 * slowest, "{kinds:?}");
+        assert!(sp.natural_frequency_rad_s > 5.0 * slow_wn_max, "{kinds:?}");
         assert!(ms.iter().any(|m| m.kind == ModeKind::MotorLag));
     }
 }
