@@ -312,7 +312,7 @@ impl GearSpec {
 
 /// How propeller forces are computed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "lowercase")]
+#[serde(rename_all = "snake_case")]
 pub enum PropellerModelKind {
     /// The RBF metamodel (default, as in the paper).
     #[default]
@@ -328,7 +328,9 @@ pub enum PropellerModelKind {
     /// (`PropellerMetamodel::tabulated_bemt`): as cheap as `table`, closer to the BEMT
     /// than the RBF network at the trims (`tests/metamodel_operating_points.rs`), and
     /// about 0.3 s to build at each load on two cores (one BEMT solve per node, in
-    /// parallel; not cached).
+    /// parallel; not cached). Named `bemt_table` in files, as on the command line (the
+    /// files' earlier `bemttable` is read too).
+    #[serde(alias = "bemttable")]
     BemtTable,
 }
 

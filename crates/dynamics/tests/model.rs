@@ -193,6 +193,41 @@ fn vehicle_file_errors_name_file_field_and_value() {
     assert!(VehicleSpec::from_toml_str(&text, p).is_ok());
 }
 
+/// The vehicle file's `propulsion.model` takes the names the CLI's `--propeller`, the
+/// wheel and the docs use (`bemt_table` was `bemttable` in files only), and writes them
+/// back the same way.
+#[test]
+fn vehicle_file_propeller_model_names_are_the_cli_names() {
+    use tailsit_dynamics::spec::PropellerModelKind as K;
+    let path = reference_vehicle_path();
+    let text = tailsit_aero::table::read_text(&path).unwrap();
+    let line = text
+        .lines()
+        .find(|l| l.starts_with("model = "))
+        .expect("the reference names its propeller model");
+    for k in [K::Metamodel, K::Bemt, K::Table, K::BemtTable] {
+        let t = text.replace(line, &format!("model = \"{}\"", k.name()));
+        let spec =
+            VehicleSpec::from_toml_str(&t, &path).unwrap_or_else(|e| panic!("{}: {e}", k.name()));
+        assert_eq!(spec.propulsion.model, k);
+        assert_eq!(k.name().parse::<K>().unwrap(), k);
+        let written = toml::to_string(&spec.propulsion).unwrap();
+        assert!(
+            written.contains(&format!("model = \"{}\"", k.name())),
+            "{written}"
+        );
+    }
+    // the earlier file spelling is still read
+    let t = text.replace(line, "model = \"bemttable\"");
+    assert_eq!(
+        VehicleSpec::from_toml_str(&t, &path)
+            .unwrap()
+            .propulsion
+            .model,
+        K::BemtTable
+    );
+}
+
 #[test]
 fn metamodel_and_bemt_agree_on_the_vehicle() {
     let v = vehicle();
