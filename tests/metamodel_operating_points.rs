@@ -55,6 +55,25 @@
 //! the measured propeller** (the paper set: 1.40 %; the validated set's network meets it,
 //! 0.90 %). What would close it, not tried: more centres (the network's cost, which issue
 //! 18's flights pay), or a training box cut to where the motor can drive this blade.
+//!
+//! **Fourth rule: more centres** (session 27; written after the third rule's figures above
+//! and before any candidate below was trained). The training box stays (it is the NLP's
+//! bound, and the worst point, omega 713 rad/s and U_p 18 m/s, lies inside any box the
+//! motor's 4..9.5 V reaches, so cutting the box does not reach it); the price of accuracy is
+//! paid in centres. Candidates: `max_centres` in {160, 200, 240}, every other setting
+//! today's (900 samples, spread 0.3, rcond 1e-9, tail degree 2). (a) Selection: the smallest
+//! centre count whose largest thrust error at the trims (this test's measure) is <= 1 %.
+//! (b) Confirmation of that candidate: the offset grid's largest thrust error <= 1 %; the
+//! largest torque error at the trims and the box error (2 000 points, seed 7) not above
+//! today's settings' on this propeller; the smoothness regression and the derivative tests
+//! pass. (c) Cost: the state derivative's value with the network (criterion
+//! `derivative_value_metamodel`, three runs alternated with today's) at most 1.5 x today's
+//! median (the 120 Gaussians are about two thirds of an evaluation, so 1.5 x allows about
+//! 1.75 x the Gaussians; a dearer network costs over twice the tabulated BEMT, which meets
+//! the target already and which a user would then rather fly). The first candidate by (a)
+//! that fails (b) or (c) ends the rule: today's settings stay and the target is reported
+//! not met with the measured figures. Reported, not judged: the error at the paper
+//! transitions' nodes (`crates/transition` tests).
 use tailsit::aero::HldConfig;
 use tailsit::dynamics::spec::{ModelSet, PropellerModelKind};
 use tailsit::dynamics::Vehicle;

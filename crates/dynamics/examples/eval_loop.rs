@@ -3,6 +3,7 @@
 //! the difference of two `N`) and timings that rules compare build against build.
 //!
 //! `N=3000 MODE=value|dual4|dual1|dual2 cargo run --release -p tailsit-dynamics --example eval_loop`
+//! (`PROP=table`: the propeller tabulated, `--propeller table`)
 use tailsit_aero::HldConfig;
 use tailsit_dynamics::*;
 
@@ -10,7 +11,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let n: usize = std::env::var("N")?.parse()?;
     let mode = std::env::var("MODE")?;
     let q: f64 = std::env::var("Q").map_or(Ok(0.0), |v| v.parse())?;
-    let v = Vehicle::reference(HldConfig::None)?;
+    let mut v = Vehicle::reference(HldConfig::None)?;
+    if std::env::var("PROP").as_deref() == Ok("table") {
+        v = v.with_propeller_model(spec::PropellerModelKind::Table)?;
+    }
     let states: Vec<([f64; 7], [f64; 2])> = (0..16)
         .map(|k| {
             let sp = 2.0 + k as f64;
