@@ -74,6 +74,10 @@
 //! that fails (b) or (c) ends the rule: today's settings stay and the target is reported
 //! not met with the measured figures. Reported, not judged: the error at the paper
 //! transitions' nodes (`crates/transition` tests).
+//! Measured (`metamodel_rule 900 C 0.3 1e-9 2 grid`): 160 / 200 / 240 centres 1.372 /
+//! 1.635 / 1.653 % (rms 0.35 / 0.30 / 0.47 %; torque 3.35 / 4.34 / 3.02 %): no candidate
+//! meets (a), so **today's settings stay and the target is not met**; more Gaussians do
+//! not buy accuracy at the trims (the error is not one of resolution).
 use tailsit::aero::HldConfig;
 use tailsit::dynamics::spec::{ModelSet, PropellerModelKind};
 use tailsit::dynamics::Vehicle;
