@@ -78,6 +78,39 @@
 //! 1.635 / 1.653 % (rms 0.35 / 0.30 / 0.47 %; torque 3.35 / 4.34 / 3.02 %): no candidate
 //! meets (a), so **today's settings stay and the target is not met**; more Gaussians do
 //! not buy accuracy at the trims (the error is not one of resolution).
+//!
+//! **Fifth rule: the network fitted in coefficient form** (session 27; written after the
+//! fourth rule's figures and one diagnostic of today's network, before the form below was
+//! implemented or trained). The diagnostic: at omega 713 rad/s the BEMT's thrust falls
+//! almost linearly through zero with U_p (about -1 N per m/s from 12 to 24 m/s, no kink),
+//! and the network's error is a smooth bump of -0.25 N over U_p 17..21 m/s and +0.39 N at
+//! the box's edge (24 m/s): a global fit's compromise, pulled by the box's far corner
+//! (low shaft speed, high inflow: the blade deep in windmilling stall), which the vehicle
+//! never reaches. Momentum and blade-element theory say the outputs are nearly functions
+//! of the inflow ratios alone once the shaft speed's scale is taken out (thrust and torque
+//! ~ omega^2 C(lambda, mu), induced velocity ~ omega, H / W_p ~ omega), so that the
+//! operating region and the far corner separate along lambda. The candidate form: inputs
+//! (omega, lambda = U_p / (omega R), mu^2 = (W_p / (omega R))^2), each scaled to [0, 1]
+//! over its range on the training box; outputs thrust / w^2, torque / w^2, induced
+//! velocity / w and (H / W_p) / w with w = omega / omega_max (the box's largest speed),
+//! rebuilt exactly at evaluation; the training box, the samples (the same Latin
+//! hypercube in the box), the NLP bound and the clamp to the box outside it unchanged.
+//! Candidates: that form x spread {0.3, 0.4, 0.5}, at 120 centres, 900 samples, rcond
+//! 1e-9 and tail degree 2. (a) Selection: the smallest largest thrust error at the trims
+//! (this test's measure), which must be <= 1 %. (b) Confirmation of the selected
+//! candidate: the offset grid's largest thrust error <= 1 %; the largest torque error at
+//! the trims and the box error (2 000 points, seed 7) not above today's settings' on this
+//! propeller (torque 3.35..4.34 % for the fourth rule's candidates; today's measured
+//! with the same command before the candidates); the smoothness regression and the
+//! derivative tests pass. (c) Cost: the state derivative's value with the network
+//! (criterion `derivative_value_metamodel`, three runs alternated with today's) at most
+//! 1.15 x today's median (the form adds a division and a few products to 120 Gaussians).
+//! (d) Of candidates within 0.05 % of the best in (a), the one at spread 0.3 (today's)
+//! if among them, else the smallest spread. If (a)'s best misses 1 % or the selected
+//! candidate fails (b) or (c), today's form stays and the target is reported not met.
+//! If adopted, the form becomes the default of `MetamodelSettings` (both model sets) and
+//! every finding is re-judged with its verdict rule unchanged. Reported, not judged: the
+//! error at the paper transitions' nodes.
 use tailsit::aero::HldConfig;
 use tailsit::dynamics::spec::{ModelSet, PropellerModelKind};
 use tailsit::dynamics::Vehicle;
