@@ -111,6 +111,16 @@
 //! If adopted, the form becomes the default of `MetamodelSettings` (both model sets) and
 //! every finding is re-judged with its verdict rule unchanged. Reported, not judged: the
 //! error at the paper transitions' nodes.
+//! Measured (today's settings first, the same command: torque 4.41 %, box 3.48 %; then
+//! `FORM=coefficients metamodel_rule 900 120 S 1e-9 2 grid` with the form of 44aeee0):
+//! spread 0.3 / 0.4 / 0.5: 2.066 / 1.997 / 2.966 % (rms 0.98 / 0.76 / 1.52 %; torque 3.71
+//! / 4.60 / 4.68 %): (a)'s best misses 1 % and is worse than today's 1.398 %, so
+//! **today's form stays and the target is not met**. The form fits the box better (2.60 %
+//! against 3.48 % on its 2 000 points at spread 0.3) and the trims worse: the operating
+//! region fills about half of the lambda axis and a thin slab of the mu^2 axis (mu^2 ~
+//! W_p^2 / omega^2 is largest at the lowest speed), and the fit's errors are multiplied
+//! by w^2 at the high shaft speeds where the trims' largest thrust sits. The form was
+//! removed again (its code is in 44aeee0, for the record).
 use tailsit::aero::HldConfig;
 use tailsit::dynamics::spec::{ModelSet, PropellerModelKind};
 use tailsit::dynamics::Vehicle;

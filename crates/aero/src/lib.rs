@@ -50,7 +50,7 @@ pub mod wing;
 
 pub use airfoil::{SectionCoeffs, SectionData};
 pub use error::AeroError;
-pub use metamodel::{MetamodelForm, MetamodelSettings, PropellerMetamodel};
+pub use metamodel::{MetamodelSettings, PropellerMetamodel};
 pub use metamodel_cache::{CacheOutcome, MetamodelCache};
 pub use motor::Motor;
 pub use propeller::{Propeller, PropellerOutput};

@@ -50,33 +50,7 @@ pub struct MetamodelSettings {
     /// Degree of the polynomial fitted beside the Gaussians in the unit-cube inputs
     /// (0: a constant, 1: linear, 2: quadratic; default 2).
     pub tail_degree: usize,
-    /// The form the network is fitted in (default `dimensional`; see [`MetamodelForm`]).
-    pub form: MetamodelForm,
 }
-
-/// The variables a metamodel's network is fitted in.
-///
-/// The training box, the samples, the clamp to the box outside it and the outputs a
-/// caller sees are the same in both forms; only what the Gaussians fit differs.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum MetamodelForm {
-    /// Inputs `omega`, `U_p` and `W_p^2` scaled to the box; outputs thrust, torque,
-    /// induced velocity and `H / W_p` (the paper's variables).
-    #[default]
-    Dimensional,
-    /// Inputs `omega`, the inflow ratios `lambda = U_p / (omega R)` and
-    /// `mu^2 = (W_p / (omega R))^2`, each scaled to its range over the box; outputs thrust
-    /// and torque over `w^2`, induced velocity and `H / W_p` over `w`, with
-    /// `w = omega / omega_max`: the outputs' dependence on the shaft speed that momentum
-    /// and blade-element theory give (thrust ~ omega^2 C_T(lambda, mu)) is taken out,
-    /// so that the network fits nearly a function of the inflow ratios. Needs a
-    /// positive lowest shaft speed.
-    Coefficients,
-}
-
-/// The powers of `omega / omega_max` the outputs are divided by in the coefficient form.
-const SPEED_POWERS: [i32; 4] = [2, 2, 1, 1];
 
 impl Default for MetamodelSettings {
     fn default() -> Self {
@@ -91,7 +65,6 @@ impl Default for MetamodelSettings {
             rho_kg_m3: 1.225,
             rcond: 1e-9,
             tail_degree: 2,
-            form: MetamodelForm::Dimensional,
         }
     }
 }
@@ -105,8 +78,6 @@ pub struct PropellerMetamodel {
     /// When set, the network tabulated on a grid and interpolated (see
     /// [`PropellerMetamodel::tabulated`]); `eval` uses it instead of the network.
     pub(crate) table: Option<std::sync::Arc<TricubicTable>>,
-    /// The propeller's tip radius, m (the coefficient form's inflow ratios).
-    pub(crate) radius_m: f64,
 }
 
 /// The metamodel's network tabulated on a uniform grid over the unit cube (one node
@@ -221,13 +192,6 @@ impl PropellerMetamodel {
                 "must be positive",
             ));
         }
-        if s.form == MetamodelForm::Coefficients && !(s.omega_rad_s[0] > 0.0) {
-            return Err(AeroError::param(
-                "omega_rad_s",
-                s.omega_rad_s[0],
-                "the coefficient form needs a positive lowest shaft speed",
-            ));
-        }
         if s.samples < 20 {
             return Err(AeroError::param(
                 "samples",
@@ -241,26 +205,8 @@ impl PropellerMetamodel {
             settings: *s,
             scale: [1.0; 4],
             table: None,
-            radius_m: 0.5 * prop.diameter_m,
         };
-        let mut raw: Vec<[f64; 4]> = x.iter().map(|p| m.bemt_outputs(prop, p)).collect();
-        // the points the network is fitted at, and (coefficient form) the outputs over
-        // their speed factors
-        let x: Vec<[f64; 3]> = match s.form {
-            MetamodelForm::Dimensional => x,
-            MetamodelForm::Coefficients => x
-                .iter()
-                .zip(raw.iter_mut())
-                .map(|(p, r)| {
-                    let (om, u, w) = m.unit_to_inputs(p);
-                    let (f, speed) = m.coefficient_inputs(om, u, w * w);
-                    for (k, v) in r.iter_mut().enumerate() {
-                        *v /= speed.powi(SPEED_POWERS[k]);
-                    }
-                    f
-                })
-                .collect(),
-        };
+        let raw: Vec<[f64; 4]> = x.iter().map(|p| m.bemt_outputs(prop, p)).collect();
         let scale: [f64; 4] =
             std::array::from_fn(|k| raw.iter().map(|v| v[k].abs()).fold(1e-12, f64::max));
         let y: Vec<[f64; 4]> = raw
@@ -302,46 +248,6 @@ impl PropellerMetamodel {
         )
     }
 
-    /// The ranges of `lambda = U_p / (omega R)` and the largest `mu^2` over the box.
-    fn ratio_ranges(&self) -> ([f64; 2], f64) {
-        let s = &self.settings;
-        let (o0, o1, r) = (s.omega_rad_s[0], s.omega_rad_s[1], self.radius_m);
-        let lam = |u: f64| [u / (o0 * r), u / (o1 * r)];
-        let (a, b) = (lam(s.u_p_m_s[0]), lam(s.u_p_m_s[1]));
-        let lo = a[0].min(a[1]).min(b[0]).min(b[1]);
-        let hi = a[0].max(a[1]).max(b[0]).max(b[1]);
-        ([lo, hi], (s.w_p_max_m_s / (o0 * r)).powi(2))
-    }
-
-    /// The coefficient form's network inputs (unit-scaled `omega`, `lambda`, `mu^2`) and
-    /// the speed factor `omega / omega_max` at a shaft speed, axial inflow and squared
-    /// in-plane inflow (not clamped: the caller clamps to the box, or tabulates beyond it).
-    #[inline]
-    fn coefficient_inputs<T: Real>(&self, om: T, u: T, w2: T) -> ([T; 3], T) {
-        let s = &self.settings;
-        let ([l0, l1], m2) = self.ratio_ranges();
-        let or = om * self.radius_m;
-        (
-            [
-                (om - s.omega_rad_s[0]) / (s.omega_rad_s[1] - s.omega_rad_s[0]),
-                (u / or - l0) / (l1 - l0),
-                w2 / (or * or) / m2,
-            ],
-            om / s.omega_rad_s[1],
-        )
-    }
-
-    /// The coefficient form's outputs in the dimensional scaled units (the network's
-    /// outputs times their speed factors) at a shaft speed, axial inflow and squared
-    /// in-plane inflow.
-    #[inline]
-    fn coefficient_outputs<T: Real>(&self, om: T, u: T, w2: T) -> [T; 4] {
-        let (f, speed) = self.coefficient_inputs(om, u, w2);
-        let y = self.net.eval(&f);
-        let s2 = speed * speed;
-        [y[0] * s2, y[1] * s2, y[2] * speed, y[3] * speed]
-    }
-
     /// Whether an operating point lies inside the training box.
     pub fn in_range(&self, omega_rad_s: f64, u_p_m_s: f64, w_p_m_s: f64) -> bool {
         let s = &self.settings;
@@ -370,18 +276,10 @@ impl PropellerMetamodel {
     /// within the interpolation error of the network (measured in the tests).
     pub fn tabulated(&self, intervals: [usize; 3]) -> Result<Self, AeroError> {
         check_intervals(intervals)?;
-        let table = match self.settings.form {
-            MetamodelForm::Dimensional => TricubicTable::build(&self.net, intervals),
-            // the dimensional scaled outputs at the nodes (beyond the faces too, where the
-            // Gaussian sum continues smoothly)
-            MetamodelForm::Coefficients => TricubicTable::from_fn(intervals, |x| {
-                let (om, u, _) = self.unit_to_inputs(&[x[0], x[1], 0.0]);
-                let w2 = self.settings.w_p_max_m_s.powi(2) * x[2];
-                self.coefficient_outputs(om, u, w2)
-            }),
-        };
         Ok(PropellerMetamodel {
-            table: Some(std::sync::Arc::new(table)),
+            table: Some(std::sync::Arc::new(TricubicTable::build(
+                &self.net, intervals,
+            ))),
             ..self.clone()
         })
     }
@@ -429,24 +327,15 @@ impl PropellerMetamodel {
     #[inline]
     pub fn eval<T: Real>(&self, omega_rad_s: T, u_p_m_s: T, w_p_m_s: T) -> PropellerOutput<T> {
         let s = &self.settings;
-        let y = match (&self.table, s.form) {
-            (None, MetamodelForm::Coefficients) => self.coefficient_outputs(
-                omega_rad_s.clamp_r(s.omega_rad_s[0], s.omega_rad_s[1]),
-                u_p_m_s.clamp_r(s.u_p_m_s[0], s.u_p_m_s[1]),
-                (w_p_m_s * w_p_m_s).min_r(T::cst(s.w_p_max_m_s.powi(2))),
-            ),
-            (table, _) => {
-                let x = [
-                    ((omega_rad_s - s.omega_rad_s[0]) / (s.omega_rad_s[1] - s.omega_rad_s[0]))
-                        .clamp_r(0.0, 1.0),
-                    ((u_p_m_s - s.u_p_m_s[0]) / (s.u_p_m_s[1] - s.u_p_m_s[0])).clamp_r(0.0, 1.0),
-                    (w_p_m_s / s.w_p_max_m_s).powi(2).min_r(T::cst(1.0)),
-                ];
-                match table {
-                    Some(t) => t.eval(&x),
-                    None => self.net.eval(&x),
-                }
-            }
+        let x = [
+            ((omega_rad_s - s.omega_rad_s[0]) / (s.omega_rad_s[1] - s.omega_rad_s[0]))
+                .clamp_r(0.0, 1.0),
+            ((u_p_m_s - s.u_p_m_s[0]) / (s.u_p_m_s[1] - s.u_p_m_s[0])).clamp_r(0.0, 1.0),
+            (w_p_m_s / s.w_p_max_m_s).powi(2).min_r(T::cst(1.0)),
+        ];
+        let y = match &self.table {
+            Some(t) => t.eval(&x),
+            None => self.net.eval(&x),
         };
         PropellerOutput {
             thrust_n: y[0] * self.scale[0],

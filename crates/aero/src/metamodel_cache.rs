@@ -104,7 +104,6 @@ impl MetamodelCache {
         h.update(s.seed.to_le_bytes());
         h.update((s.max_centres as u64).to_le_bytes());
         h.update((s.tail_degree as u64).to_le_bytes());
-        h.update(format!("{:?}", s.form).as_bytes());
         h.finalize().into()
     }
 
@@ -128,7 +127,7 @@ impl MetamodelCache {
             return Ok((PropellerMetamodel::train(prop, s)?, CacheOutcome::Disabled));
         };
         let stale = match std::fs::read(&file) {
-            Ok(bytes) => match decode(&bytes, &key, s, 0.5 * prop.diameter_m) {
+            Ok(bytes) => match decode(&bytes, &key, s) {
                 Ok(m) => return Ok((m, CacheOutcome::Hit)),
                 Err(why) => Some(why),
             },
@@ -170,7 +169,6 @@ fn decode(
     bytes: &[u8],
     key: &[u8; 32],
     s: &MetamodelSettings,
-    radius_m: f64,
 ) -> Result<PropellerMetamodel, String> {
     let head = MAGIC.len() + 32 + 16;
     if bytes.len() < head + 32 || &bytes[..8] != MAGIC {
@@ -225,7 +223,6 @@ fn decode(
         settings: *s,
         scale,
         table: None,
-        radius_m,
     })
 }
 

@@ -11,8 +11,7 @@
 //! 1 m/s x 5 deg grid of the four configurations (the rules' selection set), with the
 //! torque and induced-velocity errors; `offset`: the same grid offset by half a step (the
 //! held-out confirmation); `box`: 2 000 Latin-hypercube points of the training box
-//! (seed 7). Set `TAILSIT_CACHE_DIR=off` to train afresh; `FORM=coefficients` fits the
-//! network in the coefficient form (`MetamodelForm`).
+//! (seed 7). Set `TAILSIT_CACHE_DIR=off` to train afresh.
 use tailsit_aero::HldConfig;
 use tailsit_dynamics::spec::PropellerModelKind;
 use tailsit_dynamics::vehicle::reference_vehicle_path;
@@ -24,9 +23,6 @@ fn vehicle(cfg: HldConfig, a: &[f64; 4], tail: usize) -> Vehicle {
     let m = &mut spec.propulsion.metamodel;
     (m.samples, m.max_centres, m.spread, m.rcond) = (a[0] as usize, a[1] as usize, a[2], a[3]);
     m.tail_degree = tail;
-    if std::env::var("FORM").as_deref() == Ok("coefficients") {
-        m.form = tailsit_aero::MetamodelForm::Coefficients;
-    }
     Vehicle::build(spec, &reference_vehicle_path())
         .unwrap()
         .with_hld(cfg)
@@ -44,16 +40,8 @@ fn main() {
     let tail: usize = args[4].parse().expect("a degree");
     let set = args.get(5).map_or("grid", |s| s.as_str());
     let label = format!(
-        "{set}{}: samples {} centres {} spread {} rcond {:e} tail {tail}",
-        if std::env::var("FORM").as_deref() == Ok("coefficients") {
-            " (coefficient form)"
-        } else {
-            ""
-        },
-        num[0],
-        num[1],
-        num[2],
-        num[3]
+        "{set}: samples {} centres {} spread {} rcond {:e} tail {tail}",
+        num[0], num[1], num[2], num[3]
     );
     if set == "box" {
         let meta = vehicle(HldConfig::None, &num, tail);
