@@ -140,6 +140,77 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         );
         return Ok(());
     }
+    // REFINE_FROM=f: the start at factor f solved on solve::COARSE_NODES intervals, then
+    // carried onto the solve's mesh (as the default solve's refinement) and solved there
+    // with the fine mesh's Hessian (solve::FINE_HESSIAN; GN/BFGS/unset as above with
+    // FINE_SAME=1), each iteration printed with its final time
+    if let Ok(f) = std::env::var("REFINE_FROM") {
+        let f: f64 = f.parse()?;
+        let cs = TransitionSettings {
+            nodes: solve::COARSE_NODES,
+            t_f_guess_s: tfg * f,
+            ..s
+        };
+        let coarse = TransitionNlp::new(&v, cs)?;
+        let rc = Sqp::new(&coarse, sq).solve(&mut |_| {});
+        println!(
+            "coarse from factor {f}: {:?} in {} iterations, J {:.5}, t_f {:.3} s",
+            rc.status,
+            rc.iterations,
+            rc.objective,
+            coarse.t_f(&rc.x)
+        );
+        let fs = TransitionSettings { nodes, ..cs };
+        let fine = TransitionNlp::new(&v, fs)?;
+        let warm = fine.resampled_guess(&coarse, &rc.x)?;
+        let fine = fine.with_initial_guess(warm)?;
+        let fsq = if std::env::var("FINE_SAME").is_ok() {
+            sq
+        } else {
+            SqpSettings {
+                hessian: solve::FINE_HESSIAN,
+                ..sq
+            }
+        };
+        let z0 = fine.initial_guess().to_vec();
+        let viol = |p: &TransitionNlp, z: &[f64]| {
+            let (mut e, mut i) = (vec![0.0; p.m_eq()], vec![0.0; p.m_ineq()]);
+            p.constraints(z, &mut e, &mut i);
+            let k = (0..e.len()).max_by(|&a, &b| e[a].abs().total_cmp(&e[b].abs()));
+            let ineq = i.iter().fold(0.0f64, |m, v| m.max(-v));
+            (k.map_or(0.0, |k| e[k].abs()), k, ineq)
+        };
+        println!(
+            "coarse optimum: violation (largest equality, its row, largest inequality) {:?}",
+            viol(&coarse, &rc.x)
+        );
+        println!(
+            "resampled: J {:.5}, t_f {:.3} s, violation {:?} of {} equalities",
+            fine.objective(&z0),
+            fine.t_f(&z0),
+            viol(&fine, &z0),
+            fine.m_eq()
+        );
+        let r = Sqp::new(&fine, fsq).solve(&mut |i: &sqp::IterationInfo| {
+            println!(
+                "{:3} f {:.6} viol {:.2e} kkt {:.2e} step {:.3} {}",
+                i.iteration,
+                i.objective,
+                i.violation,
+                i.kkt,
+                i.step,
+                if i.elastic { "elastic" } else { "" }
+            )
+        });
+        println!(
+            "refined: {:?} in {} iterations, J {:.5}, t_f {:.3} s",
+            r.status,
+            r.iterations,
+            r.objective,
+            fine.t_f(&r.x)
+        );
+        return Ok(());
+    }
     let t0 = std::time::Instant::now();
     // COARSE=n: the starts on n intervals, the best refined (default: the solve's own
     // mesh, except STARTS=5: 24, as in the coarse-to-fine rules at

@@ -413,6 +413,30 @@ impl TransitionNlp {
     /// piecewise linear and every rate lies between two of `coarse`'s), `t_f` kept, the
     /// first node this NLP's start trim exactly. An error when `z` does not fit `coarse`
     /// or the two NLPs differ in direction, speed or weights.
+    ///
+    /// **Rule for resampling along the coarse trajectory** (issue 15, session 27; written
+    /// after one diagnostic and before the variant was implemented or run on any case).
+    /// The diagnostic (`REFINE_FROM=1.4 examples/transition inbound flaps+slats flat 80`):
+    /// the coarse optimum from the 7 s start (J 1.13604, t_f 7.81 s, violation 4e-13) carried
+    /// onto 80 intervals by the linear interpolation above has a largest equality
+    /// violation of 1.85 (scaled; a defect at interval ~59) and the refinement's first
+    /// step jumps to J 14.07, after which the SQP ends at J 1.50610, t_f 12.95 s, while
+    /// the SQP started at IPOPT's 80-node optimum (J 1.23159, t_f 7.99 s) stays at
+    /// t_f 8.0 s (1.23158 with the exact element Hessians, 1.20533 with the objective's).
+    /// Linear interpolation of the states is not a trajectory of the dynamics (the hover
+    /// is unstable and the pitch rate changes sign within a coarse interval). The
+    /// variant: each fine node's state is the coarse shooting trajectory's at that time
+    /// (`shoot` from the coarse node before it, with that interval's rates, over the
+    /// time since it: the controls stay the coarse piecewise-linear ones exactly), the
+    /// rates as above. It replaces the linear interpolation if, on the five paper cases
+    /// (fastest outbound and inbound, clean; flat inbound clean, slats, flaps and slats)
+    /// at 80 nodes: (a) the resampled guess of the coarse best has a lower largest
+    /// equality violation than the linear one on every case (the mechanism); (b) no
+    /// objective of the default multi-start is higher than today's by more than 1e-4
+    /// relative (today 1.74532, 2.32096, 6.49284, 1.45690, 1.47629); (c) the summed wall
+    /// time of the five default solves (two cores, two rounds alternated with today's) is
+    /// at most 1.25 x today's. Otherwise the linear interpolation stays. (At 24 nodes the
+    /// default solve has no refinement: nothing changes there.)
     pub fn resampled_guess(
         &self,
         coarse: &TransitionNlp,
