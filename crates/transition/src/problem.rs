@@ -407,11 +407,13 @@ impl TransitionNlp {
     }
 
     /// The solution `z` of `coarse` (the same problem on another mesh) carried onto this
-    /// NLP's mesh, as a warm start ([`TransitionNlp::with_initial_guess`]): the nodes'
-    /// states and controls interpolated linearly in normalised time (`t / t_f`), the
-    /// rates the controls' differences over this mesh's intervals (so the controls stay
-    /// piecewise linear and every rate lies between two of `coarse`'s), `t_f` kept, the
-    /// first node this NLP's start trim exactly. An error when `z` does not fit `coarse`
+    /// NLP's mesh, as a warm start ([`TransitionNlp::with_initial_guess`]): each node's
+    /// state and controls those of `coarse`'s shooting trajectory at the node's time
+    /// (integrated by [`TransitionNlp::shoot`] from the coarse node before it with that
+    /// interval's rates: the controls stay `coarse`'s piecewise-linear ones), the rates
+    /// the controls' differences over this mesh's intervals (so every rate lies between
+    /// two of `coarse`'s), `t_f` kept, the first node this NLP's start trim exactly and
+    /// the last `coarse`'s last. An error when `z` does not fit `coarse`
     /// or the two NLPs differ in direction, speed or weights.
     ///
     /// **Rule for resampling along the coarse trajectory** (issue 15, session 27; written
@@ -437,6 +439,20 @@ impl TransitionNlp {
     /// time of the five default solves (two cores, two rounds alternated with today's) is
     /// at most 1.25 x today's. Otherwise the linear interpolation stays. (At 24 nodes the
     /// default solve has no refinement: nothing changes there.)
+    ///
+    /// Measured (two cores, `examples/transition.rs`, the old and new builds alternated,
+    /// two rounds): **adopted.** (a) the largest equality violation of the resampled
+    /// coarse best, linear against along the trajectory: outbound 0.339 -> 0.036, fastest
+    /// inbound 0.614 -> 0.096, clean flat 3.81 -> 1.10, slats flat 1.44 -> 0.54, flaps
+    /// and slats flat 1.85 -> 0.16 (what remains is the coarse mesh's own RK4 error; the
+    /// largest path-inequality violation grows, 0.0003..0.047 -> 0.0018..0.95, because
+    /// the coarse optimum meets its path constraints only at its own nodes). (b) the
+    /// default multi-start's objectives 1.74532, 2.32096, 6.49284, 1.45329 (lower: the
+    /// refinement now ends optimal at 1.453287 where it ended in a line-search failure,
+    /// and beats the fine start's 1.45690), 1.47629. (c) summed wall 24.13 / 22.75 s
+    /// before against 27.68 / 27.25 s: 1.17 x (the clean flat refinement takes 103
+    /// iterations to a higher local optimum, 8.008, where it took 43 to 6.493, and the
+    /// fine start stays the best there).
     pub fn resampled_guess(
         &self,
         coarse: &TransitionNlp,
@@ -457,16 +473,20 @@ impl TransitionNlp {
         }
         let (n, m) = (self.n_nodes(), coarse.n_nodes());
         let tf = coarse.t_f(z);
+        let hc = tf / m as f64;
         let ys: Vec<[f64; NY]> = (0..=n)
             .map(|k| {
                 if k == 0 {
                     return self.start;
                 }
+                // the coarse interval the node's time falls in, and the time into it
                 let s = k as f64 * m as f64 / n as f64;
                 let j = (s.floor() as usize).min(m - 1);
                 let t = s - j as f64;
-                let (y0, y1) = (coarse.node(z, j), coarse.node(z, j + 1));
-                std::array::from_fn(|i| y0[i] + t * (y1[i] - y0[i]))
+                if t == 0.0 || k == n {
+                    return coarse.node(z, if k == n { m } else { j });
+                }
+                coarse.shoot(&coarse.node(z, j), &coarse.rates(z, j), t * hc)
             })
             .collect();
         let h = tf / n as f64;
