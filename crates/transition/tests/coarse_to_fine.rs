@@ -40,7 +40,7 @@ fn resampling_onto_the_same_mesh_gives_the_solution_back() {
 }
 
 #[test]
-fn a_resampled_guess_keeps_the_coarse_controls_and_final_time() {
+fn a_resampled_guess_follows_the_coarse_trajectory_and_keeps_its_controls_and_final_time() {
     let coarse = nlp(Direction::Outbound, 6, 3.0);
     let fine = nlp(Direction::Outbound, 15, 9.0);
     let z = coarse.initial_guess();
@@ -70,13 +70,37 @@ fn a_resampled_guess_keeps_the_coarse_controls_and_final_time() {
         }
     }
     let h = tf / 15.0;
+    let hc = tf / 6.0;
+    let (mut lin_apart, mut new_apart) = (0.0f64, 0.0f64);
     for k in 1..=15 {
         let (y, c) = (fine.node(&w, k), coarse_at(k as f64 * h));
-        for i in 0..9 {
+        // the controls are the coarse piecewise-linear ones
+        for i in 7..9 {
             assert!(
                 (y[i] - c[i]).abs() < 1e-9 * c[i].abs().max(1.0),
-                "node {k}, value {i}"
+                "node {k}, control {}",
+                i - 7
             );
+        }
+        // the states are the coarse shooting trajectory's at the node's time: compared
+        // with an independent, finer integration from the coarse node before it (64 short
+        // intervals of RK4 sub-steps each), the guess lies within the RK4 error of its two
+        // sub-steps, more than ten times closer than the coarse nodes' linear
+        // interpolation (the guess's interval defects and the unstable hover bend the
+        // trajectory between nodes)
+        let s = k as f64 * h / hc;
+        let j = (s.floor() as usize).min(5);
+        let tau = (s - j as f64) * hc;
+        let mut x = coarse.node(&z, j);
+        for _ in 0..64 {
+            x = coarse.shoot(&x, &coarse.rates(&z, j), tau / 64.0);
+        }
+        if k == 15 {
+            x = coarse.node(&z, 6);
+        }
+        for i in 0..7 {
+            new_apart = new_apart.max((y[i] - x[i]).abs() / x[i].abs().max(1.0));
+            lin_apart = lin_apart.max((c[i] - x[i]).abs() / x[i].abs().max(1.0));
         }
         // the rates carry each interval's control change: the controls stay piecewise
         // linear through the nodes
@@ -88,6 +112,11 @@ fn a_resampled_guess_keeps_the_coarse_controls_and_final_time() {
             }
         }
     }
+    println!("largest state difference from the finely integrated trajectory: guess {new_apart:.3e}, linear {lin_apart:.3e}");
+    assert!(
+        new_apart < 0.1 * lin_apart,
+        "guess {new_apart:.2e} against linear {lin_apart:.2e}"
+    );
 }
 
 #[test]
@@ -308,9 +337,10 @@ fn the_fine_mesh_takes_its_own_hessian_and_the_default_takes_the_objectives() {
 
 #[test]
 fn where_the_objectives_hessians_find_no_usable_point_the_refinement_is_solved_again_exactly() {
-    // the flaps-and-slats fastest outbound on 30 nodes (measured: with the objective's
-    // Hessians the refinement ends at a line-search failure and the 5 s start at the
-    // iteration limit; refined again with the exact element Hessians it is optimal)
+    // the flaps-and-slats fastest outbound on 30 nodes (measured before session 27: with
+    // the objective's Hessians the refinement ended at a line-search failure and the 5 s
+    // start at the iteration limit; refined again with the exact element Hessians it was
+    // optimal)
     let v = Vehicle::reference(HldConfig::FlapsSlats).unwrap();
     let s = TransitionSettings {
         nodes: 30,
@@ -329,22 +359,70 @@ fn where_the_objectives_hessians_find_no_usable_point_the_refinement_is_solved_a
         None,
     )
     .unwrap();
+    // Since the warm start follows the coarse trajectory (session 27) the exact
+    // refinement too ends at the iteration limit (J 2.23332 at 80 iterations), and the
+    // next fallback, the best start's own guess on the 30 nodes, is optimal (J 2.21167):
+    // the chain is tried in its order and the result is its usable end.
     let n = tailsit_transition::solve::START_FACTORS.len();
     let fine = &r.starts[n..];
-    assert_eq!(fine.len(), 3, "{fine:?}");
-    assert!(fine[..2].iter().all(|o| !o.status.success()), "{fine:?}");
+    assert_eq!(fine.len(), 4, "{fine:?}");
+    assert!(fine[..3].iter().all(|o| !o.status.success()), "{fine:?}");
     assert!(
         fine[2].name.ends_with(", exact element Hessian")
             && fine[2].name.starts_with("refined at 30 nodes"),
         "{}",
         fine[2].name
     );
-    assert!(fine[2].status.success(), "{:?}", fine[2].status);
-    assert_eq!(r.objective, fine[2].objective);
+    assert_eq!(fine[3].name, "trim family, t_f 3.5 s, 30 nodes");
+    assert!(fine[3].status.success(), "{:?}", fine[3].status);
+    assert_eq!(r.objective, fine[3].objective);
     assert!(
         r.kkt <= 1e-6 && r.violation <= 1e-6,
         "{} {}",
         r.kkt,
         r.violation
+    );
+}
+
+/// The largest equality violation of `z` in `p` (scaled, as the SQP sees it).
+fn largest_defect(p: &TransitionNlp, z: &[f64]) -> f64 {
+    let (mut e, mut i) = (vec![0.0; p.m_eq()], vec![0.0; p.m_ineq()]);
+    p.constraints(z, &mut e, &mut i);
+    e.iter().fold(0.0f64, |m, v| m.max(v.abs()))
+}
+
+#[test]
+fn a_resampled_coarse_solution_is_nearly_a_trajectory_of_the_fine_mesh() {
+    // a coarse optimum carried onto a finer mesh: along its own shooting trajectory its
+    // defects there are the coarse mesh's integration error, well below those of the
+    // nodes' linear interpolation (the rule at `TransitionNlp::resampled_guess`: measured
+    // 3.4..9.5 x lower on the five paper cases at 24 -> 80 nodes)
+    let coarse = nlp(Direction::Outbound, 12, 5.0);
+    let r = tailsit_transition::Sqp::new(&coarse, SqpSettings::default()).solve(&mut |_| {});
+    assert!(r.status.success(), "{:?}", r.status);
+    assert!(largest_defect(&coarse, &r.x) < 1e-6);
+    let fine = nlp(Direction::Outbound, 40, 5.0);
+    let w = fine.resampled_guess(&coarse, &r.x).unwrap();
+    // the linear interpolation of the coarse nodes' states, with the same controls, rates
+    // and final time (the variables are the node values over their scales, which
+    // `node` of a vector of ones gives)
+    let sy = fine.node(&vec![1.0; w.len()], 0);
+    let mut lin = w.clone();
+    for k in 1..40 {
+        let s = k as f64 * 12.0 / 40.0;
+        let j = s.floor() as usize;
+        let (a, b) = (coarse.node(&r.x, j), coarse.node(&r.x, j + 1));
+        for i in 0..7 {
+            lin[k * 11 + i] = (a[i] + (s - j as f64) * (b[i] - a[i])) / sy[i];
+        }
+    }
+    assert_eq!(fine.node(&lin, 7)[7], fine.node(&w, 7)[7]);
+    let (d_new, d_lin) = (largest_defect(&fine, &w), largest_defect(&fine, &lin));
+    println!(
+        "largest defect on 40 intervals: along the trajectory {d_new:.3e}, linear {d_lin:.3e}"
+    );
+    assert!(
+        d_new < 0.3 * d_lin,
+        "along the trajectory {d_new:.3e} against linear {d_lin:.3e}"
     );
 }
