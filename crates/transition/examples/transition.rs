@@ -146,9 +146,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // FINE_SAME=1), each iteration printed with its final time
     if let Ok(f) = std::env::var("REFINE_FROM") {
         let f: f64 = f.parse()?;
+        // COARSE_SUB=k: the coarse mesh's RK4 sub-steps per interval
         let cs = TransitionSettings {
             nodes: solve::COARSE_NODES,
             t_f_guess_s: tfg * f,
+            substeps: std::env::var("COARSE_SUB")
+                .ok()
+                .and_then(|v| v.parse().ok())
+                .unwrap_or(s.substeps),
             ..s
         };
         let coarse = TransitionNlp::new(&v, cs)?;
@@ -160,7 +165,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             rc.objective,
             coarse.t_f(&rc.x)
         );
-        let fs = TransitionSettings { nodes, ..cs };
+        let fs = TransitionSettings {
+            nodes,
+            substeps: s.substeps,
+            ..cs
+        };
         let fine = TransitionNlp::new(&v, fs)?;
         let warm = fine.resampled_guess(&coarse, &rc.x)?;
         let fine = fine.with_initial_guess(warm)?;
@@ -172,13 +181,27 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 ..sq
             }
         };
+        // FINE_TR=r: the fine solve's initial trust radius
+        let fsq = SqpSettings {
+            trust_radius: std::env::var("FINE_TR")
+                .ok()
+                .and_then(|v| v.parse().ok())
+                .unwrap_or(fsq.trust_radius),
+            ..fsq
+        };
         let z0 = fine.initial_guess().to_vec();
         let viol = |p: &TransitionNlp, z: &[f64]| {
             let (mut e, mut i) = (vec![0.0; p.m_eq()], vec![0.0; p.m_ineq()]);
             p.constraints(z, &mut e, &mut i);
             let k = (0..e.len()).max_by(|&a, &b| e[a].abs().total_cmp(&e[b].abs()));
+            let ki = (0..i.len()).max_by(|&a, &b| (-i[a]).total_cmp(&-i[b]));
             let ineq = i.iter().fold(0.0f64, |m, v| m.max(-v));
-            (k.map_or(0.0, |k| e[k].abs()), k, ineq)
+            (
+                k.map_or(0.0, |k| e[k].abs()),
+                k.map(|k| p.constraint_name(k)),
+                ineq,
+                ki.map(|k| p.constraint_name(p.m_eq() + k)),
+            )
         };
         println!(
             "coarse optimum: violation (largest equality, its row, largest inequality) {:?}",
