@@ -453,6 +453,15 @@ impl TransitionNlp {
     /// before against 27.68 / 27.25 s: 1.17 x (the clean flat refinement takes 103
     /// iterations to a higher local optimum, 8.008, where it took 43 to 6.493, and the
     /// fine start stays the best there).
+    /// Checked afterwards on the `validated` model set's five cases (held out, one round
+    /// each, two cores; it does not change the rule's verdict): outbound 1.83590 and slats
+    /// flat 26.93830 the same, but three reported optima higher: fastest inbound 2.32431
+    /// against 2.32000 (+0.19 %), clean flat 39.48714 against 37.71840 (+4.7 %), flaps
+    /// and slats flat 1.63823 against 1.63153 (+0.41 %): a warm start closer to a
+    /// trajectory of the dynamics is not closer to the better local optimum, whose basin
+    /// the coarse optimum often lies outside (it meets its path constraints only at its
+    /// nodes: the flaps and slats flat coarse optimum, carried along its trajectory,
+    /// exceeds the tail's upper stall limit at fine node 62 by 0.95, scaled).
     pub fn resampled_guess(
         &self,
         coarse: &TransitionNlp,
