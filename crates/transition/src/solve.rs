@@ -265,6 +265,22 @@ pub struct StartOutcome {
 /// slats flat 11.23236 -> 10.64991 (the refinement). (b) met: 54.2 and 64.7 s against
 /// 77.0 and 86.9 s (0.70 x and 0.74 x). The default set is this one, with the guess
 /// itself first ([`START_FACTORS`]).
+///
+/// **Rule for a longer start** (issue 15, session 27; written before any solve from it).
+/// Seen before: with the measured 11x4.7 the default's reported flat-inbound optima at 80
+/// nodes end at t_f 9.6, 13.9 and 12.8 s (clean, slats, flaps and slats), beyond the
+/// longest start (10 s), and at 24 nodes IPOPT's lower optima from the same starts end
+/// at 10.7 s (clean, 3.883 against the SQP's 4.488 at 8.83 s) and 11.2 s (slats, 1.598
+/// against 2.928 at 8.34 s), while every SQP start ends at or below 9.7 s. The set no
+/// longer spans the optima's final times. The candidate: a sixth factor, 2.8 (14 s, the
+/// longest reported optimum rounded up to a whole second), appended. Adopted if: (a) over
+/// the five paper cases at 80 nodes (default multi-start) no reported objective is
+/// higher than today's by more than 1e-4 relative (1.74532, 2.32096, 6.49284, 1.45329,
+/// 1.47629) and at least one is lower by more than that; (b) at 24 nodes the number of
+/// cases where IPOPT from the same starts (the six) finds a lower objective
+/// (`tests/python/test_global_quality.py`) does not grow (three today); (c) the summed
+/// wall time of the five 80-node solves on two cores is at most 1.25 x today's (two
+/// rounds alternated). Otherwise the five factors stay.
 pub const START_FACTORS: [f64; 5] = [1.0, 0.5, 0.7, 1.4, 2.0];
 
 /// The coarse mesh of the coarse-to-fine rule at [`START_FACTORS`] (intervals; see
