@@ -281,6 +281,13 @@ pub struct StartOutcome {
 /// (`tests/python/test_global_quality.py`) does not grow (three today); (c) the summed
 /// wall time of the five 80-node solves on two cores is at most 1.25 x today's (two
 /// rounds alternated). Otherwise the five factors stay.
+///
+/// **Measured (`examples/transition.rs`, the five and six factors alternated, two rounds,
+/// 80 nodes, two cores): not adopted, by (c).** (a) met: flaps and slats flat 1.47629 ->
+/// 1.32205 (t_f 12.83 -> 8.25 s: the 14 s coarse start's optimum, refined), the other
+/// four the same. (c) not met: summed wall 32.4 / 34.2 s against 53.3 / 54.6 s (1.62 x):
+/// the slats flat inbound's 14 s coarse start runs to the 300-iteration limit (J 30.61)
+/// and takes the case from 9..12 s to 29..30 s. (b) was not run. The five factors stay.
 pub const START_FACTORS: [f64; 5] = [1.0, 0.5, 0.7, 1.4, 2.0];
 
 /// The coarse mesh of the coarse-to-fine rule at [`START_FACTORS`] (intervals; see
