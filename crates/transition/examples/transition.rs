@@ -129,8 +129,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 )
             }
         });
+        // the highest altitude above the start over the nodes (state 5 is h)
+        let climb = (0..=nodes)
+            .map(|k| nlp.node(&r.x, k)[5] - nlp.node(&r.x, 0)[5])
+            .fold(f64::NEG_INFINITY, f64::max);
         println!(
-            "from {f}: {:?} in {} iterations, J {:.5}, viol {:.1e}, kkt {:.1e}, t_f {:.3} s",
+            "from {f}: {:?} in {} iterations, J {:.5}, viol {:.1e}, kkt {:.1e}, t_f {:.3} s, max climb {climb:.3} m",
             r.status,
             r.iterations,
             r.objective,
