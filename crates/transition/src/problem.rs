@@ -413,7 +413,8 @@ impl TransitionNlp {
     /// interval's rates: the controls stay `coarse`'s piecewise-linear ones), the rates
     /// the controls' differences over this mesh's intervals (so every rate lies between
     /// two of `coarse`'s), `t_f` kept, the first node this NLP's start trim exactly and
-    /// the last `coarse`'s last. An error when `z` does not fit `coarse`
+    /// the last `coarse`'s last. Where that integration leaves finite numbers the node is
+    /// the linear interpolation of the coarse nodes around it. An error when `z` does not fit `coarse`
     /// or the two NLPs differ in direction, speed or weights.
     ///
     /// **Rule for resampling along the coarse trajectory** (issue 15, session 27; written
@@ -495,7 +496,15 @@ impl TransitionNlp {
                 if t == 0.0 || k == n {
                     return coarse.node(z, if k == n { m } else { j });
                 }
-                coarse.shoot(&coarse.node(z, j), &coarse.rates(z, j), t * hc)
+                let (y0, y1) = (coarse.node(z, j), coarse.node(z, j + 1));
+                let y = coarse.shoot(&y0, &coarse.rates(z, j), t * hc);
+                if y.iter().all(|v| v.is_finite()) {
+                    y
+                } else {
+                    // a trajectory that leaves the model's numbers: the nodes' linear
+                    // interpolation there, so that a warm start is always finite
+                    std::array::from_fn(|i| y0[i] + t * (y1[i] - y0[i]))
+                }
             })
             .collect();
         let h = tf / n as f64;

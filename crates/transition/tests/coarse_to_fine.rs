@@ -426,3 +426,28 @@ fn a_resampled_coarse_solution_is_nearly_a_trajectory_of_the_fine_mesh() {
         "along the trajectory {d_new:.3e} against linear {d_lin:.3e}"
     );
 }
+
+#[test]
+fn a_resampled_guess_stays_finite_where_the_coarse_trajectory_does_not() {
+    // a coarse vector whose node 2 holds a huge pitch rate: integrating from it overflows,
+    // and the nodes after it in that interval fall back to the linear interpolation
+    let coarse = nlp(Direction::Outbound, 6, 3.0);
+    let fine = nlp(Direction::Outbound, 15, 3.0);
+    let mut z = coarse.initial_guess();
+    let sy = coarse.node(&vec![1.0; z.len()], 0);
+    z[2 * 11 + 3] = 1e300 / sy[3];
+    let w = fine.resampled_guess(&coarse, &z).unwrap();
+    assert!(w.iter().all(|v| v.is_finite()));
+    assert!(fine.clone().with_initial_guess(w.clone()).is_ok());
+    // fine node 6 lies 0.4 of the way through coarse interval 2
+    let (a, b) = (coarse.node(&z, 2), coarse.node(&z, 3));
+    let y = fine.node(&w, 6);
+    for i in 0..7 {
+        let lin = a[i] + 0.4 * (b[i] - a[i]);
+        assert!(
+            (y[i] - lin).abs() <= 1e-9 * lin.abs().max(1.0),
+            "state {i}: {} against {lin}",
+            y[i]
+        );
+    }
+}
