@@ -218,17 +218,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             viol(&fine, &z0),
             fine.m_eq()
         );
-        let r = Sqp::new(&fine, fsq).solve(&mut |i: &sqp::IterationInfo| {
-            println!(
-                "{:3} f {:.6} viol {:.2e} kkt {:.2e} step {:.3} {}",
-                i.iteration,
-                i.objective,
-                i.violation,
-                i.kkt,
-                i.step,
-                if i.elastic { "elastic" } else { "" }
-            )
-        });
+        let r = Sqp::new(&fine, fsq).solve(&mut print_iteration);
         println!(
             "refined: {:?} in {} iterations, J {:.5}, t_f {:.3} s",
             r.status,
@@ -253,15 +243,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .all(|k| std::env::var(k).is_err());
     let mut observe = |i: &sqp::IterationInfo| {
         if std::env::var("V").is_ok() {
-            println!(
-                "{:3} f {:.6} viol {:.2e} kkt {:.2e} step {:.3} {}",
-                i.iteration,
-                i.objective,
-                i.violation,
-                i.kkt,
-                i.step,
-                if i.elastic { "elastic" } else { "" }
-            )
+            print_iteration(i)
         }
     };
     // FINE_EXACT=1: the default solve with the mirrored exact element Hessians on the
@@ -325,4 +307,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         solve::replay_end_difference(&v, &r, 10)?
     );
     Ok(())
+}
+
+/// One SQP iteration, a line.
+fn print_iteration(i: &sqp::IterationInfo) {
+    println!(
+        "{:3} f {:.6} viol {:.2e} kkt {:.2e} step {:.3} {}",
+        i.iteration,
+        i.objective,
+        i.violation,
+        i.kkt,
+        i.step,
+        if i.elastic { "elastic" } else { "" }
+    )
 }
