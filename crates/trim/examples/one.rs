@@ -1,4 +1,7 @@
 //! Solves and prints one trim point: `cargo run -p tailsit-trim --example one -- V GAMMA_DEG [CFG]`.
+//! `REPEAT=n`: the point solved n times with the default settings and nothing printed
+//! but its evaluations (for instruction counts: `valgrind --tool=callgrind`, the
+//! difference of two n).
 use tailsit_dynamics::Vehicle;
 use tailsit_trim::solver::{default_guess, solve_trim, TrimSettings};
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -8,6 +11,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let cfg = a.get(3).map(|s| s.parse()).transpose()?.unwrap_or_default();
     let veh = Vehicle::reference(cfg)?;
     let guess = default_guess(&veh, v);
+    if let Ok(n) = std::env::var("REPEAT") {
+        let n: usize = n.parse()?;
+        let mut evals = 0;
+        for _ in 0..n {
+            let guess = default_guess(&veh, v);
+            evals +=
+                solve_trim(&veh, v, g.to_radians(), guess, &TrimSettings::default()).evaluations;
+        }
+        println!("{n} solves, {evals} evaluations");
+        return Ok(());
+    }
     for it in [1usize, 2, 3, 5, 8, 12, 20, 40, 60] {
         let p = solve_trim(
             &veh,
