@@ -414,8 +414,8 @@ impl TransitionNlp {
     /// the controls' differences over this mesh's intervals (so every rate lies between
     /// two of `coarse`'s), `t_f` kept, the first node this NLP's start trim exactly and
     /// the last `coarse`'s last. Where that integration leaves finite numbers the node is
-    /// the linear interpolation of the coarse nodes around it. An error when `z` does not fit `coarse`
-    /// or the two NLPs differ in direction, speed or weights.
+    /// the linear interpolation of the coarse nodes around it. An error when `z` does not
+    /// fit `coarse` or the two NLPs differ in direction, speed or weights.
     ///
     /// **Rule for resampling along the coarse trajectory** (issue 15, session 27; written
     /// after one diagnostic and before the variant was implemented or run on any case).

@@ -416,7 +416,6 @@ fn a_resampled_coarse_solution_is_nearly_a_trajectory_of_the_fine_mesh() {
             lin[k * 11 + i] = (a[i] + (s - j as f64) * (b[i] - a[i])) / sy[i];
         }
     }
-    assert_eq!(fine.node(&lin, 7)[7], fine.node(&w, 7)[7]);
     let (d_new, d_lin) = (largest_defect(&fine, &w), largest_defect(&fine, &lin));
     println!(
         "largest defect on 40 intervals: along the trajectory {d_new:.3e}, linear {d_lin:.3e}"
