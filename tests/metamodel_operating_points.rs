@@ -121,6 +121,34 @@
 //! W_p^2 / omega^2 is largest at the lowest speed), and the fit's errors are multiplied
 //! by w^2 at the high shaft speeds where the trims' largest thrust sits. The form was
 //! removed again (its code is in 44aeee0, for the record).
+//!
+//! **Sixth rule: training samples added on the operating slab** (session 28; written
+//! before the candidates were trained). Seen before (diagnostics, not a candidate): the
+//! feasible trims of this test's grid have |W_p| <= 4.63 m/s (0.044 of the network's
+//! (W_p / 22 m/s)^2 axis), omega 294..905 rad/s, U_p -3.1..20 m/s; the paper transitions
+//! of `docs/gallery` reach |w| <= 5.53 m/s; about 7 % of today's 900 samples lie below
+//! 6 m/s. The worst errors are a smooth bias of the network (-0.26 N at U_p 18 m/s, W_p
+//! 0.4 m/s, over omega 600..750 rad/s), where the BEMT's thrust is smooth (its second
+//! differences in omega small and of one sign): the fit's effort sits elsewhere in the
+//! box, not on a feature 120 Gaussians cannot resolve. The change: beside today's 900
+//! Latin-hypercube samples of the whole box, N more (a Latin hypercube of seed + 1) over
+//! the slab |W_p| <= 6 m/s with the whole omega and U_p ranges (6 m/s: the grid's 20 m/s
+//! at the wing's ~15 deg stall is 5.2 m/s, with a margin for the pitch rate's share);
+//! the box, the centre count (120, so the evaluation's cost), spread 0.3, rcond 1e-9 and
+//! tail degree 2 unchanged. Candidates N in {450, 900, 1800}. (a) Selection: the smallest
+//! largest thrust error at the trims (this test's measure), which must be <= 1 %.
+//! (b) Confirmation of the selected candidate: the offset grid's largest thrust error
+//! <= 1 %; the largest torque error at the trims not above today's 4.41 %; the same change
+//! on the validated set's network keeps its error at its trims <= 1 % (today 0.90 %); the
+//! five paper transitions solved with the candidate (default multi-start, 80 nodes) have
+//! their largest thrust error at the nodes <= 1 % of the largest thrust there; the
+//! smoothness regression and the derivative tests pass. (c) Reported, not judged: the
+//! box error (2 000 points, seed 7: expected to rise outside the slab, which no trim or
+//! transition reaches) and the training time. (d) Of candidates within 0.05 % of the best
+//! in (a), the smallest N. If (a)'s best misses 1 % or the selected candidate fails (b),
+//! today's training stays and the target is reported not met. If adopted, N becomes the
+//! default of `MetamodelSettings` (both model sets) and every finding is re-judged with
+//! its verdict rule unchanged.
 use tailsit::aero::HldConfig;
 use tailsit::dynamics::spec::{ModelSet, PropellerModelKind};
 use tailsit::dynamics::Vehicle;
