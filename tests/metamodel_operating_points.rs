@@ -149,6 +149,49 @@
 //! today's training stays and the target is reported not met. If adopted, N becomes the
 //! default of `MetamodelSettings` (both model sets) and every finding is re-judged with
 //! its verdict rule unchanged.
+//! Measured (`SLAB=N metamodel_rule 900 120 0.3 1e-9 2 grid`, the example's `SLAB`):
+//! N = 450 / 900 / 1 800: 1.317 / 0.800 / 0.810 % (rms 0.31 / 0.23 / 0.20 %; torque 2.71 /
+//! 2.44 / 2.13 %; training 1.6 / 2.6 / 5.9 s with the trims): (a) and (d) select 900.
+//! (b) offset grid 0.880 % (today 1.541 %), torque 2.44 %, the validated set 0.618 %
+//! (today 0.899 %), but the five paper transitions solved with it (80 nodes, default
+//! multi-start; `metamodel_rule ... nodes`) have their largest thrust error at the nodes
+//! 1.708 % (today's network at the same nodes 2.195 %): the flat inbounds throttle the
+//! propeller down to 436..439 rad/s at U_p 13.9..14.2 m/s (inflow ratio U_p / (omega R)
+//! 0.23, beyond the trims' largest, 0.185), where the network keeps a bias of 0.26 N.
+//! (c) box 1.583 % (today 3.485 %). **Not adopted** by (b): today's training stays
+//! (`slab_samples` stays an option, default 0), and the target is not met at the
+//! transitions' nodes either (2.2 % there with today's network, a figure not measured
+//! before).
+//!
+//! **Seventh rule: the training domain cut at an inflow ratio** (session 28; written
+//! after the sixth rule's figures above, before any candidate of this one was trained).
+//! The sixth rule's diagnosis: the network's error in the operating region is a smooth
+//! bias, and the box's far corner (omega 250 rad/s at U_p up to 24 m/s, inflow ratio
+//! lambda = U_p / (omega R) up to 0.69: the deep windmill, where the sections stall
+//! backwards and thrust and torque are large and strongly curved) takes the fit's effort,
+//! though neither a trim (lambda <= 0.185) nor a paper transition (<= 0.23) comes near it;
+//! the throttle's 4 V floor keeps the motor above ~390 rad/s, so lambda 0.4 covers idle
+//! up to U_p 21.8 m/s, beyond the grids' 20 m/s. The change: the training samples (the
+//! box's 900 and the sixth rule's 900 on the slab) with lambda above lambda_max are
+//! dropped, and the network's range (`in_range`, so `in_model_range` for trims,
+//! transitions and flights) becomes the box cut at lambda_max: the domain and the range
+//! agree, and a state beyond the cut is flagged, not silently extrapolated. Candidates
+//! lambda_max in {0.3, 0.4}, 120 centres, spread 0.3, rcond 1e-9, tail degree 2.
+//! (a) Selection: the smaller of the two largest thrust errors, at the trims (this test's
+//! measure) and at the nodes of the sixth rule's five transitions (the same files), each
+//! of which must be <= 1 %. (b) Confirmation of the selected candidate: the offset grid
+//! <= 1 %; the largest torque error at the trims not above 4.41 %; the validated set's
+//! network with the same change <= 1 % at its trims; the five paper transitions solved
+//! with the candidate have every node in range and their largest thrust error at the
+//! nodes <= 1 %; the four paper grids keep every feasible point feasible (a converged
+//! infeasible point may become out of range); the smoothness regression and the
+//! derivative tests pass. (c) Reported, not judged: the error on 2 000 box points (seed 7)
+//! inside the cut, and the converged grid points that become out of range. (d) Of
+//! candidates within 0.05 % in (a), the larger lambda_max (the wider range). If (a)'s
+//! best misses 1 % or the candidate fails (b), today's training stays and the target is
+//! reported not met. If adopted, the cut becomes the default of `MetamodelSettings` (both
+//! model sets; the tabulated BEMT, trained on the BEMT itself, keeps the box) and every
+//! finding is re-judged with its verdict rule unchanged.
 use tailsit::aero::HldConfig;
 use tailsit::dynamics::spec::{ModelSet, PropellerModelKind};
 use tailsit::dynamics::Vehicle;

@@ -50,6 +50,12 @@ pub struct MetamodelSettings {
     /// Degree of the polynomial fitted beside the Gaussians in the unit-cube inputs
     /// (0: a constant, 1: linear, 2: quadratic; default 2).
     pub tail_degree: usize,
+    /// Training samples added on the operating slab `|W_p| <= slab_w_p_max_m_s` (a Latin
+    /// hypercube of `seed + 1` over the whole shaft-speed and axial-inflow ranges),
+    /// beside the `samples` of the whole box (default 0).
+    pub slab_samples: usize,
+    /// The slab's largest in-plane inflow, m/s (default 6).
+    pub slab_w_p_max_m_s: f64,
 }
 
 impl Default for MetamodelSettings {
@@ -65,6 +71,8 @@ impl Default for MetamodelSettings {
             rho_kg_m3: 1.225,
             rcond: 1e-9,
             tail_degree: 2,
+            slab_samples: 0,
+            slab_w_p_max_m_s: 6.0,
         }
     }
 }
@@ -199,7 +207,24 @@ impl PropellerMetamodel {
                 "need at least 20",
             ));
         }
-        let x = latin_hypercube::<3>(s.samples, s.seed);
+        if s.slab_samples > 0 && !(s.slab_w_p_max_m_s > 0.0 && s.slab_w_p_max_m_s <= s.w_p_max_m_s)
+        {
+            return Err(AeroError::param(
+                "slab_w_p_max_m_s",
+                s.slab_w_p_max_m_s,
+                "need 0 < slab_w_p_max_m_s <= w_p_max_m_s",
+            ));
+        }
+        let mut x = latin_hypercube::<3>(s.samples, s.seed);
+        if s.slab_samples > 0 {
+            // the third unit coordinate is (W_p / W_max)^2
+            let top = (s.slab_w_p_max_m_s / s.w_p_max_m_s).powi(2);
+            x.extend(
+                latin_hypercube::<3>(s.slab_samples, s.seed.wrapping_add(1))
+                    .into_iter()
+                    .map(|p| [p[0], p[1], p[2] * top]),
+            );
+        }
         let mut m = PropellerMetamodel {
             net: RbfNetwork::train(&[[0.0; 3]], &[[0.0; 4]], &RbfSettings::default())?,
             settings: *s,

@@ -97,6 +97,7 @@ impl MetamodelCache {
             s.spread,
             s.rho_kg_m3,
             s.rcond,
+            s.slab_w_p_max_m_s,
         ]) {
             h.update(v.to_le_bytes());
         }
@@ -104,6 +105,7 @@ impl MetamodelCache {
         h.update(s.seed.to_le_bytes());
         h.update((s.max_centres as u64).to_le_bytes());
         h.update((s.tail_degree as u64).to_le_bytes());
+        h.update((s.slab_samples as u64).to_le_bytes());
         h.finalize().into()
     }
 
