@@ -192,6 +192,36 @@
 //! reported not met. If adopted, the cut becomes the default of `MetamodelSettings` (both
 //! model sets; the tabulated BEMT, trained on the BEMT itself, keeps the box) and every
 //! finding is re-judged with its verdict rule unchanged.
+//! Measured (`SLAB=900 CUT=l metamodel_rule 900 120 0.3 1e-9 2 grid|nodes|offset|box`):
+//! lambda_max 0.3 / 0.4: trims 0.466 / 0.679 % (rms 0.22 / 0.20 %), the sixth rule's
+//! transition nodes 0.813 / 1.034 % (none out of range): (a) selects 0.3. (b) offset grid
+//! 0.484 %, torque at the trims 1.24 %, the validated set 0.374 % (torque 0.76 %); but the
+//! default grids (`examples/grid_cost.rs` `DUMP`, today's and the candidate's) lose
+//! feasible points: paper set 17 / 29 / 24 / 26 (none / flaps / slats / flaps+slats),
+//! gaining 6 / 10 / 5 / 16; validated set 13 / 38 / 16 / 43 lost, 16 / 17 / 17 / 29 gained.
+//! The lost points sit on the envelopes' edges and are converged trims the candidate finds
+//! infeasible by a constraint (one validated flaps+slats point out of range, 5 ending
+//! singular or at the iteration limit); the converged points out of range fall in every
+//! grid (paper 2 352 -> 1 774, 4 088 -> 3 612, 2 828 -> 2 093, 4 444 -> 3 832).
+//! **Not adopted** by (b)'s grid clause as written (every feasible point kept feasible),
+//! the transitions and tests of (b) not run: today's training stays.
+//!
+//! **Eighth rule: the seventh rule's candidate judged by the envelope of the BEMT**
+//! (session 28; written after the seventh rule's figures above, which it names, and
+//! before the comparisons below were run). Why a new rule: the seventh rule's grid clause
+//! cannot be met by any change of the network that moves an envelope's edge, whichever
+//! way is right; the reference for an edge is the model the network stands for. The
+//! candidate (lambda_max 0.3 with the sixth rule's 900 slab samples) is adopted if (i)
+//! the seventh rule's (a) and the first three checks of its (b) hold (measured above);
+//! (ii) on each of the eight default grids (both model sets) the feasible points differ
+//! from those of the same grid solved with the tabulated BEMT (`bemt_table`: within
+//! 0.12 % of the BEMT's thrust at the trims) in no more grid points than today's
+//! network's do (the validated flaps+slats point out of range is one such difference if
+//! the BEMT finds it feasible); (iii) the five paper transitions solved with the candidate
+//! (default multi-start, 80 nodes) have every node in range and their largest thrust
+//! error at the nodes <= 1 %; (iv) the smoothness regression and the derivative tests
+//! pass. Reported, not judged: the transitions' optima, the trims' coverage and the
+//! findings, each re-judged with its verdict rule unchanged if the candidate is adopted.
 use tailsit::aero::HldConfig;
 use tailsit::dynamics::spec::{ModelSet, PropellerModelKind};
 use tailsit::dynamics::Vehicle;
