@@ -222,6 +222,23 @@
 //! error at the nodes <= 1 %; (iv) the smoothness regression and the derivative tests
 //! pass. Reported, not judged: the transitions' optima, the trims' coverage and the
 //! findings, each re-judged with its verdict rule unchanged if the candidate is adopted.
+//! Measured (`examples/grid_cost.rs` with `PROPELLER=bemt_table` and `DUMP`; the five
+//! transitions as in the sixth rule): (ii) the feasible points differing from the
+//! tabulated BEMT's, today's network against the candidate: paper set 22 -> 13, 31 -> 18,
+//! 23 -> 12, 43 -> 15 (none, flaps, slats, flaps+slats), validated set 29 -> 4, 66 -> 13,
+//! 28 -> 7, 83 -> 29: closer on all eight; (iii) the five paper transitions solved with
+//! the candidate: every node in range, largest thrust error at the nodes 0.763 % (of
+//! 15.85 N; the clean flat inbound at omega 446 rad/s, U_p 14.5 m/s); (iv) the
+//! smoothness regression (`crates/dynamics/tests/issue_metamodel_noise.rs`) and the
+//! derivative tests pass. **Adopted**: `MetamodelSettings`' defaults `slab_samples` 900,
+//! `inflow_ratio_max` 0.3 (both model sets). Reported: the trims' error 1.398 -> 0.466 %
+//! (this test), the validated set's 0.899 -> 0.374 %, the box inside the cut 1.36 %
+//! (3.48 % over the whole box before); training 2.6 s instead of 1.6 s (cold cache); the
+//! tabulated network (`--propeller table`) needed 32 intervals along `(W_p / W_max)^2`
+//! instead of 16 to follow the network on the slab (`PROPELLER_TABLE_INTERVALS`). Of the
+//! held-out box sample of `crates/aero/tests/physics.rs`, 529 of 600 points lie in the
+//! cut domain (thrust error there 0.47 % max, 0.08 % rms). The transitions' optima and
+//! the findings, re-judged: in the README and `docs/gallery/report.md`.
 use tailsit::aero::HldConfig;
 use tailsit::dynamics::spec::{ModelSet, PropellerModelKind};
 use tailsit::dynamics::Vehicle;
@@ -325,14 +342,19 @@ fn metamodel_thrust_error_at_the_feasible_trims() {
     print("vehicle file's models", &e);
     // issue 16's target (max <= 1 %): met on the earlier reconstruction's synthetic 11x7
     // since the network's polynomial tail (second rule above; max 0.95 %, rms 0.39 % at
-    // 1 721 points), NOT met with the measured 11x4.7 (third rule above: max 1.40 %, rms
-    // 0.30 % at 1 491 points, the worst where the low-pitch blade windmills at 18 m/s).
-    // Pinned as measured, so that a change shows (a fix must move it below 1 %); the rms
-    // half of the target holds.
+    // 1 721 points), not with the measured 11x4.7 (third rule above: max 1.40 %, rms
+    // 0.30 % at 1 491 points, the worst where the low-pitch blade windmills at 18 m/s),
+    // met again since the training samples on the operating slab and the domain cut at
+    // the inflow ratio 0.3 (eighth rule above: 0.466 %, rms 0.22 % at 1 485 points).
+    // Asserted, and pinned as measured so that a change shows.
     let max_pc = 100.0 * e.net_max_n / e.thrust_max_n;
     assert!(
-        (max_pc - 1.398).abs() < 0.005,
-        "the network's largest error at the trims moved: {max_pc:.3} % (pinned 1.398 %, target 1 %)"
+        e.net_max_n <= 0.01 * e.thrust_max_n,
+        "issue 16's target: the network's largest thrust error at the trims {max_pc:.3} %"
+    );
+    assert!(
+        (max_pc - 0.466).abs() < 0.005,
+        "the network's largest error at the trims moved: {max_pc:.3} % (pinned 0.466 %)"
     );
     assert!(
         e.net_rms_n <= 0.005 * e.thrust_max_n,

@@ -4,6 +4,7 @@
 //! explains; no physics is tuned per finding.
 mod common;
 use tailsit::aero::HldConfig;
+use tailsit::dynamics::spec::PropellerModelKind;
 use tailsit::dynamics::Vehicle;
 use tailsit::transition::findings::{
     finding6_outbound_level, finding7_inbound_climbs, finding8_flat_inbound, Verdict,
@@ -145,7 +146,12 @@ fn finding2_inbound_clean_fastest_pitches_up_and_climbs() {
 /// clean vehicle climbs (2.87 m, less than the fastest inbound's 12.39 m), the slatted
 /// ones need not (slats 0.14 m, flaps+slats 0.23 m, below the rule's 0.5 m, in 13.9 s and
 /// 12.8 s near the 4 V throttle floor); flaps have no transition (their 16 m/s level trim
-/// violates Table 2's pitch limit), so the first half is not shown.
+/// violates Table 2's pitch limit), so the first half is not shown. With the propeller
+/// network trained on the operating slab and cut at the inflow ratio 0.3 (session 28, its
+/// thrust error at the trims 1.40 -> 0.47 %, the verdict rule unchanged): **not
+/// reproduced**; the clean vehicle climbs 3.18 m (fastest inbound 12.41 m), slats 0.21 m,
+/// but flaps+slats 0.78 m (t_f 8.4 s), above the rule's 0.5 m, as every lower optimum of
+/// the earlier network found (0.64..0.65 m, README).
 #[test]
 fn finding8_inbound_flat_clean_climbs_flaps_cannot_start_slats_need_not_climb() {
     let mut cases: Vec<Result<TransitionResult, String>> = Vec::new();
@@ -164,7 +170,7 @@ fn finding8_inbound_flat_clean_climbs_flaps_cannot_start_slats_need_not_climb() 
     let case = |k: usize| cases[k].as_ref().map_err(|e| e.as_str());
     let j = finding8_flat_inbound([case(0), case(1), case(2), case(3)], &fastest);
     println!("finding 8 verdict: {} ({})", j.verdict.text(), j.measured);
-    assert_eq!(j.verdict, Verdict::Partly, "{}", j.measured);
+    assert_eq!(j.verdict, Verdict::NotReproduced, "{}", j.measured);
     let climb = |k: usize| {
         cases[k]
             .as_ref()
@@ -186,16 +192,16 @@ fn finding8_inbound_flat_clean_climbs_flaps_cannot_start_slats_need_not_climb() 
             .is_err_and(|e| e.contains("pitch") && e.contains("16 m/s")),
         "flaps now start: update the test, note and report"
     );
-    // reproduced: with slats and with flaps and slats the vehicle transitions without
-    // climbing (the rule's 0.5 m)
+    // not reproduced: with slats the vehicle transitions without climbing (the rule's
+    // 0.5 m), with flaps and slats it climbs more
     println!(
-        "finding 8: 'slats and flaps+slats transition without climbing' reproduced (slats {:.2} m, flaps+slats {:.2} m)",
+        "finding 8: 'slats and flaps+slats transition without climbing': slats {:.2} m, flaps+slats {:.2} m",
         climb(2),
         climb(3)
     );
     assert!(
-        climb(2) < 0.5 && climb(3) < 0.5,
-        "the slatted vehicles climb again: update the test, note and report"
+        climb(2) < 0.5 && climb(3) > 0.5,
+        "the slatted vehicles' climbs moved across the rule's 0.5 m: update the test, note and report"
     );
     for k in [0, 2, 3] {
         let r = cases[k].as_ref().unwrap();
@@ -210,6 +216,38 @@ fn finding8_inbound_flat_clean_climbs_flaps_cannot_start_slats_need_not_climb() 
         );
         assert!(r.nodes.iter().all(|n| n.diag.in_model_range));
     }
+    // issue 16's metamodel target at the operating points the transitions reach (the
+    // flat inbounds brake the propeller to inflow ratios beyond the trims'): the
+    // network's largest thrust error at the nodes of these four transitions, against the
+    // direct BEMT, <= 1 % of the largest thrust there (measured in session 28: 0.916 % of
+    // 13.21 N, at the clean flat inbound's braking; the eighth rule of
+    // `tests/metamodel_operating_points.rs` measured 0.763 % of the fastest outbound's
+    // 15.85 N over five transitions, and 2.195 % before it)
+    let (mut err, mut top) = (0.0f64, 0.0f64);
+    for (k, r) in [(0, &fastest)]
+        .into_iter()
+        .chain([0, 2, 3].map(|k| (k, cases[k].as_ref().unwrap())))
+    {
+        let v = Vehicle::reference(HldConfig::ALL[k]).unwrap();
+        let bemt = v
+            .clone()
+            .with_propeller_model(PropellerModelKind::Bemt)
+            .unwrap();
+        let mt = &v.spec.propulsion.mounts[0];
+        for n in &r.nodes {
+            let x = &n.state;
+            let (om, q) = (x.omega_rad_s(), x.q_rad_s());
+            let (u, w) = (x.u_m_s() + q * mt.z_m, x.w_m_s() - q * mt.x_m);
+            let b = bemt.propeller_forces(om, u, w).0.thrust_n;
+            err = err.max((v.propeller_forces(om, u, w).0.thrust_n - b).abs());
+            top = top.max(b.abs());
+        }
+    }
+    println!(
+        "the network at the nodes of the fastest and flat inbounds: largest thrust error {:.3} % of {top:.2} N",
+        100.0 * err / top
+    );
+    assert!(err <= 0.01 * top, "{err} N of {top} N");
 }
 
 #[test]

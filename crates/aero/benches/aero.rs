@@ -30,7 +30,7 @@ fn benches(c: &mut Criterion) {
     c.bench_function("metamodel_eval", |b| {
         b.iter(|| black_box(m.eval(black_box(650.0), black_box(8.0), black_box(4.0))))
     });
-    let t = m.tabulated([32, 32, 16]).unwrap();
+    let t = m.tabulated([32, 32, 32]).unwrap();
     c.bench_function("metamodel_table_eval", |b| {
         b.iter(|| black_box(t.eval(black_box(650.0), black_box(8.0), black_box(4.0))))
     });

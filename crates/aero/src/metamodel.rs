@@ -5,19 +5,27 @@
 //! `(U_p - U_min)/(U_max - U_min)` and `(W_p / W_max)^2` (thrust, torque and `v0` are
 //! even in `W_p`, so the square keeps them smooth through `W_p = 0`). The
 //! outputs are thrust, torque, induced velocity and `H / W_p` (the in-plane force
-//! is odd in `W_p`); `H` is rebuilt as `W_p (H/W_p)`. Outside the training box the
-//! network is evaluated at the nearest box point and [`PropellerMetamodel::in_range`]
-//! says so, so that callers can flag the point as out of the model's range.
+//! is odd in `W_p`); `H` is rebuilt as `W_p (H/W_p)`. The model's domain is the
+//! training box cut at the axial inflow ratio `U_p / (omega R) <= 0.3`
+//! (`inflow_ratio_max`): beyond the box the network is evaluated at the nearest box
+//! point, beyond the cut where it stands, and in both cases
+//! [`PropellerMetamodel::in_range`] says so, so that callers flag the point as out of the
+//! model's range.
 //!
 //! **Training** (the paper's method: orthogonal least squares on a Latin hypercube).
 //! One set of 120 Gaussian centres serves the four outputs, fitted beside a quadratic
 //! polynomial in the unit-cube inputs (`tail_degree`; the centres are chosen for what the
 //! polynomial leaves), spread 0.3, singular values below 1e-9 of the largest dropped in
-//! the weight solve. These were chosen by the rules in
-//! `tests/metamodel_operating_points.rs` (written before the figures they judge): the
-//! largest thrust error at the vehicle's feasible trims fell from 1.91 % of the largest
-//! thrust (spread 0.5, rcond 1e-6, a constant) to 0.95 %, and 0.997 % on a grid the
-//! choice did not see (issue 16's target 1 %), at the same number of Gaussians.
+//! the weight solve; 900 samples over the box and 900 more on the operating slab
+//! `|W_p| <= 6 m/s` (`slab_samples`), those beyond the inflow-ratio cut dropped. These
+//! were chosen by the rules in `tests/metamodel_operating_points.rs` (each written before
+//! the figures it judges): with the reference's measured 11x4.7 the largest thrust error
+//! at the vehicle's feasible trims is 0.466 % of the largest thrust (1.398 % before the
+//! slab and the cut, the eighth rule), 0.484 % on a grid the choice did not see, and
+//! 0.763 % at the nodes of the five paper transitions (issue 16's target 1 %), at the same
+//! number of Gaussians. The trims reach inflow ratios up to 0.185, the paper transitions
+//! 0.23 (their braking descent); beyond 0.3 lies the deep windmill of the box's low-speed
+//! corner, which no trim or transition reaches and which took the fit's effort.
 use crate::propeller::{Propeller, PropellerOutput};
 use crate::rbf::{latin_hypercube, RbfNetwork, RbfSettings};
 use crate::real::Real;
@@ -52,10 +60,14 @@ pub struct MetamodelSettings {
     pub tail_degree: usize,
     /// Training samples added on the operating slab `|W_p| <= slab_w_p_max_m_s` (a Latin
     /// hypercube of `seed + 1` over the whole shaft-speed and axial-inflow ranges),
-    /// beside the `samples` of the whole box (default 0).
+    /// beside the `samples` of the whole box (default 900).
     pub slab_samples: usize,
     /// The slab's largest in-plane inflow, m/s (default 6).
     pub slab_w_p_max_m_s: f64,
+    /// Where set, the training domain and the model's range are the box cut at this
+    /// axial inflow ratio `U_p / (omega R)` (samples beyond it dropped; `in_range` false
+    /// beyond it; default 0.3).
+    pub inflow_ratio_max: Option<f64>,
 }
 
 impl Default for MetamodelSettings {
@@ -71,8 +83,9 @@ impl Default for MetamodelSettings {
             rho_kg_m3: 1.225,
             rcond: 1e-9,
             tail_degree: 2,
-            slab_samples: 0,
+            slab_samples: 900,
             slab_w_p_max_m_s: 6.0,
+            inflow_ratio_max: Some(0.3),
         }
     }
 }
@@ -86,6 +99,9 @@ pub struct PropellerMetamodel {
     /// When set, the network tabulated on a grid and interpolated (see
     /// [`PropellerMetamodel::tabulated`]); `eval` uses it instead of the network.
     pub(crate) table: Option<std::sync::Arc<TricubicTable>>,
+    /// The range's cut as `U_p <= cut * omega` (`inflow_ratio_max` times the radius;
+    /// infinite without a cut, and for the tabulated BEMT, which holds over the box).
+    pub(crate) cut_m: f64,
 }
 
 /// The metamodel's network tabulated on a uniform grid over the unit cube (one node
@@ -180,6 +196,19 @@ fn check_intervals(intervals: [usize; 3]) -> Result<(), AeroError> {
     }
 }
 
+/// The range's cut `inflow_ratio_max * R` (infinite without one).
+pub(crate) fn cut_m(prop: &Propeller, s: &MetamodelSettings) -> Result<f64, AeroError> {
+    match s.inflow_ratio_max {
+        None => Ok(f64::INFINITY),
+        Some(l) if l > 0.0 && l.is_finite() => Ok(l * prop.radius_m()),
+        Some(l) => Err(AeroError::param(
+            "inflow_ratio_max",
+            l,
+            "must be positive and finite",
+        )),
+    }
+}
+
 impl PropellerMetamodel {
     /// Trains the metamodel on the direct BEMT of `prop` (deterministic for a seed).
     pub fn train(prop: &Propeller, s: &MetamodelSettings) -> Result<Self, AeroError> {
@@ -230,7 +259,14 @@ impl PropellerMetamodel {
             settings: *s,
             scale: [1.0; 4],
             table: None,
+            cut_m: cut_m(prop, s)?,
         };
+        if m.cut_m.is_finite() {
+            x.retain(|p| {
+                let (om, u, _) = m.unit_to_inputs(p);
+                u <= m.cut_m * om
+            });
+        }
         let raw: Vec<[f64; 4]> = x.iter().map(|p| m.bemt_outputs(prop, p)).collect();
         let scale: [f64; 4] =
             std::array::from_fn(|k| raw.iter().map(|v| v[k].abs()).fold(1e-12, f64::max));
@@ -273,12 +309,14 @@ impl PropellerMetamodel {
         )
     }
 
-    /// Whether an operating point lies inside the training box.
+    /// Whether an operating point lies inside the training domain (the box, cut at
+    /// `inflow_ratio_max` where that is set).
     pub fn in_range(&self, omega_rad_s: f64, u_p_m_s: f64, w_p_m_s: f64) -> bool {
         let s = &self.settings;
         (s.omega_rad_s[0]..=s.omega_rad_s[1]).contains(&omega_rad_s)
             && (s.u_p_m_s[0]..=s.u_p_m_s[1]).contains(&u_p_m_s)
             && w_p_m_s.abs() <= s.w_p_max_m_s
+            && u_p_m_s <= self.cut_m * omega_rad_s
     }
 
     /// The training box and settings.
@@ -316,7 +354,7 @@ impl PropellerMetamodel {
     /// (measured in `tests/metamodel_operating_points.rs`). Below the `(W_p/W_max)^2 = 0`
     /// face, where the BEMT has no meaning, the node is the quadratic extrapolation of
     /// the first three, so the first cell's cubic reproduces a quadratic there. Costs
-    /// one BEMT solve per node (about 27 000 at 32 x 32 x 16 intervals).
+    /// one BEMT solve per node (about 40 000 at 32 x 32 x 32 intervals).
     pub fn tabulated_bemt(
         &self,
         prop: &Propeller,
@@ -339,6 +377,7 @@ impl PropellerMetamodel {
         });
         Ok(PropellerMetamodel {
             table: Some(std::sync::Arc::new(table)),
+            cut_m: f64::INFINITY,
             ..self.clone()
         })
     }

@@ -98,6 +98,7 @@ impl MetamodelCache {
             s.rho_kg_m3,
             s.rcond,
             s.slab_w_p_max_m_s,
+            s.inflow_ratio_max.unwrap_or(f64::INFINITY),
         ]) {
             h.update(v.to_le_bytes());
         }
@@ -129,7 +130,7 @@ impl MetamodelCache {
             return Ok((PropellerMetamodel::train(prop, s)?, CacheOutcome::Disabled));
         };
         let stale = match std::fs::read(&file) {
-            Ok(bytes) => match decode(&bytes, &key, s) {
+            Ok(bytes) => match decode(&bytes, &key, s, prop) {
                 Ok(m) => return Ok((m, CacheOutcome::Hit)),
                 Err(why) => Some(why),
             },
@@ -171,6 +172,7 @@ fn decode(
     bytes: &[u8],
     key: &[u8; 32],
     s: &MetamodelSettings,
+    prop: &Propeller,
 ) -> Result<PropellerMetamodel, String> {
     let head = MAGIC.len() + 32 + 16;
     if bytes.len() < head + 32 || &bytes[..8] != MAGIC {
@@ -225,6 +227,7 @@ fn decode(
         settings: *s,
         scale,
         table: None,
+        cut_m: crate::metamodel::cut_m(prop, s).map_err(|e| e.to_string())?,
     })
 }
 

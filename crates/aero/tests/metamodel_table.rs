@@ -36,7 +36,7 @@ fn points(n: usize, s: &MetamodelSettings) -> Vec<(f64, f64, f64)> {
 #[test]
 fn tabulated_metamodel_matches_the_network() {
     let m = metamodel();
-    let t = m.tabulated([32, 32, 16]).unwrap();
+    let t = m.tabulated([32, 32, 32]).unwrap();
     assert!(t.is_tabulated() && !m.is_tabulated());
     let s = *m.settings();
     let pts = points(20_000, &s);
@@ -59,7 +59,7 @@ fn tabulated_metamodel_matches_the_network() {
         }
     }
     let rel: Vec<f64> = (0..4).map(|k| err[k] / big[k]).collect();
-    println!("table 32x32x16 vs network, largest error / largest output: thrust {:.1e}, torque {:.1e}, v0 {:.1e}, H {:.1e}", rel[0], rel[1], rel[2], rel[3]);
+    println!("table 32x32x32 vs network, largest error / largest output: thrust {:.1e}, torque {:.1e}, v0 {:.1e}, H {:.1e}", rel[0], rel[1], rel[2], rel[3]);
     // the network itself is within 1.85 % of the BEMT; the table must add far less
     assert!(rel.iter().all(|r| *r < 1e-3), "{rel:?}");
     // exact derivatives of the interpolant against central differences of itself
@@ -117,7 +117,7 @@ fn tabulated_bemt_interpolates_the_bemt() {
     )
     .unwrap();
     let m = metamodel();
-    let t = m.tabulated_bemt(&p, [32, 32, 16]).unwrap();
+    let t = m.tabulated_bemt(&p, [32, 32, 32]).unwrap();
     let s = *m.settings();
     // a node: omega at the 8th of 32 intervals, U_p at the 20th, (W_p/W_max)^2 = 9/16
     let om = s.omega_rad_s[0] + 8.0 / 32.0 * (s.omega_rad_s[1] - s.omega_rad_s[0]);

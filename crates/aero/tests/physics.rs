@@ -96,10 +96,16 @@ fn metamodel_error_against_direct_bemt_on_held_out_sample() {
     let held = latin_hypercube::<3>(600, 424242);
     let (mut e_max, mut e2, mut t_max, mut q_max, mut eq_max, mut ev_max) =
         (0.0f64, 0.0, 0.0f64, 0.0f64, 0.0f64, 0.0f64);
+    let mut n = 0usize;
     for x in &held {
         let om = s.omega_rad_s[0] + x[0] * (s.omega_rad_s[1] - s.omega_rad_s[0]);
         let u = s.u_p_m_s[0] + x[1] * (s.u_p_m_s[1] - s.u_p_m_s[0]);
         let w = (2.0 * x[2] - 1.0) * s.w_p_max_m_s;
+        // the model's domain: the box, cut at the inflow ratio `inflow_ratio_max`
+        if !m.in_range(om, u, w) {
+            continue;
+        }
+        n += 1;
         let a = p.solve(s.rho_kg_m3, om, u, w);
         let b = m.eval(om, u, w);
         let e = (a.thrust_n - b.thrust_n).abs();
@@ -110,7 +116,12 @@ fn metamodel_error_against_direct_bemt_on_held_out_sample() {
         eq_max = eq_max.max((a.torque_nm - b.torque_nm).abs());
         ev_max = ev_max.max((a.induced_velocity_m_s - b.induced_velocity_m_s).abs());
     }
-    let rms = (e2 / held.len() as f64).sqrt();
+    assert!(n >= held.len() * 3 / 4, "{n} held-out points in range");
+    let rms = (e2 / n as f64).sqrt();
+    print!(
+        "{n} of {} held-out points in the model's range; ",
+        held.len()
+    );
     println!(
         "metamodel thrust error: max {:.3} N ({:.2} % of T_max {:.1} N), rms {:.3} N ({:.2} %); torque max err {:.4} N m of {:.3}; v0 max err {:.3} m/s",
         e_max, 100.0 * e_max / t_max, t_max, rms, 100.0 * rms / t_max, eq_max, q_max, ev_max

@@ -319,7 +319,7 @@ pub enum PropellerModelKind {
     Metamodel,
     /// Direct blade-element / momentum theory.
     Bemt,
-    /// The RBF metamodel tabulated on a 32 x 32 x 16 grid of its unit cube and
+    /// The RBF metamodel tabulated on a 32 x 32 x 32 grid of its unit cube and
     /// interpolated by tricubic Catmull-Rom splines (`PropellerMetamodel::tabulated`):
     /// within 2.4e-4 of the network's largest output, about 14 times cheaper; for long
     /// simulations and Monte Carlo runs.
@@ -461,8 +461,13 @@ impl std::str::FromStr for ModelSet {
     }
 }
 
-/// Intervals per axis of the tabulated metamodel ([`PropellerModelKind::Table`]).
-pub const PROPELLER_TABLE_INTERVALS: [usize; 3] = [32, 32, 16];
+/// Intervals per axis of the tabulated metamodel ([`PropellerModelKind::Table`]):
+/// omega, U_p and `(W_p / W_max)^2`. The third axis has 32 (16 until the network's
+/// training samples on the operating slab `|W_p| <= 6 m/s`, which lies within
+/// `(6/22)^2 = 0.074` of that axis: with 16 the table's state derivative at the 6 m/s
+/// level trim differed from the network's by 0.0095 rad/s^2 in pitch, with 32 by 0.0003,
+/// `crates/dynamics/tests/wind.rs`).
+pub const PROPELLER_TABLE_INTERVALS: [usize; 3] = [32, 32, 32];
 
 /// One propeller's mounting.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

@@ -359,23 +359,26 @@ fn where_the_objectives_hessians_find_no_usable_point_the_refinement_is_solved_a
         None,
     )
     .unwrap();
-    // Since the warm start follows the coarse trajectory (session 27) the exact
-    // refinement too ends at the iteration limit (J 2.23332 at 80 iterations), and the
-    // next fallback, the best start's own guess on the 30 nodes, is optimal (J 2.21167):
-    // the chain is tried in its order and the result is its usable end.
+    // Measured with the network trained on the operating slab and cut at the inflow
+    // ratio 0.3 (session 28; in session 27 the exact refinement too ended at the
+    // iteration limit and the next fallback, the best start's own guess, was optimal):
+    // the refinement with the objective's Hessians ends at a line-search failure
+    // (J 2.18136), the 5 s start on the 30 nodes at the iteration limit, and the
+    // refinement solved again with the exact element Hessians is acceptable (J 2.14223 at
+    // its 80 iterations): the chain is tried in its order and the result is its first
+    // usable end.
     let n = tailsit_transition::solve::START_FACTORS.len();
     let fine = &r.starts[n..];
-    assert_eq!(fine.len(), 4, "{fine:?}");
-    assert!(fine[..3].iter().all(|o| !o.status.success()), "{fine:?}");
+    assert_eq!(fine.len(), 3, "{fine:?}");
+    assert!(fine[..2].iter().all(|o| !o.status.success()), "{fine:?}");
     assert!(
         fine[2].name.ends_with(", exact element Hessian")
             && fine[2].name.starts_with("refined at 30 nodes"),
         "{}",
         fine[2].name
     );
-    assert_eq!(fine[3].name, "trim family, t_f 3.5 s, 30 nodes");
-    assert!(fine[3].status.success(), "{:?}", fine[3].status);
-    assert_eq!(r.objective, fine[3].objective);
+    assert!(fine[2].status.success(), "{:?}", fine[2].status);
+    assert_eq!(r.objective, fine[2].objective);
     assert!(
         r.kkt <= 1e-6 && r.violation <= 1e-6,
         "{} {}",

@@ -3,7 +3,7 @@
 //! grid point's final status.
 //!
 //! `cargo run --release -p tailsit-trim --example grid_cost` (env: `THREADS`, `HLD`,
-//! `MODELS=paper|validated`, `PROBE_STRIDE`, `FILL_PASSES`, `CHORD`, `DUMP=path`: every
+//! `MODELS=paper|validated`, `PROPELLER=metamodel|bemt|table|bemt_table`, `PROBE_STRIDE`, `FILL_PASSES`, `CHORD`, `DUMP=path`: every
 //! point's status, unknowns (to the bit), feasibility, airspeed, flight-path angle
 //! (deg), iterations and kept evaluations into `path.<configuration>`)
 use std::time::Instant;
@@ -16,6 +16,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let base = match std::env::var("MODELS") {
         Ok(m) => Vehicle::reference(HldConfig::None)?.with_models(m.parse()?)?,
         Err(_) => Vehicle::reference(HldConfig::None)?,
+    };
+    // PROPELLER=metamodel|bemt|table|bemt_table: the propeller model (default: the set's)
+    let base = match std::env::var("PROPELLER") {
+        Ok(p) => base.with_propeller_model(p.parse()?)?,
+        Err(_) => base,
     };
     let only = std::env::var("HLD").ok();
     for cfg in HldConfig::ALL {

@@ -15,7 +15,8 @@
 //! the configuration from the name's end, `_slats.csv`). Set `TAILSIT_CACHE_DIR=off` to train afresh; `DUMP=file` writes each trim's
 //! omega, U_p, W_p, BEMT thrust and the network's thrust error (`grid`, `offset`);
 //! `SLAB=n` adds n training samples on the operating slab (`slab_samples`, the sixth
-//! rule); `MODELS=validated` measures the validated set's network.
+//! rule); `CUT=l` cuts the training domain and the range at the inflow ratio l
+//! (`inflow_ratio_max`, the seventh rule); `MODELS=validated` measures the validated set's network.
 use tailsit_aero::HldConfig;
 use tailsit_dynamics::spec::{ModelSet, PropellerModelKind};
 use tailsit_dynamics::vehicle::reference_vehicle_path;
@@ -34,6 +35,9 @@ fn vehicle(cfg: HldConfig, a: &[f64; 4], tail: usize) -> Vehicle {
     m.tail_degree = tail;
     if let Ok(n) = std::env::var("SLAB") {
         m.slab_samples = n.parse().expect("SLAB: a sample count");
+    }
+    if let Ok(l) = std::env::var("CUT") {
+        m.inflow_ratio_max = Some(l.parse().expect("CUT: an inflow ratio"));
     }
     Vehicle::build(spec, &reference_vehicle_path())
         .unwrap()
@@ -60,10 +64,14 @@ fn main() {
         // each file with the HLD configuration in its name's last `_` field
         let (mut e, mut t, mut n) = (0.0f64, 0.0f64, 0usize);
         let mut worst = (0.0, 0.0, 0.0, String::new());
+        let mut out = 0usize;
         for f in &args[6..] {
             let cfg = HldConfig::ALL
                 .into_iter()
-                .find(|c| f.trim_end_matches(".csv").ends_with(&format!("_{}", c.name())))
+                .find(|c| {
+                    f.trim_end_matches(".csv")
+                        .ends_with(&format!("_{}", c.name()))
+                })
                 .unwrap_or(HldConfig::None);
             let meta = vehicle(cfg, &num, tail);
             let bemt = meta
@@ -75,13 +83,23 @@ fn main() {
             let mut lines = text.lines();
             let head: Vec<&str> = lines.next().unwrap().split(',').collect();
             let col = |name: &str| head.iter().position(|h| *h == name).expect(name);
-            let (io, iu, iw, iq) = (col("omega_rad_s"), col("u_m_s"), col("w_m_s"), col("q_deg_s"));
+            let (io, iu, iw, iq) = (
+                col("omega_rad_s"),
+                col("u_m_s"),
+                col("w_m_s"),
+                col("q_deg_s"),
+            );
             for l in lines {
-                let v: Vec<f64> = l.split(',').map(|x| x.parse().unwrap_or(f64::NAN)).collect();
+                let v: Vec<f64> = l
+                    .split(',')
+                    .map(|x| x.parse().unwrap_or(f64::NAN))
+                    .collect();
                 let q = v[iq].to_radians();
                 let (om, u, w) = (v[io], v[iu] + q * mount.z_m, v[iw] - q * mount.x_m);
                 let x = bemt.propeller_forces(om, u, w).0.thrust_n;
-                let d = (x - meta.propeller_forces(om, u, w).0.thrust_n).abs();
+                let (m, ok) = meta.propeller_forces(om, u, w);
+                out += usize::from(!ok);
+                let d = (x - m.thrust_n).abs();
                 if d > e {
                     (e, worst) = (d, (om, u, w, f.clone()));
                 }
@@ -90,7 +108,7 @@ fn main() {
             }
         }
         println!(
-            "{label}: {n} transition nodes, thrust max error {:.4} % of {t:.2} N at omega {:.0} rad/s, U_p {:.2}, W_p {:.2} m/s ({})",
+            "{label}: {n} transition nodes ({out} out of range), thrust max error {:.4} % of {t:.2} N at omega {:.0} rad/s, U_p {:.2}, W_p {:.2} m/s ({})",
             100.0 * e / t,
             worst.0,
             worst.1,
@@ -111,8 +129,12 @@ fn main() {
             let om = s.omega_rad_s[0] + p[0] * (s.omega_rad_s[1] - s.omega_rad_s[0]);
             let u = s.u_p_m_s[0] + p[1] * (s.u_p_m_s[1] - s.u_p_m_s[0]);
             let w = s.w_p_max_m_s * p[2].sqrt();
+            let (m, ok) = meta.propeller_forces(om, u, w);
+            if !ok {
+                continue;
+            }
             let x = bemt.propeller_forces(om, u, w).0.thrust_n;
-            e = e.max((x - meta.propeller_forces(om, u, w).0.thrust_n).abs());
+            e = e.max((x - m.thrust_n).abs());
             t = t.max(x.abs());
         }
         println!(
@@ -138,7 +160,9 @@ fn main() {
     let (mut et, mut eq, mut ev, mut tm, mut qm, mut vm, mut e2) =
         (0.0f64, 0.0f64, 0.0f64, 0.0f64, 0.0f64, 0.0f64, 0.0);
     let mut n = 0;
-    let mut dump = std::env::var("DUMP").ok().map(|f| std::fs::File::create(f).unwrap());
+    let mut dump = std::env::var("DUMP")
+        .ok()
+        .map(|f| std::fs::File::create(f).unwrap());
     for cfg in HldConfig::ALL {
         let meta = vehicle(cfg, &num, tail);
         let bemt = meta
