@@ -731,6 +731,20 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
             fine_results.push(r);
         }
     }
+    // Rule for a further fallback (issue 15, session 28), written before it was run.
+    // Seen before: with the propeller network of the eighth metamodel rule
+    // (`tests/metamodel_operating_points.rs`), the validated set's flaps+slats flat
+    // inbound at 80 nodes ends unusable from every solve above (line_search_failure,
+    // violation 0.98; the refinement from the 3.5 s coarse optimum, J 2.89672, fails
+    // after 34 iterations), while with `--t-f-guess 8` it is optimal (J 1.89295), from
+    // the refinement of a coarse optimum of the same objective reached from another
+    // start. The change: where still none is usable, the refinement (as the first, with
+    // the fine mesh's Hessian) from each other usable coarse optimum in turn, in the
+    // order of their objectives, until one is usable. It runs only where no other solve
+    // is usable, so every case that ends usable today is unchanged bit for bit. Adopted
+    // if (a) the validated flaps+slats flat inbound ends usable; (b) the five paper
+    // cases of both model sets give the same outcomes and optima as without it; (c) the
+    // tests pass. If (a) fails it is not adopted and the failure is reported.
     for ((_, _, p), (r, name)) in fine_problems.iter().zip(fine_results.iter().zip(names)) {
         outcomes.push(outcome(name, r, p));
     }
