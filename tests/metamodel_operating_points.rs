@@ -160,8 +160,8 @@
 //! 0.23, beyond the trims' largest, 0.185), where the network keeps a bias of 0.26 N.
 //! (c) box 1.583 % (today 3.485 %). **Not adopted** by (b): today's training stays
 //! (`slab_samples` stays an option, default 0), and the target is not met at the
-//! transitions' nodes either (2.2 % there with today's network, a figure not measured
-//! before).
+//! transitions' nodes either (2.2 % there with today's network; per transition, of its
+//! own largest thrust, 1.02..3.37 % in `tests/transition_findings.rs` since session 26).
 //!
 //! **Seventh rule: the training domain cut at an inflow ratio** (session 28; written
 //! after the sixth rule's figures above, before any candidate of this one was trained).

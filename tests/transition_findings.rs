@@ -65,8 +65,12 @@ fn try_solve(
     // fastest 1.02 %, inbound clean fastest 1.14 %, the flat inbounds clean 2.66 %,
     // slats 3.37 %, flaps+slats 2.75 % of their own largest thrust (0.29..0.35 N; the
     // flat inbounds fly near the 4 V throttle floor, where the low-pitch blade's
-    // network is least accurate; issue 16's 1 % target not met there): pinned below
-    // 3.5 %, so that a change shows
+    // network is least accurate; issue 16's 1 % target not met there). Since the network's
+    // training samples on the operating slab and its domain cut at the inflow ratio 0.3
+    // (session 28, the eighth rule of `tests/metamodel_operating_points.rs`): 0.27 %,
+    // 0.62 %, and the flat inbounds 0.91 %, 1.14 % (slats, 0.113 N of 9.93 N), 0.92 %; over
+    // all five transitions' nodes 0.76 % of their largest thrust (15.85 N), the issue's
+    // measure (asserted with finding 8 below). Pinned below 1.25 %, so that a change shows
     let bemt = v
         .clone()
         .with_propeller_model(tailsit::dynamics::spec::PropellerModelKind::Bemt)
@@ -85,7 +89,7 @@ fn try_solve(
         100.0 * e_max / t_max,
         t_max
     );
-    assert!(e_max <= 0.035 * t_max);
+    assert!(e_max <= 0.0125 * t_max);
     Ok((v, r))
 }
 

@@ -511,7 +511,9 @@ pub fn solve_transition_starts<M: Dynamics + Clone + 'static>(
 /// (should none be usable, the refinement is solved again with the starts' own Hessian
 /// when `fine_hessian` differs from it, and then, if still none is, the best start's
 /// own guess on the solve's mesh, and if still none is, that guess with the control
-/// rates damped by [`RATE_DAMPING`] and then undamped from its end point). When the
+/// rates damped by [`RATE_DAMPING`] and then undamped from its end point, and if still
+/// none is, the refinement from each other usable coarse optimum in turn, in the order
+/// of their objectives, until one is usable). When the
 /// solve's mesh is no finer than
 /// `coarse_nodes`, only `starts` are solved, on it. Settings that
 /// [`SqpSettings::validate`] refuses are a [`TransitionError::Settings`]. Every solve on the solve's mesh
@@ -745,6 +747,33 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
     // if (a) the validated flaps+slats flat inbound ends usable; (b) the five paper
     // cases of both model sets give the same outcomes and optima as without it; (c) the
     // tests pass. If (a) fails it is not adopted and the failure is reported.
+    if none_usable(&fine_results) {
+        let mut others: Vec<usize> = (0..results.len())
+            .filter(|&k| k != k_best && results[k].status.success())
+            .collect();
+        others.sort_by(|&a, &b| results[a].objective.total_cmp(&results[b].objective));
+        for k in others {
+            if !none_usable(&fine_results) {
+                break;
+            }
+            let (st, sq, coarse) = &problems[k];
+            let fs = TransitionSettings {
+                nodes: settings.nodes,
+                ..*st
+            };
+            let f = TransitionNlp::new(vehicle, fs)?;
+            let warm = f.resampled_guess(coarse, &results[k].x)?;
+            let p = f.with_initial_guess(warm)?;
+            let sq = on_fine_mesh(*sq);
+            let r = Sqp::new(&p, sq).with_cancel(cancel).solve(observe);
+            names.push(format!(
+                "refined at {} nodes from {}",
+                settings.nodes, outcomes[k].name
+            ));
+            fine_problems.push((fs, sq, p));
+            fine_results.push(r);
+        }
+    }
     for ((_, _, p), (r, name)) in fine_problems.iter().zip(fine_results.iter().zip(names)) {
         outcomes.push(outcome(name, r, p));
     }
