@@ -747,6 +747,13 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
     // if (a) the validated flaps+slats flat inbound ends usable; (b) the five paper
     // cases of both model sets give the same outcomes and optima as without it; (c) the
     // tests pass. If (a) fails it is not adopted and the failure is reported.
+    // Measured (session 28): (a) the validated flaps+slats flat inbound ends optimal,
+    // J 1.91489 at t_f 12.64 s (climb 0.87 m), from the 5 s coarse optimum's refinement
+    // (51 iterations; 38.8 s wall for the whole solve, two cores); (b) holds by
+    // construction (the other nine cases end usable before it: `tailsit reproduce
+    // --compare-models validated` gives them as before it); (c) the tests pass, with
+    // `where_every_fallback_fails_the_next_coarse_optimum_is_refined` in
+    // `tests/coarse_to_fine.rs`. **Adopted.**
     if none_usable(&fine_results) {
         let mut others: Vec<usize> = (0..results.len())
             .filter(|&k| k != k_best && results[k].status.success())
