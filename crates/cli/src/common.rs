@@ -18,8 +18,8 @@ pub(crate) struct VehicleArgs {
     pub(crate) bemt: bool,
     /// Propeller model: metamodel (the paper's RBF network), bemt (direct), table
     /// (the metamodel tabulated: ~14 x cheaper, for long simulations and Monte Carlo) or
-    /// bemt_table (the direct BEMT tabulated: as cheap, within 0.12 % of the BEMT's
-    /// thrust at the trims; 0.3 s to build).
+    /// bemt_table (the direct BEMT tabulated: as cheap, within 0.03 % of the BEMT's
+    /// thrust at the trims; 0.5 s to build).
     #[arg(long, conflicts_with = "bemt")]
     pub(crate) propeller: Option<PropellerModelKind>,
     /// Model set: paper (uniform inflow, one blade-section table, straight slipstream,

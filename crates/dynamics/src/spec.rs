@@ -327,7 +327,7 @@ pub enum PropellerModelKind {
     /// The direct BEMT tabulated on the same grid and interpolated the same way
     /// (`PropellerMetamodel::tabulated_bemt`): as cheap as `table`, closer to the BEMT
     /// than the RBF network at the trims (`tests/metamodel_operating_points.rs`), and
-    /// about 0.3 s to build at each load on two cores (one BEMT solve per node, in
+    /// about 0.5 s to build at each load on two cores (one BEMT solve per node, in
     /// parallel; not cached). Named `bemt_table` in files, as on the command line (the
     /// files' earlier `bemttable` is read too).
     #[serde(alias = "bemttable")]
@@ -390,7 +390,9 @@ impl std::str::FromStr for PropellerModelKind {
 /// polynomial tail (session 16; 1 447 points): the network 1.17 % (rms 0.34 %), the
 /// tabulated BEMT 0.22 %: the same choice. With the reference's measured propeller (the
 /// APC Slow Flyer 11x4.7, session 26; 1 291 points): the network 0.90 % (rms 0.27 %), the
-/// tabulated BEMT 0.05 %: both meet it, so the validated set takes the network.
+/// tabulated BEMT 0.05 %: both meet it, so the validated set takes the network. With the
+/// network's training samples on the operating slab and its domain cut at the inflow
+/// ratio 0.3 (session 28; 1 288 points): the network 0.37 %: the same choice.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum ModelSet {
