@@ -66,7 +66,8 @@ pub struct MetamodelSettings {
     pub slab_w_p_max_m_s: f64,
     /// Where set, the training domain and the model's range are the box cut at this
     /// axial inflow ratio `U_p / (omega R)` (samples beyond it dropped; `in_range` false
-    /// beyond it; default 0.3).
+    /// beyond it; default 0.3; a value above the box's largest ratio, `U_max / (omega_min
+    /// R)`, keeps the whole box).
     pub inflow_ratio_max: Option<f64>,
 }
 
@@ -266,6 +267,13 @@ impl PropellerMetamodel {
                 let (om, u, _) = m.unit_to_inputs(p);
                 u <= m.cut_m * om
             });
+            if x.len() < 20 {
+                return Err(AeroError::param(
+                    "inflow_ratio_max",
+                    s.inflow_ratio_max.unwrap_or(f64::NAN),
+                    "leaves fewer than 20 training samples in the box",
+                ));
+            }
         }
         let raw: Vec<[f64; 4]> = x.iter().map(|p| m.bemt_outputs(prop, p)).collect();
         let scale: [f64; 4] =

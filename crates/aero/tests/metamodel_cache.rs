@@ -161,6 +161,22 @@ fn key_follows_the_propeller_and_every_setting() {
             tail_degree: 1,
             ..small()
         },
+        MetamodelSettings {
+            slab_samples: 40,
+            ..small()
+        },
+        MetamodelSettings {
+            slab_w_p_max_m_s: 5.0,
+            ..small()
+        },
+        MetamodelSettings {
+            inflow_ratio_max: Some(0.35),
+            ..small()
+        },
+        MetamodelSettings {
+            inflow_ratio_max: None,
+            ..small()
+        },
     ];
     for v in variants {
         assert_ne!(MetamodelCache::key(&p, &v), k0, "{v:?}");

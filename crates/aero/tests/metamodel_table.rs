@@ -187,3 +187,41 @@ fn tabulated_bemt_interpolates_the_bemt() {
     assert!(et <= 0.01 && eq <= 0.01, "thrust {et}, torque {eq}");
     assert!(eh <= 0.02 && eh < nh && et < nt && eq < nq, "H {eh}");
 }
+
+#[test]
+fn the_range_is_the_box_cut_at_the_inflow_ratio() {
+    let p = Propeller::from_file(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/propellers/ts11x7.csv"),
+    )
+    .unwrap();
+    let m = metamodel();
+    let s = *m.settings();
+    let lam = s.inflow_ratio_max.expect("the default cut");
+    let t = m.tabulated([8, 8, 8]).unwrap();
+    let b = m.tabulated_bemt(&p, [8, 8, 8]).unwrap();
+    for om in [300.0, 400.0, 500.0] {
+        // the cut inside the box's axial range at these shaft speeds
+        let u = lam * p.radius_m() * om;
+        assert!(u + 0.01 < s.u_p_m_s[1], "{om}: {u}");
+        for net in [&m, &t] {
+            assert!(net.in_range(om, u - 0.01, 1.0), "{om}");
+            assert!(!net.in_range(om, u + 0.01, 1.0), "{om}");
+        }
+        // the tabulated BEMT holds over the whole box
+        assert!(b.in_range(om, u + 0.01, 1.0), "{om}");
+    }
+    // a cut that leaves too few samples, and one that is no ratio, are errors that name it
+    let few = MetamodelSettings {
+        u_p_m_s: [10.0, 24.0],
+        inflow_ratio_max: Some(0.01),
+        ..s
+    };
+    let e = PropellerMetamodel::train(&p, &few).unwrap_err().to_string();
+    assert!(e.contains("inflow_ratio_max"), "{e}");
+    let bad = MetamodelSettings {
+        inflow_ratio_max: Some(-1.0),
+        ..s
+    };
+    let e = PropellerMetamodel::train(&p, &bad).unwrap_err().to_string();
+    assert!(e.contains("inflow_ratio_max"), "{e}");
+}
