@@ -6,12 +6,15 @@ use tailsit_aero::propeller::PropellerOutput;
 use tailsit_aero::real::{gradient, DualSVec64};
 use tailsit_aero::{MetamodelSettings, Propeller, PropellerMetamodel};
 
-fn metamodel() -> PropellerMetamodel {
-    let p = Propeller::from_file(
+fn prop() -> Propeller {
+    Propeller::from_file(
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/propellers/ts11x7.csv"),
     )
-    .unwrap();
-    PropellerMetamodel::train(&p, &MetamodelSettings::default()).unwrap()
+    .unwrap()
+}
+
+fn metamodel() -> PropellerMetamodel {
+    PropellerMetamodel::train(&prop(), &MetamodelSettings::default()).unwrap()
 }
 
 /// A deterministic sequence of points in the box (a Weyl sequence).
@@ -107,15 +110,12 @@ fn tabulated_metamodel_matches_the_network() {
 
 /// The tabulated BEMT (`PropellerMetamodel::tabulated_bemt`) passes through the BEMT
 /// at its nodes (an interpolant), and between them, over the whole box, stays within
-/// 1 % of the largest thrust and torque (0.12 % at the trims:
+/// 1 % of the largest thrust and torque (0.03 % at the trims:
 /// `tests/metamodel_operating_points.rs`), closer to the BEMT than the RBF network in
 /// every output.
 #[test]
 fn tabulated_bemt_interpolates_the_bemt() {
-    let p = Propeller::from_file(
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/propellers/ts11x7.csv"),
-    )
-    .unwrap();
+    let p = prop();
     let m = metamodel();
     let t = m.tabulated_bemt(&p, [32, 32, 32]).unwrap();
     let s = *m.settings();
@@ -190,10 +190,7 @@ fn tabulated_bemt_interpolates_the_bemt() {
 
 #[test]
 fn the_range_is_the_box_cut_at_the_inflow_ratio() {
-    let p = Propeller::from_file(
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/propellers/ts11x7.csv"),
-    )
-    .unwrap();
+    let p = prop();
     let m = metamodel();
     let s = *m.settings();
     let lam = s.inflow_ratio_max.expect("the default cut");

@@ -650,14 +650,21 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
             Some(totals),
         ));
     }
-    // the best start carried onto the solve's mesh and solved there, beside the fine starts
-    let (best_settings, best_sqp, best_nlp) = &problems[k_best];
-    let fine_settings = TransitionSettings {
-        nodes: settings.nodes,
-        ..*best_settings
+    // coarse start `k` carried onto the solve's mesh: its settings there, the fine NLP
+    // and the warm start along its optimum's trajectory
+    let carried = |k: usize| -> Result<_, TransitionError> {
+        let (st, _, coarse) = &problems[k];
+        let fs = TransitionSettings {
+            nodes: settings.nodes,
+            ..*st
+        };
+        let f = TransitionNlp::new(vehicle, fs)?;
+        let warm = f.resampled_guess(coarse, &results[k].x)?;
+        Ok((fs, f, warm))
     };
-    let fine = TransitionNlp::new(vehicle, fine_settings)?;
-    let warm = fine.resampled_guess(best_nlp, &results[k_best].x)?;
+    // the best start carried onto the solve's mesh and solved there, beside the fine starts
+    let best_sqp = &problems[k_best].1;
+    let (fine_settings, fine, warm) = carried(k_best)?;
     let on_fine_mesh = |sq: SqpSettings| SqpSettings {
         hessian: fine_hessian,
         ..sq
@@ -763,15 +770,9 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
             if !none_usable(&fine_results) {
                 break;
             }
-            let (st, sq, coarse) = &problems[k];
-            let fs = TransitionSettings {
-                nodes: settings.nodes,
-                ..*st
-            };
-            let f = TransitionNlp::new(vehicle, fs)?;
-            let warm = f.resampled_guess(coarse, &results[k].x)?;
+            let (fs, f, warm) = carried(k)?;
             let p = f.with_initial_guess(warm)?;
-            let sq = on_fine_mesh(*sq);
+            let sq = on_fine_mesh(problems[k].1);
             let r = Sqp::new(&p, sq).with_cancel(cancel).solve(observe);
             names.push(format!(
                 "refined at {} nodes from {}",
