@@ -17,7 +17,7 @@ pub(crate) struct VehicleArgs {
     #[arg(long)]
     pub(crate) bemt: bool,
     /// Propeller model: metamodel (the paper's RBF network), bemt (direct), table
-    /// (the metamodel tabulated: ~14 x cheaper, for long simulations and Monte Carlo) or
+    /// (the metamodel tabulated: several times cheaper, for long simulations and Monte Carlo) or
     /// bemt_table (the direct BEMT tabulated: as cheap, within 0.03 % of the BEMT's
     /// thrust at the trims; 0.5 s to build).
     #[arg(long, conflicts_with = "bemt")]

@@ -321,8 +321,9 @@ pub enum PropellerModelKind {
     Bemt,
     /// The RBF metamodel tabulated on a 32 x 32 x 32 grid of its unit cube and
     /// interpolated by tricubic Catmull-Rom splines (`PropellerMetamodel::tabulated`):
-    /// within 2.4e-4 of the network's largest output, about 14 times cheaper; for long
-    /// simulations and Monte Carlo runs.
+    /// within 1.5e-4 of each output's largest value over the box (2e-5 in thrust) and
+    /// several times cheaper (`crates/aero/tests/metamodel_table.rs` prints both); for
+    /// long simulations and Monte Carlo runs.
     Table,
     /// The direct BEMT tabulated on the same grid and interpolated the same way
     /// (`PropellerMetamodel::tabulated_bemt`): as cheap as `table`, closer to the BEMT

@@ -50,7 +50,7 @@ impl Vehicle {
     }
 
     /// The same vehicle with the direct BEMT ("bemt"), the metamodel ("metamodel"),
-    /// the tabulated metamodel ("table", ~14 x cheaper, for long simulations) or the
+    /// the tabulated metamodel ("table", several times cheaper, for long simulations) or the
     /// tabulated BEMT ("bemt_table": as cheap, closer to the BEMT; 0.5 s to build).
     fn with_propeller_model(&self, py: Python<'_>, model: &str) -> PyResult<Self> {
         let k: PropellerModelKind = model.parse().map_err(input_err)?;
