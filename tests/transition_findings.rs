@@ -67,8 +67,9 @@ fn try_solve(
     // flat inbounds fly near the 4 V throttle floor, where the low-pitch blade's
     // network is least accurate; issue 16's 1 % target not met there). Since the network's
     // training samples on the operating slab and its domain cut at the inflow ratio 0.3
-    // (session 28, the eighth rule of `tests/metamodel_operating_points.rs`): 0.27 %,
-    // 0.62 %, and the flat inbounds 0.91 %, 1.14 % (slats, 0.113 N of 9.93 N), 0.92 %; over
+    // (session 28, the eighth rule of `tests/metamodel_operating_points.rs`; measured at
+    // the mount's inflow since then): 0.27 %, 0.61 %, and the flat inbounds 0.92 %,
+    // 1.14 % (slats, 0.113 N of 9.93 N), 0.92 %; over
     // all five transitions' nodes 0.76 % of their largest thrust (15.85 N), the issue's
     // measure (asserted with finding 8 below). Pinned below 1.25 %, so that a change shows
     let bemt = v
@@ -76,8 +77,11 @@ fn try_solve(
         .with_propeller_model(tailsit::dynamics::spec::PropellerModelKind::Bemt)
         .unwrap();
     let (mut e_max, mut t_max) = (0.0f64, 0.0f64);
+    let mt = &v.spec.propulsion.mounts[0];
     for n in &r.nodes {
-        let (om, u, w) = (n.state.omega_rad_s(), n.state.u_m_s(), n.state.w_m_s());
+        // the propeller's own inflow: the body velocity at the mount
+        let (om, q) = (n.state.omega_rad_s(), n.state.q_rad_s());
+        let (u, w) = (n.state.u_m_s() + q * mt.z_m, n.state.w_m_s() - q * mt.x_m);
         let exact = bemt.propeller_forces(om, u, w).0.thrust_n;
         e_max = e_max.max((v.propeller_forces(om, u, w).0.thrust_n - exact).abs());
         t_max = t_max.max(exact.abs());
