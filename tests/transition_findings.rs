@@ -69,23 +69,10 @@ fn try_solve(
     // training samples on the operating slab and its domain cut at the inflow ratio 0.3
     // (session 28, the eighth rule of `tests/metamodel_operating_points.rs`; measured at
     // the mount's inflow since then): 0.27 %, 0.61 %, and the flat inbounds 0.92 %,
-    // 1.14 % (slats, 0.113 N of 9.93 N), 0.92 %; over
-    // all five transitions' nodes 0.76 % of their largest thrust (15.85 N), the issue's
-    // measure (asserted with finding 8 below). Pinned below 1.25 %, so that a change shows
-    let bemt = v
-        .clone()
-        .with_propeller_model(tailsit::dynamics::spec::PropellerModelKind::Bemt)
-        .unwrap();
-    let (mut e_max, mut t_max) = (0.0f64, 0.0f64);
-    let mt = &v.spec.propulsion.mounts[0];
-    for n in &r.nodes {
-        // the propeller's own inflow: the body velocity at the mount
-        let (om, q) = (n.state.omega_rad_s(), n.state.q_rad_s());
-        let (u, w) = (n.state.u_m_s() + q * mt.z_m, n.state.w_m_s() - q * mt.x_m);
-        let exact = bemt.propeller_forces(om, u, w).0.thrust_n;
-        e_max = e_max.max((v.propeller_forces(om, u, w).0.thrust_n - exact).abs());
-        t_max = t_max.max(exact.abs());
-    }
+    // 1.14 % (slats, 0.113 N of 9.93 N), 0.92 %; over all five transitions' nodes
+    // 0.76 % of their largest thrust (15.85 N), the measure (asserted with
+    // finding 8 below). Pinned below 1.25 %, so that a change shows
+    let (e_max, t_max) = network_thrust_error(&v, &r);
     println!(
         "{direction:?} {hld}: metamodel thrust error at the {} nodes: max {:.3} N ({:.2} % of the largest thrust {:.2} N; target 1 %)",
         r.nodes.len(),
@@ -95,6 +82,27 @@ fn try_solve(
     );
     assert!(e_max <= 0.0125 * t_max);
     Ok((v, r))
+}
+
+/// The network's largest thrust error against the direct BEMT over the nodes of `r`, N,
+/// and the largest thrust there: at each node's propeller inflow (the body velocity at
+/// the first mount, as the force build-up sees it).
+fn network_thrust_error(v: &Vehicle, r: &TransitionResult) -> (f64, f64) {
+    let bemt = v
+        .clone()
+        .with_propeller_model(PropellerModelKind::Bemt)
+        .unwrap();
+    let mt = &v.spec.propulsion.mounts[0];
+    let (mut e_max, mut t_max) = (0.0f64, 0.0f64);
+    for n in &r.nodes {
+        let x = &n.state;
+        let (om, q) = (x.omega_rad_s(), x.q_rad_s());
+        let (u, w) = (x.u_m_s() + q * mt.z_m, x.w_m_s() - q * mt.x_m);
+        let exact = bemt.propeller_forces(om, u, w).0.thrust_n;
+        e_max = e_max.max((v.propeller_forces(om, u, w).0.thrust_n - exact).abs());
+        t_max = t_max.max(exact.abs());
+    }
+    (e_max, t_max)
 }
 
 #[test]
@@ -236,20 +244,8 @@ fn finding8_inbound_flat_clean_climbs_flaps_cannot_start_slats_need_not_climb() 
         .into_iter()
         .chain([0, 2, 3].map(|k| (k, cases[k].as_ref().unwrap())))
     {
-        let v = Vehicle::reference(HldConfig::ALL[k]).unwrap();
-        let bemt = v
-            .clone()
-            .with_propeller_model(PropellerModelKind::Bemt)
-            .unwrap();
-        let mt = &v.spec.propulsion.mounts[0];
-        for n in &r.nodes {
-            let x = &n.state;
-            let (om, q) = (x.omega_rad_s(), x.q_rad_s());
-            let (u, w) = (x.u_m_s() + q * mt.z_m, x.w_m_s() - q * mt.x_m);
-            let b = bemt.propeller_forces(om, u, w).0.thrust_n;
-            err = err.max((v.propeller_forces(om, u, w).0.thrust_n - b).abs());
-            top = top.max(b.abs());
-        }
+        let (e, t) = network_thrust_error(&Vehicle::reference(HldConfig::ALL[k]).unwrap(), r);
+        (err, top) = (err.max(e), top.max(t));
     }
     println!(
         "the network at the nodes of the fastest and flat inbounds: largest thrust error {:.3} % of {top:.2} N",

@@ -3,9 +3,10 @@
 //! grid point's final status.
 //!
 //! `cargo run --release -p tailsit-trim --example grid_cost` (env: `THREADS`, `HLD`,
-//! `MODELS=paper|validated`, `PROPELLER=metamodel|bemt|table|bemt_table`, `PROBE_STRIDE`, `FILL_PASSES`, `CHORD`, `DUMP=path`: every
-//! point's status, unknowns (to the bit), feasibility, airspeed, flight-path angle
-//! (deg), iterations and kept evaluations into `path.<configuration>`)
+//! `MODELS=paper|validated`, `PROPELLER=metamodel|bemt|table|bemt_table`,
+//! `PROBE_STRIDE`, `FILL_PASSES`, `CHORD`, `DUMP=path`: every point's status, unknowns
+//! (to the bit), feasibility, airspeed, flight-path angle (deg), iterations and kept
+//! evaluations into `path.<configuration>`)
 use std::time::Instant;
 use tailsit_aero::HldConfig;
 use tailsit_dynamics::*;

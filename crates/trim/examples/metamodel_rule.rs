@@ -12,11 +12,12 @@
 //! torque and induced-velocity errors; `offset`: the same grid offset by half a step (the
 //! held-out confirmation); `box`: 2 000 Latin-hypercube points of the training box
 //! (seed 7); `nodes FILE...`: the rows of transition CSVs (`tailsit transition --csv`,
-//! the configuration from the name's end, `_slats.csv`). Set `TAILSIT_CACHE_DIR=off` to train afresh; `DUMP=file` writes each trim's
-//! omega, U_p, W_p, BEMT thrust and the network's thrust error (`grid`, `offset`);
-//! `SLAB=n` adds n training samples on the operating slab (`slab_samples`, the sixth
-//! rule); `CUT=l` cuts the training domain and the range at the inflow ratio l
-//! (`inflow_ratio_max`, the seventh rule); `MODELS=validated` measures the validated set's network.
+//! the configuration from the name's end, `_slats.csv`). Set `TAILSIT_CACHE_DIR=off` to
+//! train afresh; `DUMP=file` writes each trim's omega, U_p, W_p, BEMT thrust and the
+//! network's thrust error (`grid`, `offset`); `SLAB=n` adds n training samples on the
+//! operating slab (`slab_samples`, the sixth rule); `CUT=l` cuts the training domain and
+//! the range at the inflow ratio l (`inflow_ratio_max`, the seventh rule);
+//! `MODELS=validated` measures the validated set's network.
 use tailsit_aero::HldConfig;
 use tailsit_dynamics::spec::{ModelSet, PropellerModelKind};
 use tailsit_dynamics::vehicle::reference_vehicle_path;
