@@ -57,6 +57,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .ok()
             .and_then(|v| v.parse().ok())
             .unwrap_or(0.0),
+        // RESTORE=k: at most k feasibility-restoration iterations (`SqpSettings::restoration_max_iter`)
+        restoration_max_iter: std::env::var("RESTORE")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(SqpSettings::default().restoration_max_iter),
         ..Default::default()
     };
     // STARTS=1: one start (default: solve::START_FACTORS, each on the solve's mesh;

@@ -100,6 +100,32 @@ pub struct SqpSettings {
     /// moves the SQP's path, not the NLP's optima (the default solve's last fallback,
     /// `tailsit_transition::solve::RATE_DAMPING`).
     pub damping: f64,
+    /// Iterations of the feasibility-restoration phase (default 0: none). Where the
+    /// filter line search and the single restoration step both fail, the solve enters
+    /// a phase that minimises the l1 violation alone (the elastic QP of each iterate
+    /// with no objective, its step cut back until the violation falls by an Armijo
+    /// fraction of the linearised reduction), the iterate's (violation, objective)
+    /// added to the filter on entry, and leaves it at the first iterate the filter
+    /// accepts with at most 0.9 of the entry's violation (Waechter and Biegler 2006,
+    /// section 3.3, with the elastic QP in place of their interior-point restoration).
+    /// A phase that ends without such a point ends the solve as before: locally
+    /// infeasible where the violation is stationary, a line-search failure otherwise.
+    ///
+    /// Rule for a default of 50, written before the paper cases were run with it
+    /// (what was seen: the slats flat inbound's refinement from the 3.5 s coarse
+    /// optimum ends in a line-search failure at J 1.93450 with violation 0.57 after
+    /// 117 iterations, blocked by the filter's entries near J 1.937 at violation
+    /// 0.016; the factor-1 start on 80 nodes fails the same way at J 1.76808; the
+    /// case then takes 981 SQP iterations, 24.7 s of its wall, in the fallbacks): 50
+    /// replaces 0 if, over the five paper cases at 80 nodes each solved by the
+    /// default multi-start (`solve::solve_transition_from` with
+    /// `solve::START_FACTORS`; today 1.74910, 2.32792, 7.90553, 2.04154, 1.96580),
+    /// (a) every case ends optimal or acceptable, (b) no reported objective is higher
+    /// than today's by more than 1e-4 relative, and (c) the summed wall time of the
+    /// five (two cores, `examples/transition.rs`) falls, by the medians of two
+    /// alternated rounds (old, new, old, new). Reported beside it and not judging:
+    /// the validated set's five cases and the 24-node global-quality test.
+    pub restoration_max_iter: usize,
 }
 
 /// How an element Hessian's negative eigenvalues are made positive (every eigenvalue is
@@ -408,6 +434,7 @@ impl Default for SqpSettings {
             trust_radius: 1.0,
             convexify: Convexify::Mirror,
             damping: 0.0,
+            restoration_max_iter: 0,
         }
     }
 }
@@ -1143,6 +1170,9 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
         // shrunk to the accepted length after a short one
         let mut radius = self.settings.trust_radius;
         let mut scaled = vec![false; self.blocks.len()];
+        // the feasibility-restoration phase (`SqpSettings::restoration_max_iter`): the
+        // entry's violation and the phase's iterations so far
+        let mut restore: Option<(f64, usize)> = None;
         for it in 1..=self.settings.max_iter {
             iterations = it;
             if t_start.elapsed().as_secs_f64() > self.settings.max_time_s {
@@ -1163,6 +1193,97 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
             let trust_lo: Vec<bool> = (0..n).map(|i| self.lo[i] - s.x[i] < -radius).collect();
             let trust_hi: Vec<bool> = (0..n).map(|i| self.hi[i] - s.x[i] > radius).collect();
             let mut hv = self.hess_values();
+            if let Some((theta_entry, k)) = restore {
+                // a restoration iteration: the elastic QP's step with no objective, cut
+                // back until the violation falls by an Armijo fraction of its
+                // linearised reduction
+                let theta0 = l1_violation(&s.ceq, &s.cin);
+                let r = qp.elastic().solve_elastic(
+                    &self.hess_entries,
+                    &hv,
+                    &vec![0.0; n],
+                    &self.structure,
+                    &s.jac,
+                    &s.ceq,
+                    &s.cin,
+                    &d_lo,
+                    &d_hi,
+                    1.0,
+                );
+                let mut step: Option<(Vec<f64>, f64)> = None;
+                if matches!(r.status, QpStatus::Solved | QpStatus::Inaccurate) {
+                    let mut lin: Vec<f64> = s.ceq.iter().chain(&s.cin).copied().collect();
+                    for (e, &(row, c)) in self.structure.iter().enumerate() {
+                        lin[row] += s.jac[e] * r.d[c];
+                    }
+                    let predicted = theta0 - l1_violation(&lin[..me], &lin[me..]);
+                    let mut alpha = 1.0;
+                    while predicted > 0.0 && alpha >= 1e-8 {
+                        let xt: Vec<f64> = (0..n)
+                            .map(|i| (s.x[i] + alpha * r.d[i]).clamp(self.lo[i], self.hi[i]))
+                            .collect();
+                        let (_, v, finite) = self.merit_parts(&xt);
+                        if finite && v <= theta0 - 1e-4 * alpha * predicted {
+                            step = Some((xt, alpha));
+                            break;
+                        }
+                        alpha *= 0.5;
+                    }
+                }
+                let Some((xr, alpha)) = step else {
+                    // the phase cannot reduce the violation any further
+                    status = if self.infeasibility_stationary(&mut qp, &s) {
+                        let (row, v) = most_violated(&s);
+                        SqpStatus::LocallyInfeasible {
+                            most_violated: p.constraint_name(row),
+                            violation: v,
+                        }
+                    } else {
+                        SqpStatus::LineSearchFailure
+                    };
+                    break;
+                };
+                let mut sn = self.evaluate(xr);
+                if !(sn.f.is_finite() && sn.grad.iter().chain(&sn.jac).all(|v| v.is_finite())) {
+                    status = SqpStatus::NonFinite {
+                        what: self.non_finite_where(&sn),
+                    };
+                    break;
+                }
+                // the phase's QPs have no multipliers of the NLP: the last ones are kept,
+                // and so is the Hessian
+                sn.lambda = s.lambda.clone();
+                sn.mu = s.mu.clone();
+                sn.mu_lo = s.mu_lo.clone();
+                sn.mu_hi = s.mu_hi.clone();
+                let dn = inf_norm(&r.d);
+                radius = if alpha >= 1.0 {
+                    (2.0 * radius).min(1e3)
+                } else {
+                    (alpha.max(0.25) * dn).clamp(1e-4, radius)
+                };
+                s = sn;
+                let theta = l1_violation(&s.ceq, &s.cin);
+                kkt = self.kkt(&s);
+                observe(&IterationInfo {
+                    iteration: it,
+                    objective: s.f,
+                    violation: Self::violation(&s),
+                    kkt,
+                    step: alpha,
+                    elastic: true,
+                    most_violated: p.constraint_name(most_violated(&s).0),
+                });
+                if theta <= 0.9 * theta_entry && !filter_rejects(&filter, theta, s.f) {
+                    restore = None;
+                } else if k + 1 >= self.settings.restoration_max_iter {
+                    status = SqpStatus::LineSearchFailure;
+                    break;
+                } else {
+                    restore = Some((theta_entry, k + 1));
+                }
+                continue;
+            }
             let mut sol = qp.solve(&hv, &s.grad, &s.jac, &s.ceq, &s.cin, &d_lo, &d_hi);
             let mut elastic = false;
             let mut qp_accurate = true;
@@ -1355,9 +1476,17 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
                 // no progress possible along d
                 kkt = self.kkt(&s);
                 let viol = Self::violation(&s);
-                status = if kkt <= self.settings.tol_acceptable
-                    && viol <= self.settings.tol_acceptable
-                {
+                let acceptable =
+                    kkt <= self.settings.tol_acceptable && viol <= self.settings.tol_acceptable;
+                if !acceptable && self.settings.restoration_max_iter > 0 && theta0 > 0.0 {
+                    // into the restoration phase, the iterate added to the filter, the
+                    // trust region back to its start where it had shrunk
+                    filter.push((theta0, f0));
+                    restore = Some((theta0, 0));
+                    radius = radius.max(self.settings.trust_radius);
+                    continue;
+                }
+                status = if acceptable {
                     SqpStatus::Acceptable
                 } else if viol > self.settings.tol_acceptable
                     && self.infeasibility_stationary(&mut qp, &s)
