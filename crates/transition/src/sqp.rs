@@ -125,6 +125,23 @@ pub struct SqpSettings {
     /// five (two cores, `examples/transition.rs`) falls, by the medians of two
     /// alternated rounds (old, new, old, new). Reported beside it and not judging:
     /// the validated set's five cases and the 24-node global-quality test.
+    ///
+    /// Measured (session 29; the rule's text was in the file before the first run, and
+    /// committed after one diagnostic run of the slats case): **not adopted**, by (c).
+    /// (a) and (b) met: four cases take the same path to the same optima (none of
+    /// their reported solves met a failed line search); the slats flat inbound
+    /// reaches **1.76698** (acceptable, KKT 3.8e-6, t_f 16.68 s) against 2.04154
+    /// (optimal, t_f 16.89 s), 13 % lower: its refinement from the 3.5 s coarse optimum
+    /// now leaves the blocked region after 5 restoration iterations and ends acceptable
+    /// at J 1.93269 (224 iterations), the factor-1 start on 80 nodes at 1.76698 (245),
+    /// so the exact-Hessian fallback (254 iterations) is not needed. (c) not met: the
+    /// summed wall of the five 37.93 / 38.88 s without against 38.90 / 40.31 s with
+    /// (medians 38.40 / 39.60 s, 1.03 x): both fine solves now spend their last ~80
+    /// iterations with the violation below 1e-8 and the KKT residual between 1e-6 and
+    /// 2e-3, the steps cut by the line search (the fine mesh's objective-only Hessian,
+    /// `solve::FINE_HESSIAN`). The 24-node start that needed the phase is the test
+    /// `the_restoration_phase_carries_a_blocked_solve_to_an_optimum` (line-search
+    /// failure at J 16.79872 without, optimal at 16.25674 with).
     pub restoration_max_iter: usize,
 }
 

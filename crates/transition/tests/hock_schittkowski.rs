@@ -619,6 +619,58 @@ fn sqp_solves_hock_schittkowski_problems_with_the_adaptive_mirror() {
 }
 
 #[test]
+fn sqp_solves_hock_schittkowski_problems_with_the_restoration_phase() {
+    // the phase only runs where the line search fails: every problem the same
+    for p in problems() {
+        let q = WithLagrangian(&p);
+        let s = SqpSettings {
+            restoration_max_iter: 50,
+            ..hs_settings()
+        };
+        let r = Sqp::new(&q, s).solve(&mut |_| {});
+        assert_solves(&p, &r, "element Hessians, restoration phase");
+    }
+}
+
+#[test]
+fn inconsistent_constraints_end_the_restoration_phase_locally_infeasible() {
+    // x0 + x1 = 1 and x0 + x1 = 3: the restoration phase cannot reduce the l1
+    // violation below 2, and its verdict is the stationary infeasibility
+    let p = Hs {
+        name: "inconsistent",
+        n: 2,
+        me: 2,
+        mi: 0,
+        x0: vec![0.0, 0.0],
+        lo: vec![-10.0; 2],
+        hi: vec![10.0; 2],
+        f: |x| x[0] * x[0] + x[1] * x[1],
+        c: |x, e, _| {
+            e[0] = x[0] + x[1] - 1.0;
+            e[1] = x[0] + x[1] - 3.0;
+        },
+        f_star: 0.0,
+        x_star: vec![0.0, 0.0],
+    };
+    let r = Sqp::new(
+        &WithLagrangian(&p),
+        SqpSettings {
+            max_iter: 50,
+            restoration_max_iter: 50,
+            ..Default::default()
+        },
+    )
+    .solve(&mut |_| {});
+    println!("{:?} after {} iterations", r.status, r.iterations);
+    assert!(
+        matches!(r.status, SqpStatus::LocallyInfeasible { .. }),
+        "{:?}",
+        r.status
+    );
+    assert!(r.violation > 0.5);
+}
+
+#[test]
 fn sqp_solves_linearly_constrained_problems_with_the_objectives_hessians() {
     // a generalised Gauss-Newton Hessian (the objective's curvature at the refreshes,
     // the Lagrangian's BFGS updates between) drops the constraints' curvature: where

@@ -207,3 +207,60 @@ fn unusable_sqp_settings_are_refused_with_the_field_named() {
         }
     }
 }
+
+/// The feasibility-restoration phase (`SqpSettings::restoration_max_iter`): the start
+/// that showed the need. The slats flat inbound on 24 intervals from a 7 s guess (one
+/// of the default multi-start's coarse starts) ends in a line-search failure without
+/// the phase (the filter rejects every point along the step and the one elastic step);
+/// with it the solve leaves the blocked region by restoration iterations and ends
+/// optimal.
+#[test]
+fn the_restoration_phase_carries_a_blocked_solve_to_an_optimum() {
+    use tailsit_aero::HldConfig;
+    use tailsit_dynamics::Vehicle;
+    use tailsit_transition::{Direction, TransitionNlp, TransitionSettings, Weights};
+    let v = Vehicle::reference(HldConfig::Slats).unwrap();
+    let nlp = TransitionNlp::new(
+        &v,
+        TransitionSettings {
+            direction: Direction::Inbound,
+            weights: Weights::FLAT,
+            nodes: 24,
+            t_f_guess_s: 7.0,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let solve = |restoration_max_iter| {
+        let mut elastic = 0;
+        let r = Sqp::new(
+            &nlp,
+            SqpSettings {
+                restoration_max_iter,
+                ..Default::default()
+            },
+        )
+        .solve(&mut |i| elastic += usize::from(i.elastic));
+        println!(
+            "restoration {restoration_max_iter}: {} in {} iterations ({elastic} elastic), J {:.6}, violation {:.1e}, KKT {:.1e}",
+            r.status.name(),
+            r.iterations,
+            r.objective,
+            r.violation,
+            r.kkt
+        );
+        (r, elastic)
+    };
+    let (without, _) = solve(0);
+    assert_eq!(
+        without.status,
+        SqpStatus::LineSearchFailure,
+        "the case no longer needs the phase"
+    );
+    let (with, elastic) = solve(50);
+    assert_eq!(with.status, SqpStatus::Optimal, "{:?}", with.status);
+    assert!(with.violation <= 1e-6 && with.kkt <= 1e-6);
+    assert!(elastic >= 1, "no restoration iteration was taken");
+    // the failed solve stopped far from feasibility; the optimum is feasible
+    assert!(without.violation > 1e-3, "{}", without.violation);
+}
