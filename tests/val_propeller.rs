@@ -30,10 +30,14 @@ const PROPS: [(&str, &str, f64); 3] = [
 /// The section models compared: the vehicle's single NACA 4412 table at Re 1e5
 /// (Ncrit 9), and the tables at each station's own Reynolds number (Ncrit 6; rule in
 /// data/airfoils/README.md, "Propeller sections at their own Reynolds number").
+/// `ByReynolds` names the section family of the tables `{family}_re*_n6.csv`: the
+/// NACA 4412 of the validated set, and the two ends of the blend APC gives for its
+/// slow-fly blades, the Eppler E63 and the Clark-Y (rule in data/airfoils/README.md,
+/// "The blade's own section").
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Sections {
     Single,
-    ByReynolds,
+    ByReynolds(&'static str),
 }
 
 /// The Reynolds numbers of the `naca4412_re*_n6.csv` tables, in thousands.
@@ -48,14 +52,14 @@ fn apc(dir: &Path, stem: &str, d: f64, inflow: Inflow, sections: Sections) -> Pr
         .with_inflow(inflow);
     match sections {
         Sections::Single => p,
-        Sections::ByReynolds => p
+        Sections::ByReynolds(family) => p
             .with_reynolds_sections(
                 RE_TABLES_K
                     .iter()
                     .map(|k| {
                         Arc::new(
                             SectionData::from_file(data(&format!(
-                                "airfoils/naca4412_re{k}k_n6.csv"
+                                "airfoils/{family}_re{k}k_n6.csv"
                             )))
                             .unwrap(),
                         )
@@ -137,6 +141,16 @@ fn errors(dir: &Path, stem: &str, p: &Propeller) -> Errors {
     }
 }
 
+/// The models compared, in this order: the paper's, tip loss, the validated set's
+/// (NACA 4412 by Reynolds number), and the two blade sections of APC's blend.
+const MODELS: [(Inflow, Sections); 5] = [
+    (Inflow::Uniform, Sections::Single),
+    (Inflow::AnnularPrandtl, Sections::Single),
+    (Inflow::AnnularPrandtl, Sections::ByReynolds("naca4412")),
+    (Inflow::AnnularPrandtl, Sections::ByReynolds("e63")),
+    (Inflow::AnnularPrandtl, Sections::ByReynolds("clarky")),
+];
+
 #[test]
 fn val_apc_slow_flyers_static_and_advance_ratio_sweeps() {
     let mut all = Vec::new();
@@ -144,11 +158,7 @@ fn val_apc_slow_flyers_static_and_advance_ratio_sweeps() {
         let Some(dir) = reference(folder) else {
             return;
         };
-        for (inflow, sections) in [
-            (Inflow::Uniform, Sections::Single),
-            (Inflow::AnnularPrandtl, Sections::Single),
-            (Inflow::AnnularPrandtl, Sections::ByReynolds),
-        ] {
+        for (inflow, sections) in MODELS {
             let p = apc(&dir, stem, d, inflow, sections);
             let e = errors(&dir, stem, &p);
             println!(
@@ -169,7 +179,30 @@ fn val_apc_slow_flyers_static_and_advance_ratio_sweeps() {
             if met { "met" } else { "NOT met" }
         );
     }
-    for k in (0..all.len()).step_by(3) {
+    // the largest of the twelve errors (three propellers, static and sweeps, CT and
+    // CP) of each model, the adoption rule's figure
+    let mut worst = [0.0f64; MODELS.len()];
+    for (m, (inflow, sections)) in MODELS.iter().enumerate() {
+        worst[m] = all
+            .iter()
+            .skip(m)
+            .step_by(MODELS.len())
+            .map(|(_, _, _, e)| e.st_ct.max(e.st_cp).max(e.sw_ct).max(e.sw_cp))
+            .fold(0.0f64, f64::max);
+        println!(
+            "{inflow:?} {sections:?}: largest of the twelve relative RMS errors {:.1} %",
+            100.0 * worst[m]
+        );
+    }
+    // the blade's own sections (rule in data/airfoils/README.md, "The blade's own
+    // section"), measured in session 29: E63 22.7 %, Clark-Y 18.5 %, against the NACA
+    // 4412's 11.6 %: neither adopted. Pinned: the validated set's sections stay the best
+    // of the three by the rule's figure
+    assert!(
+        worst[2] < worst[3] && worst[2] < worst[4],
+        "the rule's verdict changed: largest errors {worst:?}"
+    );
+    for k in (0..all.len()).step_by(MODELS.len()) {
         let (stem, _, _, u) = &all[k];
         let (_, _, _, a) = &all[k + 1];
         let (_, _, _, re) = &all[k + 2];
@@ -191,4 +224,87 @@ fn val_apc_slow_flyers_static_and_advance_ratio_sweeps() {
             u.st_ct
         );
     }
+}
+
+/// Where the validated BEMT's remaining error on the 10x7 comes from (printed, and the
+/// two measured facts asserted): (1) static: the measured C_P rises by 18 % from
+/// 2 283 to 5 987 RPM while C_T rises by 14 %; the model's static C_P stays within
+/// 2 % over the same range (its induced power rises with C_T, its profile power falls
+/// with the Reynolds number); (2) sweeps: the measured thrust vanishes at a higher
+/// advance ratio than the model's, and the higher the RPM the more (J 0.84 at 3 999 RPM
+/// and 0.87 at 6 014 RPM against the model's 0.80 and 0.83): an effective pitch that
+/// grows with the load. Both are consistent with a blade that twists nose-up under load
+/// (the Slow Flyers' thin, flexible blades; not measured here); a rigid-blade BEMT has neither, so its
+/// sweep and static C_P errors on this propeller stay above the issue's 6-7 % / 3 %
+/// whatever its sections.
+#[test]
+fn val_apc_10x7_error_trends_of_the_rigid_blade() {
+    let Some(dir) = reference("uiuc_apcsf_10x7") else {
+        return;
+    };
+    let p = apc(
+        &dir,
+        "apcsf_10x7",
+        0.254,
+        Inflow::AnnularPrandtl,
+        Sections::ByReynolds("naca4412"),
+    );
+    let st = numeric_rows(&dir.join("apcsf_10x7_static_kt0827.txt"));
+    let (lo, hi) = (&st[0], &st[st.len() - 1]);
+    let (m_lo, m_hi) = (coeffs(&p, lo[0], 0.0), coeffs(&p, hi[0], 0.0));
+    let meas_cp_rise = hi[2] / lo[2] - 1.0;
+    let model_cp_rise = m_hi.1 / m_lo.1 - 1.0;
+    println!(
+        "static, {:.0} -> {:.0} RPM: measured CT {:+.1} %, CP {:+.1} %; model CT {:+.1} %, CP {:+.1} %",
+        lo[0],
+        hi[0],
+        100.0 * (hi[1] / lo[1] - 1.0),
+        100.0 * meas_cp_rise,
+        100.0 * (m_hi.0 / m_lo.0 - 1.0),
+        100.0 * model_cp_rise
+    );
+    assert!(
+        meas_cp_rise > 0.10,
+        "measured static CP rise {meas_cp_rise}"
+    );
+    assert!(
+        model_cp_rise.abs() < 0.03,
+        "model static CP change {model_cp_rise}"
+    );
+    // the advance ratio of zero thrust, measured (linear between the sweep's points
+    // either side) and the model's (bisection), at the two RPMs whose sweeps reach it
+    let zero_j = |f: &dyn Fn(f64) -> f64, a: f64, b: f64| {
+        let (mut a, mut b) = (a, b);
+        for _ in 0..60 {
+            let m = 0.5 * (a + b);
+            if f(m) > 0.0 {
+                a = m
+            } else {
+                b = m
+            }
+        }
+        0.5 * (a + b)
+    };
+    let mut shift = vec![];
+    for (file, rpm) in [
+        ("apcsf_10x7_kt0830_3999.txt", 3999.0),
+        ("apcsf_10x7_kt0834_6014.txt", 6014.0),
+    ] {
+        let rows = numeric_rows(&dir.join(file));
+        let k = rows
+            .iter()
+            .position(|r| r[1] <= 0.0)
+            .expect("a sweep through zero thrust");
+        let (r0, r1) = (&rows[k - 1], &rows[k]);
+        let j_meas = r0[0] + (r1[0] - r0[0]) * r0[1] / (r0[1] - r1[1]);
+        let j_model = zero_j(&|j| coeffs(&p, rpm, j).0, 0.3, 1.2);
+        println!("zero thrust at {rpm:.0} RPM: measured J {j_meas:.3}, model J {j_model:.3}");
+        assert!(
+            j_meas > j_model + 0.015,
+            "{rpm}: {j_meas} against {j_model}"
+        );
+        shift.push(j_meas - j_model);
+    }
+    // the gap grows with the RPM (the load)
+    assert!(shift[1] > shift[0], "zero-thrust J gaps {shift:?}");
 }
