@@ -310,6 +310,26 @@ pub const START_FACTORS: [f64; 5] = [1.0, 0.5, 0.7, 1.4, 2.0];
 /// time 70.5 / 70.3 s against 46.9 / 47.4 s (1.49 x).
 pub const COARSE_NODES: usize = 24;
 
+/// The iteration limit of the coarse starts of [`solve_transition_coarse_to_fine`]
+/// (where the solve's mesh is finer than the coarse one; the lower of it and the SQP's
+/// own `max_iter`). The solves on the fine mesh keep the SQP's.
+///
+/// Rule for 150 (session 29; written after the feasibility-restoration phase failed its
+/// own rule by time, `SqpSettings::restoration_max_iter`, and after seeing the coarse
+/// starts' iteration counts of the five paper cases: every coarse start that ends
+/// usable takes at most 132 iterations but the flaps+slats flat inbound's 3.5 s start,
+/// 214, optimal at 1.24252 where the case's best coarse optimum is 1.17433; the slats
+/// flat inbound's 10 s start runs to the 300-iteration limit, unusable): a limit of 150
+/// together with `SqpSettings::restoration_max_iter` 50 replace 300 and 0 if, over the
+/// five paper cases at 80 nodes by the default multi-start, (a) every case ends optimal
+/// or acceptable, (b) no reported objective is higher than today's (1.74910, 2.32792,
+/// 7.90553, 2.04154, 1.96580) by more than 1e-4 relative, and (c) the summed wall time
+/// of the five falls by at least 10 %, by the medians of two alternated rounds (old,
+/// new, old, new; two cores, `examples/transition.rs`). Held out and reported, not
+/// judging: the validated set's five cases and the 24-node cases (which have no coarse
+/// mesh).
+pub const COARSE_MAX_ITER: usize = 300;
+
 /// The Hessian of the default multi-start's solves on the solve's own mesh (the
 /// refinement of the coarse best and the fine start) when the SQP's is the default
 /// ([`HessianKind::ExactElements`]): the objective's element Hessians, a generalised
@@ -579,6 +599,14 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
                 nodes: coarse_nodes,
                 ..st
             };
+            let sq = if refine {
+                SqpSettings {
+                    max_iter: sq.max_iter.min(COARSE_MAX_ITER),
+                    ..sq
+                }
+            } else {
+                sq
+            };
             TransitionNlp::new(vehicle, st).map(|p| (st, sq, p))
         })
         .collect::<Result<_, _>>()?;
@@ -665,11 +693,16 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
     // the best start carried onto the solve's mesh and solved there, beside the fine starts
     let best_sqp = &problems[k_best].1;
     let (fine_settings, fine, warm) = carried(k_best)?;
+    // the fine mesh's solves with the SQP's own iteration limit
     let on_fine_mesh = |sq: SqpSettings| SqpSettings {
         hessian: fine_hessian,
+        max_iter: sqp.max_iter,
         ..sq
     };
-    let coarse_sqp = *best_sqp;
+    let coarse_sqp = SqpSettings {
+        max_iter: sqp.max_iter,
+        ..*best_sqp
+    };
     let best_sqp = &on_fine_mesh(coarse_sqp);
     let mut fine_problems = vec![(
         fine_settings,
