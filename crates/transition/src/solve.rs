@@ -328,6 +328,13 @@ pub const COARSE_NODES: usize = 24;
 /// new, old, new; two cores, `examples/transition.rs`). Held out and reported, not
 /// judging: the validated set's five cases and the 24-node cases (which have no coarse
 /// mesh).
+///
+/// Measured (two cores, alternated): **not adopted**, by (c). (a) and (b) met: four cases
+/// the same optima, the slats flat inbound lower (1.76698, acceptable, against 2.04154);
+/// the summed wall 36.23 / 36.99 s today against 34.87 / 35.15 s (medians 36.61 /
+/// 35.01 s: 4.4 % less, the rule asked 10 %). The flaps and slats case 5.19 / 5.25 ->
+/// 4.55 / 4.54 s (713 -> 649 iterations), the slats case 21.56 / 22.49 -> 21.16 /
+/// 21.39 s: its two fine solves (224 and 245 iterations, in parallel) are its time now.
 pub const COARSE_MAX_ITER: usize = 300;
 
 /// The Hessian of the default multi-start's solves on the solve's own mesh (the

@@ -141,7 +141,11 @@ pub struct SqpSettings {
     /// 2e-3, the steps cut by the line search (the fine mesh's objective-only Hessian,
     /// `solve::FINE_HESSIAN`). The 24-node start that needed the phase is the test
     /// `the_restoration_phase_carries_a_blocked_solve_to_an_optimum` (line-search
-    /// failure at J 16.79872 without, optimal at 16.25674 with).
+    /// failure at J 16.79872 without, optimal at 16.25674 with). Held out (after the
+    /// verdict): the validated set's five cases at 80 nodes without / with, 1.83719,
+    /// 2.31826, 40.38304 the same, slats flat 27.93784 / **26.25203**, flaps and slats
+    /// flat 1.91489 / 1.91939 (2.3e-3 higher); summed wall 95.7 / 107.5 s (one round);
+    /// at 24 nodes (no refinement) all ten objectives the same.
     pub restoration_max_iter: usize,
 }
 
