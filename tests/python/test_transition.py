@@ -171,3 +171,18 @@ def test_a_finer_solve_refines_the_best_coarse_start_beside_the_first():
     assert r["objective"] == min(usable)
     assert len(r["time_s"]) == nodes + 1
     assert r["iterations"] == sum(s["iterations"] for s in r["starts"])
+
+
+def test_the_restoration_phase_is_an_argument():
+    # the start that needs it (the SQP's test `the_restoration_phase_carries_a_blocked_solve_to_an_optimum`):
+    # the slats flat inbound on 24 intervals from a 7 s guess ends in a line-search
+    # failure without the phase and optimal with it
+    v = tailsit.Vehicle.reference("slats")
+    kw = dict(nodes=24, t_f_guess_s=7.0, start_factors=[1.0])
+    without = tailsit.transition(v, "inbound", "flat", **kw)
+    with_phase = tailsit.transition(v, "inbound", "flat", restoration_iterations=50, **kw)
+    assert without["status"] == "line_search_failure"
+    assert with_phase["status"] == "optimal"
+    assert with_phase["violation"] < 1e-6
+    with pytest.raises(OverflowError):
+        tailsit.transition(v, "inbound", "flat", restoration_iterations=-1, **kw)

@@ -34,6 +34,12 @@ pub(crate) struct TransitionArgs {
     /// optimum), clip or shared.
     #[arg(long, default_value = "mirror")]
     pub(crate) hessian: tailsit_transition::sqp::Convexify,
+    /// Iterations of the SQP's feasibility-restoration phase after a failed line search
+    /// (0: none, the default). 50 finds a 13 % lower optimum of the paper's slats flat
+    /// inbound (1.767 against 2.042) in about the same time; not the default, because on
+    /// the five paper cases together it is not faster.
+    #[arg(long, default_value_t = 0)]
+    pub(crate) restoration: usize,
     /// Print one line per SQP iteration.
     #[arg(long)]
     pub(crate) verbose: bool,
@@ -89,6 +95,7 @@ pub(crate) fn run_transition(a: TransitionArgs) -> Result<(), Failure> {
         settings,
         SqpSettings {
             convexify: a.hessian,
+            restoration_max_iter: a.restoration,
             ..Default::default()
         },
         &mut observe,

@@ -1074,3 +1074,36 @@ fn transition_takes_the_hessian_convexification_and_names_it() {
     // every start is listed with the convexification it was solved with
     assert!(stdout.contains("adaptive mirror"), "{stdout}");
 }
+
+#[test]
+fn transition_takes_the_restoration_phase() {
+    // the slats flat inbound on 24 intervals: the 7 s start (factor 1.4 of the default
+    // 5 s guess) ends in a line-search failure without the phase, optimal with it
+    let run = |extra: &[&str]| {
+        let mut args = vec![
+            "transition",
+            "--direction",
+            "inbound",
+            "--weights",
+            "flat",
+            "--hld",
+            "slats",
+            "--nodes",
+            "24",
+        ];
+        args.extend_from_slice(extra);
+        let out = bin().args(&args).output().unwrap();
+        assert_success(&out);
+        String::from_utf8_lossy(&out.stdout).to_string()
+    };
+    let without = run(&[]);
+    let with = run(&["--restoration", "50"]);
+    let line = |s: &str| {
+        s.lines()
+            .find(|l| l.contains("t_f 7 s"))
+            .map(str::to_string)
+            .unwrap_or_default()
+    };
+    assert!(line(&without).contains("line_search_failure"), "{without}");
+    assert!(line(&with).contains("optimal"), "{with}");
+}

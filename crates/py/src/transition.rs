@@ -48,10 +48,12 @@ pub(crate) fn parse_transition(
 /// t_f_s and iterations; the result is the best of the solves on the solve's mesh).
 /// `hessian`: how the SQP makes the Hessian's negative curvature positive, "mirror"
 /// (the default), "adaptive" (faster on the paper's cases, possibly another local
-/// optimum), "clip" or "shared". Raises SolverError only on bad problems; a
+/// optimum), "clip" or "shared". `restoration_iterations`: the SQP's feasibility-
+/// restoration phase after a failed line search, at most this many iterations (0, the
+/// default: none). Raises SolverError only on bad problems; a
 /// non-converged SQP is reported in "status" with the best iterate.
 #[pyfunction]
-#[pyo3(signature = (vehicle, direction = "outbound", weights = None, speed_m_s = 16.0, nodes = 80, t_f_guess_s = 5.0, start_factors = None, hessian = "mirror"))]
+#[pyo3(signature = (vehicle, direction = "outbound", weights = None, speed_m_s = 16.0, nodes = 80, t_f_guess_s = 5.0, start_factors = None, hessian = "mirror", restoration_iterations = 0))]
 pub(crate) fn transition<'py>(
     py: Python<'py>,
     vehicle: &Vehicle,
@@ -62,6 +64,7 @@ pub(crate) fn transition<'py>(
     t_f_guess_s: f64,
     start_factors: Option<Vec<f64>>,
     hessian: &str,
+    restoration_iterations: usize,
 ) -> PyResult<Bound<'py, PyDict>> {
     let convexify: tailsit_transition::sqp::Convexify =
         hessian.parse().map_err(crate::errors::input_err)?;
@@ -76,6 +79,7 @@ pub(crate) fn transition<'py>(
             s,
             tailsit_transition::SqpSettings {
                 convexify,
+                restoration_max_iter: restoration_iterations,
                 ..Default::default()
             },
             &factors,
