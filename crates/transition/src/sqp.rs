@@ -1002,6 +1002,33 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
         g
     }
 
+    /// The iterate at `x`, or the non-finite status naming where its values or
+    /// derivatives are not finite.
+    fn evaluate_finite(&mut self, x: Vec<f64>) -> Result<State, SqpStatus> {
+        let s = self.evaluate(x);
+        if s.f.is_finite() && s.grad.iter().chain(&s.jac).all(|v| v.is_finite()) {
+            Ok(s)
+        } else {
+            Err(SqpStatus::NonFinite {
+                what: self.non_finite_where(&s),
+            })
+        }
+    }
+
+    /// The verdict where no step makes progress from `s`: locally infeasible where its
+    /// l1 violation is stationary, a line-search failure otherwise.
+    fn no_progress_status(&self, qp: &mut TrustRegionQp, s: &State) -> SqpStatus {
+        if self.infeasibility_stationary(qp, s) {
+            let (row, v) = most_violated(s);
+            SqpStatus::LocallyInfeasible {
+                most_violated: self.nlp.constraint_name(row),
+                violation: v,
+            }
+        } else {
+            SqpStatus::LineSearchFailure
+        }
+    }
+
     /// Whether `s` is a stationary point of the l1 infeasibility: the linearised
     /// violation cannot be reduced by 0.1 % within a wide box (the elastic QP with a
     /// vanishing Hessian and no objective, i.e. its linear programme).
@@ -1253,24 +1280,16 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
                 }
                 let Some((xr, alpha)) = step else {
                     // the phase cannot reduce the violation any further
-                    status = if self.infeasibility_stationary(&mut qp, &s) {
-                        let (row, v) = most_violated(&s);
-                        SqpStatus::LocallyInfeasible {
-                            most_violated: p.constraint_name(row),
-                            violation: v,
-                        }
-                    } else {
-                        SqpStatus::LineSearchFailure
-                    };
+                    status = self.no_progress_status(&mut qp, &s);
                     break;
                 };
-                let mut sn = self.evaluate(xr);
-                if !(sn.f.is_finite() && sn.grad.iter().chain(&sn.jac).all(|v| v.is_finite())) {
-                    status = SqpStatus::NonFinite {
-                        what: self.non_finite_where(&sn),
-                    };
-                    break;
-                }
+                let mut sn = match self.evaluate_finite(xr) {
+                    Ok(sn) => sn,
+                    Err(e) => {
+                        status = e;
+                        break;
+                    }
+                };
                 // the phase's QPs have no multipliers of the NLP: the last ones are kept,
                 // and so is the Hessian
                 sn.lambda = s.lambda.clone();
@@ -1509,26 +1528,20 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
                 }
                 status = if acceptable {
                     SqpStatus::Acceptable
-                } else if viol > self.settings.tol_acceptable
-                    && self.infeasibility_stationary(&mut qp, &s)
-                {
-                    let (row, v) = most_violated(&s);
-                    SqpStatus::LocallyInfeasible {
-                        most_violated: p.constraint_name(row),
-                        violation: v,
-                    }
+                } else if viol > self.settings.tol_acceptable {
+                    self.no_progress_status(&mut qp, &s)
                 } else {
                     SqpStatus::LineSearchFailure
                 };
                 break;
             };
-            let mut sn = self.evaluate(xn);
-            if !(sn.f.is_finite() && sn.grad.iter().chain(&sn.jac).all(|v| v.is_finite())) {
-                status = SqpStatus::NonFinite {
-                    what: self.non_finite_where(&sn),
-                };
-                break;
-            }
+            let mut sn = match self.evaluate_finite(xn) {
+                Ok(sn) => sn,
+                Err(e) => {
+                    status = e;
+                    break;
+                }
+            };
             // multipliers: the step's QP multipliers, but of the box rows only those
             // where the row was a real bound of the variable: where it was the trust
             // region's limit, its multiplier says nothing about optimality (it would

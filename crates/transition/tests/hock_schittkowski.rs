@@ -453,10 +453,9 @@ fn assert_solves(p: &Hs, r: &SqpResult, how: &str) {
     assert!(dx < x_tol, "{}: x = {:?}", p.name, r.x);
 }
 
-#[test]
-fn inconsistent_constraints_are_reported_not_panicked() {
-    // x0 + x1 = 1 and x0 + x1 = 3 cannot both hold
-    let p = Hs {
+/// Two parallel equality lines, `x0 + x1 = 1` and `x0 + x1 = 3`: no feasible point.
+fn inconsistent() -> Hs {
+    Hs {
         name: "inconsistent",
         n: 2,
         me: 2,
@@ -471,7 +470,13 @@ fn inconsistent_constraints_are_reported_not_panicked() {
         },
         f_star: 0.0,
         x_star: vec![0.0, 0.0],
-    };
+    }
+}
+
+#[test]
+fn inconsistent_constraints_are_reported_not_panicked() {
+    // x0 + x1 = 1 and x0 + x1 = 3 cannot both hold
+    let p = inconsistent();
     let r = Sqp::new(
         &p,
         SqpSettings {
@@ -636,22 +641,7 @@ fn sqp_solves_hock_schittkowski_problems_with_the_restoration_phase() {
 fn inconsistent_constraints_end_the_restoration_phase_locally_infeasible() {
     // x0 + x1 = 1 and x0 + x1 = 3: the restoration phase cannot reduce the l1
     // violation below 2, and its verdict is the stationary infeasibility
-    let p = Hs {
-        name: "inconsistent",
-        n: 2,
-        me: 2,
-        mi: 0,
-        x0: vec![0.0, 0.0],
-        lo: vec![-10.0; 2],
-        hi: vec![10.0; 2],
-        f: |x| x[0] * x[0] + x[1] * x[1],
-        c: |x, e, _| {
-            e[0] = x[0] + x[1] - 1.0;
-            e[1] = x[0] + x[1] - 3.0;
-        },
-        f_star: 0.0,
-        x_star: vec![0.0, 0.0],
-    };
+    let p = inconsistent();
     let r = Sqp::new(
         &WithLagrangian(&p),
         SqpSettings {
