@@ -379,6 +379,28 @@ pub const COARSE_MAX_ITER: usize = 300;
 /// 36.7 s), the flaps and slats outbounds failing either way (docs/performance-history.md).
 pub const FINE_HESSIAN: HessianKind = HessianKind::Objective;
 
+/// Whether each fine start of [`solve_transition_coarse_to_fine`] is also solved with
+/// the coarse solves' Hessian (the mirrored exact element Hessians), beside its solve
+/// with [`FINE_HESSIAN`] and the refinement, when the two Hessians differ.
+///
+/// Rule (session 29, written before the default solve was run with it). Seen before:
+/// `bench/compare.py` (one core, each solver from the NLP's default start at 80 nodes)
+/// measured tailsit's SQP with the exact element Hessians on the paper's slats flat
+/// inbound at J **1.72418** (optimal, 172 iterations, 6.75 s), IPOPT with the exact
+/// Hessian 1.72760, while the default multi-start reports 2.04154 (22 s of wall on two
+/// cores): its fine factor-1 start with the objective's Hessians ends in a line-search
+/// failure (J 1.76808, 63 iterations), as does the refinement, and the exact-Hessian
+/// fallback refines the coarse best to the higher optimum. The change: the fine start
+/// twice, with each Hessian; the reported optimum is the best usable of the fine solves
+/// as now, so it can only fall. Adopted if, over the five paper cases at 80 nodes by
+/// the default multi-start, (a) every case ends optimal or acceptable, (b) no reported
+/// objective is higher than today's (1.74910, 2.32792, 7.90553, 2.04154, 1.96580) by
+/// more than 1e-4 relative, and (c) the summed wall time of the five is at most
+/// today's, by the medians of two alternated rounds (old, new, old, new; two cores,
+/// `examples/transition.rs`). Held out and reported, not judging: the validated set's
+/// five cases, and `tailsit reproduce`'s time.
+pub const FINE_START_BOTH_HESSIANS: bool = false;
+
 /// The curvature added to the diagonal of the control rates' (scaled) Hessian at every
 /// refresh in the last fallback of [`solve_transition_coarse_to_fine`]
 /// ([`SqpSettings::damping`]).
@@ -724,9 +746,22 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
         |st: &TransitionSettings, sq: &SqpSettings| start_name(st.t_f_guess_s, sq, settings.nodes);
     for s in fine_starts {
         let (st, sq) = at(s);
-        let sq = on_fine_mesh(sq);
-        names.push(on_fine(&st, &sq));
-        fine_problems.push((st, sq, TransitionNlp::new(vehicle, st)?));
+        let fine_sq = on_fine_mesh(sq);
+        names.push(on_fine(&st, &fine_sq));
+        fine_problems.push((st, fine_sq, TransitionNlp::new(vehicle, st)?));
+        if FINE_START_BOTH_HESSIANS && fine_hessian != sq.hessian {
+            // the same start with the coarse solves' Hessian (`FINE_START_BOTH_HESSIANS`)
+            let exact_sq = SqpSettings {
+                max_iter: sqp.max_iter,
+                ..sq
+            };
+            names.push(format!(
+                "{}, {} Hessian",
+                on_fine(&st, &exact_sq),
+                exact_sq.hessian.name()
+            ));
+            fine_problems.push((st, exact_sq, TransitionNlp::new(vehicle, st)?));
+        }
     }
     let mut fine_results = solve_each(&fine_problems, observe, cancel);
     let stopped =
