@@ -399,6 +399,15 @@ pub const FINE_HESSIAN: HessianKind = HessianKind::Objective;
 /// today's, by the medians of two alternated rounds (old, new, old, new; two cores,
 /// `examples/transition.rs`). Held out and reported, not judging: the validated set's
 /// five cases, and `tailsit reproduce`'s time.
+///
+/// Measured (two cores, alternated): **not adopted**, by (c), by 0.2 %. (a) and (b)
+/// met: four cases the same optima, the slats flat inbound **1.72418** (optimal, the
+/// new solve, 172 iterations; t_f 16.33 s, highest climb 0.16 m) against 2.04154. The
+/// summed wall 36.77 / 37.05 s today against 37.05 / 36.92 s (medians 36.91 / 36.98 s,
+/// 1.002 x): the slats case 22.22 / 22.35 -> 14.42 / 14.10 s (no fallback runs), the
+/// other four slower by the third fine solve on two cores (outbound 2.19 -> 2.82 s,
+/// fastest inbound 4.50 -> 7.13 s, clean flat 2.69 -> 4.73 s, flaps and slats 5.18 ->
+/// 7.94 s).
 pub const FINE_START_BOTH_HESSIANS: bool = false;
 
 /// The curvature added to the diagonal of the control rates' (scaled) Hessian at every
