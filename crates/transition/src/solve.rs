@@ -410,6 +410,26 @@ pub const FINE_HESSIAN: HessianKind = HessianKind::Objective;
 /// 7.94 s).
 pub const FINE_START_BOTH_HESSIANS: bool = false;
 
+/// Whether, where no fine solve of [`solve_transition_coarse_to_fine`] is usable with
+/// [`FINE_HESSIAN`], the fine starts are solved with the coarse solves' Hessian (the
+/// mirrored exact element Hessians) before the refinement is (the first fallback
+/// since session 22).
+///
+/// Rule (session 29), written after [`FINE_START_BOTH_HESSIANS`] failed its rule by
+/// 0.2 % of time, and before this was run. That measurement predicts the paper set: four
+/// of its cases never reach the fallback (the same bits), and on the slats flat inbound
+/// the fine start with the exact element Hessians is optimal at 1.72418 in 172
+/// iterations against the refinement's 2.04154 in 254. So the rule judges both model
+/// sets, and the validated set's five are the test the paper set cannot be: adopted
+/// if, over the ten cases at 80 nodes (the five paper cases of the paper and the
+/// validated model sets) by the default multi-start, (a) every case ends optimal or
+/// acceptable, (b) no reported objective is higher than today's by more than 1e-4
+/// relative (paper 1.74910, 2.32792, 7.90553, 2.04154, 1.96580; validated 1.83719,
+/// 2.31826, 40.38304, 27.93784, 1.91489), and (c) the summed wall time of the ten is at
+/// most today's, by the medians of two alternated rounds (two cores,
+/// `examples/transition.rs`).
+pub const FINE_START_FIRST_FALLBACK: bool = false;
+
 /// The curvature added to the diagonal of the control rates' (scaled) Hessian at every
 /// refresh in the last fallback of [`solve_transition_coarse_to_fine`]
 /// ([`SqpSettings::damping`]).
@@ -777,6 +797,26 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
         |rs: &[crate::sqp::SqpResult]| rs.iter().any(|r| r.status == SqpStatus::Interrupted);
     let none_usable =
         |rs: &[crate::sqp::SqpResult]| !stopped(rs) && !rs.iter().any(|r| r.status.success());
+    if FINE_START_FIRST_FALLBACK && none_usable(&fine_results) && fine_hessian != sqp.hessian {
+        // none usable with the fine mesh's Hessian: first the fine starts with the coarse
+        // solves' (`FINE_START_FIRST_FALLBACK`)
+        for s in fine_starts {
+            let (st, sq) = at(s);
+            let exact_sq = SqpSettings {
+                max_iter: sqp.max_iter,
+                ..sq
+            };
+            let p = TransitionNlp::new(vehicle, st)?;
+            let r = Sqp::new(&p, exact_sq).with_cancel(cancel).solve(observe);
+            names.push(format!(
+                "{}, {} Hessian",
+                on_fine(&st, &exact_sq),
+                exact_sq.hessian.name()
+            ));
+            fine_problems.push((st, exact_sq, p));
+            fine_results.push(r);
+        }
+    }
     if none_usable(&fine_results) && fine_hessian != coarse_sqp.hessian {
         // none usable with the fine mesh's Hessian: the refinement again with the coarse
         // solves' (the objective's Hessians drop the constraints' curvature, which a
