@@ -428,7 +428,16 @@ pub const FINE_START_BOTH_HESSIANS: bool = false;
 /// 2.31826, 40.38304, 27.93784, 1.91489), and (c) the summed wall time of the ten is at
 /// most today's, by the medians of two alternated rounds (two cores,
 /// `examples/transition.rs`).
-pub const FINE_START_FIRST_FALLBACK: bool = false;
+///
+/// Measured: **adopted**. (a) every case optimal; (b) eight cases the same bits (they
+/// never reach the fallback), the paper set's slats flat inbound **1.72418** (t_f 16.33
+/// s) against 2.04154 and the validated set's flaps and slats flat inbound **1.89295**
+/// (t_f 12.55 s) against 1.91489 (there the exact fine start is optimal where session
+/// 28's last fallback had been needed); (c) the summed wall of the ten 131.36 / 135.19 s
+/// today against 113.95 / 119.75 s (medians 133.27 / 116.85 s, 0.88 x): the paper slats
+/// case 21.66 / 22.41 -> 17.65 / 19.32 s, the validated flaps and slats case 27.86 /
+/// 28.91 -> 14.68 / 14.61 s.
+pub const FINE_START_FIRST_FALLBACK: bool = true;
 
 /// The curvature added to the diagonal of the control rates' (scaled) Hessian at every
 /// refresh in the last fallback of [`solve_transition_coarse_to_fine`]

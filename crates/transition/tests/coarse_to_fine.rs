@@ -335,12 +335,31 @@ fn the_fine_mesh_takes_its_own_hessian_and_the_default_takes_the_objectives() {
     assert_ne!(its(&objective), its(&exact));
 }
 
-#[test]
-fn where_the_objectives_hessians_find_no_usable_point_the_refinement_is_solved_again_exactly() {
-    // the flaps-and-slats fastest outbound on 30 nodes (measured before session 27: with
-    // the objective's Hessians the refinement ended at a line-search failure and the 5 s
-    // start at the iteration limit; refined again with the exact element Hessians it was
-    // optimal)
+/// The default multi-start's coarse starts and fallback chain without a fine start
+/// (`fine_starts` empty: the refinement alone on the solve's mesh, then the fallbacks
+/// after the first, `solve::FINE_START_FIRST_FALLBACK`, which solves the fine starts).
+fn chain_without_fine_starts(
+    v: &Vehicle,
+    s: TransitionSettings,
+    sqp: SqpSettings,
+) -> tailsit_transition::TransitionResult {
+    tailsit_transition::solve_transition_coarse_to_fine(
+        v,
+        s,
+        sqp,
+        &mirror_starts(&tailsit_transition::solve::START_FACTORS),
+        COARSE_NODES,
+        &[],
+        tailsit_transition::solve::FINE_HESSIAN,
+        &mut |_| {},
+        None,
+    )
+    .unwrap()
+}
+
+/// The flaps-and-slats fastest outbound on 30 nodes, 80 SQP iterations at most: the
+/// case where the objective's Hessians find no usable point on the fine mesh.
+fn flaps_slats_outbound_30() -> (Vehicle, TransitionSettings, SqpSettings) {
     let v = Vehicle::reference(HldConfig::FlapsSlats).unwrap();
     let s = TransitionSettings {
         nodes: 30,
@@ -350,6 +369,17 @@ fn where_the_objectives_hessians_find_no_usable_point_the_refinement_is_solved_a
         max_iter: 80,
         ..Default::default()
     };
+    (v, s, sqp)
+}
+
+#[test]
+fn where_the_objectives_hessians_find_no_usable_point_the_fine_start_is_solved_exactly() {
+    // the first fallback (`solve::FINE_START_FIRST_FALLBACK`, session 29). Measured: the
+    // refinement with the objective's Hessians ends at a line-search failure (J 2.18136),
+    // the 5 s start on the 30 nodes at the iteration limit, and that start solved with the
+    // exact element Hessians is optimal (J 2.11124, 43 iterations), below the exact
+    // refinement's acceptable 2.14223 (the next fallback, below)
+    let (v, s, sqp) = flaps_slats_outbound_30();
     let r = tailsit_transition::solve_transition_from(
         &v,
         s,
@@ -359,26 +389,58 @@ fn where_the_objectives_hessians_find_no_usable_point_the_refinement_is_solved_a
         None,
     )
     .unwrap();
-    // Measured with the network trained on the operating slab and cut at the inflow
-    // ratio 0.3 (session 28; in session 27 the exact refinement too ended at the
-    // iteration limit and the next fallback, the best start's own guess, was optimal):
-    // the refinement with the objective's Hessians ends at a line-search failure
-    // (J 2.18136), the 5 s start on the 30 nodes at the iteration limit, and the
-    // refinement solved again with the exact element Hessians is acceptable (J 2.14223 at
-    // its 80 iterations): the chain is tried in its order and the result is its first
-    // usable end.
     let n = tailsit_transition::solve::START_FACTORS.len();
     let fine = &r.starts[n..];
     assert_eq!(fine.len(), 3, "{fine:?}");
     assert!(fine[..2].iter().all(|o| !o.status.success()), "{fine:?}");
-    assert!(
-        fine[2].name.ends_with(", exact element Hessian")
-            && fine[2].name.starts_with("refined at 30 nodes"),
-        "{}",
-        fine[2].name
+    assert_eq!(
+        fine[2].name,
+        "trim family, t_f 5 s, 30 nodes, exact element Hessian"
     );
-    assert!(fine[2].status.success(), "{:?}", fine[2].status);
+    assert_eq!(fine[2].status, tailsit_transition::SqpStatus::Optimal);
     assert_eq!(r.objective, fine[2].objective);
+    assert!(
+        r.kkt <= 1e-6 && r.violation <= 1e-6,
+        "{} {}",
+        r.kkt,
+        r.violation
+    );
+    // lower than where the chain without the fine start ends
+    let without = chain_without_fine_starts(&v, s, sqp);
+    assert!(
+        r.objective < without.objective,
+        "{} against {}",
+        r.objective,
+        without.objective
+    );
+}
+
+#[test]
+fn where_the_objectives_hessians_find_no_usable_point_the_refinement_is_solved_again_exactly() {
+    // the same case with no fine start (measured before session 27: with the objective's
+    // Hessians the refinement ended at a line-search failure; refined again with the
+    // exact element Hessians it was optimal)
+    let (v, s, sqp) = flaps_slats_outbound_30();
+    let r = chain_without_fine_starts(&v, s, sqp);
+    // Measured with the network trained on the operating slab and cut at the inflow
+    // ratio 0.3 (session 28; in session 27 the exact refinement too ended at the
+    // iteration limit and the next fallback, the best start's own guess, was optimal):
+    // the refinement with the objective's Hessians ends at a line-search failure
+    // (J 2.18136), and the refinement solved again with the exact element Hessians is
+    // acceptable (J 2.14223 at its 80 iterations): the chain is tried in its order and
+    // the result is its first usable end.
+    let n = tailsit_transition::solve::START_FACTORS.len();
+    let fine = &r.starts[n..];
+    assert_eq!(fine.len(), 2, "{fine:?}");
+    assert!(!fine[0].status.success(), "{fine:?}");
+    assert!(
+        fine[1].name.ends_with(", exact element Hessian")
+            && fine[1].name.starts_with("refined at 30 nodes"),
+        "{}",
+        fine[1].name
+    );
+    assert!(fine[1].status.success(), "{:?}", fine[1].status);
+    assert_eq!(r.objective, fine[1].objective);
     // acceptable: within the SQP's acceptable tolerances (measured KKT 3.6e-5,
     // violation 1.3e-5)
     let tol = SqpSettings::default().tol_acceptable;
@@ -464,7 +526,10 @@ fn where_every_fallback_fails_the_next_coarse_optimum_is_refined() {
     // best coarse optimum (3.5 s start, J 2.89672), the 5 s start on the fine mesh, the
     // exact refinement, the best start's own guess and its damped solves all end at a
     // line-search failure; the refinement of the next coarse optimum (the 5 s start's, of
-    // the same objective) is optimal (J 1.91489, t_f 12.64 s)
+    // the same objective) is optimal (J 1.91489, t_f 12.64 s). Since session 29 the
+    // default solve ends earlier there (the 5 s start solved with the exact element
+    // Hessians is optimal, J 1.89295: `solve::FINE_START_FIRST_FALLBACK`), so the chain
+    // is run here without the fine start, which reaches the same last fallback
     let v = Vehicle::reference(HldConfig::FlapsSlats)
         .unwrap()
         .with_models(tailsit_dynamics::spec::ModelSet::Validated)
@@ -474,8 +539,7 @@ fn where_every_fallback_fails_the_next_coarse_optimum_is_refined() {
         weights: Weights::FLAT,
         ..Default::default()
     };
-    let r =
-        tailsit_transition::solve_transition(&v, s, SqpSettings::default(), &mut |_| {}).unwrap();
+    let r = chain_without_fine_starts(&v, s, SqpSettings::default());
     let n = tailsit_transition::solve::START_FACTORS.len();
     let fine = &r.starts[n..];
     let last = fine.last().unwrap();
