@@ -167,7 +167,9 @@ fn finding2_inbound_clean_fastest_pitches_up_and_climbs() {
 /// thrust error at the trims 1.40 -> 0.47 %, the verdict rule unchanged): **not
 /// reproduced**; the clean vehicle climbs 3.18 m (fastest inbound 12.41 m), slats 0.21 m,
 /// but flaps+slats 0.78 m (t_f 8.4 s), above the rule's 0.5 m, as every lower optimum of
-/// the earlier network found (0.64..0.65 m, README).
+/// the earlier network found (0.64..0.65 m, README). Since session 29's first fallback
+/// (`solve::FINE_START_FIRST_FALLBACK`) the slats case reaches a lower optimum (1.72418
+/// against 2.04154) climbing 0.16 m: the same verdict.
 #[test]
 fn finding8_inbound_flat_clean_climbs_flaps_cannot_start_slats_need_not_climb() {
     let mut cases: Vec<Result<TransitionResult, String>> = Vec::new();

@@ -35,9 +35,9 @@ pub(crate) struct TransitionArgs {
     #[arg(long, default_value = "mirror")]
     pub(crate) hessian: tailsit_transition::sqp::Convexify,
     /// Iterations of the SQP's feasibility-restoration phase after a failed line search
-    /// (0: none, the default). 50 finds a 13 % lower optimum of the paper's slats flat
-    /// inbound (1.767 against 2.042) in about the same time; not the default, because on
-    /// the five paper cases together it is not faster.
+    /// (0: none, the default). It rescues single solves that the filter blocks; in the
+    /// default multi-start it changes which solve reports (measured on the paper's slats
+    /// flat inbound: 1.76698 with 50 against the default's 1.72418).
     #[arg(long, default_value_t = 0)]
     pub(crate) restoration: usize,
     /// Print one line per SQP iteration.

@@ -145,7 +145,12 @@ pub struct SqpSettings {
     /// verdict): the validated set's five cases at 80 nodes without / with, 1.83719,
     /// 2.31826, 40.38304 the same, slats flat 27.93784 / **26.25203**, flaps and slats
     /// flat 1.91489 / 1.91939 (2.3e-3 higher); summed wall 95.7 / 107.5 s (one round);
-    /// at 24 nodes (no refinement) all ten objectives the same.
+    /// at 24 nodes (no refinement) all ten objectives the same. Since the default
+    /// solve's first fallback solves the fine start with the exact element Hessians
+    /// (`solve::FINE_START_FIRST_FALLBACK`, adopted after this verdict), the phase does
+    /// worse there: the slats flat inbound 1.76698 (acceptable, 23.6 s) with it against
+    /// 1.72418 (optimal, 18.5 s) without, because its fine solves end acceptable and the
+    /// fallback does not run.
     pub restoration_max_iter: usize,
 }
 
