@@ -234,9 +234,9 @@ fn val_apc_slow_flyers_static_and_advance_ratio_sweeps() {
 /// advance ratio than the model's, and the higher the RPM the more (J 0.84 at 3 999 RPM
 /// and 0.87 at 6 014 RPM against the model's 0.80 and 0.83): an effective pitch that
 /// grows with the load. Both are consistent with a blade that twists nose-up under load
-/// (the Slow Flyers' thin, flexible blades; not measured here); a rigid-blade BEMT has neither, so its
-/// sweep and static C_P errors on this propeller stay above the 6-7 % / 3 %
-/// whatever its sections.
+/// (the Slow Flyers' thin, flexible blades; not measured here); a rigid-blade BEMT has
+/// neither, so its sweep and static C_P errors on this propeller stay above the issue's
+/// 6-7 % / 3 % whatever its sections.
 #[test]
 fn val_apc_10x7_error_trends_of_the_rigid_blade() {
     let Some(dir) = reference("uiuc_apcsf_10x7") else {

@@ -595,8 +595,10 @@ pub fn solve_transition_starts<M: Dynamics + Clone + 'static>(
 /// solve's, the best of them (a usable status first, then the lowest objective) is
 /// carried onto the solve's mesh ([`TransitionNlp::resampled_guess`]) and solved there
 /// beside each of `fine_starts` (in parallel), and the best of these is the result
-/// (should none be usable, the refinement is solved again with the starts' own Hessian
-/// when `fine_hessian` differs from it, and then, if still none is, the best start's
+/// (should none be usable, each of `fine_starts` is solved again with the starts' own
+/// Hessian when `fine_hessian` differs from it ([`FINE_START_FIRST_FALLBACK`]), then,
+/// if still none is, the refinement is solved again with it, and then, if still none
+/// is, the best start's
 /// own guess on the solve's mesh, and if still none is, that guess with the control
 /// rates damped by [`RATE_DAMPING`] and then undamped from its end point, and if still
 /// none is, the refinement from each other usable coarse optimum in turn, in the order

@@ -1007,6 +1007,31 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
         g
     }
 
+    /// The elastic QP's step towards feasibility from `s`: no objective, the current
+    /// Hessian as the step's metric, the violation penalised by 1, within the box
+    /// `d_lo..d_hi`.
+    fn feasibility_step(
+        &self,
+        qp: &mut TrustRegionQp,
+        hv: &[f64],
+        s: &State,
+        d_lo: &[f64],
+        d_hi: &[f64],
+    ) -> crate::qp::QpSolution {
+        qp.elastic().solve_elastic(
+            &self.hess_entries,
+            hv,
+            &vec![0.0; s.x.len()],
+            &self.structure,
+            &s.jac,
+            &s.ceq,
+            &s.cin,
+            d_lo,
+            d_hi,
+            1.0,
+        )
+    }
+
     /// The iterate at `x`, or the non-finite status naming where its values or
     /// derivatives are not finite.
     fn evaluate_finite(&mut self, x: Vec<f64>) -> Result<State, SqpStatus> {
@@ -1251,18 +1276,7 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
                 // back until the violation falls by an Armijo fraction of its
                 // linearised reduction
                 let theta0 = l1_violation(&s.ceq, &s.cin);
-                let r = qp.elastic().solve_elastic(
-                    &self.hess_entries,
-                    &hv,
-                    &vec![0.0; n],
-                    &self.structure,
-                    &s.jac,
-                    &s.ceq,
-                    &s.cin,
-                    &d_lo,
-                    &d_hi,
-                    1.0,
-                );
+                let r = self.feasibility_step(&mut qp, &hv, &s, &d_lo, &d_hi);
                 let mut step: Option<(Vec<f64>, f64)> = None;
                 if matches!(r.status, QpStatus::Solved | QpStatus::Inaccurate) {
                     let mut lin: Vec<f64> = s.ceq.iter().chain(&s.cin).copied().collect();
@@ -1486,18 +1500,7 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
             }
             if accepted.is_none() && theta0 > 0.0 {
                 // feasibility restoration: the elastic QP's step, accepted if it reduces theta
-                let r = qp.elastic().solve_elastic(
-                    &self.hess_entries,
-                    &hv,
-                    &vec![0.0; n],
-                    &self.structure,
-                    &s.jac,
-                    &s.ceq,
-                    &s.cin,
-                    &d_lo,
-                    &d_hi,
-                    1.0,
-                );
+                let r = self.feasibility_step(&mut qp, &hv, &s, &d_lo, &d_hi);
                 if matches!(r.status, QpStatus::Solved | QpStatus::Inaccurate) {
                     let xr: Vec<f64> = (0..n)
                         .map(|i| (s.x[i] + r.d[i]).clamp(self.lo[i], self.hi[i]))
