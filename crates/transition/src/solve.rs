@@ -310,33 +310,6 @@ pub const START_FACTORS: [f64; 5] = [1.0, 0.5, 0.7, 1.4, 2.0];
 /// time 70.5 / 70.3 s against 46.9 / 47.4 s (1.49 x).
 pub const COARSE_NODES: usize = 24;
 
-/// The iteration limit of the coarse starts of [`solve_transition_coarse_to_fine`]
-/// (where the solve's mesh is finer than the coarse one; the lower of it and the SQP's
-/// own `max_iter`). The solves on the fine mesh keep the SQP's.
-///
-/// Rule for 150 (session 29; written after the feasibility-restoration phase failed its
-/// own rule by time, `SqpSettings::restoration_max_iter`, and after seeing the coarse
-/// starts' iteration counts of the five paper cases: every coarse start that ends
-/// usable takes at most 132 iterations but the flaps+slats flat inbound's 3.5 s start,
-/// 214, optimal at 1.24252 where the case's best coarse optimum is 1.17433; the slats
-/// flat inbound's 10 s start runs to the 300-iteration limit, unusable): a limit of 150
-/// together with `SqpSettings::restoration_max_iter` 50 replace 300 and 0 if, over the
-/// five paper cases at 80 nodes by the default multi-start, (a) every case ends optimal
-/// or acceptable, (b) no reported objective is higher than today's (1.74910, 2.32792,
-/// 7.90553, 2.04154, 1.96580) by more than 1e-4 relative, and (c) the summed wall time
-/// of the five falls by at least 10 %, by the medians of two alternated rounds (old,
-/// new, old, new; two cores, `examples/transition.rs`). Held out and reported, not
-/// judging: the validated set's five cases and the 24-node cases (which have no coarse
-/// mesh).
-///
-/// Measured (two cores, alternated): **not adopted**, by (c). (a) and (b) met: four cases
-/// the same optima, the slats flat inbound lower (1.76698, acceptable, against 2.04154);
-/// the summed wall 36.23 / 36.99 s today against 34.87 / 35.15 s (medians 36.61 /
-/// 35.01 s: 4.4 % less, the rule asked 10 %). The flaps and slats case 5.19 / 5.25 ->
-/// 4.55 / 4.54 s (713 -> 649 iterations), the slats case 21.56 / 22.49 -> 21.16 /
-/// 21.39 s: its two fine solves (224 and 245 iterations, in parallel) are its time now.
-pub const COARSE_MAX_ITER: usize = 300;
-
 /// The Hessian of the default multi-start's solves on the solve's own mesh (the
 /// refinement of the coarse best and the fine start) when the SQP's is the default
 /// ([`HessianKind::ExactElements`]): the objective's element Hessians, a generalised
@@ -379,9 +352,64 @@ pub const COARSE_MAX_ITER: usize = 300;
 /// 36.7 s), the flaps and slats outbounds failing either way (docs/performance-history.md).
 pub const FINE_HESSIAN: HessianKind = HessianKind::Objective;
 
-/// Whether each fine start of [`solve_transition_coarse_to_fine`] is also solved with
-/// the coarse solves' Hessian (the mirrored exact element Hessians), beside its solve
-/// with [`FINE_HESSIAN`] and the refinement, when the two Hessians differ.
+/// Whether, where no fine solve of [`solve_transition_coarse_to_fine`] is usable with
+/// [`FINE_HESSIAN`], the fine starts are solved with the coarse solves' Hessian (the
+/// mirrored exact element Hessians) before the refinement is (the first fallback
+/// since session 22).
+///
+/// Rule (session 29), written after the fine start with both Hessians (below) failed its
+/// rule by 0.2 % of time, and before this was run. That measurement predicts the paper set: four
+/// of its cases never reach the fallback (the same bits), and on the slats flat inbound
+/// the fine start with the exact element Hessians is optimal at 1.72418 in 172
+/// iterations against the refinement's 2.04154 in 254. So the rule judges both model
+/// sets, and the validated set's five are the test the paper set cannot be: adopted
+/// if, over the ten cases at 80 nodes (the five paper cases of the paper and the
+/// validated model sets) by the default multi-start, (a) every case ends optimal or
+/// acceptable, (b) no reported objective is higher than today's by more than 1e-4
+/// relative (paper 1.74910, 2.32792, 7.90553, 2.04154, 1.96580; validated 1.83719,
+/// 2.31826, 40.38304, 27.93784, 1.91489), and (c) the summed wall time of the ten is at
+/// most today's, by the medians of two alternated rounds (two cores,
+/// `examples/transition.rs`).
+///
+/// Measured: **adopted**. (a) every case optimal; (b) eight cases the same bits (they
+/// never reach the fallback), the paper set's slats flat inbound **1.72418** (t_f 16.33
+/// s) against 2.04154 and the validated set's flaps and slats flat inbound **1.89295**
+/// (t_f 12.55 s) against 1.91489 (there the exact fine start is optimal where session
+/// 28's last fallback had been needed); (c) the summed wall of the ten 131.36 / 135.19 s
+/// today against 113.95 / 119.75 s (medians 133.27 / 116.85 s, 0.88 x): the paper slats
+/// case 21.66 / 22.41 -> 17.65 / 19.32 s, the validated flaps and slats case 27.86 /
+/// 28.91 -> 14.68 / 14.61 s.
+///
+/// Measured before it in session 29, each by its own rule, and not adopted (their code
+/// removed; the figures stay here):
+///
+/// *The coarse starts' iteration limit 150* (with the restoration phase,
+/// `SqpSettings::restoration_max_iter`).
+///
+/// Rule for 150 (session 29; written after the feasibility-restoration phase failed its
+/// own rule by time, `SqpSettings::restoration_max_iter`, and after seeing the coarse
+/// starts' iteration counts of the five paper cases: every coarse start that ends
+/// usable takes at most 132 iterations but the flaps+slats flat inbound's 3.5 s start,
+/// 214, optimal at 1.24252 where the case's best coarse optimum is 1.17433; the slats
+/// flat inbound's 10 s start runs to the 300-iteration limit, unusable): a limit of 150
+/// together with `SqpSettings::restoration_max_iter` 50 replace 300 and 0 if, over the
+/// five paper cases at 80 nodes by the default multi-start, (a) every case ends optimal
+/// or acceptable, (b) no reported objective is higher than today's (1.74910, 2.32792,
+/// 7.90553, 2.04154, 1.96580) by more than 1e-4 relative, and (c) the summed wall time
+/// of the five falls by at least 10 %, by the medians of two alternated rounds (old,
+/// new, old, new; two cores, `examples/transition.rs`). Held out and reported, not
+/// judging: the validated set's five cases and the 24-node cases (which have no coarse
+/// mesh).
+///
+/// Measured (two cores, alternated): **not adopted**, by (c). (a) and (b) met: four cases
+/// the same optima, the slats flat inbound lower (1.76698, acceptable, against 2.04154);
+/// the summed wall 36.23 / 36.99 s today against 34.87 / 35.15 s (medians 36.61 /
+/// 35.01 s: 4.4 % less, the rule asked 10 %). The flaps and slats case 5.19 / 5.25 ->
+/// 4.55 / 4.54 s (713 -> 649 iterations), the slats case 21.56 / 22.49 -> 21.16 /
+/// 21.39 s: its two fine solves (224 and 245 iterations, in parallel) are its time now.
+///
+/// *The fine start solved with both Hessians*, beside the refinement: each fine start
+/// also with the coarse solves' Hessian.
 ///
 /// Rule (session 29, written before the default solve was run with it). Seen before:
 /// `bench/compare.py` (one core, each solver from the NLP's default start at 80 nodes)
@@ -408,35 +436,6 @@ pub const FINE_HESSIAN: HessianKind = HessianKind::Objective;
 /// other four slower by the third fine solve on two cores (outbound 2.19 -> 2.82 s,
 /// fastest inbound 4.50 -> 7.13 s, clean flat 2.69 -> 4.73 s, flaps and slats 5.18 ->
 /// 7.94 s).
-pub const FINE_START_BOTH_HESSIANS: bool = false;
-
-/// Whether, where no fine solve of [`solve_transition_coarse_to_fine`] is usable with
-/// [`FINE_HESSIAN`], the fine starts are solved with the coarse solves' Hessian (the
-/// mirrored exact element Hessians) before the refinement is (the first fallback
-/// since session 22).
-///
-/// Rule (session 29), written after [`FINE_START_BOTH_HESSIANS`] failed its rule by
-/// 0.2 % of time, and before this was run. That measurement predicts the paper set: four
-/// of its cases never reach the fallback (the same bits), and on the slats flat inbound
-/// the fine start with the exact element Hessians is optimal at 1.72418 in 172
-/// iterations against the refinement's 2.04154 in 254. So the rule judges both model
-/// sets, and the validated set's five are the test the paper set cannot be: adopted
-/// if, over the ten cases at 80 nodes (the five paper cases of the paper and the
-/// validated model sets) by the default multi-start, (a) every case ends optimal or
-/// acceptable, (b) no reported objective is higher than today's by more than 1e-4
-/// relative (paper 1.74910, 2.32792, 7.90553, 2.04154, 1.96580; validated 1.83719,
-/// 2.31826, 40.38304, 27.93784, 1.91489), and (c) the summed wall time of the ten is at
-/// most today's, by the medians of two alternated rounds (two cores,
-/// `examples/transition.rs`).
-///
-/// Measured: **adopted**. (a) every case optimal; (b) eight cases the same bits (they
-/// never reach the fallback), the paper set's slats flat inbound **1.72418** (t_f 16.33
-/// s) against 2.04154 and the validated set's flaps and slats flat inbound **1.89295**
-/// (t_f 12.55 s) against 1.91489 (there the exact fine start is optimal where session
-/// 28's last fallback had been needed); (c) the summed wall of the ten 131.36 / 135.19 s
-/// today against 113.95 / 119.75 s (medians 133.27 / 116.85 s, 0.88 x): the paper slats
-/// case 21.66 / 22.41 -> 17.65 / 19.32 s, the validated flaps and slats case 27.86 /
-/// 28.91 -> 14.68 / 14.61 s.
 pub const FINE_START_FIRST_FALLBACK: bool = true;
 
 /// The curvature added to the diagonal of the control rates' (scaled) Hessian at every
@@ -668,14 +667,6 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
                 nodes: coarse_nodes,
                 ..st
             };
-            let sq = if refine {
-                SqpSettings {
-                    max_iter: sq.max_iter.min(COARSE_MAX_ITER),
-                    ..sq
-                }
-            } else {
-                sq
-            };
             TransitionNlp::new(vehicle, st).map(|p| (st, sq, p))
         })
         .collect::<Result<_, _>>()?;
@@ -762,16 +753,11 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
     // the best start carried onto the solve's mesh and solved there, beside the fine starts
     let best_sqp = &problems[k_best].1;
     let (fine_settings, fine, warm) = carried(k_best)?;
-    // the fine mesh's solves with the SQP's own iteration limit
     let on_fine_mesh = |sq: SqpSettings| SqpSettings {
         hessian: fine_hessian,
-        max_iter: sqp.max_iter,
         ..sq
     };
-    let coarse_sqp = SqpSettings {
-        max_iter: sqp.max_iter,
-        ..*best_sqp
-    };
+    let coarse_sqp = *best_sqp;
     let best_sqp = &on_fine_mesh(coarse_sqp);
     let mut fine_problems = vec![(
         fine_settings,
@@ -786,22 +772,9 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
         |st: &TransitionSettings, sq: &SqpSettings| start_name(st.t_f_guess_s, sq, settings.nodes);
     for s in fine_starts {
         let (st, sq) = at(s);
-        let fine_sq = on_fine_mesh(sq);
-        names.push(on_fine(&st, &fine_sq));
-        fine_problems.push((st, fine_sq, TransitionNlp::new(vehicle, st)?));
-        if FINE_START_BOTH_HESSIANS && fine_hessian != sq.hessian {
-            // the same start with the coarse solves' Hessian (`FINE_START_BOTH_HESSIANS`)
-            let exact_sq = SqpSettings {
-                max_iter: sqp.max_iter,
-                ..sq
-            };
-            names.push(format!(
-                "{}, {} Hessian",
-                on_fine(&st, &exact_sq),
-                exact_sq.hessian.name()
-            ));
-            fine_problems.push((st, exact_sq, TransitionNlp::new(vehicle, st)?));
-        }
+        let sq = on_fine_mesh(sq);
+        names.push(on_fine(&st, &sq));
+        fine_problems.push((st, sq, TransitionNlp::new(vehicle, st)?));
     }
     let mut fine_results = solve_each(&fine_problems, observe, cancel);
     let stopped =
@@ -813,18 +786,14 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
         // solves' (`FINE_START_FIRST_FALLBACK`)
         for s in fine_starts {
             let (st, sq) = at(s);
-            let exact_sq = SqpSettings {
-                max_iter: sqp.max_iter,
-                ..sq
-            };
             let p = TransitionNlp::new(vehicle, st)?;
-            let r = Sqp::new(&p, exact_sq).with_cancel(cancel).solve(observe);
+            let r = Sqp::new(&p, sq).with_cancel(cancel).solve(observe);
             names.push(format!(
                 "{}, {} Hessian",
-                on_fine(&st, &exact_sq),
-                exact_sq.hessian.name()
+                on_fine(&st, &sq),
+                sq.hessian.name()
             ));
-            fine_problems.push((st, exact_sq, p));
+            fine_problems.push((st, sq, p));
             fine_results.push(r);
         }
     }
