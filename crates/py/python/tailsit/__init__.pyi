@@ -100,7 +100,9 @@ def transition(vehicle: Vehicle, direction: str = "outbound", weights: Union[str
     constraint), iterations, t_f_s, timings, time histories, starts (each solve's name,
     status, objective, t_f_s, iterations: the coarse starts, then the refined best and the first start on the solve's mesh). hessian: how the SQP makes the Hessian's
     negative curvature positive ("mirror", the default; "adaptive": faster on the paper's
-    cases, possibly another local optimum; "clip"; "shared"). Ctrl-C raises KeyboardInterrupt
+    cases, possibly another local optimum; "clip"; "shared"). restoration_iterations: the
+    SQP's feasibility-restoration phase after a failed line search, at most this many
+    iterations (0, the default: none). Ctrl-C raises KeyboardInterrupt
     at the next SQP iteration."""
 def ipopt_problem(nlp: TransitionNlp, on_iteration: Optional[Callable[[], None]] = None) -> Any:
     """A cyipopt.Problem of `nlp` (needs cyipopt): exact gradient, sparse Jacobian and
