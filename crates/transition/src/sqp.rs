@@ -1316,11 +1316,7 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
                 sn.mu_lo = s.mu_lo.clone();
                 sn.mu_hi = s.mu_hi.clone();
                 let dn = inf_norm(&r.d);
-                radius = if alpha >= 1.0 {
-                    (2.0 * radius).min(1e3)
-                } else {
-                    (alpha.max(0.25) * dn).clamp(1e-4, radius)
-                };
+                radius = next_radius(radius, alpha, dn);
                 s = sn;
                 let theta = l1_violation(&s.ceq, &s.cin);
                 kkt = self.kkt(&s);
@@ -1622,11 +1618,7 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
                 }
             }
             let dn = inf_norm(&d);
-            radius = if alpha >= 1.0 {
-                (2.0 * radius).min(1e3)
-            } else {
-                (alpha.max(0.25) * dn).clamp(1e-4, radius)
-            };
+            radius = next_radius(radius, alpha, dn);
             s = sn;
             kkt = self.kkt(&s);
             let viol = Self::violation(&s);
@@ -1698,6 +1690,17 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
             qp.time_s(),
             (self.eval_time, self.hess_time),
         )
+    }
+}
+
+/// The box trust region after a step of length `alpha` along a QP step of largest
+/// component `dn`: doubled (up to 1e3) after a full step, shrunk to the accepted length
+/// (at least a quarter of the step, at least 1e-4) after a short one.
+fn next_radius(radius: f64, alpha: f64, dn: f64) -> f64 {
+    if alpha >= 1.0 {
+        (2.0 * radius).min(1e3)
+    } else {
+        (alpha.max(0.25) * dn).clamp(1e-4, radius)
     }
 }
 
