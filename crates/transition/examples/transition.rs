@@ -62,6 +62,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .ok()
             .and_then(|v| v.parse().ok())
             .unwrap_or(SqpSettings::default().restoration_max_iter),
+        // STALL=k: `SqpSettings::stall_iterations`
+        stall_iterations: std::env::var("STALL")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(SqpSettings::default().stall_iterations),
         ..Default::default()
     };
     // STARTS=1: one start (default: solve::START_FACTORS, each on the solve's mesh;

@@ -152,7 +152,41 @@ pub struct SqpSettings {
     /// 1.72418 (optimal, 18.5 s) without, because its fine solves end acceptable and the
     /// fallback does not run.
     pub restoration_max_iter: usize,
+    /// Consecutive elastic iterations after which a solve whose violation has not
+    /// fallen by [`STALL_DECREASE`] over them ends as [`SqpStatus::Stalled`] (or
+    /// `acceptable`, with the best acceptable point it passed); 0: never.
+    ///
+    /// Rule for a default of 20 (issue 15, session 30), written after the per-iteration
+    /// traces of the ten cases below were seen and before the change was implemented
+    /// or run. Seen: the validated set's fastest inbound at 80 nodes takes 41 s of
+    /// wall on two cores (the others 2..17 s) because its refinement of the coarse
+    /// best takes the elastic QP's step in 294 of its 300 iterations, the violation
+    /// 2.09e-4 -> 2.05e-4, the objective creeping up (its fine start is optimal in 59
+    /// iterations and is the result), and its 10 s coarse start does the same (268
+    /// elastic iterations, 0.30 -> 0.28); so does the validated slats flat inbound's 7 s
+    /// coarse start (299). Over every solve of the ten cases (76 solves), a window of
+    /// 20 consecutive elastic iterations occurs in six; in the three that end at the
+    /// iteration limit the violation falls by at most 2.5 % over some window, in the
+    /// other three (two optimal, one a line-search failure) by at least 34 % over
+    /// every window. The change: the limit 20 with a decrease of 0.1 (both fixed here
+    /// from those traces, not tuned afterwards). Adopted if (a) over the ten cases at
+    /// 80 nodes (the five paper cases of the paper and the validated model sets) by
+    /// the default multi-start every case ends optimal or acceptable with its reported
+    /// objective no higher than today's by more than 1e-4 relative (paper 1.74910,
+    /// 2.32792, 7.90553, 1.72418, 1.96580; validated 1.83719, 2.31826, 40.38304,
+    /// 27.93784, 1.89295); (b) over the held-out fourteen (the seven other solvable
+    /// combinations of direction, configuration and weights at 80 nodes, on both model
+    /// sets; one run each) no case that ends usable today ends unusable and no
+    /// reported objective is higher than today's by more than 1e-4 relative; (c) the
+    /// summed wall time of the ten, by the medians of two alternated rounds (old, new,
+    /// old, new; two cores, `examples/transition.rs`), is at most 0.9 x today's; (d)
+    /// the workspace's tests pass (`scripts/test-all.sh`).
+    pub stall_iterations: usize,
 }
+
+/// The fraction by which the violation must fall over [`SqpSettings::stall_iterations`]
+/// consecutive elastic iterations for a solve to go on.
+pub const STALL_DECREASE: f64 = 0.1;
 
 /// How an element Hessian's negative eigenvalues are made positive (every eigenvalue is
 /// then floored at `1e-6` of the largest magnitude, and at `1e-6`).
@@ -461,6 +495,7 @@ impl Default for SqpSettings {
             convexify: Convexify::Mirror,
             damping: 0.0,
             restoration_max_iter: 0,
+            stall_iterations: 0,
         }
     }
 }
@@ -523,6 +558,9 @@ pub enum SqpStatus {
     },
     /// The line search found no acceptable step.
     LineSearchFailure,
+    /// The elastic QP's steps stopped reducing the constraint violation
+    /// ([`SqpSettings::stall_iterations`]): not shown infeasible, but going nowhere.
+    Stalled,
     /// Clarabel failed on the QP.
     QpFailure(String),
     /// A model evaluation produced a non-finite number.
@@ -545,6 +583,7 @@ impl SqpStatus {
             SqpStatus::TimeLimit => "time_limit",
             SqpStatus::LocallyInfeasible { .. } => "locally_infeasible",
             SqpStatus::LineSearchFailure => "line_search_failure",
+            SqpStatus::Stalled => "stalled",
             SqpStatus::QpFailure(_) => "qp_failure",
             SqpStatus::NonFinite { .. } => "non_finite",
             SqpStatus::Interrupted => "interrupted",
@@ -1251,6 +1290,10 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
         // the feasibility-restoration phase (`SqpSettings::restoration_max_iter`): the
         // entry's violation and the phase's iterations so far
         let mut restore: Option<(f64, usize)> = None;
+        // the violation after each iteration (the first: the start's) and the number
+        // of elastic iterations in a row (`SqpSettings::stall_iterations`)
+        let mut viol_after = vec![Self::violation(&s)];
+        let mut elastic_run = 0usize;
         for it in 1..=self.settings.max_iter {
             iterations = it;
             if t_start.elapsed().as_secs_f64() > self.settings.max_time_s {
@@ -1329,6 +1372,8 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
                     elastic: true,
                     most_violated: p.constraint_name(most_violated(&s).0),
                 });
+                viol_after.push(Self::violation(&s));
+                elastic_run = 0;
                 if theta <= 0.9 * theta_entry && !filter_rejects(&filter, theta, s.f) {
                     restore = None;
                 } else if k + 1 >= self.settings.restoration_max_iter {
@@ -1657,6 +1702,16 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
                 // not stationary: the trust region was too small to see the way out
                 radius = radius.max(1.0);
             }
+            viol_after.push(viol);
+            elastic_run = if elastic { elastic_run + 1 } else { 0 };
+            let k = self.settings.stall_iterations;
+            if k > 0
+                && elastic_run >= k
+                && viol >= (1.0 - STALL_DECREASE) * viol_after[viol_after.len() - 1 - k]
+            {
+                status = SqpStatus::Stalled;
+                break;
+            }
         }
         if status == SqpStatus::IterationLimit || status == SqpStatus::TimeLimit {
             let viol = Self::violation(&s);
@@ -1672,6 +1727,7 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
             SqpStatus::IterationLimit
                 | SqpStatus::TimeLimit
                 | SqpStatus::LineSearchFailure
+                | SqpStatus::Stalled
                 | SqpStatus::QpFailure(_)
                 | SqpStatus::LocallyInfeasible { .. }
         );
