@@ -186,3 +186,18 @@ def test_the_restoration_phase_is_an_argument():
     assert with_phase["violation"] < 1e-6
     with pytest.raises(OverflowError):
         tailsit.transition(v, "inbound", "flat", restoration_iterations=-1, **kw)
+
+
+def test_the_stall_limit_is_an_argument():
+    # the start that showed the need (the SQP's test
+    # `the_stall_limit_ends_an_elastic_solve_that_goes_nowhere`): the validated fastest
+    # inbound on 24 intervals from a 10 s guess takes elastic steps that do not reduce
+    # the violation; the default limit ends it as stalled, 0 lets it run on
+    v = tailsit.Vehicle.reference().with_models("validated")
+    kw = dict(nodes=24, t_f_guess_s=10.0, start_factors=[1.0])
+    default = tailsit.transition(v, "inbound", "fastest", **kw)
+    never = tailsit.transition(v, "inbound", "fastest", stall_iterations=0, **kw)
+    assert default["status"] == "stalled"
+    assert never["status"] == "iteration_limit"
+    assert default["iterations"] < never["iterations"] == 300
+    assert default["violation"] > 1e-2 and never["violation"] > 1e-2

@@ -40,6 +40,11 @@ pub(crate) struct TransitionArgs {
     /// flat inbound: 1.76698 with 50 against the default's 1.72418).
     #[arg(long, default_value_t = 0)]
     pub(crate) restoration: usize,
+    /// Consecutive elastic SQP iterations after which a solve whose constraint
+    /// violation has not fallen by 10 % over them ends as `stalled` (0: never; default
+    /// 20, which cuts solves that go nowhere and leaves every paper case's optimum).
+    #[arg(long, default_value_t = tailsit_transition::SqpSettings::default().stall_iterations)]
+    pub(crate) stall: usize,
     /// Print one line per SQP iteration.
     #[arg(long)]
     pub(crate) verbose: bool,
@@ -96,6 +101,7 @@ pub(crate) fn run_transition(a: TransitionArgs) -> Result<(), Failure> {
         SqpSettings {
             convexify: a.hessian,
             restoration_max_iter: a.restoration,
+            stall_iterations: a.stall,
             ..Default::default()
         },
         &mut observe,

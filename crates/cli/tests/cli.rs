@@ -1107,3 +1107,45 @@ fn transition_takes_the_restoration_phase() {
     assert!(line(&without).contains("line_search_failure"), "{without}");
     assert!(line(&with).contains("optimal"), "{with}");
 }
+
+#[test]
+fn transition_takes_the_stall_limit() {
+    // the validated fastest inbound on 24 intervals: the 10 s start (factor 2 of the
+    // default 5 s guess) takes elastic steps that do not reduce the violation; the
+    // default stall limit ends it as stalled, `--stall 0` lets it run to the iteration
+    // limit; the reported optimum (another start's) is the same
+    let run = |extra: &[&str]| {
+        let mut args = vec![
+            "transition",
+            "--direction",
+            "inbound",
+            "--weights",
+            "fastest",
+            "--models",
+            "validated",
+            "--nodes",
+            "24",
+        ];
+        args.extend_from_slice(extra);
+        let out = bin().args(&args).output().unwrap();
+        assert_success(&out);
+        String::from_utf8_lossy(&out.stdout).to_string()
+    };
+    let default = run(&[]);
+    let never = run(&["--stall", "0"]);
+    let line = |s: &str| {
+        s.lines()
+            .find(|l| l.contains("t_f 10 s"))
+            .map(str::to_string)
+            .unwrap_or_default()
+    };
+    assert!(line(&default).contains("stalled"), "{default}");
+    assert!(line(&never).contains("iteration_limit"), "{never}");
+    let objective = |s: &str| {
+        s.lines()
+            .find(|l| l.starts_with("t_f ") && l.contains("objective"))
+            .map(str::to_string)
+            .unwrap_or_default()
+    };
+    assert_eq!(objective(&default), objective(&never));
+}

@@ -50,10 +50,12 @@ pub(crate) fn parse_transition(
 /// (the default), "adaptive" (faster on the paper's cases, possibly another local
 /// optimum), "clip" or "shared". `restoration_iterations`: the SQP's feasibility-
 /// restoration phase after a failed line search, at most this many iterations (0, the
-/// default: none). Raises SolverError only on bad problems; a
+/// default: none). `stall_iterations`: consecutive elastic SQP iterations after which
+/// a solve whose violation has not fallen by 10 % over them ends as "stalled" (0:
+/// never). Raises SolverError only on bad problems; a
 /// non-converged SQP is reported in "status" with the best iterate.
 #[pyfunction]
-#[pyo3(signature = (vehicle, direction = "outbound", weights = None, speed_m_s = 16.0, nodes = 80, t_f_guess_s = 5.0, start_factors = None, hessian = "mirror", restoration_iterations = 0))]
+#[pyo3(signature = (vehicle, direction = "outbound", weights = None, speed_m_s = 16.0, nodes = 80, t_f_guess_s = 5.0, start_factors = None, hessian = "mirror", restoration_iterations = 0, stall_iterations = 20))]
 pub(crate) fn transition<'py>(
     py: Python<'py>,
     vehicle: &Vehicle,
@@ -65,6 +67,7 @@ pub(crate) fn transition<'py>(
     start_factors: Option<Vec<f64>>,
     hessian: &str,
     restoration_iterations: usize,
+    stall_iterations: usize,
 ) -> PyResult<Bound<'py, PyDict>> {
     let convexify: tailsit_transition::sqp::Convexify =
         hessian.parse().map_err(crate::errors::input_err)?;
@@ -80,6 +83,7 @@ pub(crate) fn transition<'py>(
             tailsit_transition::SqpSettings {
                 convexify,
                 restoration_max_iter: restoration_iterations,
+                stall_iterations,
                 ..Default::default()
             },
             &factors,

@@ -154,7 +154,7 @@ pub struct SqpSettings {
     pub restoration_max_iter: usize,
     /// Consecutive elastic iterations after which a solve whose violation has not
     /// fallen by [`STALL_DECREASE`] over them ends as [`SqpStatus::Stalled`] (or
-    /// `acceptable`, with the best acceptable point it passed); 0: never.
+    /// `acceptable`, with the best acceptable point it passed); 0: never (default 20).
     ///
     /// Rule for a default of 20 (issue 15, session 30), written after the per-iteration
     /// traces of the ten cases below were seen and before the change was implemented
@@ -181,6 +181,22 @@ pub struct SqpSettings {
     /// summed wall time of the ten, by the medians of two alternated rounds (old, new,
     /// old, new; two cores, `examples/transition.rs`), is at most 0.9 x today's; (d)
     /// the workspace's tests pass (`scripts/test-all.sh`).
+    ///
+    /// Measured (session 30, one binary with `STALL=20` and without, alternated):
+    /// **adopted**. (a) every case optimal, every objective the same (all ten to the
+    /// printed digits and iteration counts the same but two: the validated fastest
+    /// inbound 835 -> 333 SQP iterations in all, the validated slats flat inbound 750
+    /// -> 561; the paper set's five the same path: no window of theirs stalls). (b)
+    /// the fourteen held out end as before, every status and objective the same
+    /// (the paper flaps+slats fastest outbound acceptable at 2.03031 both ways, the
+    /// other thirteen optimal); their summed wall, one run each, 326.6 -> 149.3 s
+    /// (the validated flaps+slats fastest outbound 107.3 -> 63.8 s, flat 35.8 -> 9.2 s;
+    /// the paper flaps+slats flat outbound 28.4 -> 9.2 s, fastest inbound 29.6 -> 5.8
+    /// s; the first three of the old runs overlapped a test build). (c) the summed
+    /// wall of the ten 132.78 / 123.95 s without against 90.86 / 87.18 s with
+    /// (medians 128.36 / 89.02 s, 0.69 x): the validated fastest inbound 40.25 / 37.64
+    /// -> 7.06 / 6.70 s, the validated slats flat inbound 15.20 / 13.82 -> 8.56 /
+    /// 9.11 s. (d) below, in the commit that set the default.
     pub stall_iterations: usize,
 }
 
@@ -495,7 +511,7 @@ impl Default for SqpSettings {
             convexify: Convexify::Mirror,
             damping: 0.0,
             restoration_max_iter: 0,
-            stall_iterations: 0,
+            stall_iterations: 20,
         }
     }
 }

@@ -264,3 +264,123 @@ fn the_restoration_phase_carries_a_blocked_solve_to_an_optimum() {
     // the failed solve stopped far from feasibility; the optimum is feasible
     assert!(without.violation > 1e-3, "{}", without.violation);
 }
+
+/// A 24-interval inbound of the `validated` model set (the default multi-start's coarse
+/// mesh) from the trim-family guess at `t_f_guess_s`.
+fn validated_inbound(
+    weights: tailsit_transition::Weights,
+    t_f_guess_s: f64,
+) -> tailsit_transition::TransitionNlp {
+    use tailsit_aero::HldConfig;
+    use tailsit_dynamics::Vehicle;
+    use tailsit_transition::{Direction, TransitionNlp, TransitionSettings};
+    let v = Vehicle::reference(HldConfig::None)
+        .unwrap()
+        .with_models(tailsit_dynamics::spec::ModelSet::Validated)
+        .unwrap();
+    TransitionNlp::new(
+        &v,
+        TransitionSettings {
+            direction: Direction::Inbound,
+            weights,
+            nodes: 24,
+            t_f_guess_s,
+            ..Default::default()
+        },
+    )
+    .unwrap()
+}
+
+/// `nlp` solved with the stall limit `stall_iterations` and at most `max_iter`
+/// iterations: the result and each iteration's (elastic, violation).
+fn solve_traced(
+    nlp: &tailsit_transition::TransitionNlp,
+    stall_iterations: usize,
+    max_iter: usize,
+) -> (tailsit_transition::sqp::SqpResult, Vec<(bool, f64)>) {
+    let mut trace = vec![];
+    let r = Sqp::new(
+        nlp,
+        SqpSettings {
+            stall_iterations,
+            max_iter,
+            ..Default::default()
+        },
+    )
+    .solve(&mut |i| trace.push((i.elastic, i.violation)));
+    println!(
+        "stall limit {stall_iterations}: {} in {} iterations, J {:.6}, violation {:.2e}, longest elastic run {}",
+        r.status.name(),
+        r.iterations,
+        r.objective,
+        r.violation,
+        longest_elastic_run(&trace)
+    );
+    (r, trace)
+}
+
+fn longest_elastic_run(trace: &[(bool, f64)]) -> usize {
+    trace
+        .iter()
+        .fold((0, 0), |(run, best), t| {
+            let run = if t.0 { run + 1 } else { 0 };
+            (run, best.max(run))
+        })
+        .1
+}
+
+/// The stall limit (`SqpSettings::stall_iterations`), on the start that showed the
+/// need: the `validated` fastest inbound from a 10 s guess (the default multi-start's
+/// longest coarse start) takes the elastic QP's step at nearly every iteration without
+/// reducing the violation. With the limit it ends `stalled` after the limit's elastic
+/// iterations with the violation fallen by less than `STALL_DECREASE` over them;
+/// without it the solve runs on to the iteration limit no nearer feasibility.
+#[test]
+fn the_stall_limit_ends_an_elastic_solve_that_goes_nowhere() {
+    use tailsit_transition::sqp::STALL_DECREASE;
+    let nlp = validated_inbound(tailsit_transition::Weights::FASTEST, 10.0);
+    let (with, trace) = solve_traced(&nlp, 20, 300);
+    assert_eq!(with.status, SqpStatus::Stalled);
+    assert!(with.iterations < 150, "{} iterations", with.iterations);
+    assert_eq!(trace.len(), with.iterations);
+    let n = trace.len();
+    assert!(
+        trace[n - 20..].iter().all(|t| t.0),
+        "the last 20 not all elastic"
+    );
+    let before = trace[n - 21].1;
+    assert!(
+        with.violation >= (1.0 - STALL_DECREASE) * before && with.violation > 1e-2,
+        "violation {} after 20 elastic iterations from {before}",
+        with.violation
+    );
+    // without the limit, 150 more iterations do not bring it near feasibility
+    let (without, _) = solve_traced(&nlp, 0, with.iterations + 150);
+    assert_eq!(without.status, SqpStatus::IterationLimit);
+    assert!(
+        without.violation > 0.5 * with.violation,
+        "{} against {}",
+        without.violation,
+        with.violation
+    );
+}
+
+/// The stall limit does not cut an elastic run that makes progress: the `validated`
+/// clean flat inbound from a 10 s guess takes the elastic step for more than 20
+/// iterations in a row on its way to the optimum, reducing the violation, and reaches
+/// the same optimum by the same path with the limit as without.
+#[test]
+fn the_stall_limit_leaves_a_progressing_elastic_run_alone() {
+    let nlp = validated_inbound(tailsit_transition::Weights::FLAT, 10.0);
+    let (without, trace) = solve_traced(&nlp, 0, 300);
+    assert_eq!(without.status, SqpStatus::Optimal);
+    assert!(
+        longest_elastic_run(&trace) > 20,
+        "the case no longer exercises the limit"
+    );
+    let (with, trace_with) = solve_traced(&nlp, 20, 300);
+    assert_eq!(with.status, SqpStatus::Optimal);
+    assert_eq!(with.iterations, without.iterations);
+    assert_eq!(with.objective.to_bits(), without.objective.to_bits());
+    assert_eq!(trace_with.len(), trace.len());
+}
