@@ -399,33 +399,71 @@ fn solve_case(
     Ok((v, r))
 }
 
-/// The flat inbound of each configuration (Fig. 6), in [`HldConfig::ALL`]'s order: the
-/// four solves are independent, so they run on two threads.
+/// The flat inbound of each configuration (Fig. 6), in [`HldConfig::ALL`]'s order
+/// ([`solve_cases`]).
 fn solve_flat_four(
     base: &Vehicle,
     nodes: usize,
     cancel: Option<&AtomicBool>,
 ) -> Vec<Result<(Vehicle, TransitionResult), SolveFailure>> {
+    let cases: Vec<_> = HldConfig::ALL
+        .iter()
+        .map(|&c| (c, Direction::Inbound, Weights::FLAT))
+        .collect();
+    solve_cases(base, &cases, nodes, cancel)
+}
+
+/// Whether [`solve_cases`] gives each case a thread of its own (otherwise two threads
+/// share the cases in order, as before session 30).
+///
+/// Rule (issue 15: `tailsit reproduce` in 15 s; session 30, written before it was run).
+/// Seen: the flat inbounds' stage took 29.9 s of the paper set's 40.7 s of stages, its
+/// four solves on two threads of two in [`HldConfig::ALL`]'s order, so that the slats
+/// case (~17..20 s alone, the longest) and the flaps+slats case (~6 s) ran one after the
+/// other on one thread while the other thread's clean case (~3.5 s) and flapped case
+/// (no transition) ended early; the validated stage solves its six transitions one
+/// after another (the fastest outbound, the fastest inbound, then the flat four so).
+/// Every solve's result is independent of the threads it runs beside (each start's
+/// SQP is deterministic; `tests/issue_determinism.rs`). The change: every case on a
+/// thread of its own, the validated stage's six in one batch. Adopted if (a) the report
+/// of `tailsit reproduce --compare-models validated` is the same but for its stage
+/// times and every data file the same bytes, and (b) its wall time falls by at least
+/// 10 %, by the medians of two alternated rounds (old, new, old, new; two cores).
+pub(crate) const CASE_PER_THREAD: bool = false;
+
+/// [`CASE_PER_THREAD`], or the environment's `TAILSIT_CASE_PER_THREAD` (set: on; for
+/// the rule's alternated runs of one build).
+fn case_per_thread() -> bool {
+    CASE_PER_THREAD || std::env::var_os("TAILSIT_CASE_PER_THREAD").is_some()
+}
+
+/// The transitions `cases` (configuration, direction, weights) on `base`, solved
+/// concurrently ([`CASE_PER_THREAD`]), in the order given.
+fn solve_cases(
+    base: &Vehicle,
+    cases: &[(HldConfig, Direction, Weights)],
+    nodes: usize,
+    cancel: Option<&AtomicBool>,
+) -> Vec<Result<(Vehicle, TransitionResult), SolveFailure>> {
+    let per_thread = if case_per_thread() { 1 } else { 2 };
     std::thread::scope(|sc| {
-        let hs: Vec<_> = HldConfig::ALL
-            .chunks(2)
+        let hs: Vec<_> = cases
+            .chunks(per_thread)
             .map(|ch| {
-                sc.spawn(move || {
+                let h = sc.spawn(move || {
                     ch.iter()
-                        .map(|c| {
-                            solve_case(base, *c, Direction::Inbound, Weights::FLAT, nodes, cancel)
-                        })
+                        .map(|&(c, d, w)| solve_case(base, c, d, w, nodes, cancel))
                         .collect::<Vec<_>>()
-                })
+                });
+                (h, ch.len())
             })
             .collect();
         hs.into_iter()
-            .flat_map(|h| {
+            .flat_map(|(h, n)| {
                 h.join().unwrap_or_else(|_| {
-                    vec![
-                        Err(SolveFailure::Failed("solver thread panicked".into())),
-                        Err(SolveFailure::Failed("solver thread panicked".into())),
-                    ]
+                    (0..n)
+                        .map(|_| Err(SolveFailure::Failed("solver thread panicked".into())))
+                        .collect()
                 })
             })
             .collect()
@@ -463,31 +501,35 @@ fn findings_with(
                 None
             }
         };
-    let outbound = ok(
-        solve_case(
-            base,
-            HldConfig::None,
-            Direction::Outbound,
-            Weights::FASTEST,
-            nodes,
-            cancel,
-        ),
-        "fastest outbound",
-        &[0],
-    );
-    let inbound = ok(
-        solve_case(
-            base,
-            HldConfig::None,
-            Direction::Inbound,
-            Weights::FASTEST,
-            nodes,
-            cancel,
-        ),
-        "fastest inbound",
-        &[1, 2],
-    );
-    let flat: Vec<Option<Result<TransitionResult, String>>> = solve_flat_four(base, nodes, cancel)
+    // the fastest outbound and inbound (clean), then the flat inbound of each
+    // configuration: in one batch ([`CASE_PER_THREAD`]) or the first two one after the
+    // other and the flat four on two threads
+    let fastest = [
+        (HldConfig::None, Direction::Outbound, Weights::FASTEST),
+        (HldConfig::None, Direction::Inbound, Weights::FASTEST),
+    ];
+    let mut solved = if case_per_thread() {
+        let mut all = fastest.to_vec();
+        all.extend(HldConfig::ALL.map(|c| (c, Direction::Inbound, Weights::FLAT)));
+        solve_cases(base, &all, nodes, cancel)
+    } else {
+        let mut all: Vec<_> = fastest
+            .iter()
+            .map(|&(c, d, w)| solve_case(base, c, d, w, nodes, cancel))
+            .collect();
+        all.extend(solve_flat_four(base, nodes, cancel));
+        all
+    };
+    let flat_solved = solved.split_off(2);
+    let mut fastest_solved = solved.into_iter();
+    let mut next = || {
+        fastest_solved
+            .next()
+            .unwrap_or_else(|| Err(SolveFailure::Failed("no result".into())))
+    };
+    let outbound = ok(next(), "fastest outbound", &[0]);
+    let inbound = ok(next(), "fastest inbound", &[1, 2]);
+    let flat: Vec<Option<Result<TransitionResult, String>>> = flat_solved
         .into_iter()
         .zip(HldConfig::ALL)
         .map(|(r, cfg)| match r {
@@ -678,4 +720,41 @@ fn tail_immersion(
         )?,
         files,
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The concurrent solves return each case's own result, in the order given, the
+    /// same bits as the case solved alone (a coarse mesh, to keep it short).
+    #[test]
+    fn concurrent_cases_return_each_solo_result_in_order() {
+        let base = Vehicle::reference(HldConfig::None).unwrap();
+        let cases = [
+            (HldConfig::Slats, Direction::Inbound, Weights::FLAT),
+            (HldConfig::Flaps, Direction::Inbound, Weights::FLAT),
+            (HldConfig::None, Direction::Outbound, Weights::FASTEST),
+        ];
+        let together = solve_cases(&base, &cases, 12, None);
+        assert_eq!(together.len(), cases.len());
+        for (&(c, d, w), r) in cases.iter().zip(&together) {
+            let alone = solve_case(&base, c, d, w, 12, None);
+            match (r, &alone) {
+                (Ok((v, a)), Ok((_, b))) => {
+                    assert_eq!(v.hld(), c);
+                    assert_eq!(a.objective.to_bits(), b.objective.to_bits(), "{c} {d:?}");
+                    assert_eq!(a.iterations, b.iterations);
+                }
+                (Err(SolveFailure::NoTransition(a)), Err(SolveFailure::NoTransition(b))) => {
+                    assert_eq!(a, b)
+                }
+                _ => panic!("{c} {d:?}: the outcomes differ"),
+            }
+        }
+        // the flapped configuration has no transition (its 16 m/s level trim is outside
+        // Table 2), the other two a solved one
+        assert!(matches!(together[1], Err(SolveFailure::NoTransition(_))));
+        assert!(together[0].is_ok() && together[2].is_ok());
+    }
 }
