@@ -413,58 +413,47 @@ fn solve_flat_four(
     solve_cases(base, &cases, nodes, cancel)
 }
 
-/// Whether [`solve_cases`] gives each case a thread of its own (otherwise two threads
-/// share the cases in order, as before session 30).
+/// The transitions `cases` (configuration, direction, weights) on `base`, each on a
+/// thread of its own, in the order given.
 ///
-/// Rule (issue 15: `tailsit reproduce` in 15 s; session 30, written before it was run).
-/// Seen: the flat inbounds' stage took 29.9 s of the paper set's 40.7 s of stages, its
-/// four solves on two threads of two in [`HldConfig::ALL`]'s order, so that the slats
-/// case (~17..20 s alone, the longest) and the flaps+slats case (~6 s) ran one after the
-/// other on one thread while the other thread's clean case (~3.5 s) and flapped case
-/// (no transition) ended early; the validated stage solves its six transitions one
-/// after another (the fastest outbound, the fastest inbound, then the flat four so).
-/// Every solve's result is independent of the threads it runs beside (each start's
-/// SQP is deterministic; `tests/issue_determinism.rs`). The change: every case on a
-/// thread of its own, the validated stage's six in one batch. Adopted if (a) the report
-/// of `tailsit reproduce --compare-models validated` is the same but for its stage
-/// times and every data file the same bytes, and (b) its wall time falls by at least
-/// 10 %, by the medians of two alternated rounds (old, new, old, new; two cores).
-pub(crate) const CASE_PER_THREAD: bool = false;
-
-/// [`CASE_PER_THREAD`], or the environment's `TAILSIT_CASE_PER_THREAD` (set: on; for
-/// the rule's alternated runs of one build).
-fn case_per_thread() -> bool {
-    CASE_PER_THREAD || std::env::var_os("TAILSIT_CASE_PER_THREAD").is_some()
-}
-
-/// The transitions `cases` (configuration, direction, weights) on `base`, solved
-/// concurrently ([`CASE_PER_THREAD`]), in the order given.
+/// Rule for a thread per case (issue 15: `tailsit reproduce` in 15 s; session 30,
+/// written before it was run). Seen: the flat inbounds' stage took 29.9 s of the paper
+/// set's 40.7 s of stages, its four solves on two threads of two in [`HldConfig::ALL`]'s
+/// order, so that the slats case (~17..20 s alone, the longest) and the flaps+slats case
+/// (~6 s) ran one after the other on one thread while the other thread's clean case
+/// (~3.5 s) and flapped case (no transition) ended early; the validated stage solved its
+/// six transitions one after another (the fastest outbound, the fastest inbound, then
+/// the flat four so). Every solve's result is independent of the threads it runs beside
+/// (each start's SQP is deterministic; `tests/issue_determinism.rs`). The change: every
+/// case on a thread of its own, the validated stage's six in one batch. Adopted if (a)
+/// the report of `tailsit reproduce --compare-models validated` is the same but for its
+/// stage times and every data file the same bytes, and (b) its wall time falls by at
+/// least 10 %, by the medians of two alternated rounds (old, new, old, new; two cores).
+///
+/// Measured (one build, the old scheduling and the new alternated by an environment
+/// switch since removed): **adopted**. (a) the report the same but for the stage times,
+/// every CSV and SVG the same bytes, every MCAP file the same messages (topics, times
+/// and payloads); the MCAP files' bytes differ after their one chunk, in the summary
+/// section, between any two runs of either build (seen first here: the rule's "same
+/// bytes" cannot hold for them, so they were judged by their messages). (b) wall 78.40
+/// / 76.77 s before against 63.72 / 70.50 s (medians 77.59 / 67.11 s, 0.865 x): the flat
+/// inbounds' stage 24.9 / 23.9 -> 21.4 / 21.6 s, the validated stage 42.8 / 44.3 ->
+/// 34.0 / 39.6 s.
 fn solve_cases(
     base: &Vehicle,
     cases: &[(HldConfig, Direction, Weights)],
     nodes: usize,
     cancel: Option<&AtomicBool>,
 ) -> Vec<Result<(Vehicle, TransitionResult), SolveFailure>> {
-    let per_thread = if case_per_thread() { 1 } else { 2 };
     std::thread::scope(|sc| {
         let hs: Vec<_> = cases
-            .chunks(per_thread)
-            .map(|ch| {
-                let h = sc.spawn(move || {
-                    ch.iter()
-                        .map(|&(c, d, w)| solve_case(base, c, d, w, nodes, cancel))
-                        .collect::<Vec<_>>()
-                });
-                (h, ch.len())
-            })
+            .iter()
+            .map(|&(c, d, w)| sc.spawn(move || solve_case(base, c, d, w, nodes, cancel)))
             .collect();
         hs.into_iter()
-            .flat_map(|(h, n)| {
-                h.join().unwrap_or_else(|_| {
-                    (0..n)
-                        .map(|_| Err(SolveFailure::Failed("solver thread panicked".into())))
-                        .collect()
-                })
+            .map(|h| {
+                h.join()
+                    .unwrap_or_else(|_| Err(SolveFailure::Failed("solver thread panicked".into())))
             })
             .collect()
     })
@@ -502,24 +491,13 @@ fn findings_with(
             }
         };
     // the fastest outbound and inbound (clean), then the flat inbound of each
-    // configuration: in one batch ([`CASE_PER_THREAD`]) or the first two one after the
-    // other and the flat four on two threads
-    let fastest = [
+    // configuration, in one batch ([`solve_cases`])
+    let mut all = vec![
         (HldConfig::None, Direction::Outbound, Weights::FASTEST),
         (HldConfig::None, Direction::Inbound, Weights::FASTEST),
     ];
-    let mut solved = if case_per_thread() {
-        let mut all = fastest.to_vec();
-        all.extend(HldConfig::ALL.map(|c| (c, Direction::Inbound, Weights::FLAT)));
-        solve_cases(base, &all, nodes, cancel)
-    } else {
-        let mut all: Vec<_> = fastest
-            .iter()
-            .map(|&(c, d, w)| solve_case(base, c, d, w, nodes, cancel))
-            .collect();
-        all.extend(solve_flat_four(base, nodes, cancel));
-        all
-    };
+    all.extend(HldConfig::ALL.map(|c| (c, Direction::Inbound, Weights::FLAT)));
+    let mut solved = solve_cases(base, &all, nodes, cancel);
     let flat_solved = solved.split_off(2);
     let mut fastest_solved = solved.into_iter();
     let mut next = || {
