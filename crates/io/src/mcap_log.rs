@@ -249,3 +249,55 @@ impl McapLog {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use tailsit_dynamics::sim::{simulate, ControlSchedule, SimSettings};
+    use tailsit_dynamics::Vehicle;
+    use tailsit_trim::solver::{default_guess, solve_trim, TrimSettings};
+
+    /// The same trajectory logged twice gives the same bytes: the summary section's
+    /// schemas and channels in the order of their ids (mcap 0.24 wrote them in a
+    /// `HashMap`'s randomly seeded order, so two runs of one build differed there).
+    #[test]
+    fn the_same_trajectory_gives_the_same_file() {
+        let v = Vehicle::reference(Default::default()).unwrap();
+        let p = solve_trim(
+            &v,
+            12.0,
+            0.0,
+            default_guess(&v, 12.0),
+            &TrimSettings::default(),
+        );
+        assert!(p.converged());
+        let settings = SimSettings {
+            duration_s: 0.05,
+            ..Default::default()
+        };
+        let mut samples = Vec::new();
+        simulate(
+            &v,
+            &p.state,
+            &ControlSchedule::constant(p.control),
+            &settings,
+            &mut |s| samples.push(s.clone()),
+        )
+        .unwrap();
+        let dir = tempfile::tempdir().unwrap();
+        let write = |k: usize| {
+            let path = dir.path().join(format!("run{k}.mcap"));
+            let mut m = McapLog::create(&path).unwrap();
+            for s in &samples {
+                m.log(s).unwrap();
+            }
+            m.finish().unwrap();
+            std::fs::read(&path).unwrap()
+        };
+        let first = write(0);
+        assert!(first.len() > 1000);
+        for k in 1..6 {
+            assert!(write(k) == first, "log {k} differs from the first");
+        }
+    }
+}
