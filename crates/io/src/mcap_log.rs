@@ -281,7 +281,7 @@ mod tests {
             &p.state,
             &ControlSchedule::constant(p.control),
             &settings,
-            &mut |s| samples.push(s.clone()),
+            &mut |s| samples.push(*s),
         )
         .unwrap();
         let dir = tempfile::tempdir().unwrap();
