@@ -1075,37 +1075,44 @@ fn transition_takes_the_hessian_convexification_and_names_it() {
     assert!(stdout.contains("adaptive mirror"), "{stdout}");
 }
 
+/// `tailsit transition` on 24 intervals with `case` and then `extra` arguments: its
+/// standard output.
+fn transition_24(case: &[&str], extra: &[&str]) -> String {
+    let mut args = vec!["transition", "--nodes", "24"];
+    args.extend_from_slice(case);
+    args.extend_from_slice(extra);
+    let out = bin().args(&args).output().unwrap();
+    assert_success(&out);
+    String::from_utf8_lossy(&out.stdout).to_string()
+}
+
+/// The first line of `out` that contains `pat` (empty if none).
+fn line_with(out: &str, pat: &str) -> String {
+    out.lines()
+        .find(|l| l.contains(pat))
+        .map(str::to_string)
+        .unwrap_or_default()
+}
+
 #[test]
 fn transition_takes_the_restoration_phase() {
     // the slats flat inbound on 24 intervals: the 7 s start (factor 1.4 of the default
     // 5 s guess) ends in a line-search failure without the phase, optimal with it
-    let run = |extra: &[&str]| {
-        let mut args = vec![
-            "transition",
-            "--direction",
-            "inbound",
-            "--weights",
-            "flat",
-            "--hld",
-            "slats",
-            "--nodes",
-            "24",
-        ];
-        args.extend_from_slice(extra);
-        let out = bin().args(&args).output().unwrap();
-        assert_success(&out);
-        String::from_utf8_lossy(&out.stdout).to_string()
-    };
-    let without = run(&[]);
-    let with = run(&["--restoration", "50"]);
-    let line = |s: &str| {
-        s.lines()
-            .find(|l| l.contains("t_f 7 s"))
-            .map(str::to_string)
-            .unwrap_or_default()
-    };
-    assert!(line(&without).contains("line_search_failure"), "{without}");
-    assert!(line(&with).contains("optimal"), "{with}");
+    let case = [
+        "--direction",
+        "inbound",
+        "--weights",
+        "flat",
+        "--hld",
+        "slats",
+    ];
+    let without = transition_24(&case, &[]);
+    let with = transition_24(&case, &["--restoration", "50"]);
+    assert!(
+        line_with(&without, "t_f 7 s").contains("line_search_failure"),
+        "{without}"
+    );
+    assert!(line_with(&with, "t_f 7 s").contains("optimal"), "{with}");
 }
 
 #[test]
@@ -1114,38 +1121,25 @@ fn transition_takes_the_stall_limit() {
     // default 5 s guess) takes elastic steps that do not reduce the violation; the
     // default stall limit ends it as stalled, `--stall 0` lets it run to the iteration
     // limit; the reported optimum (another start's) is the same
-    let run = |extra: &[&str]| {
-        let mut args = vec![
-            "transition",
-            "--direction",
-            "inbound",
-            "--weights",
-            "fastest",
-            "--models",
-            "validated",
-            "--nodes",
-            "24",
-        ];
-        args.extend_from_slice(extra);
-        let out = bin().args(&args).output().unwrap();
-        assert_success(&out);
-        String::from_utf8_lossy(&out.stdout).to_string()
-    };
-    let default = run(&[]);
-    let never = run(&["--stall", "0"]);
-    let line = |s: &str| {
-        s.lines()
-            .find(|l| l.contains("t_f 10 s"))
-            .map(str::to_string)
-            .unwrap_or_default()
-    };
-    assert!(line(&default).contains("stalled"), "{default}");
-    assert!(line(&never).contains("iteration_limit"), "{never}");
-    let objective = |s: &str| {
-        s.lines()
-            .find(|l| l.starts_with("t_f ") && l.contains("objective"))
-            .map(str::to_string)
-            .unwrap_or_default()
-    };
-    assert_eq!(objective(&default), objective(&never));
+    let case = [
+        "--direction",
+        "inbound",
+        "--weights",
+        "fastest",
+        "--models",
+        "validated",
+    ];
+    let default = transition_24(&case, &[]);
+    let never = transition_24(&case, &["--stall", "0"]);
+    assert!(
+        line_with(&default, "t_f 10 s").contains("stalled"),
+        "{default}"
+    );
+    assert!(
+        line_with(&never, "t_f 10 s").contains("iteration_limit"),
+        "{never}"
+    );
+    let objective = line_with(&default, ", objective ");
+    assert!(objective.starts_with("t_f "), "{default}");
+    assert_eq!(objective, line_with(&never, ", objective "));
 }
