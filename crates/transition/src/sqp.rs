@@ -196,7 +196,8 @@ pub struct SqpSettings {
     /// wall of the ten 132.78 / 123.95 s without against 90.86 / 87.18 s with
     /// (medians 128.36 / 89.02 s, 0.69 x): the validated fastest inbound 40.25 / 37.64
     /// -> 7.06 / 6.70 s, the validated slats flat inbound 15.20 / 13.82 -> 8.56 /
-    /// 9.11 s. (d) below, in the commit that set the default.
+    /// 9.11 s. (d) `scripts/test-all.sh` passed with the default 20 (every Rust test;
+    /// pytest 53 passed, 4 strict xfails).
     pub stall_iterations: usize,
 }
 
