@@ -67,6 +67,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .ok()
             .and_then(|v| v.parse().ok())
             .unwrap_or(SqpSettings::default().stall_iterations),
+        // ACTIVE=k: `SqpSettings::active_set_tries`
+        active_set_tries: std::env::var("ACTIVE")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(SqpSettings::default().active_set_tries),
         ..Default::default()
     };
     // STARTS=1: one start (default: solve::START_FACTORS, each on the solve's mesh;

@@ -160,6 +160,13 @@ pub struct QpSubproblem {
     lo_idx: Vec<usize>,
     hi_idx: Vec<usize>,
     solver: Option<DefaultSolver<f64>>,
+    /// the predicted active set's corrections per QP (0: every QP solved in full)
+    active_set_tries: usize,
+    /// per constraint row after the equalities: whether it was active in the last QP
+    /// solved (`z > s` in Clarabel's solution, or the equality QP's verified set)
+    active: Option<Vec<bool>>,
+    /// QPs solved by a predicted active set, and QPs where one was tried
+    pub active_set_counts: (usize, usize),
     elastic: Option<(Pattern, Pattern)>,
     cones: Vec<SupportedConeT<f64>>,
     /// accumulated Clarabel time, s
@@ -214,6 +221,9 @@ impl QpSubproblem {
             lo_idx,
             hi_idx,
             solver: None,
+            active_set_tries: 0,
+            active: None,
+            active_set_counts: (0, 0),
             elastic: None,
             cones,
             time_s: 0.0,
@@ -253,6 +263,21 @@ impl QpSubproblem {
         b.extend(self.lo_idx.iter().map(|&i| -d_lo[i]));
         b.extend(self.hi_idx.iter().map(|&i| d_hi[i]));
         let q = grad.to_vec();
+        if let Some(mut act) = self.active.take().filter(|_| self.active_set_tries > 0) {
+            self.active_set_counts.1 += 1;
+            for _ in 0..self.active_set_tries {
+                match self.solve_on_active_set(&p, &q, &a, &b, &act) {
+                    Ok(sol) => {
+                        self.active_set_counts.0 += 1;
+                        self.active = Some(act);
+                        self.time_s += t0.elapsed().as_secs_f64();
+                        return sol;
+                    }
+                    Err(Some(next)) => act = next,
+                    Err(None) => break,
+                }
+            }
+        }
         // a solver built on this QP's own values, so equilibrated on them: updating the
         // values of a solver keeps the first QP's equilibration, and on the flat inbound
         // transitions the QPs then hit Clarabel's iteration limit or came back almost
@@ -295,6 +320,8 @@ impl QpSubproblem {
                 for (k, &i) in self.hi_idx.iter().enumerate() {
                     mu_hi[i] = z[me + mi + nl + k];
                 }
+                self.active = (status == QpStatus::Solved)
+                    .then(|| (me..z.len()).map(|r| z[r] > sol.s[r]).collect());
                 QpSolution {
                     status,
                     d: sol.x.clone(),
@@ -308,6 +335,100 @@ impl QpSubproblem {
         };
         self.time_s += t0.elapsed().as_secs_f64();
         out
+    }
+
+    /// The QP on a predicted active set (see [`TrustRegionQp::with_active_set_tries`]):
+    /// the equality rows and the predicted active rows as equalities (Clarabel's zero
+    /// cone), every other row dropped. Its solution is returned if it satisfies every
+    /// dropped row and every active row's multiplier is non-negative (each to 1e-9,
+    /// relative to the row's bound and to the largest multiplier): it is then a KKT
+    /// point of the convex QP, so its solution. Otherwise the set corrected by the
+    /// primal-dual active-set rule (rows with a negative multiplier leave, violated
+    /// rows enter) is returned, or `None` where Clarabel did not solve the equality QP.
+    fn solve_on_active_set(
+        &self,
+        p: &CscMatrix<f64>,
+        q: &[f64],
+        a: &CscMatrix<f64>,
+        b: &[f64],
+        act: &[bool],
+    ) -> Result<QpSolution, Option<Vec<bool>>> {
+        let me = self.me;
+        let keep = |r: usize| r < me || act[r - me];
+        let mut new_row = vec![usize::MAX; a.m];
+        let mut m = 0;
+        for (r, slot) in new_row.iter_mut().enumerate() {
+            if keep(r) {
+                *slot = m;
+                m += 1;
+            }
+        }
+        let mut colptr = Vec::with_capacity(a.n + 1);
+        colptr.push(0);
+        let (mut rowval, mut nzval) = (Vec::new(), Vec::new());
+        for c in 0..a.n {
+            for k in a.colptr[c]..a.colptr[c + 1] {
+                if new_row[a.rowval[k]] != usize::MAX {
+                    rowval.push(new_row[a.rowval[k]]);
+                    nzval.push(a.nzval[k]);
+                }
+            }
+            colptr.push(rowval.len());
+        }
+        let ae = CscMatrix::new(m, a.n, colptr, rowval, nzval);
+        let be: Vec<f64> = (0..a.m).filter(|&r| keep(r)).map(|r| b[r]).collect();
+        let cones = [SupportedConeT::ZeroConeT(m)];
+        let Ok(mut solver) = DefaultSolver::new(p, q, &ae, &be, &cones, settings()) else {
+            return Err(None);
+        };
+        solver.solve();
+        let sol = &solver.solution;
+        if sol.status != SolverStatus::Solved || !sol.x.iter().all(|v| v.is_finite()) {
+            return Err(None);
+        }
+        let mut ad = vec![0.0; a.m];
+        for (c, &dc) in sol.x.iter().enumerate() {
+            for k in a.colptr[c]..a.colptr[c + 1] {
+                ad[a.rowval[k]] += a.nzval[k] * dc;
+            }
+        }
+        let z_max = sol.z.iter().fold(1.0f64, |t, v| t.max(v.abs()));
+        let mut z = vec![0.0; a.m];
+        let mut next = act.to_vec();
+        let mut changed = false;
+        for r in 0..a.m {
+            if keep(r) {
+                z[r] = sol.z[new_row[r]];
+                if r >= me && z[r] < -1e-9 * z_max {
+                    next[r - me] = false;
+                    changed = true;
+                }
+            } else if b[r] - ad[r] < -1e-9 * b[r].abs().max(1.0) {
+                next[r - me] = true;
+                changed = true;
+            }
+        }
+        if changed {
+            return Err(Some(next));
+        }
+        let (mi, n, nl) = (self.mi, self.n, self.lo_idx.len());
+        let mut mu_lo = vec![0.0; n];
+        let mut mu_hi = vec![0.0; n];
+        for (k, &i) in self.lo_idx.iter().enumerate() {
+            mu_lo[i] = z[me + mi + k].max(0.0);
+        }
+        for (k, &i) in self.hi_idx.iter().enumerate() {
+            mu_hi[i] = z[me + mi + nl + k].max(0.0);
+        }
+        Ok(QpSolution {
+            status: QpStatus::Solved,
+            d: sol.x.clone(),
+            lambda: z[..me].to_vec(),
+            mu: z[me..me + mi].iter().map(|v| v.max(0.0)).collect(),
+            mu_lo,
+            mu_hi,
+            iterations: sol.iterations,
+        })
     }
 
     /// The elastic QP: slacks `p, q >= 0` on the equalities (`J_e d + c = p - q`) and
@@ -472,6 +593,7 @@ pub struct TrustRegionQp {
     free_hi: Vec<usize>,
     /// how many QPs were solved, and how many of them needed the full QP
     pub counts: (usize, usize),
+    active_set_tries: usize,
 }
 
 impl std::fmt::Debug for TrustRegionQp {
@@ -507,7 +629,25 @@ impl TrustRegionQp {
             free_lo,
             free_hi,
             counts: (0, 0),
+            active_set_tries: 0,
         }
+    }
+
+    /// Each QP first solved on a predicted active set, the last QP's, corrected at most
+    /// `tries` times (0, the default: every QP by Clarabel's interior-point method on
+    /// all its rows; see [`crate::sqp::SqpSettings::active_set_tries`]). The
+    /// equality QPs are Clarabel's too (zero cones only, solved in one factorisation).
+    pub fn with_active_set_tries(mut self, tries: usize) -> Self {
+        self.active_set_tries = tries;
+        self.reduced.active_set_tries = tries;
+        self
+    }
+
+    /// QPs solved on a predicted active set, and QPs where one was tried (both QPs).
+    pub fn active_set_counts(&self) -> (usize, usize) {
+        let f = self.full.as_ref().map_or((0, 0), |f| f.active_set_counts);
+        let r = self.reduced.active_set_counts;
+        (r.0 + f.0, r.1 + f.1)
     }
 
     /// Time in Clarabel, s (both QPs).
@@ -550,7 +690,7 @@ impl TrustRegionQp {
         self.counts.1 += 1;
         let full = self.full.get_or_insert_with(|| {
             let (n, me, mi, hess, jac) = &self.parts;
-            QpSubproblem::new(
+            let mut full = QpSubproblem::new(
                 *n,
                 *me,
                 *mi,
@@ -558,7 +698,9 @@ impl TrustRegionQp {
                 jac,
                 (0..*n).collect(),
                 (0..*n).collect(),
-            )
+            );
+            full.active_set_tries = self.active_set_tries;
+            full
         });
         full.solve(hess_vals, grad, jac_vals, c_eq, g_ineq, d_lo, d_hi)
     }

@@ -199,6 +199,46 @@ pub struct SqpSettings {
     /// 9.11 s. (d) `scripts/test-all.sh` passed with the default 20 (every Rust test;
     /// pytest 53 passed, 4 strict xfails).
     pub stall_iterations: usize,
+    /// Corrections of a predicted active set per QP (0: none, every QP solved by
+    /// Clarabel's interior-point method on all its rows). With `k > 0` each QP is
+    /// first solved as an equality QP on the rows active at the previous QP (Clarabel,
+    /// zero cones only: one factorisation of the KKT system), its solution verified
+    /// against every dropped row and every active row's multiplier sign, and the set
+    /// corrected by the primal-dual active-set rule at most `k - 1` times before the
+    /// full solve ([`crate::qp::TrustRegionQp::with_active_set_tries`]). A verified
+    /// solution is a KKT point of the convex QP, so the QP's solution, to the linear
+    /// solve's accuracy rather than the interior point's tolerance.
+    ///
+    /// Rule for a default (issue 15, session 31), written before any case but the one
+    /// below was run with it. Seen before (a local build, the paper set's slats flat
+    /// inbound, the fine start with exact element Hessians alone, 80 nodes, one core;
+    /// not alternated): every interior-point QP of the solve takes ~24 Clarabel
+    /// iterations and ~25 ms, an equality QP ~1.5 ms (Clarabel solves it in 0
+    /// iterations); with one try 51 of 156 QPs verified, the same optimum (J 1.72418)
+    /// in 152 iterations against 172, QP time 3.41 against 4.40 s; with 6 tries 145 of
+    /// 171 verified, QP time 2.38 s, but another optimum (J 1.74169, 165 iterations);
+    /// where both solutions were computed, the equality QP's step and multipliers agree
+    /// with Clarabel's full solve to its tolerance (1e-8..1e-4 of the step, the latter
+    /// where the interior point is least accurate). So the change moves the SQP's paths
+    /// by the QP's own round-off, which on these NLPs with many local optima moves some
+    /// reported optima either way (as every round-off change of sessions 18..20 did);
+    /// (a) therefore judges the optima as a set. `k` from {1, 6} replaces 0 if (a) over
+    /// the ten cases (the five paper cases of the paper and of the validated model set,
+    /// 80 nodes, the default multi-start) every case ends optimal or acceptable, no
+    /// reported objective is higher than today's by more than 1e-2 relative, and the
+    /// cases higher than today's by more than 1e-4 relative are no more than those
+    /// lower by more than 1e-4 relative (today: paper 1.74910, 2.32792, 7.90553,
+    /// 1.72418, 1.96580; validated 1.83719, 2.31826, 40.38304, 27.93784, 1.89295); (b)
+    /// over the held-out fourteen (the seven other solvable combinations of direction,
+    /// configuration and weights, both sets, 80 nodes, one run each) no case usable
+    /// today ends unusable, and the same two conditions on their objectives hold; (c)
+    /// the summed wall time of the ten, by the medians of two alternated rounds (old,
+    /// new, old, new; two cores, `examples/transition.rs`), is at most 0.85 x today's;
+    /// (d) every finding's verdict of `tailsit reproduce --compare-models validated` is
+    /// the same, and the workspace's tests pass (`scripts/test-all.sh`; the pinned
+    /// objectives of the moved cases re-pinned with this rule's measurement); of two
+    /// that pass, the faster by (c).
+    pub active_set_tries: usize,
 }
 
 /// The fraction by which the violation must fall over [`SqpSettings::stall_iterations`]
@@ -513,6 +553,7 @@ impl Default for SqpSettings {
             damping: 0.0,
             restoration_max_iter: 0,
             stall_iterations: 20,
+            active_set_tries: 0,
         }
     }
 }
@@ -1257,7 +1298,8 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
             &self.structure,
             &self.lo,
             &self.hi,
-        );
+        )
+        .with_active_set_tries(self.settings.active_set_tries);
         let mut nu = 1.0f64;
         let mut filter: Vec<(f64, f64)> = Vec::new();
         let theta_ref = l1_violation(&s.ceq, &s.cin).max(1.0);
