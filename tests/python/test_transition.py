@@ -201,3 +201,19 @@ def test_the_stall_limit_is_an_argument():
     assert never["status"] == "iteration_limit"
     assert default["iterations"] < never["iterations"] == 300
     assert default["violation"] > 1e-2 and never["violation"] > 1e-2
+
+
+def test_the_active_set_prediction_is_an_argument():
+    # the clean fastest outbound from one start on 24 intervals: by default every QP is
+    # an interior-point solve; with active_set_tries=6 most are solved on the previous
+    # QP's active set (verified against the full QP), the same optimum
+    v = tailsit.Vehicle.reference()
+    kw = dict(nodes=24, start_factors=[1.0])
+    plain = tailsit.transition(v, "outbound", "fastest", **kw)
+    predicted = tailsit.transition(v, "outbound", "fastest", active_set_tries=6, **kw)
+    assert plain["status"] == predicted["status"] == "optimal"
+    assert plain["qp_active_set_solves"] == 0 and plain["qp_solves"] >= plain["iterations"]
+    assert predicted["qp_solves"] // 2 < predicted["qp_active_set_solves"] <= predicted["qp_solves"]
+    assert abs(predicted["objective"] - plain["objective"]) < 1e-6 * plain["objective"]
+    with pytest.raises(OverflowError):
+        tailsit.transition(v, "outbound", "fastest", active_set_tries=-1, **kw)

@@ -45,6 +45,13 @@ pub(crate) struct TransitionArgs {
     /// 20, which cuts solves that go nowhere and leaves every paper case's optimum).
     #[arg(long, default_value_t = tailsit_transition::SqpSettings::default().stall_iterations)]
     pub(crate) stall: usize,
+    /// Corrections of a predicted active set per QP (0: none, the default): each QP
+    /// first solved as an equality QP on the previous QP's active rows (Clarabel, one
+    /// factorisation) and kept where it verifies. Measured faster (the ten paper and
+    /// validated cases 0.80 x the wall with 1), but it moves the multi-start's optima
+    /// (the paper's slats flat inbound 1.87259 against the default's 1.72418).
+    #[arg(long = "active-set", default_value_t = 0)]
+    pub(crate) active_set: usize,
     /// Print one line per SQP iteration.
     #[arg(long)]
     pub(crate) verbose: bool,
@@ -102,6 +109,7 @@ pub(crate) fn run_transition(a: TransitionArgs) -> Result<(), Failure> {
             convexify: a.hessian,
             restoration_max_iter: a.restoration,
             stall_iterations: a.stall,
+            active_set_tries: a.active_set,
             ..Default::default()
         },
         &mut observe,
@@ -159,6 +167,11 @@ pub(crate) fn run_transition(a: TransitionArgs) -> Result<(), Failure> {
         worst.tail_stall_deg
     );
     say!("solve time {:.3} s (Clarabel {:.3} s, model and derivatives {:.3} s); open-loop replay at 10x finer steps: end-state difference {:.3e}", r.time_s, r.qp_time_s, r.eval_time_s, replay);
+    say!(
+        "QPs: {}, of which on a predicted active set: {}",
+        r.qp_solves,
+        r.qp_active_set_solves
+    );
     if let Some(p) = &a.csv {
         write_atomic(p, |w| output::write_transition_csv(w, &vehicle, &r))
             .with_context(|| format!("writing {}", p.display()))

@@ -1143,3 +1143,29 @@ fn transition_takes_the_stall_limit() {
     assert!(objective.starts_with("t_f "), "{default}");
     assert_eq!(objective, line_with(&never, ", objective "));
 }
+
+#[test]
+fn transition_takes_the_active_set_prediction() {
+    // the clean fastest outbound on 24 intervals: by default every QP is an
+    // interior-point solve; with `--active-set 6` most are solved on the previous QP's
+    // active set, and every start reaches the same optimum
+    let plain = transition_24(&[], &[]);
+    let predicted = transition_24(&[], &["--active-set", "6"]);
+    let counts = |out: &str| -> (usize, usize) {
+        let l = line_with(out, "QPs: ");
+        let nums: Vec<usize> = l
+            .split(|c: char| !c.is_ascii_digit())
+            .filter(|t| !t.is_empty())
+            .map(|t| t.parse().unwrap())
+            .collect();
+        assert_eq!(nums.len(), 2, "{out}");
+        (nums[0], nums[1])
+    };
+    let (n0, k0) = counts(&plain);
+    let (n6, k6) = counts(&predicted);
+    assert!(n0 > 50 && k0 == 0, "{plain}");
+    assert!(k6 > n6 / 2 && k6 <= n6, "{predicted}");
+    let objective = line_with(&plain, ", objective ");
+    assert!(objective.contains("objective 1.84"), "{plain}");
+    assert_eq!(objective, line_with(&predicted, ", objective "));
+}

@@ -52,10 +52,12 @@ pub(crate) fn parse_transition(
 /// restoration phase after a failed line search, at most this many iterations (0, the
 /// default: none). `stall_iterations`: consecutive elastic SQP iterations after which
 /// a solve whose violation has not fallen by 10 % over them ends as "stalled" (0:
-/// never). Raises SolverError only on bad problems; a
+/// never). `active_set_tries`: each QP first solved on the previous QP's active set,
+/// corrected at most this many times (0, the default: none; faster, but it moves the
+/// multi-start's optima). Raises SolverError only on bad problems; a
 /// non-converged SQP is reported in "status" with the best iterate.
 #[pyfunction]
-#[pyo3(signature = (vehicle, direction = "outbound", weights = None, speed_m_s = 16.0, nodes = 80, t_f_guess_s = 5.0, start_factors = None, hessian = "mirror", restoration_iterations = 0, stall_iterations = 20))]
+#[pyo3(signature = (vehicle, direction = "outbound", weights = None, speed_m_s = 16.0, nodes = 80, t_f_guess_s = 5.0, start_factors = None, hessian = "mirror", restoration_iterations = 0, stall_iterations = 20, active_set_tries = 0))]
 pub(crate) fn transition<'py>(
     py: Python<'py>,
     vehicle: &Vehicle,
@@ -68,6 +70,7 @@ pub(crate) fn transition<'py>(
     hessian: &str,
     restoration_iterations: usize,
     stall_iterations: usize,
+    active_set_tries: usize,
 ) -> PyResult<Bound<'py, PyDict>> {
     let convexify: tailsit_transition::sqp::Convexify =
         hessian.parse().map_err(crate::errors::input_err)?;
@@ -84,6 +87,7 @@ pub(crate) fn transition<'py>(
                 convexify,
                 restoration_max_iter: restoration_iterations,
                 stall_iterations,
+                active_set_tries,
                 ..Default::default()
             },
             &factors,
@@ -102,6 +106,8 @@ pub(crate) fn transition<'py>(
     d.set_item("kkt", r.kkt)?;
     d.set_item("solve_time_s", r.time_s)?;
     d.set_item("qp_time_s", r.qp_time_s)?;
+    d.set_item("qp_solves", r.qp_solves)?;
+    d.set_item("qp_active_set_solves", r.qp_active_set_solves)?;
     d.set_item("eval_time_s", r.eval_time_s)?;
     d.set_item("x", r.x.clone().into_pyarray(py))?;
     let starts = pyo3::types::PyList::empty(py);

@@ -66,6 +66,10 @@ pub struct TransitionResult {
     pub eval_time_s: f64,
     /// Of which in the finite-difference element Hessians, s.
     pub hessian_time_s: f64,
+    /// QPs solved (the elastic ones apart), over every solve like the iterations.
+    pub qp_solves: usize,
+    /// Of which solved on a predicted active set (`SqpSettings::active_set_tries`).
+    pub qp_active_set_solves: usize,
     /// Settings used.
     pub settings: TransitionSettings,
     /// The NLP solution vector (scaled variables of [`TransitionNlp`]).
@@ -709,14 +713,14 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
     };
     let k_best = best_of(&results);
     let sum = |rs: &mut dyn Iterator<Item = &crate::sqp::SqpResult>| {
-        rs.fold((0, 0.0, 0.0, 0.0, 0.0), |t, o| {
-            (
-                t.0 + o.iterations,
-                t.1 + o.time_s,
-                t.2 + o.qp_time_s,
-                t.3 + o.eval_time_s,
-                t.4 + o.hessian_time_s,
-            )
+        rs.fold(Totals::default(), |t, o| Totals {
+            iterations: t.iterations + o.iterations,
+            time_s: t.time_s + o.time_s,
+            qp_time_s: t.qp_time_s + o.qp_time_s,
+            eval_time_s: t.eval_time_s + o.eval_time_s,
+            hessian_time_s: t.hessian_time_s + o.hessian_time_s,
+            qp_solves: t.qp_solves + o.qp_solves,
+            qp_active_set_solves: t.qp_active_set_solves + o.qp_active_set_solves,
         })
     };
     if !refine || interrupted {
@@ -956,6 +960,18 @@ fn solve_each(
     })
 }
 
+/// The other solves' iterations, times and QP counts, summed.
+#[derive(Debug, Clone, Copy, Default)]
+struct Totals {
+    iterations: usize,
+    time_s: f64,
+    qp_time_s: f64,
+    eval_time_s: f64,
+    hessian_time_s: f64,
+    qp_solves: usize,
+    qp_active_set_solves: usize,
+}
+
 /// The result of the chosen solve, with the starts' outcomes and the other solves'
 /// iterations and times added.
 fn finish(
@@ -963,23 +979,25 @@ fn finish(
     vehicle: &dyn Dynamics,
     best: crate::sqp::SqpResult,
     starts: Vec<StartOutcome>,
-    others: Option<(usize, f64, f64, f64, f64)>,
+    others: Option<Totals>,
 ) -> TransitionResult {
-    let (it, t, tq, te, th) = others.unwrap_or_default();
+    let o = others.unwrap_or_default();
     let mut r = result_from(
         nlp,
         vehicle,
         &best.x,
         best.status,
-        best.iterations + it,
+        best.iterations + o.iterations,
         best.objective,
         best.violation,
         best.kkt,
-        best.time_s + t,
-        best.qp_time_s + tq,
-        best.eval_time_s + te,
+        best.time_s + o.time_s,
+        best.qp_time_s + o.qp_time_s,
+        best.eval_time_s + o.eval_time_s,
     );
-    r.hessian_time_s = best.hessian_time_s + th;
+    r.hessian_time_s = best.hessian_time_s + o.hessian_time_s;
+    r.qp_solves = best.qp_solves + o.qp_solves;
+    r.qp_active_set_solves = best.qp_active_set_solves + o.qp_active_set_solves;
     r.starts = starts;
     r
 }
@@ -1027,6 +1045,8 @@ pub fn result_from(
         qp_time_s,
         eval_time_s,
         hessian_time_s: 0.0,
+        qp_solves: 0,
+        qp_active_set_solves: 0,
         settings: nlp.settings,
         x: z.to_vec(),
         starts: Vec::new(),
@@ -1086,6 +1106,8 @@ mod selection_tests {
             qp_time_s: 0.0,
             eval_time_s: 0.0,
             hessian_time_s: 0.0,
+            qp_solves: 1,
+            qp_active_set_solves: 0,
         }
     }
 

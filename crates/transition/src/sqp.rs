@@ -238,6 +238,24 @@ pub struct SqpSettings {
     /// the same, and the workspace's tests pass (`scripts/test-all.sh`; the pinned
     /// objectives of the moved cases re-pinned with this rule's measurement); of two
     /// that pass, the faster by (c).
+    ///
+    /// Measured (session 31, one binary with `ACTIVE=0, 1, 6` alternated, two rounds,
+    /// two cores): **neither adopted**, by (a). Every case of the ten ends optimal and
+    /// each variant took the same path in both rounds. `k = 1`: eight cases the same
+    /// optima, the validated flaps+slats flat inbound lower (1.89152 against 1.89295),
+    /// but the paper's slats flat inbound **1.87259** against 1.72418 (8.6 % higher):
+    /// its refinement, a line-search failure today (J 1.93450), now ends optimal, so
+    /// the exact-Hessian fine start that finds 1.72418 ([`crate::solve::FINE_START_FIRST_FALLBACK`])
+    /// no longer runs. `k = 6`: the paper's clean flat inbound lower (**6.61722**
+    /// against 7.90553, the optimum IPOPT's exact Hessian finds in `bench/compare.py`:
+    /// the 10 s coarse start now converges to a better basin), the slats flat inbound
+    /// 1.79825 (4.3 % higher, the same mechanism), the others the same. Summed wall of
+    /// the ten, rounds 1 / 2: today 69.50 / 56.85 s, `k = 1` 57.25 / 44.14 s (medians
+    /// 0.80 x), `k = 6` 57.69 / 52.32 s (0.87 x); the paper slats case alone 14.32 /
+    /// 13.34 -> 7.73 / 6.29 s (`k = 1`). (b) and (d) were not run. Kept as an option
+    /// (`tailsit transition --active-set K`, `tailsit.transition(...,
+    /// active_set_tries=K)`) for the faster QPs, with the caution that it moves the
+    /// multi-start's optima.
     pub active_set_tries: usize,
 }
 
@@ -717,6 +735,10 @@ pub struct SqpResult {
     pub eval_time_s: f64,
     /// Of which in the element Hessians, s.
     pub hessian_time_s: f64,
+    /// QPs solved (the elastic ones apart).
+    pub qp_solves: usize,
+    /// Of which solved on a predicted active set ([`SqpSettings::active_set_tries`]).
+    pub qp_active_set_solves: usize,
 }
 
 #[derive(Clone)]
@@ -1305,23 +1327,29 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
         let theta_ref = l1_violation(&s.ceq, &s.cin).max(1.0);
         let mut status = SqpStatus::IterationLimit;
         let mut iterations = 0;
-        let finish =
-            |s: &State, status: SqpStatus, it: usize, kkt: f64, qp_time: f64, times: (f64, f64)| {
-                SqpResult {
-                    status,
-                    x: s.x.clone(),
-                    objective: s.f,
-                    violation: Self::violation(s),
-                    kkt,
-                    lambda: s.lambda.clone(),
-                    mu: s.mu.clone(),
-                    iterations: it,
-                    time_s: t_start.elapsed().as_secs_f64(),
-                    qp_time_s: qp_time,
-                    eval_time_s: times.0,
-                    hessian_time_s: times.1,
-                }
-            };
+        let finish = |s: &State,
+                      status: SqpStatus,
+                      it: usize,
+                      kkt: f64,
+                      qp: &TrustRegionQp,
+                      times: (f64, f64)| {
+            SqpResult {
+                status,
+                x: s.x.clone(),
+                objective: s.f,
+                violation: Self::violation(s),
+                kkt,
+                lambda: s.lambda.clone(),
+                mu: s.mu.clone(),
+                iterations: it,
+                time_s: t_start.elapsed().as_secs_f64(),
+                qp_time_s: qp.time_s(),
+                eval_time_s: times.0,
+                hessian_time_s: times.1,
+                qp_solves: qp.counts.0,
+                qp_active_set_solves: qp.active_set_counts().0,
+            }
+        };
         if !(s.f.is_finite()
             && s.grad
                 .iter()
@@ -1336,7 +1364,7 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
                 SqpStatus::NonFinite { what },
                 0,
                 f64::NAN,
-                0.0,
+                &qp,
                 (self.eval_time, self.hess_time),
             );
         }
@@ -1802,7 +1830,7 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
             status,
             iterations,
             kkt,
-            qp.time_s(),
+            &qp,
             (self.eval_time, self.hess_time),
         )
     }

@@ -684,3 +684,24 @@ fn sqp_solves_linearly_constrained_problems_with_the_objectives_hessians() {
     }
     assert_eq!(solved, LINEAR.len());
 }
+
+#[test]
+fn sqp_solves_hock_schittkowski_problems_on_predicted_active_sets() {
+    // the QPs on the last QP's active set, corrected up to five times
+    // (`SqpSettings::active_set_tries`): every problem to its known optimum
+    for tries in [1, 6] {
+        for p in problems() {
+            let q = WithLagrangian(&p);
+            let s = SqpSettings {
+                active_set_tries: tries,
+                ..hs_settings()
+            };
+            let r = Sqp::new(&q, s).solve(&mut |_| {});
+            assert_solves(
+                &p,
+                &r,
+                &format!("element Hessians, active-set tries {tries}"),
+            );
+        }
+    }
+}

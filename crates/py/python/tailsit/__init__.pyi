@@ -94,17 +94,20 @@ START_FACTORS: List[float]
 """Final-time factors (times t_f_guess_s) of a transition solve's starts."""
 COARSE_NODES: int
 """Intervals the starts are solved on when a solve has more (the best is then refined on the solve's mesh beside the first start)."""
-def transition(vehicle: Vehicle, direction: str = "outbound", weights: Union[str, Sequence[float], None] = None, speed_m_s: float = 16.0, nodes: int = 80, t_f_guess_s: float = 5.0, start_factors: Optional[Sequence[float]] = None, hessian: str = "mirror", restoration_iterations: int = 0, stall_iterations: int = 20) -> Dict[str, object]:
+def transition(vehicle: Vehicle, direction: str = "outbound", weights: Union[str, Sequence[float], None] = None, speed_m_s: float = 16.0, nodes: int = 80, t_f_guess_s: float = 5.0, start_factors: Optional[Sequence[float]] = None, hessian: str = "mirror", restoration_iterations: int = 0, stall_iterations: int = 20, active_set_tries: int = 0) -> Dict[str, object]:
     """Optimal transition by the built-in SQP, the best of the starts at t_f_guess_s
     times start_factors (default START_FACTORS; [1.0] for one start): status (and status_detail naming, e.g., the non-finite
-    constraint), iterations, t_f_s, timings, time histories, starts (each solve's name,
+    constraint), iterations, t_f_s, timings, qp_solves and qp_active_set_solves (QPs solved,
+    and of them on a predicted active set), time histories, starts (each solve's name,
     status, objective, t_f_s, iterations: the coarse starts, then the refined best and the first start on the solve's mesh). hessian: how the SQP makes the Hessian's
     negative curvature positive ("mirror", the default; "adaptive": faster on the paper's
     cases, possibly another local optimum; "clip"; "shared"). restoration_iterations: the
     SQP's feasibility-restoration phase after a failed line search, at most this many
     iterations (0, the default: none). stall_iterations: consecutive elastic SQP
     iterations after which a solve whose violation has not fallen by 10 % over them ends
-    as "stalled" (0: never). Ctrl-C raises KeyboardInterrupt
+    as "stalled" (0: never). active_set_tries: each QP first solved on the previous QP's
+    active set, corrected at most this many times (0, the default: none; faster, but it
+    moves the multi-start's optima). Ctrl-C raises KeyboardInterrupt
     at the next SQP iteration."""
 def ipopt_problem(nlp: TransitionNlp, on_iteration: Optional[Callable[[], None]] = None) -> Any:
     """A cyipopt.Problem of `nlp` (needs cyipopt): exact gradient, sparse Jacobian and
