@@ -129,6 +129,9 @@ def main():
                     help="transitions as direction:configuration:weights")
     ap.add_argument("--no-slsqp", action="store_true",
                     help="leave SLSQP out (it times out at 80 nodes)")
+    ap.add_argument("--active-set", type=int, default=0, metavar="K",
+                    help="also tailsit's SQP with its QPs on predicted active sets, K tries "
+                         "(active_set_tries; off by default in tailsit)")
     a = ap.parse_args()
     cases = []
     for c in a.cases:
@@ -150,7 +153,9 @@ def main():
         m_ts, m_sp = med(t_ts), med(t_sp)
         table.append(["trim grid x4", "tailsit", f"{m_ts[0]:.2f}", f"{m_ts[1]:.2f}..{m_ts[2]:.2f}", n_ts, "", "", "1.0"])
         table.append(["trim grid x4", "scipy root (hybr)", f"{m_sp[0]:.2f}", f"{m_sp[1]:.2f}..{m_sp[2]:.2f}", n_sp, "", "", f"{m_sp[0] / m_ts[0]:.1f}"])
-    names = ["tailsit SQP", "IPOPT", "IPOPT exact Hessian"] + ([] if a.no_slsqp else ["SLSQP"])
+    predicted = f"tailsit SQP, active-set {a.active_set}"
+    names = (["tailsit SQP"] + ([predicted] if a.active_set > 0 else [])
+             + ["IPOPT", "IPOPT exact Hessian"] + ([] if a.no_slsqp else ["SLSQP"]))
     for (direction, hld, weights) in ([] if a.skip_transitions else cases):
         v = tailsit.Vehicle.reference(hld)
         for nodes in a.nodes:
@@ -165,7 +170,14 @@ def main():
                 r = tailsit.transition(v, direction, weights, nodes=nodes, start_factors=[1.0])
                 times["tailsit SQP"].append(r["solve_time_s"])
                 res["tailsit SQP"] = (r["x"], r["iterations"], r["status"] == "optimal")
-                for name in names[1:]:
+                if a.active_set > 0:
+                    r = tailsit.transition(v, direction, weights, nodes=nodes, start_factors=[1.0],
+                                           active_set_tries=a.active_set)
+                    times[predicted].append(r["solve_time_s"])
+                    res[predicted] = (r["x"], r["iterations"], r["status"] == "optimal")
+                for name in names:
+                    if name.startswith("tailsit"):
+                        continue
                     t0 = time.perf_counter()
                     try:
                         res[name] = solvers[name]()
