@@ -94,6 +94,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let at = |t_f_factor: f64, convexify| Start {
         t_f_factor,
         convexify,
+        active_set_tries: sq.active_set_tries,
     };
     let starts: Vec<Start> = match std::env::var("STARTS").as_deref() {
         Ok("1") => {

@@ -294,6 +294,42 @@ pub struct StartOutcome {
 /// and takes the case from 9..12 s to 29..30 s. (b) was not run. The five factors stay.
 pub const START_FACTORS: [f64; 5] = [1.0, 0.5, 0.7, 1.4, 2.0];
 
+/// The active-set tries ([`SqpSettings::active_set_tries`]) of a second copy of every
+/// coarse start in the default multi-start (0: no copy, the starts as before).
+///
+/// Rule (issue 15's global quality, session 31), written after the active-set QPs failed
+/// their own rule as a default (at `SqpSettings::active_set_tries`) and before this
+/// change was run at 80 nodes. Seen before: at 24 nodes, where the default solve is the
+/// best of its five coarse starts and `tests/python/test_global_quality.py` compares it
+/// with IPOPT (exact Hessian) from the same five starts, the five paper cases by the
+/// default multi-start with `active_set_tries` 0 / 6 against IPOPT's best: outbound
+/// 1.841070 / 1.841070 / 1.841070; fastest inbound 2.345595 / **2.343531** / 2.343531;
+/// clean flat 8.042178 / **5.474411** / 5.995626; slats flat 3.244630 / 3.313340 /
+/// 2.740243; flaps+slats flat 1.174329 / 1.174329 / 1.068030: the QPs' round-off
+/// moves the SQP's paths to other local optima, on two of the four cases that fail the
+/// global-quality test below IPOPT's. At 80 nodes with 6 in every solve (the rule at
+/// the setting): the clean flat inbound 6.61722 against 7.90553, the slats 1.79825
+/// against 1.72418. The change: each coarse start also solved with 6 tries (ten coarse
+/// solves, in parallel), the best of the ten refined as now; the refinement, the fine
+/// start and the fallbacks as now (the caller's tries). So at 24 nodes the reported
+/// optimum can only fall; at 80 nodes it falls or rises with the coarse best. Adopted
+/// (6 replacing 0) if (a) at 24 nodes the global-quality test passes on more cases
+/// than today (one of five), (b) over the ten cases at 80 nodes (the five paper cases
+/// of the paper and of the validated model set, the default multi-start) every case
+/// ends optimal or acceptable and no reported objective is higher than today's by more
+/// than 1e-4 relative (today: paper 1.74910, 2.32792, 7.90553, 1.72418, 1.96580;
+/// validated 1.83719, 2.31826, 40.38304, 27.93784, 1.89295); (c) over the held-out
+/// fourteen (the seven other solvable combinations, both sets, 80 nodes, one run each)
+/// no case usable today ends unusable and no reported objective is higher than today's
+/// by more than 1e-4 relative; (d) the summed wall time of the ten, by the medians of
+/// two alternated rounds (old, new, old, new; two cores, `examples/transition.rs`), is
+/// at most 1.3 x today's, the price of the second copy stated before it is measured;
+/// (e) the workspace's tests pass (`scripts/test-all.sh`, the global-quality marks
+/// taken off where the cases pass and the pinned figures that move re-pinned with this
+/// rule's measurement), and the findings' verdicts of `tailsit reproduce
+/// --compare-models validated` are reported as they come out.
+pub const COARSE_ACTIVE_SET_TRIES: usize = 0;
+
 /// The coarse mesh of the coarse-to-fine rule at [`START_FACTORS`] (intervals; see
 /// [`solve_transition_coarse_to_fine`]).
 ///
@@ -535,6 +571,7 @@ pub fn solve_transition_from<M: Dynamics + Clone + 'static>(
         .map(|&t_f_factor| Start {
             t_f_factor,
             convexify: sqp.convexify,
+            active_set_tries: sqp.active_set_tries,
         })
         .collect();
     if starts.len() <= 1 {
@@ -545,11 +582,21 @@ pub fn solve_transition_from<M: Dynamics + Clone + 'static>(
     } else {
         sqp.hessian
     };
+    // the second copy of the coarse starts (`COARSE_ACTIVE_SET_TRIES`)
+    let copies: Vec<Start> = starts
+        .iter()
+        .filter(|_| COARSE_ACTIVE_SET_TRIES != 0 && sqp.active_set_tries == 0)
+        .map(|s| Start {
+            active_set_tries: COARSE_ACTIVE_SET_TRIES,
+            ..*s
+        })
+        .collect();
+    let all: Vec<Start> = starts.iter().chain(&copies).copied().collect();
     solve_transition_coarse_to_fine(
         vehicle,
         settings,
         sqp,
-        &starts,
+        &all,
         COARSE_NODES,
         &starts[..1],
         fine_hessian,
@@ -566,6 +613,8 @@ pub struct Start {
     pub t_f_factor: f64,
     /// How the SQP makes the element Hessians positive definite.
     pub convexify: Convexify,
+    /// The SQP's QPs on predicted active sets ([`SqpSettings::active_set_tries`]; 0: none).
+    pub active_set_tries: usize,
 }
 
 /// [`solve_transition_with_cancel`] over the given starts (the first is the observed
@@ -650,6 +699,7 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
             },
             SqpSettings {
                 convexify: s.convexify,
+                active_set_tries: s.active_set_tries,
                 ..sqp
             },
         )
@@ -681,6 +731,11 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
             format!(", {nodes} nodes")
         } else {
             String::new()
+        };
+        let mesh = if sq.active_set_tries > 0 {
+            format!("{mesh}, active-set QPs")
+        } else {
+            mesh
         };
         match sq.convexify {
             Convexify::Mirror => format!("trim family, t_f {guess_s} s{mesh}"),
@@ -761,7 +816,12 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
         hessian: fine_hessian,
         ..sq
     };
-    let coarse_sqp = *best_sqp;
+    // the refinement and the fallbacks with the caller's active-set tries, whichever
+    // copy of the starts is the best (`COARSE_ACTIVE_SET_TRIES`)
+    let coarse_sqp = SqpSettings {
+        active_set_tries: sqp.active_set_tries,
+        ..*best_sqp
+    };
     let best_sqp = &on_fine_mesh(coarse_sqp);
     let mut fine_problems = vec![(
         fine_settings,
@@ -880,7 +940,10 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
             }
             let (fs, f, warm) = carried(k)?;
             let p = f.with_initial_guess(warm)?;
-            let sq = on_fine_mesh(problems[k].1);
+            let sq = on_fine_mesh(SqpSettings {
+                active_set_tries: sqp.active_set_tries,
+                ..problems[k].1
+            });
             let r = Sqp::new(&p, sq).with_cancel(cancel).solve(observe);
             names.push(format!(
                 "refined at {} nodes from {}",

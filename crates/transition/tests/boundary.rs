@@ -163,6 +163,7 @@ fn mirrored_and(
     let starts = [Convexify::Mirror, other].map(|convexify| tailsit_transition::Start {
         t_f_factor: 1.0,
         convexify,
+        active_set_tries: 0,
     });
     let r = tailsit_transition::solve_transition_starts(
         &v,

@@ -156,6 +156,7 @@ fn mirror_starts(factors: &[f64]) -> Vec<tailsit_transition::Start> {
         .map(|&t_f_factor| tailsit_transition::Start {
             t_f_factor,
             convexify: tailsit_transition::sqp::Convexify::Mirror,
+            active_set_tries: 0,
         })
         .collect()
 }
