@@ -25,7 +25,13 @@ IPOPT from 2.5 s 2.343531 against tailsit's 2.345595 (every one of the SQP's fiv
 ends at 2.345595, -0.088 %); the three flat inbounds still fail, the fastest outbound
 passes.
 
-Before, with the three starts 5, 3.5 and 8 s, four cases failed. Measured after the
+Since session 31 each start is solved twice, the copy with the SQP's QPs on predicted
+active sets (`solve::COARSE_ACTIVE_SET_TRIES`, adopted by its rule, whose (a) this test
+judged): the clean fastest inbound now reports 2.343531 (the copy from 2.5 s; IPOPT's
+best 2.343531) and the clean flat inbound 5.474411 (the copy from 10 s; IPOPT's best
+5.995626, from 3.5 s), so their marks are off; the slats flat inbound (3.244630
+against IPOPT's 2.740243) and the flaps+slats flat inbound (1.174329 against 1.068030)
+still fail. Before, with the three starts 5, 3.5 and 8 s, four cases failed. Measured after the
 network's quadratic polynomial tail (session 16), 24 nodes: inbound clean fastest, IPOPT
 from t_f 8 s 2.463761 against tailsit's 2.476666; the clean flat inbound, IPOPT from 5 s
 60.378 against 66.388; the slats flat inbound, IPOPT from 5 s 36.834 against 40.037; the
@@ -63,8 +69,8 @@ WORSE_THAN_IPOPT = pytest.mark.xfail(
 )
 CASES = [
     ("none", "outbound", "fastest"),
-    pytest.param("none", "inbound", "fastest", marks=WORSE_THAN_IPOPT),
-    pytest.param("none", "inbound", "flat", marks=WORSE_THAN_IPOPT),
+    ("none", "inbound", "fastest"),
+    ("none", "inbound", "flat"),
     pytest.param("slats", "inbound", "flat", marks=WORSE_THAN_IPOPT),
     pytest.param("flaps+slats", "inbound", "flat", marks=WORSE_THAN_IPOPT),
 ]
@@ -88,8 +94,10 @@ def test_no_ipopt_start_beats_the_reported_optimum(hld, direction, weights):
     v = tailsit.Vehicle.reference(hld)
     r = tailsit.transition(v, direction, weights, nodes=NODES)
     assert r["status"] in ("optimal", "acceptable"), r["status_detail"]
-    # the reported optimum is the best of its own starts
-    assert len(r["starts"]) == len(tailsit.START_FACTORS)
+    # the reported optimum is the best of its own starts (each start twice, the copy
+    # with active-set QPs, when COARSE_ACTIVE_SET_TRIES is not 0)
+    copies = 2 if tailsit.COARSE_ACTIVE_SET_TRIES else 1
+    assert len(r["starts"]) == copies * len(tailsit.START_FACTORS)
     ok = [s["objective"] for s in r["starts"] if s["status"] in ("optimal", "acceptable")]
     assert r["objective"] == min(ok)
     lines = [f"{hld} {direction} {weights}: tailsit {r['objective']:.6f}"]

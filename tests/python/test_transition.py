@@ -132,8 +132,10 @@ def test_nlp_trajectory_decodes_a_solution_vector_as_the_solve_reports_it():
     assert short.n == nlp.n and short.m_eq == nlp.m_eq
     with pytest.raises(tailsit.InputError):
         tailsit.TransitionNlp(v, "outbound", "fastest", nodes=10, t_f_guess_s=float("nan"))
-    # the default solve is the best of its starts; one factor is one start
-    assert len(r["starts"]) == len(tailsit.START_FACTORS)
+    # the default solve is the best of its starts (each twice, the copy with active-set
+    # QPs, when COARSE_ACTIVE_SET_TRIES is not 0); one factor is one start
+    copies = 2 if tailsit.COARSE_ACTIVE_SET_TRIES else 1
+    assert len(r["starts"]) == copies * len(tailsit.START_FACTORS)
     one = tailsit.transition(v, "outbound", "fastest", nodes=10, start_factors=[1.0])
     assert one["starts"] == [] and one["iterations"] < r["iterations"]
     for bad in ([], [0.0], [1.0, float("inf")]):
@@ -161,10 +163,10 @@ def test_a_finer_solve_refines_the_best_coarse_start_beside_the_first():
     nodes = tailsit.COARSE_NODES + 6
     r = tailsit.transition(v, "outbound", "fastest", nodes=nodes)
     assert r["status"] == "optimal", r["status_detail"]
-    n = len(tailsit.START_FACTORS)
+    n = (2 if tailsit.COARSE_ACTIVE_SET_TRIES else 1) * len(tailsit.START_FACTORS)
     assert len(r["starts"]) == n + 2, [s["name"] for s in r["starts"]]
     coarse, fine = r["starts"][:n], r["starts"][n:]
-    assert all(s["name"].endswith(f"{tailsit.COARSE_NODES} nodes") for s in coarse)
+    assert all(f"{tailsit.COARSE_NODES} nodes" in s["name"] for s in coarse)
     assert fine[0]["name"].startswith(f"refined at {nodes} nodes from ")
     assert fine[1]["name"] == f"trim family, t_f 5 s, {nodes} nodes"
     usable = [s["objective"] for s in fine if s["status"] in ("optimal", "acceptable")]

@@ -1146,9 +1146,10 @@ fn transition_takes_the_stall_limit() {
 
 #[test]
 fn transition_takes_the_active_set_prediction() {
-    // the clean fastest outbound on 24 intervals: by default every QP is an
-    // interior-point solve; with `--active-set 6` most are solved on the previous QP's
-    // active set, and every start reaches the same optimum
+    // the clean fastest outbound on 24 intervals: by default each start is solved twice,
+    // the copy with the QPs on predicted active sets (`solve::COARSE_ACTIVE_SET_TRIES`;
+    // none while it is 0); with `--active-set 6` every start's QPs are, and most QPs
+    // are solved on the previous QP's active set; every start reaches the same optimum
     let plain = transition_24(&[], &[]);
     let predicted = transition_24(&[], &["--active-set", "6"]);
     let counts = |out: &str| -> (usize, usize) {
@@ -1161,9 +1162,25 @@ fn transition_takes_the_active_set_prediction() {
         assert_eq!(nums.len(), 2, "{out}");
         (nums[0], nums[1])
     };
+    let starts = |out: &str| -> Vec<String> {
+        out.lines()
+            .filter(|l| l.trim_start().starts_with("trim family, t_f"))
+            .map(str::to_string)
+            .collect()
+    };
+    let copies = tailsit_transition::solve::COARSE_ACTIVE_SET_TRIES != 0;
+    let (ps, qs) = (starts(&plain), starts(&predicted));
+    let with_copies = ps.iter().filter(|l| l.contains("active-set QPs")).count();
+    assert_eq!(ps.len(), if copies { 10 } else { 5 }, "{plain}");
+    assert_eq!(with_copies, if copies { 5 } else { 0 }, "{plain}");
+    assert_eq!(qs.len(), 5, "{predicted}");
+    assert!(
+        qs.iter().all(|l| l.contains("active-set QPs")),
+        "{predicted}"
+    );
     let (n0, k0) = counts(&plain);
     let (n6, k6) = counts(&predicted);
-    assert!(n0 > 50 && k0 == 0, "{plain}");
+    assert!(n0 > 50 && k0 < n0 && (k0 > 0) == copies, "{plain}");
     assert!(k6 > n6 / 2 && k6 <= n6, "{predicted}");
     let objective = line_with(&plain, ", objective ");
     assert!(objective.contains("objective 1.84"), "{plain}");

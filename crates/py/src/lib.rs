@@ -40,6 +40,11 @@ fn _tailsit(m: &Bound<'_, PyModule>) -> PyResult<()> {
     )?;
     // the intervals the starts are solved on when a solve has more
     m.add("COARSE_NODES", tailsit_transition::solve::COARSE_NODES)?;
+    // the active-set tries of the second copy of each start (0: no copy)
+    m.add(
+        "COARSE_ACTIVE_SET_TRIES",
+        tailsit_transition::solve::COARSE_ACTIVE_SET_TRIES,
+    )?;
     m.add_function(wrap_pyfunction!(vehicle::airfoil_coefficients, m)?)?;
     m.add_function(wrap_pyfunction!(vehicle::write_reference_vehicle, m)?)?;
     m.add_function(wrap_pyfunction!(trim::trim_point, m)?)?;

@@ -328,7 +328,24 @@ pub const START_FACTORS: [f64; 5] = [1.0, 0.5, 0.7, 1.4, 2.0];
 /// taken off where the cases pass and the pinned figures that move re-pinned with this
 /// rule's measurement), and the findings' verdicts of `tailsit reproduce
 /// --compare-models validated` are reported as they come out.
-pub const COARSE_ACTIVE_SET_TRIES: usize = 0;
+///
+/// Measured (session 31; two binaries, 0 and 6, alternated, two cores): (b) every case
+/// of the ten optimal, nine the same optima, the paper's clean flat inbound **6.61722**
+/// against 7.90553 (the optimum IPOPT's exact Hessian finds from the NLP's default start
+/// in `bench/compare.py`); the paper's slats flat inbound 1.72418 as before (its coarse
+/// best is the plain copy's 3.5 s start, so its chain runs as before). (c) the fourteen
+/// held out: every objective the same; the validated flaps+slats fastest outbound
+/// `acceptable` instead of `optimal` at the same 2.39640; their summed wall 139.3 ->
+/// 176.8 s (one run each). (d) summed wall of the ten 89.82 / 79.87 s today against
+/// 98.89 / 93.21 s (medians 84.85 / 96.05 s, 1.13 x). (a) at 24 nodes the test passes
+/// on three of the five (one before): the clean fastest inbound 2.343531 (the copy from
+/// 2.5 s; IPOPT's best 2.343531), the clean flat inbound 5.474411 (the copy from 10 s;
+/// IPOPT's best 5.995626); the slats and flaps+slats flat inbounds still fail (3.244630
+/// and 1.174329 against 2.740243 and 1.068030). (e) every Rust test passed, pytest 54
+/// passed with the two cases' strict marks reporting XPASS (taken off, then 3 passed, 2
+/// expected failures); `tailsit reproduce --compare-models validated` gives every verdict
+/// as before (finding 8's clean climb 3.18 -> 2.87 m on the paper set). **Adopted.**
+pub const COARSE_ACTIVE_SET_TRIES: usize = 6;
 
 /// The coarse mesh of the coarse-to-fine rule at [`START_FACTORS`] (intervals; see
 /// [`solve_transition_coarse_to_fine`]).
@@ -514,8 +531,10 @@ pub const RATE_DAMPING: f64 = 0.01;
 ///
 /// The transition NLPs have many local optima, so the reported optimum is the best
 /// of a fixed set of starts, the same for every case: the trim-family guess at the
-/// final times of [`START_FACTORS`] (5, 2.5, 3.5, 7 and 10 s by default), solved in
-/// parallel on [`COARSE_NODES`] intervals (the first observed, on this thread); on a
+/// final times of [`START_FACTORS`] (5, 2.5, 3.5, 7 and 10 s by default), each also
+/// with the QPs on predicted active sets ([`COARSE_ACTIVE_SET_TRIES`], since session
+/// 31), solved in parallel on [`COARSE_NODES`] intervals (the first observed, on this
+/// thread); on a
 /// finer solve the coarse best is resampled onto the solve's mesh and solved there
 /// beside the 5 s start, and the better of the two is the result. Every solve's
 /// outcome is in [`TransitionResult::starts`] (the coarse starts, then the two fine
@@ -566,32 +585,16 @@ pub fn solve_transition_from<M: Dynamics + Clone + 'static>(
     observe: &mut dyn FnMut(&IterationInfo),
     cancel: Option<&AtomicBool>,
 ) -> Result<TransitionResult, TransitionError> {
-    let starts: Vec<Start> = factors
-        .iter()
-        .map(|&t_f_factor| Start {
-            t_f_factor,
-            convexify: sqp.convexify,
-            active_set_tries: sqp.active_set_tries,
-        })
-        .collect();
+    let all = default_starts(factors, &sqp);
+    let starts = &all[..factors.len()];
     if starts.len() <= 1 {
-        return solve_transition_starts(vehicle, settings, sqp, &starts, observe, cancel);
+        return solve_transition_starts(vehicle, settings, sqp, starts, observe, cancel);
     }
     let fine_hessian = if sqp.hessian == HessianKind::ExactElements {
         FINE_HESSIAN
     } else {
         sqp.hessian
     };
-    // the second copy of the coarse starts (`COARSE_ACTIVE_SET_TRIES`)
-    let copies: Vec<Start> = starts
-        .iter()
-        .filter(|_| COARSE_ACTIVE_SET_TRIES != 0 && sqp.active_set_tries == 0)
-        .map(|s| Start {
-            active_set_tries: COARSE_ACTIVE_SET_TRIES,
-            ..*s
-        })
-        .collect();
-    let all: Vec<Start> = starts.iter().chain(&copies).copied().collect();
     solve_transition_coarse_to_fine(
         vehicle,
         settings,
@@ -603,6 +606,24 @@ pub fn solve_transition_from<M: Dynamics + Clone + 'static>(
         observe,
         cancel,
     )
+}
+
+/// The starts of [`solve_transition_from`] at `factors`: one per factor with `sqp`'s
+/// convexification and active-set tries, and, with more than one factor and no
+/// active-set tries of the caller's, a second copy of each with
+/// [`COARSE_ACTIVE_SET_TRIES`] (none while it is 0).
+pub fn default_starts(factors: &[f64], sqp: &SqpSettings) -> Vec<Start> {
+    let starts = factors.iter().map(|&t_f_factor| Start {
+        t_f_factor,
+        convexify: sqp.convexify,
+        active_set_tries: sqp.active_set_tries,
+    });
+    let copy = factors.len() > 1 && COARSE_ACTIVE_SET_TRIES != 0 && sqp.active_set_tries == 0;
+    let copies = starts.clone().filter(|_| copy).map(|s| Start {
+        active_set_tries: COARSE_ACTIVE_SET_TRIES,
+        ..s
+    });
+    starts.chain(copies).collect()
 }
 
 /// One start of a solve: the trim-family guess at `t_f_guess_s` times `t_f_factor`,

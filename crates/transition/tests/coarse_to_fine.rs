@@ -254,12 +254,31 @@ fn at_or_below_the_coarse_mesh_the_starts_are_the_plain_multi_start() {
         )
         .unwrap()
     };
+    // the default solve's starts (with the copies of `solve::COARSE_ACTIVE_SET_TRIES`)
+    let starts =
+        tailsit_transition::solve::default_starts(&[0.7, 1.0, 1.4], &SqpSettings::default());
     for coarse in [12, 24] {
-        let r = outbound_fastest(12, &[0.7, 1.0, 1.4], coarse);
+        let v = Vehicle::reference(HldConfig::None).unwrap();
+        let s = TransitionSettings {
+            nodes: 12,
+            ..Default::default()
+        };
+        let r = tailsit_transition::solve_transition_coarse_to_fine(
+            &v,
+            s,
+            SqpSettings::default(),
+            &starts,
+            coarse,
+            &starts[..1],
+            tailsit_transition::solve::FINE_HESSIAN,
+            &mut |_| {},
+            None,
+        )
+        .unwrap();
         assert_eq!(r.starts, plain.starts);
         assert_eq!(r.x, plain.x);
     }
-    assert_eq!(plain.starts.len(), 3);
+    assert_eq!(plain.starts.len(), starts.len());
     assert!(
         plain.starts.iter().all(|o| !o.name.contains("nodes")),
         "{:?}",
@@ -277,7 +296,9 @@ fn the_fine_mesh_takes_its_own_hessian_and_the_default_takes_the_objectives() {
         ..Default::default()
     };
     let factors = [0.7, 1.4];
-    let starts = mirror_starts(&factors);
+    // the default solve's starts (with the copies of `solve::COARSE_ACTIVE_SET_TRIES`)
+    let starts = tailsit_transition::solve::default_starts(&factors, &SqpSettings::default());
+    let n = starts.len();
     let with = |fine_hessian| {
         tailsit_transition::solve_transition_coarse_to_fine(
             &v,
@@ -315,9 +336,9 @@ fn the_fine_mesh_takes_its_own_hessian_and_the_default_takes_the_objectives() {
     assert_eq!(default.starts, objective.starts);
     // the coarse starts are the same whatever the fine mesh's Hessian; the fine solves
     // (the refinement and the 0.7 start) reach the same optimum by either
-    assert_eq!(objective.starts.len(), 4);
-    assert_eq!(objective.starts[..2], exact.starts[..2]);
-    for (a, b) in objective.starts[2..].iter().zip(&exact.starts[2..]) {
+    assert_eq!(objective.starts.len(), n + 2);
+    assert_eq!(objective.starts[..n], exact.starts[..n]);
+    for (a, b) in objective.starts[n..].iter().zip(&exact.starts[n..]) {
         assert!(a.status.success() && b.status.success(), "{a:?} {b:?}");
         assert!(
             (a.objective - b.objective).abs() <= 1e-6 * b.objective,
@@ -390,7 +411,9 @@ fn where_the_objectives_hessians_find_no_usable_point_the_fine_start_is_solved_e
         None,
     )
     .unwrap();
-    let n = tailsit_transition::solve::START_FACTORS.len();
+    let n =
+        tailsit_transition::solve::default_starts(&tailsit_transition::solve::START_FACTORS, &sqp)
+            .len();
     let fine = &r.starts[n..];
     assert_eq!(fine.len(), 3, "{fine:?}");
     assert!(fine[..2].iter().all(|o| !o.status.success()), "{fine:?}");

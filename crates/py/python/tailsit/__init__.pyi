@@ -94,6 +94,8 @@ START_FACTORS: List[float]
 """Final-time factors (times t_f_guess_s) of a transition solve's starts."""
 COARSE_NODES: int
 """Intervals the starts are solved on when a solve has more (the best is then refined on the solve's mesh beside the first start)."""
+COARSE_ACTIVE_SET_TRIES: int
+"""Active-set tries of the second copy of each start in a multi-start solve (0: no copy; see active_set_tries)."""
 def transition(vehicle: Vehicle, direction: str = "outbound", weights: Union[str, Sequence[float], None] = None, speed_m_s: float = 16.0, nodes: int = 80, t_f_guess_s: float = 5.0, start_factors: Optional[Sequence[float]] = None, hessian: str = "mirror", restoration_iterations: int = 0, stall_iterations: int = 20, active_set_tries: int = 0) -> Dict[str, object]:
     """Optimal transition by the built-in SQP, the best of the starts at t_f_guess_s
     times start_factors (default START_FACTORS; [1.0] for one start): status (and status_detail naming, e.g., the non-finite
