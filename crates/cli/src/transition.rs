@@ -45,11 +45,13 @@ pub(crate) struct TransitionArgs {
     /// 20, which cuts solves that go nowhere and leaves every paper case's optimum).
     #[arg(long, default_value_t = tailsit_transition::SqpSettings::default().stall_iterations)]
     pub(crate) stall: usize,
-    /// Corrections of a predicted active set per QP (0: none, the default): each QP
-    /// first solved as an equality QP on the previous QP's active rows (Clarabel, one
-    /// factorisation) and kept where it verifies. Measured faster (the ten paper and
-    /// validated cases 0.80 x the wall with 1), but it moves the multi-start's optima
-    /// (the paper's slats flat inbound 1.87259 against the default's 1.72418).
+    /// Corrections of a predicted active set per QP in every solve (0, the default:
+    /// none, but each coarse start is also solved with them, 6 tries): each QP first
+    /// solved as an equality QP on the previous QP's active rows (Clarabel, one
+    /// factorisation) and kept where it verifies. With K > 0 the starts are solved
+    /// once, all with K: faster (measured with 1: the ten paper and validated cases
+    /// 0.80 x the wall of the starts without copies), but other optima (the paper's
+    /// slats flat inbound 1.87259 against the default's 1.72418).
     #[arg(long = "active-set", default_value_t = 0)]
     pub(crate) active_set: usize,
     /// Print one line per SQP iteration.

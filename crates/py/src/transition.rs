@@ -52,9 +52,11 @@ pub(crate) fn parse_transition(
 /// restoration phase after a failed line search, at most this many iterations (0, the
 /// default: none). `stall_iterations`: consecutive elastic SQP iterations after which
 /// a solve whose violation has not fallen by 10 % over them ends as "stalled" (0:
-/// never). `active_set_tries`: each QP first solved on the previous QP's active set,
-/// corrected at most this many times (0, the default: none; faster, but it moves the
-/// multi-start's optima). Raises SolverError only on bad problems; a
+/// never). `active_set_tries`: each QP of every solve first solved on the previous
+/// QP's active set, corrected at most this many times (0, the default: none, but each
+/// start of a multi-start is also solved with COARSE_ACTIVE_SET_TRIES; with k > 0 the
+/// starts are solved once, all with k: faster, but other optima). Raises SolverError
+/// only on bad problems; a
 /// non-converged SQP is reported in "status" with the best iterate.
 #[pyfunction]
 #[pyo3(signature = (vehicle, direction = "outbound", weights = None, speed_m_s = 16.0, nodes = 80, t_f_guess_s = 5.0, start_factors = None, hessian = "mirror", restoration_iterations = 0, stall_iterations = 20, active_set_tries = 0))]

@@ -255,7 +255,9 @@ pub struct SqpSettings {
     /// 13.34 -> 7.73 / 6.29 s (`k = 1`). (b) and (d) were not run. Kept as an option
     /// (`tailsit transition --active-set K`, `tailsit.transition(...,
     /// active_set_tries=K)`) for the faster QPs, with the caution that it moves the
-    /// multi-start's optima.
+    /// multi-start's optima. Since, the default multi-start solves a second copy of each
+    /// coarse start with 6 tries ([`crate::solve::COARSE_ACTIVE_SET_TRIES`], adopted by
+    /// its own rule for the global quality of the reported optima).
     pub active_set_tries: usize,
 }
 

@@ -107,9 +107,10 @@ def transition(vehicle: Vehicle, direction: str = "outbound", weights: Union[str
     SQP's feasibility-restoration phase after a failed line search, at most this many
     iterations (0, the default: none). stall_iterations: consecutive elastic SQP
     iterations after which a solve whose violation has not fallen by 10 % over them ends
-    as "stalled" (0: never). active_set_tries: each QP first solved on the previous QP's
-    active set, corrected at most this many times (0, the default: none; faster, but it
-    moves the multi-start's optima). Ctrl-C raises KeyboardInterrupt
+    as "stalled" (0: never). active_set_tries: each QP of every solve first solved on the
+    previous QP's active set, corrected at most this many times (0, the default: none,
+    but each start of a multi-start is also solved with COARSE_ACTIVE_SET_TRIES; with
+    k > 0 the starts are solved once, all with k: faster, but other optima). Ctrl-C raises KeyboardInterrupt
     at the next SQP iteration."""
 def ipopt_problem(nlp: TransitionNlp, on_iteration: Optional[Callable[[], None]] = None) -> Any:
     """A cyipopt.Problem of `nlp` (needs cyipopt): exact gradient, sparse Jacobian and
