@@ -263,7 +263,7 @@ impl QpSubproblem {
         b.extend(self.lo_idx.iter().map(|&i| -d_lo[i]));
         b.extend(self.hi_idx.iter().map(|&i| d_hi[i]));
         let q = grad.to_vec();
-        if let Some(mut act) = self.active.take().filter(|_| self.active_set_tries > 0) {
+        if let Some(mut act) = self.active.take() {
             self.active_set_counts.1 += 1;
             for _ in 0..self.active_set_tries {
                 match self.solve_on_active_set(&p, &q, &a, &b, &act) {
@@ -310,17 +310,11 @@ impl QpSubproblem {
                     _ => QpStatus::Failed,
                 };
                 let z = &sol.z;
-                let (me, mi, n) = (self.me, self.mi, self.n);
-                let nl = self.lo_idx.len();
-                let mut mu_lo = vec![0.0; n];
-                let mut mu_hi = vec![0.0; n];
-                for (k, &i) in self.lo_idx.iter().enumerate() {
-                    mu_lo[i] = z[me + mi + k];
-                }
-                for (k, &i) in self.hi_idx.iter().enumerate() {
-                    mu_hi[i] = z[me + mi + nl + k];
-                }
-                self.active = (status == QpStatus::Solved)
+                let (me, mi) = (self.me, self.mi);
+                let (mu_lo, mu_hi) =
+                    bound_multipliers(me + mi, self.n, &self.lo_idx, &self.hi_idx, z);
+                // the prediction for the next QP, kept only where one will be tried
+                self.active = (self.active_set_tries > 0 && status == QpStatus::Solved)
                     .then(|| (me..z.len()).map(|r| z[r] > sol.s[r]).collect());
                 QpSolution {
                     status,
@@ -411,20 +405,17 @@ impl QpSubproblem {
         if changed {
             return Err(Some(next));
         }
-        let (mi, n, nl) = (self.mi, self.n, self.lo_idx.len());
-        let mut mu_lo = vec![0.0; n];
-        let mut mu_hi = vec![0.0; n];
-        for (k, &i) in self.lo_idx.iter().enumerate() {
-            mu_lo[i] = z[me + mi + k].max(0.0);
+        // the active rows' multipliers, verified non-negative to round-off, made so
+        for v in &mut z[me..] {
+            *v = v.max(0.0);
         }
-        for (k, &i) in self.hi_idx.iter().enumerate() {
-            mu_hi[i] = z[me + mi + nl + k].max(0.0);
-        }
+        let (mu_lo, mu_hi) =
+            bound_multipliers(me + self.mi, self.n, &self.lo_idx, &self.hi_idx, &z);
         Ok(QpSolution {
             status: QpStatus::Solved,
             d: sol.x.clone(),
             lambda: z[..me].to_vec(),
-            mu: z[me..me + mi].iter().map(|v| v.max(0.0)).collect(),
+            mu: z[me..me + self.mi].to_vec(),
             mu_lo,
             mu_hi,
             iterations: sol.iterations,
@@ -559,6 +550,27 @@ impl QpSubproblem {
         self.time_s += t0.elapsed().as_secs_f64();
         out
     }
+}
+
+/// The bound multipliers per variable (lower, upper) from Clarabel's duals `z` of the
+/// rows `[J_e; -J_i; -I_lo; I_hi]`, the box rows from `base` on (zero where a variable
+/// has no row).
+fn bound_multipliers(
+    base: usize,
+    n: usize,
+    lo_idx: &[usize],
+    hi_idx: &[usize],
+    z: &[f64],
+) -> (Vec<f64>, Vec<f64>) {
+    let mut mu_lo = vec![0.0; n];
+    let mut mu_hi = vec![0.0; n];
+    for (k, &i) in lo_idx.iter().enumerate() {
+        mu_lo[i] = z[base + k];
+    }
+    for (k, &i) in hi_idx.iter().enumerate() {
+        mu_hi[i] = z[base + lo_idx.len() + k];
+    }
+    (mu_lo, mu_hi)
 }
 
 /// `(n, m_eq, m_ineq, Hessian pattern, Jacobian pattern)`.
