@@ -523,6 +523,75 @@ impl TransitionNlp {
         Ok(out)
     }
 
+    /// The solution `z` of this NLP re-timed onto the same mesh (a warm start): the new
+    /// final time `t_f_new_s`, and node `k` at new time `t_k` taking the solution at
+    /// its time `map(t_k)` (along its shooting trajectory, as
+    /// [`TransitionNlp::resampled_guess`]); a time before 0 takes the start, one after
+    /// the final time the last node (both trims). Node 0 is always the start.
+    pub fn retimed_guess(
+        &self,
+        z: &[f64],
+        t_f_new_s: f64,
+        map: impl Fn(f64) -> f64,
+    ) -> Result<Vec<f64>, TransitionError> {
+        if z.len() != self.guess.len() || z.iter().any(|v| !v.is_finite()) {
+            return Err(TransitionError::Settings(format!(
+                "the solution has {} values, need {} finite ones",
+                z.len(),
+                self.guess.len()
+            )));
+        }
+        if !(t_f_new_s.is_finite() && t_f_new_s > 0.0) {
+            return Err(TransitionError::Settings(format!(
+                "a re-timed guess needs a positive final time, got {t_f_new_s}"
+            )));
+        }
+        let n = self.n_nodes();
+        let tf = self.t_f(z);
+        let h0 = tf / n as f64;
+        let ys: Vec<[f64; NY]> = (0..=n)
+            .map(|k| {
+                if k == 0 {
+                    return self.start;
+                }
+                let tau = map(k as f64 * t_f_new_s / n as f64);
+                if !(tau > 0.0) {
+                    return self.start;
+                }
+                if tau >= tf {
+                    return self.node(z, n);
+                }
+                let s = tau / h0;
+                let j = (s.floor() as usize).min(n - 1);
+                let t = s - j as f64;
+                let (y0, y1) = (self.node(z, j), self.node(z, j + 1));
+                if t == 0.0 {
+                    return y0;
+                }
+                let y = self.shoot(&y0, &self.rates(z, j), t * h0);
+                if y.iter().all(|v| v.is_finite()) {
+                    y
+                } else {
+                    std::array::from_fn(|i| y0[i] + t * (y1[i] - y0[i]))
+                }
+            })
+            .collect();
+        let h = t_f_new_s / n as f64;
+        let mut out = vec![0.0; self.guess.len()];
+        for (k, y) in ys.iter().enumerate() {
+            for i in 0..NY {
+                out[k * NB + i] = y[i] / SY[i];
+            }
+            if k < n {
+                for j in 0..NR {
+                    out[k * NB + NY + j] = (ys[k + 1][7 + j] - y[7 + j]) / h / SR[j];
+                }
+            }
+        }
+        out[self.i_tf()] = t_f_new_s / ST;
+        Ok(out)
+    }
+
     fn n_nodes(&self) -> usize {
         self.settings.nodes
     }

@@ -347,6 +347,90 @@ pub const START_FACTORS: [f64; 5] = [1.0, 0.5, 0.7, 1.4, 2.0];
 /// as before (finding 8's clean climb 3.18 -> 2.87 m on the paper set). **Adopted.**
 pub const COARSE_ACTIVE_SET_TRIES: usize = 6;
 
+/// Rounds of the re-timed local search on the coarse mesh (0: none). After the coarse
+/// starts, the best usable coarse optimum is re-timed onto the same mesh by each of
+/// [`RETIME_MOVES`] ([`TransitionNlp::retimed_guess`]) and each is solved like the start
+/// it came from, all in parallel; the best usable one lower by more than 1e-6 relative
+/// becomes the coarse best and the moves repeat from it, at most this many rounds; the
+/// refinement (or, at or below the coarse mesh, the result) then follows as before.
+///
+/// Rule (issue 15, global quality; session 32), written after the exploration below
+/// and before any 80-node run or the global-quality test was run with it. Seen before
+/// (`examples/retime_probe.rs`, 24 nodes, the best of the ten coarse starts re-timed
+/// by the eight moves, four rounds): the paper's slats flat inbound 3.244630 ->
+/// 2.771627 -> 2.353710 -> 2.194584 -> 1.720999, flaps+slats 1.174329 -> 1.068030
+/// (IPOPT's best from the same starts 2.740243 and 1.068030). The NLP's local optima
+/// there differ in the node at which the manoeuvre's fast phase (the flare) falls: the
+/// 3.244630 and 2.740243 optima have the same shape, the flare one interval apart, so
+/// a solver started from one stays there. Adopted (the constant set to 4) if (a) at 24
+/// nodes `tests/python/test_global_quality.py` passes on at least four of the five
+/// paper cases (three today); (b) at 80 nodes the ten cases (the paper and validated
+/// sets' fastest outbound, fastest inbound and clean, slats and flaps+slats flat
+/// inbounds) end usable and none higher than today's objective by more than 1e-4
+/// relative; (c) the fourteen other solvable cases of both sets (held out) none higher
+/// by more than 1e-4 relative; (d) the ten's summed wall at 80 nodes, two cores, two
+/// rounds alternated with today's build, at most 1.6 times today's (medians); (e) the
+/// tests pass, the findings tests and `tailsit reproduce` re-judged with their verdict
+/// rules unchanged (pinned figures that move are updated and reported). Otherwise it
+/// stays 0.
+pub const RETIME_ROUNDS: usize = 0;
+
+/// The re-timing moves of the local search ([`RETIME_ROUNDS`]): the start trim
+/// prepended for 1 or 2 intervals, the final trim appended for 1 or 2, the first 1 or 2
+/// intervals dropped, the last 1 or 2 dropped; `(move, intervals)`.
+pub const RETIME_MOVES: [(RetimeMove, usize); 8] = [
+    (RetimeMove::Prepend, 1),
+    (RetimeMove::Append, 1),
+    (RetimeMove::DropStart, 1),
+    (RetimeMove::DropEnd, 1),
+    (RetimeMove::Prepend, 2),
+    (RetimeMove::Append, 2),
+    (RetimeMove::DropStart, 2),
+    (RetimeMove::DropEnd, 2),
+];
+
+/// One re-timing of a transition on its own mesh (interval length `h = t_f / N`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RetimeMove {
+    /// The start trim held for `k h` first (final time `t_f + k h`).
+    Prepend,
+    /// The final trim held for `k h` at the end (final time `t_f + k h`).
+    Append,
+    /// The first `k h` left out (final time `t_f - k h`).
+    DropStart,
+    /// The last `k h` left out, the final trim kept as the last node (final time `t_f - k h`).
+    DropEnd,
+}
+
+impl RetimeMove {
+    /// The move's name, as in the start outcomes.
+    pub fn name(self) -> &'static str {
+        match self {
+            RetimeMove::Prepend => "start trim prepended",
+            RetimeMove::Append => "final trim appended",
+            RetimeMove::DropStart => "first intervals dropped",
+            RetimeMove::DropEnd => "last intervals dropped",
+        }
+    }
+
+    /// The warm start of `nlp` from its solution `z` re-timed by `k` intervals, or
+    /// `None` where the new final time would not be positive.
+    pub fn guess(self, nlp: &TransitionNlp, z: &[f64], k: usize) -> Option<Vec<f64>> {
+        let tf = nlp.t_f(z);
+        let d = k as f64 * tf / nlp.settings.nodes as f64;
+        let r = match self {
+            RetimeMove::Prepend => nlp.retimed_guess(z, tf + d, |t| t - d),
+            RetimeMove::Append => nlp.retimed_guess(z, tf + d, |t| t),
+            RetimeMove::DropStart => nlp.retimed_guess(z, tf - d, |t| t + d),
+            RetimeMove::DropEnd => {
+                let end = tf - d;
+                nlp.retimed_guess(z, end, |t| if t >= end * (1.0 - 1e-12) { tf } else { t })
+            }
+        };
+        r.ok()
+    }
+}
+
 /// The coarse mesh of the coarse-to-fine rule at [`START_FACTORS`] (intervals; see
 /// [`solve_transition_coarse_to_fine`]).
 ///
@@ -745,7 +829,68 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
             TransitionNlp::new(vehicle, st).map(|p| (st, sq, p))
         })
         .collect::<Result<_, _>>()?;
-    let results = solve_each(&problems, observe, cancel);
+    let mut problems = problems;
+    let mut results = solve_each(&problems, observe, cancel);
+    // the re-timed local search from the coarse best (`RETIME_ROUNDS`): each solve's
+    // index in `problems` and the name of its move
+    let mut retimed: Vec<(usize, usize, String)> = Vec::new();
+    let rounds = RETIME_ROUNDS;
+    for _ in 0..rounds {
+        if results.iter().any(|r| r.status == SqpStatus::Interrupted) {
+            break;
+        }
+        let kb = (1..results.len()).fold(0, |kb, k| {
+            if better(&results[k], &results[kb]) {
+                k
+            } else {
+                kb
+            }
+        });
+        if !results[kb].status.success() {
+            break;
+        }
+        let (st, sq, p) = &problems[kb];
+        let moves: Vec<(TransitionSettings, SqpSettings, TransitionNlp, String)> = RETIME_MOVES
+            .iter()
+            .filter_map(|&(m, k)| {
+                let g = m.guess(p, &results[kb].x, k)?;
+                let q = p.clone().with_initial_guess(g).ok()?;
+                Some((
+                    *st,
+                    *sq,
+                    q,
+                    format!(
+                        "{} ({k} {})",
+                        m.name(),
+                        if k == 1 { "interval" } else { "intervals" }
+                    ),
+                ))
+            })
+            .collect();
+        if moves.is_empty() {
+            break;
+        }
+        let (moved, labels): (Vec<_>, Vec<_>) =
+            moves.into_iter().map(|(a, b, c, d)| ((a, b, c), d)).unzip();
+        let rs = solve_each(&moved, &mut |_| {}, cancel);
+        let before = results[kb].objective;
+        let source = kb;
+        for ((q, r), label) in moved.into_iter().zip(rs).zip(labels) {
+            retimed.push((problems.len(), source, label));
+            problems.push(q);
+            results.push(r);
+        }
+        let kn = (1..results.len()).fold(0, |kb, k| {
+            if better(&results[k], &results[kb]) {
+                k
+            } else {
+                kb
+            }
+        });
+        if !(results[kn].status.success() && results[kn].objective < before * (1.0 - 1e-6)) {
+            break;
+        }
+    }
     // a start's name, with its mesh when the solve has two
     let start_name = |guess_s: f64, sq: &SqpSettings, nodes: usize| {
         let mesh = if refine {
@@ -776,11 +921,15 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
         t_f_s: p.t_f(&r.x),
         iterations: r.iterations,
     };
-    let mut outcomes: Vec<StartOutcome> = problems
-        .iter()
-        .zip(&results)
-        .map(|((st, sq, p), r)| outcome(start_name(st.t_f_guess_s, sq, coarse_nodes), r, p))
-        .collect();
+    let mut outcomes: Vec<StartOutcome> = Vec::with_capacity(problems.len());
+    for (k, ((st, sq, p), r)) in problems.iter().zip(&results).enumerate() {
+        let name = match retimed.iter().find(|(i, _, _)| *i == k) {
+            // a re-timed solve follows the solve it came from
+            Some((_, from, label)) => format!("{}, re-timed: {label}", outcomes[*from].name),
+            None => start_name(st.t_f_guess_s, sq, coarse_nodes),
+        };
+        outcomes.push(outcome(name, r, p));
+    }
     let interrupted = results.iter().any(|r| r.status == SqpStatus::Interrupted);
     // the first of the best (a usable status first, then the lowest objective; of
     // unusable ones the least violated)
