@@ -31,7 +31,18 @@ judged): the clean fastest inbound now reports 2.343531 (the copy from 2.5 s; IP
 best 2.343531) and the clean flat inbound 5.474411 (the copy from 10 s; IPOPT's best
 5.995626, from 3.5 s), so their marks are off; the slats flat inbound (3.244630
 against IPOPT's 2.740243) and the flaps+slats flat inbound (1.174329 against 1.068030)
-still fail. Before, with the three starts 5, 3.5 and 8 s, four cases failed. Measured after the
+still fail. Before, with the three starts 5, 3.5 and 8 s, four cases failed.
+
+Since session 32 the best of those solves is re-timed on the same mesh (the start trim
+prepended, the final trim appended, the first or last 1 or 2 intervals dropped) and
+solved again while that lowers it (`solve::RETIME_ROUNDS`, adopted by its second rule,
+whose (a) this test judged): all five cases pass and both marks are off. The clean
+fastest inbound reports 2.329776 (IPOPT's best 2.343531), the clean flat inbound
+4.243985 (5.995626), the slats flat inbound 1.720999 (2.740243), the flaps+slats flat
+inbound 1.068030 (IPOPT's best, the same), the fastest outbound 1.841070 (the same).
+The local optima there differ in the node at which the flare falls: IPOPT's 2.740243
+and the SQP's 3.244630 on the slats case have the same shape, the flare one interval
+apart. Measured after the
 network's quadratic polynomial tail (session 16), 24 nodes: inbound clean fastest, IPOPT
 from t_f 8 s 2.463761 against tailsit's 2.476666; the clean flat inbound, IPOPT from 5 s
 60.378 against 66.388; the slats flat inbound, IPOPT from 5 s 36.834 against 40.037; the
@@ -62,17 +73,12 @@ cyipopt = pytest.importorskip("cyipopt")
 
 NODES = 24
 # the paper's cases: Fig. 4 and 5 (fastest, clean) and Fig. 6 (flat inbound)
-WORSE_THAN_IPOPT = pytest.mark.xfail(
-    strict=True,
-    raises=AssertionError,
-    reason="issue 15: IPOPT from the same starts finds a lower optimum",
-)
 CASES = [
     ("none", "outbound", "fastest"),
     ("none", "inbound", "fastest"),
     ("none", "inbound", "flat"),
-    pytest.param("slats", "inbound", "flat", marks=WORSE_THAN_IPOPT),
-    pytest.param("flaps+slats", "inbound", "flat", marks=WORSE_THAN_IPOPT),
+    ("slats", "inbound", "flat"),
+    ("flaps+slats", "inbound", "flat"),
 ]
 
 
@@ -95,9 +101,14 @@ def test_no_ipopt_start_beats_the_reported_optimum(hld, direction, weights):
     r = tailsit.transition(v, direction, weights, nodes=NODES)
     assert r["status"] in ("optimal", "acceptable"), r["status_detail"]
     # the reported optimum is the best of its own starts (each start twice, the copy
-    # with active-set QPs, when COARSE_ACTIVE_SET_TRIES is not 0)
+    # with active-set QPs, when COARSE_ACTIVE_SET_TRIES is not 0) and of the re-timed
+    # solves that follow them (RETIME_ROUNDS)
     copies = 2 if tailsit.COARSE_ACTIVE_SET_TRIES else 1
-    assert len(r["starts"]) == copies * len(tailsit.START_FACTORS)
+    n = copies * len(tailsit.START_FACTORS)
+    assert not any("re-timed" in s["name"] for s in r["starts"][:n])
+    retimed = r["starts"][n:]
+    assert all("re-timed" in s["name"] for s in retimed)
+    assert len(retimed) <= 8 * tailsit.RETIME_ROUNDS
     ok = [s["objective"] for s in r["starts"] if s["status"] in ("optimal", "acceptable")]
     assert r["objective"] == min(ok)
     lines = [f"{hld} {direction} {weights}: tailsit {r['objective']:.6f}"]

@@ -133,9 +133,16 @@ def test_nlp_trajectory_decodes_a_solution_vector_as_the_solve_reports_it():
     with pytest.raises(tailsit.InputError):
         tailsit.TransitionNlp(v, "outbound", "fastest", nodes=10, t_f_guess_s=float("nan"))
     # the default solve is the best of its starts (each twice, the copy with active-set
-    # QPs, when COARSE_ACTIVE_SET_TRIES is not 0); one factor is one start
+    # QPs, when COARSE_ACTIVE_SET_TRIES is not 0) and of the re-timed solves that follow
+    # them (RETIME_ROUNDS); without the search, of the starts alone; one factor is one
+    # start
     copies = 2 if tailsit.COARSE_ACTIVE_SET_TRIES else 1
-    assert len(r["starts"]) == copies * len(tailsit.START_FACTORS)
+    n = copies * len(tailsit.START_FACTORS)
+    assert not any("re-timed" in s["name"] for s in r["starts"][:n])
+    assert all("re-timed" in s["name"] for s in r["starts"][n:])
+    plain = tailsit.transition(v, "outbound", "fastest", nodes=10, retime_rounds=0)
+    assert [s["name"] for s in plain["starts"]] == [s["name"] for s in r["starts"][:n]]
+    assert r["objective"] <= plain["objective"]
     one = tailsit.transition(v, "outbound", "fastest", nodes=10, start_factors=[1.0])
     assert one["starts"] == [] and one["iterations"] < r["iterations"]
     for bad in ([], [0.0], [1.0, float("inf")]):
@@ -147,7 +154,8 @@ def test_the_hessian_convexification_is_an_argument():
     v = tailsit.Vehicle.reference("none")
     r = tailsit.transition(v, "outbound", "fastest", nodes=10, hessian="adaptive")
     assert r["status"] == "optimal"
-    assert all(s["name"].endswith("adaptive mirror") for s in r["starts"])
+    # every start, and every re-timed solve of one (named after it)
+    assert all(s["name"].split(", re-timed")[0].endswith("adaptive mirror") for s in r["starts"])
     mirror = tailsit.transition(v, "outbound", "fastest", nodes=10)
     assert not any("adaptive" in s["name"] for s in mirror["starts"])
     assert abs(r["objective"] - mirror["objective"]) < 1e-6 * mirror["objective"]
@@ -164,11 +172,19 @@ def test_a_finer_solve_refines_the_best_coarse_start_beside_the_first():
     r = tailsit.transition(v, "outbound", "fastest", nodes=nodes)
     assert r["status"] == "optimal", r["status_detail"]
     n = (2 if tailsit.COARSE_ACTIVE_SET_TRIES else 1) * len(tailsit.START_FACTORS)
-    assert len(r["starts"]) == n + 2, [s["name"] for s in r["starts"]]
-    coarse, fine = r["starts"][:n], r["starts"][n:]
+    names = [s["name"] for s in r["starts"]]
+    coarse = r["starts"][:n]
+    # then the re-timed solves on the coarse mesh (RETIME_ROUNDS), then the fine ones
+    retimed = [s for s in r["starts"][n:] if "re-timed" in s["name"] and not s["name"].startswith("refined")]
+    fine = r["starts"][n + len(retimed):]
+    assert all(f"{tailsit.COARSE_NODES} nodes" in s["name"] for s in retimed), names
     assert all(f"{tailsit.COARSE_NODES} nodes" in s["name"] for s in coarse)
-    assert fine[0]["name"].startswith(f"refined at {nodes} nodes from ")
+    assert fine[0]["name"].startswith(f"refined at {nodes} nodes from "), names
     assert fine[1]["name"] == f"trim family, t_f 5 s, {nodes} nodes"
+    # where the search lowered the coarse best, its refinement is one more fine solve
+    assert len(fine) in (2, 3), names
+    if len(fine) == 3:
+        assert fine[2]["name"].startswith(f"refined at {nodes} nodes from ") and "re-timed" in fine[2]["name"], names
     usable = [s["objective"] for s in fine if s["status"] in ("optimal", "acceptable")]
     assert r["objective"] == min(usable)
     assert len(r["time_s"]) == nodes + 1

@@ -54,6 +54,12 @@ pub(crate) struct TransitionArgs {
     /// slats flat inbound 1.87259 against the default's 1.72418).
     #[arg(long = "active-set", default_value_t = 0)]
     pub(crate) active_set: usize,
+    /// Rounds of the multi-start's re-timed local search on its coarse mesh (0: none):
+    /// the best coarse optimum re-timed (start trim prepended, final trim appended,
+    /// first or last intervals dropped, by 1 and 2 intervals) and solved again while
+    /// that lowers it; its best refined beside the default's own solves.
+    #[arg(long = "retime-rounds", default_value_t = tailsit_transition::SqpSettings::default().retime_rounds)]
+    pub(crate) retime_rounds: usize,
     /// Print one line per SQP iteration.
     #[arg(long)]
     pub(crate) verbose: bool,
@@ -112,6 +118,7 @@ pub(crate) fn run_transition(a: TransitionArgs) -> Result<(), Failure> {
             restoration_max_iter: a.restoration,
             stall_iterations: a.stall,
             active_set_tries: a.active_set,
+            retime_rounds: a.retime_rounds,
             ..Default::default()
         },
         &mut observe,

@@ -1162,9 +1162,10 @@ fn transition_takes_the_active_set_prediction() {
         assert_eq!(nums.len(), 2, "{out}");
         (nums[0], nums[1])
     };
+    // the starts' lines (their re-timed solves, `solve::RETIME_ROUNDS`, follow them)
     let starts = |out: &str| -> Vec<String> {
         out.lines()
-            .filter(|l| l.trim_start().starts_with("trim family, t_f"))
+            .filter(|l| l.trim_start().starts_with("trim family, t_f") && !l.contains("re-timed"))
             .map(str::to_string)
             .collect()
     };
@@ -1185,4 +1186,30 @@ fn transition_takes_the_active_set_prediction() {
     let objective = line_with(&plain, ", objective ");
     assert!(objective.contains("objective 1.84"), "{plain}");
     assert_eq!(objective, line_with(&predicted, ", objective "));
+}
+
+#[test]
+fn transition_takes_the_retime_rounds() {
+    // the clean fastest inbound on 24 intervals: the default re-times the best start
+    // (`solve::RETIME_ROUNDS`) and reports a lower optimum (session 32: 2.32978 against
+    // the starts' 2.34353); `--retime-rounds 0` solves the starts alone
+    let case = ["--direction", "inbound"];
+    let searched = transition_24(&case, &[]);
+    let plain = transition_24(&case, &["--retime-rounds", "0"]);
+    assert!(!plain.contains("re-timed"), "{plain}");
+    assert!(searched.contains("re-timed: "), "{searched}");
+    let objective = |out: &str| -> f64 {
+        let l = line_with(out, ", objective ");
+        let t = l.split(", objective ").nth(1).unwrap_or_default();
+        t.split(',')
+            .next()
+            .unwrap_or_default()
+            .trim()
+            .parse()
+            .unwrap()
+    };
+    assert!(
+        objective(&searched) < objective(&plain),
+        "{searched}\n{plain}"
+    );
 }

@@ -45,6 +45,7 @@ fn _tailsit(m: &Bound<'_, PyModule>) -> PyResult<()> {
         "COARSE_ACTIVE_SET_TRIES",
         tailsit_transition::solve::COARSE_ACTIVE_SET_TRIES,
     )?;
+    m.add("RETIME_ROUNDS", tailsit_transition::solve::RETIME_ROUNDS)?;
     m.add_function(wrap_pyfunction!(vehicle::airfoil_coefficients, m)?)?;
     m.add_function(wrap_pyfunction!(vehicle::write_reference_vehicle, m)?)?;
     m.add_function(wrap_pyfunction!(trim::trim_point, m)?)?;

@@ -55,11 +55,14 @@ pub(crate) fn parse_transition(
 /// never). `active_set_tries`: each QP of every solve first solved on the previous
 /// QP's active set, corrected at most this many times (0, the default: none, but each
 /// start of a multi-start is also solved with COARSE_ACTIVE_SET_TRIES; with k > 0 the
-/// starts are solved once, all with k: faster, but other optima). Raises SolverError
+/// starts are solved once, all with k: faster, but other optima). `retime_rounds`
+/// (default `RETIME_ROUNDS`): rounds of the multi-start's re-timed local search on its
+/// coarse mesh (the best coarse optimum re-timed by `RETIME_MOVES` and solved again
+/// while that lowers it; 0: none). Raises SolverError
 /// only on bad problems; a
 /// non-converged SQP is reported in "status" with the best iterate.
 #[pyfunction]
-#[pyo3(signature = (vehicle, direction = "outbound", weights = None, speed_m_s = 16.0, nodes = 80, t_f_guess_s = 5.0, start_factors = None, hessian = "mirror", restoration_iterations = 0, stall_iterations = 20, active_set_tries = 0))]
+#[pyo3(signature = (vehicle, direction = "outbound", weights = None, speed_m_s = 16.0, nodes = 80, t_f_guess_s = 5.0, start_factors = None, hessian = "mirror", restoration_iterations = 0, stall_iterations = 20, active_set_tries = 0, retime_rounds = None))]
 pub(crate) fn transition<'py>(
     py: Python<'py>,
     vehicle: &Vehicle,
@@ -73,6 +76,7 @@ pub(crate) fn transition<'py>(
     restoration_iterations: usize,
     stall_iterations: usize,
     active_set_tries: usize,
+    retime_rounds: Option<usize>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let convexify: tailsit_transition::sqp::Convexify =
         hessian.parse().map_err(crate::errors::input_err)?;
@@ -90,6 +94,7 @@ pub(crate) fn transition<'py>(
                 restoration_max_iter: restoration_iterations,
                 stall_iterations,
                 active_set_tries,
+                retime_rounds: retime_rounds.unwrap_or(tailsit_transition::solve::RETIME_ROUNDS),
                 ..Default::default()
             },
             &factors,

@@ -347,7 +347,8 @@ pub const START_FACTORS: [f64; 5] = [1.0, 0.5, 0.7, 1.4, 2.0];
 /// as before (finding 8's clean climb 3.18 -> 2.87 m on the paper set). **Adopted.**
 pub const COARSE_ACTIVE_SET_TRIES: usize = 6;
 
-/// Rounds of the re-timed local search on the coarse mesh (0: none). After the coarse
+/// Rounds of the re-timed local search on the coarse mesh (0: none; the default of
+/// [`SqpSettings::retime_rounds`], which the multi-start solves read). After the coarse
 /// starts, the best usable coarse optimum is re-timed onto the same mesh by each of
 /// [`RETIME_MOVES`] ([`TransitionNlp::retimed_guess`]) and each is solved like the start
 /// it came from, all in parallel; the best usable one lower by more than 1e-6 relative
@@ -373,7 +374,43 @@ pub const COARSE_ACTIVE_SET_TRIES: usize = 6;
 /// tests pass, the findings tests and `tailsit reproduce` re-judged with their verdict
 /// rules unchanged (pinned figures that move are updated and reported). Otherwise it
 /// stays 0.
-pub const RETIME_ROUNDS: usize = 0;
+///
+/// Measured (session 32, `examples/transition.rs`, two cores, two rounds alternated
+/// with today's build): **not adopted**, by (b). The ten cases' objectives the same but
+/// two: the paper's flaps+slats flat inbound 1.96580 -> **1.45239**, but the paper's
+/// slats flat inbound 1.72418 -> 1.72883 (+0.27 %): its re-timed coarse optimum (1.72
+/// at 24 nodes, against 3.24) refines to a usable 80-node optimum, so the fallback that
+/// finds today's 1.72418 (the fine start with the exact element Hessians, run only where
+/// no fine solve is usable, [`FINE_START_FIRST_FALLBACK`]) no longer runs. (d) summed
+/// wall 108.1 / 118.3 s today against 161.0 / 165.6 s (medians 1.44 x). (a) and (c)
+/// were not run.
+///
+/// Rule for a second variant (session 32), written after the first failed and after
+/// its figures above: the search's best is refined on the solve's mesh *beside*
+/// today's solves instead of in place of today's refinement: today's coarse best is
+/// refined as today, beside the fine start, with today's fallbacks decided on those
+/// solves alone, so every solve of today's default runs as today, bit for bit; where
+/// the search found a lower coarse optimum its refinement is one more fine solve (run
+/// in parallel with today's), and the result is the best of all. Then no reported
+/// objective can be higher than today's; at or below the coarse mesh it is the first
+/// variant (the best of the starts and the re-timed solves). Adopted (the constant set
+/// to 4) if (a) as above; (b') the ten cases' and the fourteen held-out cases'
+/// objectives are today's or lower (by construction, checked); (d') the ten's summed
+/// wall at most 1.8 times today's (medians, two rounds alternated; the first variant
+/// measured 1.44 x); (e) as above.
+///
+/// Measured (session 32, two cores): **adopted**. (a) at 24 nodes all five paper cases
+/// pass (IPOPT exact from the same five starts finds nothing lower): the clean fastest
+/// inbound 2.343531 -> 2.329776 (IPOPT's best 2.343531), the clean flat inbound
+/// 5.474411 -> 4.243985 (5.995626), the slats flat inbound 3.244630 -> 1.720999
+/// (2.740243), the flaps+slats flat inbound 1.174329 -> 1.068030 (1.068030), the
+/// fastest outbound 1.841070 (the same); the test's two strict marks came off. (b') at
+/// 80 nodes the ten cases today's optima but one lower: the paper's flaps+slats flat
+/// inbound 1.96580 -> **1.45239**; the fourteen held out every objective today's. (d')
+/// summed wall of the ten, alternated (today, new, today, new, ...): today 108.1 /
+/// 118.3 / 99.8 s, new 169.0 / 146.2 s (medians 1.45 x). (e) below, in the commit that
+/// set it.
+pub const RETIME_ROUNDS: usize = 4;
 
 /// The re-timing moves of the local search ([`RETIME_ROUNDS`]): the start trim
 /// prepended for 1 or 2 intervals, the final trim appended for 1 or 2, the first 1 or 2
@@ -830,11 +867,13 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
         })
         .collect::<Result<_, _>>()?;
     let mut problems = problems;
+    // the starts' own solves come first; the re-timed ones follow them
+    let n_starts = problems.len();
     let mut results = solve_each(&problems, observe, cancel);
     // the re-timed local search from the coarse best (`RETIME_ROUNDS`): each solve's
     // index in `problems` and the name of its move
     let mut retimed: Vec<(usize, usize, String)> = Vec::new();
-    let rounds = RETIME_ROUNDS;
+    let rounds = sqp.retime_rounds;
     for _ in 0..rounds {
         if results.iter().any(|r| r.status == SqpStatus::Interrupted) {
             break;
@@ -936,7 +975,9 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
     let best_of = |rs: &[crate::sqp::SqpResult]| {
         (1..rs.len()).fold(0, |kb, k| if better(&rs[k], &rs[kb]) { k } else { kb })
     };
-    let k_best = best_of(&results);
+    // today's coarse best (of the starts) and the best of all (the re-timed solves too)
+    let k_best = best_of(&results[..n_starts]);
+    let k_search = best_of(&results);
     let sum = |rs: &mut dyn Iterator<Item = &crate::sqp::SqpResult>| {
         rs.fold(Totals::default(), |t, o| Totals {
             iterations: t.iterations + o.iterations,
@@ -952,15 +993,15 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
         let totals = sum(&mut results
             .iter()
             .enumerate()
-            .filter(|(k, _)| *k != k_best)
+            .filter(|(k, _)| *k != k_search)
             .map(|(_, r)| r));
         let mut results = results;
-        let mut best = results.swap_remove(k_best);
+        let mut best = results.swap_remove(k_search);
         if interrupted {
             best.status = SqpStatus::Interrupted;
         }
         return Ok(finish(
-            &problems[k_best].2,
+            &problems[k_search].2,
             vehicle,
             best,
             outcomes,
@@ -1010,7 +1051,36 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
         names.push(on_fine(&st, &sq));
         fine_problems.push((st, sq, TransitionNlp::new(vehicle, st)?));
     }
+    // the re-timed coarse best's refinement, beside today's solves (the second rule at
+    // `RETIME_ROUNDS`): solved with them, but kept apart until today's fallbacks are done
+    let extra = if k_search != k_best {
+        let (fs, f, warm) = carried(k_search)?;
+        let sq = on_fine_mesh(SqpSettings {
+            active_set_tries: sqp.active_set_tries,
+            ..problems[k_search].1
+        });
+        Some((
+            (fs, sq, f.with_initial_guess(warm)?),
+            format!(
+                "refined at {} nodes from {}",
+                settings.nodes, outcomes[k_search].name
+            ),
+        ))
+    } else {
+        None
+    };
+    let n_today = fine_problems.len();
+    let (extra_problem, extra_name) = match extra {
+        Some((p, n)) => (Some(p), Some(n)),
+        None => (None, None),
+    };
+    fine_problems.extend(extra_problem);
     let mut fine_results = solve_each(&fine_problems, observe, cancel);
+    let extra_solved = if fine_problems.len() > n_today {
+        fine_problems.pop().zip(fine_results.pop()).zip(extra_name)
+    } else {
+        None
+    };
     let stopped =
         |rs: &[crate::sqp::SqpResult]| rs.iter().any(|r| r.status == SqpStatus::Interrupted);
     let none_usable =
@@ -1100,7 +1170,7 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
     // `where_every_fallback_fails_the_next_coarse_optimum_is_refined` in
     // `tests/coarse_to_fine.rs`. **Adopted.**
     if none_usable(&fine_results) {
-        let mut others: Vec<usize> = (0..results.len())
+        let mut others: Vec<usize> = (0..n_starts)
             .filter(|&k| k != k_best && results[k].status.success())
             .collect();
         others.sort_by(|&a, &b| results[a].objective.total_cmp(&results[b].objective));
@@ -1122,6 +1192,11 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
             fine_problems.push((fs, sq, p));
             fine_results.push(r);
         }
+    }
+    if let Some(((p, r), name)) = extra_solved {
+        fine_problems.push(p);
+        fine_results.push(r);
+        names.push(name);
     }
     for ((_, _, p), (r, name)) in fine_problems.iter().zip(fine_results.iter().zip(names)) {
         outcomes.push(outcome(name, r, p));

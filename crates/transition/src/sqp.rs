@@ -259,6 +259,12 @@ pub struct SqpSettings {
     /// coarse start with 6 tries ([`crate::solve::COARSE_ACTIVE_SET_TRIES`], adopted by
     /// its own rule for the global quality of the reported optima).
     pub active_set_tries: usize,
+    /// Rounds of the multi-start's re-timed local search on its coarse mesh (default
+    /// [`crate::solve::RETIME_ROUNDS`]; 0: none). A setting of the multi-start solves
+    /// ([`crate::solve::solve_transition_coarse_to_fine`] and the default solve that
+    /// calls it), not of one SQP, which ignores it; its rules and figures are at
+    /// [`crate::solve::RETIME_ROUNDS`].
+    pub retime_rounds: usize,
 }
 
 /// The fraction by which the violation must fall over [`SqpSettings::stall_iterations`]
@@ -574,6 +580,7 @@ impl Default for SqpSettings {
             restoration_max_iter: 0,
             stall_iterations: 20,
             active_set_tries: 0,
+            retime_rounds: crate::solve::RETIME_ROUNDS,
         }
     }
 }

@@ -165,10 +165,14 @@ fn mirrored_and(
         convexify,
         active_set_tries: 0,
     });
+    // the two starts alone (no re-timed local search: the starts' own paths are tested)
     let r = tailsit_transition::solve_transition_starts(
         &v,
         s,
-        tailsit_transition::SqpSettings::default(),
+        tailsit_transition::SqpSettings {
+            retime_rounds: 0,
+            ..Default::default()
+        },
         &starts,
         &mut |_| {},
         None,

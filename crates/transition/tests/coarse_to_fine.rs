@@ -9,6 +9,16 @@ use tailsit_transition::{
     TransitionSettings, Weights,
 };
 
+/// The default SQP settings without the multi-start's re-timed local search
+/// (`solve::RETIME_ROUNDS`): these tests are about the coarse starts, the refinement and
+/// its fallbacks; the search has its own tests (`tests/retime.rs`).
+fn no_search() -> SqpSettings {
+    SqpSettings {
+        retime_rounds: 0,
+        ..Default::default()
+    }
+}
+
 fn nlp(direction: Direction, nodes: usize, t_f_guess_s: f64) -> TransitionNlp {
     let v = Vehicle::reference(HldConfig::None).unwrap();
     TransitionNlp::new(
@@ -175,7 +185,7 @@ fn outbound_fastest(
     tailsit_transition::solve_transition_coarse_to_fine(
         &v,
         s,
-        SqpSettings::default(),
+        no_search(),
         &starts,
         coarse_nodes,
         &[],
@@ -247,7 +257,7 @@ fn at_or_below_the_coarse_mesh_the_starts_are_the_plain_multi_start() {
         tailsit_transition::solve_transition_from(
             &v,
             s,
-            SqpSettings::default(),
+            no_search(),
             &[0.7, 1.0, 1.4],
             &mut |_| {},
             None,
@@ -255,8 +265,7 @@ fn at_or_below_the_coarse_mesh_the_starts_are_the_plain_multi_start() {
         .unwrap()
     };
     // the default solve's starts (with the copies of `solve::COARSE_ACTIVE_SET_TRIES`)
-    let starts =
-        tailsit_transition::solve::default_starts(&[0.7, 1.0, 1.4], &SqpSettings::default());
+    let starts = tailsit_transition::solve::default_starts(&[0.7, 1.0, 1.4], &no_search());
     for coarse in [12, 24] {
         let v = Vehicle::reference(HldConfig::None).unwrap();
         let s = TransitionSettings {
@@ -266,7 +275,7 @@ fn at_or_below_the_coarse_mesh_the_starts_are_the_plain_multi_start() {
         let r = tailsit_transition::solve_transition_coarse_to_fine(
             &v,
             s,
-            SqpSettings::default(),
+            no_search(),
             &starts,
             coarse,
             &starts[..1],
@@ -297,13 +306,13 @@ fn the_fine_mesh_takes_its_own_hessian_and_the_default_takes_the_objectives() {
     };
     let factors = [0.7, 1.4];
     // the default solve's starts (with the copies of `solve::COARSE_ACTIVE_SET_TRIES`)
-    let starts = tailsit_transition::solve::default_starts(&factors, &SqpSettings::default());
+    let starts = tailsit_transition::solve::default_starts(&factors, &no_search());
     let n = starts.len();
     let with = |fine_hessian| {
         tailsit_transition::solve_transition_coarse_to_fine(
             &v,
             s,
-            SqpSettings::default(),
+            no_search(),
             &starts,
             COARSE_NODES,
             &starts[..1],
@@ -313,15 +322,9 @@ fn the_fine_mesh_takes_its_own_hessian_and_the_default_takes_the_objectives() {
         )
         .unwrap()
     };
-    let default = tailsit_transition::solve_transition_from(
-        &v,
-        s,
-        SqpSettings::default(),
-        &factors,
-        &mut |_| {},
-        None,
-    )
-    .unwrap();
+    let default =
+        tailsit_transition::solve_transition_from(&v, s, no_search(), &factors, &mut |_| {}, None)
+            .unwrap();
     let (objective, exact) = (
         with(tailsit_transition::solve::FINE_HESSIAN),
         with(HessianKind::ExactElements),
@@ -389,7 +392,7 @@ fn flaps_slats_outbound_30() -> (Vehicle, TransitionSettings, SqpSettings) {
     };
     let sqp = SqpSettings {
         max_iter: 80,
-        ..Default::default()
+        ..no_search()
     };
     (v, s, sqp)
 }
@@ -563,7 +566,7 @@ fn where_every_fallback_fails_the_next_coarse_optimum_is_refined() {
         weights: Weights::FLAT,
         ..Default::default()
     };
-    let r = chain_without_fine_starts(&v, s, SqpSettings::default());
+    let r = chain_without_fine_starts(&v, s, no_search());
     let n = tailsit_transition::solve::START_FACTORS.len();
     let fine = &r.starts[n..];
     let last = fine.last().unwrap();

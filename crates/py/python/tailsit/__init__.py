@@ -17,6 +17,7 @@ from ._tailsit import (  # noqa: F401
     START_FACTORS,
     COARSE_NODES,
     COARSE_ACTIVE_SET_TRIES,
+    RETIME_ROUNDS,
     InputError,
     SolverError,
     TailsitError,
@@ -45,5 +46,5 @@ __all__ = [
     "Vehicle", "TransitionNlp", "airfoil_coefficients", "linearize", "simulate",
     "stability_grid", "transition", "fly", "wind_limits", "study",
     "trim_envelope", "trim_grid", "trim_point", "trim_residual", "write_reference_vehicle",
-    "START_FACTORS", "COARSE_NODES", "COARSE_ACTIVE_SET_TRIES", "ipopt_problem",
+    "START_FACTORS", "COARSE_NODES", "COARSE_ACTIVE_SET_TRIES", "RETIME_ROUNDS", "ipopt_problem",
 ]

@@ -96,7 +96,9 @@ COARSE_NODES: int
 """Intervals the starts are solved on when a solve has more (the best is then refined on the solve's mesh beside the first start)."""
 COARSE_ACTIVE_SET_TRIES: int
 """Active-set tries of the second copy of each start in a multi-start solve (0: no copy; see active_set_tries)."""
-def transition(vehicle: Vehicle, direction: str = "outbound", weights: Union[str, Sequence[float], None] = None, speed_m_s: float = 16.0, nodes: int = 80, t_f_guess_s: float = 5.0, start_factors: Optional[Sequence[float]] = None, hessian: str = "mirror", restoration_iterations: int = 0, stall_iterations: int = 20, active_set_tries: int = 0) -> Dict[str, object]:
+RETIME_ROUNDS: int
+"""Default rounds of a multi-start solve's re-timed local search on its coarse mesh (0: none; see retime_rounds)."""
+def transition(vehicle: Vehicle, direction: str = "outbound", weights: Union[str, Sequence[float], None] = None, speed_m_s: float = 16.0, nodes: int = 80, t_f_guess_s: float = 5.0, start_factors: Optional[Sequence[float]] = None, hessian: str = "mirror", restoration_iterations: int = 0, stall_iterations: int = 20, active_set_tries: int = 0, retime_rounds: Optional[int] = None) -> Dict[str, object]:
     """Optimal transition by the built-in SQP, the best of the starts at t_f_guess_s
     times start_factors (default START_FACTORS; [1.0] for one start): status (and status_detail naming, e.g., the non-finite
     constraint), iterations, t_f_s, timings, qp_solves and qp_active_set_solves (QPs solved,
@@ -110,7 +112,11 @@ def transition(vehicle: Vehicle, direction: str = "outbound", weights: Union[str
     as "stalled" (0: never). active_set_tries: each QP of every solve first solved on the
     previous QP's active set, corrected at most this many times (0, the default: none,
     but each start of a multi-start is also solved with COARSE_ACTIVE_SET_TRIES; with
-    k > 0 the starts are solved once, all with k: faster, but other optima). Ctrl-C raises KeyboardInterrupt
+    k > 0 the starts are solved once, all with k: faster, but other optima).
+    retime_rounds (default RETIME_ROUNDS): rounds of the multi-start's re-timed local
+    search on its coarse mesh (the best coarse optimum re-timed, start trim prepended,
+    final trim appended, first or last 1 or 2 intervals dropped, and solved again while
+    that lowers it; its best refined beside the other solves; 0: none). Ctrl-C raises KeyboardInterrupt
     at the next SQP iteration."""
 def ipopt_problem(nlp: TransitionNlp, on_iteration: Optional[Callable[[], None]] = None) -> Any:
     """A cyipopt.Problem of `nlp` (needs cyipopt): exact gradient, sparse Jacobian and
