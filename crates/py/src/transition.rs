@@ -45,7 +45,8 @@ pub(crate) fn parse_transition(
 /// Hessians (a generalised Gauss-Newton Hessian; `FINE_HESSIAN` in the Rust docs).
 /// Returns time histories (arrays, SI),
 /// status, iterations, timings and "starts" (each solve's name, status, objective,
-/// t_f_s and iterations; the result is the best of the solves on the solve's mesh).
+/// t_f_s and iterations: the coarse starts, their re-timed solves, then the solves on
+/// the solve's mesh; the result is the best of the solves on the solve's mesh).
 /// `hessian`: how the SQP makes the Hessian's negative curvature positive, "mirror"
 /// (the default), "adaptive" (faster on the paper's cases, possibly another local
 /// optimum), "clip" or "shared". `restoration_iterations`: the SQP's feasibility-

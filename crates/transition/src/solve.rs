@@ -806,6 +806,14 @@ pub fn solve_transition_starts<M: Dynamics + Clone + 'static>(
 /// is this one with [`START_FACTORS`], [`COARSE_NODES`] and the first start as the
 /// fine start and [`FINE_HESSIAN`] on the fine mesh ([`solve_transition_from`]);
 /// without a fine start, measured, it is not (the rules at [`START_FACTORS`]).
+///
+/// With [`SqpSettings::retime_rounds`] (the default [`RETIME_ROUNDS`]) the starts are
+/// followed by the re-timed local search from their best (its solves named after the
+/// solve they came from, `..., re-timed: <move>`); on or below the coarse mesh the
+/// result is the best of the starts and the re-timed solves; on a finer one the chain
+/// above runs from the best of the starts alone, as without the search, and where the
+/// search found a lower coarse optimum its refinement is one more fine solve (the last
+/// outcome), so the result is never higher than without it.
 pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
     vehicle: &M,
     settings: TransitionSettings,

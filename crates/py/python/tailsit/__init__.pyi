@@ -103,7 +103,7 @@ def transition(vehicle: Vehicle, direction: str = "outbound", weights: Union[str
     times start_factors (default START_FACTORS; [1.0] for one start): status (and status_detail naming, e.g., the non-finite
     constraint), iterations, t_f_s, timings, qp_solves and qp_active_set_solves (QPs solved,
     and of them on a predicted active set), time histories, starts (each solve's name,
-    status, objective, t_f_s, iterations: the coarse starts, then the refined best and the first start on the solve's mesh). hessian: how the SQP makes the Hessian's
+    status, objective, t_f_s, iterations: the coarse starts, then their re-timed solves, then the refined best and the first start on the solve's mesh, then the re-timed best's refinement where the search lowered the coarse best). hessian: how the SQP makes the Hessian's
     negative curvature positive ("mirror", the default; "adaptive": faster on the paper's
     cases, possibly another local optimum; "clip"; "shared"). restoration_iterations: the
     SQP's feasibility-restoration phase after a failed line search, at most this many
