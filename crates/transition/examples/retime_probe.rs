@@ -4,6 +4,8 @@
 //! every solve printed.
 //!
 //! `cargo run --release -p tailsit-transition --example retime_probe -- inbound slats flat`
+//! (`NODES=n X0=file`: instead, from the solution in `file` on `n` intervals, as
+//! `examples/transition.rs` writes it with `XOUT`)
 use tailsit_dynamics::Vehicle;
 use tailsit_transition::*;
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -13,17 +15,30 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let w: Weights = a.get(3).map_or(Ok(Weights::FLAT), |s| s.parse())?;
     let rounds: usize = std::env::var("ROUNDS").map_or(Ok(4), |v| v.parse())?;
     let v = Vehicle::reference(hld)?;
+    let nodes: usize = std::env::var("NODES").map_or(Ok(solve::COARSE_NODES), |v| v.parse())?;
     let base = TransitionSettings {
         direction: dir,
         weights: w,
-        nodes: solve::COARSE_NODES,
+        nodes,
         ..Default::default()
     };
     let sq = SqpSettings::default();
     let usable =
         |r: &sqp::SqpResult| matches!(r.status, SqpStatus::Optimal | SqpStatus::Acceptable);
     let mut best: Option<(f64, Vec<f64>)> = None;
+    let given = std::env::var("X0").ok();
+    if let Some(f) = &given {
+        let z: Vec<f64> = std::fs::read_to_string(f)?
+            .split_whitespace()
+            .map(|t| t.parse())
+            .collect::<Result<_, _>>()?;
+        let nlp = TransitionNlp::new(&v, base)?;
+        best = Some((nlp::Nlp::objective(&nlp, &z), z));
+    }
     for tries in [0, solve::COARSE_ACTIVE_SET_TRIES] {
+        if given.is_some() {
+            break;
+        }
         for f in solve::START_FACTORS {
             let st = TransitionSettings {
                 t_f_guess_s: base.t_f_guess_s * f,

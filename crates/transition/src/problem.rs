@@ -483,44 +483,19 @@ impl TransitionNlp {
         }
         let (n, m) = (self.n_nodes(), coarse.n_nodes());
         let tf = coarse.t_f(z);
-        let hc = tf / m as f64;
         let ys: Vec<[f64; NY]> = (0..=n)
             .map(|k| {
                 if k == 0 {
-                    return self.start;
-                }
-                // the coarse interval the node's time falls in, and the time into it
-                let s = k as f64 * m as f64 / n as f64;
-                let j = (s.floor() as usize).min(m - 1);
-                let t = s - j as f64;
-                if t == 0.0 || k == n {
-                    return coarse.node(z, if k == n { m } else { j });
-                }
-                let (y0, y1) = (coarse.node(z, j), coarse.node(z, j + 1));
-                let y = coarse.shoot(&y0, &coarse.rates(z, j), t * hc);
-                if y.iter().all(|v| v.is_finite()) {
-                    y
+                    self.start
+                } else if k == n {
+                    coarse.node(z, m)
                 } else {
-                    // a trajectory that leaves the model's numbers: the nodes' linear
-                    // interpolation there, so that a warm start is always finite
-                    std::array::from_fn(|i| y0[i] + t * (y1[i] - y0[i]))
+                    // the coarse interval the node's time falls in, and the time into it
+                    coarse.along(z, k as f64 * m as f64 / n as f64)
                 }
             })
             .collect();
-        let h = tf / n as f64;
-        let mut out = vec![0.0; self.guess.len()];
-        for (k, y) in ys.iter().enumerate() {
-            for i in 0..NY {
-                out[k * NB + i] = y[i] / SY[i];
-            }
-            if k < n {
-                for j in 0..NR {
-                    out[k * NB + NY + j] = (ys[k + 1][7 + j] - y[7 + j]) / h / SR[j];
-                }
-            }
-        }
-        out[self.i_tf()] = tf / ST;
-        Ok(out)
+        Ok(self.variables_from_nodes(&ys, tf))
     }
 
     /// The solution `z` of this NLP re-timed onto the same mesh (a warm start): the new
@@ -551,32 +526,44 @@ impl TransitionNlp {
         let h0 = tf / n as f64;
         let ys: Vec<[f64; NY]> = (0..=n)
             .map(|k| {
-                if k == 0 {
-                    return self.start;
-                }
                 let tau = map(k as f64 * t_f_new_s / n as f64);
-                if !(tau > 0.0) {
-                    return self.start;
-                }
-                if tau >= tf {
-                    return self.node(z, n);
-                }
-                let s = tau / h0;
-                let j = (s.floor() as usize).min(n - 1);
-                let t = s - j as f64;
-                let (y0, y1) = (self.node(z, j), self.node(z, j + 1));
-                if t == 0.0 {
-                    return y0;
-                }
-                let y = self.shoot(&y0, &self.rates(z, j), t * h0);
-                if y.iter().all(|v| v.is_finite()) {
-                    y
+                if k == 0 || !(tau > 0.0) {
+                    self.start
+                } else if tau >= tf {
+                    self.node(z, n)
                 } else {
-                    std::array::from_fn(|i| y0[i] + t * (y1[i] - y0[i]))
+                    self.along(z, tau / h0)
                 }
             })
             .collect();
-        let h = t_f_new_s / n as f64;
+        Ok(self.variables_from_nodes(&ys, t_f_new_s))
+    }
+
+    /// The solution `z` at `s` intervals from the start (`s` in `[0, N]`): node
+    /// `floor(s)` shot along its interval's rates for the fraction `s - floor(s)` of the
+    /// interval (the nodes' linear interpolation where that trajectory leaves the
+    /// model's numbers, so that a warm start is always finite).
+    fn along(&self, z: &[f64], s: f64) -> [f64; NY] {
+        let m = self.n_nodes();
+        let j = (s.floor() as usize).min(m - 1);
+        let t = s - j as f64;
+        if t == 0.0 {
+            return self.node(z, j);
+        }
+        let (y0, y1) = (self.node(z, j), self.node(z, j + 1));
+        let y = self.shoot(&y0, &self.rates(z, j), t * (self.t_f(z) / m as f64));
+        if y.iter().all(|v| v.is_finite()) {
+            y
+        } else {
+            std::array::from_fn(|i| y0[i] + t * (y1[i] - y0[i]))
+        }
+    }
+
+    /// This NLP's variables from node values `ys` (one per node) and the final time:
+    /// each interval's control rates those that join its nodes' controls.
+    fn variables_from_nodes(&self, ys: &[[f64; NY]], tf: f64) -> Vec<f64> {
+        let n = self.n_nodes();
+        let h = tf / n as f64;
         let mut out = vec![0.0; self.guess.len()];
         for (k, y) in ys.iter().enumerate() {
             for i in 0..NY {
@@ -588,8 +575,8 @@ impl TransitionNlp {
                 }
             }
         }
-        out[self.i_tf()] = t_f_new_s / ST;
-        Ok(out)
+        out[self.i_tf()] = tf / ST;
+        out
     }
 
     fn n_nodes(&self) -> usize {
