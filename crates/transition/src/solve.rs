@@ -874,6 +874,11 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
             TransitionNlp::new(vehicle, st).map(|p| (st, sq, p))
         })
         .collect::<Result<_, _>>()?;
+    // the first of the best (a usable status first, then the lowest objective; of
+    // unusable ones the least violated)
+    let best_of = |rs: &[crate::sqp::SqpResult]| {
+        (1..rs.len()).fold(0, |kb, k| if better(&rs[k], &rs[kb]) { k } else { kb })
+    };
     let mut problems = problems;
     // the starts' own solves come first; the re-timed ones follow them
     let n_starts = problems.len();
@@ -886,54 +891,31 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
         if results.iter().any(|r| r.status == SqpStatus::Interrupted) {
             break;
         }
-        let kb = (1..results.len()).fold(0, |kb, k| {
-            if better(&results[k], &results[kb]) {
-                k
-            } else {
-                kb
-            }
-        });
+        let kb = best_of(&results);
         if !results[kb].status.success() {
             break;
         }
         let (st, sq, p) = &problems[kb];
-        let moves: Vec<(TransitionSettings, SqpSettings, TransitionNlp, String)> = RETIME_MOVES
+        let (moved, labels): (Vec<_>, Vec<_>) = RETIME_MOVES
             .iter()
             .filter_map(|&(m, k)| {
                 let g = m.guess(p, &results[kb].x, k)?;
                 let q = p.clone().with_initial_guess(g).ok()?;
-                Some((
-                    *st,
-                    *sq,
-                    q,
-                    format!(
-                        "{} ({k} {})",
-                        m.name(),
-                        if k == 1 { "interval" } else { "intervals" }
-                    ),
-                ))
+                let unit = if k == 1 { "interval" } else { "intervals" };
+                Some(((*st, *sq, q), format!("{} ({k} {unit})", m.name())))
             })
-            .collect();
-        if moves.is_empty() {
+            .unzip();
+        if moved.is_empty() {
             break;
         }
-        let (moved, labels): (Vec<_>, Vec<_>) =
-            moves.into_iter().map(|(a, b, c, d)| ((a, b, c), d)).unzip();
         let rs = solve_each(&moved, &mut |_| {}, cancel);
         let before = results[kb].objective;
-        let source = kb;
         for ((q, r), label) in moved.into_iter().zip(rs).zip(labels) {
-            retimed.push((problems.len(), source, label));
+            retimed.push((problems.len(), kb, label));
             problems.push(q);
             results.push(r);
         }
-        let kn = (1..results.len()).fold(0, |kb, k| {
-            if better(&results[k], &results[kb]) {
-                k
-            } else {
-                kb
-            }
-        });
+        let kn = best_of(&results);
         if !(results[kn].status.success() && results[kn].objective < before * (1.0 - 1e-6)) {
             break;
         }
@@ -978,12 +960,7 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
         outcomes.push(outcome(name, r, p));
     }
     let interrupted = results.iter().any(|r| r.status == SqpStatus::Interrupted);
-    // the first of the best (a usable status first, then the lowest objective; of
-    // unusable ones the least violated)
-    let best_of = |rs: &[crate::sqp::SqpResult]| {
-        (1..rs.len()).fold(0, |kb, k| if better(&rs[k], &rs[kb]) { k } else { kb })
-    };
-    // today's coarse best (of the starts) and the best of all (the re-timed solves too)
+    // the starts' best and the best of all (the re-timed solves too)
     let k_best = best_of(&results[..n_starts]);
     let k_search = best_of(&results);
     let sum = |rs: &mut dyn Iterator<Item = &crate::sqp::SqpResult>| {
@@ -1059,36 +1036,29 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
         names.push(on_fine(&st, &sq));
         fine_problems.push((st, sq, TransitionNlp::new(vehicle, st)?));
     }
-    // the re-timed coarse best's refinement, beside today's solves (the second rule at
-    // `RETIME_ROUNDS`): solved with them, but kept apart until today's fallbacks are done
-    let extra = if k_search != k_best {
+    // the re-timed coarse best's refinement, beside the chain's solves (the second rule
+    // at `RETIME_ROUNDS`): solved with them, but kept apart until the chain's fallbacks,
+    // decided on its own solves alone, are done
+    let extra_name = if k_search != k_best {
         let (fs, f, warm) = carried(k_search)?;
         let sq = on_fine_mesh(SqpSettings {
             active_set_tries: sqp.active_set_tries,
             ..problems[k_search].1
         });
-        Some((
-            (fs, sq, f.with_initial_guess(warm)?),
-            format!(
-                "refined at {} nodes from {}",
-                settings.nodes, outcomes[k_search].name
-            ),
+        fine_problems.push((fs, sq, f.with_initial_guess(warm)?));
+        Some(format!(
+            "refined at {} nodes from {}",
+            settings.nodes, outcomes[k_search].name
         ))
     } else {
         None
     };
-    let n_today = fine_problems.len();
-    let (extra_problem, extra_name) = match extra {
-        Some((p, n)) => (Some(p), Some(n)),
-        None => (None, None),
-    };
-    fine_problems.extend(extra_problem);
     let mut fine_results = solve_each(&fine_problems, observe, cancel);
-    let extra_solved = if fine_problems.len() > n_today {
-        fine_problems.pop().zip(fine_results.pop()).zip(extra_name)
-    } else {
-        None
-    };
+    let extra_solved = extra_name.and_then(|name| {
+        let p = fine_problems.pop()?;
+        let r = fine_results.pop()?;
+        Some((p, r, name))
+    });
     let stopped =
         |rs: &[crate::sqp::SqpResult]| rs.iter().any(|r| r.status == SqpStatus::Interrupted);
     let none_usable =
@@ -1201,7 +1171,7 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
             fine_results.push(r);
         }
     }
-    if let Some(((p, r), name)) = extra_solved {
+    if let Some((p, r, name)) = extra_solved {
         fine_problems.push(p);
         fine_results.push(r);
         names.push(name);
