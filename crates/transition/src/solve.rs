@@ -410,6 +410,13 @@ pub const COARSE_ACTIVE_SET_TRIES: usize = 6;
 /// summed wall of the ten, alternated (today, new, today, new, ...): today 108.1 /
 /// 118.3 / 99.8 s, new 169.0 / 146.2 s (medians 1.45 x). (e) below, in the commit that
 /// set it.
+///
+/// Seen after the adoption (not a rule yet): at 80 nodes IPOPT exact from the five
+/// starts still finds a lower flaps+slats flat inbound (1.37518 against 1.45239); the
+/// same moves applied on the 80-node mesh to the reported optimum
+/// (`examples/retime_probe.rs` with `NODES=80 X0=...`), each a warm-started solve of
+/// 1..2.5 s there, reach 1.375179 in the first round (the last interval dropped) and
+/// 1.287162 in the second: a search on the solve's own mesh is the next step.
 pub const RETIME_ROUNDS: usize = 4;
 
 /// The re-timing moves of the local search ([`RETIME_ROUNDS`]): the start trim
