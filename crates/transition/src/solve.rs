@@ -1012,13 +1012,27 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
         let warm = f.resampled_guess(coarse, &results[k].x)?;
         Ok((fs, f, warm))
     };
-    // the best start carried onto the solve's mesh and solved there, beside the fine starts
-    let best_sqp = &problems[k_best].1;
-    let (fine_settings, fine, warm) = carried(k_best)?;
     let on_fine_mesh = |sq: SqpSettings| SqpSettings {
         hessian: fine_hessian,
         ..sq
     };
+    // coarse solve `k`'s refinement on the solve's mesh: the problem (warm-started, with
+    // the fine mesh's Hessian and the caller's active-set tries) and its name
+    let refinement = |k: usize| -> Result<_, TransitionError> {
+        let (fs, f, warm) = carried(k)?;
+        let sq = on_fine_mesh(SqpSettings {
+            active_set_tries: sqp.active_set_tries,
+            ..problems[k].1
+        });
+        let name = format!(
+            "refined at {} nodes from {}",
+            settings.nodes, outcomes[k].name
+        );
+        Ok(((fs, sq, f.with_initial_guess(warm)?), name))
+    };
+    // the best start carried onto the solve's mesh and solved there, beside the fine starts
+    let best_sqp = &problems[k_best].1;
+    let (fine_settings, fine, warm) = carried(k_best)?;
     // the refinement and the fallbacks with the caller's active-set tries, whichever
     // copy of the starts is the best (`COARSE_ACTIVE_SET_TRIES`)
     let coarse_sqp = SqpSettings {
@@ -1047,16 +1061,9 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
     // at `RETIME_ROUNDS`): solved with them, but kept apart until the chain's fallbacks,
     // decided on its own solves alone, are done
     let extra_name = if k_search != k_best {
-        let (fs, f, warm) = carried(k_search)?;
-        let sq = on_fine_mesh(SqpSettings {
-            active_set_tries: sqp.active_set_tries,
-            ..problems[k_search].1
-        });
-        fine_problems.push((fs, sq, f.with_initial_guess(warm)?));
-        Some(format!(
-            "refined at {} nodes from {}",
-            settings.nodes, outcomes[k_search].name
-        ))
+        let (p, name) = refinement(k_search)?;
+        fine_problems.push(p);
+        Some(name)
     } else {
         None
     };
@@ -1163,17 +1170,9 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
             if !none_usable(&fine_results) {
                 break;
             }
-            let (fs, f, warm) = carried(k)?;
-            let p = f.with_initial_guess(warm)?;
-            let sq = on_fine_mesh(SqpSettings {
-                active_set_tries: sqp.active_set_tries,
-                ..problems[k].1
-            });
+            let ((fs, sq, p), name) = refinement(k)?;
             let r = Sqp::new(&p, sq).with_cancel(cancel).solve(observe);
-            names.push(format!(
-                "refined at {} nodes from {}",
-                settings.nodes, outcomes[k].name
-            ));
+            names.push(name);
             fine_problems.push((fs, sq, p));
             fine_results.push(r);
         }
