@@ -4,7 +4,8 @@
 //! every solve printed.
 //!
 //! `cargo run --release -p tailsit-transition --example retime_probe -- inbound slats flat`
-//! (`NODES=n X0=file`: instead, from the solution in `file` on `n` intervals, as
+//! (`OBJECTIVE=1`: the re-timed solves with [`solve::FINE_HESSIAN`]'s objective
+//! Hessians; `NODES=n X0=file`: instead, from the solution in `file` on `n` intervals, as
 //! `examples/transition.rs` writes it with `XOUT`)
 use tailsit_dynamics::Vehicle;
 use tailsit_transition::*;
@@ -22,7 +23,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         nodes,
         ..Default::default()
     };
-    let sq = SqpSettings::default();
+    // `OBJECTIVE=1`: the re-timed solves with the objective's Hessians (the fine mesh's)
+    let sq = SqpSettings {
+        hessian: if std::env::var("OBJECTIVE").is_ok() {
+            sqp::HessianKind::Objective
+        } else {
+            SqpSettings::default().hessian
+        },
+        ..SqpSettings::default()
+    };
     let usable =
         |r: &sqp::SqpResult| matches!(r.status, SqpStatus::Optimal | SqpStatus::Acceptable);
     let mut best: Option<(f64, Vec<f64>)> = None;

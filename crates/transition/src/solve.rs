@@ -419,6 +419,33 @@ pub const COARSE_ACTIVE_SET_TRIES: usize = 6;
 /// 1.287162 in the second: a search on the solve's own mesh is the next step.
 pub const RETIME_ROUNDS: usize = 4;
 
+/// Whether the re-timed local search ([`RETIME_ROUNDS`], [`RETIME_MOVES`]) also runs on
+/// the solve's own mesh when it is finer than the coarse one: after every fine solve of
+/// [`solve_transition_coarse_to_fine`], the best usable one is re-timed by each move and
+/// each is solved again like the solve it came from (its settings, so the fine mesh's
+/// Hessian), all in parallel, while the best lowers by more than 1e-6 relative, at most
+/// [`SqpSettings::retime_rounds`] rounds; the result is the best of all, so never higher
+/// than without it.
+///
+/// Rule (issue 15, global quality at 80 nodes; session 33), written before any run of it
+/// but this one. Seen before (`examples/retime_probe.rs` with `NODES=80 X0=...
+/// OBJECTIVE=1`, from the reported 80-node optimum of the paper's flaps+slats flat
+/// inbound, 1.452393, the moves solved with the fine mesh's objective Hessians): round 0
+/// 1.375179 (the last interval dropped) and 1.311273 (two dropped), round 1 1.287162,
+/// round 2 nothing lower; each solve 0.4..1.3 s on one core (IPOPT exact from the five
+/// starts: best 1.37518). Adopted (the constant set to true) if (a) at 80 nodes, for
+/// each of the five paper cases (the fastest outbound, the fastest inbound and the clean,
+/// slats and flaps+slats flat inbounds), IPOPT with the exact Hessian from each of the
+/// five starts (`TransitionNlp.initial_guess()` at the five final-time guesses) finds no
+/// objective lower than the reported one by more than 1e-4 relative; (b) the ten cases'
+/// (the paper and validated sets) and the fourteen held-out cases' objectives are
+/// today's or lower (by construction; checked) and every one usable; (c) the ten's
+/// summed wall at 80 nodes, two cores, at most 1.5 times today's (medians of two
+/// rounds alternated with today's build); (d) the tests pass, the findings tests and
+/// `tailsit reproduce` re-judged with their verdict rules unchanged (pinned figures that
+/// move are updated and reported). Otherwise false, and the failure reported.
+pub const RETIME_ON_FINE_MESH: bool = false;
+
 /// The re-timing moves of the local search ([`RETIME_ROUNDS`]): the start trim
 /// prepended for 1 or 2 intervals, the final trim appended for 1 or 2, the first 1 or 2
 /// intervals dropped, the last 1 or 2 dropped; `(move, intervals)`.
