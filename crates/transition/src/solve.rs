@@ -444,7 +444,32 @@ pub const RETIME_ROUNDS: usize = 4;
 /// rounds alternated with today's build); (d) the tests pass, the findings tests and
 /// `tailsit reproduce` re-judged with their verdict rules unchanged (pinned figures that
 /// move are updated and reported). Otherwise false, and the failure reported.
+///
+/// Measured (session 33, `examples/transition.rs`, two cores, two rounds alternated with
+/// today's build): **not adopted**, by (c). (b) every one of the ten usable, today's or
+/// lower: the paper's clean flat inbound 6.61722 -> 5.56762, slats flat 1.72418 ->
+/// 1.72400 (acceptable), flaps+slats flat 1.45239 -> **1.28716**; the validated clean
+/// flat 40.38304 -> 37.90190, slats flat 27.93784 -> 26.80166; the other five the same.
+/// (c) summed wall of the ten: today 137.8 / 166.3 s, with it 446.6 / 504.2 s (medians
+/// 3.13 x): the validated clean and slats flat inbounds take 120..153 s (20..26 s
+/// today), several rounds of eight fine solves each. (a) was not run.
+///
+/// Rule for a second variant (session 33), written after the first's figures above and
+/// before its own runs: the search on the solve's mesh runs at most
+/// [`FINE_RETIME_ROUNDS`] rounds (the first ran up to [`SqpSettings::retime_rounds`],
+/// four). Seen in the first variant: the paper's flaps+slats flat inbound's first round
+/// alone reaches 1.311273 (IPOPT's best 1.37518); a case whose search stopped after one
+/// round cost 4..10 s more (the fastest outbound and inbound). Adopted (the constant set
+/// to 1) if (a), (b) and (d) as above, and (c') the ten's summed wall at most 1.8 times
+/// today's (medians of two rounds alternated with today's build): global quality at the
+/// default mesh is a requirement of the issue, and the speed target (0.5 s a case) is
+/// out of reach by other means today. Otherwise 0, and the failure reported.
 pub const RETIME_ON_FINE_MESH: bool = false;
+
+/// At most this many rounds of the re-timed search on the solve's own mesh (0: none; the
+/// second variant of the rule at [`RETIME_ON_FINE_MESH`]; at most
+/// [`SqpSettings::retime_rounds`]).
+pub const FINE_RETIME_ROUNDS: usize = 0;
 
 /// The re-timing moves of the local search ([`RETIME_ROUNDS`]): the start trim
 /// prepended for 1 or 2 intervals, the final trim appended for 1 or 2, the first 1 or 2
@@ -908,52 +933,12 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
             TransitionNlp::new(vehicle, st).map(|p| (st, sq, p))
         })
         .collect::<Result<_, _>>()?;
-    // the first of the best (a usable status first, then the lowest objective; of
-    // unusable ones the least violated)
-    let best_of = |rs: &[crate::sqp::SqpResult]| {
-        (1..rs.len()).fold(0, |kb, k| if better(&rs[k], &rs[kb]) { k } else { kb })
-    };
     let mut problems = problems;
     // the starts' own solves come first; the re-timed ones follow them
     let n_starts = problems.len();
     let mut results = solve_each(&problems, observe, cancel);
-    // the re-timed local search from the coarse best (`RETIME_ROUNDS`): each solve's
-    // index in `problems` and the name of its move
-    let mut retimed: Vec<(usize, usize, String)> = Vec::new();
-    let rounds = sqp.retime_rounds;
-    for _ in 0..rounds {
-        if results.iter().any(|r| r.status == SqpStatus::Interrupted) {
-            break;
-        }
-        let kb = best_of(&results);
-        if !results[kb].status.success() {
-            break;
-        }
-        let (st, sq, p) = &problems[kb];
-        let (moved, labels): (Vec<_>, Vec<_>) = RETIME_MOVES
-            .iter()
-            .filter_map(|&(m, k)| {
-                let g = m.guess(p, &results[kb].x, k)?;
-                let q = p.clone().with_initial_guess(g).ok()?;
-                let unit = if k == 1 { "interval" } else { "intervals" };
-                Some(((*st, *sq, q), format!("{} ({k} {unit})", m.name())))
-            })
-            .unzip();
-        if moved.is_empty() {
-            break;
-        }
-        let rs = solve_each(&moved, &mut |_| {}, cancel);
-        let before = results[kb].objective;
-        for ((q, r), label) in moved.into_iter().zip(rs).zip(labels) {
-            retimed.push((problems.len(), kb, label));
-            problems.push(q);
-            results.push(r);
-        }
-        let kn = best_of(&results);
-        if !(results[kn].status.success() && results[kn].objective < before * (1.0 - 1e-6)) {
-            break;
-        }
-    }
+    // the re-timed local search from the coarse best (`RETIME_ROUNDS`)
+    let retimed = retime_search(&mut problems, &mut results, sqp.retime_rounds, cancel);
     // a start's name, with its mesh when the solve has two
     let start_name = |guess_s: f64, sq: &SqpSettings, nodes: usize| {
         let mesh = if refine {
@@ -995,8 +980,8 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
     }
     let interrupted = results.iter().any(|r| r.status == SqpStatus::Interrupted);
     // the starts' best and the best of all (the re-timed solves too)
-    let k_best = best_of(&results[..n_starts]);
-    let k_search = best_of(&results);
+    let k_best = best_index(&results[..n_starts]);
+    let k_search = best_index(&results);
     let sum = |rs: &mut dyn Iterator<Item = &crate::sqp::SqpResult>| {
         rs.fold(Totals::default(), |t, o| Totals {
             iterations: t.iterations + o.iterations,
@@ -1209,10 +1194,28 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
         fine_results.push(r);
         names.push(name);
     }
+    if RETIME_ON_FINE_MESH || FINE_RETIME_ROUNDS > 0 {
+        // the re-timed local search on the solve's mesh, from the best fine solve
+        // (`RETIME_ON_FINE_MESH`, `FINE_RETIME_ROUNDS`), named with their mesh (a coarse
+        // re-timed solve's refinement is `refined at N nodes from ..., re-timed: <move>`)
+        let rounds = if RETIME_ON_FINE_MESH {
+            sqp.retime_rounds
+        } else {
+            sqp.retime_rounds.min(FINE_RETIME_ROUNDS)
+        };
+        for (_, from, label) in retime_search(&mut fine_problems, &mut fine_results, rounds, cancel)
+        {
+            let name = format!(
+                "{}, re-timed at {} nodes: {label}",
+                names[from], settings.nodes
+            );
+            names.push(name);
+        }
+    }
     for ((_, _, p), (r, name)) in fine_problems.iter().zip(fine_results.iter().zip(names)) {
         outcomes.push(outcome(name, r, p));
     }
-    let k_fine = best_of(&fine_results);
+    let k_fine = best_index(&fine_results);
     let totals = sum(&mut results.iter().chain(
         fine_results
             .iter()
@@ -1248,6 +1251,61 @@ fn better(a: &crate::sqp::SqpResult, b: &crate::sqp::SqpResult) -> bool {
             a.violation < b.violation || (a.violation == b.violation && a.objective < b.objective)
         }
     }
+}
+
+/// The re-timed local search ([`RETIME_ROUNDS`]) from the best of `results` (solved from
+/// `problems`, on one mesh): each round re-times the best by each of [`RETIME_MOVES`]
+/// and solves them all (in parallel, like the solve they came from), appending them to
+/// `problems` and `results`, while the best lowers by more than 1e-6 relative, at most
+/// `rounds` rounds, none once a solve is interrupted. Returns each re-timed solve's
+/// index, the index of the solve it came from and its move's name.
+fn retime_search(
+    problems: &mut Vec<(TransitionSettings, SqpSettings, TransitionNlp)>,
+    results: &mut Vec<crate::sqp::SqpResult>,
+    rounds: usize,
+    cancel: Option<&AtomicBool>,
+) -> Vec<(usize, usize, String)> {
+    let mut retimed = Vec::new();
+    for _ in 0..rounds {
+        if results.iter().any(|r| r.status == SqpStatus::Interrupted) {
+            break;
+        }
+        let kb = best_index(results);
+        if !results[kb].status.success() {
+            break;
+        }
+        let (st, sq, p) = &problems[kb];
+        let (moved, labels): (Vec<_>, Vec<_>) = RETIME_MOVES
+            .iter()
+            .filter_map(|&(m, k)| {
+                let g = m.guess(p, &results[kb].x, k)?;
+                let q = p.clone().with_initial_guess(g).ok()?;
+                let unit = if k == 1 { "interval" } else { "intervals" };
+                Some(((*st, *sq, q), format!("{} ({k} {unit})", m.name())))
+            })
+            .unzip();
+        if moved.is_empty() {
+            break;
+        }
+        let rs = solve_each(&moved, &mut |_| {}, cancel);
+        let before = results[kb].objective;
+        for ((q, r), label) in moved.into_iter().zip(rs).zip(labels) {
+            retimed.push((problems.len(), kb, label));
+            problems.push(q);
+            results.push(r);
+        }
+        let kn = best_index(results);
+        if !(results[kn].status.success() && results[kn].objective < before * (1.0 - 1e-6)) {
+            break;
+        }
+    }
+    retimed
+}
+
+/// The first of the best of `rs` (a usable status first, then the lowest objective; of
+/// unusable ones the least violated: [`better`]).
+fn best_index(rs: &[crate::sqp::SqpResult]) -> usize {
+    (1..rs.len()).fold(0, |kb, k| if better(&rs[k], &rs[kb]) { k } else { kb })
 }
 
 /// Solves every problem from its own initial guess, the first on this thread (observed),
