@@ -464,10 +464,44 @@ pub const RETIME_ROUNDS: usize = 4;
 /// today's (medians of two rounds alternated with today's build): global quality at the
 /// default mesh is a requirement of the issue, and the speed target (0.5 s a case) is
 /// out of reach by other means today. Otherwise 0, and the failure reported.
+///
+/// Measured (session 33, two rounds alternated): **not adopted**, by (c'). (b) the ten
+/// usable, today's or lower: the paper's clean flat inbound 6.61722 -> 5.56762, slats
+/// flat 1.72418 -> 1.72400 (acceptable), flaps+slats flat 1.45239 -> 1.31127; the
+/// validated clean flat 40.38304 -> 39.76973, slats flat 27.93784 -> 27.47742; the
+/// other five the same. (c') summed wall: today 161.8 / 164.5 s, with it 304.5 / 324.8 s
+/// (medians 1.93 x); one round costs 4..8 s on the paper's fastest cases and 35..45 s on
+/// the validated clean and slats flat inbounds, whose re-timed solves take up to 244
+/// iterations (the validated clean flat: 244, 31, 18, 211 for the one-interval moves,
+/// 173, 35, 215, 38 for the two-interval ones). (a) was not run.
+///
+/// Rule for a third variant (session 33), written after the second's figures above and
+/// before its own runs: the one round on the solve's mesh with the four one-interval
+/// moves alone ([`FINE_RETIME_MOVES`]; half the solves, the smallest re-timings of the
+/// finer mesh). Seen before it: from the second variant's outcomes, the one-interval
+/// moves reach 1.375179 on the paper's flaps+slats flat inbound (the probe; IPOPT's best
+/// 1.37518), 6.111566 on the paper's clean flat inbound (IPOPT's best 6.61722; the
+/// two-interval moves 5.567624), 39.904144 on the validated clean flat (39.769729).
+/// Adopted (the constants set to 1 round of [`FINE_RETIME_MOVES`]) if (a), (b), (c')
+/// and (d) as above. Otherwise [`FINE_RETIME_ROUNDS`] stays 0, and the failure reported.
 pub const RETIME_ON_FINE_MESH: bool = false;
 
+/// The moves of the re-timed search on the solve's own mesh ([`FINE_RETIME_ROUNDS`],
+/// the third variant of the rule at [`RETIME_ON_FINE_MESH`]): each of
+/// [`RETIME_MOVES`]' by one interval.
+pub const FINE_RETIME_MOVES: [(RetimeMove, usize); 4] = [
+    (RetimeMove::Prepend, 1),
+    (RetimeMove::Append, 1),
+    (RetimeMove::DropStart, 1),
+    (RetimeMove::DropEnd, 1),
+];
+
+/// Whether the search on the solve's own mesh takes [`FINE_RETIME_MOVES`] (the third
+/// variant of the rule at [`RETIME_ON_FINE_MESH`]) instead of all [`RETIME_MOVES`].
+pub const FINE_RETIME_ONE_INTERVAL: bool = false;
+
 /// At most this many rounds of the re-timed search on the solve's own mesh (0: none; the
-/// second variant of the rule at [`RETIME_ON_FINE_MESH`]; at most
+/// second and third variants of the rule at [`RETIME_ON_FINE_MESH`]; at most
 /// [`SqpSettings::retime_rounds`]).
 pub const FINE_RETIME_ROUNDS: usize = 0;
 
@@ -938,7 +972,13 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
     let n_starts = problems.len();
     let mut results = solve_each(&problems, observe, cancel);
     // the re-timed local search from the coarse best (`RETIME_ROUNDS`)
-    let retimed = retime_search(&mut problems, &mut results, sqp.retime_rounds, cancel);
+    let retimed = retime_search(
+        &mut problems,
+        &mut results,
+        &RETIME_MOVES,
+        sqp.retime_rounds,
+        cancel,
+    );
     // a start's name, with its mesh when the solve has two
     let start_name = |guess_s: f64, sq: &SqpSettings, nodes: usize| {
         let mesh = if refine {
@@ -1203,8 +1243,13 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
         } else {
             sqp.retime_rounds.min(FINE_RETIME_ROUNDS)
         };
-        for (_, from, label) in retime_search(&mut fine_problems, &mut fine_results, rounds, cancel)
-        {
+        let moves: &[(RetimeMove, usize)] = if FINE_RETIME_ONE_INTERVAL {
+            &FINE_RETIME_MOVES
+        } else {
+            &RETIME_MOVES
+        };
+        let found = retime_search(&mut fine_problems, &mut fine_results, moves, rounds, cancel);
+        for (_, from, label) in found {
             let name = format!(
                 "{}, re-timed at {} nodes: {label}",
                 names[from], settings.nodes
@@ -1254,7 +1299,7 @@ fn better(a: &crate::sqp::SqpResult, b: &crate::sqp::SqpResult) -> bool {
 }
 
 /// The re-timed local search ([`RETIME_ROUNDS`]) from the best of `results` (solved from
-/// `problems`, on one mesh): each round re-times the best by each of [`RETIME_MOVES`]
+/// `problems`, on one mesh): each round re-times the best by each of `moves`
 /// and solves them all (in parallel, like the solve they came from), appending them to
 /// `problems` and `results`, while the best lowers by more than 1e-6 relative, at most
 /// `rounds` rounds, none once a solve is interrupted. Returns each re-timed solve's
@@ -1262,6 +1307,7 @@ fn better(a: &crate::sqp::SqpResult, b: &crate::sqp::SqpResult) -> bool {
 fn retime_search(
     problems: &mut Vec<(TransitionSettings, SqpSettings, TransitionNlp)>,
     results: &mut Vec<crate::sqp::SqpResult>,
+    moves: &[(RetimeMove, usize)],
     rounds: usize,
     cancel: Option<&AtomicBool>,
 ) -> Vec<(usize, usize, String)> {
@@ -1275,7 +1321,7 @@ fn retime_search(
             break;
         }
         let (st, sq, p) = &problems[kb];
-        let (moved, labels): (Vec<_>, Vec<_>) = RETIME_MOVES
+        let (moved, labels): (Vec<_>, Vec<_>) = moves
             .iter()
             .filter_map(|&(m, k)| {
                 let g = m.guess(p, &results[kb].x, k)?;
