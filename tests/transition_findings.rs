@@ -169,7 +169,11 @@ fn finding2_inbound_clean_fastest_pitches_up_and_climbs() {
 /// but flaps+slats 0.78 m (t_f 8.4 s), above the rule's 0.5 m, as every lower optimum of
 /// the earlier network found (0.64..0.65 m, README). Since session 29's first fallback
 /// (`solve::FINE_START_FIRST_FALLBACK`) the slats case reaches a lower optimum (1.72418
-/// against 2.04154) climbing 0.16 m: the same verdict.
+/// against 2.04154) climbing 0.16 m: the same verdict. Since session 33's re-timed search
+/// on the solve's own mesh (`solve::FINE_RETIME_ROUNDS`) the three flat inbounds reach
+/// lower optima (clean 6.61722 -> 6.11157, slats 1.72418 -> 1.72402, flaps+slats 1.45239
+/// -> 1.375179), climbing clean 2.74 m, slats 0.17 m, flaps+slats 0.83 m (0.74 m before):
+/// the same verdict.
 #[test]
 fn finding8_inbound_flat_clean_climbs_flaps_cannot_start_slats_need_not_climb() {
     let mut cases: Vec<Result<TransitionResult, String>> = Vec::new();

@@ -174,9 +174,15 @@ def test_a_finer_solve_refines_the_best_coarse_start_beside_the_first():
     n = (2 if tailsit.COARSE_ACTIVE_SET_TRIES else 1) * len(tailsit.START_FACTORS)
     names = [s["name"] for s in r["starts"]]
     coarse = r["starts"][:n]
-    # then the re-timed solves on the coarse mesh (RETIME_ROUNDS), then the fine ones
-    retimed = [s for s in r["starts"][n:] if "re-timed" in s["name"] and not s["name"].startswith("refined")]
-    fine = r["starts"][n + len(retimed):]
+    # then the re-timed solves on the coarse mesh (RETIME_ROUNDS), then the fine ones, the
+    # last of them the best fine solve re-timed on the solve's own mesh (FINE_RETIME_ROUNDS
+    # rounds of at most four moves)
+    k = len(r["starts"]) - sum(f"re-timed at {nodes} nodes" in s["name"] for s in r["starts"])
+    on_fine = r["starts"][k:]
+    assert all(f"re-timed at {nodes} nodes" in s["name"] for s in on_fine), names
+    assert len(on_fine) <= 4 * tailsit.FINE_RETIME_ROUNDS
+    retimed = [s for s in r["starts"][n:k] if "re-timed" in s["name"] and not s["name"].startswith("refined")]
+    fine = r["starts"][n + len(retimed):k]
     assert all(f"{tailsit.COARSE_NODES} nodes" in s["name"] for s in retimed), names
     assert all(f"{tailsit.COARSE_NODES} nodes" in s["name"] for s in coarse)
     assert fine[0]["name"].startswith(f"refined at {nodes} nodes from "), names
@@ -185,7 +191,7 @@ def test_a_finer_solve_refines_the_best_coarse_start_beside_the_first():
     assert len(fine) in (2, 3), names
     if len(fine) == 3:
         assert fine[2]["name"].startswith(f"refined at {nodes} nodes from ") and "re-timed" in fine[2]["name"], names
-    usable = [s["objective"] for s in fine if s["status"] in ("optimal", "acceptable")]
+    usable = [s["objective"] for s in fine + on_fine if s["status"] in ("optimal", "acceptable")]
     assert r["objective"] == min(usable)
     assert len(r["time_s"]) == nodes + 1
     assert r["iterations"] == sum(s["iterations"] for s in r["starts"])

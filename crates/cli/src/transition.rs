@@ -57,7 +57,9 @@ pub(crate) struct TransitionArgs {
     /// Rounds of the multi-start's re-timed local search on its coarse mesh (0: none):
     /// the best coarse optimum re-timed (start trim prepended, final trim appended,
     /// first or last intervals dropped, by 1 and 2 intervals) and solved again while
-    /// that lowers it; its best refined beside the default's own solves.
+    /// that lowers it; its best refined beside the default's own solves; then the best
+    /// solve on the solve's mesh re-timed by one interval each way and solved again
+    /// (one round; 0 turns both off).
     #[arg(long = "retime-rounds", default_value_t = tailsit_transition::SqpSettings::default().retime_rounds)]
     pub(crate) retime_rounds: usize,
     /// Print one line per SQP iteration.

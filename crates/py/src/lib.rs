@@ -46,6 +46,10 @@ fn _tailsit(m: &Bound<'_, PyModule>) -> PyResult<()> {
         tailsit_transition::solve::COARSE_ACTIVE_SET_TRIES,
     )?;
     m.add("RETIME_ROUNDS", tailsit_transition::solve::RETIME_ROUNDS)?;
+    m.add(
+        "FINE_RETIME_ROUNDS",
+        tailsit_transition::solve::FINE_RETIME_ROUNDS,
+    )?;
     m.add_function(wrap_pyfunction!(vehicle::airfoil_coefficients, m)?)?;
     m.add_function(wrap_pyfunction!(vehicle::write_reference_vehicle, m)?)?;
     m.add_function(wrap_pyfunction!(trim::trim_point, m)?)?;

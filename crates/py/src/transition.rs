@@ -59,7 +59,8 @@ pub(crate) fn parse_transition(
 /// starts are solved once, all with k: faster, but other optima). `retime_rounds`
 /// (default `RETIME_ROUNDS`): rounds of the multi-start's re-timed local search on its
 /// coarse mesh (the best coarse optimum re-timed by `RETIME_MOVES` and solved again
-/// while that lowers it; 0: none). Raises SolverError
+/// while that lowers it; then one round of the one-interval moves on the solve's own
+/// mesh, `FINE_RETIME_ROUNDS`; 0: none). Raises SolverError
 /// only on bad problems; a
 /// non-converged SQP is reported in "status" with the best iterate.
 #[pyfunction]

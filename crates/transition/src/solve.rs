@@ -484,6 +484,21 @@ pub const RETIME_ROUNDS: usize = 4;
 /// two-interval moves 5.567624), 39.904144 on the validated clean flat (39.769729).
 /// Adopted (the constants set to 1 round of [`FINE_RETIME_MOVES`]) if (a), (b), (c')
 /// and (d) as above. Otherwise [`FINE_RETIME_ROUNDS`] stays 0, and the failure reported.
+///
+/// Measured (session 33, two cores, two rounds alternated with today's build):
+/// **adopted**. (a) at 80 nodes IPOPT exact from the five starts finds nothing lower on
+/// any of the five paper cases: the fastest outbound 1.74910 (IPOPT 1.749099 from every
+/// start), the fastest inbound 2.32792 (2.327920), the clean flat inbound 6.61722 ->
+/// 6.11157 (IPOPT's best 6.61722), the slats flat inbound 1.72418 -> 1.72402 (1.72418),
+/// the flaps+slats flat inbound 1.45239 -> **1.375179** (1.37518; the last interval
+/// dropped). (b) the ten usable, today's or lower: those three and the validated clean
+/// flat 40.38304 -> 39.90414, slats flat 27.93784 -> 27.47742, the other five the same;
+/// the fourteen held out usable (two were acceptable), today's or lower: the paper's
+/// flaps+slats fastest outbound 2.03031 (acceptable) -> 2.02914 (optimal), fastest
+/// inbound 1.83403 -> 1.83286, the validated flaps+slats fastest outbound 2.39640
+/// (acceptable) -> 2.39629 (optimal), flat outbound 0.29130 -> 0.29124, the other ten the
+/// same. (c') summed wall of the ten: today 176.8 / 173.2 s, with it 242.7 / 213.3 s
+/// (medians 1.30 x). (d) in the commit that set it.
 pub const RETIME_ON_FINE_MESH: bool = false;
 
 /// The moves of the re-timed search on the solve's own mesh ([`FINE_RETIME_ROUNDS`],
@@ -498,12 +513,12 @@ pub const FINE_RETIME_MOVES: [(RetimeMove, usize); 4] = [
 
 /// Whether the search on the solve's own mesh takes [`FINE_RETIME_MOVES`] (the third
 /// variant of the rule at [`RETIME_ON_FINE_MESH`]) instead of all [`RETIME_MOVES`].
-pub const FINE_RETIME_ONE_INTERVAL: bool = false;
+pub const FINE_RETIME_ONE_INTERVAL: bool = true;
 
 /// At most this many rounds of the re-timed search on the solve's own mesh (0: none; the
 /// second and third variants of the rule at [`RETIME_ON_FINE_MESH`]; at most
 /// [`SqpSettings::retime_rounds`]).
-pub const FINE_RETIME_ROUNDS: usize = 0;
+pub const FINE_RETIME_ROUNDS: usize = 1;
 
 /// The re-timing moves of the local search ([`RETIME_ROUNDS`]): the start trim
 /// prepended for 1 or 2 intervals, the final trim appended for 1 or 2, the first 1 or 2
@@ -905,8 +920,12 @@ pub fn solve_transition_starts<M: Dynamics + Clone + 'static>(
 /// solve they came from, `..., re-timed: <move>`); on or below the coarse mesh the
 /// result is the best of the starts and the re-timed solves; on a finer one the chain
 /// above runs from the best of the starts alone, as without the search, and where the
-/// search found a lower coarse optimum its refinement is one more fine solve (the last
-/// outcome), so the result is never higher than without it.
+/// search found a lower coarse optimum its refinement is one more fine solve, so the
+/// result is never higher than without it; then the best solve on the solve's mesh is
+/// re-timed there by [`FINE_RETIME_MOVES`] for at most [`FINE_RETIME_ROUNDS`] rounds
+/// (named `..., re-timed at N nodes: <move>`, the last outcomes; a chain of moves on one
+/// mesh is one list, `..., re-timed: <move>; <move>`), and the result is the
+/// best of all.
 pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
     vehicle: &M,
     settings: TransitionSettings,
@@ -1013,7 +1032,7 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
     for (k, ((st, sq, p), r)) in problems.iter().zip(&results).enumerate() {
         let name = match retimed.iter().find(|(i, _, _)| *i == k) {
             // a re-timed solve follows the solve it came from
-            Some((_, from, label)) => format!("{}, re-timed: {label}", outcomes[*from].name),
+            Some((_, from, label)) => retimed_name(&outcomes[*from].name, ", re-timed: ", label),
             None => start_name(st.t_f_guess_s, sq, coarse_nodes),
         };
         outcomes.push(outcome(name, r, p));
@@ -1250,11 +1269,8 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
         };
         let found = retime_search(&mut fine_problems, &mut fine_results, moves, rounds, cancel);
         for (_, from, label) in found {
-            let name = format!(
-                "{}, re-timed at {} nodes: {label}",
-                names[from], settings.nodes
-            );
-            names.push(name);
+            let tag = format!(", re-timed at {} nodes: ", settings.nodes);
+            names.push(retimed_name(&names[from], &tag, &label));
         }
     }
     for ((_, _, p), (r, name)) in fine_problems.iter().zip(fine_results.iter().zip(names)) {
@@ -1346,6 +1362,17 @@ fn retime_search(
         }
     }
     retimed
+}
+
+/// The name of a solve re-timed by move `label` from the solve named `from`: `from`, `tag`
+/// and the move, or where `from` was re-timed on the same mesh already, `from`, `; ` and
+/// the move (a chain of moves in one list: `..., re-timed: a; b`).
+fn retimed_name(from: &str, tag: &str, label: &str) -> String {
+    if from.contains(tag) {
+        format!("{from}; {label}")
+    } else {
+        format!("{from}{tag}{label}")
+    }
 }
 
 /// The first of the best of `rs` (a usable status first, then the lowest objective; of

@@ -260,7 +260,8 @@ pub struct SqpSettings {
     /// its own rule for the global quality of the reported optima).
     pub active_set_tries: usize,
     /// Rounds of the multi-start's re-timed local search on its coarse mesh (default
-    /// [`crate::solve::RETIME_ROUNDS`]; 0: none). A setting of the multi-start solves
+    /// [`crate::solve::RETIME_ROUNDS`]; 0: none), and on a finer solve's own mesh at
+    /// most [`crate::solve::FINE_RETIME_ROUNDS`] of them. A setting of the multi-start solves
     /// ([`crate::solve::solve_transition_coarse_to_fine`] and the default solve that
     /// calls it), not of one SQP, which ignores it; its rules and figures are at
     /// [`crate::solve::RETIME_ROUNDS`].

@@ -158,9 +158,23 @@ fn the_search_runs_beside_the_default_solves_and_never_reports_worse() {
     let retimed: Vec<_> = searched
         .starts
         .iter()
-        .filter(|o| o.name.contains("re-timed") && !o.name.starts_with("refined"))
+        .filter(|o| {
+            // the coarse re-timed solves (not their refinement, nor the re-timed solves
+            // on the 30 intervals)
+            o.name.contains("re-timed: ")
+                && !o.name.starts_with("refined")
+                && !o.name.contains("re-timed at")
+        })
         .collect();
     assert!(!retimed.is_empty());
+    // a chain of moves is named as one list (`..., re-timed: a; b`)
+    for o in &retimed {
+        assert_eq!(o.name.matches("re-timed").count(), 1, "{}", o.name);
+    }
+    println!(
+        "the last coarse re-timed solve: {}",
+        retimed.last().unwrap().name
+    );
     let retimed_best = retimed
         .iter()
         .filter(|o| o.status.success())
@@ -174,13 +188,17 @@ fn the_search_runs_beside_the_default_solves_and_never_reports_worse() {
         retimed_best < coarse_best,
         "the search found nothing lower here"
     );
-    // its best is refined as the last solve, and the result is the best of all
-    let last = searched.starts.last().unwrap();
-    assert!(
-        last.name.starts_with("refined at 30 nodes from") && last.name.contains("re-timed"),
-        "{}",
-        last.name
-    );
+    // its best is refined as one more solve after the chain's (the last but the
+    // re-timed ones on the solve's mesh, `solve::FINE_RETIME_ROUNDS`), and the result
+    // is the best of all
+    let fine: Vec<_> = searched
+        .starts
+        .iter()
+        .filter(|o| o.name.starts_with("refined at 30 nodes from"))
+        .collect();
+    let on_fine_mesh = |o: &&tailsit_transition::StartOutcome| o.name.contains("re-timed at 30");
+    let refined = fine.iter().rfind(|o| !on_fine_mesh(o)).unwrap();
+    assert!(refined.name.contains(", re-timed: "), "{}", refined.name);
     assert!(searched.status.success());
     assert!(searched.objective <= plain.objective);
     let best = searched
@@ -190,4 +208,69 @@ fn the_search_runs_beside_the_default_solves_and_never_reports_worse() {
         .map(|o| o.objective)
         .fold(f64::INFINITY, f64::min);
     assert_eq!(searched.objective, best);
+}
+
+#[test]
+fn the_search_on_the_solve_s_mesh_re_times_the_best_fine_solve() {
+    // the search on the solve's own mesh (`solve::FINE_RETIME_ROUNDS` rounds of
+    // `solve::FINE_RETIME_MOVES`): the paper's flaps+slats flat inbound on 40 intervals,
+    // where it follows the best fine solve, each re-timed solve named after it, and the
+    // result is the best of all
+    let v = Vehicle::reference(HldConfig::FlapsSlats).unwrap();
+    let s = TransitionSettings {
+        direction: Direction::Inbound,
+        weights: Weights::FLAT,
+        nodes: 40,
+        ..Default::default()
+    };
+    let r =
+        tailsit_transition::solve_transition(&v, s, SqpSettings::default(), &mut |_| {}).unwrap();
+    assert!(r.status.success(), "{:?}", r.status);
+    let on_fine: Vec<_> = r
+        .starts
+        .iter()
+        .enumerate()
+        .filter(|(_, o)| o.name.contains("re-timed at 40 nodes: "))
+        .collect();
+    let moves = tailsit_transition::solve::FINE_RETIME_MOVES.len();
+    let rounds = tailsit_transition::solve::FINE_RETIME_ROUNDS;
+    assert!(
+        on_fine.len() >= moves.min(rounds * moves) && on_fine.len() <= rounds * moves,
+        "{} re-timed solves on the solve's mesh",
+        on_fine.len()
+    );
+    if rounds == 0 {
+        return;
+    }
+    // they come last, from the best of the fine solves before them
+    let first = on_fine[0].0;
+    assert_eq!(on_fine.last().unwrap().0, r.starts.len() - 1);
+    assert_eq!(on_fine.len(), r.starts.len() - first);
+    let before = r.starts[..first]
+        .iter()
+        .filter(|o| o.name.starts_with("refined at 40") || o.name.contains(", 40 nodes"))
+        .filter(|o| o.status.success())
+        .min_by(|a, b| a.objective.total_cmp(&b.objective))
+        .unwrap();
+    for (_, o) in &on_fine[..moves] {
+        assert!(
+            o.name
+                .starts_with(&format!("{}, re-timed at 40 nodes: ", before.name)),
+            "{} does not follow {}",
+            o.name,
+            before.name
+        );
+    }
+    let best = r
+        .starts
+        .iter()
+        .filter(|o| o.status.success() && (o.name.contains("40 nodes")))
+        .map(|o| o.objective)
+        .fold(f64::INFINITY, f64::min);
+    assert_eq!(r.objective, best);
+    assert!(r.objective <= before.objective);
+    println!(
+        "best fine solve {:.6}, after the search {:.6}",
+        before.objective, r.objective
+    );
 }

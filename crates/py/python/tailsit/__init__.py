@@ -18,6 +18,7 @@ from ._tailsit import (  # noqa: F401
     COARSE_NODES,
     COARSE_ACTIVE_SET_TRIES,
     RETIME_ROUNDS,
+    FINE_RETIME_ROUNDS,
     InputError,
     SolverError,
     TailsitError,
@@ -46,5 +47,5 @@ __all__ = [
     "Vehicle", "TransitionNlp", "airfoil_coefficients", "linearize", "simulate",
     "stability_grid", "transition", "fly", "wind_limits", "study",
     "trim_envelope", "trim_grid", "trim_point", "trim_residual", "write_reference_vehicle",
-    "START_FACTORS", "COARSE_NODES", "COARSE_ACTIVE_SET_TRIES", "RETIME_ROUNDS", "ipopt_problem",
+    "START_FACTORS", "COARSE_NODES", "COARSE_ACTIVE_SET_TRIES", "RETIME_ROUNDS", "FINE_RETIME_ROUNDS", "ipopt_problem",
 ]

@@ -97,6 +97,7 @@ COARSE_NODES: int
 COARSE_ACTIVE_SET_TRIES: int
 """Active-set tries of the second copy of each start in a multi-start solve (0: no copy; see active_set_tries)."""
 RETIME_ROUNDS: int
+FINE_RETIME_ROUNDS: int
 """Default rounds of a multi-start solve's re-timed local search on its coarse mesh (0: none; see retime_rounds)."""
 def transition(vehicle: Vehicle, direction: str = "outbound", weights: Union[str, Sequence[float], None] = None, speed_m_s: float = 16.0, nodes: int = 80, t_f_guess_s: float = 5.0, start_factors: Optional[Sequence[float]] = None, hessian: str = "mirror", restoration_iterations: int = 0, stall_iterations: int = 20, active_set_tries: int = 0, retime_rounds: Optional[int] = None) -> Dict[str, object]:
     """Optimal transition by the built-in SQP, the best of the starts at t_f_guess_s
@@ -116,7 +117,8 @@ def transition(vehicle: Vehicle, direction: str = "outbound", weights: Union[str
     retime_rounds (default RETIME_ROUNDS): rounds of the multi-start's re-timed local
     search on its coarse mesh (the best coarse optimum re-timed, start trim prepended,
     final trim appended, first or last 1 or 2 intervals dropped, and solved again while
-    that lowers it; its best refined beside the other solves; 0: none). Ctrl-C raises KeyboardInterrupt
+    that lowers it; its best refined beside the other solves; then one round of the
+    one-interval moves from the best solve on the solve's own mesh; 0: none). Ctrl-C raises KeyboardInterrupt
     at the next SQP iteration."""
 def ipopt_problem(nlp: TransitionNlp, on_iteration: Optional[Callable[[], None]] = None) -> Any:
     """A cyipopt.Problem of `nlp` (needs cyipopt): exact gradient, sparse Jacobian and
