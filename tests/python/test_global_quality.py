@@ -111,10 +111,17 @@ def test_no_ipopt_start_beats_the_reported_optimum(hld, direction, weights):
     assert len(retimed) <= 8 * tailsit.RETIME_ROUNDS
     ok = [s["objective"] for s in r["starts"] if s["status"] in ("optimal", "acceptable")]
     assert r["objective"] == min(ok)
-    lines = [f"{hld} {direction} {weights}: tailsit {r['objective']:.6f}"]
+    assert_no_ipopt_start_beats(v, direction, weights, r, NODES)
+
+
+def assert_no_ipopt_start_beats(v, direction, weights, r, nodes):
+    """IPOPT from each of the solve's starts on `nodes` intervals: none of those that
+    converge ends lower than `r`'s objective by more than 1e-4 relative, and one
+    converges at least."""
+    lines = [f"{direction} {weights}, {nodes} nodes: tailsit {r['objective']:.6f}"]
     converged = 0
     for f in tailsit.START_FACTORS:
-        status, obj, viol = ipopt_from(v, direction, weights, 5.0 * f)
+        status, obj, viol = ipopt_from(v, direction, weights, 5.0 * f, nodes=nodes)
         lines.append(f"  IPOPT from t_f {5.0 * f:g} s: status {status}, objective {obj:.6f}, violation {viol:.1e}")
         if status in (0, 1) and viol <= 1e-6:
             converged += 1
@@ -125,23 +132,14 @@ def test_no_ipopt_start_beats_the_reported_optimum(hld, direction, weights):
 
 def test_no_ipopt_start_beats_the_reported_optimum_at_the_default_mesh():
     """The same check on the default 80 nodes for the one paper case where it had failed
-    there: the flaps+slats flat inbound, tailsit 1.45239 against IPOPT's 1.37518 (from
+    there: the flaps+slats flat inbound, tailsit 1.45239 against IPOPT's 1.375179 (from
     5 and 7 s) before the re-timed search on the solve's own mesh
     (`solve::FINE_RETIME_ROUNDS`, adopted by the third variant of its rule, session 33);
-    with it 1.375179. The other four paper cases pass at 80 nodes without it (session
+    with it 1.375179, IPOPT's optimum. The other four paper cases pass at 80 nodes without it (session
     33: IPOPT's best from the five starts the reported optimum or higher), and are left
     out to keep the suite short."""
     v = tailsit.Vehicle.reference("flaps+slats")
     r = tailsit.transition(v, "inbound", "flat")
     assert r["status"] in ("optimal", "acceptable"), r["status_detail"]
     assert any("re-timed at 80 nodes" in s["name"] for s in r["starts"])
-    lines = [f"flaps+slats inbound flat, 80 nodes: tailsit {r['objective']:.6f}"]
-    converged = 0
-    for f in tailsit.START_FACTORS:
-        status, obj, viol = ipopt_from(v, "inbound", "flat", 5.0 * f, nodes=80)
-        lines.append(f"  IPOPT from t_f {5.0 * f:g} s: status {status}, objective {obj:.6f}, violation {viol:.1e}")
-        if status in (0, 1) and viol <= 1e-6:
-            converged += 1
-            assert obj >= r["objective"] * (1.0 - 1e-4), "\n".join(lines)
-    print("\n".join(lines))
-    assert converged >= 1, "no IPOPT run converged:\n" + "\n".join(lines)
+    assert_no_ipopt_start_beats(v, "inbound", "flat", r, 80)

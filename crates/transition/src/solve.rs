@@ -416,7 +416,9 @@ pub const COARSE_ACTIVE_SET_TRIES: usize = 6;
 /// same moves applied on the 80-node mesh to the reported optimum
 /// (`examples/retime_probe.rs` with `NODES=80 X0=...`), each a warm-started solve of
 /// 1..2.5 s there, reach 1.375179 in the first round (the last interval dropped) and
-/// 1.287162 in the second: a search on the solve's own mesh is the next step.
+/// 1.287162 in the second: a search on the solve's own mesh is the next step (session
+/// 33: [`FINE_RETIME_ROUNDS`], adopted by the third variant of its rule at
+/// [`RETIME_ON_FINE_MESH`]).
 pub const RETIME_ROUNDS: usize = 4;
 
 /// Whether the re-timed local search ([`RETIME_ROUNDS`], [`RETIME_MOVES`]) also runs on
