@@ -97,8 +97,9 @@ COARSE_NODES: int
 COARSE_ACTIVE_SET_TRIES: int
 """Active-set tries of the second copy of each start in a multi-start solve (0: no copy; see active_set_tries)."""
 RETIME_ROUNDS: int
-FINE_RETIME_ROUNDS: int
 """Default rounds of a multi-start solve's re-timed local search on its coarse mesh (0: none; see retime_rounds)."""
+FINE_RETIME_ROUNDS: int
+"""Rounds of the re-timed local search on a finer solve's own mesh (at most retime_rounds; the one-interval moves)."""
 def transition(vehicle: Vehicle, direction: str = "outbound", weights: Union[str, Sequence[float], None] = None, speed_m_s: float = 16.0, nodes: int = 80, t_f_guess_s: float = 5.0, start_factors: Optional[Sequence[float]] = None, hessian: str = "mirror", restoration_iterations: int = 0, stall_iterations: int = 20, active_set_tries: int = 0, retime_rounds: Optional[int] = None) -> Dict[str, object]:
     """Optimal transition by the built-in SQP, the best of the starts at t_f_guess_s
     times start_factors (default START_FACTORS; [1.0] for one start): status (and status_detail naming, e.g., the non-finite
