@@ -417,10 +417,26 @@ pub const COARSE_ACTIVE_SET_TRIES: usize = 6;
 /// (`examples/retime_probe.rs` with `NODES=80 X0=...`), each a warm-started solve of
 /// 1..2.5 s there, reach 1.375179 in the first round (the last interval dropped) and
 /// 1.287162 in the second: a search on the solve's own mesh is the next step (session
-/// 33: [`FINE_RETIME_ROUNDS`], adopted by the third variant of its rule at
-/// [`RETIME_ON_FINE_MESH`]).
+/// 33: [`FINE_RETIME_ROUNDS`], adopted by the third variant of its rule).
 pub const RETIME_ROUNDS: usize = 4;
 
+/// The moves of the re-timed search on the solve's own mesh ([`FINE_RETIME_ROUNDS`],
+/// the third variant of its rule): each of [`RETIME_MOVES`]' by one interval.
+pub const FINE_RETIME_MOVES: [(RetimeMove, usize); 4] = [
+    (RetimeMove::Prepend, 1),
+    (RetimeMove::Append, 1),
+    (RetimeMove::DropStart, 1),
+    (RetimeMove::DropEnd, 1),
+];
+
+/// At most this many rounds of the re-timed search on the solve's own mesh, by
+/// [`FINE_RETIME_MOVES`] (0: none; at most [`SqpSettings::retime_rounds`]).
+///
+/// The rules below name the switches their runs were built with: the first variant's
+/// `RETIME_ON_FINE_MESH` (all [`RETIME_MOVES`], [`SqpSettings::retime_rounds`] rounds)
+/// and the third's `FINE_RETIME_ONE_INTERVAL` (the moves [`FINE_RETIME_MOVES`]); both
+/// were removed after the third was adopted, leaving this constant at 1 and those moves.
+///
 /// Whether the re-timed local search ([`RETIME_ROUNDS`], [`RETIME_MOVES`]) also runs on
 /// the solve's own mesh when it is finer than the coarse one: after every fine solve of
 /// [`solve_transition_coarse_to_fine`], the best usable one is re-timed by each move and
@@ -501,25 +517,6 @@ pub const RETIME_ROUNDS: usize = 4;
 /// (acceptable) -> 2.39629 (optimal), flat outbound 0.29130 -> 0.29124, the other ten the
 /// same. (c') summed wall of the ten: today 176.8 / 173.2 s, with it 242.7 / 213.3 s
 /// (medians 1.30 x). (d) in the commit that set it.
-pub const RETIME_ON_FINE_MESH: bool = false;
-
-/// The moves of the re-timed search on the solve's own mesh ([`FINE_RETIME_ROUNDS`],
-/// the third variant of the rule at [`RETIME_ON_FINE_MESH`]): each of
-/// [`RETIME_MOVES`]' by one interval.
-pub const FINE_RETIME_MOVES: [(RetimeMove, usize); 4] = [
-    (RetimeMove::Prepend, 1),
-    (RetimeMove::Append, 1),
-    (RetimeMove::DropStart, 1),
-    (RetimeMove::DropEnd, 1),
-];
-
-/// Whether the search on the solve's own mesh takes [`FINE_RETIME_MOVES`] (the third
-/// variant of the rule at [`RETIME_ON_FINE_MESH`]) instead of all [`RETIME_MOVES`].
-pub const FINE_RETIME_ONE_INTERVAL: bool = true;
-
-/// At most this many rounds of the re-timed search on the solve's own mesh (0: none; the
-/// second and third variants of the rule at [`RETIME_ON_FINE_MESH`]; at most
-/// [`SqpSettings::retime_rounds`]).
 pub const FINE_RETIME_ROUNDS: usize = 1;
 
 /// The re-timing moves of the local search ([`RETIME_ROUNDS`]): the start trim
@@ -1255,25 +1252,15 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
         fine_results.push(r);
         names.push(name);
     }
-    if RETIME_ON_FINE_MESH || FINE_RETIME_ROUNDS > 0 {
-        // the re-timed local search on the solve's mesh, from the best fine solve
-        // (`RETIME_ON_FINE_MESH`, `FINE_RETIME_ROUNDS`), named with their mesh (a coarse
-        // re-timed solve's refinement is `refined at N nodes from ..., re-timed: <move>`)
-        let rounds = if RETIME_ON_FINE_MESH {
-            sqp.retime_rounds
-        } else {
-            sqp.retime_rounds.min(FINE_RETIME_ROUNDS)
-        };
-        let moves: &[(RetimeMove, usize)] = if FINE_RETIME_ONE_INTERVAL {
-            &FINE_RETIME_MOVES
-        } else {
-            &RETIME_MOVES
-        };
-        let found = retime_search(&mut fine_problems, &mut fine_results, moves, rounds, cancel);
-        for (_, from, label) in found {
-            let tag = format!(", re-timed at {} nodes: ", settings.nodes);
-            names.push(retimed_name(&names[from], &tag, &label));
-        }
+    // the re-timed local search on the solve's mesh, from the best fine solve
+    // (`FINE_RETIME_ROUNDS`), named with their mesh (a coarse re-timed solve's
+    // refinement is `refined at N nodes from ..., re-timed: <move>`)
+    let rounds = sqp.retime_rounds.min(FINE_RETIME_ROUNDS);
+    let moves = &FINE_RETIME_MOVES;
+    let found = retime_search(&mut fine_problems, &mut fine_results, moves, rounds, cancel);
+    for (_, from, label) in found {
+        let tag = format!(", re-timed at {} nodes: ", settings.nodes);
+        names.push(retimed_name(&names[from], &tag, &label));
     }
     for ((_, _, p), (r, name)) in fine_problems.iter().zip(fine_results.iter().zip(names)) {
         outcomes.push(outcome(name, r, p));
