@@ -224,6 +224,7 @@ fn transitions(
 ) -> Result<(), Interrupted> {
     let sqp = SqpSettings {
         max_time_s: study.transition_max_time_s,
+        retime_rounds: study.transition_retime_rounds,
         ..Default::default()
     };
     // (checked when the file was read)

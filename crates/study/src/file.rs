@@ -10,6 +10,7 @@
 //! analyses = ["design", "envelope", "stability"]
 //! grid = "coarse"               # trim grid of the envelope analysis: coarse (1 m/s x 5 deg) or default
 //! transition_nodes = 80         # nodes of the transitions analysis (analyses = [..., "transitions"])
+//! transition_retime_rounds = 4  # the default solve's re-timed searches; 0: none (~0.4 x the time)
 //!
 //! [[transition]]                # optional: without any, the paper's transitions (findings 6-8)
 //! direction = "inbound"
@@ -66,8 +67,9 @@ pub enum Analysis {
     /// outbound and inbound transitions without HLDs (when `none` is in the study) and
     /// the flat inbound transition of every configuration, each the library's solve
     /// (`tailsit_transition::solve_transition`, its multi-start included) at
-    /// `transition_nodes` nodes. About 10..60 s of one core per configuration: a
-    /// cluster job for large studies.
+    /// `transition_nodes` nodes. About 10..60 s of one core per configuration with
+    /// the default re-timed searches (`transition_retime_rounds`): a cluster job for
+    /// large studies.
     Transitions,
 }
 
@@ -147,6 +149,9 @@ fn default_transition_nodes() -> usize {
 fn default_transition_max_time_s() -> f64 {
     tailsit_transition::SqpSettings::default().max_time_s
 }
+fn default_transition_retime_rounds() -> usize {
+    tailsit_transition::SqpSettings::default().retime_rounds
+}
 fn default_samples() -> usize {
     50
 }
@@ -196,6 +201,17 @@ pub struct StudyFile {
     /// `time_limit`).
     #[serde(default = "default_transition_max_time_s")]
     pub transition_max_time_s: f64,
+    /// Rounds of the default solve's re-timed local search on the coarse mesh
+    /// (`SqpSettings::retime_rounds`; default `tailsit_transition::solve::RETIME_ROUNDS`,
+    /// 4); 0 turns off both re-timed searches, the coarse one and the one on the
+    /// solve's own mesh. The searches find the lower optima the global-quality check
+    /// asks for, at a price: the 48 variants of `studies/reconstruction_transitions.toml`
+    /// took 2 964 s on two cores with them (session 34) against 1 077 s without
+    /// (session 31), finding 8 judged reproduced / partly / not in 1 / 22 / 25 against
+    /// 0 / 28 / 20. A screening study may take 0 and re-run its interesting variants
+    /// with the default.
+    #[serde(default = "default_transition_retime_rounds")]
+    pub transition_retime_rounds: usize,
     /// The transitions (default: the paper's; see [`TransitionCase`]).
     #[serde(default, rename = "transition")]
     pub transitions: Vec<TransitionCase>,

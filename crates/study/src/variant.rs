@@ -256,6 +256,13 @@ pub fn variants(s: &StudyFile) -> Result<Vec<Variant>, String> {
             s.transition_max_time_s,
             s.resolve_transitions()
         ));
+        // (only when not the default: the keys of earlier journals stay as they were)
+        if s.transition_retime_rounds != tailsit_transition::SqpSettings::default().retime_rounds {
+            settings.push_str(&format!(
+                "transition_retime_rounds {}\n",
+                s.transition_retime_rounds
+            ));
+        }
     }
     let files: String = Sha256::digest(referenced_files(&base, &base_path))
         .iter()

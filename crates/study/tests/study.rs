@@ -354,6 +354,61 @@ fn custom_transitions_and_a_case_without_a_transition_are_statuses_in_the_row() 
     );
     // no case for findings 6-8
     assert!((6..=8).all(|k| !row.verdicts.contains_key(&format!("finding{k}"))));
+
+    // without the re-timed searches the row is the library's solve without them: on
+    // this case the searches find a lower optimum (session 32: 3.244630 -> 1.720999)
+    let s0 = parse(
+        "name = \"c\"\nsampling = \"list\"\nconfigurations = [\"slats\"]\nanalyses = [\"transitions\"]\n\
+         transition_nodes = 24\ntransition_retime_rounds = 0\n[[parameter]]\nname = \"cg_forward_m\"\nvalues = [0.0]\n\
+         [[transition]]\ndirection = \"inbound\"\nweights = [0.1, 1.0, 0.1, 1e-5]\nconfigurations = [\"slats\"]\n",
+    )
+    .unwrap();
+    let v0 = &variants(&s0).unwrap()[0];
+    let row0 = analyse_variant(&s0, v0);
+    assert_eq!(row0.status, "ok", "{}", row0.message);
+    let r0 = tailsit_transition::solve_transition(
+        &tailsit_dynamics::Vehicle::reference(tailsit_aero::HldConfig::Slats).unwrap(),
+        TransitionSettings {
+            direction: Direction::Inbound,
+            weights: Weights::FLAT,
+            nodes: 24,
+            ..Default::default()
+        },
+        tailsit_transition::SqpSettings {
+            retime_rounds: 0,
+            ..Default::default()
+        },
+        &mut |_| {},
+    )
+    .unwrap();
+    let j0 = row0.metrics["slats.inbound_weights0.objective"];
+    assert!(
+        (j0 - r0.objective).abs() < 1e-9 * r0.objective.abs(),
+        "{j0} {}",
+        r0.objective
+    );
+    assert!(
+        r.objective < j0 * (1.0 - 1e-3),
+        "the default searches lower this case: {} against {j0}",
+        r.objective
+    );
+    // the setting is part of the key (the default's keys as before)
+    let s_default = parse(&format!(
+        "name = \"c\"\nsampling = \"list\"\nconfigurations = [\"slats\"]\nanalyses = [\"transitions\"]\n\
+         transition_nodes = 24\ntransition_retime_rounds = {}\n[[parameter]]\nname = \"cg_forward_m\"\nvalues = [0.0]\n\
+         [[transition]]\ndirection = \"inbound\"\nweights = [0.1, 1.0, 0.1, 1e-5]\nconfigurations = [\"slats\"]\n",
+        tailsit_transition::SqpSettings::default().retime_rounds
+    ))
+    .unwrap();
+    let s_unset = parse(
+        "name = \"c\"\nsampling = \"list\"\nconfigurations = [\"slats\"]\nanalyses = [\"transitions\"]\n\
+         transition_nodes = 24\n[[parameter]]\nname = \"cg_forward_m\"\nvalues = [0.0]\n\
+         [[transition]]\ndirection = \"inbound\"\nweights = [0.1, 1.0, 0.1, 1e-5]\nconfigurations = [\"slats\"]\n",
+    )
+    .unwrap();
+    let key = |s: &StudyFile| variants(s).unwrap()[0].key.clone();
+    assert_eq!(key(&s_default), key(&s_unset));
+    assert_ne!(key(&s0), key(&s_unset));
 }
 
 #[test]
