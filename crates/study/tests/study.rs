@@ -317,6 +317,35 @@ fn transitions_analysis_gives_findings_6_and_7_as_the_library_judges_them() {
     assert_ne!(variants(&s80).unwrap()[0].key, v.key);
 }
 
+/// The library's slats flat inbound at 24 nodes (the study tests' reference solve).
+fn slats_flat_inbound_24(
+    sqp: tailsit_transition::SqpSettings,
+) -> tailsit_transition::TransitionResult {
+    tailsit_transition::solve_transition(
+        &tailsit_dynamics::Vehicle::reference(tailsit_aero::HldConfig::Slats).unwrap(),
+        TransitionSettings {
+            direction: Direction::Inbound,
+            weights: Weights::FLAT,
+            nodes: 24,
+            ..Default::default()
+        },
+        sqp,
+        &mut |_| {},
+    )
+    .unwrap()
+}
+
+/// A one-variant study of the slats inbound with the flat weights written as numbers,
+/// at 24 nodes, with `extra` lines.
+fn slats_numeric_flat_study(extra: &str) -> StudyFile {
+    parse(&format!(
+        "name = \"c\"\nsampling = \"list\"\nconfigurations = [\"slats\"]\nanalyses = [\"transitions\"]\n\
+         transition_nodes = 24\n{extra}[[parameter]]\nname = \"cg_forward_m\"\nvalues = [0.0]\n\
+         [[transition]]\ndirection = \"inbound\"\nweights = [0.1, 1.0, 0.1, 1e-5]\nconfigurations = [\"slats\"]\n",
+    ))
+    .unwrap()
+}
+
 #[test]
 fn custom_transitions_and_a_case_without_a_transition_are_statuses_in_the_row() {
     // flaps: level flight at 16 m/s violates Table 2's pitch limit, so no transition
@@ -335,18 +364,7 @@ fn custom_transitions_and_a_case_without_a_transition_are_statuses_in_the_row() 
     assert!(!row.metrics.contains_key("flaps.inbound_flat.t_f_s"));
     // the numeric weights equal the paper's flat set: the same optimum as the library's
     let st = &row.verdicts["slats.inbound_weights1.status"];
-    let r = tailsit_transition::solve_transition(
-        &tailsit_dynamics::Vehicle::reference(tailsit_aero::HldConfig::Slats).unwrap(),
-        TransitionSettings {
-            direction: Direction::Inbound,
-            weights: Weights::FLAT,
-            nodes: 24,
-            ..Default::default()
-        },
-        Default::default(),
-        &mut |_| {},
-    )
-    .unwrap();
+    let r = slats_flat_inbound_24(Default::default());
     assert_eq!(st, r.status.name());
     assert!(
         (row.metrics["slats.inbound_weights1.objective"] - r.objective).abs()
@@ -357,30 +375,13 @@ fn custom_transitions_and_a_case_without_a_transition_are_statuses_in_the_row() 
 
     // without the re-timed searches the row is the library's solve without them: on
     // this case the searches find a lower optimum (session 32: 3.244630 -> 1.720999)
-    let s0 = parse(
-        "name = \"c\"\nsampling = \"list\"\nconfigurations = [\"slats\"]\nanalyses = [\"transitions\"]\n\
-         transition_nodes = 24\ntransition_retime_rounds = 0\n[[parameter]]\nname = \"cg_forward_m\"\nvalues = [0.0]\n\
-         [[transition]]\ndirection = \"inbound\"\nweights = [0.1, 1.0, 0.1, 1e-5]\nconfigurations = [\"slats\"]\n",
-    )
-    .unwrap();
-    let v0 = &variants(&s0).unwrap()[0];
-    let row0 = analyse_variant(&s0, v0);
+    let s0 = slats_numeric_flat_study("transition_retime_rounds = 0\n");
+    let row0 = analyse_variant(&s0, &variants(&s0).unwrap()[0]);
     assert_eq!(row0.status, "ok", "{}", row0.message);
-    let r0 = tailsit_transition::solve_transition(
-        &tailsit_dynamics::Vehicle::reference(tailsit_aero::HldConfig::Slats).unwrap(),
-        TransitionSettings {
-            direction: Direction::Inbound,
-            weights: Weights::FLAT,
-            nodes: 24,
-            ..Default::default()
-        },
-        tailsit_transition::SqpSettings {
-            retime_rounds: 0,
-            ..Default::default()
-        },
-        &mut |_| {},
-    )
-    .unwrap();
+    let r0 = slats_flat_inbound_24(tailsit_transition::SqpSettings {
+        retime_rounds: 0,
+        ..Default::default()
+    });
     let j0 = row0.metrics["slats.inbound_weights0.objective"];
     assert!(
         (j0 - r0.objective).abs() < 1e-9 * r0.objective.abs(),
@@ -393,19 +394,11 @@ fn custom_transitions_and_a_case_without_a_transition_are_statuses_in_the_row() 
         r.objective
     );
     // the setting is part of the key (the default's keys as before)
-    let s_default = parse(&format!(
-        "name = \"c\"\nsampling = \"list\"\nconfigurations = [\"slats\"]\nanalyses = [\"transitions\"]\n\
-         transition_nodes = 24\ntransition_retime_rounds = {}\n[[parameter]]\nname = \"cg_forward_m\"\nvalues = [0.0]\n\
-         [[transition]]\ndirection = \"inbound\"\nweights = [0.1, 1.0, 0.1, 1e-5]\nconfigurations = [\"slats\"]\n",
+    let s_default = slats_numeric_flat_study(&format!(
+        "transition_retime_rounds = {}\n",
         tailsit_transition::SqpSettings::default().retime_rounds
-    ))
-    .unwrap();
-    let s_unset = parse(
-        "name = \"c\"\nsampling = \"list\"\nconfigurations = [\"slats\"]\nanalyses = [\"transitions\"]\n\
-         transition_nodes = 24\n[[parameter]]\nname = \"cg_forward_m\"\nvalues = [0.0]\n\
-         [[transition]]\ndirection = \"inbound\"\nweights = [0.1, 1.0, 0.1, 1e-5]\nconfigurations = [\"slats\"]\n",
-    )
-    .unwrap();
+    ));
+    let s_unset = slats_numeric_flat_study("");
     let key = |s: &StudyFile| variants(s).unwrap()[0].key.clone();
     assert_eq!(key(&s_default), key(&s_unset));
     assert_ne!(key(&s0), key(&s_unset));
