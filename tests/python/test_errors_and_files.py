@@ -29,6 +29,13 @@ def test_input_errors():
         v.propeller(np.array([np.nan]), np.array([0.0]), np.array([0.0]))
     with pytest.raises(tailsit.InputError, match="steps must be positive"):
         tailsit.trim_grid(v, v_step=0.0)
+    # a thread count far beyond any machine's cores is refused before a thread starts
+    # (a pool of 100 000 workers took minutes to fail and ignored SIGTERM meanwhile)
+    for grid in (tailsit.trim_grid, tailsit.stability_grid):
+        with pytest.raises(tailsit.InputError, match="threads 100000 must be"):
+            grid(v, threads=100_000)
+    with pytest.raises(tailsit.InputError, match="threads 5000 must be"):
+        tailsit.study.rows_of("", ".", [], threads=5000)
     # integer arrays and lists are converted to float64; wrong shapes are refused
     s_int = np.array([[10, 1, 0, 0, 0, 0, 500]] * 3, dtype=np.int64)
     c = np.array([[0.0, 6.0]] * 3)

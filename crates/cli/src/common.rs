@@ -53,6 +53,17 @@ pub(crate) fn solver<E: Into<anyhow::Error>>(e: E) -> Failure {
     }
 }
 
+/// The worker pool of a `--threads` option: a count above
+/// [`tailsit_dynamics::parallel::MAX_THREADS`] is bad input (exit 2), a pool the system
+/// refuses a failure (exit 1).
+pub(crate) fn worker_pool(threads: usize) -> Result<rayon::ThreadPool, Failure> {
+    use tailsit_dynamics::parallel::{pool, PoolError};
+    pool(threads).map_err(|e| match e {
+        PoolError::TooMany { .. } => input(e),
+        _ => solver(e),
+    })
+}
+
 pub(crate) fn load_vehicle(a: &VehicleArgs) -> Result<Vehicle, Failure> {
     let path = a
         .vehicle

@@ -91,6 +91,12 @@ fn fly_failure(e: FlyError) -> Failure {
 }
 
 pub(crate) fn run_fly(a: FlyArgs) -> Result<(), Failure> {
+    // the pool is built before the flights' preparation, so that a bad count is
+    // reported at once
+    let pool = match a.runs {
+        Some(_) => Some(crate::common::worker_pool(a.threads)?),
+        None => None,
+    };
     let vehicle = load_vehicle(&a.vehicle)?;
     let plan = FlightPlan {
         manoeuvre: a.direction,
@@ -139,16 +145,12 @@ pub(crate) fn run_fly(a: FlyArgs) -> Result<(), Failure> {
             .map(|i| format!(", {} Dryden turbulence (seed {})", i.name(), a.seed))
             .unwrap_or_default()
     );
-    if let Some(runs) = a.runs {
+    if let (Some(runs), Some(pool)) = (a.runs, pool) {
         let bar = ProgressBar::new(runs as u64);
         bar.set_style(
             ProgressStyle::with_template("fly {bar:40} {pos}/{len} runs {elapsed} eta {eta}")
                 .unwrap_or_else(|_| ProgressStyle::default_bar()),
         );
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(a.threads)
-            .build()
-            .map_err(solver)?;
         let t0 = std::time::Instant::now();
         let mc = pool
             .install(|| {

@@ -238,10 +238,7 @@ pub(crate) fn run_stability(a: StabilityArgs) -> Result<(), Failure> {
         }
         Err(e) => return Err(solver(e)),
     };
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(a.grid.threads)
-        .build()
-        .map_err(solver)?;
+    let pool = crate::common::worker_pool(a.grid.threads)?;
     let map = pool.install(|| tailsit_linear::stability_map(&vehicle, &grid));
     let locus = pool
         .install(|| {

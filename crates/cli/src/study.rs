@@ -31,10 +31,7 @@ pub(crate) fn run_study_cmd(a: StudyArgs) -> Result<(), Failure> {
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
     let cancel = tailsit_cli::interrupt::install();
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(a.threads)
-        .build()
-        .map_err(solver)?;
+    let pool = crate::common::worker_pool(a.threads)?;
     let t0 = std::time::Instant::now();
     let progress = |done: usize, total: usize| {
         bar.set_length(total as u64);

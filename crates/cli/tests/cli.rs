@@ -73,6 +73,17 @@ fn bad_invocations_exit_2_with_one_line() {
             &["trim", "--vehicle", "/nonexistent/v.toml"],
             "/nonexistent/v.toml",
         ),
+        // a worker count no machine has (a pool of 100 000 took minutes to fail and
+        // ignored SIGTERM meanwhile): refused before any thread starts
+        (
+            &["stability", "--threads", "100000"],
+            "threads 100000 must be",
+        ),
+        (&["trim", "--threads", "5000"], "threads 5000 must be"),
+        (
+            &["fly", "--runs", "2", "--threads", "2000"],
+            "threads 2000 must be",
+        ),
         (&["simulate", "--duration", "-1"], "duration"),
         (&["simulate", "--state", "1,2,3"], "state"),
         (&["frobnicate"], "frobnicate"),

@@ -72,6 +72,7 @@ mod error;
 pub mod forces;
 pub mod integrate;
 pub mod model;
+pub mod parallel;
 pub mod sim;
 pub mod spec;
 pub mod state;

@@ -119,6 +119,16 @@ impl ToPyErr for LinearError {
     }
 }
 
+impl ToPyErr for tailsit_dynamics::parallel::PoolError {
+    fn to_py_err(self) -> PyErr {
+        let m = self.to_string();
+        match self {
+            tailsit_dynamics::parallel::PoolError::TooMany { .. } => InputError::new_err(m),
+            _ => SolverError::new_err(m),
+        }
+    }
+}
+
 impl ToPyErr for GridError {
     fn to_py_err(self) -> PyErr {
         let m = self.to_string();

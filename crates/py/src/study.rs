@@ -26,6 +26,7 @@ pub(crate) fn study_rows<'py>(
     indices: Vec<usize>,
     threads: usize,
 ) -> PyResult<Bound<'py, PyAny>> {
+    let pool = tailsit_dynamics::parallel::pool(threads).map_err(py_err)?;
     let s = parse(text, base_dir)?;
     let vs = variants(&s).map_err(input_err)?;
     if let Some(i) = indices.iter().find(|i| **i >= vs.len()) {
@@ -36,17 +37,12 @@ pub(crate) fn study_rows<'py>(
     }
     let rows = py.detach(|| {
         use rayon::prelude::*;
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build();
-        let work = || -> Vec<tailsit_study::Row> {
+        pool.install(|| -> Vec<tailsit_study::Row> {
             indices
                 .par_iter()
                 .map(|i| analyse_variant(&s, &vs[*i]))
                 .collect()
-        };
-        match pool {
-            Ok(p) => p.install(work),
-            Err(_) => work(),
-        }
+        })
     });
     to_py(py, &rows)
 }

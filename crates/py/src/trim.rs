@@ -106,7 +106,7 @@ pub(crate) fn trim_point<'py>(
 }
 
 /// The trim envelope grid over airspeed (m/s) and flight-path angle (deg), solved in
-/// parallel (threads = 0: all cores). Returns a dict of equal-length arrays, one per
+/// parallel (threads = 0: all cores; at most 1 024). Returns a dict of equal-length arrays, one per
 /// column of the CLI's CSV (units in the names), so `pandas.DataFrame(result)` works.
 #[pyfunction]
 #[pyo3(signature = (vehicle, v_range = (0.0, 20.0), v_step = 0.25, gamma_range = (-90.0, 90.0), gamma_step = 1.0, threads = 0))]

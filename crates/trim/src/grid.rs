@@ -32,7 +32,8 @@ pub struct GridSettings {
     pub gamma_deg: [f64; 2],
     /// Flight-path-angle step, deg (default 1).
     pub gamma_step_deg: f64,
-    /// Worker threads; 0 = rayon's default (default 0).
+    /// Worker threads; 0 = one per core (default 0); at most
+    /// [`tailsit_dynamics::parallel::MAX_THREADS`].
     pub threads: usize,
     /// Trim solver settings.
     pub trim: TrimSettings,
@@ -166,6 +167,8 @@ impl GridSettings {
                 "probe_stride must be at least 1 (1: probe at every point)".into(),
             ));
         }
+        tailsit_dynamics::parallel::check_threads(self.threads)
+            .map_err(|e| GridError::Settings(e.to_string()))?;
         let n = self.n_airspeed() * self.n_gamma();
         if n > 50_000_000 {
             return Err(GridError::Settings(format!(
@@ -693,9 +696,7 @@ fn worker_pool(
     ctl: &RunControl<'_>,
 ) -> Result<rayon::ThreadPool, GridError> {
     settings.validate()?;
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(settings.threads)
-        .build()
+    let pool = tailsit_dynamics::parallel::pool(settings.threads)
         .map_err(|e| GridError::Threads(e.to_string()))?;
     if ctl.cancelled() {
         return Err(GridError::Cancelled);
