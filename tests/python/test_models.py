@@ -38,6 +38,21 @@ def test_propeller_metamodel_close_to_bemt_and_motor_physics(vehicle):
     assert np.max(np.abs(meta["thrust_n"] - bemt["thrust_n"])) < 0.6
     scalar = [vehicle.propeller(om[i:i + 1], up[i:i + 1], wp[i:i + 1], model="bemt")["thrust_n"][0] for i in range(11)]
     assert np.array_equal(np.array(scalar), bemt["thrust_n"])
+    assert meta["in_model_range"].dtype == bool and meta["in_model_range"].all()
+    assert bemt["in_model_range"].all()
+    # outside the training box (250..1000 rad/s, U_p -5..24 m/s, |W_p| <= 22 m/s) the
+    # network's outputs are those of the box's face: flagged, not silently passed on
+    out_om = np.array([100.0, 5000.0, 500.0, 500.0, 500.0])
+    out_up = np.array([0.0, 0.0, -20.0, 30.0, 0.0])
+    out_wp = np.array([0.0, 0.0, 0.0, 0.0, 40.0])
+    out = vehicle.propeller(out_om, out_up, out_wp)
+    assert not out["in_model_range"].any()
+    face = vehicle.propeller(np.array([250.0, 1000.0]), np.array([0.0, 0.0]), np.array([0.0, 0.0]))
+    assert np.array_equal(out["thrust_n"][:2], face["thrust_n"])
+    assert face["in_model_range"].all()
+    # the direct BEMT describes any turning propeller, not a stopped or reversed one
+    d = vehicle.propeller(np.array([-100.0, 0.0, 5000.0]), np.zeros(3), np.zeros(3), model="bemt")
+    assert d["in_model_range"].tolist() == [False, False, True]
     kt = 60 / (2 * np.pi) / 985.0
     m = vehicle.motor(np.array([9.5]), np.array([9.5 / kt]))
     assert abs(m["torque_nm"][0]) < 1e-12

@@ -245,17 +245,32 @@ impl Vehicle {
             };
             return (none, true);
         }
+        let ok = self.propeller_in_range(omega.val(), u_p.val(), w_p.val());
         match &self.metamodel {
-            Some(m) => (
-                m.eval(omega, u_p, w_p),
-                m.in_range(omega.val(), u_p.val(), w_p.val()),
-            ),
+            Some(m) => (m.eval(omega, u_p, w_p), ok),
             None => (
                 self.propeller
                     .solve(self.spec.environment.rho_kg_m3, omega, u_p, w_p),
-                true,
+                ok,
             ),
         }
+    }
+
+    /// Whether the selected propeller model describes this operating point: inside the
+    /// metamodel's training box (its cut included), where it is not clamped to the
+    /// box's faces; for the direct BEMT a turning propeller (`omega > 0`: a stopped or
+    /// reversed one is not what the blade-element model describes; it gives zero
+    /// there).
+    pub fn propeller_in_range(&self, omega_rad_s: f64, u_p_m_s: f64, w_p_m_s: f64) -> bool {
+        match &self.metamodel {
+            Some(m) => m.in_range(omega_rad_s, u_p_m_s, w_p_m_s),
+            None => Self::bemt_in_range(omega_rad_s),
+        }
+    }
+
+    /// The direct BEMT's range: a turning propeller (`omega > 0`).
+    pub fn bemt_in_range(omega_rad_s: f64) -> bool {
+        omega_rad_s > 0.0
     }
 
     /// Motor output at a throttle voltage and shaft speed.

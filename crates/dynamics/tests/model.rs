@@ -702,3 +702,30 @@ fn the_dense_four_direction_dual_gives_num_duals_numbers() {
         }
     }
 }
+
+#[test]
+fn the_propeller_range_flag_follows_the_selected_model() {
+    use tailsit_dynamics::spec::PropellerModelKind as K;
+    let net = vehicle();
+    let bemt = net.clone().with_propeller_model(K::Bemt).unwrap();
+    let control = Control::new(0.0, 6.0);
+    let at = |v: &Vehicle, omega: f64| {
+        v.derivative(&State::new(8.0, 0.5, 0.1, 0.0, 0.0, 0.0, omega), &control)
+            .1
+            .in_model_range
+    };
+    // the network holds over its training box (250..1000 rad/s) and is clamped to the
+    // box's faces outside it; the direct BEMT describes any turning propeller
+    assert!(at(net, 500.0) && at(&bemt, 500.0));
+    assert!(!at(net, 100.0) && at(&bemt, 100.0));
+    assert!(!at(net, 5000.0) && at(&bemt, 5000.0));
+    for omega in [0.0, -100.0] {
+        assert!(!at(net, omega) && !at(&bemt, omega), "{omega}");
+    }
+    assert!(!net.propeller_in_range(100.0, 0.0, 0.0));
+    assert!(net.propeller_in_range(600.0, 2.0, 1.0));
+    assert_eq!(
+        bemt.propeller_in_range(0.0, 0.0, 0.0),
+        Vehicle::bemt_in_range(0.0)
+    );
+}

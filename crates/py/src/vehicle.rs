@@ -202,7 +202,10 @@ impl Vehicle {
 
     /// Propeller thrust (N), torque (N m), in-plane force (N) and induced velocity (m/s)
     /// of one propeller at shaft speeds omega (rad/s) and inflow U_p, W_p (m/s), with
-    /// the vehicle's model ("metamodel" or "bemt" for the direct BEMT).
+    /// the vehicle's model ("metamodel" or "bemt" for the direct BEMT), and
+    /// `in_model_range`: whether the model describes the point (inside the metamodel's
+    /// training box, where its outputs are not clamped to the box's faces; for the
+    /// direct BEMT a turning propeller, omega > 0).
     #[pyo3(signature = (omega_rad_s, u_p_m_s, w_p_m_s, model = "metamodel"))]
     fn propeller<'py>(
         &self,
@@ -233,14 +236,20 @@ impl Vehicle {
             }
         };
         let rho = v.spec.environment.rho_kg_m3;
-        let out: Vec<tailsit_aero::PropellerOutput> = py.detach(|| {
+        let out: Vec<(tailsit_aero::PropellerOutput, bool)> = py.detach(|| {
             (0..om.len())
                 .map(|i| match (direct, v.metamodel()) {
-                    (false, Some(m)) => m.eval(om[i], up[i], wp[i]),
-                    _ => v.propeller().solve(rho, om[i], up[i], wp[i]),
+                    (false, Some(m)) => {
+                        (m.eval(om[i], up[i], wp[i]), m.in_range(om[i], up[i], wp[i]))
+                    }
+                    _ => (
+                        v.propeller().solve(rho, om[i], up[i], wp[i]),
+                        tailsit_dynamics::Vehicle::bemt_in_range(om[i]),
+                    ),
                 })
                 .collect()
         });
+        let (out, ok): (Vec<_>, Vec<bool>) = out.into_iter().unzip();
         let d = PyDict::new(py);
         set_col(&d, "thrust_n", out.iter().map(|o| o.thrust_n))?;
         set_col(&d, "torque_nm", out.iter().map(|o| o.torque_nm))?;
@@ -250,6 +259,7 @@ impl Vehicle {
             "induced_velocity_m_s",
             out.iter().map(|o| o.induced_velocity_m_s),
         )?;
+        d.set_item("in_model_range", ok.into_pyarray(py))?;
         Ok(d)
     }
 

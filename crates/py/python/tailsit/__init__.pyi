@@ -46,7 +46,9 @@ class Vehicle:
     def summary(self) -> Dict[str, object]:
         """Design summary (the fields of `tailsit design --json`; NaN as None)."""
     def propeller(self, omega_rad_s: Array, u_p_m_s: Array, w_p_m_s: Array, model: str = "metamodel") -> Dict[str, Array]:
-        """thrust_n, torque_nm, inplane_force_n, induced_velocity_m_s of one propeller."""
+        """thrust_n, torque_nm, inplane_force_n, induced_velocity_m_s of one propeller, and
+        in_model_range (bool): inside the metamodel's training box, where its outputs are
+        not clamped to the box's faces (direct BEMT: omega > 0)."""
     def motor(self, voltage_v: Array, omega_rad_s: Array) -> Dict[str, Array]:
         """torque_nm, current_a, power_w of one motor, equation (8)."""
 
