@@ -275,7 +275,12 @@ impl PropellerMetamodel {
                 ));
             }
         }
-        let raw: Vec<[f64; 4]> = x.iter().map(|p| m.bemt_outputs(prop, p)).collect();
+        // the samples' BEMT solves, on rayon's workers (each on its own: the same bits)
+        let raw: Vec<[f64; 4]> = {
+            use rayon::prelude::*;
+            let m = &m;
+            x.par_iter().map(|p| m.bemt_outputs(prop, p)).collect()
+        };
         let scale: [f64; 4] =
             std::array::from_fn(|k| raw.iter().map(|v| v[k].abs()).fold(1e-12, f64::max));
         let y: Vec<[f64; 4]> = raw

@@ -440,34 +440,57 @@ impl<const D: usize, const K: usize> RbfNetwork<D, K> {
         }
         let energy: [f64; K] =
             std::array::from_fn(|k| yc.iter().map(|v| v[k] * v[k]).sum::<f64>().max(1e-300));
-        // candidate columns, orthogonalised in place (modified Gram-Schmidt)
+        // candidate columns, orthogonalised in place (modified Gram-Schmidt). Every
+        // column is built, scored and updated on its own, so the columns are spread over
+        // rayon's workers: the same operations in the same order as one thread's loop,
+        // hence the same bits on any thread count (`training_is_the_same_on_one_and_two_threads`).
+        use rayon::prelude::*;
         let mut cols: Vec<Vec<f64>> = (0..n)
-            .map(|j| (0..n).map(|i| basis(&x[i], &x[j])).collect())
+            .into_par_iter()
+            .map(|j| {
+                let mut c: Vec<f64> = (0..n).map(|i| basis(&x[i], &x[j])).collect();
+                project_out(&mut c);
+                c
+            })
             .collect();
-        for c in cols.iter_mut() {
-            project_out(c);
-        }
+        // a column's share of the unexplained target energy, were it chosen next (`None`
+        // for a column that is numerically in the span of those chosen)
+        // (its squared norm and its K products with the targets summed in one pass, each
+        // in index order from -0.0 as `Iterator::sum` adds: the same bits as K + 1 sums,
+        // with K + 1 independent chains of additions instead of one at a time)
+        let score_of = |ww: f64, wy: &[f64; K]| -> Option<f64> {
+            if ww < 1e-10 {
+                return None;
+            }
+            let mut err = 0.0;
+            for k in 0..K {
+                err += wy[k] * wy[k] / (ww * energy[k]);
+            }
+            Some(err)
+        };
+        let score = |c: &[f64]| -> Option<f64> {
+            let (mut ww, mut wy) = (-0.0, [-0.0; K]);
+            for (a, b) in c.iter().zip(&yc) {
+                ww += a * a;
+                for k in 0..K {
+                    wy[k] += a * b[k];
+                }
+            }
+            score_of(ww, &wy)
+        };
+        let mut scores: Vec<Option<f64>> = cols.par_iter().map(|c| score(c)).collect();
         let mut chosen: Vec<usize> = Vec::new();
         let mut used = vec![false; n];
         let mut unexplained = 1.0;
         let max_c = s.max_centres.min(n);
         while chosen.len() < max_c && unexplained > s.goal {
+            // the first column of the largest score, as a serial scan finds it
             let mut best = (usize::MAX, 0.0);
-            for j in 0..n {
-                if used[j] {
-                    continue;
-                }
-                let ww: f64 = cols[j].iter().map(|v| v * v).sum();
-                if ww < 1e-10 {
-                    continue;
-                }
-                let mut err = 0.0;
-                for k in 0..K {
-                    let wy: f64 = cols[j].iter().zip(&yc).map(|(a, b)| a * b[k]).sum();
-                    err += wy * wy / (ww * energy[k]);
-                }
-                if err > best.1 {
-                    best = (j, err);
+            for (j, e) in scores.iter().enumerate() {
+                if let (false, Some(err)) = (used[j], *e) {
+                    if err > best.1 {
+                        best = (j, err);
+                    }
                 }
             }
             let (j, err) = best;
@@ -479,13 +502,43 @@ impl<const D: usize, const K: usize> RbfNetwork<D, K> {
             unexplained -= err / K as f64;
             let pj = cols[j].clone();
             let pp: f64 = pj.iter().map(|v| v * v).sum();
-            for (l, c) in cols.iter_mut().enumerate() {
-                if used[l] {
-                    continue;
-                }
-                let a: f64 = c.iter().zip(&pj).map(|(u, v)| u * v).sum::<f64>() / pp;
-                c.iter_mut().zip(&pj).for_each(|(u, v)| *u -= a * v);
-            }
+            // each remaining column loses its part along the chosen one and is scored for
+            // the next choice in the same pass; four columns' projections on the chosen
+            // one are summed side by side (four chains of additions, each in index order)
+            cols.par_chunks_mut(4)
+                .zip(scores.par_chunks_mut(4))
+                .zip(used.par_chunks(4))
+                .for_each(|((cs, es), us)| {
+                    let mut dots = [-0.0f64; 4];
+                    if let [c0, c1, c2, c3] = cs {
+                        for i in 0..n {
+                            let p = pj[i];
+                            dots[0] += c0[i] * p;
+                            dots[1] += c1[i] * p;
+                            dots[2] += c2[i] * p;
+                            dots[3] += c3[i] * p;
+                        }
+                    } else {
+                        for (d, c) in dots.iter_mut().zip(cs.iter()) {
+                            *d = c.iter().zip(&pj).map(|(u, v)| u * v).sum::<f64>();
+                        }
+                    }
+                    for (((c, e), &u), d) in cs.iter_mut().zip(es.iter_mut()).zip(us).zip(dots) {
+                        if u {
+                            continue;
+                        }
+                        let a = d / pp;
+                        let (mut ww, mut wy) = (-0.0, [-0.0; K]);
+                        for ((u, v), b) in c.iter_mut().zip(&pj).zip(&yc) {
+                            *u -= a * v;
+                            ww += *u * *u;
+                            for k in 0..K {
+                                wy[k] += *u * b[k];
+                            }
+                        }
+                        *e = score_of(ww, &wy);
+                    }
+                });
         }
         // least squares on the chosen centres, the tail's monomials and the bias
         let m = chosen.len();
@@ -1008,6 +1061,105 @@ mod tests {
             assert_eq!(bins, (0..50).collect::<Vec<_>>());
         }
         assert_eq!(latin_hypercube::<3>(10, 1), latin_hypercube::<3>(10, 1));
+    }
+
+    #[test]
+    fn training_is_the_same_on_one_and_two_threads_and_picks_the_greedy_centres() {
+        // 403 samples: four-column chunks with a remainder, and a quadratic tail
+        let x = latin_hypercube::<3>(403, 5);
+        let y: Vec<[f64; 4]> = x
+            .iter()
+            .map(|p| {
+                [
+                    (3.0 * p[0]).sin() * p[1],
+                    p[2] * p[2] - p[0],
+                    (p[0] - p[2]).exp(),
+                    p[1] * p[2],
+                ]
+            })
+            .collect();
+        let s = RbfSettings {
+            max_centres: 40,
+            ..RbfSettings::default()
+        };
+        let on = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            pool.install(|| RbfNetwork::train(&x, &y, &s).unwrap())
+        };
+        let (one, two) = (on(1), on(2));
+        let bits = |n: &RbfNetwork<3, 4>| {
+            let (c, w, b, b2) = n.parts();
+            let mut v: Vec<u64> = c.iter().flatten().map(|v| v.to_bits()).collect();
+            v.extend(w.iter().flatten().chain(b.iter()).map(|v| v.to_bits()));
+            v.extend(n.tail().1.iter().flatten().map(|v| v.to_bits()));
+            v.push(b2.to_bits());
+            v
+        };
+        assert_eq!(bits(&one), bits(&two));
+        assert_eq!(one.n_centres(), 40);
+        // the definition, written plainly: forward selection by the largest share of
+        // the targets' energy left unexplained, the columns orthogonalised to the tail
+        // and to every centre chosen before (classical sums, one at a time)
+        let b2 = one.parts().3;
+        let terms = monomials(3, s.tail_degree);
+        let n = x.len();
+        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(u, v)| u * v).sum::<f64>();
+        let mut q: Vec<Vec<f64>> = vec![];
+        for t in std::iter::once(None).chain(terms.iter().copied().map(Some)) {
+            let mut v: Vec<f64> = x
+                .iter()
+                .map(|p| t.map_or(1.0, |t| monomial(p, t)))
+                .collect();
+            for u in &q {
+                let a = dot(&v, u);
+                v.iter_mut().zip(u).for_each(|(vv, b)| *vv -= a * b);
+            }
+            let nv = dot(&v, &v).sqrt();
+            v.iter_mut().for_each(|a| *a /= nv);
+            q.push(v);
+        }
+        let perp = |mut v: Vec<f64>, basis: &[Vec<f64>]| {
+            for u in basis {
+                let a = dot(&v, u) / dot(u, u);
+                v.iter_mut().zip(u).for_each(|(vv, b)| *vv -= a * b);
+            }
+            v
+        };
+        let targets: Vec<Vec<f64>> = (0..4)
+            .map(|k| perp(y.iter().map(|v| v[k]).collect(), &q))
+            .collect();
+        let mut picked: Vec<Vec<f64>> = vec![];
+        let mut chosen: Vec<usize> = vec![];
+        for _ in 0..40 {
+            let mut best = (usize::MAX, 0.0);
+            for j in (0..n).filter(|j| !chosen.contains(j)) {
+                let col: Vec<f64> = x
+                    .iter()
+                    .map(|p| (-b2 * (0..3).map(|k| (p[k] - x[j][k]).powi(2)).sum::<f64>()).exp())
+                    .collect();
+                let c = perp(perp(col, &q), &picked);
+                let ww = dot(&c, &c);
+                let share: f64 = targets
+                    .iter()
+                    .map(|t| dot(&c, t).powi(2) / (ww * dot(t, t)))
+                    .sum();
+                if ww >= 1e-10 && share > best.1 {
+                    best = (j, share);
+                }
+            }
+            chosen.push(best.0);
+            let col: Vec<f64> = x
+                .iter()
+                .map(|p| (-b2 * (0..3).map(|k| (p[k] - x[best.0][k]).powi(2)).sum::<f64>()).exp())
+                .collect();
+            let c = perp(perp(col, &q), &picked);
+            picked.push(c);
+        }
+        let centres: Vec<[f64; 3]> = chosen.iter().map(|&j| x[j]).collect();
+        assert_eq!(one.parts().0, &centres[..]);
     }
 
     #[test]
