@@ -954,17 +954,11 @@ mod tests {
         assert!(v[0].is_nan() && (v[1] - std::f64::consts::E).abs() < 1e-15);
     }
 
-    /// The kernels compiled for the processor's best instruction set (AVX2 here) give
-    /// the same bits as the baseline x86-64 build (the rule at [`LANES`], part (a)):
-    /// values, gradients and Hessians of a network of 120 centres with a quadratic
-    /// tail (the metamodel's shape: three inputs, four outputs), at 20 000 points
-    /// inside the unit cube and beyond it.
-    #[test]
-    fn dispatched_kernels_give_the_baseline_bits() {
-        let arch = pulp::Arch::new();
-        println!("instruction set: {arch:?}");
-        let x = latin_hypercube::<3>(400, 3);
-        let y: Vec<[f64; 4]> = x
+    /// `n` Latin-hypercube samples of the unit cube (`seed`) and four smooth targets:
+    /// a training set of the metamodel's shape (three inputs, four outputs).
+    fn metamodel_shaped(n: usize, seed: u64) -> (Vec<[f64; 3]>, Vec<[f64; 4]>) {
+        let x = latin_hypercube::<3>(n, seed);
+        let y = x
             .iter()
             .map(|p| {
                 [
@@ -975,6 +969,19 @@ mod tests {
                 ]
             })
             .collect();
+        (x, y)
+    }
+
+    /// The kernels compiled for the processor's best instruction set (AVX2 here) give
+    /// the same bits as the baseline x86-64 build (the rule at [`LANES`], part (a)):
+    /// values, gradients and Hessians of a network of 120 centres with a quadratic
+    /// tail (the metamodel's shape: three inputs, four outputs), at 20 000 points
+    /// inside the unit cube and beyond it.
+    #[test]
+    fn dispatched_kernels_give_the_baseline_bits() {
+        let arch = pulp::Arch::new();
+        println!("instruction set: {arch:?}");
+        let (x, y) = metamodel_shaped(400, 3);
         let settings = RbfSettings {
             spread: 0.3,
             tail_degree: 2,
@@ -1066,18 +1073,7 @@ mod tests {
     #[test]
     fn training_is_the_same_on_one_and_two_threads_and_picks_the_greedy_centres() {
         // 403 samples: four-column chunks with a remainder, and a quadratic tail
-        let x = latin_hypercube::<3>(403, 5);
-        let y: Vec<[f64; 4]> = x
-            .iter()
-            .map(|p| {
-                [
-                    (3.0 * p[0]).sin() * p[1],
-                    p[2] * p[2] - p[0],
-                    (p[0] - p[2]).exp(),
-                    p[1] * p[2],
-                ]
-            })
-            .collect();
+        let (x, y) = metamodel_shaped(403, 5);
         let s = RbfSettings {
             max_centres: 40,
             ..RbfSettings::default()
@@ -1107,20 +1103,6 @@ mod tests {
         let terms = monomials(3, s.tail_degree);
         let n = x.len();
         let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(u, v)| u * v).sum::<f64>();
-        let mut q: Vec<Vec<f64>> = vec![];
-        for t in std::iter::once(None).chain(terms.iter().copied().map(Some)) {
-            let mut v: Vec<f64> = x
-                .iter()
-                .map(|p| t.map_or(1.0, |t| monomial(p, t)))
-                .collect();
-            for u in &q {
-                let a = dot(&v, u);
-                v.iter_mut().zip(u).for_each(|(vv, b)| *vv -= a * b);
-            }
-            let nv = dot(&v, &v).sqrt();
-            v.iter_mut().for_each(|a| *a /= nv);
-            q.push(v);
-        }
         let perp = |mut v: Vec<f64>, basis: &[Vec<f64>]| {
             for u in basis {
                 let a = dot(&v, u) / dot(u, u);
@@ -1128,19 +1110,30 @@ mod tests {
             }
             v
         };
+        // the tail's columns (bias and monomials), each made orthogonal to those before
+        let mut q: Vec<Vec<f64>> = vec![];
+        for t in std::iter::once(None).chain(terms.iter().copied().map(Some)) {
+            let col = x
+                .iter()
+                .map(|p| t.map_or(1.0, |t| monomial(p, t)))
+                .collect();
+            let v = perp(col, &q);
+            q.push(v);
+        }
         let targets: Vec<Vec<f64>> = (0..4)
             .map(|k| perp(y.iter().map(|v| v[k]).collect(), &q))
             .collect();
+        let column = |j: usize| -> Vec<f64> {
+            x.iter()
+                .map(|p| (-b2 * (0..3).map(|k| (p[k] - x[j][k]).powi(2)).sum::<f64>()).exp())
+                .collect()
+        };
         let mut picked: Vec<Vec<f64>> = vec![];
         let mut chosen: Vec<usize> = vec![];
         for _ in 0..40 {
             let mut best = (usize::MAX, 0.0);
             for j in (0..n).filter(|j| !chosen.contains(j)) {
-                let col: Vec<f64> = x
-                    .iter()
-                    .map(|p| (-b2 * (0..3).map(|k| (p[k] - x[j][k]).powi(2)).sum::<f64>()).exp())
-                    .collect();
-                let c = perp(perp(col, &q), &picked);
+                let c = perp(perp(column(j), &q), &picked);
                 let ww = dot(&c, &c);
                 let share: f64 = targets
                     .iter()
@@ -1151,11 +1144,7 @@ mod tests {
                 }
             }
             chosen.push(best.0);
-            let col: Vec<f64> = x
-                .iter()
-                .map(|p| (-b2 * (0..3).map(|k| (p[k] - x[best.0][k]).powi(2)).sum::<f64>()).exp())
-                .collect();
-            let c = perp(perp(col, &q), &picked);
+            let c = perp(perp(column(best.0), &q), &picked);
             picked.push(c);
         }
         let centres: Vec<[f64; 3]> = chosen.iter().map(|&j| x[j]).collect();
