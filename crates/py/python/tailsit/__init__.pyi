@@ -21,7 +21,13 @@ class Vehicle:
         """Loads a vehicle TOML file; raises VehicleFileError naming file, field and value."""
     def with_hld(self, hld: str) -> "Vehicle": ...
     def with_propeller_model(self, model: str) -> "Vehicle":
-        """model: "metamodel" (RBF, default) or "bemt" (direct blade element/momentum)."""
+        """model: "metamodel" (RBF, default), "bemt" (direct blade element/momentum),
+        "table" (the network tabulated) or "bemt_table" (the BEMT tabulated)."""
+    def with_models(self, models: str) -> "Vehicle":
+        """The same vehicle with a model set: "paper" or "validated"."""
+    @property
+    def models(self) -> Optional[str]:
+        """The model set of the vehicle's description ("paper", "validated"), None when neither."""
     @property
     def hld(self) -> str: ...
     @property
