@@ -443,7 +443,8 @@ impl<const D: usize, const K: usize> RbfNetwork<D, K> {
         // candidate columns, orthogonalised in place (modified Gram-Schmidt). Every
         // column is built, scored and updated on its own, so the columns are spread over
         // rayon's workers: the same operations in the same order as one thread's loop,
-        // hence the same bits on any thread count (`training_is_the_same_on_one_and_two_threads`).
+        // hence the same bits on any thread count (the test
+        // `training_is_the_same_on_one_and_two_threads_and_picks_the_greedy_centres`).
         use rayon::prelude::*;
         let mut cols: Vec<Vec<f64>> = (0..n)
             .into_par_iter()
@@ -454,10 +455,10 @@ impl<const D: usize, const K: usize> RbfNetwork<D, K> {
             })
             .collect();
         // a column's share of the unexplained target energy, were it chosen next (`None`
-        // for a column that is numerically in the span of those chosen)
-        // (its squared norm and its K products with the targets summed in one pass, each
-        // in index order from -0.0 as `Iterator::sum` adds: the same bits as K + 1 sums,
-        // with K + 1 independent chains of additions instead of one at a time)
+        // for a column that is numerically in the span of those chosen), from its squared
+        // norm and its K products with the targets, summed in one pass, each in index
+        // order from -0.0 as `Iterator::sum` adds: the same bits as K + 1 separate sums,
+        // with K + 1 independent chains of additions instead of one at a time
         let score_of = |ww: f64, wy: &[f64; K]| -> Option<f64> {
             if ww < 1e-10 {
                 return None;
