@@ -72,6 +72,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .ok()
             .and_then(|v| v.parse().ok())
             .unwrap_or(SqpSettings::default().active_set_tries),
+        // QPREF=k: `SqpSettings::qp_refinement_below_kkt` Some(k)
+        qp_refinement_below_kkt: std::env::var("QPREF")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .or(SqpSettings::default().qp_refinement_below_kkt),
         ..Default::default()
     };
     // STARTS=1: one start (default: solve::START_FACTORS, each on the solve's mesh;

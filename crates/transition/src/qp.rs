@@ -139,12 +139,16 @@ impl Pattern {
 /// 2.43516 -> 2.43474; flaps+slats flat 10.64991 -> 10.65326, 3.1e-4 relative
 /// higher, so (a) fails too). The build (faer and its dependencies) took 2 min 40 s
 /// from scratch on the two cores.
-fn settings() -> DefaultSettings<f64> {
+///
+/// `refine`: Clarabel's iterative refinement of each KKT solve (its default, on);
+/// [`crate::sqp::SqpSettings::qp_refinement_kkt`] says when the SQP turns it off.
+fn settings(refine: bool) -> DefaultSettings<f64> {
     DefaultSettingsBuilder::default()
         .verbose(false)
         .presolve_enable(false)
         .input_sparse_dropzeros(false)
         .max_iter(100)
+        .iterative_refinement_enable(refine)
         .build()
         .expect("valid Clarabel settings")
 }
@@ -169,6 +173,8 @@ pub struct QpSubproblem {
     pub active_set_counts: (usize, usize),
     elastic: Option<(Pattern, Pattern)>,
     cones: Vec<SupportedConeT<f64>>,
+    /// Clarabel's iterative refinement on (the default) or off
+    refine: bool,
     /// accumulated Clarabel time, s
     pub time_s: f64,
 }
@@ -226,6 +232,7 @@ impl QpSubproblem {
             active_set_counts: (0, 0),
             elastic: None,
             cones,
+            refine: true,
             time_s: 0.0,
         }
     }
@@ -283,7 +290,7 @@ impl QpSubproblem {
         // transitions the QPs then hit Clarabel's iteration limit or came back almost
         // solved (measured: with slats, 2 QPs in 3 inaccurate; rebuilt, all solved in
         // 23..25 interior-point iterations on average, at the same time per QP)
-        self.solver = DefaultSolver::new(&p, &q, &a, &b, &self.cones, settings()).ok();
+        self.solver = DefaultSolver::new(&p, &q, &a, &b, &self.cones, settings(self.refine)).ok();
         let out = match self.solver.as_mut() {
             None => QpSolution {
                 status: QpStatus::Failed,
@@ -372,7 +379,8 @@ impl QpSubproblem {
         let ae = CscMatrix::new(m, a.n, colptr, rowval, nzval);
         let be: Vec<f64> = (0..a.m).filter(|&r| keep(r)).map(|r| b[r]).collect();
         let cones = [SupportedConeT::ZeroConeT(m)];
-        let Ok(mut solver) = DefaultSolver::new(p, q, &ae, &be, &cones, settings()) else {
+        let Ok(mut solver) = DefaultSolver::new(p, q, &ae, &be, &cones, settings(self.refine))
+        else {
             return Err(None);
         };
         solver.solve();
@@ -508,7 +516,7 @@ impl QpSubproblem {
             SupportedConeT::ZeroConeT(me),
             SupportedConeT::NonnegativeConeT(mi + 2 * n + 2 * me + mi),
         ];
-        let mut s = match DefaultSolver::new(&pm, &q, &am, &b, &cones, settings()) {
+        let mut s = match DefaultSolver::new(&pm, &q, &am, &b, &cones, settings(self.refine)) {
             Ok(s) => s,
             Err(_) => {
                 self.time_s += t0.elapsed().as_secs_f64();
@@ -606,6 +614,8 @@ pub struct TrustRegionQp {
     /// how many QPs were solved, and how many of them needed the full QP
     pub counts: (usize, usize),
     active_set_tries: usize,
+    /// Clarabel's iterative refinement, for both QPs (see [`TrustRegionQp::set_refinement`])
+    refine: bool,
 }
 
 impl std::fmt::Debug for TrustRegionQp {
@@ -642,6 +652,17 @@ impl TrustRegionQp {
             free_hi,
             counts: (0, 0),
             active_set_tries: 0,
+            refine: true,
+        }
+    }
+
+    /// Clarabel's iterative refinement of its KKT solves on (the default) or off for
+    /// every QP from now on: the reduced, the full and the elastic QP.
+    pub fn set_refinement(&mut self, on: bool) {
+        self.refine = on;
+        self.reduced.refine = on;
+        if let Some(f) = self.full.as_mut() {
+            f.refine = on;
         }
     }
 
@@ -714,6 +735,7 @@ impl TrustRegionQp {
             full.active_set_tries = self.active_set_tries;
             full
         });
+        full.refine = self.refine;
         full.solve(hess_vals, grad, jac_vals, c_eq, g_ineq, d_lo, d_hi)
     }
 

@@ -266,6 +266,35 @@ pub struct SqpSettings {
     /// calls it), not of one SQP, which ignores it; its rules and figures are at
     /// [`crate::solve::RETIME_ROUNDS`].
     pub retime_rounds: usize,
+    /// Clarabel's iterative refinement of its KKT solves: `None` (default), in every
+    /// QP (Clarabel's own default); `Some(k)`, only in the QPs of iterates whose KKT
+    /// measure is at or below `k` (the first iterate's counts as infinite), every
+    /// other QP taking each KKT solve as factorised. Refinement corrects the solves
+    /// for Clarabel's static regularisation (1e-8), one residual product and one more
+    /// solve at a time; far from the solution the SQP needs a direction, not a QP
+    /// solved to round-off.
+    ///
+    /// Rule for `Some(1e-4)` (`tol_acceptable`) as the default (issue 15: "looser QP
+    /// tolerances far from the solution"), written before the paper cases were run
+    /// with it by the default solve. Seen before, refinement off in every QP of one
+    /// start at 80 nodes on one core (one run each): the clean fastest outbound 25
+    /// SQP iterations either way, Clarabel's time 0.81 -> 0.44 s, the same optimum;
+    /// the clean fastest inbound with the objective's Hessians 58 -> 53 iterations,
+    /// 2.76 -> 1.42 s, the same optimum; the clean flat inbound 2.27 -> 1.48 s, the
+    /// same optimum; the slats flat inbound 4.32 -> 2.86 s at the same objective but
+    /// `acceptable` (KKT 4.6e-6) instead of `optimal` (9.3e-7), and `acceptable` too
+    /// with one refinement step (2.2e-6), so refinement is kept near the solution.
+    /// Adopted if, over the five paper cases at 80 nodes each solved by the default
+    /// multi-start (`solve::solve_transition_from` with `solve::START_FACTORS`, today
+    /// 1.74910, 2.32792, 6.11157, 1.72402, 1.37518), (a) every case ends with today's
+    /// status and no reported objective is higher than today's by more than 1e-4
+    /// relative; (b) at 24 nodes the global-quality test
+    /// (`tests/python/test_global_quality.py`, IPOPT from the same starts) passes on
+    /// as many cases as today; (c) the summed wall time of the five (two cores,
+    /// `examples/transition.rs`, two alternated rounds, old, new, old, new) is at most
+    /// 0.85 times today's by the medians. Reported beside it and not judging: the
+    /// validated set's five cases.
+    pub qp_refinement_below_kkt: Option<f64>,
 }
 
 /// The fraction by which the violation must fall over [`SqpSettings::stall_iterations`]
@@ -582,14 +611,16 @@ impl Default for SqpSettings {
             stall_iterations: 20,
             active_set_tries: 0,
             retime_rounds: crate::solve::RETIME_ROUNDS,
+            qp_refinement_below_kkt: None,
         }
     }
 }
 
 impl SqpSettings {
     /// Checks the settings: positive finite tolerances, at least one iteration, a
-    /// positive time limit (infinity allowed), a positive finite trust radius and a
-    /// finite, non-negative damping; the message names the field and its value.
+    /// positive time limit (infinity allowed), a positive finite trust radius, a
+    /// finite, non-negative damping and a refinement threshold >= 0 where one is
+    /// given; the message names the field and its value.
     pub fn validate(&self) -> Result<(), String> {
         let positive = |name: &str, v: f64| {
             if v.is_finite() && v > 0.0 {
@@ -618,6 +649,13 @@ impl SqpSettings {
                 "SQP setting damping = {}: a finite number >= 0 expected",
                 self.damping
             ));
+        }
+        if let Some(k) = self.qp_refinement_below_kkt {
+            if !(k >= 0.0) {
+                return Err(format!(
+                    "SQP setting qp_refinement_below_kkt = {k}: a number >= 0 expected"
+                ));
+            }
         }
         Ok(())
     }
@@ -1410,6 +1448,11 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
             // which box rows are the trust region's rather than the variable's bounds
             let trust_lo: Vec<bool> = (0..n).map(|i| self.lo[i] - s.x[i] < -radius).collect();
             let trust_hi: Vec<bool> = (0..n).map(|i| self.hi[i] - s.x[i] > radius).collect();
+            qp.set_refinement(
+                self.settings
+                    .qp_refinement_below_kkt
+                    .is_none_or(|k| kkt <= k),
+            );
             let mut hv = self.hess_values();
             if let Some((theta_entry, k)) = restore {
                 // a restoration iteration: the elastic QP's step with no objective, cut
