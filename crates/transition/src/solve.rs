@@ -637,6 +637,26 @@ pub const COARSE_NODES: usize = 24;
 /// 36.7 s), the flaps and slats outbounds failing either way (docs/performance-history.md).
 pub const FINE_HESSIAN: HessianKind = HessianKind::Objective;
 
+/// [`SqpSettings::qp_refinement_below_kkt`] of the default solve's solves on the fine
+/// mesh (those that take [`FINE_HESSIAN`]) where the caller's is `None`; the coarse
+/// starts and their re-timed search keep the caller's.
+///
+/// Rule for `Some(1e-4)` (issue 15, session 36), written after the same threshold in
+/// every solve failed its rule (at [`SqpSettings::qp_refinement_below_kkt`]: 0.59 x
+/// the wall, but the clean flat inbound's coarse solves took other paths to another
+/// best, and the case ended at 6.61722 against 6.11157) and before this was run. The
+/// coarse solves are then the same bits, so the refinement starts from today's
+/// coarse optimum, and only the fine solves' paths move; at 24 nodes nothing changes.
+/// Adopted if, over the five paper cases at 80 nodes each solved by the default
+/// multi-start (today 1.74910, 2.32792, 6.11157, 1.72402, 1.37518), (a) every case
+/// ends with today's status and no reported objective is higher than today's by more
+/// than 1e-4 relative; (b) the summed wall time of the five (two cores,
+/// `examples/transition.rs`, two alternated rounds, old, new, old, new) is at most
+/// 0.85 times today's by the medians. (The 24-node global-quality test judges
+/// nothing here: it solves no fine mesh.) Reported beside it and not judging: the
+/// validated set's five cases.
+pub const FINE_QP_REFINEMENT_BELOW_KKT: Option<f64> = None;
+
 /// Whether, where no fine solve of [`solve_transition_coarse_to_fine`] is usable with
 /// [`FINE_HESSIAN`], the fine starts are solved with the coarse solves' Hessian (the
 /// mirrored exact element Hessians) before the refinement is (the first fallback
@@ -1084,6 +1104,7 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
     };
     let on_fine_mesh = |sq: SqpSettings| SqpSettings {
         hessian: fine_hessian,
+        qp_refinement_below_kkt: sq.qp_refinement_below_kkt.or(FINE_QP_REFINEMENT_BELOW_KKT),
         ..sq
     };
     // coarse solve `k`'s refinement on the solve's mesh: the problem (warm-started, with

@@ -294,6 +294,18 @@ pub struct SqpSettings {
     /// `examples/transition.rs`, two alternated rounds, old, new, old, new) is at most
     /// 0.85 times today's by the medians. Reported beside it and not judging: the
     /// validated set's five cases.
+    ///
+    /// Measured (session 36, same binary, `QPREF=1e-4` against none): **not
+    /// adopted**, by (a). (c) met: summed wall 117.0 / 93.5 s against 67.2 / 58.0 s
+    /// (medians 105.3 -> 62.6 s, 0.59 x; per case in the second round 7.3 -> 5.2,
+    /// 16.7 -> 9.5, 22.2 -> 12.9, 36.4 -> 21.1, 10.9 -> 9.3 s). Four cases reach
+    /// today's optima, optimal; the clean flat inbound 6.11157 -> **6.61722** (+8.3
+    /// %), optimal: its coarse solves take other paths, their best is another coarse
+    /// optimum (the 10 s start re-timed, against the 10 s active-set copy re-timed),
+    /// whose refinement ends at 14.42887, and the search on the fine mesh from the 5 s
+    /// fine start (7.90553) finds 6.61722 but not 6.11157. (b) was not run. Kept as
+    /// an option; the variant on the fine mesh alone is
+    /// [`crate::solve::FINE_QP_REFINEMENT_BELOW_KKT`].
     pub qp_refinement_below_kkt: Option<f64>,
 }
 
