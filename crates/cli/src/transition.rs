@@ -62,6 +62,12 @@ pub(crate) struct TransitionArgs {
     /// (one round; 0 turns both off).
     #[arg(long = "retime-rounds", default_value_t = tailsit_transition::SqpSettings::default().retime_rounds)]
     pub(crate) retime_rounds: usize,
+    /// Clarabel's iterative refinement only in the QPs of iterates whose KKT measure
+    /// is at or below this (default: in every QP, but 1e-4 on the multi-start's fine
+    /// mesh, 0.80 x the wall of the paper's five cases at the same optima; `inf`: in
+    /// every QP).
+    #[arg(long = "qp-refinement-below-kkt")]
+    pub(crate) qp_refinement_below_kkt: Option<f64>,
     /// Print one line per SQP iteration.
     #[arg(long)]
     pub(crate) verbose: bool,
@@ -121,6 +127,7 @@ pub(crate) fn run_transition(a: TransitionArgs) -> Result<(), Failure> {
             stall_iterations: a.stall,
             active_set_tries: a.active_set,
             retime_rounds: a.retime_rounds,
+            qp_refinement_below_kkt: a.qp_refinement_below_kkt,
             ..Default::default()
         },
         &mut observe,

@@ -50,6 +50,11 @@ fn _tailsit(m: &Bound<'_, PyModule>) -> PyResult<()> {
         "FINE_RETIME_ROUNDS",
         tailsit_transition::solve::FINE_RETIME_ROUNDS,
     )?;
+    // the KKT measure below which a multi-start's fine-mesh QPs are refined (None: always)
+    m.add(
+        "FINE_QP_REFINEMENT_BELOW_KKT",
+        tailsit_transition::solve::FINE_QP_REFINEMENT_BELOW_KKT,
+    )?;
     m.add_function(wrap_pyfunction!(vehicle::airfoil_coefficients, m)?)?;
     m.add_function(wrap_pyfunction!(vehicle::write_reference_vehicle, m)?)?;
     m.add_function(wrap_pyfunction!(trim::trim_point, m)?)?;

@@ -60,11 +60,14 @@ pub(crate) fn parse_transition(
 /// (default `RETIME_ROUNDS`): rounds of the multi-start's re-timed local search on its
 /// coarse mesh (the best coarse optimum re-timed by `RETIME_MOVES` and solved again
 /// while that lowers it; then one round of the one-interval moves on the solve's own
-/// mesh, `FINE_RETIME_ROUNDS`; 0: none). Raises SolverError
+/// mesh, `FINE_RETIME_ROUNDS`; 0: none). `qp_refinement_below_kkt`: Clarabel's
+/// iterative refinement only in the QPs of iterates whose KKT measure is at or below
+/// this (None, the default: in every QP, but 1e-4 on a multi-start's fine mesh,
+/// `FINE_QP_REFINEMENT_BELOW_KKT`; `float("inf")`: in every QP). Raises SolverError
 /// only on bad problems; a
 /// non-converged SQP is reported in "status" with the best iterate.
 #[pyfunction]
-#[pyo3(signature = (vehicle, direction = "outbound", weights = None, speed_m_s = 16.0, nodes = 80, t_f_guess_s = 5.0, start_factors = None, hessian = "mirror", restoration_iterations = 0, stall_iterations = 20, active_set_tries = 0, retime_rounds = None))]
+#[pyo3(signature = (vehicle, direction = "outbound", weights = None, speed_m_s = 16.0, nodes = 80, t_f_guess_s = 5.0, start_factors = None, hessian = "mirror", restoration_iterations = 0, stall_iterations = 20, active_set_tries = 0, retime_rounds = None, qp_refinement_below_kkt = None))]
 pub(crate) fn transition<'py>(
     py: Python<'py>,
     vehicle: &Vehicle,
@@ -79,6 +82,7 @@ pub(crate) fn transition<'py>(
     stall_iterations: usize,
     active_set_tries: usize,
     retime_rounds: Option<usize>,
+    qp_refinement_below_kkt: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let convexify: tailsit_transition::sqp::Convexify =
         hessian.parse().map_err(crate::errors::input_err)?;
@@ -97,6 +101,7 @@ pub(crate) fn transition<'py>(
                 stall_iterations,
                 active_set_tries,
                 retime_rounds: retime_rounds.unwrap_or(tailsit_transition::solve::RETIME_ROUNDS),
+                qp_refinement_below_kkt,
                 ..Default::default()
             },
             &factors,

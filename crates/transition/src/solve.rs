@@ -655,7 +655,20 @@ pub const FINE_HESSIAN: HessianKind = HessianKind::Objective;
 /// 0.85 times today's by the medians. (The 24-node global-quality test judges
 /// nothing here: it solves no fine mesh.) Reported beside it and not judging: the
 /// validated set's five cases.
-pub const FINE_QP_REFINEMENT_BELOW_KKT: Option<f64> = None;
+///
+/// Measured (session 36, `examples/transition.rs` built with None and with
+/// `Some(1e-4)`, two cores, old, new, old, new): **adopted**. (a) every case
+/// optimal at today's objective (1.74910, 2.32792, 6.11157, 1.72402, 1.37518; SQP
+/// iterations over all solves 542 / 2174 / 2237 / 2951 / 2164 -> 535 / 2175 / 2234 /
+/// 2922 / 2162). (b) summed wall 118.3 / 87.3 s against 86.4 / 78.5 s (medians 102.8
+/// -> 82.5 s, 0.80 x; the two pairs 0.73 and 0.90 x, the machine's phase moving
+/// between them); by case, first pair, 8.8 -> 7.2, 19.2 -> 14.8, 27.2 -> 19.2, 48.4
+/// -> 35.2, 14.7 -> 10.0 s. Held out, the validated set (one run each): summed wall
+/// 118.7 -> 95.1 s (0.80 x); three cases the same optima, optimal; the clean flat
+/// inbound the same objective (39.90414) but `acceptable` (KKT 3.5e-5) instead of
+/// optimal, and the slats flat inbound higher, 27.47742 -> **27.98690** (+1.9 %):
+/// the fine solves' paths moved, and so did the local optimum the search reached.
+pub const FINE_QP_REFINEMENT_BELOW_KKT: Option<f64> = Some(1e-4);
 
 /// Whether, where no fine solve of [`solve_transition_coarse_to_fine`] is usable with
 /// [`FINE_HESSIAN`], the fine starts are solved with the coarse solves' Hessian (the

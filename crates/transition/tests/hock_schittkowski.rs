@@ -705,3 +705,45 @@ fn sqp_solves_hock_schittkowski_problems_on_predicted_active_sets() {
         }
     }
 }
+
+#[test]
+fn sqp_solves_hock_schittkowski_problems_with_unrefined_qps() {
+    // Clarabel's iterative refinement off in every QP (`Some(0.0)`: no iterate's KKT
+    // measure is at or below 0 before the solve ends) and off until the KKT measure is
+    // 1e-4 (the default solve's fine mesh, `solve::FINE_QP_REFINEMENT_BELOW_KKT`):
+    // every problem to its known optimum within its pinned iterations
+    for threshold in [0.0, 1e-4] {
+        for p in problems() {
+            let q = WithLagrangian(&p);
+            let s = SqpSettings {
+                qp_refinement_below_kkt: Some(threshold),
+                ..hs_settings()
+            };
+            let r = Sqp::new(&q, s).solve(&mut |_| {});
+            assert_solves(
+                &p,
+                &r,
+                &format!("element Hessians, refinement at KKT <= {threshold:e}"),
+            );
+        }
+    }
+}
+
+#[test]
+fn a_refinement_threshold_that_is_not_a_number_is_refused() {
+    for bad in [f64::NAN, -1e-4] {
+        let s = SqpSettings {
+            qp_refinement_below_kkt: Some(bad),
+            ..Default::default()
+        };
+        let e = s.validate().unwrap_err();
+        assert!(e.contains("qp_refinement_below_kkt"), "{e}");
+    }
+    for good in [None, Some(0.0), Some(1e-4), Some(f64::INFINITY)] {
+        let s = SqpSettings {
+            qp_refinement_below_kkt: good,
+            ..Default::default()
+        };
+        assert!(s.validate().is_ok(), "{good:?}");
+    }
+}
