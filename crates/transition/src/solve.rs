@@ -668,6 +668,20 @@ pub const FINE_HESSIAN: HessianKind = HessianKind::Objective;
 /// inbound the same objective (39.90414) but `acceptable` (KKT 3.5e-5) instead of
 /// optimal, and the slats flat inbound higher, 27.47742 -> **27.98690** (+1.9 %):
 /// the fine solves' paths moved, and so did the local optimum the search reached.
+///
+/// Rule for single solves (one start: [`solve_transition_starts`] with one start,
+/// [`solve_transition_from`] with one factor, the wheel's `start_factors=[1.0]` that
+/// `bench/compare.py` times) taking this threshold too where the caller's is `None`
+/// (issue 15's target of 0.5 s a case is for one solve from the default start),
+/// written after the adoption above and before it was run. Seen before: the single
+/// starts with refinement off in every QP (the figures at
+/// [`SqpSettings::qp_refinement_below_kkt`]). Adopted if, over the five paper cases
+/// from the default start (factor 1) at 80 nodes on one core (`examples/transition.rs`
+/// with `STARTS=1` and `RAYON_NUM_THREADS=1`, without and with `QPREF=1e-4`, two
+/// alternated rounds), (a) every case ends with today's status and no objective is
+/// higher than today's by more than 1e-4 relative, and (b) the summed time of the five
+/// is at most 0.85 times today's by the medians. Reported beside it and not judging:
+/// the validated set's five.
 pub const FINE_QP_REFINEMENT_BELOW_KKT: Option<f64> = Some(1e-4);
 
 /// Whether, where no fine solve of [`solve_transition_coarse_to_fine`] is usable with
