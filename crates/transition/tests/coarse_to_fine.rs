@@ -556,7 +556,11 @@ fn where_every_fallback_fails_the_next_coarse_optimum_is_refined() {
     // the same objective) is optimal (J 1.91489, t_f 12.64 s). Since session 29 the
     // default solve ends earlier there (the 5 s start solved with the exact element
     // Hessians is optimal, J 1.89295: `solve::FINE_START_FIRST_FALLBACK`), so the chain
-    // is run here without the fine start, which reaches the same last fallback
+    // is run here without the fine start, which reaches the same last fallback. And
+    // with Clarabel's iterative refinement in every QP, as measured then: since session
+    // 36 the fine solves refine only from the KKT measure 1e-4 on
+    // (`solve::FINE_QP_REFINEMENT_BELOW_KKT`), and on their other paths the refinement
+    // of the 3.5 s coarse optimum ends usable, so the chain stops before this fallback
     let v = Vehicle::reference(HldConfig::FlapsSlats)
         .unwrap()
         .with_models(tailsit_dynamics::spec::ModelSet::Validated)
@@ -566,7 +570,11 @@ fn where_every_fallback_fails_the_next_coarse_optimum_is_refined() {
         weights: Weights::FLAT,
         ..Default::default()
     };
-    let r = chain_without_fine_starts(&v, s, no_search());
+    let always_refined = SqpSettings {
+        qp_refinement_below_kkt: Some(f64::INFINITY),
+        ..no_search()
+    };
+    let r = chain_without_fine_starts(&v, s, always_refined);
     let n = tailsit_transition::solve::START_FACTORS.len();
     let fine = &r.starts[n..];
     let last = fine.last().unwrap();
