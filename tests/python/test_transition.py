@@ -245,14 +245,14 @@ def test_the_active_set_prediction_is_an_argument():
 
 def test_the_qp_refinement_threshold_is_an_argument():
     # the clean fastest outbound from one start on 24 intervals with Clarabel's
-    # iterative refinement in every QP (the default of a single solve), in none (0.0:
-    # no iterate's KKT measure is at or below it) and from the KKT measure 1e-4 on (the
-    # multi-start's fine mesh): the same optimum each way
+    # iterative refinement in every QP (inf), in none (0.0: no iterate's KKT measure is
+    # at or below it), from the KKT measure 1e-4 on and by default (a single solve's
+    # default is that threshold): the same optimum each way
     v = tailsit.Vehicle.reference()
     kw = dict(nodes=24, start_factors=[1.0])
-    refined = tailsit.transition(v, "outbound", "fastest", **kw)
+    refined = tailsit.transition(v, "outbound", "fastest", qp_refinement_below_kkt=float("inf"), **kw)
     assert tailsit.FINE_QP_REFINEMENT_BELOW_KKT == 1e-4
-    for k in (0.0, tailsit.FINE_QP_REFINEMENT_BELOW_KKT, float("inf")):
+    for k in (0.0, tailsit.FINE_QP_REFINEMENT_BELOW_KKT, None):
         r = tailsit.transition(v, "outbound", "fastest", qp_refinement_below_kkt=k, **kw)
         assert r["status"] == refined["status"] == "optimal", k
         assert abs(r["objective"] - refined["objective"]) < 1e-6 * refined["objective"], k

@@ -63,9 +63,9 @@ pub(crate) struct TransitionArgs {
     #[arg(long = "retime-rounds", default_value_t = tailsit_transition::SqpSettings::default().retime_rounds)]
     pub(crate) retime_rounds: usize,
     /// Clarabel's iterative refinement only in the QPs of iterates whose KKT measure
-    /// is at or below this (default: in every QP, but 1e-4 on the multi-start's fine
-    /// mesh, 0.80 x the wall of the paper's five cases at the same optima; `inf`: in
-    /// every QP).
+    /// is at or below this (default: 1e-4 on the multi-start's fine mesh and in a single
+    /// solve, every QP in the coarse starts: 0.80 x the wall of the paper's five cases
+    /// at the same optima, 0.73 x from one start; `inf`: in every QP).
     #[arg(long = "qp-refinement-below-kkt")]
     pub(crate) qp_refinement_below_kkt: Option<f64>,
     /// Print one line per SQP iteration.

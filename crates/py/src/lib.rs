@@ -50,7 +50,8 @@ fn _tailsit(m: &Bound<'_, PyModule>) -> PyResult<()> {
         "FINE_RETIME_ROUNDS",
         tailsit_transition::solve::FINE_RETIME_ROUNDS,
     )?;
-    // the KKT measure below which a multi-start's fine-mesh QPs are refined (None: always)
+    // the KKT measure from which a multi-start's fine-mesh QPs, and a single solve's, are
+    // refined (None: always)
     m.add(
         "FINE_QP_REFINEMENT_BELOW_KKT",
         tailsit_transition::solve::FINE_QP_REFINEMENT_BELOW_KKT,

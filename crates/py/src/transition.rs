@@ -62,8 +62,9 @@ pub(crate) fn parse_transition(
 /// while that lowers it; then one round of the one-interval moves on the solve's own
 /// mesh, `FINE_RETIME_ROUNDS`; 0: none). `qp_refinement_below_kkt`: Clarabel's
 /// iterative refinement only in the QPs of iterates whose KKT measure is at or below
-/// this (None, the default: in every QP, but 1e-4 on a multi-start's fine mesh,
-/// `FINE_QP_REFINEMENT_BELOW_KKT`; `float("inf")`: in every QP). Raises SolverError
+/// this (None, the default: `FINE_QP_REFINEMENT_BELOW_KKT`, 1e-4, on a multi-start's
+/// fine mesh and in a single solve, every QP in the coarse starts; `float("inf")`: in
+/// every QP). Raises SolverError
 /// only on bad problems; a
 /// non-converged SQP is reported in "status" with the best iterate.
 #[pyfunction]

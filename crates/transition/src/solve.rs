@@ -638,8 +638,9 @@ pub const COARSE_NODES: usize = 24;
 pub const FINE_HESSIAN: HessianKind = HessianKind::Objective;
 
 /// [`SqpSettings::qp_refinement_below_kkt`] of the default solve's solves on the fine
-/// mesh (those that take [`FINE_HESSIAN`]) where the caller's is `None`; the coarse
-/// starts and their re-timed search keep the caller's.
+/// mesh (those that take [`FINE_HESSIAN`]) and of a single solve, where the caller's
+/// is `None`; the coarse starts of a multi-start and their re-timed search keep the
+/// caller's (`None`: every QP refined).
 ///
 /// Rule for `Some(1e-4)` (issue 15, session 36), written after the same threshold in
 /// every solve failed its rule (at [`SqpSettings::qp_refinement_below_kkt`]: 0.59 x
@@ -682,6 +683,19 @@ pub const FINE_HESSIAN: HessianKind = HessianKind::Objective;
 /// higher than today's by more than 1e-4 relative, and (b) the summed time of the five
 /// is at most 0.85 times today's by the medians. Reported beside it and not judging:
 /// the validated set's five.
+///
+/// Measured (session 36, one binary, alternated): **adopted**. (a) every case optimal
+/// at today's objective (1.74910, 2.33297, 7.90553, 1.72418, 1.96580) in 25 / 103 /
+/// 81 / 166 / 93 SQP iterations against 25 / 108 / 81 / 172 / 96; (b) summed time
+/// 19.79 / 19.19 s against 15.12 / 13.25 s (medians 19.49 -> 14.19 s, 0.73 x): the
+/// clean fastest outbound 1.18 / 1.26 -> 0.94 / 0.94 s (Clarabel 0.69 -> 0.44 s), the
+/// fastest inbound 4.81 / 4.46 -> 3.38 / 3.33 s, clean flat 3.28 / 2.97 -> 2.53 / 2.43
+/// s, slats flat 6.57 / 6.62 -> 5.22 / 4.14 s, flaps+slats flat 3.96 / 3.89 -> 3.05 /
+/// 2.41 s. Held out, the validated set (one run each): three the same optima
+/// (optimal), 16.7 -> 19.3 s in all; the slats flat inbound from a line-search
+/// failure (J 55.82, violation 1.6) to optimal at 36.79826, the flaps+slats flat
+/// inbound from optimal (1.89295) to a line-search failure (violation 2.7): a single
+/// start's outcome moves with its path either way.
 pub const FINE_QP_REFINEMENT_BELOW_KKT: Option<f64> = Some(1e-4);
 
 /// Whether, where no fine solve of [`solve_transition_coarse_to_fine`] is usable with
@@ -1014,6 +1028,14 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
     };
     let (first_settings, first_sqp) = at(&starts[0]);
     if starts.len() <= 1 {
+        // a single solve: on the solve's mesh, refined only near the solution
+        // (`FINE_QP_REFINEMENT_BELOW_KKT`'s second rule) unless the caller says otherwise
+        let first_sqp = SqpSettings {
+            qp_refinement_below_kkt: first_sqp
+                .qp_refinement_below_kkt
+                .or(FINE_QP_REFINEMENT_BELOW_KKT),
+            ..first_sqp
+        };
         let nlp = TransitionNlp::new(vehicle, first_settings)?;
         let direct = Sqp::new(&nlp, first_sqp).with_cancel(cancel).solve(observe);
         return Ok(finish(&nlp, vehicle, direct, Vec::new(), None));

@@ -268,8 +268,9 @@ pub struct SqpSettings {
     pub retime_rounds: usize,
     /// Clarabel's iterative refinement of its KKT solves: `None` (default), in every
     /// QP (Clarabel's own default), except in the default multi-start's solves on the
-    /// fine mesh, which then take [`crate::solve::FINE_QP_REFINEMENT_BELOW_KKT`]
-    /// (`Some(1e-4)`); `Some(f64::INFINITY)`, in every QP of every solve; `Some(k)`,
+    /// fine mesh and in a single solve of `crate::solve`, which then take
+    /// [`crate::solve::FINE_QP_REFINEMENT_BELOW_KKT`] (`Some(1e-4)`);
+    /// `Some(f64::INFINITY)`, in every QP of every solve; `Some(k)`,
     /// only in the QPs of iterates whose KKT
     /// measure is at or below `k` (the first iterate's counts as infinite), every
     /// other QP taking each KKT solve as factorised. Refinement corrects the solves

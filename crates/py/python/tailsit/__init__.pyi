@@ -109,7 +109,7 @@ RETIME_ROUNDS: int
 FINE_RETIME_ROUNDS: int
 """Rounds of the re-timed local search on a finer solve's own mesh (at most retime_rounds; the one-interval moves)."""
 FINE_QP_REFINEMENT_BELOW_KKT: Optional[float]
-"""KKT measure at or below which a multi-start's solves on its fine mesh refine Clarabel's KKT solves (None: always; see qp_refinement_below_kkt)."""
+"""KKT measure at or below which a multi-start's solves on its fine mesh, and a single solve, refine Clarabel's KKT solves (None: always; see qp_refinement_below_kkt)."""
 def transition(vehicle: Vehicle, direction: str = "outbound", weights: Union[str, Sequence[float], None] = None, speed_m_s: float = 16.0, nodes: int = 80, t_f_guess_s: float = 5.0, start_factors: Optional[Sequence[float]] = None, hessian: str = "mirror", restoration_iterations: int = 0, stall_iterations: int = 20, active_set_tries: int = 0, retime_rounds: Optional[int] = None, qp_refinement_below_kkt: Optional[float] = None) -> Dict[str, object]:
     """Optimal transition by the built-in SQP, the best of the starts at t_f_guess_s
     times start_factors (default START_FACTORS; [1.0] for one start): status (and status_detail naming, e.g., the non-finite
@@ -131,9 +131,9 @@ def transition(vehicle: Vehicle, direction: str = "outbound", weights: Union[str
     that lowers it; its best refined beside the other solves; then one round of the
     one-interval moves from the best solve on the solve's own mesh; 0: none).
     qp_refinement_below_kkt: Clarabel's iterative refinement only in the QPs of iterates
-    whose KKT measure is at or below this (None, the default: in every QP, but
-    FINE_QP_REFINEMENT_BELOW_KKT on a multi-start's fine mesh; float("inf"): in every
-    QP). Ctrl-C raises KeyboardInterrupt
+    whose KKT measure is at or below this (None, the default: FINE_QP_REFINEMENT_BELOW_KKT
+    on a multi-start's fine mesh and in a single solve, every QP in the coarse starts;
+    float("inf"): in every QP). Ctrl-C raises KeyboardInterrupt
     at the next SQP iteration."""
 def ipopt_problem(nlp: TransitionNlp, on_iteration: Optional[Callable[[], None]] = None) -> Any:
     """A cyipopt.Problem of `nlp` (needs cyipopt): exact gradient, sparse Jacobian and
