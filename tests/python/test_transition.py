@@ -200,9 +200,11 @@ def test_a_finer_solve_refines_the_best_coarse_start_beside_the_first():
 def test_the_restoration_phase_is_an_argument():
     # the start that needs it (the SQP's test `the_restoration_phase_carries_a_blocked_solve_to_an_optimum`):
     # the slats flat inbound on 24 intervals from a 7 s guess ends in a line-search
-    # failure without the phase and optimal with it
+    # failure without the phase and optimal with it, with every QP refined as when it
+    # was measured (a single solve's default since session 36 refines only near the
+    # solution, and on that path this start ends optimal without the phase)
     v = tailsit.Vehicle.reference("slats")
-    kw = dict(nodes=24, t_f_guess_s=7.0, start_factors=[1.0])
+    kw = dict(nodes=24, t_f_guess_s=7.0, start_factors=[1.0], qp_refinement_below_kkt=float("inf"))
     without = tailsit.transition(v, "inbound", "flat", **kw)
     with_phase = tailsit.transition(v, "inbound", "flat", restoration_iterations=50, **kw)
     assert without["status"] == "line_search_failure"
@@ -216,9 +218,12 @@ def test_the_stall_limit_is_an_argument():
     # the start that showed the need (the SQP's test
     # `the_stall_limit_ends_an_elastic_solve_that_goes_nowhere`): the validated fastest
     # inbound on 24 intervals from a 10 s guess takes elastic steps that do not reduce
-    # the violation; the default limit ends it as stalled, 0 lets it run on
+    # the violation; the default limit ends it as stalled, 0 lets it run on (with every
+    # QP refined, as measured: on the path of a single solve's default since session
+    # 36, refined only near the solution, the unlimited run ends in a line-search
+    # failure instead of the iteration limit)
     v = tailsit.Vehicle.reference().with_models("validated")
-    kw = dict(nodes=24, t_f_guess_s=10.0, start_factors=[1.0])
+    kw = dict(nodes=24, t_f_guess_s=10.0, start_factors=[1.0], qp_refinement_below_kkt=float("inf"))
     default = tailsit.transition(v, "inbound", "fastest", **kw)
     never = tailsit.transition(v, "inbound", "fastest", stall_iterations=0, **kw)
     assert default["status"] == "stalled"

@@ -19,6 +19,7 @@ from ._tailsit import (  # noqa: F401
     COARSE_ACTIVE_SET_TRIES,
     RETIME_ROUNDS,
     FINE_RETIME_ROUNDS,
+    FINE_QP_REFINEMENT_BELOW_KKT,
     InputError,
     SolverError,
     TailsitError,
@@ -47,5 +48,6 @@ __all__ = [
     "Vehicle", "TransitionNlp", "airfoil_coefficients", "linearize", "simulate",
     "stability_grid", "transition", "fly", "wind_limits", "study",
     "trim_envelope", "trim_grid", "trim_point", "trim_residual", "write_reference_vehicle",
-    "START_FACTORS", "COARSE_NODES", "COARSE_ACTIVE_SET_TRIES", "RETIME_ROUNDS", "FINE_RETIME_ROUNDS", "ipopt_problem",
+    "START_FACTORS", "COARSE_NODES", "COARSE_ACTIVE_SET_TRIES", "RETIME_ROUNDS", "FINE_RETIME_ROUNDS",
+    "FINE_QP_REFINEMENT_BELOW_KKT", "ipopt_problem",
 ]
