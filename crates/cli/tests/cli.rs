@@ -80,6 +80,17 @@ fn bad_invocations_exit_2_with_one_line() {
             "threads 100000 must be",
         ),
         (&["trim", "--threads", "5000"], "threads 5000 must be"),
+        // the SQP's settings are checked before any solve starts
+        (
+            &[
+                "transition",
+                "--nodes",
+                "4",
+                "--qp-refinement-below-kkt",
+                "nan",
+            ],
+            "qp_refinement_below_kkt = NaN",
+        ),
         (
             &["fly", "--runs", "2", "--threads", "2000"],
             "threads 2000 must be",
