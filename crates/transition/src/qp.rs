@@ -141,7 +141,7 @@ impl Pattern {
 /// from scratch on the two cores.
 ///
 /// `refine`: Clarabel's iterative refinement of each KKT solve (its default, on);
-/// [`crate::sqp::SqpSettings::qp_refinement_kkt`] says when the SQP turns it off.
+/// [`crate::sqp::SqpSettings::qp_refinement_below_kkt`] says when the SQP turns it off.
 fn settings(refine: bool) -> DefaultSettings<f64> {
     DefaultSettingsBuilder::default()
         .verbose(false)
@@ -657,13 +657,11 @@ impl TrustRegionQp {
     }
 
     /// Clarabel's iterative refinement of its KKT solves on (the default) or off for
-    /// every QP from now on: the reduced, the full and the elastic QP.
+    /// every QP from now on: the reduced and the elastic QP at once, the full QP when
+    /// it is next solved.
     pub fn set_refinement(&mut self, on: bool) {
         self.refine = on;
         self.reduced.refine = on;
-        if let Some(f) = self.full.as_mut() {
-            f.refine = on;
-        }
     }
 
     /// Each QP first solved on a predicted active set, the last QP's, corrected at most

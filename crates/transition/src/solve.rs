@@ -698,6 +698,15 @@ pub const FINE_HESSIAN: HessianKind = HessianKind::Objective;
 /// start's outcome moves with its path either way.
 pub const FINE_QP_REFINEMENT_BELOW_KKT: Option<f64> = Some(1e-4);
 
+/// `sq` for a solve on the solve's own mesh: [`FINE_QP_REFINEMENT_BELOW_KKT`] where
+/// the caller gave no refinement threshold.
+fn on_solve_mesh_refinement(sq: SqpSettings) -> SqpSettings {
+    SqpSettings {
+        qp_refinement_below_kkt: sq.qp_refinement_below_kkt.or(FINE_QP_REFINEMENT_BELOW_KKT),
+        ..sq
+    }
+}
+
 /// Whether, where no fine solve of [`solve_transition_coarse_to_fine`] is usable with
 /// [`FINE_HESSIAN`], the fine starts are solved with the coarse solves' Hessian (the
 /// mirrored exact element Hessians) before the refinement is (the first fallback
@@ -1030,12 +1039,7 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
     if starts.len() <= 1 {
         // a single solve: on the solve's mesh, refined only near the solution
         // (`FINE_QP_REFINEMENT_BELOW_KKT`'s second rule) unless the caller says otherwise
-        let first_sqp = SqpSettings {
-            qp_refinement_below_kkt: first_sqp
-                .qp_refinement_below_kkt
-                .or(FINE_QP_REFINEMENT_BELOW_KKT),
-            ..first_sqp
-        };
+        let first_sqp = on_solve_mesh_refinement(first_sqp);
         let nlp = TransitionNlp::new(vehicle, first_settings)?;
         let direct = Sqp::new(&nlp, first_sqp).with_cancel(cancel).solve(observe);
         return Ok(finish(&nlp, vehicle, direct, Vec::new(), None));
@@ -1153,8 +1157,7 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
     };
     let on_fine_mesh = |sq: SqpSettings| SqpSettings {
         hessian: fine_hessian,
-        qp_refinement_below_kkt: sq.qp_refinement_below_kkt.or(FINE_QP_REFINEMENT_BELOW_KKT),
-        ..sq
+        ..on_solve_mesh_refinement(sq)
     };
     // coarse solve `k`'s refinement on the solve's mesh: the problem (warm-started, with
     // the fine mesh's Hessian and the caller's active-set tries) and its name
