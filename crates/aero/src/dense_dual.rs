@@ -168,6 +168,28 @@
 //! type, its unit test against num-dual and the test through the build-up are in
 //! abf329d, for a later variant, whose rule must measure time over more than single
 //! alternated runs).
+//!
+//! Rule for a third variant (written before it was built or measured, session 37): the
+//! force build-up's six-direction second-order scalar in the lift (`build_up_six2`)
+//! with its Hessian stored as its upper triangle (`DenseDual2x6`: the real part, 6 and
+//! 21 numbers instead of num-dual's 1 + 6 + 36 behind two options), num-dual's
+//! `Dual2Vec` arithmetic term for term: each stored entry `(i, j)`, `i <= j`, is the
+//! expression num-dual computes for that entry, and num-dual's `(j, i)` entry is the
+//! same products summed in the other order, which rounds the same. Seen before: the
+//! element Hessians are 41 % of the single-start clean fastest outbound at 80 nodes on
+//! one thread (0.464 of 1.135 s, the solver's timers, session 37), and the build-up in
+//! `Dual2SVec64<6>` 79 % of a twelve-direction second-order state derivative (session
+//! 25). Adopted if (1) a test evaluates the build-up in both types at seeded states of
+//! both model sets and finds every real part equal bit for bit and every gradient and
+//! Hessian entry the same number (a zero may differ in sign), and the five paper cases
+//! at 80 nodes from one start on one thread (`STARTS=1 RAYON_NUM_THREADS=1
+//! examples/transition.rs`) end with today's iterations and objectives (25 / 103 / 81 /
+//! 166 / 93; 1.74910, 2.33297, 7.90553, 1.72418, 1.96580); (2) the instructions per
+//! twelve-direction second-order state derivative (`MODE=dual2`, callgrind, the
+//! difference of two `N`) fall by at least 15 %; (3) the five single-start cases on one
+//! thread, the old and new builds alternated over three rounds: the new build's median
+//! (over the rounds) of the five cases' summed Hessian time at least 10 % below the
+//! old's, and its median summed wall time lower; (4) `scripts/test-all.sh` passes.
 use num_dual::{DualNum, DualNumFloat, DualStruct};
 use num_traits::{FloatConst, FromPrimitive, Inv, Num, One, Signed, Zero};
 use std::fmt;

@@ -54,6 +54,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     std::array::from_fn(|k| Dual2::from_re(c[k]).derivative(7 + k));
                 v.state_derivative_dual2(&x2, &c2)[0].re
             }
+            "dual2diag" => {
+                let x2: [Dual2; 7] = std::array::from_fn(|k| Dual2::from_re(x[k]).derivative(k));
+                let c2: [Dual2; 2] =
+                    std::array::from_fn(|k| Dual2::from_re(c[k]).derivative(7 + k));
+                v.derivative_dual2(&x2, &c2).1.alpha_tail_rad.re
+            }
             "dual1" => {
                 // as a shooting interval's stages see them: every state and control
                 // carrying its own direction and a share of the three others (the
