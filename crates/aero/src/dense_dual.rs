@@ -213,6 +213,34 @@
 //! default multi-start of the five (two cores) reports objectives within 1e-4 relative
 //! of today's (1.74910, 2.32792, 6.11157, 1.72402, 1.375179); and (2), (3) and (4) as
 //! above.
+//!
+//! Measured (session 37): **not adopted as written**, by (1''), before anything was
+//! timed: through the build-up the real parts, the gradients and the upper triangles
+//! are num-dual's numbers, but at a hover state one lower entry of num-dual's is 0
+//! where its upper entry (and so the triangle's) is -4.2e-22: a cancellation, which an
+//! entrywise relative tolerance cannot pass.
+//!
+//! Rule for a fifth variant (written after that failure was seen, before any
+//! instruction count, timing or transition of the triangle was run, session 37): the
+//! same type, with (1'') judging each lower entry normwise, within 1e-12 of the
+//! largest entry of that quantity's Hessian (num-dual's); everything else as the fourth
+//! rule. The transitions' clauses are the check that the round-off does not matter.
+//!
+//! Measured (session 37): **not adopted**, by its (1''), before anything was timed:
+//! num-dual's own Hessians through the build-up are asymmetric by more than that (a
+//! lower entry -0.15933619321549486 against its upper -0.15933619321367587, 1.1e-11
+//! relative, 2.1e-12 of that Hessian's largest entry 0.874), the rounding of long sums
+//! with cancellations taken in two orders; neither triangle is the more exact.
+//!
+//! Rule for a sixth variant (written after that was seen, before any instruction
+//! count, timing or transition of the triangle was run, session 37): the same type,
+//! with (1''') in place of (1''): through the build-up at seeded states of both model
+//! sets and a many-propeller vehicle every real part, gradient entry and
+//! upper-triangle Hessian entry is num-dual's number (so the triangle's Hessian is
+//! num-dual's upper triangle, mirrored), and the transitions' clauses of the fourth
+//! rule (five single-start cases: the same statuses, objectives within 1e-5 relative;
+//! the default multi-start: within 1e-4 relative); (2), (3), (4) as before. Not
+//! compared with num-dual's lower triangle, which differs from its upper one as above.
 use num_dual::{DualNum, DualNumFloat, DualStruct};
 use num_traits::{FloatConst, FromPrimitive, Inv, Num, One, Signed, Zero};
 use std::fmt;
