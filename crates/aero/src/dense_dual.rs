@@ -253,6 +253,21 @@
 //! not judged: the five cases' Hessian time 6.107 -> 3.873 s (0.63 x), wall 15.24 ->
 //! 13.50 s. (3) and the multi-start clause were not run. The type, its tests and the
 //! lift are in e008999; the lift went back to num-dual's `Dual2SVec64<6>`.
+//!
+//! Rule for a seventh variant (written before it was built or measured, session 37):
+//! the sixth's type with the whole Hessian stored, flat (36 entries, row by row), each
+//! entry num-dual's own expression for it (so num-dual's numbers, its asymmetry
+//! included, as the session-25 type with its `[[T; 6]; 6]` gave them). Adopted if (1)
+//! the test through the build-up (both model sets, a many-propeller vehicle) finds
+//! every real part bit for bit and every gradient and Hessian entry, all 36, the same
+//! number as num-dual's (a zero may differ in sign), and the five paper cases at 80
+//! nodes from one start on one thread end with today's iterations and objectives (25 /
+//! 103 / 81 / 166 / 93; 1.74910, 2.33297, 7.90553, 1.72418, 1.96580); (2) the
+//! instructions per twelve-direction second-order state derivative (`MODE=dual2`,
+//! callgrind, the difference of two `N`) fall by at least 15 % from 297 842; (3) the
+//! five single-start cases on one thread, old and new builds alternated over three
+//! rounds: the new build's median summed Hessian time at least 10 % below the old's
+//! and its median summed wall time lower; (4) `scripts/test-all.sh` passes.
 use num_dual::{DualNum, DualNumFloat, DualStruct};
 use num_traits::{FloatConst, FromPrimitive, Inv, Num, One, Signed, Zero};
 use std::fmt;
