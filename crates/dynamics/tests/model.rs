@@ -729,3 +729,97 @@ fn the_propeller_range_flag_follows_the_selected_model() {
         Vehicle::bemt_in_range(0.0)
     );
 }
+
+/// The second-order lift's dense six-direction dual (`DenseDual2x6`, its whole
+/// Hessian stored) against num-dual's `Dual2SVec64<6>` through the whole force
+/// build-up (the same generic source), seeded on the build-up's six inputs as the lift
+/// seeds them, at states of both model sets and of a vehicle of many propellers (the
+/// build-up's large copy): every real part bit for bit, every gradient and Hessian
+/// entry the same number (a zero may differ in sign).
+#[test]
+fn the_dense_second_order_dual_gives_num_duals_numbers_through_the_build_up() {
+    use num_dual::Dual2SVec64;
+    use tailsit_aero::dense_dual::DenseDual2x6;
+    use tailsit_aero::real::gradient_hessian;
+    let mut s = 41u64;
+    let mut uni = |lo: f64, hi: f64| {
+        s = s
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        lo + (hi - lo) * ((s >> 11) as f64 / (1u64 << 53) as f64)
+    };
+    let base = Vehicle::reference(HldConfig::Flaps).unwrap();
+    let mut many = base.spec.clone();
+    let m0 = many.propulsion.mounts[0];
+    many.propulsion.mounts = (0..6)
+        .map(|i| {
+            let mut m = m0;
+            m.y_m = -0.5 + 0.2 * i as f64;
+            m
+        })
+        .collect();
+    let vehicles = [
+        Vehicle::reference(HldConfig::Slats).unwrap(),
+        Vehicle::reference(HldConfig::FlapsSlats)
+            .unwrap()
+            .with_models("validated".parse().unwrap())
+            .unwrap(),
+        Vehicle::build(many, &base.source).unwrap(),
+    ];
+    // the build-up's six inputs (U, W, Q, omega, delta_e, throttle) among x and u
+    let dir = [Some(0), Some(1), None, Some(2), None, None, Some(3)];
+    // the real part's bits, the gradient and the whole Hessian as numbers (-0 read as
+    // +0)
+    let text = |re: f64, g: &[f64], h: &[[f64; 6]; 6]| {
+        let z = |v: &f64| v + 0.0;
+        format!(
+            "{:?} {:?} {:?}",
+            re.to_bits(),
+            g.iter().map(z).collect::<Vec<_>>(),
+            h.iter().flatten().map(z).collect::<Vec<_>>()
+        )
+    };
+    for v in &vehicles {
+        for k in 0..150 {
+            let hover = k % 10 == 0;
+            let x = [
+                if hover { 0.0 } else { uni(-5.0, 25.0) },
+                if hover { 0.0 } else { uni(-15.0, 15.0) },
+                uni(-3.2, 3.2),
+                if k % 3 == 0 { 0.0 } else { uni(-3.0, 3.0) },
+                0.0,
+                uni(0.0, 10.0),
+                uni(100.0, 1100.0),
+            ];
+            let c = [uni(-0.6, 0.6), uni(3.0, 10.0)];
+            let xd: [DenseDual2x6<f64>; 7] = std::array::from_fn(|i| match dir[i] {
+                Some(d) => DenseDual2x6::from_re(x[i]).derivative(d),
+                None => DenseDual2x6::from_re(x[i]),
+            });
+            let ud = [
+                DenseDual2x6::from_re(c[0]).derivative(4),
+                DenseDual2x6::from_re(c[1]).derivative(5),
+            ];
+            let xn: [Dual2SVec64<6>; 7] = std::array::from_fn(|i| match dir[i] {
+                Some(d) => Dual2SVec64::from_re(x[i]).derivative(d),
+                None => Dual2SVec64::from_re(x[i]),
+            });
+            let un = [
+                Dual2SVec64::from_re(c[0]).derivative(4),
+                Dual2SVec64::from_re(c[1]).derivative(5),
+            ];
+            let dense = v.forces_generic(&xd, &ud);
+            let nd = v.forces_generic(&xn, &un);
+            let dd = dense.map(|f| {
+                let (g, h) = f.parts();
+                text(f.re, &g, &h)
+            });
+            let dn = nd.map(|f| {
+                let (g, h) = gradient_hessian(f);
+                let h: [[f64; 6]; 6] = std::array::from_fn(|i| std::array::from_fn(|j| h[(i, j)]));
+                text(f.re, g.as_slice(), &h)
+            });
+            assert_eq!(format!("{dd:?}"), format!("{dn:?}"), "at {x:?} {c:?}");
+        }
+    }
+}
