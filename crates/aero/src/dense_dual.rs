@@ -3,7 +3,7 @@
 //! Also its six- and twelve-direction kin ([`DenseDual6`], [`DenseDual12`]: the
 //! first-order lift and `tailsit_dynamics::Dual1`). Second-order duals over six
 //! directions were measured and not adopted (the rules below; their code is in
-//! abf329d, the full Hessian, and e008999, its upper triangle).
+//! abf329d and ba9142f, the full Hessian, and e008999, its upper triangle).
 //!
 //! num-dual's [`num_dual::DualSVec64`] keeps its derivative part as an `Option` (absent
 //! for a constant), so every operation first matches on the two operands' parts and
@@ -268,6 +268,17 @@
 //! five single-start cases on one thread, old and new builds alternated over three
 //! rounds: the new build's median summed Hessian time at least 10 % below the old's
 //! and its median summed wall time lower; (4) `scripts/test-all.sh` passes.
+//!
+//! Measured (session 37): **not adopted**, by (2). The test through the build-up
+//! passed (all 36 entries num-dual's numbers). Instructions per twelve-direction
+//! second-order state derivative against 297 842: 419 386 as first written (the
+//! entries' loops divided their index by 6 and were not unrolled), 293 507 with an
+//! index table (-1.5 %), 280 329 with the product, quotient and chain rules formed in
+//! one pass per entry (-5.9 %; the rule asks 15 %). What the triangle saved is mostly
+//! the moves: a number of 43 doubles (344 bytes) is copied by libc's `memcpy` at every
+//! move (20.6 % of the instructions), one of 28 (224 bytes) by inline vector moves.
+//! (3) was not run. The type, its tests and the lift are in ba9142f; the lift went
+//! back to num-dual's `Dual2SVec64<6>`.
 use num_dual::{DualNum, DualNumFloat, DualStruct};
 use num_traits::{FloatConst, FromPrimitive, Inv, Num, One, Signed, Zero};
 use std::fmt;
@@ -479,270 +490,6 @@ dense_dual!(DenseDual4, Eps4, 4, derive4);
 dense_dual!(DenseDual6, Eps6, 6, derive6);
 dense_dual!(DenseDual12, Eps12, 12, derive12);
 
-/// The gradient part of [`DenseDual2x6`]: six directions, always stored.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Grad6<T>(pub [T; 6]);
-
-/// The Hessian part of [`DenseDual2x6`]: the whole 6 x 6 matrix, row by row (entry
-/// `(i, j)` at `6 i + j`), always stored.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Hess6<T>(pub [T; 36]);
-
-/// Row and column of each entry of a [`Hess6`] (a table, so that the entries' loops
-/// need no division).
-const FULL6: [(usize, usize); 36] = {
-    let mut t = [(0, 0); 36];
-    let mut k = 0;
-    while k < 36 {
-        t[k] = (k / 6, k % 6);
-        k += 1;
-    }
-    t
-};
-
-/// The elementwise operations num-dual's macros ask of a derivative part.
-macro_rules! part_ops {
-    ($part:ident, $len:literal) => {
-        impl<T: DualNum> $part<T> {
-            #[inline(always)]
-            fn zero() -> Self {
-                $part(std::array::from_fn(|_| T::zero()))
-            }
-            #[inline(always)]
-            fn map(&self, f: impl Fn(&T) -> T) -> Self {
-                $part(std::array::from_fn(|i| f(&self.0[i])))
-            }
-        }
-        impl<T: DualNum> Add<&$part<T>> for $part<T> {
-            type Output = Self;
-            #[inline(always)]
-            fn add(self, o: &Self) -> Self {
-                $part(std::array::from_fn(|i| self.0[i].clone() + &o.0[i]))
-            }
-        }
-        impl<T: DualNum> Sub<&$part<T>> for $part<T> {
-            type Output = Self;
-            #[inline(always)]
-            fn sub(self, o: &Self) -> Self {
-                $part(std::array::from_fn(|i| self.0[i].clone() - &o.0[i]))
-            }
-        }
-        impl<T: DualNum> Add for $part<T> {
-            type Output = Self;
-            #[inline(always)]
-            fn add(self, o: Self) -> Self {
-                self + &o
-            }
-        }
-        impl<T: DualNum> Sub for $part<T> {
-            type Output = Self;
-            #[inline(always)]
-            fn sub(self, o: Self) -> Self {
-                self - &o
-            }
-        }
-        impl<T: DualNum> Neg for $part<T> {
-            type Output = Self;
-            #[inline(always)]
-            fn neg(self) -> Self {
-                self.map(|a| -a.clone())
-            }
-        }
-        impl<T: DualNum> AddAssign for $part<T> {
-            #[inline(always)]
-            fn add_assign(&mut self, o: Self) {
-                *self = self.clone() + &o;
-            }
-        }
-        impl<T: DualNum> SubAssign for $part<T> {
-            #[inline(always)]
-            fn sub_assign(&mut self, o: Self) {
-                *self = self.clone() - &o;
-            }
-        }
-        impl<T: DualNum> MulAssign<T> for $part<T> {
-            #[inline(always)]
-            fn mul_assign(&mut self, f: T) {
-                *self = self.clone() * f;
-            }
-        }
-        impl<T: DualNum> DivAssign<T> for $part<T> {
-            #[inline(always)]
-            fn div_assign(&mut self, f: T) {
-                *self = self.map(|a| a.clone() / f.clone());
-            }
-        }
-        impl<T: DualNum> Mul<T> for $part<T> {
-            type Output = Self;
-            #[inline(always)]
-            fn mul(self, f: T) -> Self {
-                self.map(|a| a.clone() * f.clone())
-            }
-        }
-        impl<T: DualNum> Mul<&T> for $part<T> {
-            type Output = Self;
-            #[inline(always)]
-            fn mul(self, f: &T) -> Self {
-                self * f.clone()
-            }
-        }
-    };
-}
-
-part_ops!(Grad6, 6);
-part_ops!(Hess6, 36);
-
-impl<T: DualNum> Grad6<T> {
-    /// `a' b` (num-dual's `tr_mul` of two row gradients): entry `(i, j)` is `a_i b_j`.
-    #[inline(always)]
-    fn tr_mul(&self, b: &Self) -> Hess6<T> {
-        Hess6(std::array::from_fn(|k| {
-            let (i, j) = FULL6[k];
-            self.0[i].clone() * b.0[j].clone()
-        }))
-    }
-}
-
-/// A second-order dual number over six directions with its gradient and Hessian
-/// always stored, flat (the force build-up's scalar in `tailsit_dynamics`'
-/// second-order lift; the rules in the module docs): num-dual's `Dual2Vec` arithmetic,
-/// entry by entry, so num-dual's numbers.
-#[derive(Clone, Copy, Debug)]
-pub struct DenseDual2x6<T> {
-    /// The real part.
-    pub re: T,
-    /// The gradient.
-    pub v1: Grad6<T>,
-    /// The Hessian, row by row.
-    pub v2: Hess6<T>,
-}
-
-impl<T: DualNum> DenseDual2x6<T> {
-    /// A dual number from its parts.
-    #[inline(always)]
-    pub fn new(re: T, v1: Grad6<T>, v2: Hess6<T>) -> Self {
-        Self { re, v1, v2 }
-    }
-    /// A constant (zero derivatives).
-    #[inline(always)]
-    pub fn from_re(re: T) -> Self {
-        Self::new(re, Grad6::zero(), Hess6::zero())
-    }
-    /// The same number seeded as variable `index` (gradient one in direction `index`,
-    /// zero elsewhere), as num-dual's `derivative`.
-    #[inline]
-    pub fn derivative(mut self, index: usize) -> Self {
-        self.v1 = Grad6::zero();
-        self.v1.0[index] = T::one();
-        self
-    }
-    /// num-dual's `v2 f1 + (v1' v1) f2`, entry by entry in one pass.
-    #[inline(always)]
-    fn chain_rule(&self, f0: T, f1: T, f2: T) -> Self {
-        let (g, h) = (&self.v1.0, &self.v2.0);
-        Self::new(
-            f0,
-            self.v1.clone() * f1.clone(),
-            Hess6(std::array::from_fn(|k| {
-                let (i, j) = FULL6[k];
-                h[k].clone() * f1.clone() + g[i].clone() * g[j].clone() * f2.clone()
-            })),
-        )
-    }
-}
-
-impl DenseDual2x6<f64> {
-    /// The gradient and the whole Hessian (`[i][j]`: row `i`, column `j`).
-    #[inline(always)]
-    pub fn parts(&self) -> ([f64; 6], [[f64; 6]; 6]) {
-        (
-            self.v1.0,
-            std::array::from_fn(|i| std::array::from_fn(|j| self.v2.0[6 * i + j])),
-        )
-    }
-    /// Whether every derivative entry is zero (a constant).
-    #[inline(always)]
-    pub fn is_constant(&self) -> bool {
-        self.v1.0.iter().chain(&self.v2.0).all(|v| *v == 0.0)
-    }
-}
-
-/* product rule, as num-dual's Dual2Vec: each entry num-dual's sum in its order,
-`((h_b r_a + a_i b_j) + b_i a_j) + h_a r_b`, formed in one pass */
-impl<T: DualNum> Mul<&DenseDual2x6<T>> for &DenseDual2x6<T> {
-    type Output = DenseDual2x6<T>;
-    #[inline(always)]
-    fn mul(self, other: &DenseDual2x6<T>) -> DenseDual2x6<T> {
-        let (ra, rb) = (&self.re, &other.re);
-        let (ga, gb) = (&self.v1.0, &other.v1.0);
-        let (ha, hb) = (&self.v2.0, &other.v2.0);
-        DenseDual2x6::new(
-            ra.clone() * rb.clone(),
-            Grad6(std::array::from_fn(|k| {
-                gb[k].clone() * ra.clone() + ga[k].clone() * rb.clone()
-            })),
-            Hess6(std::array::from_fn(|k| {
-                let (i, j) = FULL6[k];
-                hb[k].clone() * ra.clone()
-                    + ga[i].clone() * gb[j].clone()
-                    + gb[i].clone() * ga[j].clone()
-                    + ha[k].clone() * rb.clone()
-            })),
-        )
-    }
-}
-
-/* quotient rule, as num-dual's Dual2Vec (through the reciprocal), each entry in
-num-dual's order, in one pass */
-impl<T: DualNum> Div<&DenseDual2x6<T>> for &DenseDual2x6<T> {
-    type Output = DenseDual2x6<T>;
-    #[inline(always)]
-    fn div(self, other: &DenseDual2x6<T>) -> DenseDual2x6<T> {
-        let inv = other.re.recip();
-        let inv2 = inv.clone() * inv.clone();
-        let (ra, rb) = (&self.re, &other.re);
-        let (ga, gb) = (&self.v1.0, &other.v1.0);
-        let (ha, hb) = (&self.v2.0, &other.v2.0);
-        let c = (T::one() + T::one()) * ra.clone() * inv2.clone() * inv.clone();
-        DenseDual2x6::new(
-            ra.clone() * inv.clone(),
-            Grad6(std::array::from_fn(|k| {
-                (ga[k].clone() * rb.clone() - gb[k].clone() * ra.clone()) * inv2.clone()
-            })),
-            Hess6(std::array::from_fn(|k| {
-                let (i, j) = FULL6[k];
-                ha[k].clone() * inv.clone()
-                    - (hb[k].clone() * ra.clone()
-                        + ga[i].clone() * gb[j].clone()
-                        + gb[i].clone() * ga[j].clone())
-                        * inv2.clone()
-                    + gb[i].clone() * gb[j].clone() * c.clone()
-            })),
-        )
-    }
-}
-
-impl<T: DualNum> fmt::Display for DenseDual2x6<T> {
-    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
-        write!(f, "{} + {:?}ε1 + {:?}ε1²", self.re, self.v1.0, self.v2.0)
-    }
-}
-
-// every operation and elementary function from num-dual's own macros (the code that
-// defines its `Dual2Vec`), so the arithmetic is the same term for term
-mod derive2x6 {
-    use super::*;
-    use num_dual::{
-        chain_rule, first, forward_binop, impl_add_sub_rem, impl_assign_ops, impl_comparisons,
-        impl_derivatives, impl_dual, impl_dual_struct, impl_float_const, impl_from_f,
-        impl_from_primitive, impl_inv, impl_iterator, impl_neg, impl_num, impl_scalar_op,
-        impl_second_derivatives, impl_signed, impl_zero_one, second, third, zeroth,
-    };
-
-    impl_second_derivatives!(DenseDual2x6, [v1, v2]);
-    impl_dual!(DenseDual2x6, [v1, v2]);
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -804,96 +551,6 @@ mod tests {
                 }
             }
         }};
-    }
-
-    /// The dense second-order dual against num-dual's `Dual2SVec64<6>` at 300 random
-    /// points and seeds (gradients and symmetric Hessians seeded too, as the lift's
-    /// inputs may be): real parts and gradients bit for bit, every Hessian entry the
-    /// same number; and the Hessian along seeded directions against central
-    /// differences.
-    #[test]
-    fn the_dense_second_order_dual_has_num_duals_numbers_and_exact_hessians() {
-        use crate::real::gradient_hessian;
-        use num_dual::Dual2SVec64;
-        let mut s = 11u64;
-        let mut uni = |lo: f64, hi: f64| {
-            s = s
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1_442_695_040_888_963_407);
-            lo + (hi - lo) * ((s >> 11) as f64 / (1u64 << 53) as f64)
-        };
-        for trial in 0..300 {
-            let x: [f64; 4] = [uni(0.2, 2.0), uni(-2.0, 2.0), uni(-2.0, 2.0), uni(0.1, 3.0)];
-            // every third trial: plain seeds (gradient e_k, no Hessian), as the
-            // build-up's inputs; else random gradients and symmetric Hessians
-            let plain = trial % 3 == 0;
-            let g: [[f64; 6]; 4] = std::array::from_fn(|i| {
-                std::array::from_fn(|k| {
-                    if plain {
-                        f64::from(u8::from(k == i))
-                    } else {
-                        uni(-1.0, 1.0)
-                    }
-                })
-            });
-            let mut hs = [[[0.0; 6]; 6]; 4];
-            if !plain {
-                for h in hs.iter_mut() {
-                    for a in 0..6 {
-                        for b in 0..=a {
-                            let v = uni(-0.5, 0.5);
-                            h[a][b] = v;
-                            h[b][a] = v;
-                        }
-                    }
-                }
-            }
-            let dense = expr(std::array::from_fn(|i| {
-                let full = Hess6(std::array::from_fn(|k| hs[i][k / 6][k % 6]));
-                DenseDual2x6::new(x[i], Grad6(g[i]), full)
-            }));
-            let nd = expr(std::array::from_fn(|i| {
-                let mut z = Dual2SVec64::<6>::from_re(x[i]);
-                z.v1 = num_dual::Derivative::some(
-                    num_dual_na::SMatrix::<f64, 1, 6>::from_row_slice(&g[i]),
-                );
-                if !plain {
-                    z.v2 = num_dual::Derivative::some(num_dual_na::SMatrix::<f64, 6, 6>::from_fn(
-                        |a, b| hs[i][a][b],
-                    ));
-                }
-                z
-            }));
-            assert_eq!(dense.re.to_bits(), nd.re.to_bits(), "at {x:?}");
-            let (gn, hn) = gradient_hessian(&nd);
-            let (gd, hd) = dense.parts();
-            for a in 0..6 {
-                assert_eq!(gd[a].to_bits(), gn[a].to_bits(), "gradient {a} at {x:?}");
-                for b in 0..6 {
-                    assert_eq!(hd[a][b], hn[(a, b)], "Hessian ({a}, {b}) at {x:?}");
-                }
-            }
-            if plain {
-                // seeds e_k on the four inputs: directions 0..4 are the inputs
-                let f = |d: [f64; 4]| expr(std::array::from_fn(|i| x[i] + d[i]));
-                let h = 1e-4;
-                for (a, b) in [(0, 0), (1, 3), (2, 2), (0, 3), (3, 1)] {
-                    let at = |sa: f64, sb: f64| {
-                        let mut d = [0.0; 4];
-                        d[a] += sa * h;
-                        d[b] += sb * h;
-                        f(d)
-                    };
-                    let fd = (at(1.0, 1.0) - at(1.0, -1.0) - at(-1.0, 1.0) + at(-1.0, -1.0))
-                        / (4.0 * h * h);
-                    assert!(
-                        (fd - hd[a][b]).abs() <= 1e-4 * (1.0 + hd[a][b].abs()),
-                        "({a}, {b}): {fd} {}",
-                        hd[a][b]
-                    );
-                }
-            }
-        }
     }
 
     #[test]

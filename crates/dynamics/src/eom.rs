@@ -13,7 +13,6 @@ use crate::model::{Diagnostics, Dual1, Dual2, Dual4, Dynamics, FlightLimits, Mod
 use crate::state::{Control, State, StateDerivative};
 use crate::vehicle::Vehicle;
 use nalgebra::SVector;
-use tailsit_aero::dense_dual::DenseDual2x6;
 use tailsit_aero::Real;
 
 impl Vehicle {
@@ -123,8 +122,8 @@ impl Vehicle {
         &self,
         x: &[Dual2; 7],
         u: &[Dual2; 2],
-    ) -> (Diagnostics<DenseDual2x6<f64>>, Lift2) {
-        type D6 = DenseDual2x6<f64>;
+    ) -> (Diagnostics<num_dual::Dual2SVec64<6>>, Lift2) {
+        type D6 = num_dual::Dual2SVec64<6>;
         const N: usize = crate::model::NDIR;
         let z = build_up_inputs(x, u);
         let (x6, u6) = six_direction_inputs(x, u, |v, k| D6::from_re(v).derivative(k));
@@ -204,13 +203,12 @@ struct Lift2 {
 }
 
 impl Lift2 {
-    fn second(&self, f: &DenseDual2x6<f64>) -> Dual2 {
-        if f.is_constant() {
+    fn second(&self, f: &num_dual::Dual2SVec64<6>) -> Dual2 {
+        use tailsit_aero::real::gradient_hessian;
+        if f.v1.0.is_none() && f.v2.0.is_none() {
             return Dual2::from_re(f.re);
         }
-        let (g, h) = f.parts();
-        let g = nalgebra::SVector::<f64, 6>::from(g);
-        let h = nalgebra::SMatrix::<f64, 6, 6>::from_fn(|i, j| h[i][j]);
+        let (g, h) = gradient_hessian(f);
         let v1 = self.gz * g;
         let gh = self.gz * h;
         let mut v2 = gh * self.gz.transpose();
