@@ -697,6 +697,27 @@ impl TransitionNlp {
     /// One element's share of the Lagrangian (objective, the multipliers times its
     /// constraint rows), in any seedable scalar: the value for `f64`, its gradient and
     /// Hessian over the element's variables for [`Dual2`].
+    //
+    // Rule for one model evaluation at each node (issue 15, session 37; written before
+    // it was built or measured). Seen before: the element Hessians are 41 % of the
+    // single-start clean fastest outbound at 80 nodes on one thread (0.464 of 1.135 s);
+    // an element evaluates the model nine times in second-order duals (two RK4
+    // sub-steps of four stages, and its node's path rows), and the path rows' evaluation
+    // is at the very point, in the very seeded scalar, of the first stage of the
+    // interval's first sub-step; likewise in the constraint Jacobian (first-order duals)
+    // and the constraint values. The change: that evaluation is made once, its state
+    // derivative taken as the first stage (`step_generic_from`) and its diagnostics as
+    // the path rows' (the state derivative with the diagnostics is the state
+    // derivative alone bit for bit, a tested property of the model), in the element
+    // Lagrangian, the constraint Jacobian (whose path rows then run in the intervals'
+    // parallel loop) and the constraint values. Every number is then the same, bit for
+    // bit. Adopted if (1) the five paper cases at 80 nodes from one start on one
+    // thread end with today's iterations and objectives (25 / 103 / 81 / 166 / 93;
+    // 1.74910, 2.33297, 7.90553, 1.72418, 1.96580) and the workspace's transition tests
+    // pass unchanged; (2) the five single-start cases on one thread, the old and new
+    // builds alternated over three rounds: the new build's median summed Hessian time at
+    // least 3 % below the old's and its median summed wall time lower; (3)
+    // `scripts/test-all.sh` passes.
     fn element_lagrangian_generic<T: Seed>(
         &self,
         z: &[f64],
