@@ -40,7 +40,7 @@
 use crate::nlp::Nlp;
 use serde::{Deserialize, Serialize};
 use tailsit_aero::real::{gradient, gradient_hessian};
-use tailsit_dynamics::integrate::{step_generic, Rk4};
+use tailsit_dynamics::integrate::{step_generic_from, Rk4};
 use tailsit_dynamics::Dynamics;
 use tailsit_dynamics::{Dual1, Dual2, ModelScalar};
 use tailsit_trim::grid::trim_family;
@@ -718,6 +718,14 @@ impl TransitionNlp {
     // builds alternated over three rounds: the new build's median summed Hessian time at
     // least 3 % below the old's and its median summed wall time lower; (3)
     // `scripts/test-all.sh` passes.
+    //
+    // Measured (session 37): **adopted**. (1) the five cases' iterations, objectives,
+    // violations and KKT measures as printed before (25 / 103 / 81 / 166 / 93), the
+    // transition crate's tests pass, and a test pins the bits
+    // (`one_evaluation_per_node_gives_the_separate_evaluations_numbers`); (2) three
+    // alternated rounds, summed over the five cases, old / new: Hessian time 6.168 /
+    // 6.235 / 6.167 s against 5.545 / 5.274 / 5.724 s (median -10.1 %), wall 15.37 /
+    // 15.72 / 15.92 s against 14.78 / 14.24 / 15.07 s (median -6.0 %); (3) below.
     fn element_lagrangian_generic<T: Seed>(
         &self,
         z: &[f64],
@@ -734,8 +742,9 @@ impl TransitionNlp {
         if sigma != 1.0 {
             l *= sigma;
         }
-        if e < n {
-            let yn = self.shoot_generic(&y, &r, h);
+        // node e's model evaluation: the first RK4 stage of its interval and its path rows
+        let (yn, p) = self.shoot_and_path_generic(e, &y, &r, h);
+        if let Some(yn) = yn {
             let y1 = self.node(z, e + 1);
             for i in 0..NY {
                 l += (yn[i] - y1[i]) * lambda[e * NY + i] / SY[i];
@@ -751,11 +760,39 @@ impl TransitionNlp {
                 l += f[i] * lambda[n * NY + NY + i];
             }
         }
-        let p = self.path_generic(e, &y);
         for i in 0..NPATH {
             l -= p[i] * mu[e * NPATH + i];
         }
         l
+    }
+
+    /// Node `k`'s interval map (for `k < N`) and its path rows from one model
+    /// evaluation at `y`: its state derivative is the first RK4 stage of the interval's
+    /// first sub-step (`step_generic_from`), its diagnostics the path rows' (the state
+    /// derivative with the diagnostics is the state derivative alone bit for bit, so
+    /// both are [`TransitionNlp::shoot_generic`]'s and
+    /// [`TransitionNlp::path_generic`]'s numbers; the rule at
+    /// `element_lagrangian_generic`).
+    fn shoot_and_path_generic<T: ModelScalar>(
+        &self,
+        k: usize,
+        y: &[T; NY],
+        r: &[T; NR],
+        h: T,
+    ) -> (Option<[T; NY]>, [T; NPATH]) {
+        let n = self.n_nodes();
+        if k == 0 || k == n {
+            // node 0's path rows are constants; node N has no interval
+            let yn = (k < n).then(|| self.shoot_generic(y, r, h));
+            return (yn, self.path_generic(k, y));
+        }
+        let x: [T; 7] = std::array::from_fn(|i| y[i]);
+        let (xd, d) = T::evaluate(&*self.vehicle, &x, &[y[7], y[8]]);
+        let k0 = std::array::from_fn(|i| if i < 7 { xd[i] } else { r[i - 7] });
+        (
+            Some(self.shoot_generic_from(y, r, h, Some(k0))),
+            self.path_from_diagnostics(k, y, &d),
+        )
     }
 
     /// Element `e`'s share of the objective (11) at its node's seeded variables: `w1
@@ -782,6 +819,18 @@ impl TransitionNlp {
     /// [`TransitionNlp::shoot`] in any scalar of the model: in dual numbers it gives
     /// the exact derivatives of the discrete interval map (through every RK4 stage).
     fn shoot_generic<T: ModelScalar>(&self, y: &[T; NY], r: &[T; NR], h: T) -> [T; NY] {
+        self.shoot_generic_from(y, r, h, None)
+    }
+
+    /// [`TransitionNlp::shoot_generic`] with the first sub-step's first stage, the
+    /// augmented state derivative at `y`, given where the caller has it.
+    fn shoot_generic_from<T: ModelScalar>(
+        &self,
+        y: &[T; NY],
+        r: &[T; NR],
+        h: T,
+        first_stage: Option<[T; NY]>,
+    ) -> [T; NY] {
         let m = self.settings.substeps;
         let hs = h / m as f64;
         let model = &*self.vehicle;
@@ -791,8 +840,9 @@ impl TransitionNlp {
             std::array::from_fn(|i| if i < 7 { xd[i] } else { r[i - 7] })
         };
         let mut v = *y;
+        let mut first = first_stage;
         for _ in 0..m {
-            v = step_generic::<Rk4, T, NY>(&mut f, T::cst(0.0), &v, hs);
+            v = step_generic_from::<Rk4, T, NY>(&mut f, T::cst(0.0), &v, hs, first.take());
         }
         v
     }
@@ -811,6 +861,18 @@ impl TransitionNlp {
         }
         let x: [T; 7] = std::array::from_fn(|i| y[i]);
         let d = T::evaluate(&*self.vehicle, &x, &[y[7], y[8]]).1;
+        self.path_from_diagnostics(k, y, &d)
+    }
+
+    /// [`TransitionNlp::path_generic`] at a node `k > 0` from the model's diagnostics
+    /// at `y`.
+    fn path_from_diagnostics<T: ModelScalar>(
+        &self,
+        k: usize,
+        y: &[T; NY],
+        d: &tailsit_dynamics::Diagnostics<T>,
+    ) -> [T; NPATH] {
+        let x: [T; 3] = [y[0], y[1], y[2]];
         let a = d.alpha_wing_immersed_rad;
         let at = d.alpha_tail_rad;
         let climb = x[0] * x[2].sin() - x[1] * x[2].cos();
@@ -963,27 +1025,29 @@ impl Nlp for TransitionNlp {
         use rayon::prelude::*;
         let n = self.n_nodes();
         let h = self.t_f(z) / n as f64;
-        // the shooting intervals are independent: in parallel (same result on any thread count)
+        // the shooting intervals are independent: in parallel (same result on any thread
+        // count), each with its node's path rows from the same model evaluation
         eq[..n * NY]
             .par_chunks_mut(NY)
+            .zip(ineq[..n * NPATH].par_chunks_mut(NPATH))
             .with_min_len(4)
             .enumerate()
-            .for_each(|(k, out)| {
+            .for_each(|(k, (out, path))| {
                 let y = self.node(z, k);
                 let y1 = self.node(z, k + 1);
-                let yn = self.shoot(&y, &self.rates(z, k), h);
+                let (yn, p) = self.shoot_and_path_generic(k, &y, &self.rates(z, k), h);
+                let yn = yn.expect("an interval from every node before the last");
                 for i in 0..NY {
                     out[i] = (yn[i] - y1[i]) / SY[i];
                 }
+                path.copy_from_slice(&p);
             });
         let y0 = self.node(z, 0);
         for i in 0..NY {
             eq[n * NY + i] = (y0[i] - self.start[i]) / SY[i];
         }
         self.final_eq(&self.node(z, n), &mut eq[n * NY + NY..]);
-        for k in 0..=n {
-            self.path(k, &self.node(z, k), &mut ineq[k * NPATH..(k + 1) * NPATH]);
-        }
+        self.path(n, &self.node(z, n), &mut ineq[n * NPATH..(n + 1) * NPATH]);
     }
     fn jacobian_structure(&self) -> Vec<(usize, usize)> {
         let n = self.n_nodes();
@@ -1023,12 +1087,20 @@ impl Nlp for TransitionNlp {
         // per shooting interval: NY rows of (NB + 2) entries, independent, in parallel;
         // exact: the interval map in dual numbers seeded on (y_k, r_k, t_f), scaled
         const BLOCK: usize = NY * (NB + 2);
-        v[..n * BLOCK]
+        const PATH: usize = NPATH * NY;
+        let (intervals, rest) = v.split_at_mut(n * BLOCK);
+        // the path rows follow the initial-condition and final-trim rows
+        let (head, paths) = rest.split_at_mut(NY + NFINAL * NY);
+        intervals
             .par_chunks_mut(BLOCK)
+            .zip(paths[..n * PATH].par_chunks_mut(PATH))
             .enumerate()
-            .for_each(|(k, out)| {
+            .for_each(|(k, (out, path))| {
                 let (y, r, tf) = self.seeded::<Dual1>(z, k, n);
-                let o = self.shoot_generic(&y, &r, tf / n as f64);
+                // with node k's path rows from the same model evaluation
+                let (o, p) = self.shoot_and_path_generic(k, &y, &r, tf / n as f64);
+                let o = o.expect("an interval from every node before the last");
+                grad_rows(&p, path);
                 let mut idx = 0;
                 for i in 0..NY {
                     let g = gradient(&(o[i] / SY[i]));
@@ -1042,19 +1114,13 @@ impl Nlp for TransitionNlp {
                     idx += 1;
                 }
             });
-        let mut idx = n * BLOCK;
-        for _ in 0..NY {
-            v[idx] = 1.0;
-            idx += 1;
-        }
-        // final trim, then the path rows of every node: functions of one node's y only
+        head[..NY].fill(1.0);
+        // the final trim, and the last node's path rows: functions of its y only
         let (yn, _, _) = self.seeded::<Dual1>(z, n, n);
-        idx += grad_rows(&self.final_eq_generic(&yn), &mut v[idx..]);
-        for k in 0..=n {
-            let (y, _, _) = self.seeded::<Dual1>(z, k, n);
-            idx += grad_rows(&self.path_generic(k, &y), &mut v[idx..]);
-        }
-        debug_assert_eq!(idx, v.len());
+        let mut idx = NY + grad_rows(&self.final_eq_generic(&yn), &mut head[NY..]);
+        debug_assert_eq!(idx, head.len());
+        idx = grad_rows(&self.path_generic(n, &yn), &mut paths[n * PATH..]);
+        debug_assert_eq!(n * PATH + idx, paths.len());
     }
     fn damped_variables(&self) -> Vec<usize> {
         // the control rates r_k of every interval
@@ -1174,6 +1240,87 @@ mod hessian_tests {
     use super::*;
     use tailsit_aero::HldConfig;
     use tailsit_dynamics::Vehicle;
+
+    /// One model evaluation per node serves its interval's first RK4 stage and its path
+    /// rows: the interval map and the path rows are the separate evaluations' numbers
+    /// bit for bit, values, first and second derivatives (and the model's state
+    /// derivative with the diagnostics is its state derivative alone: if it were not,
+    /// this fails).
+    #[test]
+    fn one_evaluation_per_node_gives_the_separate_evaluations_numbers() {
+        for models in ["paper", "validated"] {
+            let v = Vehicle::reference(HldConfig::FlapsSlats)
+                .unwrap()
+                .with_models(models.parse().unwrap())
+                .unwrap();
+            let nlp = TransitionNlp::new(
+                &v,
+                TransitionSettings {
+                    nodes: 8,
+                    direction: Direction::Inbound,
+                    ..Default::default()
+                },
+            )
+            .unwrap();
+            let mut z = nlp.initial_guess();
+            for (i, x) in z.iter_mut().enumerate() {
+                *x += 1e-2 * ((i * 7919) % 13) as f64 / 13.0;
+            }
+            let n = nlp.n_nodes();
+            let bits1 = |d: &Dual1| -> Vec<u64> {
+                std::iter::once(d.re)
+                    .chain(gradient(d).iter().copied())
+                    .map(f64::to_bits)
+                    .collect()
+            };
+            let bits2 = |d: &Dual2| -> Vec<u64> {
+                let (g, h) = gradient_hessian(d);
+                std::iter::once(d.re)
+                    .chain(g.iter().copied())
+                    .chain(h.iter().copied())
+                    .map(f64::to_bits)
+                    .collect()
+            };
+            for k in 0..=n {
+                let (y, r, tf) = nlp.seeded::<f64>(&z, k, n);
+                let (yn, p) = nlp.shoot_and_path_generic(k, &y, &r, tf / n as f64);
+                assert_eq!(
+                    yn.map(|o| o.map(f64::to_bits)),
+                    (k < n).then(|| nlp.shoot(&y, &r, tf / n as f64).map(f64::to_bits))
+                );
+                assert_eq!(
+                    p.map(f64::to_bits),
+                    nlp.path_generic(k, &y).map(f64::to_bits)
+                );
+                let (y, r, tf) = nlp.seeded::<Dual1>(&z, k, n);
+                let (yn, p) = nlp.shoot_and_path_generic(k, &y, &r, tf / n as f64);
+                if k < n {
+                    let sep = nlp.shoot_generic(&y, &r, tf / n as f64);
+                    let yn = yn.unwrap();
+                    for i in 0..NY {
+                        assert_eq!(bits1(&yn[i]), bits1(&sep[i]), "{models} node {k} state {i}");
+                    }
+                }
+                let sep = nlp.path_generic(k, &y);
+                for i in 0..NPATH {
+                    assert_eq!(bits1(&p[i]), bits1(&sep[i]), "{models} node {k} path {i}");
+                }
+                let (y, r, tf) = nlp.seeded::<Dual2>(&z, k, n);
+                let (yn, p) = nlp.shoot_and_path_generic(k, &y, &r, tf / n as f64);
+                if k < n {
+                    let sep = nlp.shoot_generic(&y, &r, tf / n as f64);
+                    let yn = yn.unwrap();
+                    for i in 0..NY {
+                        assert_eq!(bits2(&yn[i]), bits2(&sep[i]), "{models} node {k} state {i}");
+                    }
+                }
+                let sep = nlp.path_generic(k, &y);
+                for i in 0..NPATH {
+                    assert_eq!(bits2(&p[i]), bits2(&sep[i]), "{models} node {k} path {i}");
+                }
+            }
+        }
+    }
 
     /// The exact element Hessians (second-order duals through the RK4 sub-steps)
     /// against one-sided, Richardson-extrapolated differences of the exact element
