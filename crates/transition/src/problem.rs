@@ -1267,6 +1267,7 @@ mod hessian_tests {
                 *x += 1e-2 * ((i * 7919) % 13) as f64 / 13.0;
             }
             let n = nlp.n_nodes();
+            let bits0 = |d: &f64| vec![d.to_bits()];
             let bits1 = |d: &Dual1| -> Vec<u64> {
                 std::iter::once(d.re)
                     .chain(gradient(d).iter().copied())
@@ -1282,43 +1283,36 @@ mod hessian_tests {
                     .collect()
             };
             for k in 0..=n {
-                let (y, r, tf) = nlp.seeded::<f64>(&z, k, n);
-                let (yn, p) = nlp.shoot_and_path_generic(k, &y, &r, tf / n as f64);
-                assert_eq!(
-                    yn.map(|o| o.map(f64::to_bits)),
-                    (k < n).then(|| nlp.shoot(&y, &r, tf / n as f64).map(f64::to_bits))
-                );
-                assert_eq!(
-                    p.map(f64::to_bits),
-                    nlp.path_generic(k, &y).map(f64::to_bits)
-                );
-                let (y, r, tf) = nlp.seeded::<Dual1>(&z, k, n);
-                let (yn, p) = nlp.shoot_and_path_generic(k, &y, &r, tf / n as f64);
-                if k < n {
-                    let sep = nlp.shoot_generic(&y, &r, tf / n as f64);
-                    let yn = yn.unwrap();
-                    for i in 0..NY {
-                        assert_eq!(bits1(&yn[i]), bits1(&sep[i]), "{models} node {k} state {i}");
-                    }
-                }
-                let sep = nlp.path_generic(k, &y);
-                for i in 0..NPATH {
-                    assert_eq!(bits1(&p[i]), bits1(&sep[i]), "{models} node {k} path {i}");
-                }
-                let (y, r, tf) = nlp.seeded::<Dual2>(&z, k, n);
-                let (yn, p) = nlp.shoot_and_path_generic(k, &y, &r, tf / n as f64);
-                if k < n {
-                    let sep = nlp.shoot_generic(&y, &r, tf / n as f64);
-                    let yn = yn.unwrap();
-                    for i in 0..NY {
-                        assert_eq!(bits2(&yn[i]), bits2(&sep[i]), "{models} node {k} state {i}");
-                    }
-                }
-                let sep = nlp.path_generic(k, &y);
-                for i in 0..NPATH {
-                    assert_eq!(bits2(&p[i]), bits2(&sep[i]), "{models} node {k} path {i}");
-                }
+                same_as_separate(&nlp, &z, k, bits0, models);
+                same_as_separate(&nlp, &z, k, bits1, models);
+                same_as_separate(&nlp, &z, k, bits2, models);
             }
+        }
+    }
+
+    /// Node `k`'s interval map and path rows from [`TransitionNlp::shoot_and_path_generic`]
+    /// against [`TransitionNlp::shoot_generic`] and [`TransitionNlp::path_generic`] in
+    /// the scalar `T`, every part's bits (`bits`) equal.
+    fn same_as_separate<T: Seed>(
+        nlp: &TransitionNlp,
+        z: &[f64],
+        k: usize,
+        bits: impl Fn(&T) -> Vec<u64>,
+        models: &str,
+    ) {
+        let n = nlp.n_nodes();
+        let (y, r, tf) = nlp.seeded::<T>(z, k, n);
+        let (yn, p) = nlp.shoot_and_path_generic(k, &y, &r, tf / n as f64);
+        assert_eq!(yn.is_some(), k < n);
+        if let Some(yn) = yn {
+            let sep = nlp.shoot_generic(&y, &r, tf / n as f64);
+            for i in 0..NY {
+                assert_eq!(bits(&yn[i]), bits(&sep[i]), "{models} node {k} state {i}");
+            }
+        }
+        let sep = nlp.path_generic(k, &y);
+        for i in 0..NPATH {
+            assert_eq!(bits(&p[i]), bits(&sep[i]), "{models} node {k} path {i}");
         }
     }
 
