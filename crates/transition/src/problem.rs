@@ -620,6 +620,35 @@ impl TransitionNlp {
 
     /// The Hessian carried by `l` (seeded by [`TransitionNlp::seeded`] at node `e`) over
     /// element `e`'s variables.
+    //
+    // Rule for second-order duals over ten directions (issue 15, session 38; written
+    // before it is built or measured). Seen before: the element Hessians are the
+    // largest share of a single start's time after the QP (41 % of the clean fastest
+    // outbound before session 37's per-node evaluation, which took 10 % of them off);
+    // an element's Lagrangian is carried in num-dual's second-order duals over twelve
+    // directions (nine augmented states, two rates, t_f), 1 256 bytes a number, and
+    // num-dual's arithmetic on the Hessian part is entry by entry (each entry from the
+    // same entries, gradient components and real parts of its operands). Two of the
+    // twelve, X and H, enter neither the model (the build-up reads U, W, Q, omega and
+    // the controls, the equations of motion U, W, theta, Q) nor a path or final row:
+    // the interval map passes them on with unit slope and no curvature, and only the
+    // objective's w2 dH^2 term (with its t_f factor) curves in H. The change: `Dual2`
+    // carries ten directions (every element variable but X and H); the element Hessian's
+    // X and H rows and columns are zero but for H's entries with itself and with t_f,
+    // which come from the objective's share evaluated in a two-direction second-order
+    // dual (H, t_f), through the same expression, so the same arithmetic entry for entry.
+    // Every number is then the same, bit for bit (but the sign of a zero). Adopted if
+    // (1) every element Hessian of the five paper cases (outbound clean fastest, inbound
+    // clean fastest, inbound flat clean, slats, flaps+slats) at 80 nodes at their
+    // initial guesses and at a perturbed point, with random multipliers, equals today's
+    // bit for bit up to the sign of zeros (today's dumped before the change), the five
+    // cases from one start on one thread end with today's iterations and objectives
+    // (25 / 103 / 81 / 166 / 93; 1.74910, 2.33297, 7.90553, 1.72418, 1.96580) and the
+    // workspace's tests pass (the dynamics' tests seeding twelve second-order directions
+    // seed ten); (2) the five single-start cases on one thread, the old and new builds
+    // alternated over three rounds: the new build's median summed Hessian time at least
+    // 10 % below the old's and its median summed wall time lower; (3) the README's test
+    // command (`scripts/test-all.sh`) passes.
     fn element_block(&self, e: usize, l: &Dual2) -> nalgebra::DMatrix<f64> {
         let (_, h) = gradient_hessian(l);
         let ne = if e < self.n_nodes() { NB + 1 } else { NY + 1 };
