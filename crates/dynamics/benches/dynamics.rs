@@ -74,11 +74,11 @@ fn benches(c: &mut Criterion) {
         b.iter(|| black_box(meta.derivative_generic(black_box(&xs), black_box(&us))))
     });
     // inputs with Hessians of their own, as at RK4's second to fourth stages
-    let p: [Dual2; 12] = std::array::from_fn(|k| Dual2::from_re(0.0).derivative(k));
+    let p: [Dual2; NDIR2] = std::array::from_fn(|k| Dual2::from_re(0.0).derivative(k));
     let curve = |v: f64, i: usize| {
         let mut d = Dual2::from_re(v);
-        for k in 0..12 {
-            d += p[k] * (0.1 * (i + k) as f64) + p[k] * p[(k + i) % 12] * 0.01;
+        for k in 0..NDIR2 {
+            d += p[k] * (0.1 * (i + k) as f64) + p[k] * p[(k + i) % NDIR2] * 0.01;
         }
         d
     };

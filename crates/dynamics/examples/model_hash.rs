@@ -1,6 +1,6 @@
 //! A hash of every bit the model computes at 2 000 seeded states per configuration and
 //! model set (values and diagnostics, four-direction duals, the Jacobians, the
-//! second-order duals over the twelve directions): for rules that ask a change of the
+//! second-order duals over their `NDIR2` directions): for rules that ask a change of the
 //! force build-up to leave every bit as it was.
 //!
 //! `cargo run --release -p tailsit-dynamics --example model_hash` (env: `POINTS`;

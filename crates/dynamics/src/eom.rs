@@ -100,12 +100,13 @@ impl Vehicle {
     /// delta_e, delta_thr)` (pitch attitude and position enter the equations of motion,
     /// not the build-up). The build-up is therefore evaluated once in a second-order
     /// dual over those six directions, and each result `f(z)` is carried to the
-    /// caller's [`NDIR`](crate::model::NDIR) directions by the exact second-order chain
+    /// caller's [`NDIR2`](crate::model::NDIR2) directions by the exact second-order chain
     /// rule, `grad f = G g`, `hess f = G H G' + sum_j g_j hess z_j`, with `G` the
     /// inputs' gradients, `g` and `H` the six-direction gradient and Hessian. Same
     /// numbers as evaluating the build-up in [`Dual2`] directly (to round-off: the
-    /// test `lifted_derivatives_equal_direct_ones`), at a quarter of the cost (measured), since
-    /// a six-direction dual carries 43 numbers against 157.
+    /// test `lifted_derivatives_equal_direct_ones`), at a quarter of the cost (measured
+    /// when [`Dual2`] carried twelve directions), since a six-direction dual carries 43
+    /// numbers against 157 (111 for ten).
     fn derivative_dual2_lifted(
         &self,
         x: &[Dual2; 7],
@@ -124,7 +125,7 @@ impl Vehicle {
         u: &[Dual2; 2],
     ) -> (Diagnostics<num_dual::Dual2SVec64<6>>, Lift2) {
         type D6 = num_dual::Dual2SVec64<6>;
-        const N: usize = crate::model::NDIR;
+        const N: usize = crate::model::NDIR2;
         let z = build_up_inputs(x, u);
         let (x6, u6) = six_direction_inputs(x, u, |v, k| D6::from_re(v).derivative(k));
         let d6 = self.forces_generic(&x6, &u6);
@@ -198,8 +199,8 @@ impl Lift1 {
 
 /// The second-order chain rule: `grad f = G g`, `hess f = G H G' + sum_j g_j hess z_j`.
 struct Lift2 {
-    gz: nalgebra::SMatrix<f64, { crate::model::NDIR }, 6>,
-    hz: [Option<nalgebra::SMatrix<f64, { crate::model::NDIR }, { crate::model::NDIR }>>; 6],
+    gz: nalgebra::SMatrix<f64, { crate::model::NDIR2 }, 6>,
+    hz: [Option<nalgebra::SMatrix<f64, { crate::model::NDIR2 }, { crate::model::NDIR2 }>>; 6],
 }
 
 impl Lift2 {

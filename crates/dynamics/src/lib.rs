@@ -82,7 +82,7 @@ pub mod wind;
 pub use error::DynamicsError;
 pub use model::{
     Counted, Diagnostics, Dual1, Dual2, Dual4, Dynamics, FlightLimits, Jacobians, ModelScalar,
-    ModelScales, ModelSwitches, NDIR,
+    ModelScales, ModelSwitches, NDIR, NDIR2,
 };
 pub use spec::VehicleSpec;
 pub use state::{Control, State, StateDerivative};

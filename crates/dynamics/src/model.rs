@@ -141,17 +141,23 @@ impl<T> Diagnostics<T> {
     }
 }
 
-/// How many derivative directions the dual-number evaluations of [`Dynamics`] carry:
-/// enough for the largest consumer, one shooting interval of the transition (nine
-/// augmented states, two control rates and the final time). Seeding fewer leaves the
-/// other directions zero.
+/// How many derivative directions the first-order dual evaluations of [`Dynamics`]
+/// carry: enough for the largest consumer, one shooting interval of the transition
+/// (nine augmented states, two control rates and the final time). Seeding fewer
+/// leaves the other directions zero.
 pub const NDIR: usize = 12;
+/// How many directions the second-order duals ([`Dual2`]) carry: the transition's
+/// element Hessians seed every variable of a shooting interval but the position and
+/// the altitude, which enter neither the model nor a constraint row but linearly (the
+/// element adds their only curvature, the objective's altitude term, itself), so ten;
+/// any seven states and two controls fit too.
+pub const NDIR2: usize = 10;
 /// A first-order dual number over [`NDIR`] directions (value and gradient), its
 /// derivative part always stored ([`tailsit_aero::dense_dual::DenseDual12`]: num-dual's
 /// arithmetic without its optional parts).
 pub type Dual1 = tailsit_aero::dense_dual::DenseDual12<f64>;
-/// A second-order dual number over [`NDIR`] directions (value, gradient, Hessian).
-pub type Dual2 = Dual2SVec64<NDIR>;
+/// A second-order dual number over [`NDIR2`] directions (value, gradient, Hessian).
+pub type Dual2 = Dual2SVec64<NDIR2>;
 
 /// A first-order dual number over four directions: the trim's unknowns (or any
 /// four-parameter sensitivity), three times cheaper than [`Dual1`]. Its derivative
@@ -249,7 +255,7 @@ pub trait Dynamics: Send + Sync + std::fmt::Debug {
     /// [`Dynamics::derivative`] in first-order dual numbers over four directions.
     fn derivative_dual4(&self, x: &[Dual4; 7], u: &[Dual4; 2]) -> ([Dual4; 7], Diagnostics<Dual4>);
     /// [`Dynamics::derivative`] in second-order dual numbers (gradients and Hessians
-    /// with respect to up to [`NDIR`] parameters of the caller).
+    /// with respect to up to [`NDIR2`] parameters of the caller).
     fn derivative_dual2(&self, x: &[Dual2; 7], u: &[Dual2; 2]) -> ([Dual2; 7], Diagnostics<Dual2>);
     /// The state derivative of [`Dynamics::derivative_dual`] alone, bit for bit (a model
     /// may skip carrying the diagnostics' derivatives; the shooting intervals of the

@@ -19,7 +19,7 @@ use nalgebra::SVector;
 use tailsit_aero::real::gradient_hessian;
 use tailsit_aero::{HldConfig, Real};
 use tailsit_dynamics::spec::PropellerModelKind;
-use tailsit_dynamics::{Control, Dual1, Dual2, Dynamics, State, Vehicle};
+use tailsit_dynamics::{Control, Dual1, Dual2, Dynamics, State, Vehicle, NDIR2};
 
 /// States `(U, W, theta, Q, X, H, omega)` and controls `(delta_e, throttle)` where the
 /// derivatives are checked: named regimes, then deterministic pseudo-random ones.
@@ -308,7 +308,10 @@ fn gradients(v: &Vehicle, z: &[f64; 9]) -> nalgebra::SMatrix<f64, 7, 9> {
     ab
 }
 
-fn hessians(v: &Vehicle, z: &[f64; 9]) -> Vec<(SVector<f64, 12>, nalgebra::SMatrix<f64, 12, 12>)> {
+fn hessians(
+    v: &Vehicle,
+    z: &[f64; 9],
+) -> Vec<(SVector<f64, NDIR2>, nalgebra::SMatrix<f64, NDIR2, NDIR2>)> {
     let xs: [Dual2; 7] = std::array::from_fn(|i| Dual2::from_re(z[i]).derivative(i));
     let us: [Dual2; 2] = std::array::from_fn(|i| Dual2::from_re(z[7 + i]).derivative(7 + i));
     let (f, _) = v.derivative_dual2(&xs, &us);
@@ -375,7 +378,7 @@ fn hessians_match_differences_of_the_exact_gradient_and_are_symmetric() {
     }
 }
 
-/// Inputs that are nonlinear functions of twelve parameters, as inside an RK4 stage
+/// Inputs that are nonlinear functions of [`NDIR2`] parameters, as inside an RK4 stage
 /// (each input with a gradient over every direction and a nonzero Hessian).
 fn curved_inputs(z: &[f64; 9], s: u64) -> ([Dual2; 7], [Dual2; 2]) {
     let mut seed = s;
@@ -385,11 +388,11 @@ fn curved_inputs(z: &[f64; 9], s: u64) -> ([Dual2; 7], [Dual2; 2]) {
             .wrapping_add(1442695040888963407);
         ((seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5
     };
-    let p: [Dual2; 12] = std::array::from_fn(|k| Dual2::from_re(0.0).derivative(k));
+    let p: [Dual2; NDIR2] = std::array::from_fn(|k| Dual2::from_re(0.0).derivative(k));
     let mut input = |i: usize| {
         let mut v = Dual2::from_re(z[i]);
-        for k in 0..12 {
-            v += p[k] * rnd() + p[k] * p[(k + i) % 12] * (0.3 * rnd());
+        for k in 0..NDIR2 {
+            v += p[k] * rnd() + p[k] * p[(k + i) % NDIR2] * (0.3 * rnd());
         }
         v
     };
@@ -403,7 +406,7 @@ fn curved_inputs(z: &[f64; 9], s: u64) -> ([Dual2; 7], [Dual2; 2]) {
 fn first_order(d: &Dual2) -> Dual1 {
     let (g, _) = gradient_hessian(d);
     let mut o = Dual1::from_re(d.val());
-    for k in 0..12 {
+    for k in 0..NDIR2 {
         o += Dual1::from_re(0.0).derivative(k) * g[k];
     }
     o
@@ -412,7 +415,7 @@ fn first_order(d: &Dual2) -> Dual1 {
 #[test]
 fn lifted_derivatives_equal_direct_ones() {
     // `derivative_dual` and `derivative_dual2` evaluate the force build-up in six directions and carries it
-    // to the caller's twelve by the chain rule; the direct evaluation in twelve
+    // to the caller's directions by the chain rule; the direct evaluation in all
     // directions (`derivative_generic::<Dual2>`) is the independent reference
     for (label, v) in [
         (

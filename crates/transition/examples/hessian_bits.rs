@@ -48,7 +48,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let nlp = TransitionNlp::new(&v, s)?;
         let mut rng = Rng(c as u64 + 1);
         let guess = nlp.initial_guess();
-        let perturbed: Vec<f64> = guess.iter().map(|x| x * (1.0 + 0.05 * rng.next())).collect();
+        let perturbed: Vec<f64> = guess
+            .iter()
+            .map(|x| x * (1.0 + 0.05 * rng.next()))
+            .collect();
         let mut h = std::collections::hash_map::DefaultHasher::new();
         let mut entries = 0usize;
         for z in [&guess, &perturbed] {

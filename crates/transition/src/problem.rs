@@ -612,10 +612,12 @@ impl TransitionNlp {
         lambda: &[f64],
         mu: &[f64],
     ) -> nalgebra::DMatrix<f64> {
-        self.element_block(
+        let mut m = self.element_block(
             e,
             &self.element_lagrangian_generic::<Dual2>(z, e, sigma, lambda, mu),
-        )
+        );
+        self.add_altitude_curvature(z, e, sigma, &mut m);
+        m
     }
 
     /// The Hessian carried by `l` (seeded by [`TransitionNlp::seeded`] at node `e`) over
@@ -649,10 +651,68 @@ impl TransitionNlp {
     // alternated over three rounds: the new build's median summed Hessian time at least
     // 10 % below the old's and its median summed wall time lower; (3) the README's test
     // command (`scripts/test-all.sh`) passes.
+    //
+    // Measured (session 38): **adopted** by (1) and (2); (3) in the closing note. (1)
+    // `examples/hessian_bits.rs`, old and new builds: the same hash of every entry of
+    // the 810 element Hessians (23 240 entries a case) in each of the five cases; the
+    // five cases' iterations, objectives, violations and KKT measures as before (25 /
+    // 103 / 81 / 166 / 93; 1.74910, 2.33297, 7.90553, 1.72418, 1.96580); the dynamics'
+    // and transition's tests pass, and a test checks the X and H rows against
+    // differences of the first-order gradient
+    // (`position_and_altitude_curvature_match_the_first_order_gradient`, which fails
+    // without `add_altitude_curvature`). (2) three alternated rounds, summed over the
+    // five cases, old / new: Hessian time 4.628 / 4.199 / 5.398 s against 4.044 / 4.009
+    // / 4.063 s (median -12.6 %), wall 12.53 / 11.69 / 14.41 s against 11.94 / 11.48 /
+    // 12.40 s (median -4.7 %).
     fn element_block(&self, e: usize, l: &Dual2) -> nalgebra::DMatrix<f64> {
         let (_, h) = gradient_hessian(l);
         let ne = if e < self.n_nodes() { NB + 1 } else { NY + 1 };
-        nalgebra::DMatrix::from_fn(ne, ne, |a, b| h[(a, b)])
+        nalgebra::DMatrix::from_fn(ne, ne, |a, b| match (DIR2[a], DIR2[b]) {
+            (Some(i), Some(j)) => h[(i, j)],
+            // X and H: no curvature through the model (`add_altitude_curvature`)
+            _ => 0.0,
+        })
+    }
+
+    /// Adds to element `e`'s Hessian `m` (from [`TransitionNlp::element_block`]) the
+    /// entries [`Dual2`] does not carry: the altitude's with itself and with `t_f`,
+    /// those of the objective's `w2 dH^2` term (times `sigma`, as in the element
+    /// Lagrangian), from the objective's share in a two-direction second-order dual
+    /// (H, t_f) through the same expression, so the same arithmetic entry for entry.
+    /// Neither the interval map, nor a path or final row, curves in X or H (the model
+    /// reads neither).
+    fn add_altitude_curvature(
+        &self,
+        z: &[f64],
+        e: usize,
+        sigma: f64,
+        m: &mut nalgebra::DMatrix<f64>,
+    ) {
+        type D = tailsit_aero::real::Dual2SVec64<2>;
+        let n = self.n_nodes();
+        let y: [D; NY] = std::array::from_fn(|i| {
+            let v = D::from_re(z[e * NB + i]);
+            if i == 5 {
+                v.derivative(0) * SY[i]
+            } else {
+                v * SY[i]
+            }
+        });
+        let r = if e < n {
+            std::array::from_fn(|j| D::from_re(z[e * NB + NY + j]) * SR[j])
+        } else {
+            [D::from_re(0.0); NR]
+        };
+        let tf = D::from_re(z[self.i_tf()]).derivative(1) * ST;
+        let mut l = self.element_objective_generic(e, &y, &r, tf);
+        if sigma != 1.0 {
+            l *= sigma;
+        }
+        let (_, h) = gradient_hessian(&l);
+        let t = if e < n { NB } else { NY }; // t_f's place among the element's variables
+        m[(5, 5)] = h[(0, 0)];
+        m[(5, t)] = h[(0, 1)];
+        m[(t, 5)] = h[(1, 0)];
     }
 
     /// The sparsity of the Hessian of the Lagrangian, lower triangle (`row >= col`),
@@ -711,7 +771,8 @@ impl TransitionNlp {
     /// Node `k`'s augmented state, rates and the final time in the scalar `T`, each
     /// seeded (for dual numbers) with its own direction in the scaled variables:
     /// `y` on directions 0..NY, the rates on NY..NB and `t_f` on NB (on NY at the last
-    /// node, which has no rates): the order of an element's variables.
+    /// node, which has no rates): the order of an element's variables ([`Dual2`] maps
+    /// these places onto its ten directions by `DIR2`).
     fn seeded<T: Seed>(&self, z: &[f64], k: usize, n: usize) -> ([T; NY], [T; NR], T) {
         let y = std::array::from_fn(|i| T::seed(z[k * NB + i], i) * SY[i]);
         let r = if k < n {
@@ -754,7 +815,8 @@ impl TransitionNlp {
     // (`one_evaluation_per_node_gives_the_separate_evaluations_numbers`); (2) three
     // alternated rounds, summed over the five cases, old / new: Hessian time 6.168 /
     // 6.235 / 6.167 s against 5.545 / 5.274 / 5.724 s (median -10.1 %), wall 15.37 /
-    // 15.72 / 15.92 s against 14.78 / 14.24 / 15.07 s (median -6.0 %); (3) below.
+    // 15.72 / 15.92 s against 14.78 / 14.24 / 15.07 s (median -6.0 %); (3) passed
+    // (the fresh-clone CI on a282266, 1 313 s).
     fn element_lagrangian_generic<T: Seed>(
         &self,
         z: &[f64],
@@ -827,7 +889,13 @@ impl TransitionNlp {
     /// Element `e`'s share of the objective (11) at its node's seeded variables: `w1
     /// t_f / (N + 1)`, the node's trapezoid weight of `w2 dH^2` and, but at the last
     /// node, its rates' `w3, w4` terms, each times the interval `t_f / N`.
-    fn element_objective_generic<T: Seed>(&self, e: usize, y: &[T; NY], r: &[T; NR], tf: T) -> T {
+    fn element_objective_generic<T: tailsit_aero::Real>(
+        &self,
+        e: usize,
+        y: &[T; NY],
+        r: &[T; NR],
+        tf: T,
+    ) -> T {
         let n = self.n_nodes();
         let h = tf / n as f64;
         let w = self.settings.weights.0;
@@ -1200,7 +1268,9 @@ impl Nlp for TransitionNlp {
         // the objective's share alone in second-order duals: no shooting
         let n = self.n_nodes();
         let (y, r, tf) = self.seeded::<Dual2>(z, e, n);
-        Some(self.element_block(e, &self.element_objective_generic(e, &y, &r, tf)))
+        let mut m = self.element_block(e, &self.element_objective_generic(e, &y, &r, tf));
+        self.add_altitude_curvature(z, e, 1.0, &mut m);
+        Some(m)
     }
     fn element_objective_gradient(&self, z: &[f64], e: usize, g: &mut [f64]) {
         // element e's objective share: node e's trapezoid and rate terms, plus w1 t_f / (N+1)
@@ -1247,9 +1317,32 @@ impl Seed for Dual1 {
 
 impl Seed for Dual2 {
     fn seed(v: f64, dir: usize) -> Self {
-        Dual2::from_re(v).derivative(dir)
+        match DIR2[dir] {
+            Some(k) => Dual2::from_re(v).derivative(k),
+            None => Dual2::from_re(v),
+        }
     }
 }
+
+/// Where each of an element's variables (its place in [`TransitionNlp::seeded`]'s
+/// order: `y`, the rates, `t_f`; at the last node `y`, `t_f`) carries its derivative
+/// in [`Dual2`]'s ten directions: X and H none, since neither enters the model, a
+/// path row or a final row but linearly (their one curvature, the objective's `w2
+/// dH^2`, is added by `TransitionNlp::add_altitude_curvature`).
+const DIR2: [Option<usize>; NB + 1] = [
+    Some(0),
+    Some(1),
+    Some(2),
+    Some(3),
+    None,
+    None,
+    Some(4),
+    Some(5),
+    Some(6),
+    Some(7),
+    Some(8),
+    Some(9),
+];
 
 /// The gradients of `K` functions of one node's variables (seeded as in
 /// [`TransitionNlp::seeded`]: the first NY directions), row-major (K x NY) into `out`;
@@ -1429,6 +1522,76 @@ mod hessian_tests {
         assert!(checked >= 4, "only {checked} elements away from hover");
         println!(
             "element Hessians: {checked} elements, worst error {worst:.2e} of the largest entry"
+        );
+    }
+
+    #[test]
+    fn position_and_altitude_curvature_match_the_first_order_gradient() {
+        // `Dual2` carries no X or H direction: the element Hessian's X and H rows come
+        // from `add_altitude_curvature`. Checked against central differences of the
+        // element Lagrangian's gradient in first-order duals, which carry every
+        // variable through the whole element (flat weights, so w2 dH^2 curves; an
+        // objective factor other than one, as IPOPT's; every element, the last too)
+        let v = Vehicle::reference(HldConfig::Slats).unwrap();
+        let nlp = TransitionNlp::new(
+            &v,
+            TransitionSettings {
+                nodes: 6,
+                direction: Direction::Inbound,
+                weights: Weights::FLAT,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        let mut z = nlp.initial_guess();
+        for (i, x) in z.iter_mut().enumerate() {
+            *x += 1e-2 * ((i * 7919) % 13) as f64 / 13.0;
+        }
+        let (me, mi) = (nlp.m_eq(), nlp.m_ineq());
+        let lambda: Vec<f64> = (0..me)
+            .map(|i| ((i * 37) % 11) as f64 / 11.0 - 0.5)
+            .collect();
+        let mu: Vec<f64> = (0..mi).map(|i| ((i * 53) % 7) as f64 / 7.0).collect();
+        let sigma = 0.7;
+        let mut largest_hh: f64 = 0.0;
+        for (e, (vars, _)) in nlp.elements().iter().enumerate() {
+            let h = nlp.element_hessian_scaled(&z, e, sigma, &lambda, &mu);
+            let ne = vars.len();
+            let grad = |x: &[f64]| -> Vec<f64> {
+                let l = nlp.element_lagrangian_generic::<Dual1>(x, e, sigma, &lambda, &mu);
+                let g = gradient(&l);
+                (0..ne).map(|a| g[a]).collect()
+            };
+            // the gradient is linear in X and H and in t_f at fixed H: central
+            // differences are exact there but for round-off
+            for b in [4, 5, ne - 1] {
+                let d = 1e-4;
+                let (mut xp, mut xm) = (z.clone(), z.clone());
+                xp[vars[b]] += d;
+                xm[vars[b]] -= d;
+                let (gp, gm) = (grad(&xp), grad(&xm));
+                for a in [4, 5] {
+                    let fd = (gp[a] - gm[a]) / (2.0 * d);
+                    let scale = h[(a, a)].abs().max(h[(b, b)].abs()).max(1.0);
+                    assert!(
+                        (fd - h[(a, b)]).abs() <= 1e-6 * scale,
+                        "element {e}: H[{a},{b}] {} against differences {fd}",
+                        h[(a, b)]
+                    );
+                    assert_eq!(
+                        h[(a, b)],
+                        h[(b, a)],
+                        "element {e}: H[{a},{b}] not symmetric"
+                    );
+                }
+            }
+            // X curves nowhere; H only through the objective's term
+            assert!((0..ne).all(|b| h[(4, b)] == 0.0 && h[(b, 4)] == 0.0));
+            largest_hh = largest_hh.max(h[(5, 5)].abs());
+        }
+        assert!(
+            largest_hh > 1e-3,
+            "w2 dH^2 gives H curvature: {largest_hh:.2e}"
         );
     }
 
