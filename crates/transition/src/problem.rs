@@ -1525,13 +1525,9 @@ mod hessian_tests {
         );
     }
 
-    #[test]
-    fn position_and_altitude_curvature_match_the_first_order_gradient() {
-        // `Dual2` carries no X or H direction: the element Hessian's X and H rows come
-        // from `add_altitude_curvature`. Checked against central differences of the
-        // element Lagrangian's gradient in first-order duals, which carry every
-        // variable through the whole element (flat weights, so w2 dH^2 curves; an
-        // objective factor other than one, as IPOPT's; every element, the last too)
+    /// The flat inbound with slats on six intervals (so that the objective's w2 dH^2
+    /// curves), and a point off its initial guess.
+    fn flat_inbound_slats_off_the_guess() -> (TransitionNlp, Vec<f64>) {
         let v = Vehicle::reference(HldConfig::Slats).unwrap();
         let nlp = TransitionNlp::new(
             &v,
@@ -1547,6 +1543,17 @@ mod hessian_tests {
         for (i, x) in z.iter_mut().enumerate() {
             *x += 1e-2 * ((i * 7919) % 13) as f64 / 13.0;
         }
+        (nlp, z)
+    }
+
+    #[test]
+    fn position_and_altitude_curvature_match_the_first_order_gradient() {
+        // `Dual2` carries no X or H direction: the element Hessian's X and H rows come
+        // from `add_altitude_curvature`. Checked against central differences of the
+        // element Lagrangian's gradient in first-order duals, which carry every
+        // variable through the whole element (flat weights, so w2 dH^2 curves; an
+        // objective factor other than one, as IPOPT's; every element, the last too)
+        let (nlp, z) = flat_inbound_slats_off_the_guess();
         let (me, mi) = (nlp.m_eq(), nlp.m_ineq());
         let lambda: Vec<f64> = (0..me)
             .map(|i| ((i * 37) % 11) as f64 / 11.0 - 0.5)
@@ -1600,21 +1607,7 @@ mod hessian_tests {
         // the objective's element Hessians (HessianKind::Objective) against central
         // differences of the hand-written element objective gradient, and against the
         // element Lagrangian's Hessian with every multiplier zero
-        let v = Vehicle::reference(HldConfig::Slats).unwrap();
-        let nlp = TransitionNlp::new(
-            &v,
-            TransitionSettings {
-                nodes: 6,
-                weights: Weights::FLAT,
-                direction: Direction::Inbound,
-                ..Default::default()
-            },
-        )
-        .unwrap();
-        let mut z = nlp.initial_guess();
-        for (i, x) in z.iter_mut().enumerate() {
-            *x += 1e-2 * ((i * 7919) % 13) as f64 / 13.0;
-        }
+        let (nlp, z) = flat_inbound_slats_off_the_guess();
         let (zl, zm) = (vec![0.0; nlp.m_eq()], vec![0.0; nlp.m_ineq()]);
         let mut nonzero = 0;
         for (e, (vars, _)) in nlp.elements().iter().enumerate() {
