@@ -129,6 +129,31 @@ impl Vehicle {
 
     /// [`Vehicle::forces_generic`] with per-propeller working arrays of capacity `C`
     /// (at least the vehicle's propellers).
+    //
+    // Rule for the propellers and the wing in four directions (issue 15, session 38;
+    // written before it is built or measured). Seen before: an RK4 stage's
+    // second-order state derivative (`state_derivative_hessians_stage_metamodel`)
+    // took 21.6..23.5 us in session 38 whether `Dual2` carried twelve directions or
+    // ten: the force build-up in six-direction second-order duals (43 numbers a
+    // number) is most of it, and seven of an element's eight model evaluations are
+    // such stages. The propellers, the wing (immersed and free portions) and the
+    // downwash read four of the six inputs, (U, W, Q, omega); the elevator enters the
+    // tail alone and the throttle the motor alone. The change: for the second-order
+    // six-direction build-up only (`Vehicle::build_up_six2`), the propellers, the wing
+    // and the downwash are evaluated in four-direction second-order duals (21 numbers)
+    // and their results embedded in six directions (the elevator's and throttle's
+    // entries zero), the tail, fins, fuselage and motor following in six, in today's
+    // order of operations; every other scalar runs the same code as one piece. As
+    // num-dual's arithmetic is entry by entry, every number is then the same but for
+    // the sign of a zero. Adopted if (1) `examples/model_hash.rs` (second-order duals
+    // hashed as numbers with unsigned zeros) gives today's eight hashes, and
+    // `crates/transition/examples/hessian_bits.rs` today's five; the five single-start
+    // paper cases end with today's iterations and objectives; the workspace's tests
+    // pass; (2) criterion, old and new builds alternated, two runs each: the median of
+    // `state_derivative_hessians_stage_metamodel` at least 15 % below the old's in
+    // both pairs; the five single-start cases on one thread over three alternated
+    // rounds: the median summed Hessian time at least 8 % below the old's and the
+    // median summed wall time lower; (3) the README's test command passes.
     fn forces_sized<T: Real, const C: usize>(&self, x: &[T; 7], ctl: &[T; 2]) -> Diagnostics<T> {
         let s = &self.spec;
         let rho = s.environment.rho_kg_m3;
