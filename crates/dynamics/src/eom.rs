@@ -128,7 +128,7 @@ impl Vehicle {
         const N: usize = crate::model::NDIR2;
         let z = build_up_inputs(x, u);
         let (x6, u6) = six_direction_inputs(x, u, |v, k| D6::from_re(v).derivative(k));
-        let d6 = self.forces_six2(&x6, &u6);
+        let d6 = self.forces_generic(&x6, &u6);
         // the inputs' gradients (columns of G) and Hessians
         let mut gz = nalgebra::SMatrix::<f64, N, 6>::zeros();
         let mut hz: [Option<nalgebra::SMatrix<f64, N, N>>; 6] = [None; 6];

@@ -66,8 +66,6 @@ use crate::model::Diagnostics;
 use crate::spec::MAX_PROPELLERS;
 use crate::state::{Control, State};
 use crate::vehicle::Vehicle;
-use num_dual::{Derivative, Dual2SVec64};
-use num_dual_na::SMatrix;
 use std::f64::consts::PI;
 use tailsit_aero::motor::MotorOutput;
 use tailsit_aero::propeller::PropellerOutput;
@@ -110,67 +108,6 @@ struct SurfaceLoads<T> {
 
 /// Force and moment totals (X_a, Z_a, M_a) being accumulated.
 type Totals<'a, T> = (&'a mut T, &'a mut T, &'a mut T);
-
-/// `z`'s value and its derivatives along the first four of its six directions (`z`
-/// carries none along the other two).
-fn first_four(z: &Dual2SVec64<6>) -> Dual2SVec64<4> {
-    debug_assert!(z.v1.0.is_none_or(|g| g[4] == 0.0 && g[5] == 0.0));
-    Dual2SVec64::new(
-        z.re,
-        Derivative(z.v1.0.map(|g| SMatrix::from_fn(|_, j| g[j]))),
-        Derivative(z.v2.0.map(|h| SMatrix::from_fn(|i, j| h[(i, j)]))),
-    )
-}
-
-/// A four-direction second-order dual as a six-direction one, zero along the last two.
-fn embed_four(z: &Dual2SVec64<4>) -> Dual2SVec64<6> {
-    let inside = |i: usize, j: usize| i < 4 && j < 4;
-    Dual2SVec64::new(
-        z.re,
-        Derivative(
-            z.v1.0
-                .map(|g| SMatrix::from_fn(|_, j| if j < 4 { g[j] } else { 0.0 })),
-        ),
-        Derivative(
-            z.v2.0
-                .map(|h| SMatrix::from_fn(|i, j| if inside(i, j) { h[(i, j)] } else { 0.0 })),
-        ),
-    )
-}
-
-/// What the force build-up's first part ([`Vehicle::forces_front`]: propellers, wing,
-/// downwash) hands to the rest ([`Vehicle::forces_back`]).
-#[derive(Clone, Copy)]
-struct Front<T, const C: usize> {
-    /// The diagnostics filled so far.
-    d: Diagnostics<T>,
-    props: [PropellerOutput<T>; C],
-    /// X_a, Z_a, M_a so far.
-    totals: (T, T, T),
-    downwash_rad: T,
-    qbar: T,
-    /// Whether the aerodynamic forces follow (the model's switch).
-    aerodynamics: bool,
-}
-
-impl<T: Copy, const C: usize> Front<T, C> {
-    /// Each number mapped by `f`.
-    fn map<U: Copy>(&self, f: impl Fn(&T) -> U) -> Front<U, C> {
-        Front {
-            d: self.d.map(&f),
-            props: self.props.map(|p| PropellerOutput {
-                thrust_n: f(&p.thrust_n),
-                torque_nm: f(&p.torque_nm),
-                inplane_force_n: f(&p.inplane_force_n),
-                induced_velocity_m_s: f(&p.induced_velocity_m_s),
-            }),
-            totals: (f(&self.totals.0), f(&self.totals.1), f(&self.totals.2)),
-            downwash_rad: f(&self.downwash_rad),
-            qbar: f(&self.qbar),
-            aerodynamics: self.aerodynamics,
-        }
-    }
-}
 
 impl Vehicle {
     /// Forces, moments and diagnostics at a state and control.
@@ -227,44 +164,9 @@ impl Vehicle {
     // phase of the machine (the old build's figure was 22.1..23.5 us an hour before);
     // the five single-start cases, three alternated rounds, old / new: Hessian time
     // 5.172 / 5.303 / 5.269 s against 4.798 / 4.672 / 4.839 s (median -8.9 %), wall
-    // 15.09 / 15.56 / 15.41 s against 15.30 / 15.27 / 15.46 s (median -0.7 %).
+    // 15.09 / 15.56 / 15.41 s against 15.30 / 15.27 / 15.46 s (median -0.7 %). The
+    // code as measured is in f0cc219 (`forces_front`, `forces_back`, `forces_six2`).
     fn forces_sized<T: Real, const C: usize>(&self, x: &[T; 7], ctl: &[T; 2]) -> Diagnostics<T> {
-        self.forces_back(self.forces_front::<T, C>(x), x, ctl)
-    }
-
-    /// [`Vehicle::forces_generic`] in six-direction second-order duals whose states
-    /// carry derivatives in the first four directions only (the force build-up's
-    /// inputs U, W, Q, omega; the controls in the other two): the first part
-    /// ([`Vehicle::forces_front`]), which reads no control, in four-direction duals
-    /// (21 numbers a number against 43), embedded in six for the rest. The same
-    /// numbers as [`Vehicle::forces_generic`] in six directions but for the sign of a
-    /// zero (num-dual's arithmetic is entry by entry; the rule above).
-    pub(crate) fn forces_six2(
-        &self,
-        x: &[Dual2SVec64<6>; 7],
-        ctl: &[Dual2SVec64<6>; 2],
-    ) -> Diagnostics<Dual2SVec64<6>> {
-        if self.spec.propulsion.mounts.len() <= SMALL_CAPACITY {
-            self.forces_six2_sized::<SMALL_CAPACITY>(x, ctl)
-        } else {
-            self.forces_six2_sized::<MAX_PROPELLERS>(x, ctl)
-        }
-    }
-
-    fn forces_six2_sized<const C: usize>(
-        &self,
-        x: &[Dual2SVec64<6>; 7],
-        ctl: &[Dual2SVec64<6>; 2],
-    ) -> Diagnostics<Dual2SVec64<6>> {
-        let x4: [Dual2SVec64<4>; 7] = std::array::from_fn(|i| first_four(&x[i]));
-        let front = self.forces_front::<_, C>(&x4).map(embed_four);
-        self.forces_back(front, x, ctl)
-    }
-
-    /// The force build-up's first part, which reads the states `(U, W, Q, omega)`
-    /// only: the propellers, the wing (its immersed and free portions) and the
-    /// downwash, with the diagnostics they give and the totals so far.
-    fn forces_front<T: Real, const C: usize>(&self, x: &[T; 7]) -> Front<T, C> {
         let s = &self.spec;
         let rho = s.environment.rho_kg_m3;
         let (u, w, q) = (x[0], x[1], x[3]);
@@ -278,6 +180,7 @@ impl Vehicle {
         d.q_free_pa = qbar;
         let zero = T::cst(0.0);
         let (mut fx, mut fz, mut m) = (zero, zero, zero);
+        let radius = self.propeller.radius_m();
         let n_p = s.propulsion.mounts.len();
 
         // 1. propellers
@@ -346,14 +249,8 @@ impl Vehicle {
         d.prop_torque_nm = prop_q_sum * inv_np;
 
         if !self.switches.aerodynamics {
-            return Front {
-                d,
-                props,
-                totals: (fx, fz, m),
-                downwash_rad: zero,
-                qbar,
-                aerodynamics: false,
-            };
+            self.finish(&mut d, ctl, omega, n_p, (fx, fz, m));
+            return d;
         }
 
         // 2. main wing, split into the portions immersed in each slipstream and the free rest
@@ -407,44 +304,6 @@ impl Vehicle {
             zero
         };
         d.downwash_rad = eps;
-        Front {
-            d,
-            props,
-            totals: (fx, fz, m),
-            downwash_rad: eps,
-            qbar,
-            aerodynamics: true,
-        }
-    }
-
-    /// The force build-up's second part, after [`Vehicle::forces_front`]: the tail,
-    /// the fins, the fuselage and gear, and the motor.
-    fn forces_back<T: Real, const C: usize>(
-        &self,
-        front: Front<T, C>,
-        x: &[T; 7],
-        ctl: &[T; 2],
-    ) -> Diagnostics<T> {
-        let s = &self.spec;
-        let rho = s.environment.rho_kg_m3;
-        let (u, w, q) = (x[0], x[1], x[3]);
-        let omega = x[6];
-        let zero = T::cst(0.0);
-        let radius = self.propeller.radius_m();
-        let n_p = s.propulsion.mounts.len();
-        let Front {
-            mut d,
-            props,
-            totals: (mut fx, mut fz, mut m),
-            downwash_rad: eps,
-            qbar,
-            aerodynamics,
-        } = front;
-        if !aerodynamics {
-            self.finish(&mut d, ctl, omega, n_p, (fx, fz, m));
-            return d;
-        }
-        let alpha = d.alpha_rad;
 
         // 4. horizontal tail, split the same way; the elevator adds a plain-flap lift,
         // drag and moment increment (the tail's angle of attack is the geometric one)
