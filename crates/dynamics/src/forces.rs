@@ -166,6 +166,20 @@ impl Vehicle {
     // 5.172 / 5.303 / 5.269 s against 4.798 / 4.672 / 4.839 s (median -8.9 %), wall
     // 15.09 / 15.56 / 15.41 s against 15.30 / 15.27 / 15.46 s (median -0.7 %). The
     // code as measured is in f0cc219 (`forces_front`, `forces_back`, `forces_six2`).
+    //
+    // Rule for a second variant (session 38, written after the first's measurement,
+    // before this one is built): the propellers, wing and downwash in four directions
+    // as above, then the tail, fins and fuselage, which read the elevator but not the
+    // throttle, in five (31 numbers a number), and only the motor and the totals in
+    // six; today's order of operations, so the same numbers but for the sign of a
+    // zero. Judged by instruction counts, which the machine's phase does not move (the
+    // first variant's criterion pairs varied by 9..14 %). Adopted if (1) as the first
+    // variant's (1); (2) callgrind on `examples/eval_loop.rs` (`MODE=dual2`, the
+    // difference of N = 2 000 and N = 1 000): instructions per second-order state
+    // derivative at least 25 % below the old build's; the five single-start cases on
+    // one thread over three alternated rounds: the median summed Hessian time at least
+    // 8 % below the old's and the median summed wall time lower; (3) the README's test
+    // command passes.
     fn forces_sized<T: Real, const C: usize>(&self, x: &[T; 7], ctl: &[T; 2]) -> Diagnostics<T> {
         let s = &self.spec;
         let rho = s.environment.rho_kg_m3;
