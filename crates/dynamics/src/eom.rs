@@ -106,7 +106,9 @@ impl Vehicle {
     /// numbers as evaluating the build-up in [`Dual2`] directly (to round-off: the
     /// test `lifted_derivatives_equal_direct_ones`), at a quarter of the cost (measured
     /// when [`Dual2`] carried twelve directions), since a six-direction dual carries 43
-    /// numbers against 157 (111 for ten).
+    /// numbers against 157 (111 for ten). Within the six, the propellers and the wing
+    /// run in four directions and the tail, fins and fuselage in five
+    /// ([`Vehicle::forces_six2`]: the same numbers, 27 % fewer instructions).
     fn derivative_dual2_lifted(
         &self,
         x: &[Dual2; 7],
@@ -128,7 +130,7 @@ impl Vehicle {
         const N: usize = crate::model::NDIR2;
         let z = build_up_inputs(x, u);
         let (x6, u6) = six_direction_inputs(x, u, |v, k| D6::from_re(v).derivative(k));
-        let d6 = self.forces_generic(&x6, &u6);
+        let d6 = self.forces_six2(&x6, &u6);
         // the inputs' gradients (columns of G) and Hessians
         let mut gz = nalgebra::SMatrix::<f64, N, 6>::zeros();
         let mut hz: [Option<nalgebra::SMatrix<f64, N, N>>; 6] = [None; 6];

@@ -66,6 +66,8 @@ use crate::model::Diagnostics;
 use crate::spec::MAX_PROPELLERS;
 use crate::state::{Control, State};
 use crate::vehicle::Vehicle;
+use num_dual::{Derivative, Dual2SVec64};
+use num_dual_na::SMatrix;
 use std::f64::consts::PI;
 use tailsit_aero::motor::MotorOutput;
 use tailsit_aero::propeller::PropellerOutput;
@@ -108,6 +110,71 @@ struct SurfaceLoads<T> {
 
 /// Force and moment totals (X_a, Z_a, M_a) being accumulated.
 type Totals<'a, T> = (&'a mut T, &'a mut T, &'a mut T);
+
+/// `z`'s value and its derivatives along the first `M` of its six directions (`z`
+/// carries none along the others).
+fn restrict<const M: usize>(z: &Dual2SVec64<6>) -> Dual2SVec64<M> {
+    debug_assert!(z.v1.0.is_none_or(|g| g.iter().skip(M).all(|v| *v == 0.0)));
+    Dual2SVec64::new(
+        z.re,
+        Derivative(z.v1.0.map(|g| SMatrix::from_fn(|_, j| g[j]))),
+        Derivative(z.v2.0.map(|h| SMatrix::from_fn(|i, j| h[(i, j)]))),
+    )
+}
+
+/// An `N`-direction second-order dual as an `M`-direction one (`M >= N`), zero along
+/// the last `M - N`.
+fn embed<const N: usize, const M: usize>(z: &Dual2SVec64<N>) -> Dual2SVec64<M> {
+    let at = |i: usize, j: usize, h: &SMatrix<f64, N, N>| {
+        if i < N && j < N {
+            h[(i, j)]
+        } else {
+            0.0
+        }
+    };
+    Dual2SVec64::new(
+        z.re,
+        Derivative(
+            z.v1.0
+                .map(|g| SMatrix::from_fn(|_, j| if j < N { g[j] } else { 0.0 })),
+        ),
+        Derivative(z.v2.0.map(|h| SMatrix::from_fn(|i, j| at(i, j, &h)))),
+    )
+}
+
+/// What the force build-up's first part ([`Vehicle::forces_front`]: propellers, wing,
+/// downwash) hands to the rest ([`Vehicle::forces_back`]).
+#[derive(Clone, Copy)]
+struct Front<T, const C: usize> {
+    /// The diagnostics filled so far.
+    d: Diagnostics<T>,
+    props: [PropellerOutput<T>; C],
+    /// X_a, Z_a, M_a so far.
+    totals: (T, T, T),
+    downwash_rad: T,
+    qbar: T,
+    /// Whether the aerodynamic forces follow (the model's switch).
+    aerodynamics: bool,
+}
+
+impl<T: Copy, const C: usize> Front<T, C> {
+    /// Each number mapped by `f`.
+    fn map<U: Copy>(&self, f: impl Fn(&T) -> U) -> Front<U, C> {
+        Front {
+            d: self.d.map(&f),
+            props: self.props.map(|p| PropellerOutput {
+                thrust_n: f(&p.thrust_n),
+                torque_nm: f(&p.torque_nm),
+                inplane_force_n: f(&p.inplane_force_n),
+                induced_velocity_m_s: f(&p.induced_velocity_m_s),
+            }),
+            totals: (f(&self.totals.0), f(&self.totals.1), f(&self.totals.2)),
+            downwash_rad: f(&self.downwash_rad),
+            qbar: f(&self.qbar),
+            aerodynamics: self.aerodynamics,
+        }
+    }
+}
 
 impl Vehicle {
     /// Forces, moments and diagnostics at a state and control.
@@ -180,7 +247,60 @@ impl Vehicle {
     // one thread over three alternated rounds: the median summed Hessian time at least
     // 8 % below the old's and the median summed wall time lower; (3) the README's test
     // command passes.
+    //
+    // Measured (session 38): **adopted** by (1) and (2); (3) in the closing note. (1)
+    // the eight model hashes and the five cases' element-Hessian hashes unchanged; the
+    // five cases' iterations and objectives as before (25 / 103 / 81 / 166 / 93;
+    // 1.74910, 2.33297, 7.90553, 1.72418, 1.96580); the dynamics', trim's and
+    // transition's tests pass, and a test compares the split build-up with the whole
+    // one entry by entry (`the_split_second_order_build_up_gives_the_whole_ones_numbers`,
+    // which fails if the elevator's derivatives are dropped). (2) callgrind: 279 515
+    // -> 204 658 instructions per second-order state derivative (-26.8 %); three
+    // alternated rounds of the five cases, old / new: Hessian time 5.492 / 5.375 /
+    // 4.942 s against 4.435 / 4.292 / 4.749 s (median -17.5 %), wall 16.37 / 16.61 /
+    // 14.88 s against 15.14 / 14.66 / 16.78 s (median -7.5 %).
     fn forces_sized<T: Real, const C: usize>(&self, x: &[T; 7], ctl: &[T; 2]) -> Diagnostics<T> {
+        let front = self.forces_front::<T, C>(x);
+        self.forces_finish(self.forces_rear(front, x, ctl[0]), x, ctl)
+    }
+
+    /// [`Vehicle::forces_generic`] in six-direction second-order duals whose states
+    /// carry derivatives in the first four directions only (the force build-up's
+    /// inputs U, W, Q, omega; the elevator in the fifth, the throttle in the sixth):
+    /// the propellers, wing and downwash ([`Vehicle::forces_front`], which read no
+    /// control) in four-direction duals (21 numbers a number against 43), the tail,
+    /// fins and fuselage ([`Vehicle::forces_rear`], which read the elevator) in five
+    /// (31), each result embedded in the next; the motor and the totals in six. The
+    /// same numbers as [`Vehicle::forces_generic`] in six directions but for the sign of
+    /// a zero (num-dual's arithmetic is entry by entry; the rule above).
+    pub(crate) fn forces_six2(
+        &self,
+        x: &[Dual2SVec64<6>; 7],
+        ctl: &[Dual2SVec64<6>; 2],
+    ) -> Diagnostics<Dual2SVec64<6>> {
+        if self.spec.propulsion.mounts.len() <= SMALL_CAPACITY {
+            self.forces_six2_sized::<SMALL_CAPACITY>(x, ctl)
+        } else {
+            self.forces_six2_sized::<MAX_PROPELLERS>(x, ctl)
+        }
+    }
+
+    fn forces_six2_sized<const C: usize>(
+        &self,
+        x: &[Dual2SVec64<6>; 7],
+        ctl: &[Dual2SVec64<6>; 2],
+    ) -> Diagnostics<Dual2SVec64<6>> {
+        let x4: [Dual2SVec64<4>; 7] = std::array::from_fn(|i| restrict(&x[i]));
+        let front = self.forces_front::<_, C>(&x4).map(embed::<4, 5>);
+        let x5: [Dual2SVec64<5>; 7] = std::array::from_fn(|i| restrict(&x[i]));
+        let rear = self.forces_rear(front, &x5, restrict(&ctl[0]));
+        self.forces_finish(rear.map(embed::<5, 6>), x, ctl)
+    }
+
+    /// The force build-up's first part, which reads the states `(U, W, Q, omega)`
+    /// only: the propellers, the wing (its immersed and free portions) and the
+    /// downwash, with the diagnostics they give and the totals so far.
+    fn forces_front<T: Real, const C: usize>(&self, x: &[T; 7]) -> Front<T, C> {
         let s = &self.spec;
         let rho = s.environment.rho_kg_m3;
         let (u, w, q) = (x[0], x[1], x[3]);
@@ -194,7 +314,6 @@ impl Vehicle {
         d.q_free_pa = qbar;
         let zero = T::cst(0.0);
         let (mut fx, mut fz, mut m) = (zero, zero, zero);
-        let radius = self.propeller.radius_m();
         let n_p = s.propulsion.mounts.len();
 
         // 1. propellers
@@ -263,8 +382,14 @@ impl Vehicle {
         d.prop_torque_nm = prop_q_sum * inv_np;
 
         if !self.switches.aerodynamics {
-            self.finish(&mut d, ctl, omega, n_p, (fx, fz, m));
-            return d;
+            return Front {
+                d,
+                props,
+                totals: (fx, fz, m),
+                downwash_rad: zero,
+                qbar,
+                aerodynamics: false,
+            };
         }
 
         // 2. main wing, split into the portions immersed in each slipstream and the free rest
@@ -318,6 +443,42 @@ impl Vehicle {
             zero
         };
         d.downwash_rad = eps;
+        Front {
+            d,
+            props,
+            totals: (fx, fz, m),
+            downwash_rad: eps,
+            qbar,
+            aerodynamics: true,
+        }
+    }
+
+    /// The force build-up's second part, after [`Vehicle::forces_front`]: the tail
+    /// (with the elevator `elevator_rad`), the fins, the fuselage and gear.
+    fn forces_rear<T: Real, const C: usize>(
+        &self,
+        front: Front<T, C>,
+        x: &[T; 7],
+        elevator_rad: T,
+    ) -> Front<T, C> {
+        if !front.aerodynamics {
+            return front;
+        }
+        let s = &self.spec;
+        let rho = s.environment.rho_kg_m3;
+        let (u, w, q) = (x[0], x[1], x[3]);
+        let zero = T::cst(0.0);
+        let radius = self.propeller.radius_m();
+        let n_p = s.propulsion.mounts.len();
+        let Front {
+            mut d,
+            props,
+            totals: (mut fx, mut fz, mut m),
+            downwash_rad: eps,
+            qbar,
+            aerodynamics,
+        } = front;
+        let alpha = d.alpha_rad;
 
         // 4. horizontal tail, split the same way; the elevator adds a plain-flap lift,
         // drag and moment increment (the tail's angle of attack is the geometric one)
@@ -337,7 +498,7 @@ impl Vehicle {
                 chord_m: tl.chord_m,
                 area_m2: self.tail_area_m2,
                 incidence_rad: -eps + tl.incidence_deg.to_radians(),
-                control: Some((elevator, ctl[0])),
+                control: Some((elevator, elevator_rad)),
             },
             (u, w, q),
             &props,
@@ -401,7 +562,26 @@ impl Vehicle {
             m += qbar * s.fuselage.volume_m3 * (alpha * 2.0).sin();
         }
 
-        self.finish(&mut d, ctl, omega, n_p, (fx, fz, m));
+        Front {
+            d,
+            props,
+            totals: (fx, fz, m),
+            downwash_rad: eps,
+            qbar,
+            aerodynamics,
+        }
+    }
+
+    /// The motor and the totals, after [`Vehicle::forces_rear`].
+    fn forces_finish<T: Real, const C: usize>(
+        &self,
+        rear: Front<T, C>,
+        x: &[T; 7],
+        ctl: &[T; 2],
+    ) -> Diagnostics<T> {
+        let mut d = rear.d;
+        let n_p = self.spec.propulsion.mounts.len();
+        self.finish(&mut d, ctl, x[6], n_p, rear.totals);
         d
     }
 
@@ -678,5 +858,66 @@ fn immersed_widths<T: Real, const C: usize>(
             widths[i] -= ov * 0.5;
             widths[j] -= ov * 0.5;
         }
+    }
+}
+
+#[cfg(test)]
+mod split_tests {
+    use super::*;
+    use std::cell::RefCell;
+    use tailsit_aero::HldConfig;
+
+    type D6 = Dual2SVec64<6>;
+
+    /// Every number of `a` and `b` equal (a zero's sign not counted).
+    fn same(a: &D6, b: &D6) -> bool {
+        let (ga, ha) = tailsit_aero::real::gradient_hessian(a);
+        let (gb, hb) = tailsit_aero::real::gradient_hessian(b);
+        a.re == b.re && ga == gb && ha == hb
+    }
+
+    #[test]
+    fn the_split_second_order_build_up_gives_the_whole_ones_numbers() {
+        // `forces_six2` (propellers and wing in four directions, the rear in five, the
+        // motor in six) against the build-up in six directions throughout, every
+        // diagnostic entry by entry: cruise, near hover, stalled, reverse flow,
+        // windmilling, pitching, with and without slipstream on the tail
+        let states: [([f64; 7], [f64; 2]); 6] = [
+            ([15.0, 1.0, 0.05, 0.0, 0.0, 0.0, 450.0], [0.02, 6.0]),
+            ([0.01, -0.02, 1.5, 0.0, 0.0, 0.0, 560.0], [-0.1, 6.7]),
+            ([6.0, 5.0, 0.7, 0.3, 0.0, 0.0, 500.0], [0.3, 8.0]),
+            ([-3.0, 2.0, 1.7, -0.5, 0.0, 0.0, 400.0], [-0.4, 5.0]),
+            ([18.0, 0.5, 0.0, 0.0, 0.0, 0.0, 120.0], [0.0, 4.0]),
+            ([9.0, -4.0, 0.4, 1.2, 0.0, 0.0, 700.0], [0.5, 9.5]),
+        ];
+        let dir = [Some(0), Some(1), None, Some(2), None, None, Some(3)];
+        let mut compared = 0;
+        for hld in HldConfig::ALL {
+            let v = Vehicle::reference(hld).unwrap();
+            for (x, c) in states {
+                let x6: [D6; 7] = std::array::from_fn(|i| match dir[i] {
+                    Some(k) => D6::from_re(x[i]).derivative(k),
+                    None => D6::from_re(x[i]),
+                });
+                let u6: [D6; 2] = [
+                    D6::from_re(c[0]).derivative(4),
+                    D6::from_re(c[1]).derivative(5),
+                ];
+                let split = v.forces_six2(&x6, &u6);
+                let whole = v.forces_generic(&x6, &u6);
+                let (a, b) = (RefCell::new(Vec::new()), RefCell::new(Vec::new()));
+                split.map(|z| a.borrow_mut().push(*z));
+                whole.map(|z| b.borrow_mut().push(*z));
+                for (k, (p, q)) in a.borrow().iter().zip(b.borrow().iter()).enumerate() {
+                    assert!(
+                        same(p, q),
+                        "{hld:?} at {x:?}, {c:?}: diagnostic {k} differs"
+                    );
+                    compared += 1;
+                }
+                assert_eq!(split.in_model_range, whole.in_model_range);
+            }
+        }
+        assert_eq!(compared, 4 * 6 * 24);
     }
 }
