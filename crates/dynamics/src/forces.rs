@@ -259,6 +259,15 @@ impl Vehicle {
     // alternated rounds of the five cases, old / new: Hessian time 5.492 / 5.375 /
     // 4.942 s against 4.435 / 4.292 / 4.749 s (median -17.5 %), wall 16.37 / 16.61 /
     // 14.88 s against 15.14 / 14.66 / 16.78 s (median -7.5 %).
+    //
+    // Rule for moving less (session 38, written before it is built): callgrind shows
+    // `memcpy` at 29.5 % of the split build-up's instructions, 31 300 an evaluation
+    // from `forces_six2_sized` alone (about 40 copies of a `Front`, 10..12 KB each, at
+    // the parts' boundaries). The change: the rear updates its `Front` in place (by
+    // `&mut`), the finish takes the diagnostics out of it; the same operations on the
+    // same numbers in the same order. Adopted if the eight model hashes and the five
+    // element-Hessian hashes are unchanged and callgrind's instructions per
+    // second-order state derivative (as above) fall by at least 3 %.
     fn forces_sized<T: Real, const C: usize>(&self, x: &[T; 7], ctl: &[T; 2]) -> Diagnostics<T> {
         let front = self.forces_front::<T, C>(x);
         self.forces_finish(self.forces_rear(front, x, ctl[0]), x, ctl)
