@@ -268,6 +268,10 @@ impl Vehicle {
     // same numbers in the same order. Adopted if the eight model hashes and the five
     // element-Hessian hashes are unchanged and callgrind's instructions per
     // second-order state derivative (as above) fall by at least 3 %.
+    //
+    // Measured (session 38): **not adopted**: the hashes unchanged, but 204 658 ->
+    // 202 579 instructions (-1.0 %); the copies are elsewhere (the parts' maps from
+    // one dual to the next, the lifting surfaces' results).
     fn forces_sized<T: Real, const C: usize>(&self, x: &[T; 7], ctl: &[T; 2]) -> Diagnostics<T> {
         let front = self.forces_front::<T, C>(x);
         self.forces_finish(self.forces_rear(front, x, ctl[0]), x, ctl)
