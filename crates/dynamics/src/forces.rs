@@ -248,7 +248,8 @@ impl Vehicle {
     // 8 % below the old's and the median summed wall time lower; (3) the README's test
     // command passes.
     //
-    // Measured (session 38): **adopted** by (1) and (2); (3) in the closing note. (1)
+    // Measured (session 38): **adopted**: (3) passed (the fresh-clone CI on 3f90a3c,
+    // 1 318 s). (1)
     // the eight model hashes and the five cases' element-Hessian hashes unchanged; the
     // five cases' iterations and objectives as before (25 / 103 / 81 / 166 / 93;
     // 1.74910, 2.33297, 7.90553, 1.72418, 1.96580); the dynamics', trim's and

@@ -652,7 +652,8 @@ impl TransitionNlp {
     // 10 % below the old's and its median summed wall time lower; (3) the README's test
     // command (`scripts/test-all.sh`) passes.
     //
-    // Measured (session 38): **adopted** by (1) and (2); (3) in the closing note. (1)
+    // Measured (session 38): **adopted**: (3) passed (the fresh-clone CI on 3f90a3c,
+    // 1 318 s). (1)
     // `examples/hessian_bits.rs`, old and new builds: the same hash of every entry of
     // the 810 element Hessians (23 240 entries a case) in each of the five cases; the
     // five cases' iterations, objectives, violations and KKT measures as before (25 /
