@@ -691,26 +691,17 @@ impl TransitionNlp {
     ) {
         type D = tailsit_aero::real::Dual2SVec64<2>;
         let n = self.n_nodes();
-        let y: [D; NY] = std::array::from_fn(|i| {
-            let v = D::from_re(z[e * NB + i]);
-            if i == 5 {
-                v.derivative(0) * SY[i]
-            } else {
-                v * SY[i]
-            }
+        let t = if e < n { NB } else { NY }; // t_f's place among the element's variables
+        let (y, r, tf) = self.seeded_by(z, e, n, |v, place| match place {
+            5 => D::from_re(v).derivative(0),
+            p if p == t => D::from_re(v).derivative(1),
+            _ => D::from_re(v),
         });
-        let r = if e < n {
-            std::array::from_fn(|j| D::from_re(z[e * NB + NY + j]) * SR[j])
-        } else {
-            [D::from_re(0.0); NR]
-        };
-        let tf = D::from_re(z[self.i_tf()]).derivative(1) * ST;
         let mut l = self.element_objective_generic(e, &y, &r, tf);
         if sigma != 1.0 {
             l *= sigma;
         }
         let (_, h) = gradient_hessian(&l);
-        let t = if e < n { NB } else { NY }; // t_f's place among the element's variables
         m[(5, 5)] = h[(0, 0)];
         m[(5, t)] = h[(0, 1)];
         m[(t, 5)] = h[(1, 0)];
@@ -775,13 +766,25 @@ impl TransitionNlp {
     /// node, which has no rates): the order of an element's variables ([`Dual2`] maps
     /// these places onto its ten directions by `DIR2`).
     fn seeded<T: Seed>(&self, z: &[f64], k: usize, n: usize) -> ([T; NY], [T; NR], T) {
-        let y = std::array::from_fn(|i| T::seed(z[k * NB + i], i) * SY[i]);
+        self.seeded_by(z, k, n, T::seed)
+    }
+
+    /// [`TransitionNlp::seeded`] in any scalar, each variable made by `seed(value,
+    /// place)` (its place in an element's variables, as there).
+    fn seeded_by<T: tailsit_aero::Real>(
+        &self,
+        z: &[f64],
+        k: usize,
+        n: usize,
+        seed: impl Fn(f64, usize) -> T,
+    ) -> ([T; NY], [T; NR], T) {
+        let y = std::array::from_fn(|i| seed(z[k * NB + i], i) * SY[i]);
         let r = if k < n {
-            std::array::from_fn(|j| T::seed(z[k * NB + NY + j], NY + j) * SR[j])
+            std::array::from_fn(|j| seed(z[k * NB + NY + j], NY + j) * SR[j])
         } else {
             [T::cst(0.0); NR]
         };
-        let tf = T::seed(z[self.i_tf()], if k < n { NB } else { NY }) * ST;
+        let tf = seed(z[self.i_tf()], if k < n { NB } else { NY }) * ST;
         (y, r, tf)
     }
 
@@ -1586,9 +1589,10 @@ mod hessian_tests {
                         "element {e}: H[{a},{b}] {} against differences {fd}",
                         h[(a, b)]
                     );
-                    assert_eq!(
-                        h[(a, b)],
-                        h[(b, a)],
+                    // symmetric to num-dual's round-off (its products add a symmetric
+                    // pair's terms in two orders)
+                    assert!(
+                        (h[(a, b)] - h[(b, a)]).abs() <= 1e-12 * scale,
                         "element {e}: H[{a},{b}] not symmetric"
                     );
                 }
