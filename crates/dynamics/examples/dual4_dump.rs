@@ -3,7 +3,10 @@
 //! seeded states of `examples/model_hash.rs`, one line per state, into the file `OUT`:
 //! for rules that compare two four-direction scalars or builds line by line.
 //!
-//! `OUT=path cargo run --release -p tailsit-dynamics --example dual4_dump` (env: `POINTS`)
+//! `OUT=path cargo run --release -p tailsit-dynamics --example dual4_dump` (env: `POINTS`;
+//! `SEED=trim`: the trim's pattern, the build-up's state inputs U, W, Q, omega seeded
+//! in the first two directions only and the elevator in the first three, as
+//! `tailsit_trim` seeds alpha, omega, elevator and throttle)
 use tailsit_dynamics::*;
 
 mod common;
@@ -12,11 +15,19 @@ use common::seeded4;
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     use std::io::Write;
     let n = common::points()?;
+    let trim = match std::env::var("SEED").as_deref() {
+        Ok("trim") => true,
+        Err(_) => false,
+        Ok(o) => return Err(format!("SEED {o}: only `trim`").into()),
+    };
     let mut out = std::io::BufWriter::new(std::fs::File::create(std::env::var("OUT")?)?);
     for (set, v) in common::vehicles()? {
         let cfg = v.hld();
         for st in common::seeded_states(n) {
-            let (k, x, c, seed4) = (st.k, st.x, st.c, st.seed4);
+            let (k, x, c, mut seed4) = (st.k, st.x, st.c, st.seed4);
+            if trim {
+                common::trim_pattern(&mut seed4);
+            }
             let x4: [Dual4; 7] = std::array::from_fn(|i| seeded4(x[i], seed4[i]));
             let c4: [Dual4; 2] = std::array::from_fn(|i| seeded4(c[i], seed4[7 + i]));
             let (f, d) = v.derivative_dual4(&x4, &c4);

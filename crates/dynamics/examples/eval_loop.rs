@@ -2,8 +2,9 @@
 //! m/s, -10..35 deg, q = `Q`), for instruction counts (`valgrind --tool=callgrind`,
 //! the difference of two `N`) and timings that rules compare build against build.
 //!
-//! `N=3000 MODE=value|dual4|dual1|dual2 cargo run --release -p tailsit-dynamics --example eval_loop`
+//! `N=3000 MODE=value|dual4|dual4trim|dual1|dual2 cargo run --release -p tailsit-dynamics --example eval_loop`
 //! (`PROP=table`: the propeller tabulated, `--propeller table`)
+use num_dual::DualNum;
 use tailsit_aero::HldConfig;
 use tailsit_dynamics::*;
 
@@ -48,6 +49,23 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 let c4: [Dual4; 2] = std::array::from_fn(|k| Dual4::from_re(c[k]));
                 v.derivative_dual4(&x4, &c4).0[0].re
             }
+            "dual4trim" => {
+                // as the trim seeds them: alpha (U, W, theta), omega, elevator, throttle
+                let (sp, a) = ((x[0] * x[0] + x[1] * x[1]).sqrt(), x[2]);
+                let da: Dual4 = Dual4::from_re(a).derivative(0);
+                let x4: [Dual4; 7] = [
+                    da.cos() * sp,
+                    da.sin() * sp,
+                    da,
+                    Dual4::from_re(x[3]),
+                    Dual4::from_re(x[4]),
+                    Dual4::from_re(x[5]),
+                    Dual4::from_re(x[6]).derivative(1),
+                ];
+                let c4: [Dual4; 2] =
+                    std::array::from_fn(|k| Dual4::from_re(c[k]).derivative(2 + k));
+                v.derivative_dual4(&x4, &c4).0[0].re
+            }
             "dual2" => {
                 let x2: [Dual2; 7] = std::array::from_fn(|k| Dual2::from_re(x[k]).derivative(k));
                 let c2: [Dual2; 2] =
@@ -72,7 +90,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 let c1: [Dual1; 2] = std::array::from_fn(|k| seed(c[k], 7 + k));
                 v.state_derivative_dual(&x1, &c1)[0].re
             }
-            m => return Err(format!("MODE {m}: value, dual4, dual1 or dual2").into()),
+            m => return Err(format!("MODE {m}: value, dual4, dual4trim, dual1 or dual2").into()),
         };
     }
     println!("{acc}");

@@ -273,6 +273,31 @@ impl Vehicle {
     // Measured (session 38): **not adopted**: the hashes unchanged, but 204 658 ->
     // 202 579 instructions (-1.0 %); the copies are elsewhere (the parts' maps from
     // one dual to the next, the lifting surfaces' results).
+    //
+    // Rule for the trim's four-direction build-up split the same way (issue 14,
+    // session 39; written before it is built or measured). Seen before: one trim
+    // point is ~88 700 instructions, ~67 000 of them its four four-direction model
+    // evaluations (session 27's callgrind); the trim seeds its unknowns (alpha, or
+    // theta in hover; omega; elevator; throttle) as the four directions in that
+    // order, so the build-up's state inputs (U, W, Q, omega) carry the first two
+    // directions only and the elevator the first three. The change: `Dual4`'s
+    // evaluation checks that pattern at run time and, where it holds, evaluates the
+    // propellers, wing and downwash in two-direction duals, the tail, fins and
+    // fuselage in three, the motor and the totals in four, each result embedded in
+    // the next (today's order of operations); any other seeding runs the whole
+    // build-up as today. Adopted if (1) the eight model hashes
+    // (`examples/model_hash.rs`) are today's; `examples/dual4_dump.rs` with the
+    // trim's seeding pattern gives today's numbers but for the sign of a zero; the
+    // eight default trim grids (both model sets, `crates/trim/examples/grid_cost.rs`
+    // with `DUMP`) give every point's status and unknowns bit for bit, with today's
+    // evaluation counts; a test compares the split evaluation with the whole one
+    // entry by entry; the workspace's tests pass; (2) callgrind on
+    // `examples/eval_loop.rs` with the trim's seeding (`MODE=dual4trim`, the
+    // difference of N = 2 000 and N = 1 000): instructions per four-direction state
+    // derivative at least 10 % below the old build's; criterion, old and new builds
+    // alternated three times (`cargo bench -p tailsit-trim`): the medians of
+    // `trim_grid_default_all_four` and of `trim_point_v12_level` lower in at
+    // least two of the three pairs; (3) the README's test command passes.
     fn forces_sized<T: Real, const C: usize>(&self, x: &[T; 7], ctl: &[T; 2]) -> Diagnostics<T> {
         let front = self.forces_front::<T, C>(x);
         self.forces_finish(self.forces_rear(front, x, ctl[0]), x, ctl)

@@ -46,6 +46,18 @@ pub fn seeded_states(n: usize) -> impl Iterator<Item = Seeded> {
     })
 }
 
+/// The trim's seeding pattern on a seed of [`seeded_states`]: the build-up's state
+/// inputs U, W, Q, omega (states 0, 1, 3, 6) with derivatives in the first two
+/// directions only, the elevator (control 0) in the first three.
+#[allow(dead_code)] // not every example that shares this module seeds duals
+pub fn trim_pattern(seed4: &mut [[f64; 4]; 9]) {
+    for i in [0, 1, 3, 6] {
+        seed4[i][2] = 0.0;
+        seed4[i][3] = 0.0;
+    }
+    seed4[7][3] = 0.0;
+}
+
 /// A four-direction dual number with real part `val` and derivatives `g`, built by
 /// arithmetic alone (the same bits as setting the parts), so that the examples run
 /// with any four-direction scalar.
