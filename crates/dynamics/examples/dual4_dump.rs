@@ -4,9 +4,9 @@
 //! for rules that compare two four-direction scalars or builds line by line.
 //!
 //! `OUT=path cargo run --release -p tailsit-dynamics --example dual4_dump` (env: `POINTS`;
-//! `SEED=trim`: the trim's pattern, the build-up's state inputs U, W, Q, omega seeded
-//! in the first two directions only and the elevator in the first three, as
-//! `tailsit_trim` seeds alpha, omega, elevator and throttle)
+//! `SEED=trim`: the trim's pattern, every state seeded in the first two directions
+//! only and the elevator in the first three, as `tailsit_trim` seeds alpha, omega,
+//! elevator and throttle)
 use tailsit_dynamics::*;
 
 mod common;

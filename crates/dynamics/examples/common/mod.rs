@@ -46,12 +46,12 @@ pub fn seeded_states(n: usize) -> impl Iterator<Item = Seeded> {
     })
 }
 
-/// The trim's seeding pattern on a seed of [`seeded_states`]: the build-up's state
-/// inputs U, W, Q, omega (states 0, 1, 3, 6) with derivatives in the first two
-/// directions only, the elevator (control 0) in the first three.
+/// The trim's seeding pattern on a seed of [`seeded_states`]: every state with
+/// derivatives in the first two directions only (the trim's alpha or theta and omega),
+/// the elevator (control 0) in the first three.
 #[allow(dead_code)] // not every example that shares this module seeds duals
 pub fn trim_pattern(seed4: &mut [[f64; 4]; 9]) {
-    for i in [0, 1, 3, 6] {
+    for i in 0..7 {
         seed4[i][2] = 0.0;
         seed4[i][3] = 0.0;
     }
