@@ -1,9 +1,7 @@
 //! A first-order dual number over four directions whose derivative part is always
 //! stored ([`DenseDual4`]): the trim's scalar (`tailsit_dynamics::Dual4`).
 //! Also its six- and twelve-direction kin ([`DenseDual6`], [`DenseDual12`]: the
-//! first-order lift and `tailsit_dynamics::Dual1`), and the two- and three-direction
-//! ones the trim's split build-up runs its first parts in ([`DenseDual2`],
-//! [`DenseDual3`]). Second-order duals over six
+//! first-order lift and `tailsit_dynamics::Dual1`). Second-order duals over six
 //! directions were measured and not adopted (the rules below; their code is in
 //! abf329d and ba9142f, the full Hessian, and e008999, its upper triangle).
 //!
@@ -488,8 +486,6 @@ macro_rules! dense_dual {
     };
 }
 
-dense_dual!(DenseDual2, Eps2, 2, derive2);
-dense_dual!(DenseDual3, Eps3, 3, derive3);
 dense_dual!(DenseDual4, Eps4, 4, derive4);
 dense_dual!(DenseDual6, Eps6, 6, derive6);
 dense_dual!(DenseDual12, Eps12, 12, derive12);
@@ -559,8 +555,6 @@ mod tests {
 
     #[test]
     fn the_dense_duals_have_num_duals_bits_and_exact_derivatives() {
-        check!(DenseDual2, 2);
-        check!(DenseDual3, 3);
         check!(DenseDual4, 4);
         check!(DenseDual6, 6);
         check!(DenseDual12, 12);

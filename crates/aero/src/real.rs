@@ -161,7 +161,7 @@ macro_rules! dense_gradient {
         }
     )*};
 }
-dense_gradient!(DenseDual2: 2, DenseDual3: 3, DenseDual4: 4, DenseDual6: 6, DenseDual12: 12);
+dense_gradient!(DenseDual4: 4, DenseDual6: 6, DenseDual12: 12);
 
 /// The gradient of a first-order dual number as a vector.
 #[inline]

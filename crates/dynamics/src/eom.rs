@@ -267,9 +267,7 @@ impl Dynamics for Vehicle {
     }
 
     fn derivative_dual4(&self, x: &[Dual4; 7], u: &[Dual4; 2]) -> ([Dual4; 7], Diagnostics<Dual4>) {
-        // the build-up split where the inputs follow the trim's seeding
-        let d = self.forces_dual4(x, u);
-        (self.eom(x, &eom_inputs(&d, |v| *v)), d)
+        self.derivative_generic(x, u)
     }
 
     fn derivative_dual2(&self, x: &[Dual2; 7], u: &[Dual2; 2]) -> ([Dual2; 7], Diagnostics<Dual2>) {

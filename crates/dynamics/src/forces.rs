@@ -69,7 +69,6 @@ use crate::vehicle::Vehicle;
 use num_dual::{Derivative, Dual2SVec64};
 use num_dual_na::SMatrix;
 use std::f64::consts::PI;
-use tailsit_aero::dense_dual::{DenseDual2, DenseDual3, DenseDual4};
 use tailsit_aero::motor::MotorOutput;
 use tailsit_aero::propeller::PropellerOutput;
 use tailsit_aero::slipstream::{
@@ -141,43 +140,6 @@ fn embed<const N: usize, const M: usize>(z: &Dual2SVec64<N>) -> Dual2SVec64<M> {
         ),
         Derivative(z.v2.0.map(|h| SMatrix::from_fn(|i, j| at(i, j, &h)))),
     )
-}
-
-/// A four-direction dual's value and its derivatives along its first two directions
-/// (it carries none along the others).
-fn first_two(z: &DenseDual4<f64>) -> DenseDual2<f64> {
-    let g = z.gradient();
-    debug_assert!(g[2] == 0.0 && g[3] == 0.0);
-    DenseDual2::with_gradient(z.re, [g[0], g[1]])
-}
-
-/// A four-direction dual's value and its derivatives along its first three directions.
-fn first_three(z: &DenseDual4<f64>) -> DenseDual3<f64> {
-    let g = z.gradient();
-    debug_assert!(g[3] == 0.0);
-    DenseDual3::with_gradient(z.re, [g[0], g[1], g[2]])
-}
-
-/// A two-direction dual as a three-direction one, zero along the third.
-fn two_in_three(z: &DenseDual2<f64>) -> DenseDual3<f64> {
-    let g = z.gradient();
-    DenseDual3::with_gradient(z.re, [g[0], g[1], 0.0])
-}
-
-/// A three-direction dual as a four-direction one, zero along the fourth.
-fn three_in_four(z: &DenseDual3<f64>) -> DenseDual4<f64> {
-    let g = z.gradient();
-    DenseDual4::with_gradient(z.re, [g[0], g[1], g[2], 0.0])
-}
-
-/// Whether four-direction inputs follow the trim's pattern, so that
-/// [`Vehicle::forces_dual4`] may split the build-up: every state with derivatives along
-/// the first two directions only, the elevator along the first three.
-fn trim_pattern(x: &[DenseDual4<f64>; 7], ctl: &[DenseDual4<f64>; 2]) -> bool {
-    x.iter().all(|z| {
-        let g = z.gradient();
-        g[2] == 0.0 && g[3] == 0.0
-    }) && ctl[0].gradient()[3] == 0.0
 }
 
 /// What the force build-up's first part ([`Vehicle::forces_front`]: propellers, wing,
@@ -336,45 +298,23 @@ impl Vehicle {
     // alternated three times (`cargo bench -p tailsit-trim`): the medians of
     // `trim_grid_default_all_four` and of `trim_point_v12_level` lower in at
     // least two of the three pairs; (3) the README's test command passes.
+    //
+    // Measured (session 39): **not adopted**, by (2)'s criterion clause. (1) held: the
+    // eight model hashes unchanged; `dual4_dump` with `SEED=trim` the same numbers
+    // (2 496 of 16 000 lines differ, in 7 084 signs of zeros only); the eight default
+    // grids' dumps identical byte for byte, with the same evaluation counts; a test
+    // compared the split with the whole build-up entry by entry (both model sets, four
+    // configurations, six states) and failed when the elevator's derivatives were
+    // dropped. (2) callgrind: 17 587 -> 15 492 instructions per four-direction state
+    // derivative at the trim's seeding (-11.9 %, the rule asks 10 %); criterion, old /
+    // new in three alternated pairs: `trim_point_v12_level` 10.34 / 8.45, 7.75 / 10.04,
+    // 7.85 / 7.77 us (lower in two pairs), but `trim_grid_default_all_four` 418.2 /
+    // 364.5, 363.5 / 363.8, 312.3 / 366.0 ms (lower in one: the rule asks two). The
+    // machine's phase moved the old build's grid by 1.34 x within the three pairs.
+    // The code as measured is in 4a8a3db (`forces_dual4`, `DenseDual2`, `DenseDual3`).
     fn forces_sized<T: Real, const C: usize>(&self, x: &[T; 7], ctl: &[T; 2]) -> Diagnostics<T> {
         let front = self.forces_front::<T, C>(x);
         self.forces_finish(self.forces_rear(front, x, ctl[0]), x, ctl)
-    }
-
-    /// [`Vehicle::forces_generic`] in four-direction first-order duals (the trim's
-    /// scalar). Where the inputs follow the trim's seeding (the unknowns alpha or theta,
-    /// omega, elevator, throttle as the four directions: every state with derivatives
-    /// along the first two, the elevator along the first three), the propellers, wing
-    /// and downwash ([`Vehicle::forces_front`]) run in two-direction duals, the tail,
-    /// fins and fuselage ([`Vehicle::forces_rear`]) in three, the motor and the totals
-    /// in four, each result embedded in the next: the same numbers as the whole
-    /// build-up but for the sign of a zero, as each direction's arithmetic is its own
-    /// (the rule at `forces_sized`). Any other seeding runs the whole build-up.
-    pub(crate) fn forces_dual4(
-        &self,
-        x: &[DenseDual4<f64>; 7],
-        ctl: &[DenseDual4<f64>; 2],
-    ) -> Diagnostics<DenseDual4<f64>> {
-        if !trim_pattern(x, ctl) {
-            return self.forces_generic(x, ctl);
-        }
-        if self.spec.propulsion.mounts.len() <= SMALL_CAPACITY {
-            self.forces_dual4_split::<SMALL_CAPACITY>(x, ctl)
-        } else {
-            self.forces_dual4_split::<MAX_PROPELLERS>(x, ctl)
-        }
-    }
-
-    fn forces_dual4_split<const C: usize>(
-        &self,
-        x: &[DenseDual4<f64>; 7],
-        ctl: &[DenseDual4<f64>; 2],
-    ) -> Diagnostics<DenseDual4<f64>> {
-        let x2: [DenseDual2<f64>; 7] = std::array::from_fn(|i| first_two(&x[i]));
-        let front = self.forces_front::<_, C>(&x2).map(two_in_three);
-        let x3: [DenseDual3<f64>; 7] = std::array::from_fn(|i| first_three(&x[i]));
-        let rear = self.forces_rear(front, &x3, first_three(&ctl[0]));
-        self.forces_finish(rear.map(three_in_four), x, ctl)
     }
 
     /// [`Vehicle::forces_generic`] in six-direction second-order duals whose states
@@ -1032,64 +972,5 @@ mod split_tests {
             }
         }
         assert_eq!(compared, 4 * 6 * 24);
-    }
-
-    #[test]
-    fn the_split_four_direction_build_up_gives_the_whole_ones_numbers() {
-        // `forces_dual4` (propellers and wing in two directions, the rear in three, the
-        // motor in four) against the build-up in four directions throughout, every
-        // diagnostic entry by entry, both model sets, at the states of the test above
-        // seeded as the trim seeds them (every state along the first two directions,
-        // the elevator along the first three, the throttle along all four) with
-        // varied coefficients; a seeding off the pattern runs the whole build-up
-        type D4 = DenseDual4<f64>;
-        let states: [([f64; 7], [f64; 2]); 6] = [
-            ([15.0, 1.0, 0.05, 0.0, 0.0, 0.0, 450.0], [0.02, 6.0]),
-            ([0.01, -0.02, 1.5, 0.0, 0.0, 0.0, 560.0], [-0.1, 6.7]),
-            ([6.0, 5.0, 0.7, 0.3, 0.0, 0.0, 500.0], [0.3, 8.0]),
-            ([-3.0, 2.0, 1.7, -0.5, 0.0, 0.0, 400.0], [-0.4, 5.0]),
-            ([18.0, 0.5, 0.0, 0.0, 0.0, 0.0, 120.0], [0.0, 4.0]),
-            ([9.0, -4.0, 0.4, 1.2, 0.0, 0.0, 700.0], [0.5, 9.5]),
-        ];
-        let coeff = |i: usize, k: usize| ((i * 7 + k * 3) % 5) as f64 * 0.37 - 0.6;
-        let seeded = |v: f64, i: usize, dirs: usize| {
-            let mut g = [0.0; 4];
-            for (k, gk) in g.iter_mut().enumerate().take(dirs) {
-                *gk = coeff(i, k);
-            }
-            D4::with_gradient(v, g)
-        };
-        let same = |a: &D4, b: &D4| a.re == b.re && a.gradient() == b.gradient();
-        let mut compared = 0;
-        for set in [
-            crate::spec::ModelSet::Paper,
-            crate::spec::ModelSet::Validated,
-        ] {
-            for hld in HldConfig::ALL {
-                let v = Vehicle::reference(hld).unwrap().with_models(set).unwrap();
-                for (x, c) in states {
-                    let x4: [D4; 7] = std::array::from_fn(|i| seeded(x[i], i, 2));
-                    let u4 = [seeded(c[0], 7, 3), seeded(c[1], 8, 4)];
-                    assert!(trim_pattern(&x4, &u4));
-                    let split = v.forces_dual4(&x4, &u4);
-                    let whole = v.forces_generic(&x4, &u4);
-                    let (a, b) = (RefCell::new(Vec::new()), RefCell::new(Vec::new()));
-                    split.map(|z| a.borrow_mut().push(*z));
-                    whole.map(|z| b.borrow_mut().push(*z));
-                    for (k, (p, q)) in a.borrow().iter().zip(b.borrow().iter()).enumerate() {
-                        assert!(
-                            same(p, q),
-                            "{set:?} {hld:?} at {x:?}, {c:?}: diagnostic {k} differs: {p} / {q}"
-                        );
-                        compared += 1;
-                    }
-                    assert_eq!(split.in_model_range, whole.in_model_range);
-                    // the elevator along the fourth direction: off the pattern
-                    let u_off = [seeded(c[0], 7, 4), u4[1]];
-                    assert!(!trim_pattern(&x4, &u_off));
-                }
-            }
-        }
-        assert_eq!(compared, 2 * 4 * 6 * 24);
     }
 }
