@@ -698,6 +698,31 @@ pub const FINE_HESSIAN: HessianKind = HessianKind::Objective;
 /// start's outcome moves with its path either way.
 pub const FINE_QP_REFINEMENT_BELOW_KKT: Option<f64> = Some(1e-4);
 
+// Rule for QPs on predicted active sets near the solution (issue 15, session 39;
+// written before it is built or run). Seen before (session 39, the five single-start
+// paper cases at 80 nodes, one core): 144 of their 468 SQP iterations are taken at
+// iterates whose KKT measure is at most 1e-2 (16 / 54 / 14 / 31 / 29), each QP an
+// interior-point solve of ~20 Clarabel iterations (12..15 ms), where an equality QP on
+// a predicted active set costs ~1.5 ms (session 31, at `SqpSettings::active_set_tries`,
+// where tries in every QP moved the multi-start's optima: the early iterations choose
+// the basin, the late ones do not). The change: a setting
+// `SqpSettings::qp_active_set_below_kkt` (`None`, today's: never), under which the QPs
+// of iterates whose KKT measure is at most the threshold are first tried on the last
+// QP's active set with 6 corrections (`COARSE_ACTIVE_SET_TRIES`' number), the others
+// as today; taken, with 1e-2, by the solves that take `FINE_QP_REFINEMENT_BELOW_KKT`
+// (the default solve's fine-mesh solves and single solves) where the caller gives
+// none and no active-set tries of its own. Adopted if (a) the five paper cases from
+// the default start at 80 nodes on one core (`examples/transition.rs`, `STARTS=1`,
+// `RAYON_NUM_THREADS=1`) end with today's statuses, no objective higher than today's
+// by more than 1e-4 relative, and their summed time, by the medians of three
+// alternated rounds (old, new, ...), at most 0.92 times today's; (b) the five paper
+// cases by the default multi-start at 80 nodes (two cores) end with today's statuses,
+// no objective higher than today's by more than 1e-4 relative, and their summed wall,
+// by the medians of two alternated rounds, not higher than today's; (c) the
+// workspace's tests and the README's test command pass (pinned figures that move
+// re-pinned with this measurement). Reported beside it and not judging: the
+// validated set's five single starts.
+
 /// `sq` for a solve on the solve's own mesh: [`FINE_QP_REFINEMENT_BELOW_KKT`] where
 /// the caller gave no refinement threshold.
 fn on_solve_mesh_refinement(sq: SqpSettings) -> SqpSettings {
