@@ -77,6 +77,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .ok()
             .and_then(|v| v.parse().ok())
             .or(SqpSettings::default().qp_refinement_below_kkt),
+        // QPAS=k: `SqpSettings::qp_active_set_below_kkt` Some(k)
+        qp_active_set_below_kkt: std::env::var("QPAS")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .or(SqpSettings::default().qp_active_set_below_kkt),
         ..Default::default()
     };
     // STARTS=1: one start (default: solve::START_FACTORS, each on the solve's mesh;

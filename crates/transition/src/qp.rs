@@ -674,6 +674,16 @@ impl TrustRegionQp {
         self
     }
 
+    /// [`TrustRegionQp::with_active_set_tries`] for every QP from now on (the full QP
+    /// too, once built).
+    pub fn set_active_set_tries(&mut self, tries: usize) {
+        self.active_set_tries = tries;
+        self.reduced.active_set_tries = tries;
+        if let Some(f) = self.full.as_mut() {
+            f.active_set_tries = tries;
+        }
+    }
+
     /// QPs solved on a predicted active set, and QPs where one was tried (both QPs).
     pub fn active_set_counts(&self) -> (usize, usize) {
         let f = self.full.as_ref().map_or((0, 0), |f| f.active_set_counts);

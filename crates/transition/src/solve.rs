@@ -722,12 +722,37 @@ pub const FINE_QP_REFINEMENT_BELOW_KKT: Option<f64> = Some(1e-4);
 // workspace's tests and the README's test command pass (pinned figures that move
 // re-pinned with this measurement). Reported beside it and not judging: the
 // validated set's five single starts.
+//
+// Measured (session 39, old and new builds alternated): **not adopted**, by (b)'s
+// wall clause. (a) held: the five single starts optimal at today's objectives
+// (1.74910, 2.33297, 7.90553, 1.72418, 1.96580) in 25 / 107 / 81 / 167 / 90 SQP
+// iterations against 25 / 103 / 81 / 166 / 93; summed time, old / new in three
+// rounds, 12.17 / 10.97, 12.39 / 9.97, 12.38 / 11.23 s (medians 12.38 -> 10.97 s,
+// 0.886 x; Clarabel's time on the slats flat inbound 2.08 -> 1.53..1.88 s). (b) every
+// case optimal at today's objective (1.74910, 2.32792, 6.11157, 1.72402, 1.37518;
+// SQP iterations over all solves 535 / 2175 / 2234 / 2922 / 2162 -> 530 / 2172 / 2234
+// / 2922 / 2158), but the summed wall, old / new in two rounds, 75.94 / 71.52 and
+// 74.66 / 80.98 s: medians 75.30 against 76.25 s, higher (the second new round in a
+// slower phase: its slats flat inbound 35.7 s against 31.6..32.4 s in the other three,
+// at the same iterations). (c) was not run. The setting stays an option
+// ([`SqpSettings::qp_active_set_below_kkt`], `QPAS=k` in `examples/transition.rs`),
+// not a default.
+
+/// [`SqpSettings::qp_active_set_below_kkt`] of the solves that take
+/// [`FINE_QP_REFINEMENT_BELOW_KKT`], where the caller gives no threshold and no
+/// active-set tries of its own: none (`Some(1e-2)` not adopted by the rule above).
+pub const FINE_QP_ACTIVE_SET_BELOW_KKT: Option<f64> = None;
 
 /// `sq` for a solve on the solve's own mesh: [`FINE_QP_REFINEMENT_BELOW_KKT`] where
-/// the caller gave no refinement threshold.
+/// the caller gave no refinement threshold, [`FINE_QP_ACTIVE_SET_BELOW_KKT`] where it
+/// gave no active-set threshold or tries.
 fn on_solve_mesh_refinement(sq: SqpSettings) -> SqpSettings {
     SqpSettings {
         qp_refinement_below_kkt: sq.qp_refinement_below_kkt.or(FINE_QP_REFINEMENT_BELOW_KKT),
+        qp_active_set_below_kkt: match sq.active_set_tries {
+            0 => sq.qp_active_set_below_kkt.or(FINE_QP_ACTIVE_SET_BELOW_KKT),
+            _ => sq.qp_active_set_below_kkt,
+        },
         ..sq
     }
 }

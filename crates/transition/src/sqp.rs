@@ -311,7 +311,20 @@ pub struct SqpSettings {
     /// an option; the variant on the fine mesh alone is
     /// [`crate::solve::FINE_QP_REFINEMENT_BELOW_KKT`].
     pub qp_refinement_below_kkt: Option<f64>,
+    /// The KKT measure at or below which an iterate's QP is first tried on the last
+    /// QP's active set, with [`SqpSettings::active_set_tries`] corrections where those
+    /// are set and [`ACTIVE_SET_TRIES_BELOW_KKT`] otherwise (`None`, the default:
+    /// every QP as `active_set_tries` says). Measured with 1e-2 (session 39, the rule
+    /// and figures before [`crate::solve::FINE_QP_ACTIVE_SET_BELOW_KKT`]): the five
+    /// single-start paper cases at today's optima in 0.886 x the time, but not adopted
+    /// for the default solve, whose wall did not fall.
+    pub qp_active_set_below_kkt: Option<f64>,
 }
+
+/// The active-set corrections of the QPs below [`SqpSettings::qp_active_set_below_kkt`]
+/// where [`SqpSettings::active_set_tries`] is 0 (the number of
+/// [`crate::solve::COARSE_ACTIVE_SET_TRIES`]).
+pub const ACTIVE_SET_TRIES_BELOW_KKT: usize = 6;
 
 /// The fraction by which the violation must fall over [`SqpSettings::stall_iterations`]
 /// consecutive elastic iterations for a solve to go on.
@@ -628,6 +641,7 @@ impl Default for SqpSettings {
             active_set_tries: 0,
             retime_rounds: crate::solve::RETIME_ROUNDS,
             qp_refinement_below_kkt: None,
+            qp_active_set_below_kkt: None,
         }
     }
 }
@@ -666,11 +680,14 @@ impl SqpSettings {
                 self.damping
             ));
         }
-        if let Some(k) = self.qp_refinement_below_kkt {
-            if !(k >= 0.0) {
-                return Err(format!(
-                    "SQP setting qp_refinement_below_kkt = {k}: a number >= 0 expected"
-                ));
+        for (name, v) in [
+            ("qp_refinement_below_kkt", self.qp_refinement_below_kkt),
+            ("qp_active_set_below_kkt", self.qp_active_set_below_kkt),
+        ] {
+            if let Some(k) = v {
+                if !(k >= 0.0) {
+                    return Err(format!("SQP setting {name} = {k}: a number >= 0 expected"));
+                }
             }
         }
         Ok(())
@@ -1469,6 +1486,13 @@ impl<'a, P: Nlp + ?Sized> Sqp<'a, P> {
                     .qp_refinement_below_kkt
                     .is_none_or(|k| kkt <= k),
             );
+            if let Some(k) = self.settings.qp_active_set_below_kkt {
+                qp.set_active_set_tries(match self.settings.active_set_tries {
+                    _ if kkt > k => self.settings.active_set_tries,
+                    0 => ACTIVE_SET_TRIES_BELOW_KKT,
+                    t => t,
+                });
+            }
             let mut hv = self.hess_values();
             if let Some((theta_entry, k)) = restore {
                 // a restoration iteration: the elastic QP's step with no objective, cut

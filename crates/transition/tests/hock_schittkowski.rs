@@ -707,6 +707,34 @@ fn sqp_solves_hock_schittkowski_problems_on_predicted_active_sets() {
 }
 
 #[test]
+fn sqp_solves_hock_schittkowski_problems_on_active_sets_below_a_kkt_threshold() {
+    // the QPs of iterates whose KKT measure is at most the threshold first tried on the
+    // last QP's active set (`SqpSettings::qp_active_set_below_kkt`): with 0 none is
+    // (no iterate's KKT measure is 0 before the solve ends), with 1e-2 and with
+    // infinity (every QP) every problem to its known optimum, and QPs are solved on
+    // predicted sets (infinity: at least as many as with 1e-2)
+    let mut on_sets = [0usize; 3];
+    for (k, threshold) in [0.0, 1e-2, f64::INFINITY].into_iter().enumerate() {
+        for p in problems() {
+            let q = WithLagrangian(&p);
+            let s = SqpSettings {
+                qp_active_set_below_kkt: Some(threshold),
+                ..hs_settings()
+            };
+            let r = Sqp::new(&q, s).solve(&mut |_| {});
+            assert_solves(
+                &p,
+                &r,
+                &format!("element Hessians, active sets at KKT <= {threshold:e}"),
+            );
+            on_sets[k] += r.qp_active_set_solves;
+        }
+    }
+    assert_eq!(on_sets[0], 0, "{on_sets:?}");
+    assert!(on_sets[1] > 0 && on_sets[2] >= on_sets[1], "{on_sets:?}");
+}
+
+#[test]
 fn sqp_solves_hock_schittkowski_problems_with_unrefined_qps() {
     // Clarabel's iterative refinement off in every QP (`Some(0.0)`: no iterate's KKT
     // measure is at or below 0 before the solve ends) and off until the KKT measure is
@@ -738,6 +766,12 @@ fn a_refinement_threshold_that_is_not_a_number_is_refused() {
         };
         let e = s.validate().unwrap_err();
         assert!(e.contains("qp_refinement_below_kkt"), "{e}");
+        let s = SqpSettings {
+            qp_active_set_below_kkt: Some(bad),
+            ..Default::default()
+        };
+        let e = s.validate().unwrap_err();
+        assert!(e.contains("qp_active_set_below_kkt"), "{e}");
     }
     for good in [None, Some(0.0), Some(1e-4), Some(f64::INFINITY)] {
         let s = SqpSettings {
