@@ -263,3 +263,20 @@ def test_the_qp_refinement_threshold_is_an_argument():
         assert abs(r["objective"] - refined["objective"]) < 1e-6 * refined["objective"], k
     with pytest.raises(tailsit.InputError, match="qp_refinement_below_kkt"):
         tailsit.transition(v, "outbound", "fastest", qp_refinement_below_kkt=-1.0, **kw)
+
+
+def test_the_active_set_threshold_is_an_argument():
+    # the clean fastest outbound from one start on 24 intervals with the QPs below the
+    # KKT measure 1e-2 first tried on predicted active sets: the same optimum as
+    # without, some QPs solved on a predicted set (none by default), a negative
+    # threshold refused
+    v = tailsit.Vehicle.reference()
+    kw = dict(nodes=24, start_factors=[1.0])
+    plain = tailsit.transition(v, "outbound", "fastest", **kw)
+    near = tailsit.transition(v, "outbound", "fastest", qp_active_set_below_kkt=1e-2, **kw)
+    assert plain["status"] == near["status"] == "optimal"
+    assert plain["qp_active_set_solves"] == 0
+    assert 0 < near["qp_active_set_solves"] < near["qp_solves"]
+    assert abs(near["objective"] - plain["objective"]) < 1e-6 * plain["objective"]
+    with pytest.raises(tailsit.InputError, match="qp_active_set_below_kkt"):
+        tailsit.transition(v, "outbound", "fastest", qp_active_set_below_kkt=-1.0, **kw)

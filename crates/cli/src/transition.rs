@@ -68,6 +68,13 @@ pub(crate) struct TransitionArgs {
     /// at the same optima, 0.73 x from one start; `inf`: in every QP).
     #[arg(long = "qp-refinement-below-kkt")]
     pub(crate) qp_refinement_below_kkt: Option<f64>,
+    /// The QPs of iterates whose KKT measure is at or below this first tried on the
+    /// last QP's active set (6 corrections, or `--active-set`'s), in every solve
+    /// (default: none). Measured with 1e-2: the five paper cases from one start at
+    /// the same optima in 0.89 x the time; the multi-start's coarse starts take it too,
+    /// so their paths, and the reported optimum, may move.
+    #[arg(long = "qp-active-set-below-kkt")]
+    pub(crate) qp_active_set_below_kkt: Option<f64>,
     /// Print one line per SQP iteration.
     #[arg(long)]
     pub(crate) verbose: bool,
@@ -128,6 +135,7 @@ pub(crate) fn run_transition(a: TransitionArgs) -> Result<(), Failure> {
             active_set_tries: a.active_set,
             retime_rounds: a.retime_rounds,
             qp_refinement_below_kkt: a.qp_refinement_below_kkt,
+            qp_active_set_below_kkt: a.qp_active_set_below_kkt,
             ..Default::default()
         },
         &mut observe,

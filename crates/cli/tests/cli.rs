@@ -92,6 +92,16 @@ fn bad_invocations_exit_2_with_one_line() {
             "qp_refinement_below_kkt = NaN",
         ),
         (
+            &[
+                "transition",
+                "--nodes",
+                "4",
+                "--qp-active-set-below-kkt",
+                "-1",
+            ],
+            "qp_active_set_below_kkt = -1",
+        ),
+        (
             &["fly", "--runs", "2", "--threads", "2000"],
             "threads 2000 must be",
         ),

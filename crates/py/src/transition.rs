@@ -64,11 +64,14 @@ pub(crate) fn parse_transition(
 /// iterative refinement only in the QPs of iterates whose KKT measure is at or below
 /// this (None, the default: `FINE_QP_REFINEMENT_BELOW_KKT`, 1e-4, on a multi-start's
 /// fine mesh and in a single solve, every QP in the coarse starts; `float("inf")`: in
-/// every QP). Raises SolverError
+/// every QP). `qp_active_set_below_kkt`: the QPs of iterates whose KKT measure is at or
+/// below this first tried on the last QP's active set (`active_set_tries` corrections,
+/// or 6), in every solve (None, the default: never; measured with 1e-2, the five
+/// paper cases from one start at the same optima in 0.89 x the time). Raises SolverError
 /// only on bad problems; a
 /// non-converged SQP is reported in "status" with the best iterate.
 #[pyfunction]
-#[pyo3(signature = (vehicle, direction = "outbound", weights = None, speed_m_s = 16.0, nodes = 80, t_f_guess_s = 5.0, start_factors = None, hessian = "mirror", restoration_iterations = 0, stall_iterations = 20, active_set_tries = 0, retime_rounds = None, qp_refinement_below_kkt = None))]
+#[pyo3(signature = (vehicle, direction = "outbound", weights = None, speed_m_s = 16.0, nodes = 80, t_f_guess_s = 5.0, start_factors = None, hessian = "mirror", restoration_iterations = 0, stall_iterations = 20, active_set_tries = 0, retime_rounds = None, qp_refinement_below_kkt = None, qp_active_set_below_kkt = None))]
 pub(crate) fn transition<'py>(
     py: Python<'py>,
     vehicle: &Vehicle,
@@ -84,6 +87,7 @@ pub(crate) fn transition<'py>(
     active_set_tries: usize,
     retime_rounds: Option<usize>,
     qp_refinement_below_kkt: Option<f64>,
+    qp_active_set_below_kkt: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let convexify: tailsit_transition::sqp::Convexify =
         hessian.parse().map_err(crate::errors::input_err)?;
@@ -103,6 +107,7 @@ pub(crate) fn transition<'py>(
                 active_set_tries,
                 retime_rounds: retime_rounds.unwrap_or(tailsit_transition::solve::RETIME_ROUNDS),
                 qp_refinement_below_kkt,
+                qp_active_set_below_kkt,
                 ..Default::default()
             },
             &factors,
