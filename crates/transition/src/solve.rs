@@ -737,6 +737,30 @@ pub const FINE_QP_REFINEMENT_BELOW_KKT: Option<f64> = Some(1e-4);
 // at the same iterations). (c) was not run. The setting stays an option
 // ([`SqpSettings::qp_active_set_below_kkt`], `QPAS=k` in `examples/transition.rs`),
 // not a default.
+//
+// Rule for single solves alone (issue 15, session 39; written after the rule above
+// failed and before this is run). Seen before: the rule above's single-start figures
+// (1e-2: the same optima in 0.886 x the time), and one exploratory run of the five
+// single starts, not alternated, with the option set by `QPAS`: summed 8.3 s with
+// 1e-1, 11.2 s with the tries in every QP (`QPAS=inf`: the early QPs' active sets
+// change, and failed tries cost equality QPs; the flaps+slats flat inbound then ends
+// at another optimum, 2.07375), against 10.0..12.4 s for 1e-2 and today over the
+// session. The change: in a single solve (one start: the `starts.len() <= 1` branch
+// of `solve_transition_coarse_to_fine`, which `bench/compare.py`, the wheel's
+// `start_factors=[1.0]` and one-start runs take), where the caller gives no threshold
+// and no active-set tries, the QPs of iterates whose KKT measure is at most `k` first
+// tried on the last QP's active set (`ACTIVE_SET_TRIES_BELOW_KKT` corrections); a
+// multi-start's solves as today. `k` from {1e-2, 1e-1}. Judged by instruction counts,
+// which the machine's phase does not move (the wall clause of the rule above was
+// decided by one): adopted if (a) the five paper cases from the default start at 80
+// nodes on one thread (`examples/transition.rs`, `STARTS=1`, `RAYON_NUM_THREADS=1`)
+// end with today's statuses and no objective higher than today's by more than 1e-4
+// relative; (b) their summed instructions (`valgrind --tool=callgrind`) are at least
+// 8 % below today's; (c) a multi-start case (the clean fastest outbound by the
+// default solve) ends at today's objective in today's iterations; (d) the
+// workspace's tests and the README's test command pass. Of two that pass, the one
+// with fewer instructions. Reported beside it and not judging: the summed wall of
+// three alternated rounds; the validated set's five single starts.
 
 /// [`SqpSettings::qp_active_set_below_kkt`] of the solves that take
 /// [`FINE_QP_REFINEMENT_BELOW_KKT`], where the caller gives no threshold and no
