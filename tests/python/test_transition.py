@@ -233,12 +233,13 @@ def test_the_stall_limit_is_an_argument():
 
 
 def test_the_active_set_prediction_is_an_argument():
-    # the clean fastest outbound from one start on 24 intervals: by default every QP is
-    # an interior-point solve; with active_set_tries=6 most are solved on the previous
-    # QP's active set (verified against the full QP), the same optimum
+    # the clean fastest outbound from one start on 24 intervals: with no active-set
+    # threshold (0.0) every QP is an interior-point solve; with active_set_tries=6 most
+    # are solved on the previous QP's active set (verified against the full QP), the
+    # same optimum
     v = tailsit.Vehicle.reference()
     kw = dict(nodes=24, start_factors=[1.0])
-    plain = tailsit.transition(v, "outbound", "fastest", **kw)
+    plain = tailsit.transition(v, "outbound", "fastest", qp_active_set_below_kkt=0.0, **kw)
     predicted = tailsit.transition(v, "outbound", "fastest", active_set_tries=6, **kw)
     assert plain["status"] == predicted["status"] == "optimal"
     assert plain["qp_active_set_solves"] == 0 and plain["qp_solves"] >= plain["iterations"]
@@ -267,16 +268,18 @@ def test_the_qp_refinement_threshold_is_an_argument():
 
 def test_the_active_set_threshold_is_an_argument():
     # the clean fastest outbound from one start on 24 intervals with the QPs below the
-    # KKT measure 1e-2 first tried on predicted active sets: the same optimum as
-    # without, some QPs solved on a predicted set (none by default), a negative
-    # threshold refused
+    # KKT measure 1e-2 first tried on predicted active sets, and by default (a single
+    # solve's default is SINGLE_QP_ACTIVE_SET_BELOW_KKT): the same optimum as with none
+    # (0.0), some QPs solved on a predicted set, a negative threshold refused
     v = tailsit.Vehicle.reference()
     kw = dict(nodes=24, start_factors=[1.0])
-    plain = tailsit.transition(v, "outbound", "fastest", **kw)
-    near = tailsit.transition(v, "outbound", "fastest", qp_active_set_below_kkt=1e-2, **kw)
-    assert plain["status"] == near["status"] == "optimal"
+    plain = tailsit.transition(v, "outbound", "fastest", qp_active_set_below_kkt=0.0, **kw)
+    assert tailsit.SINGLE_QP_ACTIVE_SET_BELOW_KKT == 1e-1
     assert plain["qp_active_set_solves"] == 0
-    assert 0 < near["qp_active_set_solves"] < near["qp_solves"]
-    assert abs(near["objective"] - plain["objective"]) < 1e-6 * plain["objective"]
+    for k in (1e-2, None):
+        near = tailsit.transition(v, "outbound", "fastest", qp_active_set_below_kkt=k, **kw)
+        assert plain["status"] == near["status"] == "optimal", k
+        assert 0 < near["qp_active_set_solves"] < near["qp_solves"], k
+        assert abs(near["objective"] - plain["objective"]) < 1e-6 * plain["objective"], k
     with pytest.raises(tailsit.InputError, match="qp_active_set_below_kkt"):
         tailsit.transition(v, "outbound", "fastest", qp_active_set_below_kkt=-1.0, **kw)

@@ -70,8 +70,9 @@ pub(crate) struct TransitionArgs {
     pub(crate) qp_refinement_below_kkt: Option<f64>,
     /// The QPs of iterates whose KKT measure is at or below this first tried on the
     /// last QP's active set (6 corrections, or `--active-set`'s), in every solve
-    /// (default: none). Measured with 1e-2: the five paper cases from one start at
-    /// the same optima in 0.89 x the time; the multi-start's coarse starts take it too,
+    /// (default: 1e-1 in a single solve without `--active-set`, never in a
+    /// multi-start: the five paper cases from one start at the same optima in 0.84 x
+    /// the instructions; 0: never). Given, the multi-start's coarse starts take it too,
     /// so their paths, and the reported optimum, may move.
     #[arg(long = "qp-active-set-below-kkt")]
     pub(crate) qp_active_set_below_kkt: Option<f64>,

@@ -56,6 +56,12 @@ fn _tailsit(m: &Bound<'_, PyModule>) -> PyResult<()> {
         "FINE_QP_REFINEMENT_BELOW_KKT",
         tailsit_transition::solve::FINE_QP_REFINEMENT_BELOW_KKT,
     )?;
+    // the KKT measure from which a single solve's QPs are first tried on predicted
+    // active sets (None: never)
+    m.add(
+        "SINGLE_QP_ACTIVE_SET_BELOW_KKT",
+        tailsit_transition::solve::SINGLE_QP_ACTIVE_SET_BELOW_KKT,
+    )?;
     m.add_function(wrap_pyfunction!(vehicle::airfoil_coefficients, m)?)?;
     m.add_function(wrap_pyfunction!(vehicle::write_reference_vehicle, m)?)?;
     m.add_function(wrap_pyfunction!(trim::trim_point, m)?)?;

@@ -66,8 +66,9 @@ pub(crate) fn parse_transition(
 /// fine mesh and in a single solve, every QP in the coarse starts; `float("inf")`: in
 /// every QP). `qp_active_set_below_kkt`: the QPs of iterates whose KKT measure is at or
 /// below this first tried on the last QP's active set (`active_set_tries` corrections,
-/// or 6), in every solve (None, the default: never; measured with 1e-2, the five
-/// paper cases from one start at the same optima in 0.89 x the time). Raises SolverError
+/// or 6), in every solve (None, the default: `SINGLE_QP_ACTIVE_SET_BELOW_KKT`, 1e-1, in
+/// a single solve where `active_set_tries` is 0, never in a multi-start; 0.0: never).
+/// Raises SolverError
 /// only on bad problems; a
 /// non-converged SQP is reported in "status" with the best iterate.
 #[pyfunction]

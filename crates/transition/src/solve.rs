@@ -761,11 +761,44 @@ pub const FINE_QP_REFINEMENT_BELOW_KKT: Option<f64> = Some(1e-4);
 // workspace's tests and the README's test command pass. Of two that pass, the one
 // with fewer instructions. Reported beside it and not judging: the summed wall of
 // three alternated rounds; the validated set's five single starts.
+//
+// Measured (session 39; `QPAS=k` in one binary for the instruction counts, which
+// takes the same path as the constant): **1e-1 adopted**. (a) both thresholds end the
+// five cases optimal at today's objectives (1.74910, 2.33297, 7.90553, 1.72418,
+// 1.96580): SQP iterations today 25 / 103 / 81 / 166 / 93, 1e-2 25 / 107 / 81 / 167 /
+// 90, 1e-1 25 / 107 / 81 / 158 / 90. (b) summed instructions today 244.01e9 (15.77,
+// 56.34, 40.57, 82.00, 49.33e9; a repeat 15.771422e9 against 15.771418e9 on the
+// first case), 1e-2 210.48e9 (-13.7 %: 12.43, 51.26, 36.76, 71.02, 39.01e9), 1e-1
+// 206.01e9 (-15.6 %: 13.99, 51.40, 36.99, 66.23, 37.40e9). (c) the default solve's
+// clean fastest outbound optimal at 1.74910 in 535 iterations, as today. Reported:
+// summed wall of the five, old / new in three alternated rounds, 11.73 / 9.26, 14.36
+// / 10.23, 13.11 / 11.68 s (medians 13.11 -> 10.23 s, 0.78 x); the validated set's
+// five, one run each, the same statuses and objectives (1.83719, 2.32423, 39.89264,
+// 36.79826 optimal, the flaps+slats flat inbound a line-search failure either way),
+// 18.26 -> 15.32 s. (d) in the commit's fresh-clone CI.
 
 /// [`SqpSettings::qp_active_set_below_kkt`] of the solves that take
 /// [`FINE_QP_REFINEMENT_BELOW_KKT`], where the caller gives no threshold and no
 /// active-set tries of its own: none (`Some(1e-2)` not adopted by the rule above).
 pub const FINE_QP_ACTIVE_SET_BELOW_KKT: Option<f64> = None;
+
+/// [`SqpSettings::qp_active_set_below_kkt`] of a single solve (one start) where the
+/// caller gives no threshold and no active-set tries of its own (the rule above).
+pub const SINGLE_QP_ACTIVE_SET_BELOW_KKT: Option<f64> = Some(1e-1);
+
+/// `sq` for a single solve: [`SINGLE_QP_ACTIVE_SET_BELOW_KKT`] where the caller gave no
+/// active-set threshold or tries.
+fn single_solve_active_sets(sq: SqpSettings) -> SqpSettings {
+    SqpSettings {
+        qp_active_set_below_kkt: match sq.active_set_tries {
+            0 => sq
+                .qp_active_set_below_kkt
+                .or(SINGLE_QP_ACTIVE_SET_BELOW_KKT),
+            _ => sq.qp_active_set_below_kkt,
+        },
+        ..sq
+    }
+}
 
 /// `sq` for a solve on the solve's own mesh: [`FINE_QP_REFINEMENT_BELOW_KKT`] where
 /// the caller gave no refinement threshold, [`FINE_QP_ACTIVE_SET_BELOW_KKT`] where it
@@ -1113,7 +1146,8 @@ pub fn solve_transition_coarse_to_fine<M: Dynamics + Clone + 'static>(
     if starts.len() <= 1 {
         // a single solve: on the solve's mesh, refined only near the solution
         // (`FINE_QP_REFINEMENT_BELOW_KKT`'s second rule) unless the caller says otherwise
-        let first_sqp = on_solve_mesh_refinement(first_sqp);
+        // and on predicted active sets near it (`SINGLE_QP_ACTIVE_SET_BELOW_KKT`)
+        let first_sqp = single_solve_active_sets(on_solve_mesh_refinement(first_sqp));
         let nlp = TransitionNlp::new(vehicle, first_settings)?;
         let direct = Sqp::new(&nlp, first_sqp).with_cancel(cancel).solve(observe);
         return Ok(finish(&nlp, vehicle, direct, Vec::new(), None));

@@ -314,10 +314,10 @@ pub struct SqpSettings {
     /// The KKT measure at or below which an iterate's QP is first tried on the last
     /// QP's active set, with [`SqpSettings::active_set_tries`] corrections where those
     /// are set and [`ACTIVE_SET_TRIES_BELOW_KKT`] otherwise (`None`, the default:
-    /// every QP as `active_set_tries` says). Measured with 1e-2 (session 39, the rule
-    /// and figures before [`crate::solve::FINE_QP_ACTIVE_SET_BELOW_KKT`]): the five
-    /// single-start paper cases at today's optima in 0.886 x the time, but not adopted
-    /// for the default solve, whose wall did not fall.
+    /// every QP as `active_set_tries` says). A single solve takes
+    /// [`crate::solve::SINGLE_QP_ACTIVE_SET_BELOW_KKT`] (1e-1) where the caller gives
+    /// none; the multi-start's solves none (the rules and figures before
+    /// [`crate::solve::FINE_QP_ACTIVE_SET_BELOW_KKT`]).
     pub qp_active_set_below_kkt: Option<f64>,
 }
 

@@ -20,6 +20,7 @@ from ._tailsit import (  # noqa: F401
     RETIME_ROUNDS,
     FINE_RETIME_ROUNDS,
     FINE_QP_REFINEMENT_BELOW_KKT,
+    SINGLE_QP_ACTIVE_SET_BELOW_KKT,
     InputError,
     SolverError,
     TailsitError,
@@ -49,5 +50,5 @@ __all__ = [
     "stability_grid", "transition", "fly", "wind_limits", "study",
     "trim_envelope", "trim_grid", "trim_point", "trim_residual", "write_reference_vehicle",
     "START_FACTORS", "COARSE_NODES", "COARSE_ACTIVE_SET_TRIES", "RETIME_ROUNDS", "FINE_RETIME_ROUNDS",
-    "FINE_QP_REFINEMENT_BELOW_KKT", "ipopt_problem",
+    "FINE_QP_REFINEMENT_BELOW_KKT", "SINGLE_QP_ACTIVE_SET_BELOW_KKT", "ipopt_problem",
 ]

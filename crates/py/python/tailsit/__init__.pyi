@@ -110,6 +110,8 @@ FINE_RETIME_ROUNDS: int
 """Rounds of the re-timed local search on a finer solve's own mesh (at most retime_rounds; the one-interval moves)."""
 FINE_QP_REFINEMENT_BELOW_KKT: Optional[float]
 """KKT measure at or below which a multi-start's solves on its fine mesh, and a single solve, refine Clarabel's KKT solves (None: always; see qp_refinement_below_kkt)."""
+SINGLE_QP_ACTIVE_SET_BELOW_KKT: Optional[float]
+"""KKT measure at or below which a single solve's QPs are first tried on the last QP's active set (None: never; see qp_active_set_below_kkt)."""
 def transition(vehicle: Vehicle, direction: str = "outbound", weights: Union[str, Sequence[float], None] = None, speed_m_s: float = 16.0, nodes: int = 80, t_f_guess_s: float = 5.0, start_factors: Optional[Sequence[float]] = None, hessian: str = "mirror", restoration_iterations: int = 0, stall_iterations: int = 20, active_set_tries: int = 0, retime_rounds: Optional[int] = None, qp_refinement_below_kkt: Optional[float] = None, qp_active_set_below_kkt: Optional[float] = None) -> Dict[str, object]:
     """Optimal transition by the built-in SQP, the best of the starts at t_f_guess_s
     times start_factors (default START_FACTORS; [1.0] for one start): status (and status_detail naming, e.g., the non-finite
@@ -135,9 +137,10 @@ def transition(vehicle: Vehicle, direction: str = "outbound", weights: Union[str
     on a multi-start's fine mesh and in a single solve, every QP in the coarse starts;
     float("inf"): in every QP). qp_active_set_below_kkt: the QPs of iterates whose KKT
     measure is at or below this first tried on the last QP's active set
-    (active_set_tries corrections, or 6), in every solve (None, the default: never;
-    measured with 1e-2, the five paper cases from one start at the same optima in
-    0.89 x the time). Ctrl-C raises KeyboardInterrupt
+    (active_set_tries corrections, or 6), in every solve (None, the default:
+    SINGLE_QP_ACTIVE_SET_BELOW_KKT, 1e-1, in a single solve where active_set_tries is
+    0, never in a multi-start; 0.0: never; the five paper cases from one start at the
+    same optima in 0.84 x the instructions). Ctrl-C raises KeyboardInterrupt
     at the next SQP iteration."""
 def ipopt_problem(nlp: TransitionNlp, on_iteration: Optional[Callable[[], None]] = None) -> Any:
     """A cyipopt.Problem of `nlp` (needs cyipopt): exact gradient, sparse Jacobian and
