@@ -775,15 +775,11 @@ pub const FINE_QP_REFINEMENT_BELOW_KKT: Option<f64> = Some(1e-4);
 // / 10.23, 13.11 / 11.68 s (medians 13.11 -> 10.23 s, 0.78 x); the validated set's
 // five, one run each, the same statuses and objectives (1.83719, 2.32423, 39.89264,
 // 36.79826 optimal, the flaps+slats flat inbound a line-search failure either way),
-// 18.26 -> 15.32 s. (d) in the commit's fresh-clone CI.
-
-/// [`SqpSettings::qp_active_set_below_kkt`] of the solves that take
-/// [`FINE_QP_REFINEMENT_BELOW_KKT`], where the caller gives no threshold and no
-/// active-set tries of its own: none (`Some(1e-2)` not adopted by the rule above).
-pub const FINE_QP_ACTIVE_SET_BELOW_KKT: Option<f64> = None;
+// 18.26 -> 15.32 s. (d) passed: the fresh-clone CI on 22b8849 (1 237 s).
 
 /// [`SqpSettings::qp_active_set_below_kkt`] of a single solve (one start) where the
-/// caller gives no threshold and no active-set tries of its own (the rule above).
+/// caller gives no threshold and no active-set tries of its own (the second rule
+/// above; by the first, a multi-start's solves take none).
 pub const SINGLE_QP_ACTIVE_SET_BELOW_KKT: Option<f64> = Some(1e-1);
 
 /// `sq` for a single solve: [`SINGLE_QP_ACTIVE_SET_BELOW_KKT`] where the caller gave no
@@ -801,15 +797,10 @@ fn single_solve_active_sets(sq: SqpSettings) -> SqpSettings {
 }
 
 /// `sq` for a solve on the solve's own mesh: [`FINE_QP_REFINEMENT_BELOW_KKT`] where
-/// the caller gave no refinement threshold, [`FINE_QP_ACTIVE_SET_BELOW_KKT`] where it
-/// gave no active-set threshold or tries.
+/// the caller gave no refinement threshold.
 fn on_solve_mesh_refinement(sq: SqpSettings) -> SqpSettings {
     SqpSettings {
         qp_refinement_below_kkt: sq.qp_refinement_below_kkt.or(FINE_QP_REFINEMENT_BELOW_KKT),
-        qp_active_set_below_kkt: match sq.active_set_tries {
-            0 => sq.qp_active_set_below_kkt.or(FINE_QP_ACTIVE_SET_BELOW_KKT),
-            _ => sq.qp_active_set_below_kkt,
-        },
         ..sq
     }
 }

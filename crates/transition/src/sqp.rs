@@ -317,7 +317,7 @@ pub struct SqpSettings {
     /// every QP as `active_set_tries` says). A single solve takes
     /// [`crate::solve::SINGLE_QP_ACTIVE_SET_BELOW_KKT`] (1e-1) where the caller gives
     /// none; the multi-start's solves none (the rules and figures before
-    /// [`crate::solve::FINE_QP_ACTIVE_SET_BELOW_KKT`]).
+    /// [`crate::solve::SINGLE_QP_ACTIVE_SET_BELOW_KKT`]).
     pub qp_active_set_below_kkt: Option<f64>,
 }
 
